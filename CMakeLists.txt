@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.25)
+project(probeless VERSION 0.1.0 LANGUAGES CXX)
+
+# probeless: outdoor illumination estimation from a stereo camera.
+# One library per pipeline stage (src/<stage>), linked in pipeline order:
+#   recording -> geometry -> sun -> shadow -> estimate -> pipeline -> publish -> service
+# plus synth (synthetic recordings) and eval (scoring against truth).
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(PROBELESS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PROBELESS_BUILD_TESTS "Build the tests" ON)
+option(PROBELESS_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(PROBELESS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake /usr/share/cmake/geographiclib)
+include(GNUInstallDirs)
+include(ProbelessDependencies)
+include(ProbelessStage)
+
+enable_testing()
+
+# Stages in pipeline order; a stage links only the stages before it.
+foreach(dir src/recording src/geometry src/sun src/shadow src/estimate src/pipeline
+            src/publish drivers src/synth src/eval src/service src/cli)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+
+# probeless_core: the whole pipeline as one library, for the daemon, the CLI and the tests.
+add_library(probeless_core INTERFACE)
+foreach(stage recording geometry sun shadow estimate pipeline publish drivers synth eval service)
+  if(TARGET probeless_${stage})
+    target_link_libraries(probeless_core INTERFACE probeless_${stage})
+  endif()
+endforeach()
+
+if(PROBELESS_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(PROBELESS_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+install(FILES config/probeless.toml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/probeless OPTIONAL)

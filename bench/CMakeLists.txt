@@ -1,0 +1,7 @@
+# Google Benchmark micro-benchmarks, one file per stage: bench_<stage>.cpp.
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+if(bench_sources)
+  add_executable(probeless_microbench ${bench_sources})
+  target_link_libraries(probeless_microbench PRIVATE probeless_core benchmark::benchmark benchmark::benchmark_main)
+  target_include_directories(probeless_microbench PRIVATE ${PROJECT_SOURCE_DIR}/src)
+endif()

@@ -1,0 +1,28 @@
+# probeless_stage(NAME SOURCES ... DEPENDS ...)
+# Declares the library of one pipeline stage: probeless_<NAME>, with the public
+# headers in include/ and the stage's own directory as private include path.
+function(probeless_stage NAME)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  add_library(probeless_${NAME} STATIC ${ARG_SOURCES})
+  target_include_directories(probeless_${NAME}
+    PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(probeless_${NAME} PUBLIC ${ARG_DEPENDS})
+  set_target_properties(probeless_${NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+# probeless_test(NAME SOURCES ... DEPENDS ...)
+# One GoogleTest executable per stage, registered with CTest. Tests run with the
+# repository root as working directory, so ../shared/data is found beside it.
+function(probeless_test NAME)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  add_executable(${NAME} ${ARG_SOURCES})
+  target_link_libraries(${NAME} PRIVATE ${ARG_DEPENDS} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_include_directories(${NAME} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
+  target_compile_definitions(${NAME} PRIVATE
+    PROBELESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PROBELESS_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  include(GoogleTest)
+  gtest_discover_tests(${NAME} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "PROBELESS_BINARY_DIR=${PROJECT_BINARY_DIR}")
+endfunction()

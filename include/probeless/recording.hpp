@@ -1,0 +1,73 @@
+// Recordings (format illum-recording, version 1; see docs/recording-v1.md):
+// reading for replay, writing for record and synth.
+#pragma once
+
+#include "probeless/error.hpp"
+#include "probeless/frame.hpp"
+#include "probeless/rig.hpp"
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace probeless {
+
+// One line of frames.jsonl.
+struct FrameEntry {
+  std::int64_t index = 0;
+  TimePoint t;
+  std::string left;                      // path relative to the recording directory
+  std::string right;
+  std::optional<std::string> disparity;
+  std::optional<double> pan_deg;
+  std::optional<double> tilt_deg;
+  int line = 0;                          // line number in frames.jsonl (1-based)
+};
+
+// Parses recording.json text. Throws InputError naming `file` and the key.
+Rig parse_rig_json(const std::string& text, const std::string& file);
+// Serialises a rig to recording.json text (pretty-printed).
+std::string rig_to_json(const Rig& rig);
+
+// Reads a recording directory. The index (recording.json and frames.jsonl) is
+// read and validated by open(); images are read by load(), one frame at a time.
+// Every problem is an InputError naming the file and, where there is one, the line.
+class RecordingReader {
+ public:
+  explicit RecordingReader(std::filesystem::path dir);
+
+  const std::filesystem::path& dir() const { return dir_; }
+  const Rig& rig() const { return rig_; }
+  const std::vector<FrameEntry>& entries() const { return entries_; }
+  std::size_t size() const { return entries_.size(); }
+
+  // Loads frame i (0-based position in frames.jsonl): images are converted to
+  // RGB order, disparity to CV_32F pixels with NaN for invalid.
+  Frame load(std::size_t i) const;
+
+ private:
+  std::filesystem::path dir_;
+  Rig rig_;
+  std::vector<FrameEntry> entries_;
+};
+
+// Writes a recording directory, frame by frame. Images are written as PNG.
+class RecordingWriter {
+ public:
+  // Creates dir (and left/, right/, disparity/ as needed) and writes recording.json.
+  RecordingWriter(std::filesystem::path dir, const Rig& rig);
+  // Appends a frame: writes its images and a line of frames.jsonl (flushed).
+  // t must be strictly after the previous frame's. Disparity (CV_32F px, NaN =
+  // invalid) is written only when the rig has a DisparityEncoding.
+  void write(const Frame& frame);
+  std::size_t frames_written() const { return count_; }
+
+ private:
+  std::filesystem::path dir_;
+  Rig rig_;
+  std::size_t count_ = 0;
+  std::optional<TimePoint> last_t_;
+};
+
+}  // namespace probeless

@@ -1,0 +1,18 @@
+// probeless: the command-line tools (replay, eval, synth, sun, bench, ...).
+#include "cli/commands.hpp"
+
+#include <algorithm>
+
+int main(int argc, char** argv) {
+  CLI::App app{"probeless: outdoor illumination from a stereo camera, without a light probe"};
+  app.require_subcommand(1);
+  auto& reg = probeless::cli::registry();
+  std::sort(reg.begin(), reg.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (auto& [name, add] : reg) add(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  return probeless::cli::exit_code();
+}

@@ -1,0 +1,118 @@
+#include "probeless/response.hpp"
+
+#include <opencv2/core.hpp>
+
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+namespace probeless {
+
+double linearise_value(double v, const CameraResponse& response) {
+  v = std::clamp(v, 0.0, 1.0);
+  switch (response.kind) {
+    case CameraResponse::Kind::Linear:
+      return v;
+    case CameraResponse::Kind::Srgb:
+      // IEC 61966-2-1 inverse transfer function.
+      return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+    case CameraResponse::Kind::Gamma:
+      return std::pow(v, response.gamma);
+  }
+  return v;
+}
+
+double encode_value(double linear, const CameraResponse& response) {
+  linear = std::clamp(linear, 0.0, 1.0);
+  switch (response.kind) {
+    case CameraResponse::Kind::Linear:
+      return linear;
+    case CameraResponse::Kind::Srgb:
+      return linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055;
+    case CameraResponse::Kind::Gamma:
+      return std::pow(linear, 1.0 / response.gamma);
+  }
+  return linear;
+}
+
+namespace {
+
+template <typename T>
+LinearImage linearise_integer(const cv::Mat& encoded, const CameraResponse& response,
+                              const ResponseConfig& config, double full_scale) {
+  const std::size_t levels = static_cast<std::size_t>(full_scale) + 1;
+  std::vector<float> lut(levels);
+  for (std::size_t i = 0; i < levels; ++i)
+    lut[i] = static_cast<float>(linearise_value(static_cast<double>(i) / full_scale, response));
+  const double sat = config.saturation_level * full_scale;
+  const double dark = config.dark_level * full_scale;
+  LinearImage out{cv::Mat(encoded.size(), CV_32FC3), cv::Mat(encoded.size(), CV_8UC1)};
+  for (int y = 0; y < encoded.rows; ++y) {
+    const auto* in = encoded.ptr<cv::Vec<T, 3>>(y);
+    auto* rgb = out.rgb.ptr<cv::Vec3f>(y);
+    auto* flags = out.flags.ptr<std::uint8_t>(y);
+    for (int x = 0; x < encoded.cols; ++x) {
+      std::uint8_t f = 0;
+      bool all_dark = true;
+      for (int c = 0; c < 3; ++c) {
+        const T v = in[x][c];
+        rgb[x][c] = lut[v];
+        if (v >= sat) f |= kPixelSaturated;
+        if (v >= dark) all_dark = false;
+      }
+      if (all_dark) f |= kPixelDark;
+      flags[x] = f;
+    }
+  }
+  return out;
+}
+
+LinearImage linearise_float(const cv::Mat& encoded, const CameraResponse& response,
+                            const ResponseConfig& config) {
+  LinearImage out{cv::Mat(encoded.size(), CV_32FC3), cv::Mat(encoded.size(), CV_8UC1)};
+  for (int y = 0; y < encoded.rows; ++y) {
+    const auto* in = encoded.ptr<cv::Vec3f>(y);
+    auto* rgb = out.rgb.ptr<cv::Vec3f>(y);
+    auto* flags = out.flags.ptr<std::uint8_t>(y);
+    for (int x = 0; x < encoded.cols; ++x) {
+      std::uint8_t f = 0;
+      bool all_dark = true;
+      for (int c = 0; c < 3; ++c) {
+        const float v = in[x][c];
+        if (!std::isfinite(v)) {
+          f |= kPixelNonFinite;
+          rgb[x][c] = 0.0f;
+          continue;
+        }
+        rgb[x][c] = static_cast<float>(linearise_value(v, response));
+        if (v >= config.saturation_level) f |= kPixelSaturated;
+        if (v >= config.dark_level) all_dark = false;
+      }
+      if (all_dark) f |= kPixelDark;
+      flags[x] = f;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+LinearImage linearise(const cv::Mat& encoded, const CameraResponse& response,
+                      const ResponseConfig& config) {
+  if (encoded.channels() != 3)
+    throw std::invalid_argument("linearise: expected a 3-channel RGB image, got " +
+                                std::to_string(encoded.channels()) + " channels");
+  switch (encoded.depth()) {
+    case CV_8U:
+      return linearise_integer<std::uint8_t>(encoded, response, config, 255.0);
+    case CV_16U:
+      return linearise_integer<std::uint16_t>(encoded, response, config, 65535.0);
+    case CV_32F:
+      return linearise_float(encoded, response, config);
+    default:
+      throw std::invalid_argument("linearise: unsupported pixel depth (expected 8U, 16U or 32F)");
+  }
+}
+
+}  // namespace probeless

@@ -1,0 +1,92 @@
+#include "probeless/recording.hpp"
+#include "recording/recording_fixture.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+using namespace probeless;
+using namespace probeless::test;
+
+namespace {
+
+Rig small_rig(bool with_disparity) {
+  Rig rig;
+  rig.camera = {"writer-test", 16, 12, true, 20, 21, 7.5, 5.5, 0.12, {CameraResponse::Kind::Gamma, 2.2}};
+  if (with_disparity) rig.disparity = DisparityEncoding{256.0, 0};
+  rig.pose.R_world_from_camera = cv::Matx33d(1, 0, 0, 0, 0, 1, 0, -1, 0);
+  rig.pose.camera_position_m = {1, 2, 3};
+  rig.site = {48.2082, 16.3738, 190};
+  return rig;
+}
+
+}  // namespace
+
+TEST(RecordingWriter, RoundTripIsIdentical) {
+  TempDir tmp;
+  const Rig rig = small_rig(true);
+  std::mt19937 rng(7);
+  std::vector<Frame> written;
+  {
+    RecordingWriter w(tmp.path(), rig);
+    for (int i = 0; i < 3; ++i) {
+      Frame f;
+      f.index = 10 + i;
+      f.t = *parse_iso8601_utc("2024-04-18T08:00:00.000Z") + std::chrono::nanoseconds(250'000'123LL * i);
+      f.left = cv::Mat(12, 16, i == 2 ? CV_16UC3 : CV_8UC3);
+      f.right = cv::Mat(12, 16, f.left.type());
+      cv::randu(f.left, 0, i == 2 ? 65535 : 255);
+      cv::randu(f.right, 0, i == 2 ? 65535 : 255);
+      f.disparity = cv::Mat(12, 16, CV_32FC1);
+      for (int y = 0; y < 12; ++y)
+        for (int x = 0; x < 16; ++x) f.disparity.at<float>(y, x) = static_cast<float>((rng() % 20000) / 256.0);
+      f.disparity.at<float>(0, 0) = NAN;
+      if (i == 1) {
+        f.pan_deg = 12.5;
+        f.tilt_deg = -3.0;
+      }
+      w.write(f);
+      written.push_back(f);
+    }
+    EXPECT_EQ(w.frames_written(), 3u);
+  }
+  RecordingReader r(tmp.path());
+  EXPECT_EQ(r.rig().camera.model, rig.camera.model);
+  EXPECT_EQ(r.rig().camera.response.kind, CameraResponse::Kind::Gamma);
+  EXPECT_DOUBLE_EQ(r.rig().camera.response.gamma, 2.2);
+  EXPECT_DOUBLE_EQ(r.rig().camera.fy, 21);
+  EXPECT_EQ(r.rig().pose.R_world_from_camera, rig.pose.R_world_from_camera);
+  EXPECT_EQ(r.rig().pose.camera_position_m, rig.pose.camera_position_m);
+  EXPECT_DOUBLE_EQ(r.rig().site.latitude_deg, rig.site.latitude_deg);
+  ASSERT_EQ(r.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const Frame f = r.load(i);
+    const Frame& w = written[i];
+    EXPECT_EQ(f.index, w.index);
+    EXPECT_EQ(f.t, w.t);
+    EXPECT_EQ(f.left.type(), w.left.type());
+    EXPECT_EQ(cv::norm(f.left, w.left, cv::NORM_INF), 0);
+    EXPECT_EQ(cv::norm(f.right, w.right, cv::NORM_INF), 0);
+    EXPECT_TRUE(std::isnan(f.disparity.at<float>(0, 0)));
+    for (int y = 0; y < 12; ++y)
+      for (int x = (y == 0 ? 1 : 0); x < 16; ++x) {
+        const float a = f.disparity.at<float>(y, x), b = w.disparity.at<float>(y, x);
+        if (b * 256.0f < 0.5f) EXPECT_TRUE(std::isnan(a));  // encodes to the invalid value
+        else EXPECT_FLOAT_EQ(a, b);
+      }
+    EXPECT_EQ(f.pan_deg, w.pan_deg);
+  }
+}
+
+TEST(RecordingWriter, RejectsNonIncreasingTime) {
+  TempDir tmp;
+  RecordingWriter w(tmp.path(), small_rig(false));
+  Frame f;
+  f.t = *parse_iso8601_utc("2024-04-18T08:00:00.000Z");
+  f.left = cv::Mat(12, 16, CV_8UC3, cv::Scalar::all(9));
+  f.right = f.left.clone();
+  w.write(f);
+  EXPECT_THROW(w.write(f), InputError);
+  RecordingReader r(tmp.path());
+  EXPECT_EQ(r.size(), 1u);  // what was written stays a valid recording
+}
