@@ -27,6 +27,12 @@ struct ShadowSample {
   // over the hemisphere directions that hit scene surfaces. NaN = not computed.
   cv::Vec3f indirect_shadowed{NAN, NAN, NAN};
   cv::Vec3f indirect_lit{NAN, NAN, NAN};
+  // Elevation moment of the visible sky, for sky models whose radiance varies
+  // with elevation: M = (1/pi) * integral over visible sky of (n.d) d_z d(omega)
+  // (2/3 for an unoccluded horizontal surface). NaN = not computed.
+  float sky_moment_shadowed = NAN;
+  float sky_moment_lit = NAN;
+  int x = 0, y = 0;          // pixel, for debugging and per-pixel outlier maps
 };
 
 enum class LightModel {
