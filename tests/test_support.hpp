@@ -33,12 +33,13 @@ class TempDir {
 // The path-traced demo recording beside the repository (../shared/data/courtyard-demo),
 // or empty when this checkout has no shared/ folder beside it.
 inline std::filesystem::path courtyard_demo() {
-  const std::filesystem::path p = std::filesystem::path(PROBELESS_SOURCE_DIR) / ".." / "shared" / "data" / "courtyard-demo";
+  const std::filesystem::path p =
+      std::filesystem::path(PROBELESS_SOURCE_DIR) / ".." / "shared" / "data" / "courtyard-demo";
   return std::filesystem::exists(p / "recording.json") ? p : std::filesystem::path{};
 }
 
-#define PROBELESS_REQUIRE_DEMO(var)                                               \
-  const auto var = ::probeless::test::courtyard_demo();                           \
+#define PROBELESS_REQUIRE_DEMO(var)                     \
+  const auto var = ::probeless::test::courtyard_demo(); \
   if (var.empty()) GTEST_SKIP() << "../shared/data/courtyard-demo not present"
 
 }  // namespace probeless::test

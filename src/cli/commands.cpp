@@ -11,7 +11,9 @@ std::vector<std::pair<std::string, Registrar>>& registry() {
   return r;
 }
 
-Registration::Registration(std::string name, Registrar add) { registry().emplace_back(std::move(name), std::move(add)); }
+Registration::Registration(std::string name, Registrar add) {
+  registry().emplace_back(std::move(name), std::move(add));
+}
 
 int& exit_code() {
   static int code = 0;

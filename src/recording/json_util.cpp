@@ -13,8 +13,9 @@ json parse_json_text(const std::string& text, const std::string& file, int base_
   } catch (const json::parse_error& e) {
     // e.byte is 1-based offset of the error; count newlines before it.
     const auto upto = std::min<std::size_t>(e.byte, text.size());
-    const int line = base_line + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(upto), '\n')) +
-                     (base_line > 0 ? 0 : 1);
+    const int line =
+        base_line + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(upto), '\n')) +
+        (base_line > 0 ? 0 : 1);
     std::string msg = e.what();
     // nlohmann's message starts with "[json.exception.parse_error.101] "; keep the explanation.
     if (const auto pos = msg.find("] "); pos != std::string::npos) msg = msg.substr(pos + 2);

@@ -28,7 +28,8 @@ double require_number(const nlohmann::json& obj, const std::string& key, const J
 double require_positive(const nlohmann::json& obj, const std::string& key, const JsonContext& ctx);
 int require_int(const nlohmann::json& obj, const std::string& key, const JsonContext& ctx);
 std::string require_string(const nlohmann::json& obj, const std::string& key, const JsonContext& ctx);
-const nlohmann::json& require_object(const nlohmann::json& obj, const std::string& key, const JsonContext& ctx);
+const nlohmann::json& require_object(const nlohmann::json& obj, const std::string& key,
+                                     const JsonContext& ctx);
 std::vector<double> require_numbers(const nlohmann::json& obj, const std::string& key, std::size_t count,
                                     const JsonContext& ctx);
 

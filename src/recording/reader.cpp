@@ -46,7 +46,8 @@ FrameEntry parse_entry(const std::string& line_text, const std::string& file, in
   if (!obj.is_object()) ctx.fail("expected one JSON object per line");
   FrameEntry e;
   e.line = line;
-  if (!obj.contains("index") || !obj["index"].is_number_integer()) ctx.fail("index: missing or not an integer");
+  if (!obj.contains("index") || !obj["index"].is_number_integer())
+    ctx.fail("index: missing or not an integer");
   e.index = obj["index"].get<std::int64_t>();
   const std::string t = require_string(obj, "t", ctx);
   const auto parsed = parse_iso8601_utc(t);
@@ -54,36 +55,49 @@ FrameEntry parse_entry(const std::string& line_text, const std::string& file, in
   e.t = *parsed;
   e.left = require_relative_path(obj, "left", ctx);
   e.right = require_relative_path(obj, "right", ctx);
-  if (obj.contains("disparity") && !obj["disparity"].is_null()) e.disparity = require_relative_path(obj, "disparity", ctx);
+  if (obj.contains("disparity") && !obj["disparity"].is_null())
+    e.disparity = require_relative_path(obj, "disparity", ctx);
   e.pan_deg = optional_number(obj, "pan_deg", ctx);
   e.tilt_deg = optional_number(obj, "tilt_deg", ctx);
   return e;
 }
 
-cv::Mat read_colour(const fs::path& path, const std::string& index_file, int line, const CameraIntrinsics& cam) {
+cv::Mat read_colour(const fs::path& path, const std::string& index_file, int line,
+                    const CameraIntrinsics& cam) {
   if (!fs::exists(path)) throw InputError(index_file, line, "image " + path.string() + " does not exist");
   cv::Mat img = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
-  if (img.empty()) throw InputError(path.string(), 0, "unreadable or corrupt image (referenced from " + index_file + ":" + std::to_string(line) + ")");
+  if (img.empty())
+    throw InputError(
+        path.string(), 0,
+        "unreadable or corrupt image (referenced from " + index_file + ":" + std::to_string(line) + ")");
   if (img.depth() != CV_8U && img.depth() != CV_16U)
     throw InputError(path.string(), 0, "expected an 8- or 16-bit image");
-  if (img.channels() == 4) cv::cvtColor(img, img, cv::COLOR_BGRA2RGB);
-  else if (img.channels() == 3) cv::cvtColor(img, img, cv::COLOR_BGR2RGB);
-  else if (img.channels() == 1) cv::cvtColor(img, img, cv::COLOR_GRAY2RGB);
-  else throw InputError(path.string(), 0, "unsupported channel count " + std::to_string(img.channels()));
+  if (img.channels() == 4)
+    cv::cvtColor(img, img, cv::COLOR_BGRA2RGB);
+  else if (img.channels() == 3)
+    cv::cvtColor(img, img, cv::COLOR_BGR2RGB);
+  else if (img.channels() == 1)
+    cv::cvtColor(img, img, cv::COLOR_GRAY2RGB);
+  else
+    throw InputError(path.string(), 0, "unsupported channel count " + std::to_string(img.channels()));
   if (img.cols != cam.width || img.rows != cam.height)
     throw InputError(path.string(), 0,
-                     "image is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) + ", recording.json says " +
-                         std::to_string(cam.width) + "x" + std::to_string(cam.height));
+                     "image is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) +
+                         ", recording.json says " + std::to_string(cam.width) + "x" +
+                         std::to_string(cam.height));
   return img;
 }
 
 cv::Mat read_disparity(const fs::path& path, const std::string& index_file, int line, const Rig& rig) {
   if (!rig.disparity)
-    throw InputError(index_file, line, "frame has a disparity image but recording.json has no \"disparity\" encoding");
-  if (!fs::exists(path)) throw InputError(index_file, line, "disparity image " + path.string() + " does not exist");
+    throw InputError(index_file, line,
+                     "frame has a disparity image but recording.json has no \"disparity\" encoding");
+  if (!fs::exists(path))
+    throw InputError(index_file, line, "disparity image " + path.string() + " does not exist");
   cv::Mat raw = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
   if (raw.empty()) throw InputError(path.string(), 0, "unreadable or corrupt disparity image");
-  if (raw.channels() != 1 || raw.depth() != CV_16U) throw InputError(path.string(), 0, "disparity must be a 16-bit single-channel PNG");
+  if (raw.channels() != 1 || raw.depth() != CV_16U)
+    throw InputError(path.string(), 0, "disparity must be a 16-bit single-channel PNG");
   if (raw.cols != rig.camera.width || raw.rows != rig.camera.height)
     throw InputError(path.string(), 0, "disparity size differs from the camera's");
   cv::Mat disp(raw.size(), CV_32FC1);
@@ -92,7 +106,8 @@ cv::Mat read_disparity(const fs::path& path, const std::string& index_file, int 
   for (int y = 0; y < raw.rows; ++y) {
     const auto* in = raw.ptr<std::uint16_t>(y);
     auto* out = disp.ptr<float>(y);
-    for (int x = 0; x < raw.cols; ++x) out[x] = in[x] == invalid ? NAN : static_cast<float>(in[x]) * inv_scale;
+    for (int x = 0; x < raw.cols; ++x)
+      out[x] = in[x] == invalid ? NAN : static_cast<float>(in[x]) * inv_scale;
   }
   return disp;
 }
@@ -102,11 +117,13 @@ cv::Mat read_disparity(const fs::path& path, const std::string& index_file, int 
 RecordingReader::RecordingReader(fs::path dir) : dir_(std::move(dir)) {
   if (!fs::is_directory(dir_)) throw InputError(dir_.string(), 0, "not a recording directory");
   const fs::path rig_path = dir_ / "recording.json";
-  if (!fs::exists(rig_path)) throw InputError(rig_path.string(), 0, "missing (every recording has recording.json)");
+  if (!fs::exists(rig_path))
+    throw InputError(rig_path.string(), 0, "missing (every recording has recording.json)");
   rig_ = parse_rig_json(read_text_file(rig_path), rig_path.string());
 
   const fs::path frames_path = dir_ / "frames.jsonl";
-  if (!fs::exists(frames_path)) throw InputError(frames_path.string(), 0, "missing (every recording has frames.jsonl)");
+  if (!fs::exists(frames_path))
+    throw InputError(frames_path.string(), 0, "missing (every recording has frames.jsonl)");
   std::istringstream lines(read_text_file(frames_path));
   std::string text;
   int line = 0;
@@ -117,8 +134,9 @@ RecordingReader::RecordingReader(fs::path dir) : dir_(std::move(dir)) {
     if (text.find_first_not_of(" \t") == std::string::npos) continue;  // blank lines carry nothing
     FrameEntry e = parse_entry(text, file, line);
     if (!entries_.empty() && !(e.t > entries_.back().t))
-      throw InputError(file, line, "t: " + format_iso8601_utc(e.t) + " is not after the previous frame's " +
-                                       format_iso8601_utc(entries_.back().t) + " (times must strictly increase)");
+      throw InputError(file, line,
+                       "t: " + format_iso8601_utc(e.t) + " is not after the previous frame's " +
+                           format_iso8601_utc(entries_.back().t) + " (times must strictly increase)");
     if (e.disparity && !rig_.disparity)
       throw InputError(file, line, "disparity given but recording.json has no \"disparity\" encoding");
     entries_.push_back(std::move(e));
@@ -127,7 +145,8 @@ RecordingReader::RecordingReader(fs::path dir) : dir_(std::move(dir)) {
 }
 
 Frame RecordingReader::load(std::size_t i) const {
-  if (i >= entries_.size()) throw std::out_of_range("RecordingReader::load: frame " + std::to_string(i) + " out of range");
+  if (i >= entries_.size())
+    throw std::out_of_range("RecordingReader::load: frame " + std::to_string(i) + " out of range");
   const FrameEntry& e = entries_[i];
   const std::string index_file = (dir_ / "frames.jsonl").string();
   Frame f;

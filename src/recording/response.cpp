@@ -98,8 +98,7 @@ LinearImage linearise_float(const cv::Mat& encoded, const CameraResponse& respon
 
 }  // namespace
 
-LinearImage linearise(const cv::Mat& encoded, const CameraResponse& response,
-                      const ResponseConfig& config) {
+LinearImage linearise(const cv::Mat& encoded, const CameraResponse& response, const ResponseConfig& config) {
   if (encoded.channels() != 3)
     throw std::invalid_argument("linearise: expected a 3-channel RGB image, got " +
                                 std::to_string(encoded.channels()) + " channels");

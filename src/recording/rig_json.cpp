@@ -22,7 +22,8 @@ CameraResponse parse_response(const json& value, const JsonContext& ctx) {
     } else if (s == "srgb") {
       r.kind = CameraResponse::Kind::Srgb;
     } else {
-      ctx.fail("camera.response: unknown response \"" + s + "\" (expected \"linear\", \"srgb\" or a gamma exponent)");
+      ctx.fail("camera.response: unknown response \"" + s +
+               "\" (expected \"linear\", \"srgb\" or a gamma exponent)");
     }
   } else if (value.is_number()) {
     r.kind = CameraResponse::Kind::Gamma;
@@ -45,7 +46,8 @@ Rig parse_rig_json(const std::string& text, const std::string& file) {
     ctx.fail("format: expected \"illum-recording\"");
   const double version = require_number(doc, "version", ctx);
   if (version != 1.0)
-    ctx.fail("version: unsupported recording version " + doc["version"].dump() + " (this reader knows version 1)");
+    ctx.fail("version: unsupported recording version " + doc["version"].dump() +
+             " (this reader knows version 1)");
 
   Rig rig;
   const json& cam = require_object(doc, "camera", ctx);
@@ -93,30 +95,42 @@ Rig parse_rig_json(const std::string& text, const std::string& file) {
 }
 
 std::string rig_to_json(const Rig& rig) {
-  json cam = {{"model", rig.camera.model},   {"width", rig.camera.width},
-              {"height", rig.camera.height}, {"rectified", rig.camera.rectified},
-              {"fx", rig.camera.fx},         {"fy", rig.camera.fy},
-              {"cx", rig.camera.cx},         {"cy", rig.camera.cy},
+  json cam = {{"model", rig.camera.model},
+              {"width", rig.camera.width},
+              {"height", rig.camera.height},
+              {"rectified", rig.camera.rectified},
+              {"fx", rig.camera.fx},
+              {"fy", rig.camera.fy},
+              {"cx", rig.camera.cx},
+              {"cy", rig.camera.cy},
               {"baseline_m", rig.camera.baseline_m}};
   switch (rig.camera.response.kind) {
-    case CameraResponse::Kind::Linear: cam["response"] = "linear"; break;
-    case CameraResponse::Kind::Srgb: cam["response"] = "srgb"; break;
-    case CameraResponse::Kind::Gamma: cam["response"] = rig.camera.response.gamma; break;
+    case CameraResponse::Kind::Linear:
+      cam["response"] = "linear";
+      break;
+    case CameraResponse::Kind::Srgb:
+      cam["response"] = "srgb";
+      break;
+    case CameraResponse::Kind::Gamma:
+      cam["response"] = rig.camera.response.gamma;
+      break;
   }
   json R = json::array();
   for (int i = 0; i < 9; ++i) R.push_back(rig.pose.R_world_from_camera.val[i]);
-  json doc = {{"format", "illum-recording"},
-              {"version", 1},
-              {"camera", cam},
-              {"pose",
-               {{"R_world_from_camera", R},
-                {"camera_position_m",
-                 {rig.pose.camera_position_m[0], rig.pose.camera_position_m[1], rig.pose.camera_position_m[2]}}}},
-              {"site",
-               {{"latitude_deg", rig.site.latitude_deg},
-                {"longitude_deg", rig.site.longitude_deg},
-                {"height_m", rig.site.height_m}}}};
-  if (rig.disparity) doc["disparity"] = {{"scale", rig.disparity->scale}, {"invalid", rig.disparity->invalid}};
+  json doc = {
+      {"format", "illum-recording"},
+      {"version", 1},
+      {"camera", cam},
+      {"pose",
+       {{"R_world_from_camera", R},
+        {"camera_position_m",
+         {rig.pose.camera_position_m[0], rig.pose.camera_position_m[1], rig.pose.camera_position_m[2]}}}},
+      {"site",
+       {{"latitude_deg", rig.site.latitude_deg},
+        {"longitude_deg", rig.site.longitude_deg},
+        {"height_m", rig.site.height_m}}}};
+  if (rig.disparity)
+    doc["disparity"] = {{"scale", rig.disparity->scale}, {"invalid", rig.disparity->invalid}};
   return doc.dump(2) + "\n";
 }
 

@@ -4,11 +4,16 @@ namespace probeless {
 
 const char* to_string(SourceState state) {
   switch (state) {
-    case SourceState::Streaming: return "streaming";
-    case SourceState::Replay: return "replay";
-    case SourceState::Finished: return "finished";
-    case SourceState::Disconnected: return "disconnected";
-    case SourceState::Reconnecting: return "reconnecting";
+    case SourceState::Streaming:
+      return "streaming";
+    case SourceState::Replay:
+      return "replay";
+    case SourceState::Finished:
+      return "finished";
+    case SourceState::Disconnected:
+      return "disconnected";
+    case SourceState::Reconnecting:
+      return "reconnecting";
   }
   return "unknown";
 }

@@ -42,8 +42,10 @@ RecordingWriter::RecordingWriter(fs::path dir, const Rig& rig) : dir_(std::move(
 
 void RecordingWriter::write(const Frame& frame) {
   const std::string index_file = (dir_ / "frames.jsonl").string();
-  if (last_t_ && !(frame.t > *last_t_)) throw InputError(index_file, static_cast<int>(count_ + 1), "t must strictly increase");
-  if (frame.left.size() != cv::Size(rig_.camera.width, rig_.camera.height) || frame.right.size() != frame.left.size())
+  if (last_t_ && !(frame.t > *last_t_))
+    throw InputError(index_file, static_cast<int>(count_ + 1), "t must strictly increase");
+  if (frame.left.size() != cv::Size(rig_.camera.width, rig_.camera.height) ||
+      frame.right.size() != frame.left.size())
     throw InputError(index_file, static_cast<int>(count_ + 1), "image size differs from the rig's");
   const std::string name = frame_name(count_);
   cv::Mat bgr;
@@ -64,7 +66,9 @@ void RecordingWriter::write(const Frame& frame) {
       auto* out = raw.ptr<std::uint16_t>(y);
       for (int x = 0; x < raw.cols; ++x) {
         const double v = std::round(static_cast<double>(in[x]) * rig_.disparity->scale);
-        out[x] = (!std::isfinite(in[x]) || v <= 0 || v > 65535 || v == invalid) ? invalid : static_cast<std::uint16_t>(v);
+        out[x] = (!std::isfinite(in[x]) || v <= 0 || v > 65535 || v == invalid)
+                     ? invalid
+                     : static_cast<std::uint16_t>(v);
       }
     }
     write_png(dir_ / "disparity" / name, raw);

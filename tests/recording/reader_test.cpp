@@ -48,8 +48,10 @@ TEST(RecordingReader, NonIncreasingTimeNamesFileAndLine) {
   TempDir tmp;
   write_small_recording(tmp.path());
   write_text(tmp.path() / "frames.jsonl",
-             "{\"index\": 0, \"t\": \"2009-05-12T11:30:00.000Z\", \"left\": \"left/000000.png\", \"right\": \"right/000000.png\"}\n"
-             "{\"index\": 1, \"t\": \"2009-05-12T11:30:00.000Z\", \"left\": \"left/000001.png\", \"right\": \"right/000001.png\"}\n");
+             "{\"index\": 0, \"t\": \"2009-05-12T11:30:00.000Z\", \"left\": \"left/000000.png\", \"right\": "
+             "\"right/000000.png\"}\n"
+             "{\"index\": 1, \"t\": \"2009-05-12T11:30:00.000Z\", \"left\": \"left/000001.png\", \"right\": "
+             "\"right/000001.png\"}\n");
   const auto err = error_of(tmp.path());
   EXPECT_THAT(err, HasSubstr("frames.jsonl:2"));
   EXPECT_THAT(err, HasSubstr("strictly increase"));
@@ -59,7 +61,8 @@ TEST(RecordingReader, MalformedJsonLineNamesLine) {
   TempDir tmp;
   write_small_recording(tmp.path());
   write_text(tmp.path() / "frames.jsonl",
-             "{\"index\": 0, \"t\": \"2009-05-12T11:30:00.000Z\", \"left\": \"left/000000.png\", \"right\": \"right/000000.png\"}\n"
+             "{\"index\": 0, \"t\": \"2009-05-12T11:30:00.000Z\", \"left\": \"left/000000.png\", \"right\": "
+             "\"right/000000.png\"}\n"
              "\n"
              "{\"index\": 1, \"t\": \n");
   EXPECT_THAT(error_of(tmp.path()), HasSubstr("frames.jsonl:3: invalid JSON"));
@@ -114,7 +117,8 @@ TEST(RecordingReader, PathsMayNotEscapeTheRecording) {
   TempDir tmp;
   write_small_recording(tmp.path());
   write_text(tmp.path() / "frames.jsonl",
-             "{\"index\": 0, \"t\": \"2009-05-12T11:30:00.000Z\", \"left\": \"../../etc/passwd\", \"right\": \"right/000000.png\"}\n");
+             "{\"index\": 0, \"t\": \"2009-05-12T11:30:00.000Z\", \"left\": \"../../etc/passwd\", \"right\": "
+             "\"right/000000.png\"}\n");
   EXPECT_THAT(error_of(tmp.path()), HasSubstr("frames.jsonl:1: left"));
 }
 

@@ -40,8 +40,10 @@ inline void write_small_recording(const std::filesystem::path& dir) {
     cv::imwrite((dir / "disparity" / n).string(), d);
   }
   write_text(dir / "frames.jsonl",
-             "{\"index\": 0, \"t\": \"2009-05-12T11:30:00.000Z\", \"left\": \"left/000000.png\", \"right\": \"right/000000.png\", \"disparity\": \"disparity/000000.png\"}\n"
-             "{\"index\": 1, \"t\": \"2009-05-12T11:30:00.250Z\", \"left\": \"left/000001.png\", \"right\": \"right/000001.png\", \"pan_deg\": 12.5, \"tilt_deg\": -3.0, \"extra\": 1}\n");
+             "{\"index\": 0, \"t\": \"2009-05-12T11:30:00.000Z\", \"left\": \"left/000000.png\", \"right\": "
+             "\"right/000000.png\", \"disparity\": \"disparity/000000.png\"}\n"
+             "{\"index\": 1, \"t\": \"2009-05-12T11:30:00.250Z\", \"left\": \"left/000001.png\", \"right\": "
+             "\"right/000001.png\", \"pan_deg\": 12.5, \"tilt_deg\": -3.0, \"extra\": 1}\n");
 }
 
 }  // namespace probeless::test

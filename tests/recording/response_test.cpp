@@ -31,7 +31,8 @@ TEST(Response, FlagsSaturatedAndDarkPixels) {
   EXPECT_EQ(lin.flags.at<uint8_t>(0, 1), kPixelDark);
   EXPECT_EQ(lin.flags.at<uint8_t>(0, 2), 0);
   EXPECT_EQ(lin.flags.at<uint8_t>(0, 3), kPixelDark);
-  EXPECT_NEAR(lin.rgb.at<cv::Vec3f>(0, 2)[0], linearise_value(128.0 / 255.0, {CameraResponse::Kind::Srgb, 0}), 1e-6);
+  EXPECT_NEAR(lin.rgb.at<cv::Vec3f>(0, 2)[0], linearise_value(128.0 / 255.0, {CameraResponse::Kind::Srgb, 0}),
+              1e-6);
 }
 
 TEST(Response, SixteenBitAndNonFinite) {

@@ -39,7 +39,8 @@ TEST(RecordingWriter, RoundTripIsIdentical) {
       cv::randu(f.right, 0, i == 2 ? 65535 : 255);
       f.disparity = cv::Mat(12, 16, CV_32FC1);
       for (int y = 0; y < 12; ++y)
-        for (int x = 0; x < 16; ++x) f.disparity.at<float>(y, x) = static_cast<float>((rng() % 20000) / 256.0);
+        for (int x = 0; x < 16; ++x)
+          f.disparity.at<float>(y, x) = static_cast<float>((rng() % 20000) / 256.0);
       f.disparity.at<float>(0, 0) = NAN;
       if (i == 1) {
         f.pan_deg = 12.5;
@@ -71,8 +72,10 @@ TEST(RecordingWriter, RoundTripIsIdentical) {
     for (int y = 0; y < 12; ++y)
       for (int x = (y == 0 ? 1 : 0); x < 16; ++x) {
         const float a = f.disparity.at<float>(y, x), b = w.disparity.at<float>(y, x);
-        if (b * 256.0f < 0.5f) EXPECT_TRUE(std::isnan(a));  // encodes to the invalid value
-        else EXPECT_FLOAT_EQ(a, b);
+        if (b * 256.0f < 0.5f)
+          EXPECT_TRUE(std::isnan(a));  // encodes to the invalid value
+        else
+          EXPECT_FLOAT_EQ(a, b);
       }
     EXPECT_EQ(f.pan_deg, w.pan_deg);
   }

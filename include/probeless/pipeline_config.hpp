@@ -1,0 +1,89 @@
+// The pipeline's knobs, the named presets that set them, and their TOML form.
+//
+// Users trade speed for accuracy. A preset is a documented set of knobs
+// (docs/presets.md); any knob can also be set on its own in the [pipeline.*]
+// tables of the config file, overriding the preset:
+//
+//   [pipeline]
+//   preset = "balanced"        # fast | balanced | accurate
+//   [pipeline.disparity]
+//   method = "sgbm"            # override one knob
+#pragma once
+
+#include <toml++/toml.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace probeless {
+
+struct PipelineConfig {
+  std::string preset = "balanced";
+
+  // [pipeline.response] camera response thresholds, fractions of full scale.
+  double saturation_level = 250.0 / 255.0;
+  double dark_level = 8.0 / 255.0;
+
+  // [pipeline.disparity]
+  std::string disparity_source = "auto";  // auto (camera if supplied, else compute) | camera | compute
+  std::string disparity_method = "sgbm";  // bm | sgbm | sgbm_hh | sgbm_3way
+  int num_disparities = 96;               // search range in full-resolution pixels
+  int block_size = 5;                     // matching window (odd)
+  bool lr_check = true;                   // left-right consistency check
+  bool wls_filter = false;                // ximgproc DisparityWLSFilter densification
+  double processing_scale = 1.0;          // disparity/geometry resolution factor (0.25 .. 1)
+
+  // [pipeline.normals]
+  int normal_window = 7;  // local plane-fit window (px, odd)
+
+  // [pipeline.vsky]
+  int vsky_directions = 48;           // hemisphere directions per point
+  int vsky_steps = 32;                // march steps per direction
+  double vsky_max_distance_m = 40.0;  // march length
+  std::string vsky_update =
+      "on_change";  // on_change (cache, recompute when pose/depth changes) | every_frame
+
+  // [pipeline.shadow]
+  double shadow_lag_s = 0.5;             // differencing lag
+  double shadow_lag_tolerance_s = 0.13;  // accept a reference within lag +- tolerance
+
+  // [pipeline.estimate]
+  int max_votes = 4000;            // vote subsampling: at most this many samples per frame
+  int accumulator_bins = 256;      // Hough bins along log k
+  bool robust_refinement = true;   // Ceres refinement of the peak
+  double temporal_window_s = 2.0;  // evidence forgetting time constant
+  bool indirect_light = true;      // gather interreflected light for shadow samples
+  bool gradient_sky = true;        // allow the elevation-gradient sky model
+  int gather_directions = 32;      // hemisphere directions for per-sample V_sky / indirect
+
+  // [pipeline.sun]
+  bool refraction = true;
+  double pressure_hpa = 1010.0;
+  double temperature_c = 10.0;
+  std::optional<double> delta_t_s;  // TT - UT1 override
+
+  // [pipeline.pan_tilt] mount calibration (see pose.hpp)
+  double pan_zero_deg = 0.0;
+  double tilt_zero_deg = 0.0;
+  double pan_axis_tilt_x_deg = 0.0;
+  double pan_axis_tilt_y_deg = 0.0;
+  double north_offset_deg = 0.0;  // rig zero to true north (e.g. magnetic declination)
+};
+
+// The named presets: "fast", "balanced", "accurate". Throws std::invalid_argument
+// naming the unknown preset and the known ones.
+PipelineConfig preset_config(const std::string& name);
+std::vector<std::string> preset_names();
+
+// Reads the [pipeline] table (and its sub-tables) of a config file: the preset
+// first, then every explicitly given knob. Unknown keys and wrong types are
+// InputErrors naming the file, the line and the key. A missing [pipeline] table
+// gives the balanced preset.
+PipelineConfig parse_pipeline_config(const toml::table& root, const std::string& file);
+
+// Checks ranges and names (method, source, update policy); throws
+// std::invalid_argument naming the key.
+void validate(const PipelineConfig& config);
+
+}  // namespace probeless

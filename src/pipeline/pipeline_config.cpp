@@ -1,0 +1,168 @@
+// Presets and the [pipeline] TOML tables.
+#include "probeless/pipeline_config.hpp"
+
+#include "pipeline/toml_fields.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace probeless {
+
+std::vector<std::string> preset_names() { return {"fast", "balanced", "accurate"}; }
+
+PipelineConfig preset_config(const std::string& name) {
+  PipelineConfig c;  // the struct's defaults are the balanced preset
+  c.preset = name;
+  if (name == "balanced") return c;
+  if (name == "fast") {
+    // Half-resolution block matching, few hemisphere directions, no Ceres.
+    c.disparity_method = "bm";
+    c.processing_scale = 0.5;
+    c.block_size = 9;
+    c.normal_window = 5;
+    c.vsky_directions = 24;
+    c.vsky_steps = 16;
+    c.max_votes = 1500;
+    c.accumulator_bins = 128;
+    c.robust_refinement = false;
+    c.gather_directions = 16;
+    return c;
+  }
+  if (name == "accurate") {
+    // Full-resolution SGBM (3-way), WLS densification, dense hemisphere sampling.
+    c.disparity_method = "sgbm_3way";
+    c.processing_scale = 1.0;
+    c.wls_filter = true;
+    c.normal_window = 9;
+    c.vsky_directions = 96;
+    c.vsky_steps = 48;
+    c.max_votes = 12000;
+    c.accumulator_bins = 512;
+    c.gather_directions = 64;
+    return c;
+  }
+  std::string known;
+  for (const auto& n : preset_names()) known += (known.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown preset \"" + name + "\" (known: " + known + ")");
+}
+
+void validate(const PipelineConfig& c) {
+  auto one_of = [](const std::string& key, const std::string& v, std::initializer_list<const char*> allowed) {
+    for (const char* a : allowed)
+      if (v == a) return;
+    std::string list;
+    for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+    throw std::invalid_argument(key + ": \"" + v + "\" is not one of " + list);
+  };
+  auto range = [](const std::string& key, double v, double lo, double hi) {
+    if (!(v >= lo && v <= hi))
+      throw std::invalid_argument(key + ": " + std::to_string(v) + " outside [" + std::to_string(lo) + ", " +
+                                  std::to_string(hi) + "]");
+  };
+  one_of("disparity.source", c.disparity_source, {"auto", "camera", "compute"});
+  one_of("disparity.method", c.disparity_method, {"bm", "sgbm", "sgbm_hh", "sgbm_3way"});
+  one_of("vsky.update", c.vsky_update, {"on_change", "every_frame"});
+  range("response.saturation_level", c.saturation_level, 0.5, 1.0);
+  range("response.dark_level", c.dark_level, 0.0, 0.5);
+  range("disparity.num_disparities", c.num_disparities, 16, 512);
+  range("disparity.block_size", c.block_size, 1, 51);
+  if (c.block_size % 2 == 0) throw std::invalid_argument("disparity.block_size: must be odd");
+  range("disparity.processing_scale", c.processing_scale, 0.125, 1.0);
+  range("normals.window", c.normal_window, 3, 31);
+  range("vsky.directions", c.vsky_directions, 4, 1024);
+  range("vsky.steps", c.vsky_steps, 2, 512);
+  range("vsky.max_distance_m", c.vsky_max_distance_m, 0.1, 10000);
+  range("shadow.lag_s", c.shadow_lag_s, 0.02, 60);
+  range("shadow.lag_tolerance_s", c.shadow_lag_tolerance_s, 0.0, c.shadow_lag_s);
+  range("estimate.max_votes", c.max_votes, 1, 1'000'000);
+  range("estimate.accumulator_bins", c.accumulator_bins, 8, 65536);
+  range("estimate.temporal_window_s", c.temporal_window_s, 0.0, 3600);
+  range("estimate.gather_directions", c.gather_directions, 4, 1024);
+  range("sun.pressure_hpa", c.pressure_hpa, 0, 1200);
+  range("sun.temperature_c", c.temperature_c, -90, 60);
+}
+
+PipelineConfig parse_pipeline_config(const toml::table& root, const std::string& file) {
+  const toml::node* node = root.get("pipeline");
+  if (!node) return preset_config("balanced");
+  if (!node->is_table())
+    throw InputError(file, static_cast<int>(node->source().begin.line), "pipeline: expected a table");
+  const toml::table& table = *node->as_table();
+  TomlFields top(table, file, "pipeline");
+  std::string preset = "balanced";
+  top.read("preset", preset);
+  PipelineConfig c;
+  try {
+    c = preset_config(preset);
+  } catch (const std::invalid_argument& e) {
+    top.fail("preset", e.what());
+  }
+
+  auto section = [&](const char* name, auto&& body) {
+    if (const toml::table* t = top.subtable(name)) {
+      TomlFields f(*t, file, std::string("pipeline.") + name);
+      body(f);
+      f.reject_unknown();
+    }
+  };
+  section("response", [&](TomlFields& f) {
+    f.read("saturation_level", c.saturation_level);
+    f.read("dark_level", c.dark_level);
+  });
+  section("disparity", [&](TomlFields& f) {
+    f.read("source", c.disparity_source);
+    f.read("method", c.disparity_method);
+    f.read("num_disparities", c.num_disparities);
+    f.read("block_size", c.block_size);
+    f.read("lr_check", c.lr_check);
+    f.read("wls_filter", c.wls_filter);
+    f.read("processing_scale", c.processing_scale);
+  });
+  section("normals", [&](TomlFields& f) { f.read("window", c.normal_window); });
+  section("vsky", [&](TomlFields& f) {
+    f.read("directions", c.vsky_directions);
+    f.read("steps", c.vsky_steps);
+    f.read("max_distance_m", c.vsky_max_distance_m);
+    f.read("update", c.vsky_update);
+  });
+  section("shadow", [&](TomlFields& f) {
+    f.read("lag_s", c.shadow_lag_s);
+    f.read("lag_tolerance_s", c.shadow_lag_tolerance_s);
+  });
+  section("estimate", [&](TomlFields& f) {
+    f.read("max_votes", c.max_votes);
+    f.read("accumulator_bins", c.accumulator_bins);
+    f.read("robust_refinement", c.robust_refinement);
+    f.read("temporal_window_s", c.temporal_window_s);
+    f.read("indirect_light", c.indirect_light);
+    f.read("gradient_sky", c.gradient_sky);
+    f.read("gather_directions", c.gather_directions);
+  });
+  section("sun", [&](TomlFields& f) {
+    f.read("refraction", c.refraction);
+    f.read("pressure_hpa", c.pressure_hpa);
+    f.read("temperature_c", c.temperature_c);
+    f.read("delta_t_s", c.delta_t_s);
+  });
+  section("pan_tilt", [&](TomlFields& f) {
+    f.read("pan_zero_deg", c.pan_zero_deg);
+    f.read("tilt_zero_deg", c.tilt_zero_deg);
+    f.read("pan_axis_tilt_x_deg", c.pan_axis_tilt_x_deg);
+    f.read("pan_axis_tilt_y_deg", c.pan_axis_tilt_y_deg);
+    f.read("north_offset_deg", c.north_offset_deg);
+  });
+  top.reject_unknown();
+  try {
+    validate(c);
+  } catch (const std::invalid_argument& e) {
+    // Name the line of the knob that is out of range (messages start with its key).
+    const std::string what = e.what();
+    const std::string key = what.substr(0, what.find(':'));
+    const toml::node_view<const toml::node> at = table.at_path(key);
+    const int line = static_cast<int>(at ? at.node()->source().begin.line : table.source().begin.line);
+    throw InputError(file, line, "pipeline." + what);
+  }
+  return c;
+}
+
+}  // namespace probeless
