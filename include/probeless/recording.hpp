@@ -17,12 +17,12 @@ namespace probeless {
 struct FrameEntry {
   std::int64_t index = 0;
   TimePoint t;
-  std::string left;                      // path relative to the recording directory
+  std::string left;  // path relative to the recording directory
   std::string right;
   std::optional<std::string> disparity;
   std::optional<double> pan_deg;
   std::optional<double> tilt_deg;
-  int line = 0;                          // line number in frames.jsonl (1-based)
+  int line = 0;  // line number in frames.jsonl (1-based)
 };
 
 // Parses recording.json text. Throws InputError naming `file` and the key.

@@ -54,7 +54,7 @@ struct Site {
 struct Rig {
   CameraIntrinsics camera;
   std::optional<DisparityEncoding> disparity;  // present when frames carry disparity
-  Pose pose;                                    // at pan = tilt = 0
+  Pose pose;                                   // at pan = tilt = 0
   Site site;
 };
 
