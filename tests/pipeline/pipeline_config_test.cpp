@@ -1,0 +1,70 @@
+#include "probeless/pipeline_config.hpp"
+#include "probeless/error.hpp"
+
+#include <gmock/gmock.h>
+
+using namespace probeless;
+using ::testing::HasSubstr;
+
+namespace {
+
+PipelineConfig parse(const std::string& text) {
+  return parse_pipeline_config(toml::parse(std::string_view(text), std::string_view("test.toml")),
+                               "test.toml");
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    parse(text);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(PipelineConfig, PresetsDifferAndValidate) {
+  for (const auto& name : preset_names()) {
+    const PipelineConfig c = preset_config(name);
+    EXPECT_EQ(c.preset, name);
+    EXPECT_NO_THROW(validate(c)) << name;
+  }
+  const auto fast = preset_config("fast"), accurate = preset_config("accurate");
+  EXPECT_LT(fast.processing_scale, accurate.processing_scale);
+  EXPECT_LT(fast.vsky_directions, accurate.vsky_directions);
+  EXPECT_LT(fast.max_votes, accurate.max_votes);
+  EXPECT_THROW(preset_config("turbo"), std::invalid_argument);
+}
+
+TEST(PipelineConfig, MissingTableGivesBalanced) {
+  const PipelineConfig c = parse("[service]\nx = 1\n");
+  EXPECT_EQ(c.preset, "balanced");
+}
+
+TEST(PipelineConfig, KnobsOverrideThePreset) {
+  const PipelineConfig c = parse(
+      "[pipeline]\npreset = \"fast\"\n[pipeline.disparity]\nmethod = \"sgbm\"\nprocessing_scale = 0.75\n"
+      "[pipeline.estimate]\nrobust_refinement = true\n[pipeline.sun]\ndelta_t_s = 69.2\n");
+  EXPECT_EQ(c.preset, "fast");
+  EXPECT_EQ(c.disparity_method, "sgbm");
+  EXPECT_DOUBLE_EQ(c.processing_scale, 0.75);
+  EXPECT_TRUE(c.robust_refinement);
+  EXPECT_EQ(c.vsky_directions, preset_config("fast").vsky_directions);  // untouched knob keeps the preset's
+  ASSERT_TRUE(c.delta_t_s);
+  EXPECT_DOUBLE_EQ(*c.delta_t_s, 69.2);
+}
+
+TEST(PipelineConfig, ErrorsNameFileLineAndKey) {
+  EXPECT_THAT(error_of("[pipeline]\npreset = \"turbo\"\n"), HasSubstr("test.toml:2: pipeline.preset"));
+  EXPECT_THAT(error_of("[pipeline]\n[pipeline.disparity]\nmethdo = \"bm\"\n"),
+              HasSubstr("test.toml:3: pipeline.disparity.methdo: unknown key"));
+  EXPECT_THAT(error_of("[pipeline.vsky]\ndirections = \"many\"\n"),
+              HasSubstr("test.toml:2: pipeline.vsky.directions: expected an integer"));
+  EXPECT_THAT(error_of("[pipeline.disparity]\n\nmethod = \"magic\"\n"),
+              HasSubstr("test.toml:3: pipeline.disparity.method: \"magic\" is not one of"));
+  EXPECT_THAT(error_of("[pipeline.disparity]\nblock_size = 4\n"), HasSubstr("block_size: must be odd"));
+  EXPECT_THAT(error_of("[pipeline]\nspeed = 3\n"), HasSubstr("pipeline.speed: unknown key"));
+  EXPECT_THAT(error_of("pipeline = 3\n"), HasSubstr("pipeline: expected a table"));
+  EXPECT_THAT(error_of("[pipeline.estimate]\nrobust_refinement = 1\n"), HasSubstr("expected true or false"));
+}
