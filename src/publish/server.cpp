@@ -1,0 +1,393 @@
+// The socket server: one Asio I/O thread, one Session per client. All session
+// state lives on the I/O thread; other threads only post to it and read atomics.
+#include "probeless/publish.hpp"
+
+#include "request.hpp"
+
+#include <asio.hpp>
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/stat.h>
+
+#include <array>
+#include <atomic>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <istream>
+#include <set>
+#include <stdexcept>
+#include <thread>
+
+namespace probeless::publish {
+namespace {
+
+using Protocol = asio::generic::stream_protocol;
+using Line = std::shared_ptr<const std::string>;
+
+Line make_line(const nlohmann::json& j) { return std::make_shared<const std::string>(to_line(j)); }
+
+}  // namespace
+
+class Session;
+
+struct Server::Impl {
+  Impl(ServerOptions o, StatusFn s)
+      : options(std::move(o)), status_fn(std::move(s)), limits(options.limits) {}
+
+  ServerOptions options;
+  StatusFn status_fn;
+  asio::io_context io;
+  std::optional<asio::executor_work_guard<asio::io_context::executor_type>> work;
+  std::vector<std::unique_ptr<asio::basic_socket_acceptor<Protocol>>> acceptors;
+  std::thread thread;
+
+  // I/O thread only.
+  ServerLimits limits;
+  std::set<std::shared_ptr<Session>> sessions;
+  std::shared_ptr<const PublishedReport> latest;
+
+  std::atomic<std::size_t> n_clients{0}, n_watchers{0}, queued_total{0}, pending_posts{0};
+  std::atomic<std::uint64_t> client_drops{0}, slow_disconnects{0};
+  std::atomic<std::uint16_t> port{0};
+  bool started = false;
+  std::atomic<bool> stopped{false};
+
+  void accept(asio::basic_socket_acceptor<Protocol>& acceptor);
+  void deliver(const std::shared_ptr<const PublishedReport>& report);
+  nlohmann::json status() const;
+};
+
+class Session : public std::enable_shared_from_this<Session> {
+ public:
+  Session(Server::Impl& server, Protocol::socket socket)
+      : server_(server), socket_(std::move(socket)), in_(server.limits.max_line_bytes + 1) {}
+
+  void start() {
+    enqueue(make_line(version_message()));
+    read();
+  }
+
+  // A line that must reach the client, or be counted as lost.
+  void enqueue(const Line& line) {
+    if (closed_) return;
+    if (out_.size() >= server_.limits.client_queue) {
+      ++server_.client_drops;
+      if (++dropped_in_row_ > server_.limits.client_max_dropped) {
+        ++server_.slow_disconnects;
+        close();
+      }
+      return;
+    }
+    out_.push_back(line);
+    ++server_.queued_total;
+    if (!writing_) write();
+  }
+
+  void enqueue_then_close(const Line& line) {
+    enqueue(line);
+    close_after_flush_ = true;
+    if (!writing_) close();
+  }
+
+  // A new report: queued when watching and this one is not decimated away.
+  void offer(const std::array<Line, 3>& lines) {
+    if (!watching_) return;
+    if (seen_++ % static_cast<std::uint64_t>(every_) != 0) return;
+    enqueue(lines[static_cast<int>(frame_)]);
+  }
+
+  bool watching() const { return watching_; }
+  VectorFrame frame() const { return frame_; }
+
+  void close() {
+    if (closed_) return;
+    closed_ = true;
+    server_.queued_total -= out_.size();
+    out_.clear();
+    set_watching(false);
+    asio::error_code ec;
+    socket_.shutdown(asio::socket_base::shutdown_both, ec);
+    socket_.close(ec);
+    server_.sessions.erase(shared_from_this());
+    server_.n_clients = server_.sessions.size();
+  }
+
+ private:
+  void set_watching(bool on) {
+    if (on && !watching_) ++server_.n_watchers;
+    if (!on && watching_) --server_.n_watchers;
+    watching_ = on;
+  }
+
+  void read() {
+    asio::async_read_until(
+        socket_, in_, '\n',
+        [self = shared_from_this()](asio::error_code ec, std::size_t n) { self->on_read(ec, n); });
+  }
+
+  void on_read(asio::error_code ec, std::size_t n) {
+    if (closed_) return;
+    if (ec == asio::error::not_found) {  // the line outgrew the buffer
+      enqueue_then_close(make_line(error_message(
+          "request line longer than " + std::to_string(server_.limits.max_line_bytes) + " bytes; closing")));
+      return;
+    }
+    if (ec) {
+      // EOF: the client closed its side; deliver what is queued, then close.
+      if (writing_ && ec == asio::error::eof)
+        close_after_flush_ = true;
+      else
+        close();
+      return;
+    }
+    std::string line(asio::buffers_begin(in_.data()), asio::buffers_begin(in_.data()) + static_cast<long>(n));
+    in_.consume(n);
+    while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
+    if (!line.empty()) handle(line);
+    if (!closed_ && !close_after_flush_) read();
+  }
+
+  void handle(const std::string& line) {
+    auto parsed = parse_request(line);
+    if (auto* err = std::get_if<std::string>(&parsed)) {
+      enqueue(make_line(error_message(*err)));
+      return;
+    }
+    const Request& r = std::get<Request>(parsed);
+    switch (r.kind) {
+      case Request::Kind::Poll:
+        enqueue(
+            make_line(server_.latest ? illum_message(*server_.latest, r.frame) : no_illum_message(r.frame)));
+        break;
+      case Request::Kind::Watch:
+        set_watching(r.enable);
+        every_ = r.every;
+        frame_ = r.frame;
+        seen_ = 0;
+        enqueue(make_line(nlohmann::json{
+            {"class", "WATCH"}, {"enable", r.enable}, {"every", r.every}, {"frame", to_string(r.frame)}}));
+        break;
+      case Request::Kind::Status:
+        enqueue(make_line(server_.status()));
+        break;
+      case Request::Kind::Version:
+        enqueue(make_line(version_message()));
+        break;
+    }
+  }
+
+  void write() {
+    writing_ = true;
+    asio::async_write(
+        socket_, asio::buffer(*out_.front()),
+        [self = shared_from_this()](asio::error_code ec, std::size_t) { self->on_written(ec); });
+  }
+
+  void on_written(asio::error_code ec) {
+    writing_ = false;
+    if (closed_) return;
+    if (ec) {
+      close();
+      return;
+    }
+    out_.pop_front();
+    --server_.queued_total;
+    dropped_in_row_ = 0;
+    if (!out_.empty())
+      write();
+    else if (close_after_flush_)
+      close();
+  }
+
+  Server::Impl& server_;
+  Protocol::socket socket_;
+  asio::streambuf in_;
+  std::deque<Line> out_;
+  bool writing_ = false, closed_ = false, close_after_flush_ = false, watching_ = false;
+  VectorFrame frame_ = VectorFrame::Enu;
+  long every_ = 1;
+  std::uint64_t seen_ = 0;
+  std::size_t dropped_in_row_ = 0;
+};
+
+void Server::Impl::accept(asio::basic_socket_acceptor<Protocol>& acceptor) {
+  acceptor.async_accept([this, &acceptor](asio::error_code ec, Protocol::socket socket) {
+    if (stopped) return;
+    if (!ec) {
+      auto session = std::make_shared<Session>(*this, std::move(socket));
+      const bool full = sessions.size() >= limits.max_clients;
+      sessions.insert(session);
+      n_clients = sessions.size();
+      if (full) {
+        session->enqueue_then_close(make_line(
+            error_message("too many clients (" + std::to_string(limits.max_clients) + "); closing")));
+      } else {
+        session->start();
+      }
+    }
+    if (acceptor.is_open()) accept(acceptor);
+  });
+}
+
+void Server::Impl::deliver(const std::shared_ptr<const PublishedReport>& report) {
+  latest = report;
+  std::array<Line, 3> lines;
+  bool need[3] = {false, false, false};
+  for (const auto& s : sessions)
+    if (s->watching()) need[static_cast<int>(s->frame())] = true;
+  for (int f = 0; f < 3; ++f)
+    if (need[f]) lines[f] = make_line(illum_message(*report, static_cast<VectorFrame>(f)));
+  // offer() may close a session (erasing it from `sessions`), so iterate a copy.
+  const std::vector<std::shared_ptr<Session>> targets(sessions.begin(), sessions.end());
+  for (const auto& s : targets) s->offer(lines);
+}
+
+nlohmann::json Server::Impl::status() const {
+  StatusInfo info = status_fn ? status_fn() : StatusInfo{};
+  info.clients = n_clients;
+  info.watchers = n_watchers;
+  info.client_drops = client_drops;
+  info.clients_disconnected_slow = slow_disconnects;
+  return status_message(info);
+}
+
+Server::Server(ServerOptions options, StatusFn status)
+    : impl_(std::make_unique<Impl>(std::move(options), std::move(status))) {}
+
+Server::~Server() { stop(); }
+
+namespace {
+
+void prepare_unix_path(asio::io_context& io, const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_socket(fs::symlink_status(path, ec))) {
+    // A socket file left by a daemon that died, or one that is still running?
+    asio::local::stream_protocol::socket probe(io);
+    asio::error_code cec;
+    probe.connect(asio::local::stream_protocol::endpoint(path), cec);
+    if (!cec) throw std::runtime_error("unix socket " + path + ": another daemon is listening there");
+    fs::remove(path, ec);
+  } else if (fs::exists(fs::symlink_status(path, ec))) {
+    throw std::runtime_error("unix socket " + path + ": the path exists and is not a socket");
+  }
+}
+
+std::uint16_t port_of(const Protocol::endpoint& ep) {
+  const sockaddr* sa = ep.data();
+  if (sa->sa_family == AF_INET) return ntohs(reinterpret_cast<const sockaddr_in*>(sa)->sin_port);
+  if (sa->sa_family == AF_INET6) return ntohs(reinterpret_cast<const sockaddr_in6*>(sa)->sin6_port);
+  return 0;
+}
+
+}  // namespace
+
+void Server::start() {
+  Impl& s = *impl_;
+  if (s.started) return;
+  try {
+    if (!s.options.unix_path.empty()) {
+      prepare_unix_path(s.io, s.options.unix_path);
+      asio::local::stream_protocol::endpoint ep(s.options.unix_path);
+      auto acc = std::make_unique<asio::basic_socket_acceptor<Protocol>>(s.io);
+      const Protocol::endpoint gep(ep);
+      acc->open(gep.protocol());
+      acc->bind(gep);
+      if (::chmod(s.options.unix_path.c_str(), s.options.unix_mode) != 0)
+        throw std::runtime_error("cannot set mode of " + s.options.unix_path);
+      acc->listen();
+      s.acceptors.push_back(std::move(acc));
+    }
+  } catch (const asio::system_error& e) {
+    throw std::runtime_error("unix socket " + s.options.unix_path + ": " + e.code().message());
+  }
+  if (!s.options.tcp_host.empty()) {
+    const std::string where = s.options.tcp_host + ":" + std::to_string(s.options.tcp_port);
+    try {
+      asio::ip::tcp::resolver resolver(s.io);
+      const auto results = resolver.resolve(s.options.tcp_host, std::to_string(s.options.tcp_port),
+                                            asio::ip::tcp::resolver::numeric_service);
+      if (results.empty()) throw std::runtime_error("tcp " + where + ": address not found");
+      const asio::ip::tcp::endpoint tep = results.begin()->endpoint();
+      auto acc = std::make_unique<asio::basic_socket_acceptor<Protocol>>(s.io);
+      const Protocol::endpoint gep(tep);
+      acc->open(gep.protocol());
+      acc->set_option(asio::socket_base::reuse_address(true));
+      acc->bind(gep);
+      acc->listen();
+      // The bound port (an ephemeral one when 0 was asked for).
+      const Protocol::endpoint bound = acc->local_endpoint();
+      s.port = port_of(bound);
+      s.acceptors.push_back(std::move(acc));
+    } catch (const asio::system_error& e) {
+      throw std::runtime_error("tcp " + where + ": " + e.code().message());
+    }
+  }
+  for (auto& acc : s.acceptors) s.accept(*acc);
+  s.work.emplace(s.io.get_executor());
+  s.started = true;
+  s.thread = std::thread([&s] { s.io.run(); });
+}
+
+void Server::stop() {
+  Impl& s = *impl_;
+  if (!s.started || s.stopped) return;
+  asio::post(s.io, [&s] {
+    s.stopped = true;
+    for (auto& acc : s.acceptors) {
+      asio::error_code ec;
+      acc->close(ec);
+    }
+    const std::vector<std::shared_ptr<Session>> all(s.sessions.begin(), s.sessions.end());
+    for (const auto& session : all) session->close();
+    s.work.reset();
+  });
+  s.thread.join();
+  if (!s.options.unix_path.empty()) {
+    std::error_code ec;
+    std::filesystem::remove(s.options.unix_path, ec);
+  }
+}
+
+void Server::publish(const PublishedReport& report) {
+  Impl& s = *impl_;
+  if (!s.started || s.stopped) return;
+  // The I/O thread is far faster than any frame rate; if it ever falls this far
+  // behind, drop rather than queue without bound.
+  if (s.pending_posts >= 64) {
+    ++s.client_drops;
+    return;
+  }
+  ++s.pending_posts;
+  auto shared = std::make_shared<const PublishedReport>(report);
+  asio::post(s.io, [&s, shared] {
+    --s.pending_posts;
+    if (!s.stopped) s.deliver(shared);
+  });
+}
+
+void Server::set_limits(const ServerLimits& limits) {
+  Impl& s = *impl_;
+  if (!s.started) {
+    s.limits = limits;
+    return;
+  }
+  asio::post(s.io, [&s, limits] { s.limits = limits; });
+}
+
+bool Server::flush(std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (impl_->pending_posts > 0 || impl_->queued_total > 0) {
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return true;
+}
+
+std::uint16_t Server::tcp_port() const { return impl_->port; }
+std::size_t Server::clients() const { return impl_->n_clients; }
+std::size_t Server::watchers() const { return impl_->n_watchers; }
+
+}  // namespace probeless::publish
