@@ -16,32 +16,56 @@ namespace probeless {
 // the reference frame's colour already compensated for the global gain change
 // between the two frames, so lit/shadow is the illumination ratio alone.
 struct ShadowObservation {
-  int x = 0, y = 0;    // pixel in the left image
-  cv::Vec3f lit;       // P_sun: the pixel in the reference (earlier, sunlit) frame
-  cv::Vec3f shadow;    // P_shadow: the pixel now
+  int x = 0, y = 0;  // pixel in the left image
+  cv::Vec3f lit;     // P_sun: the pixel in the reference (earlier, sunlit) frame
+  cv::Vec3f shadow;  // P_shadow: the pixel now
 };
 
+// Pixel counts of one compared frame. Every candidate ends in exactly one of
+// verified, rejected_grey, rejected_off_direction, rejected_brightened,
+// rejected_isolated, so these five sum to `candidates`.
 struct ShadowCounts {
-  std::int64_t changed = 0;          // darkened beyond noise, any depth state
-  std::int64_t moving = 0;           // depth changed: the moving object
-  std::int64_t candidates = 0;       // darkened, depth unchanged, usable pixels
-  std::int64_t verified = 0;         // candidates consistent with the blue shift
-  std::int64_t rejected_grey = 0;    // darkened alike in all channels (e.g. wet)
+  std::int64_t changed = 0;                 // darkened beyond noise, any depth state
+  std::int64_t moving = 0;                  // depth changed: the moving object
+  std::int64_t candidates = 0;              // darkened, depth unchanged, usable pixels
+  std::int64_t verified = 0;                // candidates consistent with the blue shift
+  std::int64_t rejected_grey = 0;           // darkened alike in all channels (e.g. wet)
   std::int64_t rejected_off_direction = 0;  // chromaticity shift off the sky's direction
-  std::int64_t rejected_brightened = 0;     // got brighter
-  std::int64_t rejected_unusable = 0;       // saturated, too dark, invalid disparity
+  std::int64_t rejected_brightened = 0;     // some channel got brighter (ratio >= 1)
+  std::int64_t rejected_unusable = 0;       // darkened, but saturated, too dark, invalid disparity
+  std::int64_t rejected_isolated = 0;       // consistent, but removed by the mask cleaning
+  std::int64_t brightened = 0;  // brightened beyond noise, depth unchanged (a shadow leaving); not candidates
+};
+
+// Per-pixel class of a compared frame (ShadowFrameResult::classification).
+enum class ShadowPixelClass : std::uint8_t {
+  kUnchanged = 0,
+  kMoving = 1,        // depth changed
+  kUnusable = 2,      // darkened, but flags or disparity make it unusable
+  kBrightened = 3,    // brightened (not a candidate) or a channel ratio >= 1
+  kGrey = 4,          // candidate, chromaticity shift below noise
+  kOffDirection = 5,  // candidate, shift not along the winning blue direction
+  kIsolated = 6,      // consistent, removed by cleaning
+  kVerified = 7,      // verified dynamic shadow
 };
 
 struct ShadowFrameResult {
-  bool compared = false;     // false: no reference frame near t - lag
-  std::string skip_reason;   // why not compared
-  TimePoint reference_t;     // the reference frame's time, when compared
+  bool compared = false;    // false: no reference frame near t - lag
+  std::string skip_reason;  // why not compared
+  TimePoint t;              // the current frame's time
+  std::int64_t index = -1;  // the current frame's index
+  TimePoint reference_t;    // the reference frame's time, when compared
   std::int64_t reference_index = -1;
-  cv::Vec3d gain{1, 1, 1};   // estimated current/reference global gain per channel
+  cv::Vec3d gain{1, 1, 1};               // estimated current/reference global gain per channel
   cv::Vec2d blue_shift_direction{0, 0};  // unit (dlog(R/G), dlog(B/G)) of the winning vote
-  cv::Mat verified;          // CV_8UC1, 255 = verified dynamic shadow
-  cv::Mat moving;            // CV_8UC1, 255 = depth changed (moving object)
-  cv::Mat candidates;        // CV_8UC1, 255 = shadow candidate before verification
+  bool direction_found = false;          // false: too few votes, nothing verified
+  double intensity_noise_rel = 0;        // median relative noise of R+G+B between the frames
+  double disparity_threshold_px = 0;     // |d_now - d_ref| above this is a depth change
+  double chroma_noise = 0;               // robust sigma of the static log-chromaticity change
+  cv::Mat verified;                      // CV_8UC1, 255 = verified dynamic shadow
+  cv::Mat moving;                        // CV_8UC1, 255 = depth changed (moving object)
+  cv::Mat candidates;                    // CV_8UC1, 255 = shadow candidate before verification
+  cv::Mat classification;                // CV_8UC1, ShadowPixelClass per pixel
   ShadowCounts counts;
   std::vector<ShadowObservation> observations;  // one per verified pixel
 };

@@ -1,0 +1,134 @@
+// Dynamic shadow detection (paper section 5): difference the current frame with
+// the one lag (0.5 s) earlier, in colour and in disparity; pixels that darkened
+// without a depth change are shadow candidates; candidates whose log-chromaticity
+// moved towards blue, along the direction most candidates agree on, are verified.
+//
+// Why blue: a surface point of albedo a lit by sun and sky images as
+// P_sun,c = k a_c (E_sky,c + E_sun,c) and, shadowed, P_shadow,c = k a_c E_sky,c.
+// The ratio r_c = P_shadow,c / P_sun,c = E_sky,c / (E_sky,c + E_sun,c) is free of
+// albedo and camera gain. The sky is bluer than the sun, so r_B > r_G (> r_R):
+// the shift s = (dlog(R/G), dlog(B/G)) = (log(r_R/r_G), log(r_B/r_G)) points
+// into dlog(B/G) > 0, and for every shadowed point of one frame it points the
+// same way (geometry scales E_sun and E_sky, not their colours). A wet patch
+// darkens all channels alike (|s| below noise); brightening or off-direction
+// changes are not sun -> shadow transitions.
+#pragma once
+
+#include "probeless/error.hpp"
+#include "probeless/response.hpp"
+#include "probeless/shadow_types.hpp"
+#include "probeless/time.hpp"
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+
+namespace probeless {
+
+struct ShadowConfig {
+  // Reference selection: the buffered frame closest to t - lag_s is used when it
+  // lies within lag_tolerance_s of that time; otherwise the frame is skipped.
+  double lag_s = 0.5;
+  double lag_tolerance_s = 0.1;
+  // Memory bound: at most this many frames are buffered. A frame is stored only
+  // when it is at least (lag_s + lag_tolerance_s) / max_buffered_frames after the
+  // last stored one, so a high frame rate does not evict the useful references.
+  int max_buffered_frames = 16;
+  // Noise is estimated on every subsample_step-th pixel in x and y.
+  int subsample_step = 4;
+  // Colour change: R+G+B darkened by more than this many robust sigmas of the
+  // frame difference at that intensity (sigma(I) fitted per frame from the data).
+  double intensity_k_sigma = 5.0;
+  // Depth change: |d_now - d_ref| > max(disparity_k_sigma * robust sigma of the
+  // disparity difference, min_disparity_change_px).
+  double disparity_k_sigma = 5.0;
+  double min_disparity_change_px = 0.05;
+  // Grey rejection: |s| below max(grey_k_sigma * chromaticity noise at the
+  // pixel's intensities, min_chroma_shift) is "darkened alike" (log units).
+  double grey_k_sigma = 2.0;
+  double min_chroma_shift = 0.005;
+  // Direction vote: histogram of atan2(s_B, s_R) in vote_bins bins over 360 deg;
+  // a window of +-angle_tolerance_deg is slid over the blue half-plane
+  // (s_B > 0); accepted pixels lie within angle_tolerance_deg of the winner.
+  int vote_bins = 72;
+  double angle_tolerance_deg = 40.0;
+  // Fewer supporting votes than this: no direction, nothing verified.
+  int min_votes = 30;
+  // Cleaning: a verified pixel with fewer than this many verified 8-neighbours
+  // is dropped (0 = no cleaning).
+  int min_verified_neighbours = 0;
+  // Moving-object margin: candidates within this many pixels of a depth change
+  // are rejected as unusable (colour bleeding at the object's outline).
+  int moving_margin_px = 0;
+};
+
+// Throws InputError when a field is out of range (names the field).
+void validate(const ShadowConfig& config);
+
+// Differencing shadow detector with a bounded, time-indexed frame buffer.
+// Not thread-safe; one instance per camera.
+class ShadowDetector {
+ public:
+  explicit ShadowDetector(ShadowConfig config = {});
+  ~ShadowDetector();
+  ShadowDetector(ShadowDetector&&) noexcept;
+  ShadowDetector& operator=(ShadowDetector&&) noexcept;
+
+  // Compares the frame at t (linear image from linearise(), disparity CV_32F in
+  // px with NaN = invalid, same size) with the buffered frame nearest t - lag,
+  // then buffers it. A time not after the last buffered frame, or a size change,
+  // empties the buffer first (reported in skip_reason). Throws InputError on
+  // wrong types or sizes of the inputs themselves.
+  ShadowFrameResult process(TimePoint t, std::int64_t index, const LinearImage& image,
+                            const cv::Mat& disparity);
+
+  // Forgets all buffered frames (call when the camera pose changes).
+  void reset();
+  std::size_t buffered_frames() const;
+  const ShadowConfig& config() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Writes <dir>/shadow_NNNNNN_{verified,moving,candidates,classes}.png (NNNNNN =
+// index): the three masks and a colour-coded classification (BGR on disk):
+// verified green, moving grey, grey-rejected cyan, off-direction red,
+// brightened yellow, unusable magenta, isolated blue, unchanged black.
+// Creates dir. Throws InputError when a file cannot be written.
+void write_debug_images(const ShadowFrameResult& result, const std::filesystem::path& dir,
+                        std::int64_t index);
+
+// Pooled mask scores over frames, for `probeless eval`.
+struct ShadowMaskScores {
+  std::int64_t true_positives = 0;
+  std::int64_t false_positives = 0;
+  std::int64_t false_negatives = 0;
+  std::int64_t wet_pixels = 0;           // truth/wet pixels seen
+  std::int64_t wet_false_positives = 0;  // of those, marked verified
+  // NaN when undefined (nothing predicted / nothing true / no wet pixels).
+  double precision() const;
+  double recall() const;
+  double wet_false_positive_rate() const;
+};
+
+class ShadowMaskAccumulator {
+ public:
+  // verified and truth: CV_8UC1 of one size, nonzero = set. Pixels where
+  // `exclude` (optional, same size) is nonzero are not scored.
+  void add(const cv::Mat& verified, const cv::Mat& truth, const cv::Mat& exclude = {});
+  // Counts truth/wet pixels and those of them marked verified.
+  void add_wet(const cv::Mat& verified, const cv::Mat& wet);
+  const ShadowMaskScores& scores() const { return scores_; }
+
+ private:
+  ShadowMaskScores scores_;
+};
+
+// Fraction of wet pixels marked verified, for one frame (NaN if no wet pixel).
+double wet_false_positive_rate(const cv::Mat& verified, const cv::Mat& wet);
+
+}  // namespace probeless

@@ -1,0 +1,62 @@
+#include "blue_shift_vote.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace probeless::shadow {
+
+VoteResult vote_blue_shift(const std::vector<cv::Vec2f>& shifts, const VoteConfig& config,
+                           std::vector<int>& histogram) {
+  VoteResult out;
+  const int bins = config.bins;
+  histogram.assign(static_cast<std::size_t>(bins), 0);
+  const double two_pi = 2.0 * std::numbers::pi;
+  auto bin_of_angle = [&](double a) {  // a in (-pi, pi]
+    int b = static_cast<int>(std::floor((a + std::numbers::pi) / two_pi * bins));
+    return b < 0 ? 0 : (b >= bins ? bins - 1 : b);
+  };
+  for (const cv::Vec2f& s : shifts)
+    ++histogram[static_cast<std::size_t>(bin_of_angle(std::atan2(s[1], s[0])))];
+
+  // Slide a window of +-half_width bins; only centres with angle in (0, pi),
+  // i.e. dlog(B/G) > 0, may win.
+  const double bin_width = two_pi / bins;
+  const int half_width =
+      std::max(0, static_cast<int>(std::floor(config.tolerance_deg * std::numbers::pi / 180.0 / bin_width)));
+  int best = -1, best_support = -1;
+  for (int c = 0; c < bins; ++c) {
+    const double centre = -std::numbers::pi + (c + 0.5) * bin_width;
+    if (!(centre > 0 && centre < std::numbers::pi)) continue;
+    int support = 0;
+    for (int k = -half_width; k <= half_width; ++k)
+      support += histogram[static_cast<std::size_t>(((c + k) % bins + bins) % bins)];
+    if (support > best_support) {
+      best_support = support;
+      best = c;
+    }
+  }
+  if (best < 0 || best_support < config.min_votes) return out;
+
+  // Refine: mean unit vector of the votes within tolerance of the winning centre.
+  const double centre = -std::numbers::pi + (best + 0.5) * bin_width;
+  const cv::Vec2f axis(static_cast<float>(std::cos(centre)), static_cast<float>(std::sin(centre)));
+  const float cos_tol = static_cast<float>(std::cos(config.tolerance_deg * std::numbers::pi / 180.0));
+  double mx = 0, my = 0;
+  int n = 0;
+  for (const cv::Vec2f& s : shifts) {
+    const float norm = std::sqrt(s[0] * s[0] + s[1] * s[1]);
+    if (!(norm > 0) || s[0] * axis[0] + s[1] * axis[1] < cos_tol * norm) continue;
+    mx += s[0] / norm;
+    my += s[1] / norm;
+    ++n;
+  }
+  const double len = std::hypot(mx, my);
+  if (n == 0 || !(len > 0)) return out;
+  out.direction = cv::Vec2f(static_cast<float>(mx / len), static_cast<float>(my / len));
+  out.support = n;
+  out.found = out.direction[1] > 0;
+  return out;
+}
+
+}  // namespace probeless::shadow

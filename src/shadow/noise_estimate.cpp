@@ -1,0 +1,206 @@
+#include "noise_estimate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace probeless::shadow {
+
+namespace {
+
+constexpr float kMadToSigma = 1.4826f;  // sigma of a Gaussian = 1.4826 * MAD
+constexpr int kNoiseBins = 16;          // bins over sqrt(I / 3) for sigma(I)
+constexpr int kMinBinSamples = 20;
+
+float sum3(const cv::Vec3f& v) { return v[0] + v[1] + v[2]; }
+
+}  // namespace
+
+float median_inplace(std::vector<float>& v) {
+  if (v.empty()) return std::numeric_limits<float>::quiet_NaN();
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+namespace {
+
+// Robust sigma of values around their median (reorders values).
+float mad_sigma(std::vector<float>& values) {
+  if (values.empty()) return std::numeric_limits<float>::quiet_NaN();
+  const float med = median_inplace(values);
+  for (float& x : values) x = std::abs(x - med);
+  return kMadToSigma * median_inplace(values);
+}
+
+float disparity_threshold(const cv::Mat& disp_now, const cv::Mat& disp_ref, const NoiseConfig& config,
+                          std::vector<float>& values) {
+  values.clear();
+  const int step = config.subsample_step;
+  for (int y = step / 2; y < disp_now.rows; y += step) {
+    const float* dn = disp_now.ptr<float>(y);
+    const float* dr = disp_ref.ptr<float>(y);
+    for (int x = step / 2; x < disp_now.cols; x += step)
+      if (std::isfinite(dn[x]) && std::isfinite(dr[x])) values.push_back(std::abs(dn[x] - dr[x]));
+  }
+  // The differences of a static scene are centred on zero, so the median of
+  // their magnitude is the MAD.
+  const float sigma = values.empty() ? 0.0f : kMadToSigma * median_inplace(values);
+  return std::max(static_cast<float>(config.disparity_k_sigma) * sigma,
+                  static_cast<float>(config.min_disparity_change_px));
+}
+
+void collect_samples(const cv::Mat& rgb_now, const cv::Mat& flags_now, const cv::Mat& disp_now,
+                     const cv::Mat& rgb_ref, const cv::Mat& flags_ref, const cv::Mat& disp_ref, int step,
+                     float disp_threshold, std::vector<NoiseScratch::Sample>& samples) {
+  samples.clear();
+  for (int y = step / 2; y < rgb_now.rows; y += step) {
+    const auto* cn = rgb_now.ptr<cv::Vec3f>(y);
+    const auto* cr = rgb_ref.ptr<cv::Vec3f>(y);
+    const auto* fn = flags_now.ptr<std::uint8_t>(y);
+    const auto* fr = flags_ref.ptr<std::uint8_t>(y);
+    const float* dn = disp_now.ptr<float>(y);
+    const float* dr = disp_ref.ptr<float>(y);
+    for (int x = step / 2; x < rgb_now.cols; x += step) {
+      if (fn[x] | fr[x]) continue;
+      if (!(std::abs(dn[x] - dr[x]) <= disp_threshold)) continue;  // also rejects NaN
+      const cv::Vec3f& a = cn[x];
+      const cv::Vec3f& b = cr[x];
+      if (!(a[0] > 0 && a[1] > 0 && a[2] > 0 && b[0] > 0 && b[1] > 0 && b[2] > 0)) continue;
+      if (!(std::isfinite(sum3(a)) && std::isfinite(sum3(b)))) continue;
+      samples.push_back({a, b});
+    }
+  }
+}
+
+// Per-channel median of now/ref over the samples marked inlier.
+cv::Vec3f median_gain(const std::vector<NoiseScratch::Sample>& samples,
+                      const std::vector<unsigned char>& inlier, std::vector<float>& values) {
+  cv::Vec3f gain(1, 1, 1);
+  for (int c = 0; c < 3; ++c) {
+    values.clear();
+    for (std::size_t i = 0; i < samples.size(); ++i)
+      if (inlier[i]) values.push_back(samples[i].now[c] / samples[i].ref[c]);
+    if (!values.empty()) gain[c] = median_inplace(values);
+  }
+  return gain;
+}
+
+float lit_sum(const NoiseScratch::Sample& s, const cv::Vec3f& gain) {
+  return s.ref[0] * gain[0] + s.ref[1] * gain[1] + s.ref[2] * gain[2];
+}
+
+// The gain is a median of ratios; pixels that really changed (shadows, the
+// moving object's colour) are then excluded by their intensity residual and
+// the median recomputed over the rest.
+cv::Vec3f estimate_gain(NoiseScratch& scratch) {
+  auto& samples = scratch.samples;
+  auto& inlier = scratch.inlier;
+  inlier.assign(samples.size(), 1);
+  cv::Vec3f gain = median_gain(samples, inlier, scratch.values);
+  for (int iteration = 0; iteration < 2; ++iteration) {
+    auto& e = scratch.values2;
+    e.clear();
+    for (const auto& s : samples) e.push_back(sum3(s.now) / lit_sum(s, gain) - 1.0f);
+    std::vector<float>& tmp = scratch.values;
+    tmp = e;
+    const float centre = median_inplace(tmp);
+    for (float& x : tmp) x = std::abs(x - centre);
+    const float limit = 3.0f * kMadToSigma * median_inplace(tmp) + 1e-6f;
+    for (std::size_t i = 0; i < samples.size(); ++i) inlier[i] = std::abs(e[i] - centre) <= limit;
+    gain = median_gain(samples, inlier, scratch.values);
+  }
+  return gain;
+}
+
+// sigma(I) per bin of sqrt(I/3), interpolated linearly between populated bins.
+void fit_intensity_noise(NoiseScratch& scratch, NoiseEstimate& out) {
+  std::array<float, kNoiseBins> sigma{};
+  std::array<bool, kNoiseBins> valid{};
+  auto bin_of = [](float lit) {
+    const float u = std::sqrt(std::max(lit, 0.0f) / 3.0f);
+    return std::min(static_cast<int>(u * kNoiseBins), kNoiseBins - 1);
+  };
+  for (int b = 0; b < kNoiseBins; ++b) {
+    auto& v = scratch.values;
+    v.clear();
+    for (const auto& s : scratch.samples) {
+      const float lit = lit_sum(s, out.gain);
+      if (bin_of(lit) == b) v.push_back(sum3(s.now) - lit);
+    }
+    if (static_cast<int>(v.size()) >= kMinBinSamples) {
+      sigma[b] = mad_sigma(v);
+      valid[b] = true;
+    }
+  }
+  for (int i = 0; i < NoiseEstimate::kLutSize; ++i) {
+    const float u = static_cast<float>(i) / (NoiseEstimate::kLutSize - 1);
+    const float intensity = std::max(3.0f * u * u, 1e-4f);
+    // Bin centres are at (b + 0.5) / kNoiseBins in u.
+    const float pos = u * kNoiseBins - 0.5f;
+    int lo = -1, hi = -1;
+    for (int b = 0; b < kNoiseBins; ++b) {
+      if (!valid[b]) continue;
+      if (b <= pos) lo = b;
+      if (b >= pos && hi < 0) hi = b;
+    }
+    float s;
+    if (lo < 0 && hi < 0) {
+      s = 0.01f * intensity + 1e-4f;  // no data at all: a generic 1 % model
+    } else if (lo < 0) {
+      s = sigma[hi];
+    } else if (hi < 0 || hi == lo) {
+      s = sigma[lo];
+    } else {
+      const float w = (pos - lo) / static_cast<float>(hi - lo);
+      s = (1 - w) * sigma[lo] + w * sigma[hi];
+    }
+    // Floor: float rounding, so noise-free data does not give a zero threshold.
+    s = std::max(s, 1e-4f * intensity + 1e-6f);
+    out.sigma_lut[i] = s;
+    out.rel_var_lut[i] = (s / intensity) * (s / intensity);
+  }
+}
+
+void fit_chroma_noise(NoiseScratch& scratch, NoiseEstimate& out) {
+  auto& v = scratch.values;
+  auto& w = scratch.values2;
+  v.clear();
+  w.clear();
+  for (std::size_t i = 0; i < scratch.samples.size(); ++i) {
+    if (!scratch.inlier[i]) continue;
+    const auto& s = scratch.samples[i];
+    const cv::Vec3f lit(s.ref[0] * out.gain[0], s.ref[1] * out.gain[1], s.ref[2] * out.gain[2]);
+    const float log_g = std::log(s.now[1] / lit[1]);
+    v.push_back(std::abs(std::log(s.now[0] / lit[0]) - log_g));
+    v.push_back(std::abs(std::log(s.now[2] / lit[2]) - log_g));
+    w.push_back(0.5f * (out.rel_var(sum3(s.now)) + out.rel_var(sum3(lit))));
+  }
+  out.chroma_sigma = v.empty() ? 0.0f : kMadToSigma * median_inplace(v);
+  out.chroma_rel_var = w.empty() ? 0.0f : median_inplace(w);
+  v.clear();
+  for (const auto& s : scratch.samples) v.push_back(std::sqrt(out.rel_var(lit_sum(s, out.gain))));
+  out.intensity_noise_rel = v.empty() ? 0.0f : median_inplace(v);
+}
+
+}  // namespace
+
+NoiseEstimate estimate_noise(const cv::Mat& rgb_now, const cv::Mat& flags_now, const cv::Mat& disp_now,
+                             const cv::Mat& rgb_ref, const cv::Mat& flags_ref, const cv::Mat& disp_ref,
+                             const NoiseConfig& config, NoiseScratch& scratch) {
+  NoiseEstimate out;
+  out.disparity_threshold_px = disparity_threshold(disp_now, disp_ref, config, scratch.values);
+  collect_samples(rgb_now, flags_now, disp_now, rgb_ref, flags_ref, disp_ref, config.subsample_step,
+                  out.disparity_threshold_px, scratch.samples);
+  out.gain_samples = static_cast<int>(scratch.samples.size());
+  if (out.gain_samples >= config.min_samples) {
+    out.gain = estimate_gain(scratch);
+  } else {
+    scratch.inlier.assign(scratch.samples.size(), 1);
+  }
+  fit_intensity_noise(scratch, out);
+  fit_chroma_noise(scratch, out);
+  return out;
+}
+
+}  // namespace probeless::shadow

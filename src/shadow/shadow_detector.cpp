@@ -1,0 +1,314 @@
+#include "blue_shift_vote.hpp"
+#include "frame_history.hpp"
+#include "noise_estimate.hpp"
+#include "probeless/shadow.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+namespace probeless {
+
+namespace {
+
+const char* const kWhere = "shadow detector";
+
+struct Candidate {
+  int x, y;
+  cv::Vec2f shift;  // (dlog(R/G), dlog(B/G)) from lit to shadow
+};
+
+std::string frame_label(std::int64_t index) { return "frame " + std::to_string(index) + ": "; }
+
+void check_inputs(std::int64_t index, const LinearImage& image, const cv::Mat& disparity) {
+  const std::string at = frame_label(index);
+  if (image.rgb.empty() || image.rgb.type() != CV_32FC3)
+    throw InputError(kWhere, 0, at + "linear image must be a non-empty CV_32FC3 (see linearise())");
+  if (image.flags.type() != CV_8UC1 || image.flags.size() != image.rgb.size())
+    throw InputError(kWhere, 0, at + "flag map must be CV_8UC1 of the image's size");
+  if (disparity.type() != CV_32FC1 || disparity.size() != image.rgb.size())
+    throw InputError(kWhere, 0, at + "disparity must be CV_32FC1 of the image's size (NaN = invalid)");
+}
+
+}  // namespace
+
+void validate(const ShadowConfig& c) {
+  auto require = [](bool ok, const char* field, const char* rule) {
+    if (!ok) throw InputError("shadow config", 0, std::string(field) + " " + rule);
+  };
+  require(std::isfinite(c.lag_s) && c.lag_s > 0, "lag_s", "must be > 0");
+  require(std::isfinite(c.lag_tolerance_s) && c.lag_tolerance_s >= 0 && c.lag_tolerance_s < c.lag_s,
+          "lag_tolerance_s", "must be in [0, lag_s)");
+  require(c.max_buffered_frames >= 1 && c.max_buffered_frames <= 1024, "max_buffered_frames",
+          "must be in [1, 1024]");
+  require(c.subsample_step >= 1 && c.subsample_step <= 64, "subsample_step", "must be in [1, 64]");
+  require(std::isfinite(c.intensity_k_sigma) && c.intensity_k_sigma > 0, "intensity_k_sigma", "must be > 0");
+  require(std::isfinite(c.disparity_k_sigma) && c.disparity_k_sigma > 0, "disparity_k_sigma", "must be > 0");
+  require(std::isfinite(c.min_disparity_change_px) && c.min_disparity_change_px >= 0,
+          "min_disparity_change_px", "must be >= 0");
+  require(std::isfinite(c.grey_k_sigma) && c.grey_k_sigma >= 0, "grey_k_sigma", "must be >= 0");
+  require(std::isfinite(c.min_chroma_shift) && c.min_chroma_shift >= 0, "min_chroma_shift", "must be >= 0");
+  require(c.vote_bins >= 8 && c.vote_bins <= 3600, "vote_bins", "must be in [8, 3600]");
+  require(std::isfinite(c.angle_tolerance_deg) && c.angle_tolerance_deg > 0 && c.angle_tolerance_deg < 90,
+          "angle_tolerance_deg", "must be in (0, 90)");
+  require(c.min_votes >= 1, "min_votes", "must be >= 1");
+  require(c.min_verified_neighbours >= 0 && c.min_verified_neighbours <= 8, "min_verified_neighbours",
+          "must be in [0, 8]");
+  require(c.moving_margin_px >= 0 && c.moving_margin_px <= 32, "moving_margin_px", "must be in [0, 32]");
+}
+
+struct ShadowDetector::Impl {
+  explicit Impl(const ShadowConfig& c)
+      : config(c),
+        history(c.lag_s + c.lag_tolerance_s, c.max_buffered_frames,
+                (c.lag_s + c.lag_tolerance_s) / c.max_buffered_frames) {}
+
+  ShadowConfig config;
+  shadow::FrameHistory history;
+  shadow::NoiseScratch scratch;
+  std::vector<Candidate> candidates;  // non-grey candidates awaiting the vote
+  std::vector<cv::Vec2f> votes;
+  std::vector<int> histogram;
+
+  void compare(const shadow::StoredFrame& ref, const LinearImage& image, const cv::Mat& disparity,
+               ShadowFrameResult& out);
+  void classify_pixels(const shadow::StoredFrame& ref, const LinearImage& image, const cv::Mat& disparity,
+                       const shadow::NoiseEstimate& noise, ShadowFrameResult& out);
+  void reject_near_moving(ShadowFrameResult& out);
+  void verify(ShadowFrameResult& out, const cv::Vec3f& gain, const shadow::StoredFrame& ref,
+              const LinearImage& image);
+};
+
+ShadowDetector::ShadowDetector(ShadowConfig config) {
+  validate(config);
+  impl_ = std::make_unique<Impl>(config);
+}
+ShadowDetector::~ShadowDetector() = default;
+ShadowDetector::ShadowDetector(ShadowDetector&&) noexcept = default;
+ShadowDetector& ShadowDetector::operator=(ShadowDetector&&) noexcept = default;
+
+void ShadowDetector::reset() { impl_->history.clear(); }
+std::size_t ShadowDetector::buffered_frames() const { return impl_->history.size(); }
+const ShadowConfig& ShadowDetector::config() const { return impl_->config; }
+
+ShadowFrameResult ShadowDetector::process(TimePoint t, std::int64_t index, const LinearImage& image,
+                                          const cv::Mat& disparity) {
+  check_inputs(index, image, disparity);
+  Impl& d = *impl_;
+  ShadowFrameResult out;
+  out.t = t;
+  out.index = index;
+  std::string note;
+  if (d.history.size() > 0 && d.history.frame_size() != image.rgb.size()) {
+    d.history.clear();
+    note = "image size changed; buffer emptied. ";
+  }
+  if (const auto newest = d.history.newest_t(); newest && !(*newest < t)) {
+    d.history.clear();
+    note += "time not after the last buffered frame; buffer emptied. ";
+  }
+  const auto lag =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(d.config.lag_s));
+  const shadow::StoredFrame* ref = d.history.nearest(t - lag, d.config.lag_tolerance_s);
+  if (ref == nullptr) {
+    std::ostringstream why;
+    why << note << "no buffered frame within " << d.config.lag_tolerance_s << " s of t - " << d.config.lag_s
+        << " s (" << d.history.size() << " buffered)";
+    out.skip_reason = why.str();
+  } else {
+    d.compare(*ref, image, disparity, out);
+  }
+  d.history.store(t, index, image.rgb, image.flags, disparity);
+  return out;
+}
+
+void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearImage& image,
+                                   const cv::Mat& disparity, ShadowFrameResult& out) {
+  out.compared = true;
+  out.reference_t = ref.t;
+  out.reference_index = ref.index;
+  shadow::NoiseConfig nc;
+  nc.subsample_step = config.subsample_step;
+  nc.disparity_k_sigma = config.disparity_k_sigma;
+  nc.min_disparity_change_px = config.min_disparity_change_px;
+  const shadow::NoiseEstimate noise = shadow::estimate_noise(image.rgb, image.flags, disparity, ref.rgb,
+                                                             ref.flags, ref.disparity, nc, scratch);
+  out.gain = cv::Vec3d(noise.gain[0], noise.gain[1], noise.gain[2]);
+  out.disparity_threshold_px = noise.disparity_threshold_px;
+  out.chroma_noise = noise.chroma_sigma;
+  out.intensity_noise_rel = noise.intensity_noise_rel;
+
+  const cv::Size size = image.rgb.size();
+  out.verified = cv::Mat::zeros(size, CV_8UC1);
+  out.moving = cv::Mat::zeros(size, CV_8UC1);
+  out.candidates = cv::Mat::zeros(size, CV_8UC1);
+  out.classification = cv::Mat::zeros(size, CV_8UC1);
+  classify_pixels(ref, image, disparity, noise, out);
+  if (config.moving_margin_px > 0) reject_near_moving(out);
+  verify(out, noise.gain, ref, image);
+}
+
+// The single pass over all pixels: depth change, colour change, usability and,
+// for candidates, the chromaticity shift.
+void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const LinearImage& image,
+                                           const cv::Mat& disparity, const shadow::NoiseEstimate& noise,
+                                           ShadowFrameResult& out) {
+  candidates.clear();
+  const float k = static_cast<float>(config.intensity_k_sigma);
+  const float disp_thr = noise.disparity_threshold_px;
+  const cv::Vec3f g = noise.gain;
+  // Grey floor: |s|^2 < grey_k^2 * chroma_sigma^2 * (nu^2(I_now) + nu^2(I_lit)) / (2 nu0^2):
+  // the chromaticity noise measured on static pixels, scaled by how much noisier
+  // this pixel's two intensities are than theirs.
+  const float base = static_cast<float>(config.grey_k_sigma) * noise.chroma_sigma;
+  const float grey_scale = noise.chroma_rel_var > 0 ? base * base / (2.0f * noise.chroma_rel_var) : 0.0f;
+  const float grey_plain = noise.chroma_rel_var > 0 ? 0.0f : base * base;
+  const float min_shift2 = static_cast<float>(config.min_chroma_shift * config.min_chroma_shift);
+  ShadowCounts& n = out.counts;
+  using C = ShadowPixelClass;
+  for (int y = 0; y < image.rgb.rows; ++y) {
+    const auto* cn = image.rgb.ptr<cv::Vec3f>(y);
+    const auto* cr = ref.rgb.ptr<cv::Vec3f>(y);
+    const auto* fn = image.flags.ptr<std::uint8_t>(y);
+    const auto* fr = ref.flags.ptr<std::uint8_t>(y);
+    const float* dn = disparity.ptr<float>(y);
+    const float* dr = ref.disparity.ptr<float>(y);
+    auto* moving = out.moving.ptr<std::uint8_t>(y);
+    auto* cand = out.candidates.ptr<std::uint8_t>(y);
+    auto* cls = out.classification.ptr<std::uint8_t>(y);
+    for (int x = 0; x < image.rgb.cols; ++x) {
+      const bool fin_n = std::isfinite(dn[x]), fin_r = std::isfinite(dr[x]);
+      // Valid <-> invalid is a depth change too (the object in front of the sky).
+      const bool depth_change = (fin_n && fin_r) ? std::abs(dn[x] - dr[x]) > disp_thr : fin_n != fin_r;
+      if (depth_change) {
+        moving[x] = 255;
+        cls[x] = static_cast<std::uint8_t>(C::kMoving);
+        ++n.moving;
+      }
+      const std::uint8_t f = fn[x] | fr[x];
+      if (f & kPixelNonFinite) continue;  // no colour to compare
+      const cv::Vec3f& now = cn[x];
+      const cv::Vec3f lit(g[0] * cr[x][0], g[1] * cr[x][1], g[2] * cr[x][2]);
+      const float i_now = now[0] + now[1] + now[2];
+      const float i_lit = lit[0] + lit[1] + lit[2];
+      const float delta = i_now - i_lit;
+      if (!std::isfinite(delta)) continue;
+      const float threshold = k * noise.sigma(i_lit);
+      const bool usable = f == 0 && fin_n && fin_r;
+      if (delta > threshold) {
+        if (!depth_change && usable) {
+          ++n.brightened;
+          cls[x] = static_cast<std::uint8_t>(C::kBrightened);
+        }
+        continue;
+      }
+      if (!(delta < -threshold)) continue;
+      ++n.changed;
+      if (depth_change) continue;
+      const bool positive = now[0] > 0 && now[1] > 0 && now[2] > 0 && lit[0] > 0 && lit[1] > 0 && lit[2] > 0;
+      if (!usable || !positive) {
+        ++n.rejected_unusable;
+        cls[x] = static_cast<std::uint8_t>(C::kUnusable);
+        continue;
+      }
+      ++n.candidates;
+      cand[x] = 255;
+      if (now[0] >= lit[0] || now[1] >= lit[1] || now[2] >= lit[2]) {  // some r_c >= 1
+        ++n.rejected_brightened;
+        cls[x] = static_cast<std::uint8_t>(C::kBrightened);
+        continue;
+      }
+      const float log_rg = std::log((now[1] * lit[0]) / (now[0] * lit[1]));  // -dlog(R/G)
+      const float log_bg = std::log((now[2] * lit[1]) / (now[1] * lit[2]));  // dlog(B/G)
+      const cv::Vec2f s(-log_rg, log_bg);
+      const float s2 = s[0] * s[0] + s[1] * s[1];
+      const float floor2 =
+          std::max(grey_plain + grey_scale * (noise.rel_var(i_now) + noise.rel_var(i_lit)), min_shift2);
+      if (!(s2 >= floor2)) {
+        ++n.rejected_grey;
+        cls[x] = static_cast<std::uint8_t>(C::kGrey);
+        continue;
+      }
+      cls[x] = static_cast<std::uint8_t>(C::kOffDirection);  // until the vote says otherwise
+      candidates.push_back({x, y, s});
+    }
+  }
+}
+
+// Candidates next to a depth change see the moving object's colour bleeding
+// into theirs (anti-aliasing, stereo fattening); they become unusable.
+void ShadowDetector::Impl::reject_near_moving(ShadowFrameResult& out) {
+  cv::Mat near;
+  const int r = config.moving_margin_px;
+  cv::dilate(out.moving, near, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * r + 1, 2 * r + 1)));
+  std::size_t kept = 0;
+  for (const Candidate& c : candidates) {
+    if (near.at<std::uint8_t>(c.y, c.x)) {
+      --out.counts.candidates;
+      ++out.counts.rejected_unusable;
+      out.candidates.at<std::uint8_t>(c.y, c.x) = 0;
+      out.classification.at<std::uint8_t>(c.y, c.x) = static_cast<std::uint8_t>(ShadowPixelClass::kUnusable);
+    } else {
+      candidates[kept++] = c;
+    }
+  }
+  candidates.resize(kept);
+}
+
+void ShadowDetector::Impl::verify(ShadowFrameResult& out, const cv::Vec3f& gain,
+                                  const shadow::StoredFrame& ref, const LinearImage& image) {
+  votes.clear();
+  for (const Candidate& c : candidates) votes.push_back(c.shift);
+  shadow::VoteConfig vc{config.vote_bins, config.angle_tolerance_deg, config.min_votes};
+  const shadow::VoteResult vote = shadow::vote_blue_shift(votes, vc, histogram);
+  out.direction_found = vote.found;
+  const float cos_tol = static_cast<float>(std::cos(config.angle_tolerance_deg * std::numbers::pi / 180.0));
+  using C = ShadowPixelClass;
+  std::size_t kept = 0;
+  for (const Candidate& c : candidates) {
+    if (vote.found && shadow::consistent_with(c.shift, vote.direction, cos_tol)) {
+      out.verified.at<std::uint8_t>(c.y, c.x) = 255;
+      candidates[kept++] = c;
+    } else {
+      ++out.counts.rejected_off_direction;
+    }
+  }
+  candidates.resize(kept);
+  if (vote.found) out.blue_shift_direction = cv::Vec2d(vote.direction[0], vote.direction[1]);
+
+  if (config.min_verified_neighbours > 0) {
+    const cv::Mat before = out.verified.clone();
+    const int rows = before.rows, cols = before.cols;
+    kept = 0;
+    for (const Candidate& c : candidates) {
+      int neighbours = 0;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int yy = c.y + dy, xx = c.x + dx;
+          if ((dx || dy) && yy >= 0 && yy < rows && xx >= 0 && xx < cols && before.at<std::uint8_t>(yy, xx))
+            ++neighbours;
+        }
+      if (neighbours < config.min_verified_neighbours) {
+        out.verified.at<std::uint8_t>(c.y, c.x) = 0;
+        out.classification.at<std::uint8_t>(c.y, c.x) = static_cast<std::uint8_t>(C::kIsolated);
+        ++out.counts.rejected_isolated;
+      } else {
+        candidates[kept++] = c;
+      }
+    }
+    candidates.resize(kept);
+  }
+
+  out.observations.reserve(candidates.size());
+  for (const Candidate& c : candidates) {
+    out.classification.at<std::uint8_t>(c.y, c.x) = static_cast<std::uint8_t>(C::kVerified);
+    const cv::Vec3f& r = ref.rgb.at<cv::Vec3f>(c.y, c.x);
+    out.observations.push_back({c.x, c.y, cv::Vec3f(gain[0] * r[0], gain[1] * r[1], gain[2] * r[2]),
+                                image.rgb.at<cv::Vec3f>(c.y, c.x)});
+  }
+  out.counts.verified = static_cast<std::int64_t>(candidates.size());
+}
+
+}  // namespace probeless

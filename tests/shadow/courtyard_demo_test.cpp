@@ -1,0 +1,88 @@
+// The path-traced demo recording: verified masks against truth/dynamic_shadow.
+// The demo has no camera disparity; truth depth is converted to disparity
+// (fx * baseline / depth, NaN where depth is 0), optionally with stereo-like noise.
+#include "probeless/recording.hpp"
+#include "probeless/shadow.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include <cmath>
+#include <random>
+
+namespace probeless {
+namespace {
+
+cv::Mat read_truth(const std::filesystem::path& demo, const char* kind, std::size_t i) {
+  char name[32];
+  std::snprintf(name, sizeof name, "%06zu.png", i);
+  cv::Mat m = cv::imread((demo / "truth" / kind / name).string(), cv::IMREAD_UNCHANGED);
+  if (m.empty()) throw InputError((demo / "truth" / kind / name).string(), 0, "missing truth image");
+  return m;
+}
+
+cv::Mat disparity_from_depth(const cv::Mat& depth_mm, double fx, double baseline_m, double noise_px,
+                             std::mt19937& rng) {
+  std::normal_distribution<float> noise(0.0f, static_cast<float>(noise_px));
+  cv::Mat d(depth_mm.size(), CV_32F);
+  for (int y = 0; y < d.rows; ++y)
+    for (int x = 0; x < d.cols; ++x) {
+      const std::uint16_t z = depth_mm.at<std::uint16_t>(y, x);
+      d.at<float>(y, x) =
+          z == 0 ? std::nanf("")
+                 : static_cast<float>(fx * baseline_m / (z * 1e-3)) + (noise_px > 0 ? noise(rng) : 0.0f);
+    }
+  return d;
+}
+
+struct DemoScores {
+  ShadowMaskScores all;            // against truth/dynamic_shadow as given
+  ShadowMaskScores static_before;  // excluding pixels that showed the occluder at i - 2
+};
+
+DemoScores run_demo(const std::filesystem::path& demo, double noise_px, const ShadowConfig& config = {}) {
+  RecordingReader reader(demo);
+  const auto& cam = reader.rig().camera;
+  ShadowDetector detector(config);
+  ShadowMaskAccumulator all, static_before;
+  std::mt19937 rng(42);
+  for (std::size_t i = 0; i < reader.size(); ++i) {
+    const Frame frame = reader.load(i);
+    const LinearImage image = linearise(frame.left, cam.response);
+    const cv::Mat disp =
+        disparity_from_depth(read_truth(demo, "depth_mm", i), cam.fx, cam.baseline_m, noise_px, rng);
+    const auto r = detector.process(frame.t, frame.index, image, disp);
+    if (i < 2) {
+      EXPECT_FALSE(r.compared);
+      continue;
+    }
+    EXPECT_TRUE(r.compared) << r.skip_reason;
+    EXPECT_EQ(r.reference_index, static_cast<std::int64_t>(i) - 2);
+    const cv::Mat truth = read_truth(demo, "dynamic_shadow", i);
+    all.add(r.verified, truth);
+    static_before.add(r.verified, truth, read_truth(demo, "occluder", i - 2));
+  }
+  return {all.scores(), static_before.scores()};
+}
+
+TEST(CourtyardDemo, TruthDisparity) {
+  PROBELESS_REQUIRE_DEMO(demo);
+  const DemoScores s = run_demo(demo, 0.0);
+  std::printf("truth disparity: precision %.4f recall %.4f (all truth: precision %.4f recall %.4f)\n",
+              s.static_before.precision(), s.static_before.recall(), s.all.precision(), s.all.recall());
+  EXPECT_GE(s.static_before.precision(), 0.97);
+  EXPECT_GE(s.static_before.recall(), 0.85);
+}
+
+TEST(CourtyardDemo, NoisyDisparity) {
+  PROBELESS_REQUIRE_DEMO(demo);
+  const DemoScores s = run_demo(demo, 0.2);
+  std::printf("disparity noise 0.2 px: precision %.4f recall %.4f (all truth: precision %.4f recall %.4f)\n",
+              s.static_before.precision(), s.static_before.recall(), s.all.precision(), s.all.recall());
+  EXPECT_GE(s.static_before.precision(), 0.95);
+  EXPECT_GE(s.static_before.recall(), 0.80);
+}
+
+}  // namespace
+}  // namespace probeless

@@ -1,0 +1,278 @@
+#include "probeless/shadow.hpp"
+#include "synthetic_scene.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace probeless {
+namespace {
+
+using test::SyntheticScene;
+
+// Runs frames 0..count-1 through a detector; returns the results.
+std::vector<ShadowFrameResult> run(const SyntheticScene& scene, int count, ShadowDetector& detector,
+                                   unsigned seed = 1) {
+  std::vector<ShadowFrameResult> out;
+  for (int i = 0; i < count; ++i) {
+    auto f = scene.render(i, seed);
+    out.push_back(detector.process(scene.t(i), i, f.image, f.disparity));
+  }
+  return out;
+}
+
+ShadowMaskScores score(const SyntheticScene& scene, const std::vector<ShadowFrameResult>& results) {
+  ShadowMaskAccumulator acc;
+  for (const auto& r : results)
+    if (r.compared) acc.add(r.verified, scene.dynamic_truth(static_cast<int>(r.index), 2));
+  return acc.scores();
+}
+
+void expect_counts_consistent(const ShadowCounts& c) {
+  EXPECT_EQ(c.candidates, c.verified + c.rejected_grey + c.rejected_off_direction + c.rejected_brightened +
+                              c.rejected_isolated);
+  EXPECT_LE(c.candidates + c.rejected_unusable, c.changed);
+}
+
+TEST(ShadowDetector, FindsMovingShadowNoiseFree) {
+  SyntheticScene scene;
+  ShadowDetector detector;
+  const auto results = run(scene, 8, detector);
+  EXPECT_FALSE(results[0].compared);
+  EXPECT_FALSE(results[1].compared);
+  for (int i = 2; i < 8; ++i) {
+    ASSERT_TRUE(results[i].compared) << results[i].skip_reason;
+    EXPECT_EQ(results[i].reference_index, i - 2);
+    EXPECT_TRUE(results[i].direction_found);
+    EXPECT_GT(results[i].blue_shift_direction[1], 0.0);  // towards blue
+    EXPECT_LT(results[i].blue_shift_direction[0], 0.0);  // and away from red
+    EXPECT_GT(results[i].counts.moving, 0);
+    expect_counts_consistent(results[i].counts);
+    EXPECT_EQ(results[i].counts.verified, static_cast<std::int64_t>(results[i].observations.size()));
+  }
+  const auto s = score(scene, results);
+  EXPECT_GE(s.precision(), 0.99);
+  EXPECT_GE(s.recall(), 0.95);
+}
+
+TEST(ShadowDetector, ObservationsCarryTheIlluminationRatio) {
+  SyntheticScene scene;
+  scene.noise_dn = 1.0;
+  ShadowDetector detector;
+  const auto results = run(scene, 6, detector);
+  const cv::Vec3f r = scene.r();
+  for (int c = 0; c < 3; ++c) {
+    std::vector<float> ratios;
+    for (const auto& o : results[5].observations) ratios.push_back(o.shadow[c] / o.lit[c]);
+    ASSERT_GT(ratios.size(), 500u);
+    std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+    EXPECT_NEAR(ratios[ratios.size() / 2], r[c], 0.02) << "channel " << c;
+  }
+}
+
+TEST(ShadowDetector, FindsShadowUnderSensorNoise) {
+  SyntheticScene scene;
+  scene.noise_dn = 2.0;
+  ShadowDetector detector;
+  const auto s = score(scene, run(scene, 10, detector));
+  EXPECT_GE(s.precision(), 0.97);
+  EXPECT_GE(s.recall(), 0.85);
+}
+
+TEST(ShadowDetector, RejectsGreyWetPatch) {
+  SyntheticScene scene;
+  scene.wet = true;
+  scene.noise_dn = 1.0;
+  ShadowDetector detector;
+  const auto results = run(scene, 6, detector);
+  // Frames 3 and 4 compare a wet patch with the dry ground 2 frames earlier.
+  ShadowMaskAccumulator acc;
+  for (int i = 3; i <= 4; ++i) {
+    acc.add_wet(results[i].verified, scene.wet_mask(i));
+    EXPECT_GT(results[i].counts.rejected_grey, 1000) << "frame " << i;
+  }
+  EXPECT_LE(acc.scores().wet_false_positive_rate(), 0.01);
+  EXPECT_GE(score(scene, results).precision(), 0.97);
+}
+
+class ExposureStep : public ::testing::TestWithParam<double> {};
+
+TEST_P(ExposureStep, CreatesNoCandidatesAndIsCompensated) {
+  const double step = GetParam();
+  SyntheticScene scene;
+  scene.occluder = false;
+  scene.noise_dn = 1.0;
+  scene.exposure = [step](int i) { return i >= 2 ? step : 1.0; };
+  ShadowDetector detector;
+  const auto results = run(scene, 3, detector);
+  ASSERT_TRUE(results[2].compared);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(results[2].gain[c], step, 0.01 * step);
+  const double pixels = scene.size.area();
+  EXPECT_LT(results[2].counts.candidates, 0.002 * pixels);
+  EXPECT_EQ(results[2].counts.verified, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(PlusMinusTenPercent, ExposureStep, ::testing::Values(0.9, 1.1));
+
+TEST(ShadowDetector, ShadowUnderExposureStepKeepsRatio) {
+  SyntheticScene scene;
+  scene.exposure = [](int i) { return i >= 4 ? 1.1 : 1.0; };
+  ShadowDetector detector;
+  const auto results = run(scene, 5, detector);
+  ASSERT_GT(results[4].observations.size(), 500u);
+  double sum = 0;
+  for (const auto& o : results[4].observations) sum += o.shadow[1] / o.lit[1];
+  EXPECT_NEAR(sum / results[4].observations.size(), scene.r()[1], 0.02);
+}
+
+TEST(ShadowDetector, OvercastMovingObjectVerifiesNothing) {
+  SyntheticScene scene;
+  scene.sun = false;
+  scene.noise_dn = 1.0;
+  ShadowDetector detector;
+  const auto results = run(scene, 6, detector);
+  for (int i = 2; i < 6; ++i) {
+    EXPECT_GT(results[i].counts.moving, 1000);
+    EXPECT_EQ(results[i].counts.verified, 0) << "frame " << i;
+  }
+}
+
+TEST(ShadowDetector, SkipsWithoutReferenceNearLag) {
+  SyntheticScene scene;
+  ShadowDetector detector;
+  auto f = scene.render(0);
+  auto r0 = detector.process(scene.t(0), 0, f.image, f.disparity);
+  EXPECT_FALSE(r0.compared);
+  EXPECT_FALSE(r0.skip_reason.empty());
+  // 0.2 s later: nearest candidate (t - 0.5 s) is 0.3 s away, beyond the 0.1 s tolerance.
+  const TimePoint t1 = scene.t(0) + std::chrono::milliseconds(200);
+  auto r1 = detector.process(t1, 1, f.image, f.disparity);
+  EXPECT_FALSE(r1.compared);
+  EXPECT_NE(r1.skip_reason.find("no buffered frame"), std::string::npos) << r1.skip_reason;
+  // 0.55 s after the first frame: within tolerance, compared against frame 0.
+  auto r2 = detector.process(scene.t(0) + std::chrono::milliseconds(550), 2, f.image, f.disparity);
+  EXPECT_TRUE(r2.compared);
+  EXPECT_EQ(r2.reference_index, 0);
+  // 10 s gap: nothing within tolerance.
+  auto r3 = detector.process(scene.t(0) + std::chrono::seconds(10), 3, f.image, f.disparity);
+  EXPECT_FALSE(r3.compared);
+}
+
+TEST(ShadowDetector, ResetForgetsFrames) {
+  SyntheticScene scene;
+  ShadowDetector detector;
+  run(scene, 2, detector);
+  EXPECT_EQ(detector.buffered_frames(), 2u);
+  detector.reset();
+  EXPECT_EQ(detector.buffered_frames(), 0u);
+  auto f = scene.render(2);
+  EXPECT_FALSE(detector.process(scene.t(2), 2, f.image, f.disparity).compared);
+}
+
+TEST(ShadowDetector, TimeGoingBackwardsEmptiesBuffer) {
+  SyntheticScene scene;
+  ShadowDetector detector;
+  run(scene, 3, detector);
+  auto f = scene.render(0);
+  auto r = detector.process(scene.t(0), 0, f.image, f.disparity);
+  EXPECT_FALSE(r.compared);
+  EXPECT_NE(r.skip_reason.find("time not after"), std::string::npos) << r.skip_reason;
+  EXPECT_EQ(detector.buffered_frames(), 1u);
+}
+
+TEST(ShadowDetector, MemoryIsBoundedAtHighFrameRate) {
+  SyntheticScene scene;
+  scene.size = {64, 48};
+  scene.frame_interval_s = 0.01;
+  scene.occluder = false;
+  ShadowConfig config;
+  config.max_buffered_frames = 8;
+  ShadowDetector detector(config);
+  const auto results = run(scene, 120, detector);
+  EXPECT_LE(detector.buffered_frames(), 8u);
+  EXPECT_TRUE(results.back().compared) << results.back().skip_reason;
+  EXPECT_NEAR(seconds_between(results.back().reference_t, results.back().t), 0.5, 0.1);
+}
+
+TEST(ShadowDetector, NaNInputsStayFiniteAndUnverified) {
+  SyntheticScene scene;
+  ShadowDetector detector;
+  const cv::Rect hole(40, 150, 200, 40);  // across the shadow's path
+  for (int i = 0; i < 5; ++i) {
+    auto f = scene.render(i);
+    cv::Mat rgb = f.image.rgb.clone();
+    rgb(hole).setTo(cv::Scalar::all(std::numeric_limits<float>::quiet_NaN()));
+    // Odd frames: NaN flagged by linearise(); even frames: raw NaN, flags clear.
+    LinearImage img = i % 2 ? linearise(rgb, CameraResponse{CameraResponse::Kind::Linear})
+                            : LinearImage{rgb, f.image.flags};
+    cv::Mat disp = f.disparity.clone();
+    disp(cv::Rect(0, 200, 320, 20)).setTo(std::numeric_limits<float>::quiet_NaN());
+    const auto r = detector.process(scene.t(i), i, img, disp);
+    if (!r.compared) continue;
+    EXPECT_EQ(cv::countNonZero(r.verified(hole)), 0);
+    EXPECT_EQ(cv::countNonZero(r.verified(cv::Rect(0, 200, 320, 20))), 0);
+    for (const auto& o : r.observations)
+      for (int c = 0; c < 3; ++c) EXPECT_TRUE(std::isfinite(o.lit[c]) && std::isfinite(o.shadow[c]));
+    for (int c = 0; c < 3; ++c) EXPECT_TRUE(std::isfinite(r.gain[c]));
+    EXPECT_GT(r.counts.verified, 0);  // the rest of the shadow is still found
+  }
+}
+
+TEST(ShadowDetector, AllSaturatedAndAllBlackFramesGiveNothing) {
+  for (const float value : {1.0f, 0.0f}) {
+    ShadowDetector detector;
+    const cv::Mat enc(cv::Size(64, 48), CV_8UC3, cv::Scalar::all(value * 255));
+    const LinearImage img = linearise(enc, CameraResponse{});
+    const cv::Mat disp(enc.size(), CV_32F, cv::Scalar(5.0f));
+    ShadowFrameResult r;
+    for (int i = 0; i < 3; ++i)
+      r = detector.process(TimePoint{} + std::chrono::milliseconds(250 * i), i, img, disp);
+    ASSERT_TRUE(r.compared);
+    EXPECT_EQ(r.counts.candidates, 0);
+    EXPECT_EQ(r.counts.verified, 0);
+    for (int c = 0; c < 3; ++c) EXPECT_TRUE(std::isfinite(r.gain[c]));
+  }
+}
+
+TEST(ShadowDetector, RejectsBadInputs) {
+  ShadowDetector detector;
+  const LinearImage good{cv::Mat(48, 64, CV_32FC3, cv::Scalar::all(0.5)), cv::Mat::zeros(48, 64, CV_8UC1)};
+  const cv::Mat disp(48, 64, CV_32F, cv::Scalar(5.0f));
+  EXPECT_THROW(detector.process({}, 0, LinearImage{}, disp), InputError);
+  EXPECT_THROW(detector.process({}, 0, LinearImage{good.rgb, cv::Mat()}, disp), InputError);
+  EXPECT_THROW(detector.process({}, 0, good, cv::Mat(10, 10, CV_32F)), InputError);
+  EXPECT_THROW(detector.process({}, 0, good, cv::Mat(48, 64, CV_16U)), InputError);
+  EXPECT_NO_THROW(detector.process({}, 0, good, disp));
+}
+
+TEST(ShadowDetector, SizeChangeEmptiesBuffer) {
+  ShadowDetector detector;
+  const LinearImage a{cv::Mat(48, 64, CV_32FC3, cv::Scalar::all(0.5)), cv::Mat::zeros(48, 64, CV_8UC1)};
+  const LinearImage b{cv::Mat(24, 32, CV_32FC3, cv::Scalar::all(0.5)), cv::Mat::zeros(24, 32, CV_8UC1)};
+  detector.process({}, 0, a, cv::Mat(48, 64, CV_32F, cv::Scalar(1.0f)));
+  const auto r = detector.process(TimePoint{} + std::chrono::milliseconds(500), 1, b,
+                                  cv::Mat(24, 32, CV_32F, cv::Scalar(1.0f)));
+  EXPECT_FALSE(r.compared);
+  EXPECT_NE(r.skip_reason.find("size changed"), std::string::npos);
+}
+
+TEST(ShadowConfig, ValidationNamesTheField) {
+  ShadowConfig c;
+  EXPECT_NO_THROW(validate(c));
+  c.lag_tolerance_s = 0.6;
+  try {
+    validate(c);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("lag_tolerance_s"), std::string::npos);
+  }
+  c = ShadowConfig{};
+  c.angle_tolerance_deg = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(ShadowDetector{c}, InputError);
+}
+
+}  // namespace
+}  // namespace probeless
