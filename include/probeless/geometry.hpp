@@ -1,8 +1,14 @@
 // Scene geometry of one frame, in the left camera: disparity, depth, 3-D points,
-// normals and the sky view factor. See src/geometry/ for the methods.
+// normals, the sky view factor and indirect light gathered through the depth
+// map. See src/geometry/ for the methods and docs/geometry.md for measurements.
 #pragma once
 
+#include "probeless/frame.hpp"
+#include "probeless/rig.hpp"
+
 #include <opencv2/core.hpp>
+
+#include <vector>
 
 namespace probeless {
 
@@ -14,5 +20,194 @@ struct FrameGeometry {
   cv::Mat normals_world; // CV_32FC3, unit ENU normals pointing towards the camera side
   cv::Mat vsky;          // CV_32FC1, cosine-weighted sky view factor in [0, 1]
 };
+
+// ---------------------------------------------------------------- disparity
+// OpenCV block matching on the grey images of a rectified pair.
+struct DisparityConfig {
+  enum class Method { BM, SGBM, SGBM_HH, SGBM_3WAY };
+  Method method = Method::SGBM_3WAY;
+  int downscale = 1;          // match at 1/downscale resolution (1, 2, 4...)
+  int num_disparities = 32;   // search range at FULL resolution, px (32 px = 1.85 m at fx*B = 59 px m)
+  int min_disparity = 0;      // at full resolution
+  int block_size = 5;         // matching window at the matching resolution (odd)
+  int uniqueness_ratio = 10;  // percent margin of the best over the second-best cost
+  int lr_max_diff_px = 1;     // left-right check tolerance (matching px); < 0 = no check
+  int speckle_window = 100;   // speckle filter region size (0 = off)
+  int speckle_range_px = 2;   // max disparity variation inside a speckle region
+  int texture_threshold = 5;  // BM only: minimum texture of a block
+  int prefilter_cap = 31;
+  // SGBM smoothness penalties per matching-window pixel: P1 = p1 * 3 * block^2.
+  int p1 = 8, p2 = 32;
+  // Densify with ximgproc's DisparityWLSFilter (edge-aware, guided by the left image).
+  bool wls = false;
+  double wls_lambda = 8000.0;
+  double wls_sigma_color = 1.5;
+  double wls_min_confidence = 0.0;  // pixels below this WLS confidence (0..255) become NaN
+
+  static DisparityConfig fast();      // BM at half resolution
+  static DisparityConfig balanced();  // BM at full resolution
+  static DisparityConfig accurate();  // SGBM (5 directions) at full resolution
+};
+
+// Disparity of the left image in full-resolution pixels, CV_32FC1, sub-pixel,
+// NaN where the matcher, the left-right check or the speckle filter found none.
+// Inputs: RGB (or grey) CV_8U images of equal size. Throws InputError on bad input.
+cv::Mat compute_disparity(const cv::Mat& left_rgb, const cv::Mat& right_rgb, const DisparityConfig& config);
+
+// ------------------------------------------------------------ depth, points
+// depth = fx * baseline / disparity (metres along camera z); NaN where the
+// disparity is zero, negative, NaN or Inf.
+cv::Mat depth_from_disparity(const cv::Mat& disparity, const CameraIntrinsics& camera);
+// Camera-frame points X = ((u-cx) z/fx, (v-cy) z/fy, z), CV_32FC3; NaN where depth is.
+cv::Mat points_camera_from_depth(const cv::Mat& depth, const CameraIntrinsics& camera);
+// World (ENU) points X_w = R_world_from_camera X_c + camera_position, CV_32FC3.
+cv::Mat points_world_from_depth(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose);
+
+// ------------------------------------------------------------------ normals
+// Local plane fits on the organised depth map. A plane is affine in inverse
+// depth w = 1/z over the image: w = a (u-cx) + b (v-cy) + c, and its camera
+// normal is n ~ (a fx, b fy, c). The fit is least squares over a square window
+// whose sums come from integral images (O(1) per pixel and scale); the window
+// never crosses a depth discontinuity (a jump of more than max_step_px in
+// disparity between neighbours, or the border of a hole) and shrinks when the
+// fit residual shows a crease or an edge inside it.
+struct NormalConfig {
+  int max_radius = 64;           // largest window half-size, pixels (stereo noise needs big windows)
+  int min_radius = 1;            // smallest half-size tried
+  float max_step_px = 1.0f;      // discontinuity: disparity jump between 4-neighbours
+  float max_residual_px = 0.2f;  // RMS plane-fit residual in disparity px before shrinking
+  int min_support = 6;           // minimum valid pixels in a window
+  int min_edge_pixels = 20;      // shorter discontinuity fragments are outliers, not outlines
+};
+// Unit world normals (CV_32FC3, ENU), oriented towards the camera; NaN where
+// no plane could be fitted. Disparity units use fx*baseline; with baseline 0
+// the thresholds are applied to fx * 0.1 m / z instead.
+cv::Mat estimate_normals(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose,
+                         const NormalConfig& config = {});
+
+// -------------------------------------------------- sky view factor, gathering
+// Hemisphere integrals by ray marching through the depth buffer. The
+// directions are a fixed, cosine-weighted point set (a Fibonacci spiral on the
+// unit disk lifted to the hemisphere around n), so each direction carries
+// weight pi/N of the cosine integral. Estimators are stratified at the world
+// horizon: the unoccluded values are exact,
+//   V_open = (1 + n_z) / 2,                    (1 horizontal, 0.5 vertical)
+//   M_open = (2 / (3 pi)) ((pi - t) cos t + sin t),  t = acos(n_z)  (2/3 horizontal)
+// and the samples estimate only the visible share:
+//   V = V_open * (unoccluded sky samples / sky samples),
+//   M = M_open * (sum of d_z over unoccluded sky samples / sum of d_z over sky samples).
+// A step of a ray is "occluded" when it lies behind the depth surface seen
+// at its pixel by no more than the thickness (thickness_m + relative_thickness
+// * depth + the step's own depth increment, so no surface is tunnelled). A ray
+// that leaves the image, goes behind the camera or runs past max_distance_m is
+// open: above the horizon it is sky, below it is unseen ground.
+struct VskyConfig {
+  int directions = 32;
+  int steps = 12;                  // per ray, geometrically spaced
+  float min_distance_m = 0.05f;    // first step
+  float max_distance_m = 30.0f;    // last step
+  float start_offset_m = 0.02f;    // ray origin lifted off the surface along n
+  float thickness_m = 0.3f;
+  float relative_thickness = 0.1f;
+};
+
+// Dense V_sky (CV_32FC1); NaN where depth or normal is NaN. Parallel; expensive
+// (use StaticGeometryCache for a static scene).
+cv::Mat sky_view_factor(const cv::Mat& depth, const cv::Mat& normals_world, const CameraIntrinsics& camera,
+                        const Pose& pose, const VskyConfig& config = {});
+
+struct HemisphereSample {
+  float vsky = NAN;                     // see VskyConfig
+  cv::Vec3f indirect{NAN, NAN, NAN};    // G, linear RGB camera units (see gather_hemisphere)
+  float hit_fraction = NAN;             // cosine-weighted share of the hemisphere that hits a seen surface
+  float sky_moment = NAN;               // M, see VskyConfig
+};
+
+// One march per pixel gives V_sky, M and the indirect irradiance
+//   G = integral over hemisphere directions that hit a scene surface of P_hit (n.d) d(omega),
+// P_hit = the linear RGB pixel where the ray hits, in the camera units of the
+// pixels (for Lambertian surfaces this is the radiance they send towards the
+// point, up to the camera's constant). Directions below the world horizon that
+// leave the view (or the march) are filled with the mean linear RGB of the
+// seen upward-facing pixels (normal z > 0.9): the unseen ground is assumed like
+// the seen ground. So a vertical wall over open ground of pixel value P gets
+// G = pi * P * (1 - n_z) / 2 = pi P / 2, an unoccluded horizontal surface G = 0.
+// Stratified like V: G = pi * [ V_open * mean_{sky samples}(P_hit * hit)
+//                               + (1 - V_open) * mean_{ground samples}(P_hit or fill) ].
+// Pixels outside the image or without depth/normal give all-NaN samples.
+std::vector<HemisphereSample> gather_hemisphere(const std::vector<cv::Point>& pixels, const cv::Mat& depth,
+                                                const cv::Mat& normals_world, const cv::Mat& linear_rgb,
+                                                const CameraIntrinsics& camera, const Pose& pose,
+                                                const VskyConfig& config = {});
+
+// The fill colour of gather_hemisphere: mean linear RGB over pixels whose normal
+// has z > min_normal_z; (NaN, NaN, NaN) when there are none.
+cv::Vec3f mean_upward_rgb(const cv::Mat& normals_world, const cv::Mat& linear_rgb, float min_normal_z = 0.9f);
+
+// ------------------------------------------------------- static scene cache
+struct CacheConfig {
+  double max_rotation_deg = 0.05;   // pose change that invalidates the cache
+  double max_translation_m = 0.005;
+  float depth_tolerance_rel = 0.03f;  // a pixel "changed" when |dz| > tol * z (or valid <-> NaN)
+  double max_changed_fraction = 0.01; // recompute when more pixels changed than this
+};
+
+// Dense V_sky (and normals) of the static scene, recomputed only when the pose
+// or the static depth changes beyond CacheConfig's tolerances.
+class StaticGeometryCache {
+ public:
+  StaticGeometryCache(CameraIntrinsics camera, NormalConfig normals = {}, VskyConfig vsky = {},
+                      CacheConfig cache = {});
+  // Returns true when V_sky was recomputed.
+  bool update(const cv::Mat& static_depth, const Pose& pose);
+  bool valid() const { return !vsky_.empty(); }
+  const cv::Mat& vsky() const { return vsky_; }
+  const cv::Mat& normals_world() const { return normals_; }
+  const cv::Mat& depth() const { return depth_; }
+  int recomputations() const { return recomputations_; }
+
+ private:
+  bool needs_update(const cv::Mat& depth, const Pose& pose) const;
+  CameraIntrinsics camera_;
+  NormalConfig normal_config_;
+  VskyConfig vsky_config_;
+  CacheConfig cache_config_;
+  cv::Mat depth_, normals_, vsky_;
+  Pose pose_;
+  int recomputations_ = 0;
+};
+
+// ----------------------------------------------------------- one whole frame
+struct GeometryConfig {
+  DisparityConfig disparity;
+  NormalConfig normals;
+  VskyConfig vsky;
+  bool dense_vsky = false;  // without a cache: compute dense V_sky every frame (slow)
+};
+
+// Disparity (the frame's own when it carries one, else computed), depth,
+// world points and normals; vsky from the cache (updated with this frame's
+// depth, which should then be the static scene) or, with dense_vsky, computed.
+FrameGeometry compute_geometry(const Frame& frame, const Rig& rig, const Pose& pose_this_frame,
+                               const GeometryConfig& config, StaticGeometryCache* cache = nullptr);
+
+// ---------------------------------------------------------- truth metrics
+struct DisparityScore {
+  double bad_pct = NAN;  // % of truth pixels with an estimate whose |error| > threshold
+  double density = NAN;  // share of truth pixels that have an estimate
+  std::size_t truth_pixels = 0;
+};
+// Truth disparity = fx * baseline / truth_depth (truth depth in metres, NaN/0 = none).
+DisparityScore disparity_bad_pct_and_density(const cv::Mat& est_disparity, const cv::Mat& truth_depth_m,
+                                             double fx, double baseline_m, double threshold_px = 2.0);
+// Median angle (degrees) between estimated and truth normals where both exist.
+double normal_median_error_deg(const cv::Mat& est_normals, const cv::Mat& truth_normals);
+// Mean |est - truth| where both are finite (optionally only where mask != 0).
+double vsky_mae(const cv::Mat& est, const cv::Mat& truth, const cv::Mat& mask = {});
+
+// Decoders of the truth-v1 PNGs (as cv::imread(..., IMREAD_UNCHANGED) returns them).
+cv::Mat decode_truth_depth_mm(const cv::Mat& depth_mm_u16);  // metres, NaN where 0
+cv::Mat decode_truth_normal(const cv::Mat& normal_bgr_u16);  // CV_32FC3 ENU (x=E,y=N,z=U), NaN where 0,0,0
+cv::Mat decode_truth_vsky(const cv::Mat& vsky_u16);          // [0,1]
 
 }  // namespace probeless

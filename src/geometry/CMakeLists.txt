@@ -1,0 +1,4 @@
+probeless_stage(geometry
+  SOURCES disparity.cpp depth.cpp normals.cpp hemisphere.cpp static_geometry_cache.cpp
+          frame_geometry.cpp geometry_metrics.cpp
+  DEPENDS probeless_recording ${OpenCV_LIBS} PkgConfig::FLANN)

@@ -1,0 +1,68 @@
+// Depth from disparity and 3-D points from depth (pinhole, OpenCV camera frame).
+#include "probeless/error.hpp"
+#include "probeless/geometry.hpp"
+
+#include <cmath>
+
+namespace probeless {
+
+namespace {
+
+void check_camera(const CameraIntrinsics& c, const char* where) {
+  if (!(c.fx > 0) || !(c.fy > 0) || !std::isfinite(c.cx) || !std::isfinite(c.cy))
+    throw InputError(where, 0, "camera intrinsics need fx, fy > 0 and finite cx, cy");
+}
+
+void check_map(const cv::Mat& m, const char* where, const char* what) {
+  if (m.empty()) throw InputError(where, 0, std::string(what) + " is empty");
+  if (m.type() != CV_32FC1) throw InputError(where, 0, std::string(what) + " must be CV_32FC1");
+}
+
+}  // namespace
+
+cv::Mat depth_from_disparity(const cv::Mat& disparity, const CameraIntrinsics& camera) {
+  check_map(disparity, "depth_from_disparity", "disparity");
+  check_camera(camera, "depth_from_disparity");
+  if (!(camera.baseline_m > 0)) throw InputError("depth_from_disparity", 0, "baseline_m must be positive");
+  const float fb = static_cast<float>(camera.fx * camera.baseline_m);
+  cv::Mat depth(disparity.size(), CV_32F);
+  for (int y = 0; y < disparity.rows; ++y) {
+    const float* d = disparity.ptr<float>(y);
+    float* z = depth.ptr<float>(y);
+    for (int x = 0; x < disparity.cols; ++x) {
+      const float v = d[x];
+      // v > 0 is false for NaN; Inf disparity gives 0 depth, which is no depth either.
+      const float zz = v > 0 && std::isfinite(v) ? fb / v : NAN;
+      z[x] = std::isfinite(zz) && zz > 0 ? zz : NAN;
+    }
+  }
+  return depth;
+}
+
+cv::Mat points_camera_from_depth(const cv::Mat& depth, const CameraIntrinsics& camera) {
+  check_map(depth, "points_camera_from_depth", "depth");
+  check_camera(camera, "points_camera_from_depth");
+  const float ifx = static_cast<float>(1.0 / camera.fx), ify = static_cast<float>(1.0 / camera.fy);
+  const float cx = static_cast<float>(camera.cx), cy = static_cast<float>(camera.cy);
+  cv::Mat pts(depth.size(), CV_32FC3);
+  for (int y = 0; y < depth.rows; ++y) {
+    const float* z = depth.ptr<float>(y);
+    cv::Vec3f* p = pts.ptr<cv::Vec3f>(y);
+    const float ry = (static_cast<float>(y) - cy) * ify;
+    for (int x = 0; x < depth.cols; ++x) {
+      const float zz = std::isfinite(z[x]) && z[x] > 0 ? z[x] : NAN;
+      p[x] = cv::Vec3f((static_cast<float>(x) - cx) * ifx * zz, ry * zz, zz);
+    }
+  }
+  return pts;
+}
+
+cv::Mat points_world_from_depth(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose) {
+  cv::Mat pts = points_camera_from_depth(depth, camera);
+  const cv::Matx33f R(pose.R_world_from_camera);
+  const cv::Vec3f t(pose.camera_position_m);
+  pts.forEach<cv::Vec3f>([&](cv::Vec3f& p, const int*) { p = R * p + t; });
+  return pts;
+}
+
+}  // namespace probeless

@@ -1,0 +1,156 @@
+// Disparity of a rectified pair with OpenCV's block matchers (BM, SGBM), at an
+// optional reduced resolution, with the matcher's left-right check, speckle
+// filtering and optional WLS densification. Output: full-resolution pixels.
+#include "probeless/error.hpp"
+#include "probeless/geometry.hpp"
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/ximgproc/disparity_filter.hpp>
+
+#include <cmath>
+#include <string>
+
+namespace probeless {
+
+DisparityConfig DisparityConfig::fast() {
+  DisparityConfig c;
+  c.method = Method::BM;
+  c.downscale = 2;
+  c.block_size = 9;
+  c.uniqueness_ratio = 5;
+  return c;
+}
+
+DisparityConfig DisparityConfig::balanced() {
+  DisparityConfig c;
+  c.method = Method::BM;
+  c.downscale = 1;
+  c.block_size = 9;
+  c.uniqueness_ratio = 5;
+  return c;
+}
+
+DisparityConfig DisparityConfig::accurate() {
+  DisparityConfig c;
+  c.method = Method::SGBM;
+  c.downscale = 1;
+  c.block_size = 5;
+  return c;
+}
+
+namespace {
+
+cv::Mat to_grey(const cv::Mat& img, const char* which) {
+  if (img.empty()) throw InputError("compute_disparity", 0, std::string(which) + " image is empty");
+  if (img.depth() != CV_8U)
+    throw InputError("compute_disparity", 0, std::string(which) + " image must be 8-bit, got depth " +
+                                                 std::to_string(img.depth()));
+  cv::Mat grey;
+  if (img.channels() == 3)
+    cv::cvtColor(img, grey, cv::COLOR_RGB2GRAY);
+  else if (img.channels() == 1)
+    grey = img;
+  else
+    throw InputError("compute_disparity", 0, std::string(which) + " image must have 1 or 3 channels");
+  return grey;
+}
+
+int odd_at_least(int v, int lo) {
+  v = std::max(v, lo);
+  return v % 2 == 0 ? v + 1 : v;
+}
+
+// Matcher for the matching resolution; the search range is rounded up to the
+// multiple of 16 that OpenCV requires.
+cv::Ptr<cv::StereoMatcher> make_matcher(const DisparityConfig& c) {
+  const int num = std::max(16, ((c.num_disparities / c.downscale + 15) / 16) * 16);
+  const int min_d = c.min_disparity / c.downscale;
+  if (c.method == DisparityConfig::Method::BM) {
+    auto bm = cv::StereoBM::create(num, odd_at_least(c.block_size, 5));
+    bm->setMinDisparity(min_d);
+    bm->setUniquenessRatio(c.uniqueness_ratio);
+    bm->setTextureThreshold(c.texture_threshold);
+    bm->setPreFilterCap(std::clamp(c.prefilter_cap, 1, 63));
+    bm->setSpeckleWindowSize(c.speckle_window);
+    bm->setSpeckleRange(c.speckle_range_px * 16);
+    bm->setDisp12MaxDiff(c.lr_max_diff_px);
+    return bm;
+  }
+  const int block = odd_at_least(c.block_size, 1);
+  int mode = cv::StereoSGBM::MODE_SGBM;
+  if (c.method == DisparityConfig::Method::SGBM_HH) mode = cv::StereoSGBM::MODE_HH;
+  if (c.method == DisparityConfig::Method::SGBM_3WAY) mode = cv::StereoSGBM::MODE_SGBM_3WAY;
+  return cv::StereoSGBM::create(min_d, num, block, c.p1 * block * block, c.p2 * block * block,
+                                c.lr_max_diff_px, std::clamp(c.prefilter_cap, 1, 63), c.uniqueness_ratio,
+                                c.speckle_window, c.speckle_range_px * 16, mode);
+}
+
+// OpenCV fixed-point disparity (1/16 px) to float pixels, invalid -> NaN.
+cv::Mat fixed_to_float(const cv::Mat& fixed16, int min_disparity) {
+  cv::Mat out(fixed16.size(), CV_32F);
+  const short invalid_below = static_cast<short>((min_disparity - 1) * 16);
+  for (int y = 0; y < fixed16.rows; ++y) {
+    const short* s = fixed16.ptr<short>(y);
+    float* d = out.ptr<float>(y);
+    for (int x = 0; x < fixed16.cols; ++x) d[x] = s[x] <= invalid_below ? NAN : s[x] / 16.0f;
+  }
+  return out;
+}
+
+}  // namespace
+
+cv::Mat compute_disparity(const cv::Mat& left_rgb, const cv::Mat& right_rgb, const DisparityConfig& config) {
+  cv::Mat left = to_grey(left_rgb, "left");
+  cv::Mat right = to_grey(right_rgb, "right");
+  if (left.size() != right.size())
+    throw InputError("compute_disparity", 0, "left and right images differ in size");
+  if (config.downscale < 1 || config.downscale > 8)
+    throw InputError("compute_disparity", 0, "downscale must be 1..8, got " + std::to_string(config.downscale));
+  if (config.num_disparities < 1)
+    throw InputError("compute_disparity", 0, "num_disparities must be positive");
+
+  const int s = config.downscale;
+  cv::Mat l = left, r = right;
+  if (s > 1) {
+    const cv::Size small(std::max(1, left.cols / s), std::max(1, left.rows / s));
+    cv::resize(left, l, small, 0, 0, cv::INTER_AREA);
+    cv::resize(right, r, small, 0, 0, cv::INTER_AREA);
+  }
+
+  auto matcher = make_matcher(config);
+  const int min_d = config.min_disparity / s;
+  cv::Mat fixed_left;
+  matcher->compute(l, r, fixed_left);
+  cv::Mat disp;
+  if (config.wls) {
+    auto right_matcher = cv::ximgproc::createRightMatcher(matcher);
+    cv::Mat fixed_right;
+    right_matcher->compute(r, l, fixed_right);
+    auto wls = cv::ximgproc::createDisparityWLSFilter(matcher);
+    wls->setLambda(config.wls_lambda);
+    wls->setSigmaColor(config.wls_sigma_color);
+    cv::Mat filtered;
+    cv::Mat guide = s > 1 ? l : left;
+    wls->filter(fixed_left, guide, filtered, fixed_right);
+    disp = fixed_to_float(filtered, min_d);
+    if (config.wls_min_confidence > 0) {
+      const cv::Mat conf = wls->getConfidenceMap();
+      for (int y = 0; y < disp.rows; ++y)
+        for (int x = 0; x < disp.cols; ++x)
+          if (conf.at<float>(y, x) < config.wls_min_confidence) disp.at<float>(y, x) = NAN;
+    }
+  } else {
+    disp = fixed_to_float(fixed_left, min_d);
+  }
+
+  if (s == 1) return disp;
+  // Back to full resolution: nearest neighbour keeps NaN marks and edges, the
+  // values scale with the pixel size.
+  cv::Mat full;
+  cv::resize(disp, full, left.size(), 0, 0, cv::INTER_NEAREST);
+  full *= static_cast<float>(s);
+  return full;
+}
+
+}  // namespace probeless
