@@ -17,11 +17,11 @@ using Rgb = std::array<double, 3>;
 // One verified shadow pixel with the geometry the estimator needs. All colours
 // are linear camera units (the linearised pixel value, 1.0 = full scale).
 struct ShadowSample {
-  cv::Vec3f lit;             // P_sun, gain-compensated to the current frame
-  cv::Vec3f shadow;          // P_shadow
-  cv::Vec3f normal_world;    // unit ENU surface normal
-  float vsky_shadowed = 1;   // sky view factor in the shadowed frame (moving object included)
-  float vsky_lit = 1;        // sky view factor in the lit (reference) frame
+  cv::Vec3f lit;            // P_sun, gain-compensated to the current frame
+  cv::Vec3f shadow;         // P_shadow
+  cv::Vec3f normal_world;   // unit ENU surface normal
+  float vsky_shadowed = 1;  // sky view factor in the shadowed frame (moving object included)
+  float vsky_lit = 1;       // sky view factor in the lit (reference) frame
   // Indirect irradiance gathered from the image through the depth map, in the
   // same camera units as the pixels: G = integral of P_seen * cos(theta) d(omega)
   // over the hemisphere directions that hit scene surfaces. NaN = not computed.
@@ -32,7 +32,7 @@ struct ShadowSample {
   // (2/3 for an unoccluded horizontal surface). NaN = not computed.
   float sky_moment_shadowed = NAN;
   float sky_moment_lit = NAN;
-  int x = 0, y = 0;          // pixel, for debugging and per-pixel outlier maps
+  int x = 0, y = 0;  // pixel, for debugging and per-pixel outlier maps
 };
 
 enum class LightModel {
@@ -49,8 +49,8 @@ const char* to_string(LightModel model);
 struct Illumination {
   std::int64_t frame_index = -1;
   TimePoint t;
-  bool valid = false;          // an estimate exists (possibly stale)
-  std::string reason;          // why this model / why no estimate
+  bool valid = false;  // an estimate exists (possibly stale)
+  std::string reason;  // why this model / why no estimate
   LightModel model = LightModel::None;
   bool sun_present = false;
   bool sun_above_horizon = false;
@@ -58,20 +58,23 @@ struct Illumination {
   cv::Vec3d sun_direction_camera{0, 0, 1};  // same, left camera frame (OpenCV)
   double sun_azimuth_deg = 0;               // from north, clockwise
   double sun_elevation_deg = 0;             // apparent (refracted)
-  Rgb sun_irradiance{};        // E_sun_perp: on a surface facing the sun
-  Rgb sun_radiance{};          // E_sun_perp / solid angle of a 0.53 deg disc
-  Rgb sky_irradiance{};        // E_sky_up: on an unoccluded horizontal surface
-  Rgb sky_radiance{};          // uniform model: E_sky_up / pi; gradient: zenith radiance
-  double sky_gradient = 0;     // SunGradientSky: L(el) = L_zenith * (1 + g * (sin(el) - 1))... see estimate/
-  Rgb ratio_sun_over_sky{};    // k = E_sun_perp / E_sky_up per channel
-  Rgb ratio_uncertainty{};     // 1-sigma of k per channel
-  double shadow_intensity = 0; // E_sun on an up-facing surface / total: the shadow opacity
-  std::array<float, 27> sh_enu{};  // L2 SH of radiance, RGB interleaved, ENU frame
-  double confidence = 0;       // [0, 1]
-  std::int64_t votes = 0;      // samples that voted
-  std::int64_t inliers = 0;    // samples supporting the winner
-  bool stale = false;          // no new evidence this frame
-  double age_s = 0;            // time since the evidence behind this estimate
+  Rgb sun_irradiance{};                     // E_sun_perp: on a surface facing the sun
+  Rgb sun_radiance{};                       // E_sun_perp / solid angle of a 0.53 deg disc
+  Rgb sky_irradiance{};                     // E_sky_up: on an unoccluded horizontal surface
+  Rgb sky_radiance{};                       // uniform model: E_sky_up / pi; gradient: zenith radiance
+  // SunGradientSky: sky radiance L(d) = L0 * (1 + g * (d_z - 2/3)), L0 = E_sky_up / pi,
+  // d_z = sin(elevation); 0 for the other models (docs/estimator.md).
+  double sky_gradient = 0;
+  Rgb ratio_sun_over_sky{};        // k = E_sun_perp / E_sky_up per channel
+  Rgb ratio_uncertainty{};         // 1-sigma of k per channel
+  double shadow_intensity = 0;     // E_sun on an up-facing surface / total: the shadow opacity
+  std::array<float, 27> sh_enu{};  // L2 SH of radiance, RGB interleaved, ENU frame (sh.hpp)
+  std::array<float, 27> sh_yup{};  // the same in the y-up frame of WebXR/three.js/glTF: x=E, y=U, z=-N
+  double confidence = 0;           // [0, 1]
+  std::int64_t votes = 0;          // samples that voted
+  std::int64_t inliers = 0;        // samples supporting the winner
+  bool stale = false;              // no new evidence this frame
+  double age_s = 0;                // time since the evidence behind this estimate
 };
 
 }  // namespace probeless

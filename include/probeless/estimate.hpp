@@ -1,0 +1,149 @@
+// The estimate stage: from verified dynamic-shadow samples to the sun and sky
+// irradiance per RGB channel (docs/estimator.md has the derivations).
+//
+// Per sample and channel the ratio of the shadowed to the lit pixel fixes the
+// sun-over-sky ratio k = E_sun_perp / E_sky_up; with gathered indirect light G
+// each sample gives a line in (S, U) = c * (E_sky_up, E_sun_perp) instead.
+// Samples vote in a Hough accumulator over log k (and log S when G is known),
+// the strongest peak is refined with Ceres under a robust loss, the light model
+// is chosen by BIC and the absolute level is tied to the camera's exposure.
+//
+// Units: "camera units" -- a white Lambertian surface with irradiance E shows
+// the linear pixel value E / pi. Frames: world = ENU, camera = OpenCV.
+#pragma once
+
+#include "probeless/illumination.hpp"
+#include "probeless/time.hpp"
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace probeless {
+
+// Every knob of the estimator. Defaults are the "balanced" choice.
+struct EstimatorConfig {
+  // --- accumulator (Hough vote) ---
+  int ratio_bins = 256;  // bins along log k over [k_min, k_max]
+  double k_min = 0.02;   // smallest sun/sky ratio voted for
+  double k_max = 200.0;  // largest
+  int line_k_bins = 96;  // 2-D vote (with indirect light): bins along log k
+  int line_s_bins = 96;  // 2-D vote: bins along log S (S relative to the exposure level)
+  double s_min = 1e-2;   // S range of the 2-D vote, in units of the exposure level
+  double s_max = 1e3;
+  int max_votes = 4000;  // vote subsampling: at most this many samples per frame vote
+  // --- sample screening ---
+  double min_cos_sun = 0.05;  // n.s below this: grazing, the sun term is unreliable
+  double min_vsky = 0.02;     // V_sky below this: the sky term is unreliable
+  double min_linear = 1e-4;   // pixel values at or below: black (no ratio)
+  double max_linear = 0.98;   // pixel values at or above: saturated
+  double min_ratio = 1e-3;    // r = P_shadow / P_sun outside (min, max): not a usable shadow
+  double max_ratio = 0.995;
+  // --- robust refinement ---
+  bool robust_refinement = true;  // Ceres refinement of the peak; off = peak (and median level) only
+  double loss_scale = 0.05;       // Cauchy scale on the log-ratio residual (about 5 % noise)
+  double inlier_log_tol = 0.12;   // |log r_obs - log r_pred| on every channel: inlier of the peak
+  int refine_max_samples = 600;   // Ceres sees at most this many inliers (deterministic stride)
+  int keep_per_frame = 400;       // samples kept per frame for refinement over the window
+  // --- temporal ---
+  double forgetting_s = 0.5;  // evidence weight exp(-age / forgetting_s)
+  double window_s = 2.0;      // evidence older than this is dropped
+  double hold_max_s = 60.0;   // a stale estimate is held this long, then SkyOnly
+  // --- model selection ---
+  bool allow_gradient_sky = true;
+  double min_moment_spread = 0.03;  // std of the sky moment per V below this: gradient not fitted
+  double bic_margin = 0.0;          // a richer model must beat the simpler one's BIC by this
+  int min_inliers = 15;             // fewer supporting samples: no consistent shadow evidence
+  double min_support = 0.15;        // inliers / votes below this: no consistent evidence
+  // --- absolute level ---
+  bool use_indirect = true;        // use G when at least half the samples carry it
+  double albedo_prior = 0.25;      // prior albedo of the lit surfaces (level = median lit / albedo)
+  double level_prior_sigma = 3.0;  // with G: sigma of log S around the albedo-prior level
+  double sky_only_vsky = 0.8;      // SkyOnly level from the frame median: typical V_sky
+  bool white_balance = true;       // the paper's normalisation: a white up-facing surface is grey
+  double ground_albedo = 0.0;      // SH: radiance below the horizon = albedo * E_up / pi (0 = black)
+};
+
+// The sun as the sun stage computed it, and the camera's attitude.
+struct SunInput {
+  cv::Vec3d direction_enu{0, 0, 1};  // unit, towards the sun
+  bool above_horizon = false;
+  double azimuth_deg = 0;    // from north, clockwise
+  double elevation_deg = 0;  // apparent
+  cv::Matx33d R_world_from_camera = cv::Matx33d::eye();
+};
+
+// The camera's current exposure, so the published level follows auto-gain.
+struct ExposureInput {
+  // A scalar proportional to the camera's current exposure: e.g. the median
+  // luminance of the frame's usable linear pixels, or the relative exposure
+  // from camera metadata. NaN or <= 0: unknown, taken as 1 (fixed exposure).
+  double level = NAN;
+  // Median linear RGB of the frame's usable pixels: the level of a SkyOnly
+  // estimate when there are no shadow samples. NaN = unknown.
+  cv::Vec3d frame_median{NAN, NAN, NAN};
+};
+
+class IlluminationEstimator {
+ public:
+  explicit IlluminationEstimator(EstimatorConfig config = {});
+  ~IlluminationEstimator();
+  IlluminationEstimator(IlluminationEstimator&&) noexcept;
+  IlluminationEstimator& operator=(IlluminationEstimator&&) noexcept;
+
+  // One frame: adds the frame's samples to the evidence and returns the
+  // estimate. Never throws for bad sample content (NaN, Inf, zero normals are
+  // screened out and counted); throws std::invalid_argument for an invalid config.
+  Illumination update(TimePoint t, std::int64_t frame_index, const std::vector<ShadowSample>& samples,
+                      const SunInput& sun, const ExposureInput& exposure);
+
+  // Forgets all evidence and the held estimate.
+  void reset();
+  const EstimatorConfig& config() const;
+  void set_config(const EstimatorConfig& config);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Throws std::invalid_argument naming the first bad knob.
+void validate(const EstimatorConfig& config);
+
+// Shadow intensity as published: the fraction of an up-facing surface's
+// irradiance that the sun provides, luminance-weighted (Rec. 709 weights):
+// Y(s_z U) / Y(E_sky_up + s_z U) with s_z clamped to >= 0.
+double shadow_intensity(const Rgb& sky_irradiance, const Rgb& sun_irradiance, const cv::Vec3d& sun_enu);
+
+// ---------------------------------------------------------------------------
+// Metrics for `probeless eval` (src/estimate/estimate_metrics.cpp).
+
+// The true light of one frame.
+struct TruthLight {
+  bool sun_present = true;
+  cv::Vec3d sun_direction_enu{0, 0, 1};
+  Rgb sun_irradiance{};        // E_sun_perp
+  Rgb sky_irradiance{};        // E_sky_up
+  double exposure_factor = 1;  // the frame's exposure factor g(t)
+};
+
+// Fraction of frames whose sun_present (valid estimates only; a frame without
+// an estimate counts as "no sun") matches the truth. NaN for no frames.
+double sun_present_accuracy(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth);
+// Median over frames where both the estimate and the truth have a sun of
+// |k_est - k_true| / k_true, per channel. NaN when there are no such frames.
+Rgb ratio_rel_err_rgb(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth);
+// Median angle (degrees) between the estimated and true sky (sun) RGB, both
+// white-balanced by E_sky_up + max(0, s_z) E_sun_perp of their own illumination.
+double sky_color_err_deg(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth);
+double sun_color_err_deg(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth);
+// Median over valid frames of |(level(t)/level(t0)) / (g(t)/g(t0)) - 1|, with
+// level = luminance of E_sky_up + max(0, s_z) E_sun_perp and t0 the first valid frame.
+double level_tracking_rel_err(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth);
+// Median angle (degrees) between estimated and true sun directions (sun frames).
+double sun_direction_err_deg(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth);
+
+}  // namespace probeless

@@ -1,0 +1,123 @@
+// Accuracy metrics of `probeless eval` (definitions in estimate.hpp).
+#include "probeless/estimate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace probeless {
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  if (v.size() % 2 == 1) return *mid;
+  return 0.5 * (*mid + *std::max_element(v.begin(), mid));
+}
+
+double angle_deg(const cv::Vec3d& a, const cv::Vec3d& b) {
+  const double na = cv::norm(a), nb = cv::norm(b);
+  if (!(na > 0) || !(nb > 0)) return NAN;
+  return std::acos(std::clamp(a.dot(b) / (na * nb), -1.0, 1.0)) * 180.0 / std::numbers::pi;
+}
+
+// Each channel divided by E_sky_up + max(0, s_z) E_sun_perp of the same light.
+cv::Vec3d balanced(const Rgb& v, const Rgb& sky, const Rgb& sun, const cv::Vec3d& s) {
+  cv::Vec3d out;
+  for (int c = 0; c < 3; ++c) out[c] = v[c] / (sky[c] + std::max(0.0, s[2]) * sun[c]);
+  return out;
+}
+
+double up_level(const Rgb& sky, const Rgb& sun, const cv::Vec3d& s) {
+  const double z = std::max(0.0, s[2]);
+  return 0.2126 * (sky[0] + z * sun[0]) + 0.7152 * (sky[1] + z * sun[1]) + 0.0722 * (sky[2] + z * sun[2]);
+}
+
+std::size_t frames(const std::vector<Illumination>& e, const std::vector<TruthLight>& t) {
+  return std::min(e.size(), t.size());
+}
+
+template <typename F>
+double median_color(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth, F pick) {
+  std::vector<double> v;
+  for (std::size_t i = 0; i < frames(est, truth); ++i) {
+    const auto& e = est[i];
+    const auto& t = truth[i];
+    if (!e.valid) continue;
+    const double a = angle_deg(balanced(pick(e.sky_irradiance, e.sun_irradiance), e.sky_irradiance,
+                                        e.sun_irradiance, e.sun_direction_enu),
+                               balanced(pick(t.sky_irradiance, t.sun_irradiance), t.sky_irradiance,
+                                        t.sun_irradiance, t.sun_direction_enu));
+    if (std::isfinite(a)) v.push_back(a);
+  }
+  return median(v);
+}
+
+}  // namespace
+
+double sun_present_accuracy(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth) {
+  const std::size_t n = frames(est, truth);
+  if (n == 0) return NAN;
+  std::size_t right = 0;
+  for (std::size_t i = 0; i < n; ++i) right += ((est[i].valid && est[i].sun_present) == truth[i].sun_present);
+  return static_cast<double>(right) / n;
+}
+
+Rgb ratio_rel_err_rgb(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth) {
+  Rgb out{NAN, NAN, NAN};
+  for (int c = 0; c < 3; ++c) {
+    std::vector<double> v;
+    for (std::size_t i = 0; i < frames(est, truth); ++i) {
+      const auto& e = est[i];
+      const auto& t = truth[i];
+      if (!e.valid || !e.sun_present || !t.sun_present || !(t.sky_irradiance[c] > 0)) continue;
+      const double k_true = t.sun_irradiance[c] / t.sky_irradiance[c];
+      v.push_back(std::abs(e.ratio_sun_over_sky[c] - k_true) / k_true);
+    }
+    out[c] = median(v);
+  }
+  return out;
+}
+
+double sky_color_err_deg(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth) {
+  return median_color(est, truth, [](const Rgb& sky, const Rgb&) { return sky; });
+}
+
+double sun_color_err_deg(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth) {
+  std::vector<Illumination> e;
+  std::vector<TruthLight> t;
+  for (std::size_t i = 0; i < frames(est, truth); ++i)
+    if (est[i].sun_present && truth[i].sun_present) e.push_back(est[i]), t.push_back(truth[i]);
+  return median_color(e, t, [](const Rgb&, const Rgb& sun) { return sun; });
+}
+
+double level_tracking_rel_err(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth) {
+  std::vector<double> v;
+  double l0 = NAN, g0 = NAN;
+  for (std::size_t i = 0; i < frames(est, truth); ++i) {
+    const auto& e = est[i];
+    if (!e.valid || !(truth[i].exposure_factor > 0)) continue;
+    const double l = up_level(e.sky_irradiance, e.sun_irradiance, e.sun_direction_enu);
+    if (!(l > 0) || !std::isfinite(l)) continue;
+    if (!std::isfinite(l0)) {
+      l0 = l;
+      g0 = truth[i].exposure_factor;
+      continue;
+    }
+    v.push_back(std::abs((l / l0) / (truth[i].exposure_factor / g0) - 1.0));
+  }
+  return median(v);
+}
+
+double sun_direction_err_deg(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth) {
+  std::vector<double> v;
+  for (std::size_t i = 0; i < frames(est, truth); ++i) {
+    if (!truth[i].sun_present) continue;
+    const double a = angle_deg(est[i].sun_direction_enu, truth[i].sun_direction_enu);
+    if (std::isfinite(a)) v.push_back(a);
+  }
+  return median(v);
+}
+
+}  // namespace probeless

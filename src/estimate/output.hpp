@@ -1,0 +1,32 @@
+// From the estimator's internal state to the published Illumination.
+#pragma once
+
+#include "probeless/estimate.hpp"
+
+#include <array>
+#include <string>
+
+namespace probeless::estimate_detail {
+
+// What the estimator holds between frames; levels relative to the exposure
+// level of the evidence (multiplied by the current level on output).
+struct EstimateState {
+  LightModel model = LightModel::None;
+  std::array<double, 3> sky_rel{};  // S / exposure level
+  std::array<double, 3> k{};        // sun / sky ratio (0 for SkyOnly)
+  std::array<double, 3> sigma_k{};
+  double gradient = 0;
+  double confidence = 0;
+  std::int64_t votes = 0, inliers = 0;
+  std::string reason;
+  TimePoint evidence_t;
+};
+
+// Solid angle of the 0.53 deg sun disc: 2 pi (1 - cos(0.265 deg)).
+double sun_solid_angle_sr();
+
+Illumination make_illumination(const EstimateState& st, const SunInput& sun, const cv::Vec3d& sun_enu,
+                               double exposure_level, TimePoint t, std::int64_t frame_index,
+                               const EstimatorConfig& config);
+
+}  // namespace probeless::estimate_detail

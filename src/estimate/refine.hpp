@@ -1,0 +1,60 @@
+// Robust refinement of a vote peak with Ceres, and the residuals model
+// selection compares.
+//
+// Residual per inlier sample and channel: e = log(P_shadow / P_sun) - log r_pred
+// (sample_model.hpp). The log ratio is albedo- and exposure-free, its noise is
+// roughly the relative pixel noise of the two pixels, and it treats r -> 0 and
+// r -> 1 symmetrically; a Cauchy loss of scale `loss_scale` bounds the pull of
+// remaining outliers. Parameters: log k per channel (always), log S per channel
+// (only with indirect light, plus a Gaussian prior on log S around the
+// albedo-prior level of sigma `level_prior_sigma` so a data set whose lines do
+// not intersect well stays at the prior), and one sky gradient g for
+// SunGradientSky (bounded to [-3, 1.5] where the sky radiance stays >= 0).
+//
+// Uncertainty: the Ceres covariance of the parameters (DENSE_SVD), scaled by
+// the residual variance estimate sum(w e^2) / (n - p) of the inliers, since the
+// residuals are not pre-whitened.
+#pragma once
+
+#include "sample_model.hpp"
+
+#include <vector>
+
+namespace probeless::estimate_detail {
+
+struct ModelParams {
+  std::array<double, 3> log_k{};
+  std::array<double, 3> log_s{};  // relative level; only meaningful with indirect light
+  double g = 0;
+};
+
+struct FitOptions {
+  LightModel model = LightModel::SunUniformSky;
+  bool fit_level = false;  // free log S (needs indirect light)
+  bool robust = true;
+  double loss_scale = 0.05;
+  std::array<double, 3> log_s_prior{};
+  double level_prior_sigma = 1.0;
+  int max_iterations = 30;
+};
+
+struct FitResult {
+  bool ok = false;
+  ModelParams params;
+  std::array<double, 3> sigma_log_k{NAN, NAN, NAN};
+  std::array<double, 3> sigma_log_s{NAN, NAN, NAN};
+  double sigma_g = NAN;
+};
+
+FitResult refine_fit(const std::vector<const Sample*>& inliers, const ModelParams& init, const FitOptions& o);
+
+// Residual of one sample and channel under a model (NaN if undefined).
+double residual(const Sample& s, int c, const ModelParams& p, LightModel model);
+
+// Robust BIC over a fixed set of samples: n ln(RSS_t / n) + p ln n with the
+// squared residuals truncated at tol^2 (so outliers cost the same in every
+// model), n = 3 * samples, p = the model's free parameters.
+double robust_bic(const std::vector<const Sample*>& samples, const ModelParams& p, LightModel model,
+                  int free_params, double tol);
+
+}  // namespace probeless::estimate_detail

@@ -1,0 +1,64 @@
+// One screened shadow sample in the form the estimator's equations use, and
+// the model's predicted shadow/lit ratio.
+//
+// Per channel, with S = c E_sky_up and U = c E_sun_perp in camera units and k = U / S:
+//   lit:      P_sun    = rho/pi (S Veff_l + (n.s) U + G_l)
+//   shadowed: P_shadow = rho/pi (S Veff_s + G_s)
+// so the albedo rho cancels in r = P_shadow / P_sun:
+//   r_pred = (S Veff_s + G_s) / (S Veff_l + (n.s) k S + G_l)
+// Without indirect light (G = 0) S cancels as well and r fixes k alone:
+//   k = (Veff_s - r Veff_l) / (r (n.s))      (= V (1 - r) / (r n.s) for V_s = V_l).
+// Sky models: Veff = V + g (M - (2/3) V) with the sample's elevation moment M
+// (g = 0: the uniform sky). Values are divided by the frame's exposure level,
+// so S is relative to the exposure and evidence of different frames combines.
+#pragma once
+
+#include "probeless/estimate.hpp"
+
+#include <array>
+#include <cmath>
+#include <optional>
+
+namespace probeless::estimate_detail {
+
+struct Sample {
+  double cos_sun = 0;  // n.s > 0
+  double v_lit = 1, v_shadow = 1;
+  double m_lit = 2.0 / 3.0, m_shadow = 2.0 / 3.0;  // sky moments (2/3 V when unknown)
+  bool has_moment = false;
+  bool has_indirect = false;
+  std::array<double, 3> p_lit{}, p_shadow{};  // divided by the exposure level
+  std::array<double, 3> g_lit{}, g_shadow{};  // divided by the exposure level; 0 without G
+  double log_ratio[3] = {0, 0, 0};            // log(P_shadow / P_sun)
+  double weight = 1;                          // temporal weight (set when combined)
+};
+
+// Why a sample was screened out (counted per frame).
+enum class Reject { None, NonFinite, BadNormal, Grazing, LowSky, Dark, Saturated, RatioOutOfRange };
+
+// Screens one input sample; returns the reason when it cannot be used.
+Reject prepare_sample(const ShadowSample& in, const cv::Vec3d& sun_enu, double exposure_level,
+                      const EstimatorConfig& config, Sample& out);
+
+// Effective sky view factor of the gradient model.
+template <typename T>
+T effective_vsky(double v, double m, const T& g) {
+  return T(v) + g * T(m - (2.0 / 3.0) * v);
+}
+
+// Predicted log(P_shadow / P_sun) of channel c for S (relative level), k and g.
+// Returns false when the prediction is not defined (non-positive irradiance).
+template <typename T>
+bool predict_log_ratio(const Sample& s, int c, const T& S, const T& k, const T& g, T& out) {
+  const T e_shadow = S * effective_vsky(s.v_shadow, s.m_shadow, g) + T(s.g_shadow[c]);
+  const T e_lit = S * effective_vsky(s.v_lit, s.m_lit, g) + T(s.cos_sun) * k * S + T(s.g_lit[c]);
+  if (!(e_shadow > T(0)) || !(e_lit > T(0))) return false;
+  using std::log;
+  out = log(e_shadow) - log(e_lit);
+  return true;
+}
+
+// k of one channel from the ratio alone (G ignored, uniform sky); NaN if <= 0.
+double ratio_k(const Sample& s, int c);
+
+}  // namespace probeless::estimate_detail

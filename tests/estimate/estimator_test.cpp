@@ -1,0 +1,397 @@
+// IlluminationEstimator on synthetic samples: recovery, model selection,
+// temporal behaviour, level tracking, interreflection and extreme inputs.
+#include "probeless/estimate.hpp"
+#include "synthetic_samples.hpp"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+namespace probeless {
+namespace {
+
+using test::at_seconds;
+using test::make_samples;
+using test::sun_input;
+using test::SyntheticLight;
+using test::SyntheticOptions;
+
+ExposureInput exposure(double level = 1.0) {
+  ExposureInput e;
+  e.level = level;
+  e.frame_median = {0.2 * level, 0.2 * level, 0.2 * level};
+  return e;
+}
+
+void expect_k_near(const Illumination& ill, const Rgb& k, double rel_tol) {
+  ASSERT_TRUE(ill.valid) << ill.reason;
+  ASSERT_TRUE(ill.sun_present) << ill.reason;
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(ill.ratio_sun_over_sky[c] / k[c], 1.0, rel_tol) << "channel " << c;
+}
+
+void expect_finite(const Illumination& ill) {
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_TRUE(std::isfinite(ill.sky_irradiance[c]));
+    EXPECT_TRUE(std::isfinite(ill.sun_irradiance[c]));
+    EXPECT_TRUE(std::isfinite(ill.ratio_sun_over_sky[c]));
+    EXPECT_TRUE(std::isfinite(ill.ratio_uncertainty[c]));
+  }
+  for (float v : ill.sh_enu) EXPECT_TRUE(std::isfinite(v));
+  EXPECT_TRUE(std::isfinite(ill.confidence));
+  EXPECT_GE(ill.confidence, 0.0);
+  EXPECT_LE(ill.confidence, 1.0);
+  EXPECT_TRUE(std::isfinite(ill.shadow_intensity));
+}
+
+TEST(Estimator, RandomisedRecoveryOfK) {
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> K(0.5, 8.0);
+  for (int trial = 0; trial < 8; ++trial) {
+    SyntheticLight L;
+    L.k = {K(rng), K(rng), K(rng)};
+    const double el = 0.2 + 1.2 * std::uniform_real_distribution<double>(0, 1)(rng);
+    L.sun = {std::cos(el) * 0.6, std::cos(el) * -0.8, std::sin(el)};
+    SyntheticOptions o;
+    o.seed = 1000 + trial;
+    o.noise = 0.02;
+    IlluminationEstimator est;
+    const auto ill = est.update(at_seconds(0), 0, make_samples(L, o), sun_input(L), exposure());
+    expect_k_near(ill, L.k, 0.03);
+    expect_finite(ill);
+    EXPECT_GT(ill.confidence, 0.3) << ill.reason;
+    for (int c = 0; c < 3; ++c) EXPECT_GT(ill.ratio_uncertainty[c], 0.0);
+  }
+}
+
+TEST(Estimator, UncertaintyGrowsWithNoise) {
+  SyntheticLight L;
+  SyntheticOptions quiet, noisy;
+  quiet.noise = 0.005;
+  noisy.noise = 0.04;
+  IlluminationEstimator a, b;
+  const auto qa = a.update(at_seconds(0), 0, make_samples(L, quiet), sun_input(L), exposure());
+  const auto qb = b.update(at_seconds(0), 0, make_samples(L, noisy), sun_input(L), exposure());
+  for (int c = 0; c < 3; ++c) EXPECT_GT(qb.ratio_uncertainty[c], 2 * qa.ratio_uncertainty[c]);
+  EXPECT_GT(qa.confidence, qb.confidence);
+}
+
+TEST(Estimator, UniformDataSelectsUniformModel) {
+  SyntheticLight L;
+  SyntheticOptions o;
+  o.noise = 0.02;
+  IlluminationEstimator est;
+  const auto ill = est.update(at_seconds(0), 0, make_samples(L, o), sun_input(L), exposure());
+  EXPECT_EQ(ill.model, LightModel::SunUniformSky) << ill.reason;
+  EXPECT_NE(ill.reason.find("BIC"), std::string::npos);
+}
+
+TEST(Estimator, StrongGradientSelectsGradientModel) {
+  SyntheticLight L;
+  L.gradient = 1.2;
+  SyntheticOptions o;
+  o.noise = 0.01;
+  o.moment_lo = 0.3;
+  o.moment_hi = 0.75;
+  IlluminationEstimator est;
+  const auto ill = est.update(at_seconds(0), 0, make_samples(L, o), sun_input(L), exposure());
+  EXPECT_EQ(ill.model, LightModel::SunGradientSky) << ill.reason;
+  EXPECT_NEAR(ill.sky_gradient, 1.2, 0.2);
+  expect_k_near(ill, L.k, 0.05);
+}
+
+TEST(Estimator, GradientNotFittedWhenMomentsDoNotVary) {
+  SyntheticLight L;
+  L.gradient = 1.2;
+  SyntheticOptions o;
+  o.moment_lo = 0.6;
+  o.moment_hi = 0.61;
+  IlluminationEstimator est;
+  const auto ill = est.update(at_seconds(0), 0, make_samples(L, o), sun_input(L), exposure());
+  EXPECT_EQ(ill.model, LightModel::SunUniformSky) << ill.reason;
+  EXPECT_NE(ill.reason.find("gradient not fitted"), std::string::npos) << ill.reason;
+}
+
+TEST(Estimator, NoSamplesGivesSkyOnly) {
+  SyntheticLight L;
+  IlluminationEstimator est;
+  const auto ill = est.update(at_seconds(0), 0, {}, sun_input(L), exposure(0.5));
+  EXPECT_TRUE(ill.valid);
+  EXPECT_EQ(ill.model, LightModel::SkyOnly);
+  EXPECT_FALSE(ill.sun_present);
+  EXPECT_NE(ill.reason.find("no shadow samples"), std::string::npos) << ill.reason;
+  EXPECT_GT(ill.sky_irradiance[1], 0.0);
+  EXPECT_DOUBLE_EQ(ill.shadow_intensity, 0.0);
+  expect_finite(ill);
+}
+
+TEST(Estimator, SunBelowHorizonGivesSkyOnly) {
+  SyntheticLight L;
+  IlluminationEstimator est;
+  auto sun = sun_input(L);
+  est.update(at_seconds(0), 0, make_samples(L, {}), sun, exposure());
+  sun.direction_enu = {0.8, 0, -0.6};
+  sun.above_horizon = false;
+  const auto ill = est.update(at_seconds(0.1), 1, make_samples(L, {}), sun, exposure());
+  EXPECT_EQ(ill.model, LightModel::SkyOnly);
+  EXPECT_NE(ill.reason.find("below the horizon"), std::string::npos);
+  for (float v : ill.sh_enu) EXPECT_TRUE(std::isfinite(v));
+}
+
+TEST(Estimator, NoEvidenceWithoutExposureIsNoEstimate) {
+  SyntheticLight L;
+  IlluminationEstimator est;
+  const auto ill = est.update(at_seconds(0), 0, {}, sun_input(L), ExposureInput{});
+  EXPECT_FALSE(ill.valid);
+  EXPECT_EQ(ill.model, LightModel::None);
+  EXPECT_FALSE(ill.reason.empty());
+}
+
+TEST(Estimator, HoldsStaleEstimateWithAge) {
+  SyntheticLight L;
+  IlluminationEstimator est;
+  const auto first = est.update(at_seconds(10), 0, make_samples(L, {}), sun_input(L), exposure());
+  ASSERT_TRUE(first.sun_present);
+  EXPECT_FALSE(first.stale);
+  const auto held = est.update(at_seconds(13.5), 1, {}, sun_input(L), exposure());
+  EXPECT_TRUE(held.stale);
+  EXPECT_NEAR(held.age_s, 3.5, 1e-9);
+  EXPECT_EQ(held.model, first.model);
+  for (int c = 0; c < 3; ++c) EXPECT_DOUBLE_EQ(held.ratio_sun_over_sky[c], first.ratio_sun_over_sky[c]);
+  EXPECT_EQ(held.frame_index, 1);
+}
+
+TEST(Estimator, CloudStepShowsWithinTwoSeconds) {
+  SyntheticLight before, after;
+  after.k = {1.0, 0.9, 0.8};  // a thin cloud: sun much weaker
+  IlluminationEstimator est;
+  SyntheticOptions o;
+  o.count = 300;
+  const double dt = 0.1;
+  for (int i = 0; i < 30; ++i) {
+    o.seed = i;
+    est.update(at_seconds(i * dt), i, make_samples(before, o), sun_input(before), exposure());
+  }
+  Illumination ill;
+  double t_switch = -1;
+  for (int i = 30; i < 60; ++i) {
+    o.seed = i;
+    ill = est.update(at_seconds(i * dt), i, make_samples(after, o), sun_input(after), exposure());
+    if (t_switch < 0 && std::abs(ill.ratio_sun_over_sky[1] / after.k[1] - 1) < 0.05) t_switch = (i - 30) * dt;
+  }
+  ASSERT_GE(t_switch, 0.0) << "never followed the step";
+  EXPECT_LE(t_switch, 2.0);
+  expect_k_near(ill, after.k, 0.03);
+}
+
+TEST(Estimator, LevelFollowsExposure) {
+  SyntheticLight L;
+  SyntheticOptions o;
+  IlluminationEstimator est;
+  const auto a = est.update(at_seconds(0), 0, make_samples(L, o), sun_input(L), exposure(1.0));
+  o.exposure = 0.9;
+  const auto b = est.update(at_seconds(0.1), 1, make_samples(L, o), sun_input(L), exposure(0.9));
+  // The same surfaces 0.1 s later, the camera's gain lowered by 10 %.
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(b.sky_irradiance[c] / a.sky_irradiance[c], 0.9, 0.01);
+  // Also without an exposure level: the lit pixels alone set it.
+  IlluminationEstimator est2;
+  o.exposure = 1.0;
+  const auto c1 = est2.update(at_seconds(0), 0, make_samples(L, o), sun_input(L), ExposureInput{});
+  IlluminationEstimator est3;
+  o.exposure = 0.9;
+  const auto c2 = est3.update(at_seconds(0), 0, make_samples(L, o), sun_input(L), ExposureInput{});
+  EXPECT_NEAR(c2.sky_irradiance[1] / c1.sky_irradiance[1], 0.9, 0.03);
+}
+
+TEST(Estimator, WhiteBalancedUpFacingSurfaceIsGrey) {
+  SyntheticLight L;
+  IlluminationEstimator est;
+  const auto ill = est.update(at_seconds(0), 0, make_samples(L, {}), sun_input(L), exposure());
+  const double z = ill.sun_direction_enu[2];
+  const double up0 = ill.sky_irradiance[0] + z * ill.sun_irradiance[0];
+  for (int c = 1; c < 3; ++c)
+    EXPECT_NEAR((ill.sky_irradiance[c] + z * ill.sun_irradiance[c]) / up0, 1.0, 1e-9);
+}
+
+TEST(Estimator, AlbedoPriorSetsLevel) {
+  // Albedo uniform in [0.2, 0.3] and prior 0.25: the level is recovered (white balance off).
+  SyntheticLight L;
+  SyntheticOptions o;
+  o.albedo_lo = 0.2;
+  o.albedo_hi = 0.3;
+  EstimatorConfig cfg;
+  cfg.white_balance = false;
+  IlluminationEstimator est(cfg);
+  const auto ill = est.update(at_seconds(0), 0, make_samples(L, o), sun_input(L), ExposureInput{});
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(ill.sky_irradiance[c] / L.sky[c], 1.0, 0.06);
+}
+
+TEST(Estimator, IndirectLightRemovesBiasAndFixesLevel) {
+  SyntheticLight L;
+  SyntheticOptions with, without;
+  with.indirect = without.indirect = true;
+  with.noise = without.noise = 0.01;
+  without.report_indirect = false;
+  EstimatorConfig cfg;
+  cfg.white_balance = false;
+  IlluminationEstimator a(cfg), b(cfg);
+  const auto ia = a.update(at_seconds(0), 0, make_samples(L, with), sun_input(L), ExposureInput{});
+  const auto ib = b.update(at_seconds(0), 0, make_samples(L, without), sun_input(L), ExposureInput{});
+  expect_k_near(ia, L.k, 0.03);
+  // Ignoring G biases k low by well over the tolerance.
+  for (int c = 0; c < 3; ++c) EXPECT_LT(ib.ratio_sun_over_sky[c] / L.k[c], 0.92);
+  // The lines' intersection recovers the absolute level although the albedo
+  // (0.1 .. 0.6) is far from the prior.
+  EXPECT_NE(ia.reason.find("indirect-light lines"), std::string::npos) << ia.reason;
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(ia.sky_irradiance[c] / L.sky[c], 1.0, 0.08) << c;
+}
+
+TEST(Estimator, HalfTheVotesAdversarial) {
+  SyntheticLight L, wrong;
+  wrong.k = {0.3, 0.3, 0.3};
+  SyntheticOptions o;
+  o.count = 1000;
+  auto good = make_samples(L, o);
+  std::mt19937 rng(5);
+  std::vector<ShadowSample> bad;
+  for (int i = 0; i < 900; ++i) {  // scattered wrong ratios, no common peak
+    o.seed = 100 + i;
+    o.count = 1;
+    SyntheticLight w = wrong;
+    const double f = std::exp(std::uniform_real_distribution<double>(-2, 2)(rng));
+    w.k = {L.k[0] * f, L.k[1] * f * 1.3, L.k[2] * f * 0.7};
+    auto s = make_samples(w, o);
+    bad.push_back(s[0]);
+  }
+  good.insert(good.end(), bad.begin(), bad.end());
+  std::shuffle(good.begin(), good.end(), rng);
+  IlluminationEstimator est;
+  const auto ill = est.update(at_seconds(0), 0, good, sun_input(L), exposure());
+  expect_k_near(ill, L.k, 0.03);
+  EXPECT_LT(ill.inliers, ill.votes);
+}
+
+TEST(Estimator, SingleAndIdenticalVotes) {
+  SyntheticLight L;
+  SyntheticOptions o;
+  o.count = 1;
+  o.noise = 0;
+  IlluminationEstimator one;
+  const auto a = one.update(at_seconds(0), 0, make_samples(L, o), sun_input(L), exposure());
+  EXPECT_EQ(a.model, LightModel::SkyOnly) << "a single vote is not consistent evidence";
+  expect_finite(a);
+  const auto s = make_samples(L, o);
+  std::vector<ShadowSample> same(200, s[0]);
+  IlluminationEstimator many;
+  const auto b = many.update(at_seconds(0), 0, same, sun_input(L), exposure());
+  expect_k_near(b, L.k, 0.01);
+  expect_finite(b);
+}
+
+TEST(Estimator, NonFiniteAndExtremeInputs) {
+  SyntheticLight L;
+  auto samples = make_samples(L, {});
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  std::vector<ShadowSample> junk;
+  for (int i = 0; i < 50; ++i) {
+    ShadowSample s = samples[i];
+    switch (i % 10) {
+      case 0:
+        s.lit[1] = nan;
+        break;
+      case 1:
+        s.shadow[2] = inf;
+        break;
+      case 2:
+        s.normal_world = {0, 0, 0};
+        break;
+      case 3:
+        s.vsky_lit = nan;
+        break;
+      case 4:
+        s.vsky_shadowed = 0;
+        break;
+      case 5:
+        s.lit = {1, 1, 1};
+        break;  // saturated
+      case 6:
+        s.shadow = {0, 0, 0};
+        break;  // black: r -> 0
+      case 7:
+        s.shadow = s.lit;
+        break;  // r -> 1
+      case 8:
+        s.normal_world = {0.4036f, 0.6747f, 0};
+        break;  // grazing: n.s = 0
+      case 9:
+        s.indirect_lit = {nan, 1, 1};
+        s.sky_moment_lit = inf;
+        break;
+    }
+    junk.push_back(s);
+  }
+  IlluminationEstimator only_junk;
+  std::vector<ShadowSample> unusable;
+  for (int i = 0; i < 50; ++i)
+    if (i % 10 != 9) unusable.push_back(junk[i]);  // case 9 is usable: optional fields are ignored
+  const auto a = only_junk.update(at_seconds(0), 0, unusable, sun_input(L), exposure());
+  expect_finite(a);
+  EXPECT_FALSE(a.sun_present);
+  EXPECT_NE(a.reason.find("none usable"), std::string::npos) << a.reason;
+  samples.insert(samples.end(), junk.begin(), junk.end());
+  IlluminationEstimator mixed;
+  const auto b = mixed.update(at_seconds(0), 0, samples, sun_input(L), exposure());
+  expect_k_near(b, L.k, 0.03);
+  expect_finite(b);
+  // A non-finite sun direction or exposure.
+  SunInput bad_sun = sun_input(L);
+  bad_sun.direction_enu = {NAN, 0, 1};
+  const auto c = mixed.update(at_seconds(0.1), 1, samples, bad_sun, exposure(NAN));
+  EXPECT_FALSE(c.valid);
+  EXPECT_NE(c.reason.find("sun direction"), std::string::npos);
+}
+
+TEST(Estimator, SunAtTheHorizonAndLowSky) {
+  SyntheticLight L;
+  L.sun = {0.999, 0, 0.045};  // 2.6 deg elevation
+  SyntheticOptions o;
+  auto samples = make_samples(L, o);
+  for (auto& s : samples) s.vsky_lit = s.vsky_shadowed = 0.05f;  // deep courtyard
+  IlluminationEstimator est;
+  const auto ill = est.update(at_seconds(0), 0, samples, sun_input(L), exposure());
+  expect_finite(ill);
+  // V_sky is wrong for the generated pixels, so k is not the truth; only finiteness matters here.
+  EXPECT_TRUE(ill.valid);
+}
+
+TEST(Estimator, SunDirectionInCameraFrame) {
+  SyntheticLight L;
+  SunInput sun = sun_input(L);
+  sun.R_world_from_camera = cv::Matx33d(0.944867611, 0.14834857, -0.29192102, 0.32745257, -0.428061277,
+                                        0.842340946, 0.0, -0.891490996, -0.453038365);
+  IlluminationEstimator est;
+  const auto ill = est.update(at_seconds(0), 0, make_samples(L, {}), sun, exposure());
+  const cv::Vec3d back = sun.R_world_from_camera * ill.sun_direction_camera;
+  EXPECT_LT(cv::norm(back - sun.direction_enu), 1e-6);  // R is given to 9 digits
+}
+
+TEST(Estimator, RobustRefinementOffStillEstimates) {
+  SyntheticLight L;
+  EstimatorConfig cfg;
+  cfg.robust_refinement = false;
+  IlluminationEstimator est(cfg);
+  const auto ill = est.update(at_seconds(0), 0, make_samples(L, {}), sun_input(L), exposure());
+  expect_k_near(ill, L.k, 0.03);  // the vote alone: within a bin
+}
+
+TEST(Estimator, RejectsBadConfig) {
+  EstimatorConfig cfg;
+  cfg.albedo_prior = 0;
+  EXPECT_THROW(IlluminationEstimator{cfg}, std::invalid_argument);
+  cfg = {};
+  cfg.k_min = 10;
+  cfg.k_max = 1;
+  EXPECT_THROW(validate(cfg), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace probeless
