@@ -74,8 +74,9 @@ ViewDirection view_direction(const Pose& pose) {
 
 double rotation_angle_between_deg(const cv::Matx33d& a, const cv::Matx33d& b) {
   const cv::Matx33d d = a.t() * b;
-  const double c = std::clamp((cv::trace(d) - 1.0) / 2.0, -1.0, 1.0);
-  return std::acos(c) / kRadPerDeg;
+  // atan2 of sin and cos stays accurate near 0 and 180 deg, where acos does not.
+  const cv::Vec3d axis_sin{d(2, 1) - d(1, 2), d(0, 2) - d(2, 0), d(1, 0) - d(0, 1)};
+  return std::atan2(cv::norm(axis_sin) / 2.0, (cv::trace(d) - 1.0) / 2.0) / kRadPerDeg;
 }
 
 }  // namespace probeless

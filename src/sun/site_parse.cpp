@@ -39,9 +39,10 @@ std::string join_dms_parts(const std::string& s) {
   static const std::regex after_hemisphere(R"((^|\s|,)([NSEWnsew])\s+(?=[0-9.]))");
   std::string out = std::regex_replace(s, inner_space, "$1");
   out = std::regex_replace(out, before_symbol, "");
-  out = std::regex_replace(out, before_hemisphere, "$1$2");
-  out = std::regex_replace(out, after_hemisphere, "$1$2");
-  return out;
+  // Hemisphere letters either all lead ("N 57 E 9") or all trail ("57 N 9 E").
+  const bool leading =
+      !out.empty() && std::string_view("NSEWnsew").find(out.front()) != std::string_view::npos;
+  return std::regex_replace(out, leading ? after_hemisphere : before_hemisphere, "$1$2");
 }
 
 LatLon checked(double lat, double lon, std::string_view text) {
@@ -65,8 +66,8 @@ LatLon decode_pair(const std::string& a, const std::string& b, std::string_view 
 // band (32-40 N) and GeographicLib's "south": taken as the band when the
 // latitude falls in it, else as the southern hemisphere.
 std::optional<LatLon> try_utm(const std::string& s, std::string_view text) {
-  static const std::regex utm(R"(^(\d{1,2})\s*([A-Za-z])\s+([0-9]+(?:\.[0-9]*)?)\s*(?:m\s*)?(?:[Ee]\s+)?)"
-                              R"(([0-9]+(?:\.[0-9]*)?)\s*(?:m\s*)?[Nn]?$)");
+  static const std::regex utm(R"(^(\d{1,2})\s*([A-Za-z])\s+([0-9]+(?:\.[0-9]*)?)(?:\s*m)?(?:\s*[Ee])?\s+)"
+                              R"(([0-9]+(?:\.[0-9]*)?)(?:\s*m)?(?:\s*[Nn])?$)");
   std::smatch m;
   if (!std::regex_match(s, m, utm)) return std::nullopt;
   const int zone = std::stoi(m[1]);
