@@ -1,0 +1,56 @@
+// Metrics of `probeless eval` on hand-made estimates.
+#include "probeless/estimate.hpp"
+
+#include <gtest/gtest.h>
+
+namespace probeless {
+namespace {
+
+TruthLight truth(double f = 1) {
+  TruthLight t;
+  t.sun_direction_enu = {0.674732, -0.403592, 0.61794};
+  t.sun_irradiance = {620, 582.8, 527};
+  t.sky_irradiance = {219, 233.1, 252.9};
+  t.exposure_factor = f;
+  return t;
+}
+
+Illumination estimate_like(const TruthLight& t, double k_scale, double level) {
+  Illumination e;
+  e.valid = e.sun_present = true;
+  e.sun_direction_enu = t.sun_direction_enu;
+  for (int c = 0; c < 3; ++c) {
+    e.sky_irradiance[c] = t.sky_irradiance[c] * level;
+    e.sun_irradiance[c] = t.sun_irradiance[c] * level * k_scale;
+    e.ratio_sun_over_sky[c] = e.sun_irradiance[c] / e.sky_irradiance[c];
+  }
+  return e;
+}
+
+TEST(Metrics, PerfectEstimates) {
+  const std::vector<TruthLight> t{truth(1), truth(0.9), truth(0.8)};
+  const std::vector<Illumination> e{estimate_like(t[0], 1, 3), estimate_like(t[1], 1, 2.7),
+                                    estimate_like(t[2], 1, 2.4)};
+  EXPECT_DOUBLE_EQ(sun_present_accuracy(e, t), 1.0);
+  for (double v : ratio_rel_err_rgb(e, t)) EXPECT_NEAR(v, 0, 1e-12);
+  EXPECT_NEAR(sky_color_err_deg(e, t), 0, 1e-6);
+  EXPECT_NEAR(sun_color_err_deg(e, t), 0, 1e-6);
+  EXPECT_NEAR(level_tracking_rel_err(e, t), 0, 1e-12);
+  EXPECT_NEAR(sun_direction_err_deg(e, t), 0, 1e-6);
+}
+
+TEST(Metrics, DetectsErrors) {
+  const std::vector<TruthLight> t{truth(1), truth(0.9)};
+  std::vector<Illumination> e{estimate_like(t[0], 1.1, 1), estimate_like(t[1], 1.1, 1)};
+  for (double v : ratio_rel_err_rgb(e, t)) EXPECT_NEAR(v, 0.1, 1e-9);
+  EXPECT_GT(sky_color_err_deg(e, t), 0.1);
+  EXPECT_NEAR(level_tracking_rel_err(e, t), 1 / 0.9 - 1, 1e-9);  // level did not follow the gain
+  e[1].sun_direction_enu = {0, 0, 1};
+  EXPECT_GT(sun_direction_err_deg(e, t), 10);
+  e[1].valid = false;
+  EXPECT_DOUBLE_EQ(sun_present_accuracy(e, t), 0.5);
+  EXPECT_TRUE(std::isnan(sun_present_accuracy({}, {})));
+}
+
+}  // namespace
+}  // namespace probeless
