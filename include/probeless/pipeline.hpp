@@ -3,8 +3,10 @@
 #pragma once
 
 #include "probeless/frame.hpp"
+#include "probeless/geometry.hpp"
 #include "probeless/illumination.hpp"
 #include "probeless/rig.hpp"
+#include "probeless/shadow_types.hpp"
 
 #include <map>
 #include <memory>
@@ -38,11 +40,18 @@ class Pipeline {
   // last estimate marked stale, and a warning saying what was wrong.
   FrameReport process(const Frame& frame);
 
-  // Applies a new configuration (SIGHUP). Keys that cannot change live are
-  // listed in the returned string ("" when all applied).
+  // Applies a new configuration (SIGHUP): every knob can change live. Returns
+  // what had to be reset for it ("" when nothing), e.g. the shadow history when
+  // the lag changed. Throws std::invalid_argument for an invalid config (the old
+  // one stays in force).
   std::string reconfigure(const PipelineConfig& config);
 
   const Rig& rig() const;
+
+  // The last processed frame's intermediate results (for eval, debug images and
+  // benchmarks). vsky is the cached static-scene sky view factor.
+  const FrameGeometry& last_geometry() const;
+  const ShadowFrameResult& last_shadows() const;
 
  private:
   struct Impl;

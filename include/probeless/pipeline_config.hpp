@@ -56,6 +56,7 @@ struct PipelineConfig {
   bool indirect_light = true;      // gather interreflected light for shadow samples
   bool gradient_sky = true;        // allow the elevation-gradient sky model
   int gather_directions = 32;      // hemisphere directions for per-sample V_sky / indirect
+  double gather_scale = 0.5;       // resolution of the maps that per-sample gathering marches
 
   // [pipeline.sun]
   bool refraction = true;
@@ -64,11 +65,13 @@ struct PipelineConfig {
   std::optional<double> delta_t_s;  // TT - UT1 override
 
   // [pipeline.pan_tilt] mount calibration (see pose.hpp)
-  double pan_zero_deg = 0.0;
-  double tilt_zero_deg = 0.0;
-  double pan_axis_tilt_x_deg = 0.0;
-  double pan_axis_tilt_y_deg = 0.0;
-  double north_offset_deg = 0.0;  // rig zero to true north (e.g. magnetic declination)
+  double pan_offset_deg = 0.0;           // added to the pan encoder reading
+  double tilt_offset_deg = 0.0;          // added to the tilt encoder reading
+  double pan_axis_tilt_east_deg = 0.0;   // pan axis leaning from Up towards East
+  double pan_axis_tilt_north_deg = 0.0;  // pan axis leaning from Up towards North
+  double tilt_axis_yaw_deg = 0.0;        // tilt axis turned from camera x about camera y
+  double tilt_axis_roll_deg = 0.0;       // tilt axis turned from camera x about camera z
+  double north_offset_deg = 0.0;         // rig zero to true north (e.g. magnetic declination)
 };
 
 // The named presets: "fast", "balanced", "accurate". Throws std::invalid_argument

@@ -1,3 +1,3 @@
 probeless_stage(eval
-  SOURCES truth.cpp
-  DEPENDS probeless_recording nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+  SOURCES truth.cpp evaluate.cpp
+  DEPENDS probeless_pipeline nlohmann_json::nlohmann_json ${OpenCV_LIBS})

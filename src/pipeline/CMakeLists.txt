@@ -1,3 +1,5 @@
 probeless_stage(pipeline
-  SOURCES pipeline_config.cpp toml_fields.cpp
-  DEPENDS probeless_recording PkgConfig::TOMLPP)
+  SOURCES pipeline_config.cpp toml_fields.cpp stage_configs.cpp static_depth.cpp gather_maps.cpp
+          sample_builder.cpp pipeline.cpp
+  DEPENDS probeless_recording probeless_geometry probeless_sun probeless_shadow probeless_estimate
+          PkgConfig::TOMLPP)

@@ -78,6 +78,7 @@ void validate(const PipelineConfig& c) {
   range("estimate.accumulator_bins", c.accumulator_bins, 8, 65536);
   range("estimate.temporal_window_s", c.temporal_window_s, 0.0, 3600);
   range("estimate.gather_directions", c.gather_directions, 4, 1024);
+  range("estimate.gather_scale", c.gather_scale, 0.1, 1.0);
   range("sun.pressure_hpa", c.pressure_hpa, 0, 1200);
   range("sun.temperature_c", c.temperature_c, -90, 60);
 }
@@ -137,6 +138,7 @@ PipelineConfig parse_pipeline_config(const toml::table& root, const std::string&
     f.read("indirect_light", c.indirect_light);
     f.read("gradient_sky", c.gradient_sky);
     f.read("gather_directions", c.gather_directions);
+    f.read("gather_scale", c.gather_scale);
   });
   section("sun", [&](TomlFields& f) {
     f.read("refraction", c.refraction);
@@ -145,10 +147,12 @@ PipelineConfig parse_pipeline_config(const toml::table& root, const std::string&
     f.read("delta_t_s", c.delta_t_s);
   });
   section("pan_tilt", [&](TomlFields& f) {
-    f.read("pan_zero_deg", c.pan_zero_deg);
-    f.read("tilt_zero_deg", c.tilt_zero_deg);
-    f.read("pan_axis_tilt_x_deg", c.pan_axis_tilt_x_deg);
-    f.read("pan_axis_tilt_y_deg", c.pan_axis_tilt_y_deg);
+    f.read("pan_offset_deg", c.pan_offset_deg);
+    f.read("tilt_offset_deg", c.tilt_offset_deg);
+    f.read("pan_axis_tilt_east_deg", c.pan_axis_tilt_east_deg);
+    f.read("pan_axis_tilt_north_deg", c.pan_axis_tilt_north_deg);
+    f.read("tilt_axis_yaw_deg", c.tilt_axis_yaw_deg);
+    f.read("tilt_axis_roll_deg", c.tilt_axis_roll_deg);
     f.read("north_offset_deg", c.north_offset_deg);
   });
   top.reject_unknown();

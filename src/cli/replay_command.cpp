@@ -1,0 +1,76 @@
+// probeless replay DIR [--json]: the pipeline over a recording, one object per frame.
+#include "cli/commands.hpp"
+#include "cli/pipeline_options.hpp"
+#include "cli/progress.hpp"
+#include "probeless/pipeline.hpp"
+#include "probeless/publish.hpp"
+#include "probeless/recording.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+namespace probeless::cli {
+namespace {
+
+struct ReplayArgs {
+  std::string dir;
+  bool json = false;
+  std::string frame = "enu";
+  PipelineOptions pipeline;
+};
+
+void print_text(const FrameReport& r) {
+  const Illumination& il = r.illumination;
+  std::printf(
+      "frame %lld %s  %-16s sun %s  k = %.3f %.3f %.3f  shadow %.2f  conf %.2f  votes %lld%s  %.1f ms\n",
+      static_cast<long long>(il.frame_index), format_iso8601_utc(il.t).c_str(), to_string(il.model),
+      il.sun_present ? "yes" : "no ", il.ratio_sun_over_sky[0], il.ratio_sun_over_sky[1],
+      il.ratio_sun_over_sky[2], il.shadow_intensity, il.confidence, static_cast<long long>(il.votes),
+      il.stale ? "  (stale)" : "", r.timings_ms.count("total") ? r.timings_ms.at("total") : 0.0);
+}
+
+int run(const ReplayArgs& args) {
+  const RecordingReader reader(args.dir);
+  Pipeline pipeline(reader.rig(), args.pipeline.resolve());
+  const auto frame = publish::parse_vector_frame(args.frame).value_or(publish::VectorFrame::Enu);
+  ProgressBar progress("replay", reader.size());
+  for (std::size_t i = 0; i < reader.size(); ++i) {
+    Frame f;
+    try {
+      f = reader.load(i);
+    } catch (const InputError& e) {
+      std::cerr << "probeless replay: " << e.what() << " (frame skipped)\n";
+      continue;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    publish::PublishedReport pub;
+    pub.report = pipeline.process(f);
+    pub.host_time = std::chrono::time_point_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now());
+    pub.processing_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    pub.latency_ms = pub.processing_ms;
+    if (!pub.report.warning.empty()) std::cerr << "probeless replay: " << pub.report.warning << "\n";
+    if (args.json)
+      std::cout << publish::to_line(publish::illum_message(pub, frame)) << std::flush;
+    else
+      print_text(pub.report);
+    progress.update(i + 1);
+  }
+  return 0;
+}
+
+const Registration reg{
+    "replay", [](CLI::App& app) {
+      auto args = std::make_shared<ReplayArgs>();
+      auto* cmd = app.add_subcommand("replay", "run the pipeline over a recording, one object per frame");
+      cmd->add_option("dir", args->dir, "recording directory")->required()->check(CLI::ExistingDirectory);
+      cmd->add_flag("--json", args->json, "one ILLUM JSON line per frame (as probelessd publishes)");
+      cmd->add_option("--frame", args->frame, "vector/SH frame of the JSON: enu, yup, camera")
+          ->check(CLI::IsMember({"enu", "yup", "camera"}));
+      args->pipeline.add_to(*cmd);
+      cmd->callback([args] { run_command("replay", [args] { return run(*args); }); });
+    }};
+
+}  // namespace
+}  // namespace probeless::cli

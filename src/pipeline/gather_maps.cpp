@@ -1,0 +1,65 @@
+#include "pipeline/gather_maps.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+
+namespace probeless {
+
+cv::Point GatherMaps::to_map(int x, int y) const {
+  // Pixel centres: full-res centre x maps to (x + 0.5) * scale - 0.5.
+  const int mx = static_cast<int>(std::lround((x + 0.5) * scale - 0.5));
+  const int my = static_cast<int>(std::lround((y + 0.5) * scale - 0.5));
+  return {std::clamp(mx, 0, depth.cols - 1), std::clamp(my, 0, depth.rows - 1)};
+}
+
+GatherMaps make_gather_maps(std::int64_t index, TimePoint t, double scale, const CameraIntrinsics& camera,
+                            const Pose& pose, const cv::Mat& depth, const cv::Mat& normals_world,
+                            const cv::Mat& linear_rgb) {
+  GatherMaps m;
+  m.index = index;
+  m.t = t;
+  m.pose = pose;
+  const cv::Size size(std::max(1, static_cast<int>(std::lround(depth.cols * scale))),
+                      std::max(1, static_cast<int>(std::lround(depth.rows * scale))));
+  m.scale = static_cast<double>(size.width) / depth.cols;
+  m.camera = camera;
+  m.camera.width = size.width;
+  m.camera.height = size.height;
+  m.camera.fx = camera.fx * m.scale;
+  m.camera.fy = camera.fy * m.scale;
+  m.camera.cx = (camera.cx + 0.5) * m.scale - 0.5;
+  m.camera.cy = (camera.cy + 0.5) * m.scale - 0.5;
+  if (size == depth.size()) {
+    m.depth = depth.clone();
+    m.normals_world = normals_world.clone();
+    m.linear_rgb = linear_rgb.clone();
+  } else {
+    cv::resize(depth, m.depth, size, 0, 0, cv::INTER_NEAREST);
+    cv::resize(normals_world, m.normals_world, size, 0, 0, cv::INTER_NEAREST);
+    cv::resize(linear_rgb, m.linear_rgb, size, 0, 0, cv::INTER_AREA);
+  }
+  return m;
+}
+
+void GatherHistory::push(GatherMaps maps) {
+  if (!entries_.empty() && seconds_between(entries_.back().t, maps.t) < spacing_s_) return;
+  entries_.push_back(std::move(maps));
+  while (entries_.size() > capacity_) entries_.pop_front();
+}
+
+const GatherMaps* GatherHistory::find(std::int64_t index, TimePoint t, double tolerance_s) const {
+  const GatherMaps* best = nullptr;
+  double best_dt = tolerance_s;
+  for (const auto& e : entries_) {
+    if (e.index == index) return &e;
+    const double dt = std::abs(seconds_between(e.t, t));
+    if (dt <= best_dt) {
+      best_dt = dt;
+      best = &e;
+    }
+  }
+  return best;
+}
+
+}  // namespace probeless

@@ -1,0 +1,53 @@
+// Internal: the maps that per-sample hemisphere gathering (V_sky and indirect
+// light at shadow pixels) marches through, at a reduced resolution, and a short
+// history of them so a shadow pixel's lit (reference) frame can be gathered in
+// its own geometry: the moving object stood elsewhere then.
+#pragma once
+
+#include "probeless/rig.hpp"
+#include "probeless/time.hpp"
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <deque>
+
+namespace probeless {
+
+struct GatherMaps {
+  std::int64_t index = -1;
+  TimePoint t;
+  double scale = 1;         // map pixels per full-resolution pixel
+  CameraIntrinsics camera;  // intrinsics at this resolution
+  Pose pose;
+  cv::Mat depth;          // CV_32F metres (nearest-neighbour resampled: no blending across edges)
+  cv::Mat normals_world;  // CV_32FC3
+  cv::Mat linear_rgb;     // CV_32FC3 (area-averaged)
+
+  // A full-resolution pixel in map coordinates (pixel centres at integers).
+  cv::Point to_map(int x, int y) const;
+};
+
+GatherMaps make_gather_maps(std::int64_t index, TimePoint t, double scale, const CameraIntrinsics& camera,
+                            const Pose& pose, const cv::Mat& depth, const cv::Mat& normals_world,
+                            const cv::Mat& linear_rgb);
+
+// A bounded history of GatherMaps. Entries are kept at least min_spacing_s
+// apart, so a high frame rate does not push the lag's reference out.
+class GatherHistory {
+ public:
+  GatherHistory(std::size_t capacity, double min_spacing_s)
+      : capacity_(capacity), spacing_s_(min_spacing_s) {}
+  void push(GatherMaps maps);
+  // The entry with this frame index, else the one nearest in time within tolerance_s; nullptr if none.
+  const GatherMaps* find(std::int64_t index, TimePoint t, double tolerance_s) const;
+  void clear() { entries_.clear(); }
+  std::size_t size() const { return entries_.size(); }
+
+ private:
+  std::size_t capacity_;
+  double spacing_s_;
+  std::deque<GatherMaps> entries_;
+};
+
+}  // namespace probeless

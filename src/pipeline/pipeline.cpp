@@ -1,0 +1,273 @@
+// Pipeline: one frame through every stage, in order, with per-stage timings.
+//
+//   linearise -> disparity -> depth/points/normals -> static V_sky (cached)
+//   -> sun -> shadow differencing -> samples (hemisphere gather) -> estimate
+#include "probeless/pipeline.hpp"
+
+#include "pipeline/gather_maps.hpp"
+#include "pipeline/sample_builder.hpp"
+#include "pipeline/stage_configs.hpp"
+#include "pipeline/static_depth.hpp"
+#include "probeless/pipeline_config.hpp"
+#include "probeless/pose.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+namespace probeless {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// Checks what the stages downstream rely on; returns "" when the frame is usable.
+std::string check_frame(const Frame& f, const Rig& rig) {
+  const cv::Size expected(rig.camera.width, rig.camera.height);
+  if (f.left.empty() || f.right.empty())
+    return "frame " + std::to_string(f.index) + ": missing left or right image";
+  if (f.left.size() != expected || f.right.size() != expected)
+    return "frame " + std::to_string(f.index) + ": image size differs from the rig's " +
+           std::to_string(expected.width) + "x" + std::to_string(expected.height);
+  if (f.left.type() != f.right.type() || f.left.channels() != 3 ||
+      (f.left.depth() != CV_8U && f.left.depth() != CV_16U && f.left.depth() != CV_32F))
+    return "frame " + std::to_string(f.index) + ": expected two RGB images of one 8-, 16-bit or float type";
+  if (!f.disparity.empty() && (f.disparity.size() != expected || f.disparity.type() != CV_32FC1))
+    return "frame " + std::to_string(f.index) + ": disparity must be CV_32F of the image size";
+  if ((f.pan_deg && !std::isfinite(*f.pan_deg)) || (f.tilt_deg && !std::isfinite(*f.tilt_deg)))
+    return "frame " + std::to_string(f.index) + ": pan/tilt angle is not finite";
+  return "";
+}
+
+// Median luminance of usable linear pixels (subsampled): the exposure level the
+// published irradiance follows, and the frame's median colour.
+ExposureInput exposure_of(const LinearImage& img) {
+  std::vector<float> lum;
+  std::vector<cv::Vec3f> rgb;
+  const int step = 4;
+  for (int y = 0; y < img.rgb.rows; y += step) {
+    const auto* p = img.rgb.ptr<cv::Vec3f>(y);
+    const auto* f = img.flags.ptr<std::uint8_t>(y);
+    for (int x = 0; x < img.rgb.cols; x += step) {
+      if (f[x] != 0) continue;
+      lum.push_back(0.2126f * p[x][0] + 0.7152f * p[x][1] + 0.0722f * p[x][2]);
+      rgb.push_back(p[x]);
+    }
+  }
+  ExposureInput e;
+  if (lum.empty()) return e;
+  const std::size_t mid = lum.size() / 2;
+  std::nth_element(lum.begin(), lum.begin() + static_cast<long>(mid), lum.end());
+  e.level = lum[mid];
+  cv::Vec3d med;
+  for (int c = 0; c < 3; ++c) {
+    std::vector<float> ch(rgb.size());
+    for (std::size_t i = 0; i < rgb.size(); ++i) ch[i] = rgb[i][c];
+    std::nth_element(ch.begin(), ch.begin() + static_cast<long>(mid), ch.end());
+    med[c] = ch[mid];
+  }
+  e.frame_median = med;
+  return e;
+}
+
+bool same_angles(const std::optional<double>& a, const std::optional<double>& b) {
+  if (a.has_value() != b.has_value()) return false;
+  return !a || std::abs(*a - *b) < 1e-6;
+}
+
+}  // namespace
+
+struct Pipeline::Impl {
+  Rig rig;
+  PipelineConfig config;
+  ResponseConfig response;
+  DisparityConfig disparity;
+  NormalConfig normals;
+  SampleBuilderConfig samples;
+  SolarOptions solar;
+  PanTiltCalibration pan_tilt;
+  StaticGeometryCache vsky_cache;
+  StaticDepthModel static_depth;
+  ShadowDetector shadows;
+  IlluminationEstimator estimator;
+  GatherHistory history;
+  std::optional<double> last_pan, last_tilt;
+  bool have_frame = false;
+  Illumination last;
+
+  Impl(const Rig& r, const PipelineConfig& c)
+      : rig(r),
+        config(c),
+        vsky_cache(r.camera, normal_config(c), vsky_config(c)),
+        shadows(shadow_config(c)),
+        estimator(estimator_config(c)),
+        history(8, (c.shadow_lag_s + c.shadow_lag_tolerance_s) / 8.0) {
+    apply(c);
+  }
+
+  void apply(const PipelineConfig& c) {
+    validate(c);
+    config = c;
+    response = response_config(c);
+    disparity = disparity_config(c);
+    normals = normal_config(c);
+    samples = {c.max_votes, c.indirect_light, gather_config(c)};
+    solar = solar_options(c);
+    pan_tilt.pan_offset_deg = c.pan_offset_deg;
+    pan_tilt.tilt_offset_deg = c.tilt_offset_deg;
+    pan_tilt.pan_axis_tilt_east_deg = c.pan_axis_tilt_east_deg;
+    pan_tilt.pan_axis_tilt_north_deg = c.pan_axis_tilt_north_deg;
+    pan_tilt.tilt_axis_yaw_deg = c.tilt_axis_yaw_deg;
+    pan_tilt.tilt_axis_roll_deg = c.tilt_axis_roll_deg;
+  }
+
+  // The frame's disparity: the camera's when supplied and allowed, else computed.
+  cv::Mat disparity_of(const Frame& f) const {
+    const bool supplied = !f.disparity.empty();
+    if (config.disparity_source == "camera") {
+      if (!supplied)
+        throw std::runtime_error("disparity.source = \"camera\" but the frame carries no disparity");
+      return f.disparity;
+    }
+    if (config.disparity_source == "auto" && supplied) return f.disparity;
+    return compute_disparity(f.left, f.right, disparity);
+  }
+
+  FrameReport stale_report(const Frame& f, std::string warning) {
+    FrameReport r;
+    r.illumination = last;
+    r.illumination.frame_index = f.index;
+    r.illumination.t = f.t;
+    r.illumination.stale = true;
+    if (have_frame) r.illumination.age_s = seconds_between(last.t, f.t) + last.age_s;
+    r.warning = std::move(warning);
+    return r;
+  }
+
+  FrameReport process(const Frame& f) {
+    if (std::string problem = check_frame(f, rig); !problem.empty()) return stale_report(f, problem);
+    FrameReport report;
+    auto& ms = report.timings_ms;
+    const auto t_total = Clock::now();
+
+    // Pose: a pan/tilt move invalidates every comparison across it.
+    const Pose pose = pose_at(rig.pose, f.pan_deg, f.tilt_deg, pan_tilt, config.north_offset_deg);
+    if (have_frame && (!same_angles(f.pan_deg, last_pan) || !same_angles(f.tilt_deg, last_tilt))) {
+      shadows.reset();
+      history.clear();
+      static_depth.reset();
+    }
+    last_pan = f.pan_deg;
+    last_tilt = f.tilt_deg;
+
+    auto t = Clock::now();
+    const LinearImage linear = linearise(f.left, rig.camera.response, response);
+    ms["linearise"] = ms_since(t);
+
+    t = Clock::now();
+    cv::Mat disp = disparity_of(f);
+    ms["disparity"] = ms_since(t);
+
+    t = Clock::now();
+    const cv::Mat depth = depth_from_disparity(disp, rig.camera);
+    const cv::Mat normals_world = estimate_normals(depth, rig.camera, pose, normals);
+    ms["geometry"] = ms_since(t);
+
+    t = Clock::now();
+    if (config.vsky_update == "every_frame") {
+      vsky_cache = StaticGeometryCache(rig.camera, normals, vsky_config(config));
+      vsky_cache.update(depth, pose);
+    } else {
+      vsky_cache.update(static_depth.update(depth, f.t), pose);
+    }
+    ms["vsky"] = ms_since(t);
+
+    t = Clock::now();
+    const SolarPosition sun = solar_position(rig.site, f.t, solar);
+    ms["sun"] = ms_since(t);
+
+    t = Clock::now();
+    const ShadowFrameResult shadow = shadows.process(f.t, f.index, linear, disp);
+    ms["shadow"] = ms_since(t);
+
+    t = Clock::now();
+    GatherMaps now = make_gather_maps(f.index, f.t, config.gather_scale, rig.camera, pose, depth,
+                                      normals_world, linear.rgb);
+    std::vector<ShadowSample> batch;
+    if (shadow.compared && !shadow.observations.empty()) {
+      const GatherMaps* lit =
+          history.find(shadow.reference_index, shadow.reference_t, config.shadow_lag_tolerance_s);
+      batch = build_samples(shadow, normals_world, now, lit, samples);
+    }
+    history.push(std::move(now));
+    ms["samples"] = ms_since(t);
+
+    t = Clock::now();
+    SunInput sun_in;
+    sun_in.direction_enu = sun.direction_enu;
+    sun_in.above_horizon = sun.above_horizon;
+    sun_in.azimuth_deg = sun.azimuth_deg;
+    sun_in.elevation_deg = sun.elevation_deg;
+    sun_in.R_world_from_camera = pose.R_world_from_camera;
+    report.illumination = estimator.update(f.t, f.index, batch, sun_in, exposure_of(linear));
+    ms["estimate"] = ms_since(t);
+    ms["total"] = ms_since(t_total);
+
+    last = report.illumination;
+    have_frame = true;
+    geometry.disparity = disp;
+    geometry.depth = depth;
+    geometry.normals_world = normals_world;
+    geometry.vsky = vsky_cache.vsky();
+    last_shadow = shadow;
+    return report;
+  }
+
+  FrameGeometry geometry;
+  ShadowFrameResult last_shadow;
+};
+
+Pipeline::Pipeline(const Rig& rig, const PipelineConfig& config)
+    : impl_(std::make_unique<Impl>(rig, config)) {}
+Pipeline::~Pipeline() = default;
+
+FrameReport Pipeline::process(const Frame& frame) {
+  try {
+    return impl_->process(frame);
+  } catch (const std::exception& e) {
+    // A stage refused this frame's content: the daemon goes on with the next.
+    return impl_->stale_report(frame, "frame " + std::to_string(frame.index) + ": " + e.what());
+  }
+}
+
+std::string Pipeline::reconfigure(const PipelineConfig& config) {
+  validate(config);
+  const PipelineConfig old = impl_->config;
+  impl_->apply(config);
+  std::string reset;
+  if (old.shadow_lag_s != config.shadow_lag_s ||
+      old.shadow_lag_tolerance_s != config.shadow_lag_tolerance_s) {
+    impl_->shadows = ShadowDetector(shadow_config(config));
+    impl_->history = GatherHistory(8, (config.shadow_lag_s + config.shadow_lag_tolerance_s) / 8.0);
+    reset += "shadow history reset; ";
+  }
+  if (old.vsky_directions != config.vsky_directions || old.vsky_steps != config.vsky_steps ||
+      old.vsky_max_distance_m != config.vsky_max_distance_m || old.normal_window != config.normal_window) {
+    impl_->vsky_cache = StaticGeometryCache(impl_->rig.camera, normal_config(config), vsky_config(config));
+    reset += "sky view factor cache recomputed; ";
+  }
+  impl_->estimator.set_config(estimator_config(config));
+  return reset;
+}
+
+const Rig& Pipeline::rig() const { return impl_->rig; }
+const FrameGeometry& Pipeline::last_geometry() const { return impl_->geometry; }
+const ShadowFrameResult& Pipeline::last_shadows() const { return impl_->last_shadow; }
+
+}  // namespace probeless

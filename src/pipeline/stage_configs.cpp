@@ -1,0 +1,77 @@
+#include "pipeline/stage_configs.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace probeless {
+
+ResponseConfig response_config(const PipelineConfig& c) { return {c.saturation_level, c.dark_level}; }
+
+DisparityConfig disparity_config(const PipelineConfig& c) {
+  DisparityConfig d;
+  if (c.disparity_method == "bm")
+    d.method = DisparityConfig::Method::BM;
+  else if (c.disparity_method == "sgbm")
+    d.method = DisparityConfig::Method::SGBM;
+  else if (c.disparity_method == "sgbm_hh")
+    d.method = DisparityConfig::Method::SGBM_HH;
+  else
+    d.method = DisparityConfig::Method::SGBM_3WAY;
+  // processing_scale 1, 0.5, 0.25 -> match at full, half, quarter resolution.
+  d.downscale = std::max(1, static_cast<int>(std::lround(1.0 / c.processing_scale)));
+  d.num_disparities = c.num_disparities;
+  d.block_size = c.block_size;
+  d.lr_max_diff_px = c.lr_check ? 1 : -1;
+  d.wls = c.wls_filter;
+  return d;
+}
+
+NormalConfig normal_config(const PipelineConfig& c) {
+  NormalConfig n;
+  n.max_radius = std::max(1, c.normal_window / 2);
+  n.min_radius = std::min(1, n.max_radius);
+  return n;
+}
+
+VskyConfig vsky_config(const PipelineConfig& c) {
+  VskyConfig v;
+  v.directions = c.vsky_directions;
+  v.steps = c.vsky_steps;
+  v.max_distance_m = static_cast<float>(c.vsky_max_distance_m);
+  return v;
+}
+
+VskyConfig gather_config(const PipelineConfig& c) {
+  VskyConfig v = vsky_config(c);
+  v.directions = c.gather_directions;
+  return v;
+}
+
+ShadowConfig shadow_config(const PipelineConfig& c) {
+  ShadowConfig s;
+  s.lag_s = c.shadow_lag_s;
+  s.lag_tolerance_s = c.shadow_lag_tolerance_s;
+  return s;
+}
+
+EstimatorConfig estimator_config(const PipelineConfig& c) {
+  EstimatorConfig e;
+  e.max_votes = c.max_votes;
+  e.ratio_bins = c.accumulator_bins;
+  e.robust_refinement = c.robust_refinement;
+  e.window_s = c.temporal_window_s;
+  e.use_indirect = c.indirect_light;
+  e.allow_gradient_sky = c.gradient_sky;
+  return e;
+}
+
+SolarOptions solar_options(const PipelineConfig& c) {
+  SolarOptions s;
+  s.refraction = c.refraction;
+  s.pressure_hpa = c.pressure_hpa;
+  s.temperature_c = c.temperature_c;
+  s.delta_t_s = c.delta_t_s;
+  return s;
+}
+
+}  // namespace probeless

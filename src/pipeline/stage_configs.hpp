@@ -1,0 +1,23 @@
+// Internal: the pipeline's knobs (PipelineConfig) mapped onto each stage's own
+// configuration struct. One place decides what a preset means to a stage.
+#pragma once
+
+#include "probeless/estimate.hpp"
+#include "probeless/geometry.hpp"
+#include "probeless/pipeline_config.hpp"
+#include "probeless/response.hpp"
+#include "probeless/shadow.hpp"
+#include "probeless/sun.hpp"
+
+namespace probeless {
+
+ResponseConfig response_config(const PipelineConfig& c);
+DisparityConfig disparity_config(const PipelineConfig& c);
+NormalConfig normal_config(const PipelineConfig& c);
+VskyConfig vsky_config(const PipelineConfig& c);
+VskyConfig gather_config(const PipelineConfig& c);
+ShadowConfig shadow_config(const PipelineConfig& c);
+EstimatorConfig estimator_config(const PipelineConfig& c);
+SolarOptions solar_options(const PipelineConfig& c);
+
+}  // namespace probeless
