@@ -29,6 +29,7 @@
 #include <opencv2/core.hpp>
 
 #include <optional>
+#include <vector>
 
 namespace probeless {
 
@@ -69,5 +70,69 @@ ViewDirection view_direction(const Pose& pose);
 
 // Angle between two rotations, degrees (the angle of R_a^T R_b).
 double rotation_angle_between_deg(const cv::Matx33d& a, const cv::Matx33d& b);
+
+}  // namespace probeless
+
+// ---- Pose calibration from a checkerboard on level ground (the paper's procedure) ----
+//
+// The board lies level on the ground with one axis pointing north. Board frame:
+// corner (c, r) of the inner-corner grid (c along a row, r down the columns) at
+// ((c - (cols-1)/2) * square, (r - (rows-1)/2) * square, 0): the board centre is
+// the world origin, which does not depend on which corner OpenCV lists first
+// (its order may turn by 180 deg from one view to the next). The board's axes
+// are horizontal and along the compass directions, so the board-to-world
+// rotation is one of four turns about Up (times a flip when OpenCV's corner
+// order makes the board normal point down); the one that makes the camera pose
+// closest to the prior (the level-north base pose turned by the view's
+// encoder angles) is taken. The prior therefore has to be right to within 45 deg.
+namespace probeless {
+
+struct CheckerboardSpec {
+  int cols = 0;         // inner corners per row
+  int rows = 0;         // inner corners per column
+  double square_m = 0;  // side of one square, metres
+};
+
+// One image of the board: its detected corners (OpenCV order) and encoder angles.
+struct BoardView {
+  std::vector<cv::Point2f> corners;
+  std::optional<double> pan_deg;
+  std::optional<double> tilt_deg;
+};
+
+// findChessboardCorners + cornerSubPix on an 8-bit grey or RGB image; nullopt
+// when the board is not found. Throws std::invalid_argument for a bad spec.
+std::optional<std::vector<cv::Point2f>> detect_checkerboard(const cv::Mat& image,
+                                                            const CheckerboardSpec& spec);
+
+// Board corners in the board frame (metres, centred), in OpenCV's corner order.
+std::vector<cv::Point3d> board_corners(const CheckerboardSpec& spec);
+
+// The camera pose in the world from one view (solvePnP, iterative), the board
+// orientation chosen against `prior` (R_world_from_camera), and the view's RMS
+// reprojection error in pixels.
+struct BoardPose {
+  Pose pose;
+  cv::Matx33d R_world_from_board = cv::Matx33d::eye();  // the chosen board orientation
+  double rms_px = 0;
+};
+BoardPose camera_pose_from_board(const std::vector<cv::Point2f>& corners, const CheckerboardSpec& spec,
+                                 const CameraIntrinsics& camera, const cv::Matx33d& prior);
+
+struct PoseCalibrationResult {
+  PanTiltCalibration calibration;        // relative to `base` (level north unless given)
+  cv::Vec3d camera_position_m{0, 0, 0};  // optical centre (rig centre of rotation) in the board's world
+  std::vector<BoardPose> views;          // per-view solvePnP poses
+  double rms_px = 0;                     // reprojection RMS of the calibrated rig model over all views
+  bool axes_refined = false;             // axis misalignment estimated (>= 3 views with varied pan and tilt)
+};
+
+// Fits the calibration (Ceres, Huber loss 1 px) so that pose_at(base, pan_i,
+// tilt_i, calibration) reprojects every view's board. With fewer than three
+// views, or without spread in both pan and tilt (> 2 deg), only the encoder
+// offsets and the position are fitted. Throws std::invalid_argument for no
+// views, a view without the right number of corners, or bad intrinsics.
+PoseCalibrationResult calibrate_pan_tilt(const std::vector<BoardView>& views, const CheckerboardSpec& spec,
+                                         const CameraIntrinsics& camera, const Pose& base);
 
 }  // namespace probeless
