@@ -1,0 +1,56 @@
+#include "pipeline/gather_maps.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace probeless;
+
+namespace {
+
+CameraIntrinsics camera() {
+  CameraIntrinsics c;
+  c.width = 8;
+  c.height = 6;
+  c.fx = c.fy = 10;
+  c.cx = 3.5;
+  c.cy = 2.5;
+  c.baseline_m = 0.1;
+  return c;
+}
+
+GatherMaps maps(std::int64_t index, double t_s, double scale) {
+  const cv::Mat depth(6, 8, CV_32F, cv::Scalar(5.0f));
+  const cv::Mat normals(6, 8, CV_32FC3, cv::Scalar(0, 0, 1));
+  const cv::Mat rgb(6, 8, CV_32FC3, cv::Scalar(0.2, 0.3, 0.4));
+  return make_gather_maps(index, TimePoint{} + std::chrono::milliseconds(static_cast<long long>(t_s * 1000)),
+                          scale, camera(), Pose{}, depth, normals, rgb);
+}
+
+}  // namespace
+
+TEST(GatherMaps, HalfResolutionScalesIntrinsicsAboutPixelCentres) {
+  const GatherMaps m = maps(0, 0, 0.5);
+  EXPECT_EQ(m.depth.size(), cv::Size(4, 3));
+  EXPECT_DOUBLE_EQ(m.camera.fx, 5.0);
+  // The optical centre (3.5, 2.5) is the centre of the full image; it stays the
+  // centre of the half image: (1.5, 1.0).
+  EXPECT_DOUBLE_EQ(m.camera.cx, 1.5);
+  EXPECT_DOUBLE_EQ(m.camera.cy, 1.0);
+  EXPECT_EQ(m.to_map(0, 0), cv::Point(0, 0));
+  EXPECT_EQ(m.to_map(7, 5), cv::Point(3, 2));
+  EXPECT_EQ(m.to_map(100, -4), cv::Point(3, 0));  // clamped inside
+  EXPECT_NEAR(m.linear_rgb.at<cv::Vec3f>(1, 1)[2], 0.4f, 1e-6);
+}
+
+TEST(GatherHistory, FindsByIndexThenByTimeAndStaysBounded) {
+  GatherHistory h(3, 0.1);
+  for (int i = 0; i < 10; ++i) h.push(maps(i, i * 0.25, 1.0));
+  EXPECT_EQ(h.size(), 3u);
+  ASSERT_NE(h.find(8, TimePoint{}, 0.0), nullptr);
+  EXPECT_EQ(h.find(8, TimePoint{}, 0.0)->index, 8);
+  EXPECT_EQ(h.find(2, TimePoint{}, 0.1), nullptr);  // evicted, and no entry near t = 0
+  const auto t = TimePoint{} + std::chrono::milliseconds(2260);
+  ASSERT_NE(h.find(99, t, 0.05), nullptr);
+  EXPECT_EQ(h.find(99, t, 0.05)->index, 9);
+  h.push(maps(10, 2.30, 1.0));  // closer than the spacing to the last: not stored
+  EXPECT_EQ(h.find(10, TimePoint{}, 0.0), nullptr);
+}
