@@ -1,0 +1,211 @@
+#include "synth/renderer.hpp"
+
+#include "synth/texture.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace probeless::synth {
+
+namespace {
+
+constexpr double kOffset = 1e-6;  // along the normal, so secondary rays leave the surface
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+cv::Vec3f albedo_at(const SurfaceHit& hit, const Ray& ray, double fx, const RenderOptions& options) {
+  if (options.white_surfaces) return {1, 1, 1};
+  const double cos_i = std::max(std::abs(ray.d.dot(hit.normal)), 0.05);
+  const double footprint = hit.t / fx / std::sqrt(cos_i);
+  return cv::Vec3f(surface_albedo(hit, footprint, options.seed));
+}
+
+int wet_patch_at(const Scene& scene, const SurfaceHit& hit) {
+  if (hit.id != kIdGround) return -1;
+  for (std::size_t j = 0; j < scene.wet.size(); ++j) {
+    const cv::Vec3d d = hit.point - scene.wet[j].centre;
+    if (d[0] * d[0] + d[1] * d[1] <= scene.wet[j].radius_m * scene.wet[j].radius_m)
+      return static_cast<int>(j);
+  }
+  return -1;
+}
+
+bool sun_free(const Scene& scene, const PlacedWalker* walker, const cv::Vec3d& p, const cv::Vec3d& n,
+              const Lighting& light) {
+  if (!light.sun_present || n.dot(light.sun_direction) <= 0) return false;
+  const Ray r{p + n * kOffset, light.sun_direction};
+  if (static_blocks(scene, r)) return false;
+  return !(walker && walker_blocks(*walker, r));
+}
+
+// The walker's share of the sky at p: directions above the horizon that hit
+// the walker and no static object. Culled by the walker's bounding cone.
+double sky_hidden_by_walker(const Scene& scene, const PlacedWalker& walker, const cv::Vec3d& p,
+                            const cv::Vec3d& n, const cv::Vec3d* dirs, int count) {
+  const cv::Vec3d o = p + n * kOffset;
+  const cv::Vec3d to_c = walker.bounds.centre - o;
+  const double dist2 = to_c.dot(to_c), r2 = walker.bounds.radius * walker.bounds.radius;
+  const bool inside = dist2 <= r2;
+  double cos_cone = -1;
+  cv::Vec3d axis;
+  if (!inside) {
+    const double dist = std::sqrt(dist2);
+    axis = to_c * (1.0 / dist);
+    const double sin_a = walker.bounds.radius / dist;
+    if (n.dot(axis) < -sin_a) return 0.0;  // the whole walker is behind the surface
+    if (axis[2] < -sin_a) return 0.0;      // ... or below the horizon
+    cos_cone = std::sqrt(1.0 - sin_a * sin_a);
+  }
+  cv::Vec3d t, b;
+  tangent_frame(n, t, b);
+  int hidden = 0;
+  for (int k = 0; k < count; ++k) {
+    const cv::Vec3d& l = dirs[k];
+    const cv::Vec3d d = t * l[0] + b * l[1] + n * l[2];
+    if (d[2] <= 0) continue;
+    if (!inside && d.dot(axis) < cos_cone) continue;
+    const Ray r{o, d};
+    if (walker_blocks(walker, r) && !static_blocks(scene, r)) ++hidden;
+  }
+  return static_cast<double>(hidden) / count;
+}
+
+cv::Vec3f shade(const cv::Vec3f& albedo, const Lighting& light, const cv::Vec3d& n, bool lit, double vsky) {
+  const double cos_s = std::max(0.0, n.dot(light.sun_direction));
+  cv::Vec3f L;
+  for (int c = 0; c < 3; ++c) {
+    const double E =
+        light.E_sun_perp[c] * cos_s * (lit ? 1.0 : 0.0) + std::numbers::pi * light.L_sky[c] * vsky;
+    L[c] = static_cast<float>(albedo[c] * E / std::numbers::pi);
+  }
+  return L;
+}
+
+}  // namespace
+
+PlacedWalker place_walker(const Scene& scene, int frame, int frame_count) {
+  const cv::Vec3d at = scene.walker.position(frame, frame_count);
+  return {scene.walker.body(at), scene.walker.head(at), scene.walker.bounds(at)};
+}
+
+double sky_visibility(const Scene& scene, const PlacedWalker* walker, const cv::Vec3d& p, const cv::Vec3d& n,
+                      const cv::Vec3d* dirs, int count) {
+  cv::Vec3d t, b;
+  tangent_frame(n, t, b);
+  const cv::Vec3d o = p + n * kOffset;
+  int free = 0;
+  for (int k = 0; k < count; ++k) {
+    const cv::Vec3d& l = dirs[k];
+    const cv::Vec3d d = t * l[0] + b * l[1] + n * l[2];
+    if (d[2] <= 0) continue;  // below the horizon: the sky is black there
+    const Ray r{o, d};
+    if (static_blocks(scene, r)) continue;
+    if (walker && walker_blocks(*walker, r)) continue;
+    ++free;
+  }
+  return static_cast<double>(free) / count;
+}
+
+StaticView render_static(const Scene& scene, const ViewCamera& camera, int view, const Lighting& light,
+                         const HemispherePatterns& patterns, const RenderOptions& options) {
+  StaticView sv{camera, view,
+                std::vector<StaticPixel>(static_cast<std::size_t>(camera.width) * camera.height)};
+  cv::parallel_for_(cv::Range(0, camera.height), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y)
+      for (int x = 0; x < camera.width; ++x) {
+        StaticPixel& px = sv.pixels[static_cast<std::size_t>(y) * camera.width + x];
+        const Ray ray = camera.pixel_ray(x, y);
+        const SurfaceHit hit = trace_static(scene, ray);
+        px.id = hit.id;
+        if (hit.id == kIdSky) continue;
+        px.point = hit.point;
+        px.normal = hit.normal;
+        px.t = hit.t;
+        px.albedo = albedo_at(hit, ray, camera.fx, options);
+        px.wet = wet_patch_at(scene, hit);
+        px.lit = sun_free(scene, nullptr, hit.point, hit.normal, light);
+        px.vsky = static_cast<float>(sky_visibility(scene, nullptr, hit.point, hit.normal,
+                                                    patterns.pattern_for(x, y, view), patterns.samples()));
+      }
+  });
+  return sv;
+}
+
+FrameRender render_frame(const Scene& scene, const StaticView& base, const Lighting& light, int frame,
+                         int frame_count, const HemispherePatterns& patterns,
+                         const HemispherePatterns& occluder_patterns, const RenderOptions& options) {
+  const ViewCamera& cam = base.camera;
+  const cv::Size size(cam.width, cam.height);
+  FrameRender out;
+  out.radiance.create(size, CV_32FC3);
+  out.depth_m.create(size, CV_32F);
+  out.normal.create(size, CV_32FC3);
+  out.sun_shadow.create(size, CV_8U);
+  out.occluder = cv::Mat::zeros(size, CV_8U);
+  out.wet = cv::Mat::zeros(size, CV_8U);
+  out.vsky.create(size, CV_32F);
+  std::optional<PlacedWalker> walker;
+  if (scene.has_walker) walker = place_walker(scene, frame, frame_count);
+  const PlacedWalker* w = walker ? &*walker : nullptr;
+  const cv::Vec3d axis = cam.axis();
+
+  cv::parallel_for_(cv::Range(0, cam.height), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      auto* rad = out.radiance.ptr<cv::Vec3f>(y);
+      auto* depth = out.depth_m.ptr<float>(y);
+      auto* normal = out.normal.ptr<cv::Vec3f>(y);
+      auto* shadow = out.sun_shadow.ptr<std::uint8_t>(y);
+      auto* occ = out.occluder.ptr<std::uint8_t>(y);
+      auto* wet = out.wet.ptr<std::uint8_t>(y);
+      auto* vs = out.vsky.ptr<float>(y);
+      for (int x = 0; x < cam.width; ++x) {
+        const StaticPixel& px = base.pixels[static_cast<std::size_t>(y) * cam.width + x];
+        SurfaceHit hit;
+        const Ray ray = cam.pixel_ray(x, y);
+        const bool sees_walker = w && trace_walker(*w, ray, px.id == kIdSky ? 1e30 : px.t, hit);
+        cv::Vec3d point, n;
+        cv::Vec3f albedo;
+        bool lit = false;
+        double v = 0;
+        if (sees_walker) {
+          point = hit.point;
+          n = hit.normal;
+          albedo = albedo_at(hit, ray, cam.fx, options);
+          lit = sun_free(scene, w, point, n, light);
+          v = sky_visibility(scene, w, point, n, patterns.pattern_for(x, y, base.view), patterns.samples());
+          occ[x] = 255;
+        } else if (px.id != kIdSky) {
+          point = px.point;
+          n = px.normal;
+          albedo = px.albedo;
+          if (px.wet >= 0 && frame >= scene.wet[static_cast<std::size_t>(px.wet)].first_frame) {
+            albedo *= static_cast<float>(scene.wet[static_cast<std::size_t>(px.wet)].albedo_factor);
+            wet[x] = 255;
+          }
+          lit = px.lit;
+          if (w && lit) lit = !walker_blocks(*w, Ray{point + n * kOffset, light.sun_direction});
+          v = px.vsky;
+          if (w)
+            v -= sky_hidden_by_walker(scene, *w, point, n, occluder_patterns.pattern_for(x, y, base.view),
+                                      occluder_patterns.samples());
+          v = std::max(0.0, v);
+        } else {
+          rad[x] = cv::Vec3f(light.L_sky);
+          depth[x] = kNaN;
+          normal[x] = {kNaN, kNaN, kNaN};
+          shadow[x] = 0;
+          vs[x] = kNaN;
+          continue;
+        }
+        rad[x] = shade(albedo, light, n, lit, v);
+        depth[x] = static_cast<float>((point - cam.centre).dot(axis));
+        normal[x] = cv::Vec3f(n);
+        shadow[x] = lit ? 0 : 255;
+        vs[x] = static_cast<float>(v);
+      }
+    }
+  });
+  return out;
+}
+
+}  // namespace probeless::synth
