@@ -1,0 +1,68 @@
+// The daemon's engine: a frame source, a processing function and a socket
+// server on three threads joined by bounded queues:
+//
+//   capture thread  --frame_queue-->  processing thread  --report_queue-->  publish thread -> Server
+//
+// A full queue drops its oldest item (counted: STATUS dropped.capture /
+// dropped.publish), so a slow stage costs frames, never memory. In lossless
+// mode (replay at max rate) producers wait instead, so a replay is
+// reproducible frame for frame.
+//
+// The processing function is injected (the Pipeline in probelessd, a fake in
+// tests), so the transport can be tested independently of the estimator.
+#pragma once
+
+#include "probeless/frame_source.hpp"
+#include "probeless/pipeline.hpp"
+#include "probeless/publish.hpp"
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <string>
+
+namespace probeless {
+
+using ProcessFn = std::function<FrameReport(const Frame&)>;
+
+struct ServiceOptions {
+  publish::ServerOptions server;
+  std::size_t frame_queue = 4;
+  std::size_t report_queue = 16;
+  bool lossless = false;                   // block instead of dropping
+  std::size_t wait_for_clients = 0;        // start capturing once this many clients watch
+  std::function<void()> interrupt_source;  // wakes a blocked FrameSource::next() (stop)
+  std::function<void()> heartbeat;  // called by the processing thread at least every 100 ms while healthy
+};
+
+class Service {
+ public:
+  Service(std::unique_ptr<FrameSource> source, ProcessFn process, ServiceOptions options);
+  ~Service();
+  Service(const Service&) = delete;
+  Service& operator=(const Service&) = delete;
+
+  // Binds the sockets (throws std::runtime_error naming the address) and starts the threads.
+  void start();
+  // Stops capturing and processing at once and closes every connection.
+  void stop();
+  // Waits until the source has ended and its last report was published and
+  // flushed to the clients (true), or the timeout passed (false).
+  bool wait_finished(std::chrono::milliseconds timeout);
+  bool finished() const;
+
+  // Runs `task` on the processing thread between two frames (e.g. reconfiguring the pipeline).
+  void run_between_frames(std::function<void()> task);
+  void set_limits(const publish::ServerLimits& limits);
+
+  publish::StatusInfo status() const;
+  std::uint16_t tcp_port() const;
+  // Non-empty when the source failed (threw); the daemon then exits 1.
+  std::string source_error() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace probeless

@@ -1,0 +1,75 @@
+// probelessd's configuration file (TOML; every key is documented in
+// config/probeless.toml). Sections: [service], [source], [site], [log], and the
+// pipeline's [pipeline] tables (parsed by parse_pipeline_config). Unknown
+// sections and keys are errors, so typos do not pass silently; every error is
+// an InputError naming the file, the line and the key.
+#pragma once
+
+#include "probeless/error.hpp"
+#include "probeless/publish.hpp"
+
+#include <toml++/toml.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <variant>
+
+namespace probeless {
+
+inline constexpr const char* kDefaultSocketPath = "/run/probeless/probeless.sock";
+
+struct ServiceSection {
+  std::string socket = kDefaultSocketPath;  // unix socket path; "" = none
+  unsigned socket_mode = 0660;              // TOML: a string of octal digits, "0660"
+  std::string tcp_address = "127.0.0.1";    // the TCP bind address
+  std::uint16_t tcp_port = 0;               // 0 = no TCP listener
+  std::size_t frame_queue = 4;              // frames waiting for the pipeline
+  std::size_t report_queue = 16;            // reports waiting for the publisher
+  publish::ServerLimits limits;             // max_clients, client_queue, client_max_dropped, max_line_bytes
+};
+
+struct SourceSection {
+  std::string kind = "replay";       // replay | v4l2 | aravis
+  std::string path;                  // replay: recording directory; cameras: device
+  double rate = 1.0;                 // replay speed factor
+  bool max_rate = false;             // replay as fast as the pipeline goes (never drops)
+  bool loop = false;                 // replay: start over at the end
+  std::size_t wait_for_clients = 0;  // start the source once this many clients watch
+};
+
+// Kept as given (a number in degrees or a string such as "48d12'29.5\"N") and
+// passed on to the site parser (site.hpp).
+using SiteValue = std::variant<double, std::string>;
+struct SiteSection {
+  std::optional<SiteValue> latitude;
+  std::optional<SiteValue> longitude;
+  std::optional<double> height_m;
+  std::optional<double> magnetic_declination_deg;
+};
+
+struct LogSection {
+  std::string level = "info";  // trace | debug | info | warning | error | critical
+};
+
+struct ServiceConfig {
+  std::string file;  // "" = built-in defaults
+  ServiceSection service;
+  SourceSection source;
+  SiteSection site;
+  LogSection log;
+  toml::table root;  // the whole document, for parse_pipeline_config
+};
+
+// Validates every section except [pipeline] (whose keys belong to the pipeline).
+ServiceConfig parse_service_config(const toml::table& root, const std::string& file);
+// Reads and parses a file; TOML syntax errors become InputErrors with the line.
+ServiceConfig load_service_config(const std::filesystem::path& file);
+
+// What differs between two configs in keys that only a restart applies
+// (sockets, queues, source): "[service] socket, [source] path", or "".
+std::string restart_only_changes(const ServiceConfig& before, const ServiceConfig& after);
+
+}  // namespace probeless

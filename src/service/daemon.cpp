@@ -1,0 +1,247 @@
+// probelessd's main: options, config, source, processor, service, and the
+// signal loop (SIGHUP reload, SIGTERM/SIGINT stop) on the main thread.
+#include "daemon.hpp"
+
+#include "journal_log.hpp"
+#include "processor.hpp"
+#include "publish/line_client.hpp"
+#include "replay/replay_source.hpp"
+#include "systemd_notify.hpp"
+
+#include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
+
+#include <unistd.h>
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <iostream>
+
+namespace probeless::service {
+namespace {
+
+struct Overrides {
+  std::string replay, socket, tcp, log_level;
+  std::optional<double> rate;
+  bool max_rate = false, loop = false;
+  std::optional<std::size_t> wait_clients;
+};
+
+// Command-line options win over the file, on start and on every reload.
+void apply(const Overrides& o, ServiceConfig& c) {
+  if (!o.replay.empty()) {
+    c.source.kind = "replay";
+    c.source.path = o.replay;
+  }
+  if (o.rate) c.source.rate = *o.rate;
+  if (o.max_rate) c.source.max_rate = true;
+  if (o.loop) c.source.loop = true;
+  if (o.wait_clients) c.source.wait_for_clients = *o.wait_clients;
+  if (!o.socket.empty()) c.service.socket = o.socket;
+  if (!o.tcp.empty()) {
+    const publish::Endpoint e = publish::parse_tcp_endpoint(o.tcp);
+    c.service.tcp_address = e.tcp_host;
+    c.service.tcp_port = e.tcp_port;
+  }
+  if (!o.log_level.empty()) c.log.level = o.log_level;
+}
+
+spdlog::level::level_enum level_of(const ServiceConfig& c) {
+  return parse_log_level(c.log.level).value_or(spdlog::level::info);
+}
+
+int check_config(const std::string& file) {
+  try {
+    check_pipeline_config(load_service_config(file));
+    std::cout << "ok\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << "\n";
+    return 1;
+  }
+}
+
+void reload(const Overrides& overrides, ServiceConfig& current, Service& service,
+            const Processor& processor) {
+  if (current.file.empty()) {
+    spdlog::info("SIGHUP: no config file given, nothing to reload");
+    return;
+  }
+  ServiceConfig next;
+  try {
+    next = load_service_config(current.file);
+    apply(overrides, next);
+    check_pipeline_config(next);
+  } catch (const std::exception& e) {
+    spdlog::error("reload of {} failed, keeping the previous configuration: {}", current.file, e.what());
+    return;
+  }
+  spdlog::default_logger()->set_level(level_of(next));
+  service.set_limits(next.service.limits);
+  const std::string restart = restart_only_changes(current, next);
+  if (!restart.empty()) spdlog::warn("reload: restart probelessd to apply: {}", restart);
+  service.run_between_frames([reconfigure = processor.reconfigure, next] {
+    try {
+      const std::string pending = reconfigure(next);
+      if (!pending.empty()) spdlog::warn("reload: pipeline keys that need a restart: {}", pending);
+    } catch (const std::exception& e) {
+      spdlog::error("reload: pipeline reconfiguration failed, keeping the previous knobs: {}", e.what());
+    }
+  });
+  current = std::move(next);
+  spdlog::info("reloaded {}", current.file);
+}
+
+// The socket's directory must exist and be writable; say how to fix it if not.
+bool socket_dir_ok(const std::string& socket) {
+  if (socket.empty()) return true;
+  const std::filesystem::path dir = std::filesystem::path(socket).parent_path();
+  const std::string d = dir.empty() ? "." : dir.string();
+  if (::access(d.c_str(), W_OK) == 0) return true;
+  spdlog::error(
+      "cannot create the unix socket {}: directory {} is not writable ({}); run probelessd as the systemd "
+      "service (RuntimeDirectory=probeless) or pass --socket PATH",
+      socket, d, std::strerror(errno));
+  return false;
+}
+
+int serve(const Overrides& overrides, ServiceConfig config, bool socket_given, bool estimate) {
+  if (!socket_given && !socket_dir_ok(config.service.socket)) return 1;
+  if (config.source.kind != "replay") {
+    spdlog::error("[source] kind = \"{}\": this build has only the replay source", config.source.kind);
+    return 1;
+  }
+  if (config.source.path.empty()) {
+    spdlog::error("no recording to replay: pass --replay DIR or set [source] path");
+    return 1;
+  }
+
+  // Signals are taken synchronously by the main thread (sigtimedwait); every
+  // thread started from here on inherits the mask.
+  sigset_t signals;
+  sigemptyset(&signals);
+  for (int s : {SIGHUP, SIGTERM, SIGINT}) sigaddset(&signals, s);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);
+
+  std::unique_ptr<drivers::ReplaySource> source;
+  Processor processor;
+  try {
+    drivers::ReplayOptions ro{config.source.rate, config.source.max_rate, config.source.loop};
+    source =
+        std::make_unique<drivers::ReplaySource>(config.source.path, ro, drivers::make_steady_pacing_clock(),
+                                                [](const std::string& m) { spdlog::error("{}", m); });
+    processor = make_processor(source->rig(), config, estimate);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+
+  ServiceOptions options;
+  options.server.unix_path = config.service.socket;
+  options.server.unix_mode = config.service.socket_mode;
+  if (config.service.tcp_port != 0) {
+    options.server.tcp_host = config.service.tcp_address;
+    options.server.tcp_port = config.service.tcp_port;
+  }
+  options.server.limits = config.service.limits;
+  options.frame_queue = config.service.frame_queue;
+  options.report_queue = config.service.report_queue;
+  options.lossless = config.source.max_rate;
+  options.wait_for_clients = config.source.wait_for_clients;
+  drivers::ReplaySource* raw_source = source.get();
+  options.interrupt_source = [raw_source] { raw_source->stop(); };
+  auto watchdog = std::make_shared<Watchdog>();
+  options.heartbeat = [watchdog] { watchdog->kick(); };
+
+  const std::string description = source->describe();
+  Service service(std::move(source), processor.process, options);
+  try {
+    service.start();
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+  spdlog::info("probelessd {} (protocol {}.{}) serving {}{}; source {}; processing: {}", PROBELESS_VERSION,
+               publish::kProtoMajor, publish::kProtoMinor,
+               options.server.unix_path.empty() ? "" : "unix " + options.server.unix_path + " ",
+               options.server.tcp_host.empty()
+                   ? std::string()
+                   : "tcp " + options.server.tcp_host + ":" + std::to_string(service.tcp_port()),
+               description, processor.description);
+  notify_ready();
+
+  auto last_status = std::chrono::steady_clock::now();
+  for (;;) {
+    const timespec wait{0, 100'000'000};
+    const int sig = sigtimedwait(&signals, nullptr, &wait);
+    if (sig == SIGTERM || sig == SIGINT) {
+      spdlog::info("{}: stopping", sig == SIGTERM ? "SIGTERM" : "SIGINT");
+      notify_stopping();
+      service.stop();
+      return 0;
+    }
+    if (sig == SIGHUP) reload(overrides, config, service, processor);
+    if (service.finished()) {
+      notify_stopping();
+      service.stop();
+      const std::string error = service.source_error();
+      return error.empty() ? 0 : 1;
+    }
+    if (std::chrono::steady_clock::now() - last_status >= std::chrono::seconds(1)) {
+      last_status = std::chrono::steady_clock::now();
+      notify_status(status_line(service.status()));
+    }
+  }
+}
+
+}  // namespace
+
+int run_probelessd(int argc, char** argv) {
+  CLI::App app{"probelessd: serves live outdoor illumination estimates as newline-delimited JSON"};
+  std::string config_file, check_file;
+  Overrides o;
+  bool no_estimate = false;
+  double rate = 0;
+  std::size_t wait_clients = 0;
+  app.add_option("--config", config_file, "TOML config file (see /etc/probeless/probeless.toml)");
+  app.add_option("--check-config", check_file, "validate a config file: prints ok or the errors");
+  app.add_option("--replay", o.replay, "replay a recording directory instead of [source]");
+  auto* rate_opt =
+      app.add_option("--rate", rate, "replay speed factor (1 = as recorded)")->check(CLI::PositiveNumber);
+  auto* max_opt =
+      app.add_flag("--max-rate", o.max_rate, "replay as fast as processing allows, dropping nothing");
+  rate_opt->excludes(max_opt);
+  app.add_flag("--loop", o.loop, "restart the replay at its end");
+  app.add_option("--socket", o.socket, "unix socket path (overrides [service] socket)");
+  app.add_option("--tcp", o.tcp, "TCP listen address HOST:PORT (overrides [service] tcp_address/tcp_port)");
+  app.add_option("--log-level", o.log_level, "trace, debug, info, warning, error, critical");
+  auto* wait_opt = app.add_option("--wait-clients", wait_clients, "start the source once N clients watch");
+  app.add_flag("--no-estimate", no_estimate,
+               "publish frames without running the estimator (transport tests)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (rate_opt->count()) o.rate = rate;
+  if (wait_opt->count()) o.wait_clients = wait_clients;
+  install_journal_logger(spdlog::level::info);
+  if (!check_file.empty()) return check_config(check_file);
+
+  ServiceConfig config;
+  try {
+    if (!config_file.empty()) config = load_service_config(config_file);
+    apply(o, config);
+    if (!parse_log_level(config.log.level))
+      throw std::invalid_argument("unknown log level " + config.log.level);
+    check_pipeline_config(config);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+  spdlog::default_logger()->set_level(level_of(config));
+  return serve(o, std::move(config), !o.socket.empty(), !no_estimate);
+}
+
+}  // namespace probeless::service

@@ -1,0 +1,33 @@
+// What probelessd runs per frame: the Pipeline when it is built in, otherwise
+// (and with --no-estimate) a pass-through that publishes frames without an
+// estimate, which is what transport tests and client development need.
+#pragma once
+
+#include "probeless/rig.hpp"
+#include "probeless/service.hpp"
+#include "probeless/service_config.hpp"
+
+#include <functional>
+#include <memory>
+#include <string>
+
+namespace probeless::service {
+
+struct Processor {
+  ProcessFn process;
+  // Applies the pipeline knobs of a reloaded config; call it on the processing
+  // thread. Returns the keys that need a restart ("" = all applied).
+  std::function<std::string(const ServiceConfig&)> reconfigure;
+  std::string description;
+};
+
+// Throws InputError (file, line, key) when the config's [pipeline] tables are invalid.
+void check_pipeline_config(const ServiceConfig& config);
+
+// `rig` comes from the source; [site] values in the config replace its site.
+Processor make_processor(const Rig& rig, const ServiceConfig& config, bool estimate);
+
+// The pass-through: an invalid Illumination carrying the frame's index and time.
+FrameReport passthrough_report(const Frame& frame, const std::string& reason);
+
+}  // namespace probeless::service
