@@ -1,0 +1,58 @@
+#include "probeless/error.hpp"
+#include "probeless/geometry.hpp"
+#include "synthetic_scene.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace probeless {
+namespace {
+
+TEST(DepthFromDisparity, InvertsFxBaseline) {
+  const auto cam = test::test_camera();
+  cv::Mat disp(2, 3, CV_32F);
+  disp.at<float>(0, 0) = 10;
+  disp.at<float>(0, 1) = 0;
+  disp.at<float>(0, 2) = -3;
+  disp.at<float>(1, 0) = NAN;
+  disp.at<float>(1, 1) = INFINITY;
+  disp.at<float>(1, 2) = std::numeric_limits<float>::denorm_min();  // depth overflows: none
+  const cv::Mat z = depth_from_disparity(disp, cam);
+  EXPECT_NEAR(z.at<float>(0, 0), cam.fx * cam.baseline_m / 10, 1e-5);
+  for (int i = 1; i < 6; ++i) EXPECT_TRUE(std::isnan(z.at<float>(i / 3, i % 3))) << i;
+}
+
+TEST(DepthFromDisparity, RejectsBadInput) {
+  auto cam = test::test_camera();
+  EXPECT_THROW(depth_from_disparity(cv::Mat(), cam), InputError);
+  EXPECT_THROW(depth_from_disparity(cv::Mat(2, 2, CV_8U), cam), InputError);
+  cam.baseline_m = 0;
+  EXPECT_THROW(depth_from_disparity(cv::Mat(2, 2, CV_32F, cv::Scalar(1)), cam), InputError);
+}
+
+TEST(PointsWorld, RecoverTheGroundPlane) {
+  const auto cam = test::test_camera();
+  const Pose pose = test::looking_north(2.0, 30);
+  const cv::Mat depth = test::render_depth({}, cam, pose);
+  const cv::Mat pw = points_world_from_depth(depth, cam, pose);
+  int n = 0;
+  for (int v = 0; v < cam.height; v += 7)
+    for (int u = 0; u < cam.width; u += 7) {
+      if (std::isnan(depth.at<float>(v, u))) {
+        EXPECT_TRUE(std::isnan(pw.at<cv::Vec3f>(v, u)[2]));
+        continue;
+      }
+      EXPECT_NEAR(pw.at<cv::Vec3f>(v, u)[2], 0.0, 1e-3 * depth.at<float>(v, u));
+      ++n;
+    }
+  EXPECT_GT(n, 100);
+  // The camera-frame point of the principal pixel lies on the optical axis.
+  const cv::Mat pc = points_camera_from_depth(depth, cam);
+  const cv::Vec3f c = pc.at<cv::Vec3f>(static_cast<int>(cam.cy), static_cast<int>(cam.cx));
+  EXPECT_NEAR(c[0], 0.0, 0.02 * c[2]);
+}
+
+}  // namespace
+}  // namespace probeless

@@ -1,0 +1,129 @@
+#include "probeless/error.hpp"
+#include "probeless/geometry.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace probeless {
+namespace {
+
+// A textured fronto-parallel plane at disparity d (sub-pixel): right(x) = left(x + d).
+struct Pair {
+  cv::Mat left, right;
+};
+Pair textured_pair(double d, int w = 320, int h = 240) {
+  cv::Mat tex(h, w + 64, CV_32F);
+  cv::RNG rng(7);
+  rng.fill(tex, cv::RNG::UNIFORM, 0, 255);
+  cv::GaussianBlur(tex, tex, cv::Size(0, 0), 1.2);
+  cv::normalize(tex, tex, 20, 235, cv::NORM_MINMAX);
+  cv::Mat mapx(h, w, CV_32F), mapy(h, w, CV_32F);
+  Pair p;
+  for (int view = 0; view < 2; ++view) {
+    const double shift = view == 0 ? 0.0 : d;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        mapx.at<float>(y, x) = static_cast<float>(x + shift);
+        mapy.at<float>(y, x) = static_cast<float>(y);
+      }
+    cv::Mat g, g8, rgb;
+    cv::remap(tex, g, mapx, mapy, cv::INTER_CUBIC, cv::BORDER_REFLECT);
+    g.convertTo(g8, CV_8U);
+    cv::cvtColor(g8, rgb, cv::COLOR_GRAY2RGB);
+    (view == 0 ? p.left : p.right) = rgb;
+  }
+  return p;
+}
+
+// Median and density over the part of the image right of the search range.
+std::pair<double, double> median_and_density(const cv::Mat& disp, int border) {
+  std::vector<float> v;
+  int total = 0;
+  for (int y = 8; y < disp.rows - 8; ++y)
+    for (int x = border; x < disp.cols - 8; ++x) {
+      ++total;
+      if (std::isfinite(disp.at<float>(y, x))) v.push_back(disp.at<float>(y, x));
+    }
+  if (v.empty()) return {NAN, 0.0};
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return {v[v.size() / 2], static_cast<double>(v.size()) / total};
+}
+
+TEST(Disparity, EveryMethodFindsAPlaneAtSubPixelDisparity) {
+  const double d = 10.4;
+  const Pair p = textured_pair(d);
+  using M = DisparityConfig::Method;
+  for (M m : {M::BM, M::SGBM, M::SGBM_HH, M::SGBM_3WAY})
+    for (int downscale : {1, 2})
+      for (bool wls : {false, true}) {
+        DisparityConfig c;
+        c.method = m;
+        c.downscale = downscale;
+        c.wls = wls;
+        c.block_size = m == M::BM ? 9 : 5;
+        const cv::Mat disp = compute_disparity(p.left, p.right, c);
+        ASSERT_EQ(disp.size(), p.left.size());
+        ASSERT_EQ(disp.type(), CV_32FC1);
+        const auto [median, density] = median_and_density(disp, 40);
+        const std::string what = "method " + std::to_string(static_cast<int>(m)) + " downscale " +
+                                 std::to_string(downscale) + " wls " + std::to_string(wls);
+        EXPECT_NEAR(median, d, 0.25 * downscale) << what;
+        EXPECT_GT(density, 0.9) << what;
+      }
+}
+
+TEST(Disparity, PresetsWork) {
+  const Pair p = textured_pair(7.0);
+  for (const auto& c : {DisparityConfig::fast(), DisparityConfig::balanced(), DisparityConfig::accurate()})
+    EXPECT_NEAR(median_and_density(compute_disparity(p.left, p.right, c), 40).first, 7.0, 0.5);
+}
+
+TEST(Disparity, ZeroAndSearchLimitDisparityStayInRange) {
+  const Pair same = textured_pair(0.0);
+  DisparityConfig c;
+  const cv::Mat zero = compute_disparity(same.left, same.right, c);
+  const auto [median, density] = median_and_density(zero, 40);
+  EXPECT_NEAR(median, 0.0, 0.25);
+  EXPECT_GT(density, 0.5);
+  // Zero disparity is infinitely far: no depth.
+  CameraIntrinsics cam;
+  cam.fx = cam.fy = 300;
+  cam.baseline_m = 0.1;
+  const cv::Mat depth = depth_from_disparity(zero, cam);
+  EXPECT_LT(cv::countNonZero(depth == depth), 0.1 * depth.total());
+  // Beyond the search range: values are NaN or inside [0, range), never garbage.
+  const Pair far = textured_pair(40.0);
+  c.num_disparities = 32;
+  const cv::Mat lim = compute_disparity(far.left, far.right, c);
+  double lo = 0, hi = 0;
+  cv::Mat finite_mask = lim == lim;
+  cv::minMaxLoc(lim, &lo, &hi, nullptr, nullptr, finite_mask);
+  EXPECT_GE(lo, 0.0);
+  EXPECT_LE(hi, 32.0);
+}
+
+TEST(Disparity, BlankImagesGiveNoDisparityNotACrash) {
+  const cv::Mat blank(120, 160, CV_8UC3, cv::Scalar::all(128));
+  const cv::Mat disp = compute_disparity(blank, blank, DisparityConfig::fast());
+  EXPECT_LT(cv::countNonZero(disp == disp), 0.05 * disp.total());
+}
+
+TEST(Disparity, BadInputIsAnInputError) {
+  const Pair p = textured_pair(5.0);
+  DisparityConfig c;
+  EXPECT_THROW(compute_disparity(cv::Mat(), p.right, c), InputError);
+  EXPECT_THROW(compute_disparity(p.left, p.right(cv::Rect(0, 0, 100, 100)), c), InputError);
+  cv::Mat sixteen;
+  p.left.convertTo(sixteen, CV_16U);
+  EXPECT_THROW(compute_disparity(sixteen, sixteen, c), InputError);
+  c.downscale = 0;
+  EXPECT_THROW(compute_disparity(p.left, p.right, c), InputError);
+}
+
+}  // namespace
+}  // namespace probeless

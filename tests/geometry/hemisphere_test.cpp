@@ -1,0 +1,136 @@
+#include "probeless/error.hpp"
+#include "probeless/geometry.hpp"
+#include "synthetic_scene.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace probeless {
+namespace {
+
+struct Rendered {
+  CameraIntrinsics cam = test::test_camera(320, 240, 100);  // wide view, 116 deg across
+  Pose pose = test::looking_north(1.6, 25);
+  cv::Mat depth, normals;
+  explicit Rendered(const test::Scene& s) {
+    depth = test::render_depth(s, cam, pose);
+    normals = estimate_normals(depth, cam, pose);
+  }
+};
+
+VskyConfig fine() {
+  VskyConfig c;
+  c.directions = 256;
+  c.steps = 48;
+  return c;
+}
+
+TEST(Hemisphere, OpenGroundSeesTheWholeSky) {
+  Rendered r({});
+  const cv::Mat rgb(r.depth.size(), CV_32FC3, cv::Scalar(0.2, 0.3, 0.4));
+  const cv::Point p = test::project({0.3, 4, 0}, r.cam, r.pose);
+  const auto s = gather_hemisphere({p}, r.depth, r.normals, rgb, r.cam, r.pose);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_NEAR(s[0].vsky, 1.0, 1e-5);
+  EXPECT_NEAR(s[0].sky_moment, 2.0 / 3.0, 1e-4);
+  EXPECT_NEAR(s[0].hit_fraction, 0.0, 1e-6);
+  EXPECT_NEAR(s[0].indirect[0], 0.0, 1e-6);
+  const cv::Mat dense = sky_view_factor(r.depth, r.normals, r.cam, r.pose);
+  EXPECT_NEAR(dense.at<float>(p), 1.0, 1e-5);
+}
+
+TEST(Hemisphere, OpenVerticalWallSeesHalfTheSkyAndTheGround) {
+  test::Scene scene;
+  scene.wall = true;
+  scene.wall_y = 6;
+  Rendered r(scene);
+  const cv::Vec3f P(0.2f, 0.3f, 0.4f);
+  const cv::Mat rgb(r.depth.size(), CV_32FC3, cv::Scalar(P[0], P[1], P[2]));
+  const cv::Point p = test::project({0, 6, 1.5}, r.cam, r.pose);
+  ASSERT_NEAR(r.normals.at<cv::Vec3f>(p)[1], -1.0, 1e-2);  // faces the camera (south)
+  r.normals.at<cv::Vec3f>(p) = cv::Vec3f(0, -1, 0);  // exact, to test the integration alone
+  const auto s = gather_hemisphere({p}, r.depth, r.normals, rgb, r.cam, r.pose, fine())[0];
+  EXPECT_NEAR(s.vsky, 0.5, 1e-3);
+  EXPECT_NEAR(s.sky_moment, 2.0 / (3.0 * std::numbers::pi), 1e-3);
+  // Below the horizon: seen ground or, out of view, the seen ground's colour.
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(s.indirect[c], std::numbers::pi * P[c] / 2, 0.01 * P[c]);
+  EXPECT_GT(s.hit_fraction, 0.05);
+  EXPECT_LE(s.hit_fraction, 0.5 + 1e-6);
+}
+
+// Horizontal point at distance a from a long wall of height h:
+// V = 1 - (1 - a / sqrt(a^2 + h^2)) / 2 (the wall hides the band from its top
+// down to the horizon); at the foot (a = 0) V = 0.5.
+TEST(Hemisphere, GroundInFrontOfAWallMatchesTheAnalyticValue) {
+  test::Scene scene;
+  scene.wall = true;
+  scene.wall_y = 4;
+  scene.wall_h = 2;
+  Rendered r(scene);
+  r.normals.setTo(cv::Scalar(0, 0, 1));  // exact ground normals: this tests the integration alone
+  for (double a : {0.05, 0.5, 1.5}) {
+    const cv::Point p = test::project({0, 4 - a, 0}, r.cam, r.pose);
+    const double expected = 1 - (1 - a / std::hypot(a, 2.0)) / 2;
+    const cv::Mat rgb(r.depth.size(), CV_32FC3, cv::Scalar::all(0.5));
+    const auto s = gather_hemisphere({p}, r.depth, r.normals, rgb, r.cam, r.pose, fine())[0];
+    EXPECT_NEAR(s.vsky, expected, 0.04) << "a = " << a;
+    EXPECT_LT(s.sky_moment, 2.0 / 3.0);
+    EXPECT_GT(s.hit_fraction, 0.8 * (1 - expected));  // the hidden sky is the seen wall
+  }
+}
+
+TEST(Hemisphere, AMovingObjectInTheCurrentDepthHidesSky) {
+  Rendered r({});
+  const cv::Point p = test::project({0, 4, 0}, r.cam, r.pose);
+  const cv::Mat rgb(r.depth.size(), CV_32FC3, cv::Scalar::all(0.5));
+  const float open = gather_hemisphere({p}, r.depth, r.normals, rgb, r.cam, r.pose)[0].vsky;
+  // A 1.8 m tall slab 0.4 m behind the point (further from the camera), as the
+  // current frame sees it; the normals are the static ones.
+  test::Scene with_wall;
+  with_wall.wall = true;
+  with_wall.wall_y = 4.4;
+  with_wall.wall_h = 1.8;
+  const cv::Mat current = test::render_depth(with_wall, r.cam, r.pose);
+  const float hidden = gather_hemisphere({p}, current, r.normals, rgb, r.cam, r.pose)[0].vsky;
+  EXPECT_NEAR(open, 1.0, 1e-5);
+  EXPECT_LT(hidden, 0.8);
+}
+
+TEST(Hemisphere, InvalidPixelsAndFramesGiveNaNMarks) {
+  Rendered r({});
+  const cv::Mat rgb(r.depth.size(), CV_32FC3, cv::Scalar::all(0.5));
+  cv::Mat depth = r.depth.clone();
+  depth.at<float>(200, 100) = NAN;
+  const auto s = gather_hemisphere({{100, 200}, {-1, 5}, {5, 100000}}, depth, r.normals, rgb, r.cam, r.pose);
+  for (const auto& h : s) {
+    EXPECT_TRUE(std::isnan(h.vsky));
+    EXPECT_TRUE(std::isnan(h.indirect[0]));
+  }
+  const cv::Mat none(r.depth.size(), CV_32F, cv::Scalar(NAN));
+  const cv::Mat nn(r.depth.size(), CV_32FC3, cv::Scalar::all(NAN));
+  const cv::Mat dense = sky_view_factor(none, nn, r.cam, r.pose);
+  EXPECT_EQ(cv::countNonZero(dense == dense), 0);
+  // NaN colours where rays land: G stays finite (the fill is used).
+  cv::Mat bad_rgb = rgb.clone();
+  bad_rgb(cv::Rect(0, 0, 320, 100)).setTo(cv::Scalar::all(NAN));
+  const auto g = gather_hemisphere({{160, 200}}, r.depth, r.normals, bad_rgb, r.cam, r.pose)[0];
+  EXPECT_TRUE(std::isfinite(g.indirect[0]));
+  VskyConfig bad;
+  bad.directions = 0;
+  EXPECT_THROW(sky_view_factor(r.depth, r.normals, r.cam, r.pose, bad), InputError);
+  EXPECT_THROW(sky_view_factor(r.depth, cv::Mat(), r.cam, r.pose), InputError);
+}
+
+TEST(Hemisphere, MeanUpwardRgbUsesOnlyUpFacingPixels) {
+  Rendered r({});
+  cv::Mat rgb(r.depth.size(), CV_32FC3, cv::Scalar(0.1, 0.2, 0.3));
+  const cv::Vec3f m = mean_upward_rgb(r.normals, rgb);
+  EXPECT_NEAR(m[1], 0.2, 1e-5);
+  const cv::Mat down(r.depth.size(), CV_32FC3, cv::Scalar(0, 0, -1));
+  EXPECT_TRUE(std::isnan(mean_upward_rgb(down, rgb)[0]));
+}
+
+}  // namespace
+}  // namespace probeless
