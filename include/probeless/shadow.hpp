@@ -42,8 +42,9 @@ struct ShadowConfig {
   // frame difference at that intensity (sigma(I) fitted per frame from the data).
   double intensity_k_sigma = 5.0;
   // Depth change: |d_now - d_ref| > max(disparity_k_sigma * robust sigma of the
-  // disparity difference, min_disparity_change_px).
-  double disparity_k_sigma = 5.0;
+  // disparity difference, min_disparity_change_px). A low k: a false depth change
+  // only loses a candidate, a missed one lets the moving object through.
+  double disparity_k_sigma = 2.5;
   double min_disparity_change_px = 0.05;
   // Grey rejection: |s| below max(grey_k_sigma * chromaticity noise at the
   // pixel's intensities, min_chroma_shift) is "darkened alike" (log units).
@@ -53,12 +54,13 @@ struct ShadowConfig {
   // a window of +-angle_tolerance_deg is slid over the blue half-plane
   // (s_B > 0); accepted pixels lie within angle_tolerance_deg of the winner.
   int vote_bins = 72;
-  double angle_tolerance_deg = 40.0;
+  double angle_tolerance_deg = 60.0;
   // Fewer supporting votes than this: no direction, nothing verified.
   int min_votes = 30;
   // Cleaning: a verified pixel with fewer than this many verified 8-neighbours
-  // is dropped (0 = no cleaning).
-  int min_verified_neighbours = 0;
+  // is dropped (0 = no cleaning). On the courtyard demo 4 raises precision from
+  // 0.88 to 0.98 for 0.01 of recall: isolated verified pixels are noise on edges.
+  int min_verified_neighbours = 4;
   // Moving-object margin: candidates within this many pixels of a depth change
   // are rejected as unusable (colour bleeding at the object's outline).
   int moving_margin_px = 0;

@@ -15,7 +15,7 @@ namespace probeless::shadow {
 
 struct VoteConfig {
   int bins = 72;
-  double tolerance_deg = 40.0;
+  double tolerance_deg = 60.0;
   int min_votes = 30;
 };
 

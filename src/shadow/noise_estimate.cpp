@@ -113,14 +113,43 @@ cv::Vec3f estimate_gain(NoiseScratch& scratch) {
   return gain;
 }
 
-// sigma(I) per bin of sqrt(I/3), interpolated linearly between populated bins.
+int bin_of(float intensity_sum) {
+  const float u = std::sqrt(std::max(intensity_sum, 0.0f) / 3.0f);
+  return std::min(static_cast<int>(u * kNoiseBins), kNoiseBins - 1);
+}
+
+// Tabulates per-bin values over the LUT grid, interpolating linearly between
+// populated bins (centres at (b + 0.5) / kNoiseBins in sqrt(I/3)) and holding
+// the end values beyond them. Returns false when no bin is populated.
+bool bins_to_lut(const std::array<float, kNoiseBins>& value, const std::array<bool, kNoiseBins>& valid,
+                 std::array<float, NoiseEstimate::kLutSize>& lut) {
+  bool any = false;
+  for (bool v : valid) any = any || v;
+  if (!any) return false;
+  for (int i = 0; i < NoiseEstimate::kLutSize; ++i) {
+    const float pos = static_cast<float>(i) / (NoiseEstimate::kLutSize - 1) * kNoiseBins - 0.5f;
+    int lo = -1, hi = -1;
+    for (int b = 0; b < kNoiseBins; ++b) {
+      if (!valid[b]) continue;
+      if (b <= pos) lo = b;
+      if (b >= pos && hi < 0) hi = b;
+    }
+    if (lo < 0) {
+      lut[i] = value[hi];
+    } else if (hi < 0 || hi == lo) {
+      lut[i] = value[lo];
+    } else {
+      const float w = (pos - lo) / static_cast<float>(hi - lo);
+      lut[i] = (1 - w) * value[lo] + w * value[hi];
+    }
+  }
+  return true;
+}
+
+// sigma(I): robust sigma of I_now - I_lit per bin of sqrt(I_lit / 3).
 void fit_intensity_noise(NoiseScratch& scratch, NoiseEstimate& out) {
   std::array<float, kNoiseBins> sigma{};
   std::array<bool, kNoiseBins> valid{};
-  auto bin_of = [](float lit) {
-    const float u = std::sqrt(std::max(lit, 0.0f) / 3.0f);
-    return std::min(static_cast<int>(u * kNoiseBins), kNoiseBins - 1);
-  };
   for (int b = 0; b < kNoiseBins; ++b) {
     auto& v = scratch.values;
     v.clear();
@@ -133,28 +162,11 @@ void fit_intensity_noise(NoiseScratch& scratch, NoiseEstimate& out) {
       valid[b] = true;
     }
   }
+  const bool fitted = bins_to_lut(sigma, valid, out.sigma_lut);
   for (int i = 0; i < NoiseEstimate::kLutSize; ++i) {
     const float u = static_cast<float>(i) / (NoiseEstimate::kLutSize - 1);
     const float intensity = std::max(3.0f * u * u, 1e-4f);
-    // Bin centres are at (b + 0.5) / kNoiseBins in u.
-    const float pos = u * kNoiseBins - 0.5f;
-    int lo = -1, hi = -1;
-    for (int b = 0; b < kNoiseBins; ++b) {
-      if (!valid[b]) continue;
-      if (b <= pos) lo = b;
-      if (b >= pos && hi < 0) hi = b;
-    }
-    float s;
-    if (lo < 0 && hi < 0) {
-      s = 0.01f * intensity + 1e-4f;  // no data at all: a generic 1 % model
-    } else if (lo < 0) {
-      s = sigma[hi];
-    } else if (hi < 0 || hi == lo) {
-      s = sigma[lo];
-    } else {
-      const float w = (pos - lo) / static_cast<float>(hi - lo);
-      s = (1 - w) * sigma[lo] + w * sigma[hi];
-    }
+    float s = fitted ? out.sigma_lut[i] : 0.01f * intensity + 1e-4f;  // no data: a generic 1 % model
     // Floor: float rounding, so noise-free data does not give a zero threshold.
     s = std::max(s, 1e-4f * intensity + 1e-6f);
     out.sigma_lut[i] = s;
@@ -162,22 +174,38 @@ void fit_intensity_noise(NoiseScratch& scratch, NoiseEstimate& out) {
   }
 }
 
+// Log-chromaticity change of static, unchanged pixels (the gain inliers).
 void fit_chroma_noise(NoiseScratch& scratch, NoiseEstimate& out) {
+  std::array<float, kNoiseBins> var{};
+  std::array<bool, kNoiseBins> valid{};
   auto& v = scratch.values;
-  auto& w = scratch.values2;
-  v.clear();
-  w.clear();
-  for (std::size_t i = 0; i < scratch.samples.size(); ++i) {
-    if (!scratch.inlier[i]) continue;
-    const auto& s = scratch.samples[i];
+  auto shift_of = [&](const NoiseScratch::Sample& s, float& lit_sum_out) {
     const cv::Vec3f lit(s.ref[0] * out.gain[0], s.ref[1] * out.gain[1], s.ref[2] * out.gain[2]);
+    lit_sum_out = sum3(lit);
     const float log_g = std::log(s.now[1] / lit[1]);
-    v.push_back(std::abs(std::log(s.now[0] / lit[0]) - log_g));
-    v.push_back(std::abs(std::log(s.now[2] / lit[2]) - log_g));
-    w.push_back(0.5f * (out.rel_var(sum3(s.now)) + out.rel_var(sum3(lit))));
+    return cv::Vec2f(std::log(s.now[0] / lit[0]) - log_g, std::log(s.now[2] / lit[2]) - log_g);
+  };
+  for (int b = -1; b < kNoiseBins; ++b) {  // b = -1: all bins pooled
+    v.clear();
+    for (std::size_t i = 0; i < scratch.samples.size(); ++i) {
+      if (!scratch.inlier[i]) continue;
+      float lit = 0;
+      const cv::Vec2f s = shift_of(scratch.samples[i], lit);
+      if (b >= 0 && bin_of(lit) != b) continue;
+      v.push_back(std::abs(s[0]));
+      v.push_back(std::abs(s[1]));
+    }
+    // Static shifts are centred on zero: the median magnitude is the MAD.
+    const float sigma = v.empty() ? 0.0f : kMadToSigma * median_inplace(v);
+    if (b < 0) {
+      out.chroma_sigma = sigma;
+    } else if (static_cast<int>(v.size()) >= 2 * kMinBinSamples) {
+      var[b] = sigma * sigma;
+      valid[b] = true;
+    }
   }
-  out.chroma_sigma = v.empty() ? 0.0f : kMadToSigma * median_inplace(v);
-  out.chroma_rel_var = w.empty() ? 0.0f : median_inplace(w);
+  if (!bins_to_lut(var, valid, out.chroma_var_lut))
+    out.chroma_var_lut.fill(out.chroma_sigma * out.chroma_sigma);
   v.clear();
   for (const auto& s : scratch.samples) v.push_back(std::sqrt(out.rel_var(lit_sum(s, out.gain))));
   out.intensity_noise_rel = v.empty() ? 0.0f : median_inplace(v);

@@ -22,8 +22,12 @@ struct NoiseEstimate {
   std::array<float, kLutSize> sigma_lut{};
   // Relative noise squared, (sigma(I) / I)^2, on the same grid.
   std::array<float, kLutSize> rel_var_lut{};
-  float chroma_sigma = 0;         // robust sigma of one component of the static log-chromaticity change
-  float chroma_rel_var = 0;       // median (nu^2(I_now) + nu^2(I_ref)) / 2 of the samples behind chroma_sigma
+  // Variance of one component of the log-chromaticity change between two
+  // frames of a static pixel whose intensity R+G+B is about I, same grid. Measured
+  // directly (path-tracing and demosaicing noise is largely common to the three
+  // channels, so it cannot be predicted from the intensity noise).
+  std::array<float, kLutSize> chroma_var_lut{};
+  float chroma_sigma = 0;         // robust sigma of one component over all static samples
   float intensity_noise_rel = 0;  // median relative noise of the samples
   int gain_samples = 0;
 
@@ -34,11 +38,16 @@ struct NoiseEstimate {
   }
   float sigma(float intensity_sum) const { return sigma_lut[lut_index(intensity_sum)]; }
   float rel_var(float intensity_sum) const { return rel_var_lut[lut_index(intensity_sum)]; }
+  // Chromaticity-shift variance of a pixel that went from i_lit to i_now: each
+  // frame contributes half of the two-frame variance at its own intensity.
+  float chroma_var(float i_now, float i_lit) const {
+    return 0.5f * (chroma_var_lut[lut_index(i_now)] + chroma_var_lut[lut_index(i_lit)]);
+  }
 };
 
 struct NoiseConfig {
   int subsample_step = 4;
-  double disparity_k_sigma = 5.0;
+  double disparity_k_sigma = 2.5;
   double min_disparity_change_px = 0.05;
   int min_samples = 32;  // fewer usable samples: gain 1
 };

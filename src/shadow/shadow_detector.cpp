@@ -159,12 +159,9 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
   const float k = static_cast<float>(config.intensity_k_sigma);
   const float disp_thr = noise.disparity_threshold_px;
   const cv::Vec3f g = noise.gain;
-  // Grey floor: |s|^2 < grey_k^2 * chroma_sigma^2 * (nu^2(I_now) + nu^2(I_lit)) / (2 nu0^2):
-  // the chromaticity noise measured on static pixels, scaled by how much noisier
-  // this pixel's two intensities are than theirs.
-  const float base = static_cast<float>(config.grey_k_sigma) * noise.chroma_sigma;
-  const float grey_scale = noise.chroma_rel_var > 0 ? base * base / (2.0f * noise.chroma_rel_var) : 0.0f;
-  const float grey_plain = noise.chroma_rel_var > 0 ? 0.0f : base * base;
+  // Grey floor: |s|^2 below grey_k^2 * the chromaticity-shift variance that
+  // noise alone gives at this pixel's two intensities (measured on static pixels).
+  const float grey_k2 = static_cast<float>(config.grey_k_sigma * config.grey_k_sigma);
   const float min_shift2 = static_cast<float>(config.min_chroma_shift * config.min_chroma_shift);
   ShadowCounts& n = out.counts;
   using C = ShadowPixelClass;
@@ -224,8 +221,7 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
       const float log_bg = std::log((now[2] * lit[1]) / (now[1] * lit[2]));  // dlog(B/G)
       const cv::Vec2f s(-log_rg, log_bg);
       const float s2 = s[0] * s[0] + s[1] * s[1];
-      const float floor2 =
-          std::max(grey_plain + grey_scale * (noise.rel_var(i_now) + noise.rel_var(i_lit)), min_shift2);
+      const float floor2 = std::max(grey_k2 * noise.chroma_var(i_now, i_lit), min_shift2);
       if (!(s2 >= floor2)) {
         ++n.rejected_grey;
         cls[x] = static_cast<std::uint8_t>(C::kGrey);

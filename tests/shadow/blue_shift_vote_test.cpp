@@ -36,7 +36,7 @@ TEST(BlueShiftVote, RedHalfPlaneCannotWin) {
   const auto blue = cluster(100, 0.1f, 0.01f, 40, 4);
   shifts.insert(shifts.end(), blue.begin(), blue.end());
   std::vector<int> hist;
-  const auto r = vote_blue_shift(shifts, {}, hist);
+  const auto r = vote_blue_shift(shifts, {72, 40.0, 30}, hist);
   ASSERT_TRUE(r.found);
   EXPECT_GT(r.direction[1], 0.9f);
 }

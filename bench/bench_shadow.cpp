@@ -1,0 +1,67 @@
+// Shadow detection on a 640x480 frame pair: the whole process() call (noise
+// estimation on the subsample, the single pixel pass, the vote, cleaning).
+#include "probeless/shadow.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <random>
+
+namespace {
+
+using namespace probeless;
+
+struct Pair {
+  LinearImage ref, now;
+  cv::Mat disparity;
+};
+
+// Textured ground; in `now` a 120x80 shadow (bluish ratio) and a 60x200 object.
+Pair make_pair() {
+  const cv::Size size(640, 480);
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<float> albedo(0.1f, 0.6f);
+  std::normal_distribution<float> noise(0.0f, 0.01f);
+  Pair p{{cv::Mat(size, CV_32FC3), cv::Mat::zeros(size, CV_8UC1)},
+         {cv::Mat(size, CV_32FC3), cv::Mat::zeros(size, CV_8UC1)},
+         cv::Mat(size, CV_32F)};
+  const cv::Vec3f r(0.30f, 0.33f, 0.38f);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      const float a = albedo(rng);
+      const cv::Vec3f lit(a, 0.9f * a, 0.8f * a);
+      const bool shadow = x >= 300 && x < 420 && y >= 300 && y < 380;
+      p.ref.rgb.at<cv::Vec3f>(y, x) = lit * (1 + noise(rng));
+      cv::Vec3f now = lit * (1 + noise(rng));
+      if (shadow) now = cv::Vec3f(now[0] * r[0], now[1] * r[1], now[2] * r[2]);
+      p.now.rgb.at<cv::Vec3f>(y, x) = now;
+      p.disparity.at<float>(y, x) = 10.0f + 0.02f * y;
+    }
+  return p;
+}
+
+// One compared frame: the detector holds the reference 0.5 s earlier; the
+// timed call estimates noise and gain, classifies every pixel, votes, cleans and
+// buffers the new frame (a copy of its images).
+void BM_ShadowDetect640x480(benchmark::State& state) {
+  const Pair p = make_pair();
+  cv::Mat disp_now = p.disparity.clone();
+  disp_now(cv::Rect(200, 100, 60, 200)).setTo(30.0f);
+  ShadowDetector detector;
+  TimePoint t{};
+  std::int64_t verified = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    detector.reset();
+    detector.process(t, 0, p.ref, p.disparity);
+    state.ResumeTiming();
+    auto r = detector.process(t + std::chrono::milliseconds(500), 1, p.now, disp_now);
+    verified = r.counts.verified;
+    benchmark::DoNotOptimize(verified);
+    t += std::chrono::seconds(2);
+  }
+  state.counters["verified"] = static_cast<double>(verified);
+}
+BENCHMARK(BM_ShadowDetect640x480)->Unit(benchmark::kMillisecond);
+
+}  // namespace
