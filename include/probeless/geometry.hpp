@@ -14,11 +14,11 @@ namespace probeless {
 
 // Conventions: every map is the left image's size; NaN marks "no value".
 struct FrameGeometry {
-  cv::Mat disparity;     // CV_32FC1, pixels
-  cv::Mat depth;         // CV_32FC1, metres along the camera z axis
-  cv::Mat points_world;  // CV_32FC3, ENU metres
-  cv::Mat normals_world; // CV_32FC3, unit ENU normals pointing towards the camera side
-  cv::Mat vsky;          // CV_32FC1, cosine-weighted sky view factor in [0, 1]
+  cv::Mat disparity;      // CV_32FC1, pixels
+  cv::Mat depth;          // CV_32FC1, metres along the camera z axis
+  cv::Mat points_world;   // CV_32FC3, ENU metres
+  cv::Mat normals_world;  // CV_32FC3, unit ENU normals pointing towards the camera side
+  cv::Mat vsky;           // CV_32FC1, cosine-weighted sky view factor in [0, 1]
 };
 
 // ---------------------------------------------------------------- disparity
@@ -103,10 +103,10 @@ cv::Mat estimate_normals(const cv::Mat& depth, const CameraIntrinsics& camera, c
 // open: above the horizon it is sky, below it is unseen ground.
 struct VskyConfig {
   int directions = 32;
-  int steps = 12;                  // per ray, geometrically spaced
-  float min_distance_m = 0.05f;    // first step
-  float max_distance_m = 30.0f;    // last step
-  float start_offset_m = 0.02f;    // ray origin lifted off the surface along n
+  int steps = 12;                // per ray, geometrically spaced
+  float min_distance_m = 0.05f;  // first step
+  float max_distance_m = 30.0f;  // last step
+  float start_offset_m = 0.02f;  // ray origin lifted off the surface along n
   float thickness_m = 0.3f;
   float relative_thickness = 0.1f;
 };
@@ -117,10 +117,10 @@ cv::Mat sky_view_factor(const cv::Mat& depth, const cv::Mat& normals_world, cons
                         const Pose& pose, const VskyConfig& config = {});
 
 struct HemisphereSample {
-  float vsky = NAN;                     // see VskyConfig
-  cv::Vec3f indirect{NAN, NAN, NAN};    // G, linear RGB camera units (see gather_hemisphere)
-  float hit_fraction = NAN;             // cosine-weighted share of the hemisphere that hits a seen surface
-  float sky_moment = NAN;               // M, see VskyConfig
+  float vsky = NAN;                   // see VskyConfig
+  cv::Vec3f indirect{NAN, NAN, NAN};  // G, linear RGB camera units (see gather_hemisphere)
+  float hit_fraction = NAN;           // cosine-weighted share of the hemisphere that hits a seen surface
+  float sky_moment = NAN;             // M, see VskyConfig
 };
 
 // One march per pixel gives V_sky, M and the indirect irradiance
@@ -146,10 +146,10 @@ cv::Vec3f mean_upward_rgb(const cv::Mat& normals_world, const cv::Mat& linear_rg
 
 // ------------------------------------------------------- static scene cache
 struct CacheConfig {
-  double max_rotation_deg = 0.05;   // pose change that invalidates the cache
+  double max_rotation_deg = 0.05;  // pose change that invalidates the cache
   double max_translation_m = 0.005;
-  float depth_tolerance_rel = 0.03f;  // a pixel "changed" when |dz| > tol * z (or valid <-> NaN)
-  double max_changed_fraction = 0.01; // recompute when more pixels changed than this
+  float depth_tolerance_rel = 0.03f;   // a pixel "changed" when |dz| > tol * z (or valid <-> NaN)
+  double max_changed_fraction = 0.01;  // recompute when more pixels changed than this
 };
 
 // Dense V_sky (and normals) of the static scene, recomputed only when the pose

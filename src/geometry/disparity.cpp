@@ -44,8 +44,8 @@ namespace {
 cv::Mat to_grey(const cv::Mat& img, const char* which) {
   if (img.empty()) throw InputError("compute_disparity", 0, std::string(which) + " image is empty");
   if (img.depth() != CV_8U)
-    throw InputError("compute_disparity", 0, std::string(which) + " image must be 8-bit, got depth " +
-                                                 std::to_string(img.depth()));
+    throw InputError("compute_disparity", 0,
+                     std::string(which) + " image must be 8-bit, got depth " + std::to_string(img.depth()));
   cv::Mat grey;
   if (img.channels() == 3)
     cv::cvtColor(img, grey, cv::COLOR_RGB2GRAY);
@@ -106,7 +106,8 @@ cv::Mat compute_disparity(const cv::Mat& left_rgb, const cv::Mat& right_rgb, con
   if (left.size() != right.size())
     throw InputError("compute_disparity", 0, "left and right images differ in size");
   if (config.downscale < 1 || config.downscale > 8)
-    throw InputError("compute_disparity", 0, "downscale must be 1..8, got " + std::to_string(config.downscale));
+    throw InputError("compute_disparity", 0,
+                     "downscale must be 1..8, got " + std::to_string(config.downscale));
   if (config.num_disparities < 1)
     throw InputError("compute_disparity", 0, "num_disparities must be positive");
 

@@ -10,8 +10,9 @@ FrameGeometry compute_geometry(const Frame& frame, const Rig& rig, const Pose& p
   FrameGeometry g;
   if (!frame.disparity.empty()) {
     if (frame.disparity.type() != CV_32FC1 || frame.disparity.size() != frame.left.size())
-      throw InputError("compute_geometry", 0,
-                       "frame " + std::to_string(frame.index) + ": disparity must be CV_32FC1 of the left image's size");
+      throw InputError(
+          "compute_geometry", 0,
+          "frame " + std::to_string(frame.index) + ": disparity must be CV_32FC1 of the left image's size");
     g.disparity = frame.disparity;
   } else {
     g.disparity = compute_disparity(frame.left, frame.right, config.disparity);

@@ -39,8 +39,8 @@ DisparityScore disparity_bad_pct_and_density(const cv::Mat& est, const cv::Mat& 
 }
 
 double normal_median_error_deg(const cv::Mat& est, const cv::Mat& truth) {
-  require(est.type() == CV_32FC3 && truth.type() == CV_32FC3 && est.size() == truth.size(), "normal_median_error_deg",
-          "estimate and truth normals must be CV_32FC3 of one size");
+  require(est.type() == CV_32FC3 && truth.type() == CV_32FC3 && est.size() == truth.size(),
+          "normal_median_error_deg", "estimate and truth normals must be CV_32FC3 of one size");
   std::vector<float> err;
   err.reserve(est.total());
   for (int y = 0; y < est.rows; ++y)
@@ -76,7 +76,8 @@ double vsky_mae(const cv::Mat& est, const cv::Mat& truth, const cv::Mat& mask) {
 }
 
 cv::Mat decode_truth_depth_mm(const cv::Mat& mm) {
-  require(mm.type() == CV_16UC1, "decode_truth_depth_mm", "truth depth must be a 16-bit single-channel image");
+  require(mm.type() == CV_16UC1, "decode_truth_depth_mm",
+          "truth depth must be a 16-bit single-channel image");
   cv::Mat out(mm.size(), CV_32F);
   for (int y = 0; y < mm.rows; ++y)
     for (int x = 0; x < mm.cols; ++x) {

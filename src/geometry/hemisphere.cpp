@@ -50,11 +50,16 @@ struct Marcher {
   VskyConfig cfg;
 
   Marcher(const cv::Mat& d, const CameraIntrinsics& c, const Pose& pose, const VskyConfig& config)
-      : depth(d), cam(c), R_cw(cv::Matx33f(pose.R_world_from_camera).t()), R_wc(pose.R_world_from_camera), cfg(config) {
+      : depth(d),
+        cam(c),
+        R_cw(cv::Matx33f(pose.R_world_from_camera).t()),
+        R_wc(pose.R_world_from_camera),
+        cfg(config) {
     const int steps = std::max(1, cfg.steps);
     const float t0 = std::max(1e-3f, cfg.min_distance_m), t1 = std::max(t0, cfg.max_distance_m);
     for (int k = 0; k < steps; ++k)
-      t.push_back(steps == 1 ? t0 : t0 * std::pow(t1 / t0, static_cast<float>(k) / static_cast<float>(steps - 1)));
+      t.push_back(steps == 1 ? t0
+                             : t0 * std::pow(t1 / t0, static_cast<float>(k) / static_cast<float>(steps - 1)));
     local_dirs = cosine_directions(std::max(1, cfg.directions));
   }
 
@@ -87,17 +92,20 @@ struct Marcher {
   }
 
   // One pixel: all directions. rgb may be empty (no colour gathering).
-  HemisphereSample sample(int x, int y, const cv::Mat& normals, const cv::Mat& rgb, const cv::Vec3f& fill) const {
+  HemisphereSample sample(int x, int y, const cv::Mat& normals, const cv::Mat& rgb,
+                          const cv::Vec3f& fill) const {
     HemisphereSample out;
     const float z = depth.ptr<float>(y)[x];
     const cv::Vec3f nw = normals.ptr<cv::Vec3f>(y)[x];
-    if (!(std::isfinite(z) && z > 0) || !std::isfinite(nw[0]) || !std::isfinite(nw[1]) || !std::isfinite(nw[2]))
+    if (!(std::isfinite(z) && z > 0) || !std::isfinite(nw[0]) || !std::isfinite(nw[1]) ||
+        !std::isfinite(nw[2]))
       return out;
     const float len = static_cast<float>(cv::norm(nw));
     if (!(len > 0.5f)) return out;
     const cv::Vec3f n = nw / len;
     const cv::Vec3f xc((static_cast<float>(x) - static_cast<float>(cam.cx)) * z / static_cast<float>(cam.fx),
-                       (static_cast<float>(y) - static_cast<float>(cam.cy)) * z / static_cast<float>(cam.fy), z);
+                       (static_cast<float>(y) - static_cast<float>(cam.cy)) * z / static_cast<float>(cam.fy),
+                       z);
     const cv::Vec3f nc = R_cw * n;
     const cv::Vec3f o = xc + cfg.start_offset_m * nc;
     cv::Vec3f t1, t2;
@@ -137,7 +145,8 @@ struct Marcher {
     const double nz = std::clamp(static_cast<double>(n[2]), -1.0, 1.0);
     const double v_open = (1.0 + nz) / 2.0;
     const double th = std::acos(nz);
-    const double m_open = std::max(0.0, 2.0 / (3.0 * std::numbers::pi) * ((std::numbers::pi - th) * nz + std::sin(th)));
+    const double m_open =
+        std::max(0.0, 2.0 / (3.0 * std::numbers::pi) * ((std::numbers::pi - th) * nz + std::sin(th)));
     const double sky_share = n_sky > 0 ? static_cast<double>(n_sky_vis) / n_sky : 1.0;
     out.vsky = static_cast<float>(v_open * sky_share);
     out.sky_moment = static_cast<float>(dz_sky > 0 ? m_open * dz_vis / dz_sky : m_open);
@@ -156,16 +165,19 @@ struct Marcher {
   }
 };
 
-void check_inputs(const char* where, const cv::Mat& depth, const cv::Mat& normals, const CameraIntrinsics& cam,
-                  const VskyConfig& cfg) {
-  if (depth.empty() || depth.type() != CV_32FC1) throw InputError(where, 0, "depth must be a non-empty CV_32FC1 map");
+void check_inputs(const char* where, const cv::Mat& depth, const cv::Mat& normals,
+                  const CameraIntrinsics& cam, const VskyConfig& cfg) {
+  if (depth.empty() || depth.type() != CV_32FC1)
+    throw InputError(where, 0, "depth must be a non-empty CV_32FC1 map");
   if (normals.type() != CV_32FC3 || normals.size() != depth.size())
     throw InputError(where, 0, "normals_world must be CV_32FC3 of the depth map's size");
   if (!(cam.fx > 0) || !(cam.fy > 0)) throw InputError(where, 0, "fx and fy must be positive");
   if (cfg.directions < 1 || cfg.steps < 1)
-    throw InputError(where, 0, "directions and steps must be positive (got " + std::to_string(cfg.directions) + ", " +
-                                   std::to_string(cfg.steps) + ")");
-  if (!std::isfinite(cfg.max_distance_m) || !std::isfinite(cfg.min_distance_m) || !std::isfinite(cfg.thickness_m))
+    throw InputError(where, 0,
+                     "directions and steps must be positive (got " + std::to_string(cfg.directions) + ", " +
+                         std::to_string(cfg.steps) + ")");
+  if (!std::isfinite(cfg.max_distance_m) || !std::isfinite(cfg.min_distance_m) ||
+      !std::isfinite(cfg.thickness_m))
     throw InputError(where, 0, "VskyConfig distances must be finite");
 }
 
@@ -188,7 +200,8 @@ cv::Mat sky_view_factor(const cv::Mat& depth, const cv::Mat& normals_world, cons
 }
 
 cv::Vec3f mean_upward_rgb(const cv::Mat& normals_world, const cv::Mat& linear_rgb, float min_normal_z) {
-  if (normals_world.type() != CV_32FC3 || linear_rgb.type() != CV_32FC3 || normals_world.size() != linear_rgb.size())
+  if (normals_world.type() != CV_32FC3 || linear_rgb.type() != CV_32FC3 ||
+      normals_world.size() != linear_rgb.size())
     throw InputError("mean_upward_rgb", 0, "normals_world and linear_rgb must be CV_32FC3 of one size");
   cv::Vec3d sum(0, 0, 0);
   std::size_t count = 0;
@@ -217,13 +230,16 @@ std::vector<HemisphereSample> gather_hemisphere(const std::vector<cv::Point>& pi
   const cv::Vec3f fill = mean_upward_rgb(normals_world, linear_rgb);
   std::vector<HemisphereSample> out(pixels.size());
   const int n = static_cast<int>(pixels.size());
-  cv::parallel_for_(cv::Range(0, n), [&](const cv::Range& r) {
-    for (int i = r.start; i < r.end; ++i) {
-      const cv::Point p = pixels[static_cast<std::size_t>(i)];
-      if (p.x < 0 || p.y < 0 || p.x >= depth.cols || p.y >= depth.rows) continue;
-      out[static_cast<std::size_t>(i)] = m.sample(p.x, p.y, normals_world, linear_rgb, fill);
-    }
-  }, std::max(1.0, n / 256.0));
+  cv::parallel_for_(
+      cv::Range(0, n),
+      [&](const cv::Range& r) {
+        for (int i = r.start; i < r.end; ++i) {
+          const cv::Point p = pixels[static_cast<std::size_t>(i)];
+          if (p.x < 0 || p.y < 0 || p.x >= depth.cols || p.y >= depth.rows) continue;
+          out[static_cast<std::size_t>(i)] = m.sample(p.x, p.y, normals_world, linear_rgb, fill);
+        }
+      },
+      std::max(1.0, n / 256.0));
   return out;
 }
 

@@ -62,7 +62,8 @@ cv::Mat distance_to_edges(const cv::Mat& w, float max_step, int min_edge_pixels)
     cv::Mat labels, stats, centroids;
     const int n = cv::connectedComponentsWithStats(edge, labels, stats, centroids, 8, CV_32S);
     std::vector<uchar> keep(static_cast<std::size_t>(n), 0);
-    for (int i = 1; i < n; ++i) keep[static_cast<std::size_t>(i)] = stats.at<int>(i, cv::CC_STAT_AREA) >= min_edge_pixels;
+    for (int i = 1; i < n; ++i)
+      keep[static_cast<std::size_t>(i)] = stats.at<int>(i, cv::CC_STAT_AREA) >= min_edge_pixels;
     for (int y = 0; y < w.rows; ++y) {
       const int* l = labels.ptr<int>(y);
       uchar* e = edge.ptr<uchar>(y);
@@ -144,7 +145,8 @@ cv::Mat estimate_normals(const cv::Mat& depth, const CameraIntrinsics& camera, c
                          const NormalConfig& config) {
   if (depth.empty() || depth.type() != CV_32FC1)
     throw InputError("estimate_normals", 0, "depth must be a non-empty CV_32FC1 map");
-  if (!(camera.fx > 0) || !(camera.fy > 0)) throw InputError("estimate_normals", 0, "fx and fy must be positive");
+  if (!(camera.fx > 0) || !(camera.fy > 0))
+    throw InputError("estimate_normals", 0, "fx and fy must be positive");
   if (config.min_radius < 1 || config.max_radius < config.min_radius)
     throw InputError("estimate_normals", 0, "need 1 <= min_radius <= max_radius");
 
@@ -166,10 +168,12 @@ cv::Mat estimate_normals(const cv::Mat& depth, const CameraIntrinsics& camera, c
         if (!std::isfinite(wr[x])) continue;
         int r = std::clamp(static_cast<int>(dr[x]) - 1, config.min_radius, config.max_radius);
         for (;;) {
-          const PlaneFit f = fit_window(I, W, std::max(0, x - r), std::max(0, y - r), std::min(depth.cols, x + r + 1),
-                                        std::min(depth.rows, y + r + 1), config.min_support);
+          const PlaneFit f =
+              fit_window(I, W, std::max(0, x - r), std::max(0, y - r), std::min(depth.cols, x + r + 1),
+                         std::min(depth.rows, y + r + 1), config.min_support);
           if (f.ok && f.rms <= config.max_residual_px) {
-            cv::Vec3f n(static_cast<float>(-f.a * fx), static_cast<float>(-f.b * fy), static_cast<float>(-f.g));
+            cv::Vec3f n(static_cast<float>(-f.a * fx), static_cast<float>(-f.b * fy),
+                        static_cast<float>(-f.g));
             const float len = static_cast<float>(cv::norm(n));
             if (len > 0 && std::isfinite(len)) out[x] = R * (n / len);
             break;

@@ -24,9 +24,11 @@ double rotation_angle_deg(const cv::Matx33d& a, const cv::Matx33d& b) {
 
 bool StaticGeometryCache::needs_update(const cv::Mat& depth, const Pose& pose) const {
   if (vsky_.empty() || depth.size() != depth_.size()) return true;
-  if (rotation_angle_deg(pose.R_world_from_camera, pose_.R_world_from_camera) > cache_config_.max_rotation_deg)
+  if (rotation_angle_deg(pose.R_world_from_camera, pose_.R_world_from_camera) >
+      cache_config_.max_rotation_deg)
     return true;
-  if (cv::norm(pose.camera_position_m - pose_.camera_position_m) > cache_config_.max_translation_m) return true;
+  if (cv::norm(pose.camera_position_m - pose_.camera_position_m) > cache_config_.max_translation_m)
+    return true;
   std::size_t changed = 0;
   const float tol = cache_config_.depth_tolerance_rel;
   for (int y = 0; y < depth.rows; ++y) {
@@ -37,7 +39,8 @@ bool StaticGeometryCache::needs_update(const cv::Mat& depth, const Pose& pose) c
       if (fa != fb || (fa && std::abs(a[x] - b[x]) > tol * b[x])) ++changed;
     }
   }
-  return static_cast<double>(changed) > cache_config_.max_changed_fraction * static_cast<double>(depth.total());
+  return static_cast<double>(changed) >
+         cache_config_.max_changed_fraction * static_cast<double>(depth.total());
 }
 
 bool StaticGeometryCache::update(const cv::Mat& static_depth, const Pose& pose) {

@@ -10,7 +10,7 @@ namespace {
 
 TEST(GeometryMetrics, DisparityBadPixelsAndDensity) {
   cv::Mat truth(1, 4, CV_32F, cv::Scalar(2.0f));  // fx*B = 20 -> truth disparity 10
-  truth.at<float>(0, 3) = NAN;                     // no truth here
+  truth.at<float>(0, 3) = NAN;                    // no truth here
   cv::Mat est = (cv::Mat_<float>(1, 4) << 10.5f, 13.0f, NAN, 1.0f);
   const auto s = disparity_bad_pct_and_density(est, truth, 100, 0.2, 2.0);
   EXPECT_EQ(s.truth_pixels, 3u);

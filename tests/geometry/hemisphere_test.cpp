@@ -50,7 +50,7 @@ TEST(Hemisphere, OpenVerticalWallSeesHalfTheSkyAndTheGround) {
   const cv::Mat rgb(r.depth.size(), CV_32FC3, cv::Scalar(P[0], P[1], P[2]));
   const cv::Point p = test::project({0, 6, 1.5}, r.cam, r.pose);
   ASSERT_NEAR(r.normals.at<cv::Vec3f>(p)[1], -1.0, 1e-2);  // faces the camera (south)
-  r.normals.at<cv::Vec3f>(p) = cv::Vec3f(0, -1, 0);  // exact, to test the integration alone
+  r.normals.at<cv::Vec3f>(p) = cv::Vec3f(0, -1, 0);        // exact, to test the integration alone
   const auto s = gather_hemisphere({p}, r.depth, r.normals, rgb, r.cam, r.pose, fine())[0];
   EXPECT_NEAR(s.vsky, 0.5, 1e-3);
   EXPECT_NEAR(s.sky_moment, 2.0 / (3.0 * std::numbers::pi), 1e-3);

@@ -28,8 +28,9 @@ TEST(Normals, TiltedPlaneGivesItsNormalFacingTheCamera) {
   const cv::Mat normals = estimate_normals(depth, cam, pose);
   const cv::Vec3f got = normals.at<cv::Vec3f>(100, 150);
   EXPECT_NEAR(got.dot(cv::Vec3f(-n)), 1.0, 1e-5);
-  EXPECT_NEAR(normal_median_error_deg(normals, cv::Mat(depth.size(), CV_32FC3, cv::Scalar(-n[0], -n[1], -n[2]))), 0.0,
-              0.05);
+  EXPECT_NEAR(
+      normal_median_error_deg(normals, cv::Mat(depth.size(), CV_32FC3, cv::Scalar(-n[0], -n[1], -n[2]))), 0.0,
+      0.05);
 }
 
 TEST(Normals, GroundIsUpInTheWorldFrame) {
@@ -48,7 +49,8 @@ TEST(Normals, NoSmearingAcrossADepthEdge) {
   // Tilt the background so the two planes have different normals.
   for (int v = 0; v < cam.height; ++v)
     for (int u = 0; u < cam.width; ++u)
-      if (depth.at<float>(v, u) > 5) depth.at<float>(v, u) = static_cast<float>(6.0 / (1 + 0.3 * (u - cam.cx) / cam.fx));
+      if (depth.at<float>(v, u) > 5)
+        depth.at<float>(v, u) = static_cast<float>(6.0 / (1 + 0.3 * (u - cam.cx) / cam.fx));
   const cv::Mat normals = estimate_normals(depth, cam, Pose{});
   const cv::Vec3f expected_box(0, 0, -1);
   // Right next to the edge on both sides the normal is that side's own.

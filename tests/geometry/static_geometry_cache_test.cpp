@@ -35,8 +35,9 @@ TEST(StaticGeometryCache, RecomputesOnlyWhenPoseOrDepthChange) {
   // A pose change (camera panned by 1 degree).
   Pose panned = pose;
   const double a = CV_PI / 180;
-  panned.R_world_from_camera = cv::Matx33d(std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1) *
-                               pose.R_world_from_camera;
+  panned.R_world_from_camera =
+      cv::Matx33d(std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1) *
+      pose.R_world_from_camera;
   EXPECT_TRUE(cache.update(moved, panned));
   EXPECT_FALSE(cache.update(moved, panned));
   EXPECT_EQ(cache.recomputations(), 3);

@@ -1,0 +1,133 @@
+// Micro-benchmarks of the geometry stage at 640x480 on a synthetic ground-and-wall scene.
+#include "probeless/geometry.hpp"
+
+#include <benchmark/benchmark.h>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+
+namespace {
+
+using namespace probeless;
+
+struct Scene {
+  CameraIntrinsics cam;
+  Pose pose;
+  cv::Mat left, right, depth, normals, rgb;
+  std::vector<cv::Point> pixels;
+  Scene() {
+    cam.width = 640;
+    cam.height = 480;
+    cam.fx = cam.fy = 492.76;
+    cam.cx = 319.5;
+    cam.cy = 239.5;
+    cam.baseline_m = 0.12;
+    const double p = 27 * CV_PI / 180;
+    const cv::Vec3d x(1, 0, 0), z(0, std::cos(p), -std::sin(p)), y = z.cross(x);
+    pose.R_world_from_camera = cv::Matx33d(x[0], y[0], z[0], x[1], y[1], z[1], x[2], y[2], z[2]);
+    pose.camera_position_m = {0, 0, 2.4};
+    depth = cv::Mat(480, 640, CV_32F);
+    for (int v = 0; v < 480; ++v)
+      for (int u = 0; u < 640; ++u) {
+        const cv::Vec3d d =
+            pose.R_world_from_camera * cv::Vec3d((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1);
+        double t = d[2] < 0 ? -2.4 / d[2] : 1e9;
+        if (d[1] > 0) t = std::min(t, 7.0 / d[1]);  // wall 7 m north
+        depth.at<float>(v, u) = static_cast<float>(t);
+      }
+    normals = estimate_normals(depth, cam, pose);
+    rgb = cv::Mat(480, 640, CV_32FC3, cv::Scalar(0.2, 0.2, 0.2));
+    // Textured stereo pair with the scene's disparity.
+    cv::Mat tex(480, 720, CV_8U);
+    cv::RNG(1).fill(tex, cv::RNG::UNIFORM, 0, 255);
+    cv::GaussianBlur(tex, tex, cv::Size(0, 0), 1.0);
+    cv::Mat mapx(480, 640, CV_32F), mapy(480, 640, CV_32F), r;
+    for (int v = 0; v < 480; ++v)
+      for (int u = 0; u < 640; ++u) {
+        mapx.at<float>(v, u) = static_cast<float>(u + cam.fx * cam.baseline_m / depth.at<float>(v, u));
+        mapy.at<float>(v, u) = static_cast<float>(v);
+      }
+    cv::cvtColor(tex(cv::Rect(0, 0, 640, 480)), left, cv::COLOR_GRAY2RGB);
+    cv::remap(tex, r, mapx, mapy, cv::INTER_LINEAR);
+    cv::cvtColor(r, right, cv::COLOR_GRAY2RGB);
+    for (int i = 0; i < 2000; ++i) pixels.emplace_back(40 + (i * 37) % 560, 260 + (i * 13) % 200);
+  }
+};
+
+const Scene& scene() {
+  static const Scene s;
+  return s;
+}
+
+void BM_Disparity(benchmark::State& state, DisparityConfig cfg) {
+  const Scene& s = scene();
+  for (auto _ : state) benchmark::DoNotOptimize(compute_disparity(s.left, s.right, cfg));
+}
+DisparityConfig with_wls(DisparityConfig c) {
+  c.wls = true;
+  return c;
+}
+DisparityConfig method(DisparityConfig::Method m) {
+  DisparityConfig c = DisparityConfig::accurate();
+  c.method = m;
+  return c;
+}
+BENCHMARK_CAPTURE(BM_Disparity, fast_BM_half, DisparityConfig::fast())->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Disparity, fast_BM_half_wls, with_wls(DisparityConfig::fast()))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Disparity, balanced_BM_full, DisparityConfig::balanced())->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Disparity, accurate_SGBM_full, DisparityConfig::accurate())
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Disparity, accurate_SGBM_full_wls, with_wls(DisparityConfig::accurate()))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Disparity, SGBM_HH_full, method(DisparityConfig::Method::SGBM_HH))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Disparity, SGBM_3WAY_full, method(DisparityConfig::Method::SGBM_3WAY))
+    ->Unit(benchmark::kMillisecond);
+
+void BM_DepthAndPoints(benchmark::State& state) {
+  const Scene& s = scene();
+  const cv::Mat disp = s.cam.fx * s.cam.baseline_m / s.depth;
+  for (auto _ : state) {
+    const cv::Mat d = depth_from_disparity(disp, s.cam);
+    benchmark::DoNotOptimize(points_world_from_depth(d, s.cam, s.pose));
+  }
+}
+BENCHMARK(BM_DepthAndPoints)->Unit(benchmark::kMillisecond);
+
+void BM_Normals(benchmark::State& state) {
+  const Scene& s = scene();
+  NormalConfig c;
+  c.max_radius = static_cast<int>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(estimate_normals(s.depth, s.cam, s.pose, c));
+}
+BENCHMARK(BM_Normals)->Arg(8)->Arg(64)->Unit(benchmark::kMillisecond);
+
+void BM_GatherHemisphere(benchmark::State& state) {
+  const Scene& s = scene();
+  VskyConfig c;
+  c.directions = static_cast<int>(state.range(0));
+  c.steps = static_cast<int>(state.range(1));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(gather_hemisphere(s.pixels, s.depth, s.normals, s.rgb, s.cam, s.pose, c));
+}
+BENCHMARK(BM_GatherHemisphere)->Args({32, 12})->Args({32, 24})->Args({16, 12})->Unit(benchmark::kMillisecond);
+
+void BM_DenseVsky(benchmark::State& state) {
+  const Scene& s = scene();
+  VskyConfig c;
+  c.directions = static_cast<int>(state.range(0));
+  c.steps = 24;
+  for (auto _ : state) benchmark::DoNotOptimize(sky_view_factor(s.depth, s.normals, s.cam, s.pose, c));
+}
+BENCHMARK(BM_DenseVsky)->Arg(64)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+void BM_CacheHit(benchmark::State& state) {
+  const Scene& s = scene();
+  StaticGeometryCache cache(s.cam);
+  cache.update(s.depth, s.pose);
+  for (auto _ : state) benchmark::DoNotOptimize(cache.update(s.depth, s.pose));
+}
+BENCHMARK(BM_CacheHit)->Unit(benchmark::kMillisecond);
+
+}  // namespace
