@@ -1,0 +1,111 @@
+#include "synth/renderer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace probeless;
+using namespace probeless::synth;
+
+namespace {
+
+// One long wall along East, its south face at y = 0.
+Scene long_wall(double height) {
+  Scene s;
+  s.boxes.push_back({"wall", kIdWall, Material::Brick, {{0, 0.15, 0}, {400, 0.3, height}, 0}});
+  return s;
+}
+
+cv::Vec2i project(const ViewCamera& cam, const cv::Vec3d& p) {
+  const cv::Vec3d c = cam.R_world_from_camera.t() * (p - cam.centre);
+  return {static_cast<int>(std::lround(cam.fx * c[0] / c[2] + cam.cx)),
+          static_cast<int>(std::lround(cam.fy * c[1] / c[2] + cam.cy))};
+}
+
+}  // namespace
+
+TEST(Renderer, SkyVisibilityOfGroundBeforeALongWallIsAnalytic) {
+  // A horizontal element at distance d from an infinitely long wall of height
+  // h sees the wall with view factor (1 - d/sqrt(d^2+h^2))/2.
+  const Scene s = long_wall(2.0);
+  const HemispherePatterns p(4096, 1, 7);
+  for (double d : {0.5, 1.0, 3.0}) {
+    const double expected = 1.0 - 0.5 * (1.0 - d / std::hypot(d, 2.0));
+    const double v = sky_visibility(s, nullptr, {0, -d, 0}, {0, 0, 1}, p.pattern_for(0, 0, 0), p.samples());
+    EXPECT_NEAR(v, expected, 3e-3) << "d = " << d;
+  }
+  const Scene open;
+  EXPECT_EQ(sky_visibility(open, nullptr, {0, 0, 0}, {0, 0, 1}, p.pattern_for(0, 0, 0), p.samples()), 1.0);
+}
+
+TEST(Renderer, FreeVerticalWallSeesHalfTheSky) {
+  const Scene s = long_wall(2.0);
+  const HemispherePatterns p(4096, 1, 7);
+  const double v = sky_visibility(s, nullptr, {0, 0, 1}, {0, -1, 0}, p.pattern_for(0, 0, 0), p.samples());
+  EXPECT_NEAR(v, 0.5, 3e-3);
+}
+
+TEST(Renderer, WalkerCastsShadowAndHidesSky) {
+  SynthConfig c;
+  c.width = 160;
+  c.height = 120;
+  c.with_wall = false;
+  c.with_box = false;
+  const Scene scene = build_scene(c);
+  const Rig rig = make_rig(c);
+  Lighting light;
+  light.sun_direction =
+      cv::Vec3d(0.6747, -0.4036, 0.6179) * (1.0 / cv::norm(cv::Vec3d(0.6747, -0.4036, 0.6179)));
+  light.E_sun_perp = {600, 580, 520};
+  light.L_sky = {70, 74, 80};
+  const HemispherePatterns patterns(64, 8, 1), occ(64, 8, 2);
+  const RenderOptions options;
+  const StaticView sv =
+      render_static(scene, make_view(rig, rig.pose.R_world_from_camera, 0), 0, light, patterns, options);
+  const int frame = 2, n = 6;
+  const FrameRender f = render_frame(scene, sv, light, frame, n, patterns, occ, options);
+  EXPECT_GT(cv::countNonZero(f.occluder), 50);
+
+  // The shadow of the head's centre on the ground is in sun shadow.
+  const PlacedWalker w = place_walker(scene, frame, n);
+  const cv::Vec3d g = w.head.centre - light.sun_direction * (w.head.centre[2] / light.sun_direction[2]);
+  const cv::Vec2i px = project(sv.camera, g);
+  ASSERT_TRUE(px[0] >= 0 && px[0] < c.width && px[1] >= 0 && px[1] < c.height);
+  EXPECT_EQ(f.sun_shadow.at<std::uint8_t>(px[1], px[0]), 255);
+  EXPECT_EQ(f.occluder.at<std::uint8_t>(px[1], px[0]), 0);
+  const cv::Vec3f rad = f.radiance.at<cv::Vec3f>(px[1], px[0]);
+  const StaticPixel& sp = sv.pixels[static_cast<std::size_t>(px[1]) * c.width + px[0]];
+  // In shadow only sky light remains: L = albedo * L_sky * V.
+  const double v = f.vsky.at<float>(px[1], px[0]);
+  EXPECT_NEAR(rad[1], sp.albedo[1] * light.L_sky[1] * v, 1e-4);
+  EXPECT_LT(v, sp.vsky) << "the walker hides some sky from its own shadow";
+
+  // Nowhere does the walker add sky.
+  int lower = 0;
+  for (int y = 0; y < c.height; ++y)
+    for (int x = 0; x < c.width; ++x) {
+      const StaticPixel& s = sv.pixels[static_cast<std::size_t>(y) * c.width + x];
+      if (s.id == kIdSky || f.occluder.at<std::uint8_t>(y, x)) continue;
+      EXPECT_LE(f.vsky.at<float>(y, x), s.vsky);
+      lower += f.vsky.at<float>(y, x) < s.vsky;
+    }
+  EXPECT_GT(lower, 20);
+}
+
+TEST(Renderer, NoSunMeansEverySurfaceInSunShadow) {
+  SynthConfig c;
+  c.width = 40;
+  c.height = 30;
+  const Scene scene = build_scene(c);
+  const Rig rig = make_rig(c);
+  Lighting light;
+  light.sun_present = false;
+  light.L_sky = {1, 1, 1};
+  const HemispherePatterns patterns(16, 4, 1), occ(16, 4, 2);
+  const StaticView sv =
+      render_static(scene, make_view(rig, rig.pose.R_world_from_camera, 0), 0, light, patterns, {});
+  const FrameRender f = render_frame(scene, sv, light, 0, 3, patterns, occ, {});
+  for (int y = 0; y < c.height; ++y)
+    for (int x = 0; x < c.width; ++x)
+      EXPECT_EQ(f.sun_shadow.at<std::uint8_t>(y, x), std::isfinite(f.depth_m.at<float>(y, x)) ? 255 : 0);
+}
