@@ -4,8 +4,6 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 
 namespace probeless::estimate_detail {
 namespace {
@@ -113,7 +111,6 @@ FitResult refine_fit(const std::vector<const Sample*>& inliers, const ModelParam
   so.minimizer_progress_to_stdout = false;
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
-  if (std::getenv("PROBELESS_DEBUG_FIT")) fprintf(stderr, "%s\n", summary.BriefReport().c_str());
   if (!summary.IsSolutionUsable()) return out;
   for (double v : p.log_k)
     if (!std::isfinite(v)) return out;
