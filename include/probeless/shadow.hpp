@@ -37,7 +37,7 @@ struct ShadowConfig {
   // last stored one, so a high frame rate does not evict the useful references.
   int max_buffered_frames = 16;
   // Noise is estimated on every subsample_step-th pixel in x and y.
-  int subsample_step = 4;
+  int subsample_step = 8;
   // Colour change: R+G+B darkened by more than this many robust sigmas of the
   // frame difference at that intensity (sigma(I) fitted per frame from the data).
   double intensity_k_sigma = 5.0;

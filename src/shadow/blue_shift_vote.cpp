@@ -24,36 +24,58 @@ VoteResult vote_blue_shift(const std::vector<cv::Vec2f>& shifts, const VoteConfi
   const double bin_width = two_pi / bins;
   const int half_width =
       std::max(0, static_cast<int>(std::floor(config.tolerance_deg * std::numbers::pi / 180.0 / bin_width)));
-  int best = -1, best_support = -1;
+  // Ties (a narrow cluster fits in many windows) are broken by the support of
+  // the inner half of the window, which centres the winner on the cluster.
+  const int inner_width = half_width / 2;
+  auto window_sum = [&](int c, int w) {
+    int sum = 0;
+    for (int k = -w; k <= w; ++k) sum += histogram[static_cast<std::size_t>(((c + k) % bins + bins) % bins)];
+    return sum;
+  };
+  int best = -1, best_support = -1, best_inner = -1;
   for (int c = 0; c < bins; ++c) {
     const double centre = -std::numbers::pi + (c + 0.5) * bin_width;
     if (!(centre > 0 && centre < std::numbers::pi)) continue;
-    int support = 0;
-    for (int k = -half_width; k <= half_width; ++k)
-      support += histogram[static_cast<std::size_t>(((c + k) % bins + bins) % bins)];
-    if (support > best_support) {
+    const int support = window_sum(c, half_width);
+    const int inner = window_sum(c, inner_width);
+    if (support > best_support || (support == best_support && inner > best_inner)) {
       best_support = support;
+      best_inner = inner;
       best = c;
     }
   }
   if (best < 0 || best_support < config.min_votes) return out;
 
-  // Refine: mean unit vector of the votes within tolerance of the winning centre.
-  const double centre = -std::numbers::pi + (best + 0.5) * bin_width;
-  const cv::Vec2f axis(static_cast<float>(std::cos(centre)), static_cast<float>(std::sin(centre)));
+  // Refine: mean unit vector of the votes counted in the winning window, then
+  // once more over the votes within tolerance of that mean.
   const float cos_tol = static_cast<float>(std::cos(config.tolerance_deg * std::numbers::pi / 180.0));
-  double mx = 0, my = 0;
+  auto in_window = [&](const cv::Vec2f& s) {
+    const int b = bin_of_angle(std::atan2(s[1], s[0]));
+    const int d = ((b - best) % bins + bins) % bins;
+    return d <= half_width || bins - d <= half_width;
+  };
+  cv::Vec2f direction(0, 0);
   int n = 0;
-  for (const cv::Vec2f& s : shifts) {
-    const float norm = std::sqrt(s[0] * s[0] + s[1] * s[1]);
-    if (!(norm > 0) || s[0] * axis[0] + s[1] * axis[1] < cos_tol * norm) continue;
-    mx += s[0] / norm;
-    my += s[1] / norm;
-    ++n;
+  for (int pass = 0; pass < 2; ++pass) {
+    double mx = 0, my = 0;
+    int count = 0;
+    for (const cv::Vec2f& s : shifts) {
+      const float norm = std::sqrt(s[0] * s[0] + s[1] * s[1]);
+      if (!(norm > 0)) continue;
+      const bool take =
+          pass == 0 ? in_window(s) : s[0] * direction[0] + s[1] * direction[1] >= cos_tol * norm;
+      if (!take) continue;
+      mx += s[0] / norm;
+      my += s[1] / norm;
+      ++count;
+    }
+    const double len = std::hypot(mx, my);
+    if (count == 0 || !(len > 0)) break;
+    direction = cv::Vec2f(static_cast<float>(mx / len), static_cast<float>(my / len));
+    n = count;
   }
-  const double len = std::hypot(mx, my);
-  if (n == 0 || !(len > 0)) return out;
-  out.direction = cv::Vec2f(static_cast<float>(mx / len), static_cast<float>(my / len));
+  if (n == 0) return out;
+  out.direction = direction;
   out.support = n;
   out.found = out.direction[1] > 0;
   return out;

@@ -148,15 +148,16 @@ bool bins_to_lut(const std::array<float, kNoiseBins>& value, const std::array<bo
 
 // sigma(I): robust sigma of I_now - I_lit per bin of sqrt(I_lit / 3).
 void fit_intensity_noise(NoiseScratch& scratch, NoiseEstimate& out) {
+  static_assert(std::tuple_size_v<decltype(scratch.per_bin)> == kNoiseBins);
+  for (auto& v : scratch.per_bin) v.clear();
+  for (const auto& s : scratch.samples) {
+    const float lit = lit_sum(s, out.gain);
+    scratch.per_bin[static_cast<std::size_t>(bin_of(lit))].push_back(sum3(s.now) - lit);
+  }
   std::array<float, kNoiseBins> sigma{};
   std::array<bool, kNoiseBins> valid{};
   for (int b = 0; b < kNoiseBins; ++b) {
-    auto& v = scratch.values;
-    v.clear();
-    for (const auto& s : scratch.samples) {
-      const float lit = lit_sum(s, out.gain);
-      if (bin_of(lit) == b) v.push_back(sum3(s.now) - lit);
-    }
+    auto& v = scratch.per_bin[static_cast<std::size_t>(b)];
     if (static_cast<int>(v.size()) >= kMinBinSamples) {
       sigma[b] = mad_sigma(v);
       valid[b] = true;
@@ -176,39 +177,39 @@ void fit_intensity_noise(NoiseScratch& scratch, NoiseEstimate& out) {
 
 // Log-chromaticity change of static, unchanged pixels (the gain inliers).
 void fit_chroma_noise(NoiseScratch& scratch, NoiseEstimate& out) {
+  for (auto& v : scratch.per_bin) v.clear();
+  auto& all = scratch.values;
+  all.clear();
+  for (std::size_t i = 0; i < scratch.samples.size(); ++i) {
+    if (!scratch.inlier[i]) continue;
+    const auto& s = scratch.samples[i];
+    const cv::Vec3f lit(s.ref[0] * out.gain[0], s.ref[1] * out.gain[1], s.ref[2] * out.gain[2]);
+    const float log_g = std::log(s.now[1] / lit[1]);
+    const float a = std::abs(std::log(s.now[0] / lit[0]) - log_g);
+    const float c = std::abs(std::log(s.now[2] / lit[2]) - log_g);
+    auto& v = scratch.per_bin[static_cast<std::size_t>(bin_of(sum3(lit)))];
+    v.push_back(a);
+    v.push_back(c);
+    all.push_back(a);
+    all.push_back(c);
+  }
+  // Static shifts are centred on zero: the median magnitude is the MAD.
+  out.chroma_sigma = all.empty() ? 0.0f : kMadToSigma * median_inplace(all);
   std::array<float, kNoiseBins> var{};
   std::array<bool, kNoiseBins> valid{};
-  auto& v = scratch.values;
-  auto shift_of = [&](const NoiseScratch::Sample& s, float& lit_sum_out) {
-    const cv::Vec3f lit(s.ref[0] * out.gain[0], s.ref[1] * out.gain[1], s.ref[2] * out.gain[2]);
-    lit_sum_out = sum3(lit);
-    const float log_g = std::log(s.now[1] / lit[1]);
-    return cv::Vec2f(std::log(s.now[0] / lit[0]) - log_g, std::log(s.now[2] / lit[2]) - log_g);
-  };
-  for (int b = -1; b < kNoiseBins; ++b) {  // b = -1: all bins pooled
-    v.clear();
-    for (std::size_t i = 0; i < scratch.samples.size(); ++i) {
-      if (!scratch.inlier[i]) continue;
-      float lit = 0;
-      const cv::Vec2f s = shift_of(scratch.samples[i], lit);
-      if (b >= 0 && bin_of(lit) != b) continue;
-      v.push_back(std::abs(s[0]));
-      v.push_back(std::abs(s[1]));
-    }
-    // Static shifts are centred on zero: the median magnitude is the MAD.
-    const float sigma = v.empty() ? 0.0f : kMadToSigma * median_inplace(v);
-    if (b < 0) {
-      out.chroma_sigma = sigma;
-    } else if (static_cast<int>(v.size()) >= 2 * kMinBinSamples) {
+  for (int b = 0; b < kNoiseBins; ++b) {
+    auto& v = scratch.per_bin[static_cast<std::size_t>(b)];
+    if (static_cast<int>(v.size()) >= 2 * kMinBinSamples) {
+      const float sigma = kMadToSigma * median_inplace(v);
       var[b] = sigma * sigma;
       valid[b] = true;
     }
   }
   if (!bins_to_lut(var, valid, out.chroma_var_lut))
     out.chroma_var_lut.fill(out.chroma_sigma * out.chroma_sigma);
-  v.clear();
-  for (const auto& s : scratch.samples) v.push_back(std::sqrt(out.rel_var(lit_sum(s, out.gain))));
-  out.intensity_noise_rel = v.empty() ? 0.0f : median_inplace(v);
+  all.clear();
+  for (const auto& s : scratch.samples) all.push_back(std::sqrt(out.rel_var(lit_sum(s, out.gain))));
+  out.intensity_noise_rel = all.empty() ? 0.0f : median_inplace(all);
 }
 
 }  // namespace

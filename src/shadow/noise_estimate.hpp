@@ -46,7 +46,7 @@ struct NoiseEstimate {
 };
 
 struct NoiseConfig {
-  int subsample_step = 4;
+  int subsample_step = 8;
   double disparity_k_sigma = 2.5;
   double min_disparity_change_px = 0.05;
   int min_samples = 32;  // fewer usable samples: gain 1
@@ -61,6 +61,7 @@ struct NoiseScratch {
   };
   std::vector<Sample> samples;
   std::vector<unsigned char> inlier;
+  std::array<std::vector<float>, 16> per_bin;  // one per intensity bin
 };
 
 // Median of v (reorders v). NaN when empty.

@@ -41,6 +41,19 @@ TEST(BlueShiftVote, RedHalfPlaneCannotWin) {
   EXPECT_GT(r.direction[1], 0.9f);
 }
 
+TEST(BlueShiftVote, IdenticalShiftsAreAllSupported) {
+  // A cluster narrower than a bin fits many windows; the winner must still be
+  // centred on it so that every vote is within tolerance.
+  const std::vector<cv::Vec2f> shifts(1000, cv::Vec2f(-0.095f, 0.141f));
+  std::vector<int> hist;
+  for (const double tol : {20.0, 40.0, 60.0, 80.0}) {
+    const auto r = vote_blue_shift(shifts, {72, tol, 30}, hist);
+    ASSERT_TRUE(r.found) << tol;
+    EXPECT_EQ(r.support, 1000) << tol;
+    EXPECT_NEAR(std::atan2(r.direction[1], r.direction[0]), std::atan2(0.141, -0.095), 1e-4) << tol;
+  }
+}
+
 TEST(BlueShiftVote, TooFewVotesFindNothing) {
   std::vector<int> hist;
   EXPECT_FALSE(vote_blue_shift(cluster(110, 0.1f, 0.02f, 10, 5), {}, hist).found);

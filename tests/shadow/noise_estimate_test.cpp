@@ -51,8 +51,9 @@ TEST(NoiseEstimate, DisparityThresholdFollowsItsNoise) {
   const auto quiet = estimate(make_pair({1, 1, 1}, 0.02f, 0.0f));
   EXPECT_FLOAT_EQ(quiet.disparity_threshold_px, 0.05f);  // the configured floor
   const auto noisy = estimate(make_pair({1, 1, 1}, 0.02f, 0.2f));
-  // Difference of two N(0, 0.2) is N(0, 0.283); 5 sigma = 1.41 px.
-  EXPECT_NEAR(noisy.disparity_threshold_px, 5 * 0.2f * std::sqrt(2.0f), 0.15f);
+  // Difference of two N(0, 0.2) is N(0, 0.283); k sigma of it.
+  const float k = static_cast<float>(NoiseConfig{}.disparity_k_sigma);
+  EXPECT_NEAR(noisy.disparity_threshold_px, k * 0.2f * std::sqrt(2.0f), 0.03f * k);
 }
 
 TEST(NoiseEstimate, IntensityNoiseMatchesTheData) {
