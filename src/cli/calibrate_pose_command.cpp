@@ -139,7 +139,8 @@ const Registration reg{
           ->check(CLI::ExistingFile);
       cmd->add_option("--board", args->board, "inner corners, COLSxROWS (e.g. 9x6)")->required();
       cmd->add_option("--square", args->square_m, "square size, metres")->required();
-      cmd->add_option("--pan-tilt", args->pan_tilt, "encoder angles PAN,TILT (deg) for each image, in order");
+      cmd->add_option("--pan-tilt", args->pan_tilt, "encoder angles PAN,TILT (deg) for each image, in order")
+          ->allow_extra_args(false);
       cmd->add_flag("--json", args->json, "print one JSON line");
       cmd->callback([args] { run_command("calibrate-pose", [args] { return run(*args); }); });
     }};
