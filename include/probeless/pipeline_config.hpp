@@ -35,7 +35,7 @@ struct PipelineConfig {
   double processing_scale = 1.0;          // disparity/geometry resolution factor (0.25 .. 1)
 
   // [pipeline.normals]
-  int normal_window = 7;  // local plane-fit window (px, odd)
+  int normal_max_radius = 64;  // largest plane-fit window half-size (px); shrinks at depth edges
 
   // [pipeline.vsky]
   int vsky_directions = 48;           // hemisphere directions per point

@@ -56,6 +56,7 @@ nlohmann::json evaluate_recording(const std::filesystem::path& dir, const EvalOp
     frame_ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
     estimates.push_back(report.illumination);
+    if (options.on_report) options.on_report(report);
 
     TruthLight tl;
     tl.sun_present = truth.sun_present;

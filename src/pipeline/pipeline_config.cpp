@@ -19,7 +19,7 @@ PipelineConfig preset_config(const std::string& name) {
     c.disparity_method = "bm";
     c.processing_scale = 0.5;
     c.block_size = 9;
-    c.normal_window = 5;
+    c.normal_max_radius = 32;
     c.vsky_directions = 24;
     c.vsky_steps = 16;
     c.max_votes = 1500;
@@ -33,7 +33,7 @@ PipelineConfig preset_config(const std::string& name) {
     c.disparity_method = "sgbm_3way";
     c.processing_scale = 1.0;
     c.wls_filter = true;
-    c.normal_window = 9;
+    c.normal_max_radius = 96;
     c.vsky_directions = 96;
     c.vsky_steps = 48;
     c.max_votes = 12000;
@@ -68,7 +68,7 @@ void validate(const PipelineConfig& c) {
   range("disparity.block_size", c.block_size, 1, 51);
   if (c.block_size % 2 == 0) throw std::invalid_argument("disparity.block_size: must be odd");
   range("disparity.processing_scale", c.processing_scale, 0.125, 1.0);
-  range("normals.window", c.normal_window, 3, 31);
+  range("normals.max_radius", c.normal_max_radius, 1, 256);
   range("vsky.directions", c.vsky_directions, 4, 1024);
   range("vsky.steps", c.vsky_steps, 2, 512);
   range("vsky.max_distance_m", c.vsky_max_distance_m, 0.1, 10000);
@@ -119,7 +119,7 @@ PipelineConfig parse_pipeline_config(const toml::table& root, const std::string&
     f.read("wls_filter", c.wls_filter);
     f.read("processing_scale", c.processing_scale);
   });
-  section("normals", [&](TomlFields& f) { f.read("window", c.normal_window); });
+  section("normals", [&](TomlFields& f) { f.read("max_radius", c.normal_max_radius); });
   section("vsky", [&](TomlFields& f) {
     f.read("directions", c.vsky_directions);
     f.read("steps", c.vsky_steps);

@@ -28,7 +28,7 @@ DisparityConfig disparity_config(const PipelineConfig& c) {
 
 NormalConfig normal_config(const PipelineConfig& c) {
   NormalConfig n;
-  n.max_radius = std::max(1, c.normal_window / 2);
+  n.max_radius = c.normal_max_radius;
   n.min_radius = std::min(1, n.max_radius);
   return n;
 }

@@ -1,0 +1,228 @@
+// The measurements behind `probeless bench`.
+#include "eval/child_process.hpp"
+#include "pipeline/stage_configs.hpp"
+#include "probeless/bench.hpp"
+#include "probeless/eval.hpp"
+#include "probeless/pipeline.hpp"
+#include "probeless/recording.hpp"
+#include "probeless/truth.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+
+namespace probeless {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double median(std::vector<double> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.empty()) return NAN;
+  const std::size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(mid), v.end());
+  return v[mid];
+}
+
+nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+double number_or_nan(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : NAN; }
+
+// Median time of the preset's disparity computation alone over the frames.
+double bare_disparity_ms(const std::vector<Frame>& frames, const PipelineConfig& config) {
+  if (config.disparity_source == "camera" ||
+      (config.disparity_source == "auto" && !frames.empty() && !frames.front().disparity.empty()))
+    return NAN;  // the camera supplies it: nothing to compute
+  const DisparityConfig d = disparity_config(config);
+  std::vector<double> ms;
+  for (const Frame& f : frames) {
+    const auto start = Clock::now();
+    const cv::Mat disp = compute_disparity(f.left, f.right, d);
+    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+  }
+  return median(ms);
+}
+
+std::vector<Frame> load_all(const RecordingReader& reader) {
+  std::vector<Frame> frames;
+  for (std::size_t i = 0; i < reader.size(); ++i) frames.push_back(reader.load(i));
+  return frames;
+}
+
+// Frames and rig resampled by `scale` (intrinsics about pixel centres; camera
+// disparity scaled with the image).
+std::pair<Rig, std::vector<Frame>> resampled(const Rig& rig, const std::vector<Frame>& frames, double scale) {
+  Rig r = rig;
+  r.camera.width = static_cast<int>(std::lround(rig.camera.width * scale));
+  r.camera.height = static_cast<int>(std::lround(rig.camera.height * scale));
+  r.camera.fx *= scale;
+  r.camera.fy *= scale;
+  r.camera.cx = (rig.camera.cx + 0.5) * scale - 0.5;
+  r.camera.cy = (rig.camera.cy + 0.5) * scale - 0.5;
+  const cv::Size size(r.camera.width, r.camera.height);
+  const int interp = scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR;
+  std::vector<Frame> out;
+  for (const Frame& f : frames) {
+    Frame g = f;
+    cv::resize(f.left, g.left, size, 0, 0, interp);
+    cv::resize(f.right, g.right, size, 0, 0, interp);
+    if (!f.disparity.empty()) {
+      cv::resize(f.disparity, g.disparity, size, 0, 0, cv::INTER_NEAREST);
+      g.disparity *= scale;
+    }
+    out.push_back(std::move(g));
+  }
+  return {r, out};
+}
+
+}  // namespace
+
+BenchRow bench_preset(const fs::path& recording, const std::string& preset, int repeat) {
+  const ChildResult child = run_in_child([&] {
+    const RecordingReader reader(recording);
+    const PipelineConfig config = preset_config(preset);
+    std::map<std::string, std::vector<double>> stages;
+    nlohmann::json accuracy = nullptr;
+    std::size_t frames = 0;
+    auto collect = [&](const FrameReport& r) {
+      for (const auto& [k, v] : r.timings_ms) stages[k].push_back(v);
+      ++frames;
+    };
+    int passes = std::max(1, repeat);
+    if (has_truth(recording)) {
+      EvalOptions opt;
+      opt.pipeline = config;
+      opt.on_report = collect;
+      accuracy = evaluate_recording(recording, opt);
+      --passes;
+    }
+    const std::vector<Frame> all = load_all(reader);
+    for (int p = 0; p < passes; ++p) {
+      Pipeline pipeline(reader.rig(), config);
+      for (const Frame& f : all) collect(pipeline.process(f));
+    }
+    nlohmann::json stage_json = nlohmann::json::object();
+    for (const auto& [k, v] : stages) stage_json[k] = finite_or_null(median(v));
+    return nlohmann::json{{"frames", frames},
+                          {"stages", stage_json},
+                          {"bare", finite_or_null(bare_disparity_ms(all, config))},
+                          {"accuracy", accuracy}};
+  });
+  BenchRow row;
+  row.preset = preset;
+  row.recording = recording.filename().string();
+  row.frames = child.value["frames"].get<std::size_t>();
+  for (const auto& [k, v] : child.value["stages"].items()) row.stage_ms[k] = number_or_nan(v);
+  row.ms_per_frame_median = row.stage_ms.count("total") ? row.stage_ms["total"] : NAN;
+  row.fps = row.ms_per_frame_median > 0 ? 1000.0 / row.ms_per_frame_median : NAN;
+  row.bare_disparity_ms = number_or_nan(child.value["bare"]);
+  row.ratio_to_bare_disparity = row.ms_per_frame_median / row.bare_disparity_ms;
+  row.peak_rss_mb = child.peak_rss_mb;
+  row.accuracy = child.value["accuracy"];
+  return row;
+}
+
+std::vector<ScalingPoint> bench_resolution_scaling(const fs::path& recording, const std::string& preset,
+                                                   const std::vector<double>& scales) {
+  std::vector<ScalingPoint> points;
+  for (double scale : scales) {
+    const ChildResult child = run_in_child([&] {
+      const RecordingReader reader(recording);
+      auto [rig, frames] = resampled(reader.rig(), load_all(reader), scale);
+      PipelineConfig config = preset_config(preset);
+      // The disparity search range grows with the image.
+      config.num_disparities = std::clamp(static_cast<int>(std::lround(config.num_disparities * scale / 16.0)) * 16, 16, 512);
+      Pipeline pipeline(rig, config);
+      std::vector<double> ms;
+      for (const Frame& f : frames) ms.push_back(pipeline.process(f).timings_ms["total"]);
+      return nlohmann::json{{"w", rig.camera.width},
+                            {"h", rig.camera.height},
+                            {"ms", finite_or_null(median(ms))},
+                            {"bare", finite_or_null(bare_disparity_ms(frames, config))}};
+    });
+    points.push_back({child.value["w"].get<int>(), child.value["h"].get<int>(), number_or_nan(child.value["ms"]),
+                      number_or_nan(child.value["bare"])});
+  }
+  return points;
+}
+
+double scaling_exponent(const std::vector<ScalingPoint>& points) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int n = 0;
+  for (const auto& p : points) {
+    if (!(p.ms_per_frame_median > 0)) continue;
+    const double x = std::log(static_cast<double>(p.width) * p.height), y = std::log(p.ms_per_frame_median);
+    sx += x, sy += y, sxx += x * x, sxy += x * y;
+    ++n;
+  }
+  if (n < 2) return NAN;
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+std::vector<ShadowLoadPoint> bench_shadow_load(const fs::path& recording, const std::string& preset,
+                                               const std::vector<double>& fractions) {
+  std::vector<ShadowLoadPoint> points;
+  for (double fraction : fractions) {
+    const ChildResult child = run_in_child([&] {
+      const RecordingReader reader(recording);
+      const Rig& rig = reader.rig();
+      PipelineConfig config = preset_config(preset);
+      Frame base = reader.load(0);
+      // One disparity for both frames, supplied as the camera's: the static
+      // scene, so only the shadow-dependent stages differ between fractions.
+      if (base.disparity.empty()) base.disparity = compute_disparity(base.left, base.right, disparity_config(config));
+      config.disparity_source = "camera";
+      // The shadow: random 16x16 blocks darkened with a bluish ratio, until the
+      // fraction of the image is covered.
+      cv::Mat mask = cv::Mat::zeros(base.left.size(), CV_8U);
+      std::mt19937 rng(1234);
+      const int block = 16;
+      const double target = fraction * mask.total();
+      while (cv::countNonZero(mask) < target) {
+        const int x = static_cast<int>(rng() % static_cast<unsigned>(std::max(1, mask.cols - block)));
+        const int y = static_cast<int>(rng() % static_cast<unsigned>(std::max(1, mask.rows - block)));
+        mask(cv::Rect(x, y, block, block)).setTo(255);
+      }
+      Pipeline pipeline(rig, config);
+      std::vector<double> shadow_ms, samples_ms, estimate_ms;
+      std::int64_t verified = 0;
+      const double interval = config.shadow_lag_s;
+      for (int pair = 0; pair < 6; ++pair) {
+        // Lit, then shadowed one lag later; pairs far enough apart to start afresh.
+        for (int k = 0; k < 2; ++k) {
+          Frame f = base;
+          f.index = pair * 2 + k;
+          f.t = base.t + std::chrono::milliseconds(static_cast<long long>((pair * 10 + k) * interval * 1000));
+          if (k == 1) {
+            // RGB in memory: red darkens most, blue least (the sky's blue shift).
+            cv::Mat dark = base.left.clone(), scaled;
+            cv::multiply(base.left, cv::Scalar(0.45, 0.5, 0.6), scaled);
+            scaled.copyTo(dark, mask);
+            f.left = dark;
+          }
+          const FrameReport r = pipeline.process(f);
+          if (k == 1) {
+            shadow_ms.push_back(r.timings_ms.at("shadow"));
+            samples_ms.push_back(r.timings_ms.at("samples"));
+            estimate_ms.push_back(r.timings_ms.at("estimate"));
+            verified += pipeline.last_shadows().counts.verified;
+          }
+        }
+      }
+      return nlohmann::json{{"shadow", median(shadow_ms)},
+                            {"samples", median(samples_ms)},
+                            {"estimate", median(estimate_ms)},
+                            {"verified", verified / 6}};
+    });
+    points.push_back({fraction, number_or_nan(child.value["shadow"]), number_or_nan(child.value["samples"]),
+                      number_or_nan(child.value["estimate"]), child.value["verified"].get<std::int64_t>()});
+  }
+  return points;
+}
+
+}  // namespace probeless
