@@ -1,5 +1,6 @@
 #include "replay/replay_source.hpp"
 
+#include <sstream>
 #include <stdexcept>
 
 namespace probeless::drivers {

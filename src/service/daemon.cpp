@@ -140,7 +140,8 @@ int serve(const Overrides& overrides, ServiceConfig config, bool socket_given, b
   ServiceOptions options;
   options.server.unix_path = config.service.socket;
   options.server.unix_mode = config.service.socket_mode;
-  if (config.service.tcp_port != 0) {
+  // --tcp HOST:0 asks for an ephemeral port (logged), which the file cannot express.
+  if (config.service.tcp_port != 0 || !overrides.tcp.empty()) {
     options.server.tcp_host = config.service.tcp_address;
     options.server.tcp_port = config.service.tcp_port;
   }
@@ -164,10 +165,11 @@ int serve(const Overrides& overrides, ServiceConfig config, bool socket_given, b
   }
   spdlog::info("probelessd {} (protocol {}.{}) serving {}{}; source {}; processing: {}", PROBELESS_VERSION,
                publish::kProtoMajor, publish::kProtoMinor,
-               options.server.unix_path.empty() ? "" : "unix " + options.server.unix_path + " ",
+               options.server.unix_path.empty() ? "" : "unix " + options.server.unix_path,
                options.server.tcp_host.empty()
                    ? std::string()
-                   : "tcp " + options.server.tcp_host + ":" + std::to_string(service.tcp_port()),
+                   : std::string(options.server.unix_path.empty() ? "" : " and ") + "tcp " +
+                         options.server.tcp_host + ":" + std::to_string(service.tcp_port()),
                description, processor.description);
   notify_ready();
 

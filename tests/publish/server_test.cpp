@@ -1,0 +1,203 @@
+#include "server_fixture.hpp"
+
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <thread>
+
+namespace probeless::test {
+namespace {
+
+TEST_F(ServerFixture, SendsVersionOnConnectOverUnixAndTcp) {
+  start();
+  for (const auto& ep : {unix_ep(), tcp_ep()}) {
+    publish::LineClient c(ep);
+    const json v = read_class(c, "VERSION");
+    EXPECT_EQ(v["proto_major"], publish::kProtoMajor) << ep.describe();
+  }
+  struct stat st {};
+  ASSERT_EQ(::stat(unix_ep().unix_path.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0660u);
+}
+
+TEST_F(ServerFixture, PollBeforeAndAfterTheFirstReport) {
+  start();
+  publish::LineClient c(unix_ep());
+  c.send_line(R"({"cmd":"poll"})");
+  json j = read_class(c, "ILLUM");
+  EXPECT_FALSE(j["valid"].get<bool>());
+  server->publish(report(7));
+  ASSERT_TRUE(server->flush(2000ms));
+  c.send_line(R"({"cmd":"poll","frame":"yup"})");
+  j = read_class(c, "ILLUM");
+  EXPECT_EQ(j["frame_index"], 7);
+  EXPECT_EQ(j["frame"], "yup");
+  EXPECT_DOUBLE_EQ(j["primaryLightDirection"][2].get<double>(), -1.0);  // north = -z
+}
+
+TEST_F(ServerFixture, WatchDeliversEveryReportInOrderWithDecimation) {
+  start();
+  publish::LineClient all(tcp_ep()), third(unix_ep());
+  all.send_line(R"({"cmd":"watch","enable":true})");
+  third.send_line(R"({"cmd":"watch","every":3})");
+  EXPECT_EQ(read_class(all, "WATCH")["every"], 1);
+  EXPECT_EQ(read_class(third, "WATCH")["every"], 3);
+  wait_watchers(2);
+  for (int i = 0; i < 10; ++i) server->publish(report(i));
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(read_class(all, "ILLUM")["frame_index"], i);
+  for (int i : {0, 3, 6, 9}) EXPECT_EQ(read_class(third, "ILLUM")["frame_index"], i);
+  third.send_line(R"({"cmd":"watch","enable":false})");
+  read_class(third, "WATCH");
+  wait_watchers(1);
+}
+
+TEST_F(ServerFixture, StatusCountsClients) {
+  status_info.source_state = SourceState::Streaming;
+  status_info.fps = 9.5;
+  start();
+  publish::LineClient a(unix_ep()), b(tcp_ep());
+  read_class(b, "VERSION");
+  a.send_line(R"({"cmd":"status"})");
+  const json s = read_class(a, "STATUS");
+  EXPECT_EQ(s["source_state"], "streaming");
+  EXPECT_DOUBLE_EQ(s["fps"].get<double>(), 9.5);
+  EXPECT_EQ(s["clients"], 2);
+}
+
+TEST_F(ServerFixture, MalformedInputGetsErrorAndTheConnectionStays) {
+  start();
+  publish::LineClient c(unix_ep());
+  for (const char* bad : {"hello", "{\"cmd\":\"nope\"}", "[]", "{\"cmd\":\"poll\",\"x\":1}"}) {
+    c.send_line(bad);
+    EXPECT_EQ(read_class(c, "ERROR").value("class", ""), "ERROR") << bad;
+  }
+  c.send_raw(std::string("\x01\xff\xfe\x00garbage\n", 12));
+  read_class(c, "ERROR");
+  c.send_line(R"({"cmd":"version"})");
+  read_class(c, "VERSION");
+}
+
+TEST_F(ServerFixture, OverlongLineGetsErrorThenClose) {
+  publish::ServerLimits limits;
+  limits.max_line_bytes = 100;
+  start(limits);
+  publish::LineClient c(unix_ep());
+  read_class(c, "VERSION");
+  c.send_raw(std::string(1000, 'x'));
+  const json e = read_class(c, "ERROR");
+  EXPECT_NE(e["message"].get<std::string>().find("longer than 100"), std::string::npos);
+  EXPECT_FALSE(c.read_line(2000ms));
+  EXPECT_TRUE(c.closed());
+  // The server still serves others.
+  publish::LineClient d(unix_ep());
+  read_class(d, "VERSION");
+}
+
+TEST_F(ServerFixture, HalfClosedClientGetsItsAnswersThenIsDropped) {
+  start();
+  publish::LineClient c(tcp_ep());
+  c.send_line(R"({"cmd":"status"})");
+  c.shutdown_send();
+  read_class(c, "STATUS");
+  EXPECT_FALSE(c.read_line(2000ms));
+  EXPECT_TRUE(c.closed());
+  for (int i = 0; i < 200 && server->clients() > 0; ++i) std::this_thread::sleep_for(10ms);
+  EXPECT_EQ(server->clients(), 0u);
+}
+
+TEST_F(ServerFixture, TooManyClientsAreTurnedAway) {
+  publish::ServerLimits limits;
+  limits.max_clients = 2;
+  start(limits);
+  publish::LineClient a(unix_ep()), b(unix_ep());
+  read_class(a, "VERSION");
+  read_class(b, "VERSION");
+  publish::LineClient c(unix_ep());
+  EXPECT_NE(read_class(c, "ERROR")["message"].get<std::string>().find("too many"), std::string::npos);
+}
+
+TEST_F(ServerFixture, SlowClientLosesReportsAndIsDroppedWithoutSlowingOthers) {
+  publish::ServerLimits limits;
+  limits.client_queue = 4;
+  limits.client_max_dropped = 50;
+  start(limits);
+  // A client that asks to watch and never reads, with tiny socket buffers.
+  publish::LineClient slow(unix_ep());
+  slow.send_line(R"({"cmd":"watch"})");
+  publish::LineClient fast(unix_ep());
+  fast.send_line(R"({"cmd":"watch"})");
+  read_class(fast, "WATCH");
+  wait_watchers(2);
+  // Reports big enough to fill the kernel buffers of the slow client quickly.
+  publish::PublishedReport big = report(0);
+  big.report.warning = std::string(64 * 1024, 'w');
+  const int n = 200;
+  for (int i = 0; i < n; ++i) {
+    big.report.illumination.frame_index = i;
+    server->publish(big);
+    // The fast client keeps up; its reports all arrive in order.
+    EXPECT_EQ(read_class(fast, "ILLUM")["frame_index"], i);
+  }
+  // The slow one lost reports, and past the limit it was disconnected.
+  publish::LineClient probe(unix_ep());
+  probe.send_line(R"({"cmd":"status"})");
+  const json s = read_class(probe, "STATUS");
+  EXPECT_GT(s["dropped"]["clients"].get<int>(), 0);
+  EXPECT_EQ(s["clients_disconnected_slow"], 1);
+  EXPECT_EQ(s["watchers"], 1);
+}
+
+TEST_F(ServerFixture, RefusesASecondServerOnTheSameSocket) {
+  start();
+  publish::ServerOptions o;
+  o.unix_path = unix_ep().unix_path;
+  publish::Server second(o, {});
+  EXPECT_THROW(second.start(), std::runtime_error);
+}
+
+TEST_F(ServerFixture, ReplacesAStaleSocketFileAndRemovesItOnStop) {
+  const std::string path = unix_ep().unix_path;
+  // What a crashed daemon leaves behind: a socket file nobody listens on.
+  const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  std::snprintf(addr.sun_path, sizeof addr.sun_path, "%s", path.c_str());
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  ::close(fd);
+  ASSERT_TRUE(std::filesystem::is_socket(path));
+  start();
+  publish::LineClient c(unix_ep());
+  read_class(c, "VERSION");
+  server->stop();
+  EXPECT_FALSE(std::filesystem::exists(path));
+}
+
+TEST_F(ServerFixture, RefusesAPathThatIsNotASocket) {
+  std::ofstream(tmp.path() / "p.sock") << "a file";
+  EXPECT_THROW(start(), std::runtime_error);
+  EXPECT_TRUE(std::filesystem::is_regular_file(tmp.path() / "p.sock"));  // not deleted
+}
+
+TEST_F(ServerFixture, BadAddressesAreClearErrors) {
+  publish::ServerOptions o;
+  o.unix_path = (tmp.path() / "no" / "such" / "dir" / "p.sock").string();
+  publish::Server a(o, {});
+  try {
+    a.start();
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("p.sock"), std::string::npos) << e.what();
+  }
+  publish::ServerOptions t;
+  t.tcp_host = "192.0.2.1";  // TEST-NET: not an address of this host
+  t.tcp_port = 0;
+  publish::Server b(t, {});
+  EXPECT_THROW(b.start(), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace probeless::test

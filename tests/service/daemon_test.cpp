@@ -1,0 +1,224 @@
+// End-to-end: the real probelessd on a temporary unix socket and loopback TCP,
+// real clients. --no-estimate keeps these about the transport (the estimator's
+// speed is measured elsewhere); --wait-clients makes "every frame arrives" exact.
+#include "drivers/tiny_recording.hpp"
+#include "publish/server_fixture.hpp"
+#include "service/daemon_process.hpp"
+
+#include <random>
+#include <regex>
+
+namespace probeless::test {
+namespace {
+
+struct DaemonTest : ::testing::Test {
+  TempDir tmp;
+  std::string sock() const { return (tmp.path() / "d.sock").string(); }
+  publish::Endpoint ep() const { return {sock(), "", 0}; }
+  std::filesystem::path rec() {
+    const auto dir = tmp.path() / "rec";
+    if (!std::filesystem::exists(dir)) write_tiny_recording(dir, 20);
+    return dir;
+  }
+  std::unique_ptr<DaemonProcess> run(std::vector<std::string> args) {
+    args.insert(args.end(), {"--socket", sock()});
+    auto d = std::make_unique<DaemonProcess>(args, tmp.path() / "daemon.log");
+    EXPECT_TRUE(d->wait_log("serving")) << d->log();
+    return d;
+  }
+  std::string write_config(const std::string& name, const std::string& text) {
+    const auto p = tmp.path() / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+};
+
+TEST_F(DaemonTest, ReplaysTheDemoToAWatcherAndExitsWhenDone) {
+  PROBELESS_REQUIRE_DEMO(demo);
+  auto d = run({"--replay", demo.string(), "--max-rate", "--wait-clients", "1", "--no-estimate"});
+  publish::LineClient c(ep());
+  const json v = read_class(c, "VERSION");
+  EXPECT_EQ(v["proto_major"], publish::kProtoMajor);
+  c.send_line(R"({"cmd":"poll"})");
+  EXPECT_FALSE(read_class(c, "ILLUM")["valid"].get<bool>());  // nothing processed yet
+  c.send_line(R"({"cmd":"status"})");
+  EXPECT_EQ(read_class(c, "STATUS")["source_state"], "replay");
+  c.send_line(R"({"cmd":"watch","enable":true})");
+  const RecordingReader reader(demo);
+  for (std::size_t i = 0; i < reader.size(); ++i) {
+    const json j = read_class(c, "ILLUM", 20000ms);
+    EXPECT_EQ(j["frame_index"], reader.entries()[i].index);
+    EXPECT_EQ(j["time"], format_iso8601_utc(reader.entries()[i].t, 3));
+  }
+  // All published: the daemon ends by itself, exit 0.
+  EXPECT_EQ(d->wait_exit(10000ms), 0) << d->log();
+  EXPECT_FALSE(std::filesystem::exists(sock()));
+}
+
+TEST_F(DaemonTest, TwoHundredClientsEachReceiveEveryReport) {
+  const int n_clients = 200;
+  auto d = run({"--replay", rec().string(), "--max-rate", "--wait-clients", std::to_string(n_clients),
+                "--no-estimate"});
+  std::vector<std::unique_ptr<publish::LineClient>> clients;
+  for (int i = 0; i < n_clients; ++i) {
+    clients.push_back(std::make_unique<publish::LineClient>(ep()));
+    clients.back()->send_line(R"({"cmd":"watch"})");
+  }
+  for (auto& c : clients) {
+    for (int i = 0; i < 20; ++i) ASSERT_EQ(read_class(*c, "ILLUM", 20000ms)["frame_index"], i);
+  }
+  EXPECT_EQ(d->wait_exit(10000ms), 0) << d->log();
+}
+
+TEST_F(DaemonTest, ClientsThatNeverReadDoNotSlowOthersOrGrowMemory) {
+  const std::string cfg =
+      write_config("slow.toml", "[service]\nclient_queue = 32\nclient_max_dropped = 100000000\n");
+  auto d = run({"--config", cfg, "--replay", rec().string(), "--loop", "--rate", "40", "--no-estimate",
+                "--tcp", "127.0.0.1:0"});
+  std::smatch m;
+  const std::string log = d->log();
+  ASSERT_TRUE(std::regex_search(log, m, std::regex("tcp 127\\.0\\.0\\.1:([0-9]+)"))) << log;
+  const publish::Endpoint tcp{"", "127.0.0.1", static_cast<std::uint16_t>(std::stoi(m[1]))};
+  std::vector<std::unique_ptr<publish::LineClient>> sleepers;
+  for (int i = 0; i < 10; ++i) {
+    sleepers.push_back(std::make_unique<publish::LineClient>(i % 2 ? ep() : tcp));
+    sleepers.back()->send_line(R"({"cmd":"watch"})");
+  }
+  publish::LineClient reader(tcp);
+  reader.send_line(R"({"cmd":"watch"})");
+  read_class(reader, "WATCH");
+  // ~160 reports/s for 3 s: far more than the sleepers' socket buffers and queues hold.
+  long rss_after_1s = 0;
+  std::int64_t last = -1;
+  int received = 0;
+  const auto start = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - start < 3s) {
+    const json j = read_class(reader, "ILLUM");
+    ASSERT_GT(j["frame_index"].get<std::int64_t>(), last);
+    last = j["frame_index"].get<std::int64_t>();
+    ++received;
+    if (!rss_after_1s && std::chrono::steady_clock::now() - start > 1s) rss_after_1s = d->vmrss_kb();
+  }
+  const long rss_end = d->vmrss_kb();
+  reader.send_line(R"({"cmd":"status"})");
+  const json s = read_class(reader, "STATUS");
+  EXPECT_GT(received, 200);  // the reader was not held back by the sleepers
+  EXPECT_GT(s["dropped"]["clients"].get<long>(), 0) << s.dump();
+  EXPECT_EQ(s["clients"], 11);
+  ASSERT_GT(rss_after_1s, 0);
+  EXPECT_LT(rss_end, rss_after_1s + 16 * 1024)
+      << "VmRSS grew from " << rss_after_1s << " to " << rss_end << " kB";
+  d->signal(SIGTERM);
+  EXPECT_EQ(d->wait_exit(5000ms), 0);
+}
+
+TEST_F(DaemonTest, MalformedInputGetsErrorsAndTheDaemonStaysUp) {
+  auto d = run({"--replay", rec().string(), "--loop", "--no-estimate"});
+  std::mt19937 rng(3);
+  {
+    publish::LineClient c(ep());
+    std::string junk(3000, '\0');
+    for (auto& ch : junk) ch = static_cast<char>(rng());
+    for (auto& ch : junk)
+      if (ch == '\n') ch = ' ';
+    c.send_line(junk);
+    read_class(c, "ERROR");
+    for (const char* bad : {"{\"cmd\":", "{\"cmd\":\"launch\"}", "42", "{\"cmd\":\"watch\",\"every\":-1}"}) {
+      c.send_line(bad);
+      EXPECT_FALSE(read_class(c, "ERROR")["message"].get<std::string>().empty()) << bad;
+    }
+  }
+  {
+    publish::LineClient huge(ep());
+    huge.send_raw(std::string(100000, '{'));
+    read_class(huge, "ERROR");
+    EXPECT_FALSE(huge.read_line(5000ms));
+    EXPECT_TRUE(huge.closed());
+  }
+  {
+    publish::LineClient half(ep());
+    half.send_raw(R"({"cmd":"poll"})");  // no newline, then half-close
+    half.shutdown_send();
+  }
+  {
+    publish::LineClient gone(ep());
+    gone.send_line(R"({"cmd":"watch"})");
+  }  // closed without reading
+  publish::LineClient ok(ep());
+  ok.send_line(R"({"cmd":"poll"})");
+  EXPECT_EQ(read_class(ok, "ILLUM")["class"], "ILLUM");
+  EXPECT_TRUE(d->running());
+}
+
+TEST_F(DaemonTest, SighupWithABrokenConfigKeepsTheOldOne) {
+  const std::string cfg = write_config("p.toml", "[log]\nlevel = \"info\"\n");
+  auto d = run({"--config", cfg, "--replay", rec().string(), "--loop", "--no-estimate"});
+  write_config("p.toml", "[log]\nlevel = \"info\"\n[service]\nmax_clinets = 4\n");
+  d->signal(SIGHUP);
+  EXPECT_TRUE(d->wait_log("keeping the previous configuration")) << d->log();
+  EXPECT_NE(d->log().find("max_clinets: unknown key"), std::string::npos) << d->log();
+  EXPECT_NE(d->log().find("<3>reload of"), std::string::npos);  // an error-priority journal line
+  publish::LineClient c(ep());
+  read_class(c, "VERSION");
+  // A valid change that needs a restart is applied where possible and named.
+  write_config("p.toml", "[service]\nframe_queue = 7\nmax_clients = 9\n");
+  d->signal(SIGHUP);
+  EXPECT_TRUE(d->wait_log("reloaded " + cfg)) << d->log();
+  EXPECT_NE(d->log().find("restart probelessd to apply: [service] frame_queue"), std::string::npos)
+      << d->log();
+  EXPECT_TRUE(d->running());
+}
+
+TEST_F(DaemonTest, SigtermStopsCleanlyWithinOneSecond) {
+  auto d = run({"--replay", rec().string(), "--loop", "--no-estimate"});
+  publish::LineClient c(ep());
+  c.send_line(R"({"cmd":"watch"})");
+  read_class(c, "ILLUM");
+  d->signal(SIGTERM);
+  EXPECT_EQ(d->wait_exit(1000ms), 0) << d->log();
+  EXPECT_FALSE(std::filesystem::exists(sock()));
+}
+
+TEST_F(DaemonTest, CheckConfig) {
+  const std::string good = write_config("good.toml", "[service]\nmax_clients = 3\n");
+  const std::string bad = write_config("bad.toml", "[service]\n\nmax_clients = \"three\"\n");
+  DaemonProcess ok({"--check-config", good}, tmp.path() / "ok.log");
+  EXPECT_EQ(ok.wait_exit(10000ms), 0);
+  EXPECT_EQ(ok.log(), "ok\n");
+  DaemonProcess ko({"--check-config", bad}, tmp.path() / "ko.log");
+  EXPECT_EQ(ko.wait_exit(10000ms), 1);
+  EXPECT_NE(ko.log().find(bad + ":3: [service] max_clients: expected an integer"), std::string::npos)
+      << ko.log();
+}
+
+TEST_F(DaemonTest, UnwritableSocketDirectoryIsAClearError) {
+  const std::string cfg = write_config("s.toml", "[service]\nsocket = \"/nonexistent-probeless/x.sock\"\n");
+  DaemonProcess d({"--config", cfg, "--replay", rec().string()}, tmp.path() / "s.log");
+  EXPECT_EQ(d.wait_exit(10000ms), 1);
+  EXPECT_NE(d.log().find("not writable"), std::string::npos) << d.log();
+  EXPECT_NE(d.log().find("--socket"), std::string::npos) << d.log();
+}
+
+TEST_F(DaemonTest, CorruptRecordingExitsWithTheError) {
+  const auto dir = tmp.path() / "corrupt";
+  write_tiny_recording(dir, 3);
+  std::ofstream(dir / "frames.jsonl", std::ios::app) << "{\"index\": 3, \"t\": \"yesterday\"}\n";
+  DaemonProcess d({"--replay", dir.string(), "--socket", sock()}, tmp.path() / "c.log");
+  EXPECT_EQ(d.wait_exit(10000ms), 1);
+  EXPECT_NE(d.log().find("frames.jsonl:4"), std::string::npos) << d.log();
+}
+
+TEST_F(DaemonTest, UnreadableFrameIsLoggedAndTheReplayGoesOn) {
+  const auto dir = tmp.path() / "holes";
+  write_tiny_recording(dir, 4);
+  std::filesystem::remove(dir / "right" / "000002.png");
+  auto d = run({"--replay", dir.string(), "--max-rate", "--wait-clients", "1", "--no-estimate"});
+  publish::LineClient c(ep());
+  c.send_line(R"({"cmd":"watch"})");
+  for (int i : {0, 1, 3}) EXPECT_EQ(read_class(c, "ILLUM")["frame_index"], i);
+  EXPECT_EQ(d->wait_exit(10000ms), 0);
+  EXPECT_NE(d->log().find("000002.png"), std::string::npos) << d->log();
+}
+
+}  // namespace
+}  // namespace probeless::test
