@@ -8,6 +8,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <optional>
 #include <vector>
 
 namespace probeless {
@@ -108,7 +109,10 @@ struct VskyConfig {
   float max_distance_m = 30.0f;  // last step
   float start_offset_m = 0.02f;  // ray origin lifted off the surface along n
   float thickness_m = 0.3f;
-  float relative_thickness = 0.1f;
+  float relative_thickness = 0.03f;
+  // Dense V_sky only: march every dense_stride-th pixel in x and y and
+  // upsample edge-aware (1 = march every pixel).
+  int dense_stride = 4;
 };
 
 // Dense V_sky (CV_32FC1); NaN where depth or normal is NaN. Parallel; expensive
@@ -138,7 +142,8 @@ struct HemisphereSample {
 std::vector<HemisphereSample> gather_hemisphere(const std::vector<cv::Point>& pixels, const cv::Mat& depth,
                                                 const cv::Mat& normals_world, const cv::Mat& linear_rgb,
                                                 const CameraIntrinsics& camera, const Pose& pose,
-                                                const VskyConfig& config = {});
+                                                const VskyConfig& config = {},
+                                                std::optional<cv::Vec3f> fill_rgb = std::nullopt);
 
 // The fill colour of gather_hemisphere: mean linear RGB over pixels whose normal
 // has z > min_normal_z; (NaN, NaN, NaN) when there are none.

@@ -1,0 +1,172 @@
+// The depth-buffer ray marcher: per-pixel hemisphere sums for V, M and G.
+#include "hemisphere_marcher.hpp"
+
+#include "probeless/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+namespace probeless::hemisphere {
+
+std::vector<cv::Vec3f> cosine_directions(int n) {
+  std::vector<cv::Vec3f> dirs;
+  dirs.reserve(static_cast<std::size_t>(n));
+  const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    const double r = std::sqrt((i + 0.5) / n);
+    const double phi = i * golden;
+    dirs.emplace_back(static_cast<float>(r * std::cos(phi)), static_cast<float>(r * std::sin(phi)),
+                      static_cast<float>(std::sqrt(std::max(0.0, 1.0 - r * r))));
+  }
+  return dirs;
+}
+
+void tangent_frame(const cv::Vec3f& n, cv::Vec3f& t1, cv::Vec3f& t2) {
+  const float s = std::copysign(1.0f, n[2]);
+  const float a = -1.0f / (s + n[2]);
+  const float b = n[0] * n[1] * a;
+  t1 = cv::Vec3f(1.0f + s * n[0] * n[0] * a, s * b, -s * n[0]);
+  t2 = cv::Vec3f(b, s + n[1] * n[1] * a, -n[1]);
+}
+
+Marcher::Marcher(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose,
+                 const VskyConfig& config)
+    : depth_(depth),
+      fx_(static_cast<float>(camera.fx)),
+      fy_(static_cast<float>(camera.fy)),
+      cx_(static_cast<float>(camera.cx)),
+      cy_(static_cast<float>(camera.cy)),
+      R_cw_(cv::Matx33f(pose.R_world_from_camera).t()),
+      cfg_(config) {
+  const int steps = std::max(1, cfg_.steps);
+  const float t0 = std::max(1e-3f, cfg_.min_distance_m), t1 = std::max(t0, cfg_.max_distance_m);
+  for (int k = 0; k < steps; ++k)
+    t_.push_back(steps == 1 ? t0
+                            : t0 * std::pow(t1 / t0, static_cast<float>(k) / static_cast<float>(steps - 1)));
+  local_dirs_ = cosine_directions(std::max(1, cfg_.directions));
+}
+
+RayEnd Marcher::march(const cv::Vec3f& o, const cv::Vec3f& d) const {
+  const int W = depth_.cols, H = depth_.rows;
+  const float umax = static_cast<float>(W) - 0.5f, vmax = static_cast<float>(H) - 0.5f;
+  float prev_behind = -1.0f, prev_D = NAN, prev_z = o[2];
+  for (const float tk : t_) {
+    const float pz = o[2] + tk * d[2];
+    if (pz <= 1e-3f) return {};  // behind the camera: out of view
+    const float iz = 1.0f / pz;
+    const float uf = fx_ * (o[0] + tk * d[0]) * iz + cx_, vf = fy_ * (o[1] + tk * d[1]) * iz + cy_;
+    if (!(uf >= -0.5f && vf >= -0.5f && uf < umax && vf < vmax)) return {};
+    const int u = static_cast<int>(uf + 0.5f), v = static_cast<int>(vf + 0.5f);
+    const float D = depth_.ptr<float>(v)[u];
+    if (std::isfinite(D)) {
+      const float behind = pz - D;
+      const float thick = cfg_.thickness_m + cfg_.relative_thickness * D;
+      // Behind the surface within its assumed thickness, or crossed it since
+      // the last step on a continuous surface (through a face, not past a
+      // silhouette: the seen depth changed no more than the ray's own depth).
+      const bool crossed =
+          prev_behind <= 0 && std::isfinite(prev_D) && std::abs(D - prev_D) <= std::abs(pz - prev_z) + thick;
+      if (behind > 0 && (behind <= thick || crossed)) return {true, u, v};
+      prev_behind = behind;
+    } else {
+      prev_behind = -1.0f;
+    }
+    prev_D = D;
+    prev_z = pz;
+  }
+  return {};
+}
+
+HemisphereSample Marcher::sample(int x, int y, const cv::Vec3f& nw, const cv::Mat& rgb,
+                                 const cv::Vec3f& fill) const {
+  HemisphereSample out;
+  const float z = depth_.ptr<float>(y)[x];
+  if (!(std::isfinite(z) && z > 0) || !std::isfinite(nw[0]) || !std::isfinite(nw[1]) || !std::isfinite(nw[2]))
+    return out;
+  const float len = std::sqrt(nw.dot(nw));
+  if (!(len > 0.5f)) return out;
+  const cv::Vec3f n = nw / len;
+  const cv::Vec3f xc((static_cast<float>(x) - cx_) * z / fx_, (static_cast<float>(y) - cy_) * z / fy_, z);
+  const cv::Vec3f o = xc + cfg_.start_offset_m * (R_cw_ * n);
+  cv::Vec3f t1, t2;
+  tangent_frame(n, t1, t2);
+  // The camera-frame images of the local axes: d_c = l0 c1 + l1 c2 + l2 cn.
+  const cv::Vec3f c1 = R_cw_ * t1, c2 = R_cw_ * t2, cn = R_cw_ * n;
+
+  int n_sky = 0, n_sky_vis = 0, n_sky_hit = 0, n_gnd = 0, n_gnd_hit = 0;
+  double dz_sky = 0, dz_vis = 0;
+  cv::Vec3d g_sky(0, 0, 0), g_gnd(0, 0, 0);
+  bool fill_needed = false;
+  const bool colour = !rgb.empty();
+  for (const cv::Vec3f& l : local_dirs_) {
+    const float dz = l[0] * t1[2] + l[1] * t2[2] + l[2] * n[2];  // world up component
+    const RayEnd end = march(o, l[0] * c1 + l[1] * c2 + l[2] * cn);
+    cv::Vec3f c = fill;
+    if (end.hit && colour) {
+      const cv::Vec3f p = rgb.ptr<cv::Vec3f>(end.y)[end.x];
+      if (std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])) c = p;
+    }
+    if (dz > 0) {
+      // Above the horizon: open = sky (V, M); a hit brings the surface's light (G).
+      ++n_sky;
+      dz_sky += dz;
+      if (!end.hit) {
+        ++n_sky_vis;
+        dz_vis += dz;
+      } else {
+        ++n_sky_hit;
+        if (colour) g_sky += cv::Vec3d(c);
+      }
+    } else {
+      // Below the horizon every direction meets a surface: seen, or unseen ground (fill).
+      ++n_gnd;
+      if (end.hit)
+        ++n_gnd_hit;
+      else
+        fill_needed = true;
+      if (colour) g_gnd += cv::Vec3d(c);
+    }
+  }
+  const double nz = std::clamp(static_cast<double>(n[2]), -1.0, 1.0);
+  const double v_open = (1.0 + nz) / 2.0;
+  const double th = std::acos(nz);
+  const double m_open =
+      std::max(0.0, 2.0 / (3.0 * std::numbers::pi) * ((std::numbers::pi - th) * nz + std::sin(th)));
+  const double sky_share = n_sky > 0 ? static_cast<double>(n_sky_vis) / n_sky : 1.0;
+  out.vsky = static_cast<float>(v_open * sky_share);
+  out.sky_moment = static_cast<float>(dz_sky > 0 ? m_open * dz_vis / dz_sky : m_open);
+  out.hit_fraction = static_cast<float>((n_sky > 0 ? v_open * n_sky_hit / n_sky : 0.0) +
+                                        (n_gnd > 0 ? (1.0 - v_open) * n_gnd_hit / n_gnd : 0.0));
+  if (colour) {
+    cv::Vec3d g(0, 0, 0);
+    if (n_sky > 0) g += g_sky * (v_open / n_sky);
+    if (n_gnd > 0) g += g_gnd * ((1.0 - v_open) / n_gnd);
+    g *= std::numbers::pi;
+    const bool fill_ok = std::isfinite(fill[0]) && std::isfinite(fill[1]) && std::isfinite(fill[2]);
+    if (fill_needed && !fill_ok) g = cv::Vec3d(NAN, NAN, NAN);
+    out.indirect = cv::Vec3f(g);
+  }
+  return out;
+}
+
+void check_inputs(const char* where, const cv::Mat& depth, const cv::Mat& normals,
+                  const CameraIntrinsics& cam, const VskyConfig& cfg) {
+  if (depth.empty() || depth.type() != CV_32FC1)
+    throw InputError(where, 0, "depth must be a non-empty CV_32FC1 map");
+  if (normals.type() != CV_32FC3 || normals.size() != depth.size())
+    throw InputError(where, 0, "normals_world must be CV_32FC3 of the depth map's size");
+  if (!(cam.fx > 0) || !(cam.fy > 0)) throw InputError(where, 0, "fx and fy must be positive");
+  if (cfg.directions < 1 || cfg.steps < 1 || cfg.dense_stride < 1)
+    throw InputError(where, 0,
+                     "directions, steps and dense_stride must be positive (got " +
+                         std::to_string(cfg.directions) + ", " + std::to_string(cfg.steps) + ", " +
+                         std::to_string(cfg.dense_stride) + ")");
+  if (!std::isfinite(cfg.max_distance_m) || !std::isfinite(cfg.min_distance_m) ||
+      !std::isfinite(cfg.thickness_m) || !std::isfinite(cfg.relative_thickness) ||
+      !std::isfinite(cfg.start_offset_m))
+    throw InputError(where, 0, "VskyConfig distances must be finite");
+}
+
+}  // namespace probeless::hemisphere

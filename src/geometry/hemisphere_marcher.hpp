@@ -1,0 +1,53 @@
+// Internal: the depth-buffer ray marcher behind sky_view_factor and
+// gather_hemisphere. The estimators (V, M, G stratified at the world horizon)
+// and the occlusion test are documented in geometry.hpp; frames: rays are
+// built in world ENU around the world normal and marched in the camera frame.
+#pragma once
+
+#include "probeless/geometry.hpp"
+
+#include <vector>
+
+namespace probeless::hemisphere {
+
+// Cosine-weighted unit directions in the local frame (z = normal): a Fibonacci
+// spiral of n points uniform on the unit disk, lifted to the hemisphere
+// (Malley's method), so each carries pi/n of the cosine integral.
+std::vector<cv::Vec3f> cosine_directions(int n);
+
+// Orthonormal tangents t1, t2 of a unit normal n (Duff et al. 2017, branchless).
+void tangent_frame(const cv::Vec3f& n, cv::Vec3f& t1, cv::Vec3f& t2);
+
+// Where a ray ended: leaving the view (or the march) is Open; Hit gives the pixel.
+struct RayEnd {
+  bool hit = false;
+  int x = 0, y = 0;
+};
+
+class Marcher {
+ public:
+  Marcher(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose, const VskyConfig& config);
+
+  // Marches from camera point o along unit camera direction d.
+  RayEnd march(const cv::Vec3f& o, const cv::Vec3f& d) const;
+
+  // All directions at pixel (x, y) of the depth map, whose world normal is
+  // normal_world. rgb may be empty (V and M only); fill is the colour of
+  // below-horizon directions that leave the view.
+  HemisphereSample sample(int x, int y, const cv::Vec3f& normal_world, const cv::Mat& rgb,
+                          const cv::Vec3f& fill) const;
+
+ private:
+  const cv::Mat& depth_;
+  float fx_, fy_, cx_, cy_;
+  cv::Matx33f R_cw_;  // camera from world
+  std::vector<float> t_;
+  std::vector<cv::Vec3f> local_dirs_;
+  VskyConfig cfg_;
+};
+
+// Throws InputError naming `where` on maps or a config the marcher cannot use.
+void check_inputs(const char* where, const cv::Mat& depth, const cv::Mat& normals,
+                  const CameraIntrinsics& cam, const VskyConfig& cfg);
+
+}  // namespace probeless::hemisphere
