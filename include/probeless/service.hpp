@@ -32,7 +32,10 @@ struct ServiceOptions {
   bool lossless = false;                   // block instead of dropping
   std::size_t wait_for_clients = 0;        // start capturing once this many clients watch
   std::function<void()> interrupt_source;  // wakes a blocked FrameSource::next() (stop)
-  std::function<void()> heartbeat;  // called by the processing thread at least every 100 ms while healthy
+  // Called by the processing thread at least every 100 ms while it is healthy (the watchdog).
+  std::function<void()> heartbeat;
+  // Frames the source could not deliver (STATUS source_errors).
+  std::function<std::uint64_t()> source_errors;
 };
 
 class Service {

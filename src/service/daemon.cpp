@@ -152,6 +152,7 @@ int serve(const Overrides& overrides, ServiceConfig config, bool socket_given, b
   options.wait_for_clients = config.source.wait_for_clients;
   drivers::ReplaySource* raw_source = source.get();
   options.interrupt_source = [raw_source] { raw_source->stop(); };
+  options.source_errors = [raw_source] { return raw_source->errors(); };
   auto watchdog = std::make_shared<Watchdog>();
   options.heartbeat = [watchdog] { watchdog->kick(); };
 

@@ -173,6 +173,7 @@ publish::StatusInfo Service::Impl::status() const {
   publish::StatusInfo s;
   s.source_state = source->state();
   s.source = description;
+  if (options.source_errors) s.source_errors = options.source_errors();
   std::lock_guard lock(mutex);
   if (recent.size() >= 2) {
     const double span = std::chrono::duration<double>(recent.back() - recent.front()).count();

@@ -216,6 +216,8 @@ TEST_F(DaemonTest, UnreadableFrameIsLoggedAndTheReplayGoesOn) {
   publish::LineClient c(ep());
   c.send_line(R"({"cmd":"watch"})");
   for (int i : {0, 1, 3}) EXPECT_EQ(read_class(c, "ILLUM")["frame_index"], i);
+  c.send_line(R"({"cmd":"status"})");
+  EXPECT_EQ(read_class(c, "STATUS")["source_errors"], 1);
   EXPECT_EQ(d->wait_exit(10000ms), 0);
   EXPECT_NE(d->log().find("000002.png"), std::string::npos) << d->log();
 }
