@@ -34,7 +34,9 @@ struct EstimatorConfig {
   int line_s_bins = 96;  // 2-D vote: bins along log S (S relative to the exposure level)
   double s_min = 1e-2;   // S range of the 2-D vote, in units of the exposure level
   double s_max = 1e3;
-  int max_votes = 4000;  // vote subsampling: at most this many samples per frame vote
+  int max_votes = 4000;       // vote subsampling: at most this many samples per frame vote
+  int max_line_votes = 500;   // of which at most this many draw their curve into the 2-D vote
+  int max_candidates = 2000;  // kept samples of the window judged per frame (inliers, support, BIC)
   // --- sample screening ---
   double min_cos_sun = 0.05;  // n.s below this: grazing, the sun term is unreliable
   double min_vsky = 0.02;     // V_sky below this: the sky term is unreliable
@@ -46,8 +48,12 @@ struct EstimatorConfig {
   bool robust_refinement = true;  // Ceres refinement of the peak; off = peak (and median level) only
   double loss_scale = 0.05;       // Cauchy scale on the log-ratio residual (about 5 % noise)
   double inlier_log_tol = 0.12;   // |log r_obs - log r_pred| on every channel: inlier of the peak
-  int refine_max_samples = 600;   // Ceres sees at most this many inliers (deterministic stride)
-  int keep_per_frame = 400;       // samples kept per frame for refinement over the window
+  // The inlier tolerance widens to `inlier_spread_factor` x the data's own spread
+  // around the peak (a broad peak of a noisy but clear sun), up to this.
+  double max_inlier_log_tol = 0.35;
+  double inlier_spread_factor = 2.5;
+  int refine_max_samples = 400;  // the solver sees at most this many inliers (deterministic stride)
+  int keep_per_frame = 400;      // samples kept per frame for refinement over the window
   // --- temporal ---
   double forgetting_s = 0.5;  // evidence weight exp(-age / forgetting_s)
   double window_s = 2.0;      // evidence older than this is dropped
@@ -59,7 +65,15 @@ struct EstimatorConfig {
   int min_inliers = 15;             // fewer supporting samples: no consistent shadow evidence
   double min_support = 0.15;        // inliers / votes below this: no consistent evidence
   // --- absolute level ---
-  bool use_indirect = true;        // use G when at least half the samples carry it
+  bool use_indirect = true;  // use G when at least half the samples carry it
+  // G is unreliable for a frame (fall back to the ratio vote) when at the line
+  // solution the median share of the shadowed irradiance it claims exceeds this,
+  double max_indirect_share = 0.6;
+  // or when the lines' fit keeps less than this fraction of the ratio vote's support,
+  double min_line_support_ratio = 0.5;
+  // or the albedo it implies for the lit pixels (median) lies outside this range.
+  double min_implied_albedo = 0.02;
+  double max_implied_albedo = 1.0;
   double albedo_prior = 0.25;      // prior albedo of the lit surfaces (level = median lit / albedo)
   double level_prior_sigma = 3.0;  // with G: sigma of log S around the albedo-prior level
   double sky_only_vsky = 0.8;      // SkyOnly level from the frame median: typical V_sky

@@ -1,6 +1,6 @@
 // IlluminationEstimator: screening, temporal evidence, vote, refinement, model
 // selection and level (the steps are documented in docs/estimator.md).
-#include "accumulator.hpp"
+#include "evidence.hpp"
 #include "level.hpp"
 #include "output.hpp"
 #include "refine.hpp"
@@ -17,16 +17,6 @@ namespace probeless {
 using namespace estimate_detail;
 
 namespace {
-
-// The evidence one frame contributed: its votes and a subsample for refinement.
-struct FrameEvidence {
-  TimePoint t;
-  Histograms ratio;  // 1-D vote
-  Histograms lines;  // 2-D vote (empty without indirect light)
-  std::vector<Sample> kept;
-  std::int64_t votes = 0;
-  std::int64_t line_votes = 0;
-};
 
 struct ScreenCounts {
   std::int64_t total = 0, used = 0;
@@ -49,14 +39,20 @@ std::string describe(const ScreenCounts& n) {
 }
 
 // Every `stride`-th element so that at most `limit` remain, deterministic.
-template <typename T>
-std::vector<T> stride_subsample(std::vector<T> v, int limit) {
-  if (limit <= 0 || static_cast<int>(v.size()) <= limit) return v;
-  std::vector<T> out;
-  out.reserve(static_cast<std::size_t>(limit));
+void stride_subsample(const std::vector<const Sample*>& v, int limit, std::vector<const Sample*>& out) {
+  out.clear();
+  if (static_cast<int>(v.size()) <= limit) {
+    out = v;
+    return;
+  }
   const double step = static_cast<double>(v.size()) / limit;
   for (int i = 0; i < limit; ++i) out.push_back(v[static_cast<std::size_t>(i * step)]);
-  return out;
+}
+
+double weight_of(const std::vector<const Sample*>& v) {
+  double w = 0;
+  for (const Sample* x : v) w += x->weight;
+  return w;
 }
 
 double moment_spread(const std::vector<const Sample*>& s) {
@@ -79,12 +75,21 @@ void validate(const EstimatorConfig& c) {
     fail("line_k_bins and line_s_bins must be >= 8 with a product <= 2^20");
   if (!(c.k_min > 0 && c.k_max > c.k_min)) fail("need 0 < k_min < k_max");
   if (!(c.s_min > 0 && c.s_max > c.s_min)) fail("need 0 < s_min < s_max");
-  if (c.max_votes < 1) fail("max_votes must be >= 1");
+  if (c.max_votes < 1 || c.max_line_votes < 1 || c.max_candidates < 1)
+    fail("max_votes, max_line_votes and max_candidates must be >= 1");
   if (!(c.min_cos_sun > 0 && c.min_cos_sun < 1)) fail("min_cos_sun must be in (0, 1)");
   if (!(c.min_vsky > 0 && c.min_vsky < 1)) fail("min_vsky must be in (0, 1)");
   if (!(c.min_ratio > 0 && c.max_ratio < 1 && c.min_ratio < c.max_ratio))
     fail("need 0 < min_ratio < max_ratio < 1");
   if (!(c.loss_scale > 0) || !(c.inlier_log_tol > 0)) fail("loss_scale and inlier_log_tol must be > 0");
+  if (!(c.max_inlier_log_tol >= c.inlier_log_tol) || !(c.inlier_spread_factor > 0))
+    fail("need max_inlier_log_tol >= inlier_log_tol and inlier_spread_factor > 0");
+  if (!(c.max_indirect_share > 0 && c.max_indirect_share <= 1) ||
+      !(c.min_line_support_ratio >= 0 && c.min_line_support_ratio <= 1) ||
+      !(c.min_implied_albedo >= 0 && c.max_implied_albedo > c.min_implied_albedo))
+    fail(
+        "indirect-light plausibility: max_indirect_share in (0, 1], min_line_support_ratio in [0, 1], "
+        "0 <= min_implied_albedo < max_implied_albedo");
   if (c.refine_max_samples < 1 || c.keep_per_frame < 1)
     fail("refine_max_samples and keep_per_frame must be >= 1");
   if (!(c.forgetting_s > 0) || !(c.window_s > 0) || !(c.hold_max_s >= 0))
@@ -97,22 +102,40 @@ void validate(const EstimatorConfig& c) {
     fail("min_inliers >= 1, min_support in [0, 1)");
 }
 
+// One way of explaining the window's evidence: the peak of one vote (the ratio
+// vote ignoring G, or the line vote using it), its inliers and the refined
+// uniform-sky fit.
+struct Attempt {
+  bool ok = false;
+  bool lines = false;
+  std::string why;  // when !ok: why there is no consistent evidence
+  ModelParams peak;
+  double tol = 0;      // inlier tolerance used (adaptive, see spread_tolerance)
+  double support = 0;  // weighted inliers / weighted candidates
+  std::vector<const Sample*> inliers;
+  FitResult uni;
+};
+
 struct IlluminationEstimator::Impl {
   EstimatorConfig cfg;
-  LogAxis k_axis, lk_axis, ls_axis;
-  std::deque<FrameEvidence> frames;
+  EvidenceWindow window;
   bool have_state = false;
   EstimateState state;
+  // Per-frame work buffers, reused so a steady stream allocates little.
+  std::vector<Sample> usable;
+  std::vector<const Sample*> candidates, fit_set;
+  std::vector<double> spread_buf;
+  // The last refined fit, a warm start when the peak has not moved.
+  bool have_last = false;
+  ModelParams last_fit;
 
   explicit Impl(const EstimatorConfig& c) { configure(c); }
   void configure(const EstimatorConfig& c) {
     validate(c);
     cfg = c;
-    k_axis = LogAxis(c.k_min, c.k_max, c.ratio_bins);
-    lk_axis = LogAxis(c.k_min, c.k_max, c.line_k_bins);
-    ls_axis = LogAxis(c.s_min, c.s_max, c.line_s_bins);
-    frames.clear();
+    window.configure(c);
     have_state = false;
+    have_last = false;
   }
 
   Illumination no_estimate(const std::string& why, const SunInput& sun, const cv::Vec3d& s, TimePoint t,
@@ -161,41 +184,31 @@ struct IlluminationEstimator::Impl {
     if (!s_ok)
       return no_estimate("no estimate: the sun direction is not a unit vector", sun, {0, 0, 1}, t, idx);
     if (!sun.above_horizon || s[2] <= 0) {
-      frames.clear();  // shadows of a sun below the horizon are not evidence
+      window.clear();  // shadows of a sun below the horizon are not evidence
       return sky_only("SkyOnly: the sun is below the horizon", sun, s, ex, level, t, idx);
     }
 
-    // 1. Screen this frame's samples.
+    // 1. Screen this frame's samples (a stride of at most max_votes of them).
     ScreenCounts counts;
-    std::vector<Sample> usable;
-    usable.reserve(in.size());
-    for (const auto& smp : in) {
+    usable.clear();
+    const std::size_t n_in = in.size();
+    const double step =
+        n_in > static_cast<std::size_t>(cfg.max_votes) ? static_cast<double>(n_in) / cfg.max_votes : 1.0;
+    double next = 0;
+    for (std::size_t i = 0; i < n_in; ++i) {
       ++counts.total;
+      if (static_cast<double>(i) < next) continue;
+      next += step;
       Sample p;
-      const Reject r = prepare_sample(smp, s, level, cfg, p);
+      const Reject r = prepare_sample(in[i], s, level, cfg, p);
       if (r == Reject::None) usable.push_back(p);
       ++counts.rejected[static_cast<int>(r)];
     }
-    usable = stride_subsample(std::move(usable), cfg.max_votes);
     counts.used = static_cast<std::int64_t>(usable.size());
 
     // 2. Forget old evidence; add this frame's votes.
-    while (!frames.empty() && seconds_between(frames.front().t, t) > cfg.window_s) frames.pop_front();
-    if (!usable.empty()) {
-      FrameEvidence fe;
-      fe.t = t;
-      fe.votes = counts.used;
-      fe.ratio.clear(cfg.ratio_bins);
-      vote_ratio(usable, k_axis, fe.ratio);
-      fe.line_votes =
-          std::count_if(usable.begin(), usable.end(), [](const Sample& x) { return x.has_indirect; });
-      if (fe.line_votes > 0) {
-        fe.lines.clear(cfg.line_k_bins * cfg.line_s_bins);
-        vote_lines(usable, lk_axis, ls_axis, fe.lines);
-      }
-      fe.kept = stride_subsample(std::move(usable), cfg.keep_per_frame);
-      frames.push_back(std::move(fe));
-    }
+    window.advance(t);
+    window.add(t, usable);
 
     if (counts.used == 0) {
       // No new evidence: hold the last estimate, stale, or fall back to SkyOnly.
@@ -212,102 +225,204 @@ struct IlluminationEstimator::Impl {
     return estimate(t, idx, sun, s, ex, level);
   }
 
-  Illumination estimate(TimePoint t, std::int64_t idx, const SunInput& sun, const cv::Vec3d& s,
-                        const ExposureInput& ex, double level) {
-    // 3. Combine the window's votes with exponential forgetting.
-    Histograms ratio, lines;
-    ratio.clear(cfg.ratio_bins);
-    std::int64_t votes = 0, line_votes = 0;
-    std::vector<const Sample*> candidates;
-    for (auto& fe : frames) {
-      const float w = static_cast<float>(std::exp(-seconds_between(fe.t, t) / cfg.forgetting_s));
-      ratio.add_scaled(fe.ratio, w);
-      if (fe.line_votes > 0) lines.add_scaled(fe.lines, w);
-      votes += fe.votes;
-      line_votes += fe.line_votes;
-      for (auto& k : fe.kept) {
-        k.weight = w;
-        candidates.push_back(&k);
-      }
-    }
-    const bool use_lines = cfg.use_indirect && line_votes * 2 >= votes && !lines.bins.empty();
-
-    // 4. Peak per channel.
-    ModelParams peak;
+  // Largest |residual| over the channels (infinite when undefined).
+  static double worst_residual(const Sample& x, const ModelParams& p, LightModel m) {
+    double worst = 0;
     for (int c = 0; c < 3; ++c) {
-      const Peak p = use_lines ? find_peak_2d(lines.channel(c), lk_axis, ls_axis)
-                               : find_peak_1d(ratio.channel(c), k_axis);
-      if (!p.found)
-        return sky_only("SkyOnly: no consistent shadow evidence (no vote peak)", sun, s, ex, level, t, idx);
-      peak.log_k[c] = std::log(p.k);
-      peak.log_s[c] = use_lines ? std::log(p.s) : 0.0;
+      const double e = residual(x, c, p, m);
+      if (!std::isfinite(e)) return INFINITY;
+      worst = std::max(worst, std::abs(e));
     }
+    return worst;
+  }
 
-    // 5. Inliers of the peak: every channel within the tolerance.
-    auto inliers_of = [&](const ModelParams& p, LightModel m) {
-      std::vector<const Sample*> out;
-      for (const Sample* x : candidates) {
-        bool ok = true;
-        for (int c = 0; c < 3 && ok; ++c) {
-          const double e = residual(*x, c, p, m);
-          ok = std::isfinite(e) && std::abs(e) <= cfg.inlier_log_tol;
-        }
-        if (ok) out.push_back(x);
-      }
-      return out;
-    };
-    auto weight_of = [](const std::vector<const Sample*>& v) {
-      return std::accumulate(v.begin(), v.end(), 0.0,
-                             [](double a, const Sample* x) { return a + x->weight; });
-    };
-    std::vector<const Sample*> inl = inliers_of(peak, LightModel::SunUniformSky);
-    const double support = weight_of(inl) / std::max(1e-12, weight_of(candidates));
-    const auto inlier_count = [&](const std::vector<const Sample*>& v) {
-      // Inliers among the kept samples, scaled to all votes of the window.
-      return static_cast<std::int64_t>(
-          std::llround(static_cast<double>(v.size()) * votes / std::max<std::size_t>(1, candidates.size())));
-    };
-    if (static_cast<int>(inl.size()) < cfg.min_inliers || support < cfg.min_support) {
-      std::ostringstream os;
-      os << "SkyOnly: no consistent shadow evidence (" << inl.size() << " of " << candidates.size()
-         << " samples support the strongest peak)";
-      Illumination out = sky_only(os.str(), sun, s, ex, level, t, idx);
-      out.votes = votes;
-      out.inliers = inlier_count(inl);
-      return out;
+  // The inlier tolerance: inlier_log_tol, widened to inlier_spread_factor x the
+  // data's own spread around the peak (median worst-channel residual of the
+  // candidates within twice the largest tolerance), at most max_inlier_log_tol.
+  // A noisy but clear sun gives a broad peak whose samples all lie within a few
+  // spreads; the fixed tolerance would call most of them outliers.
+  double spread_tolerance(const ModelParams& p) {
+    spread_buf.clear();
+    const double wide = 2 * cfg.max_inlier_log_tol;
+    for (const Sample* x : candidates) {
+      const double e = worst_residual(*x, p, LightModel::SunUniformSky);
+      if (e <= wide) spread_buf.push_back(e);
     }
+    if (spread_buf.size() < static_cast<std::size_t>(cfg.min_inliers)) return cfg.inlier_log_tol;
+    auto mid = spread_buf.begin() + static_cast<std::ptrdiff_t>(spread_buf.size() / 2);
+    std::nth_element(spread_buf.begin(), mid, spread_buf.end());
+    return std::clamp(cfg.inlier_spread_factor * *mid, cfg.inlier_log_tol, cfg.max_inlier_log_tol);
+  }
 
-    // 6. Refine the uniform model; the gradient model when the moments allow it.
+  std::vector<const Sample*> inliers_of(const ModelParams& p, LightModel m, double tol) const {
+    std::vector<const Sample*> out;
+    out.reserve(candidates.size());
+    for (const Sample* x : candidates)
+      if (worst_residual(*x, p, m) <= tol) out.push_back(x);
+    return out;
+  }
+
+  FitOptions fit_options(bool lines) const {
     FitOptions fo;
     fo.robust = true;
     fo.loss_scale = cfg.loss_scale;
-    fo.fit_level = use_lines;
+    fo.fit_level = lines;
     fo.level_prior_sigma = cfg.level_prior_sigma;
-    const auto prior = albedo_prior_level(inl, peak, LightModel::SunUniformSky, cfg.albedo_prior);
-    for (int c = 0; c < 3; ++c)
-      fo.log_s_prior[c] = std::isfinite(prior[c]) ? std::log(prior[c]) : peak.log_s[c];
-    std::vector<const Sample*> fit_set = stride_subsample(inl, cfg.refine_max_samples);
+    return fo;
+  }
 
-    FitResult uni;
-    uni.params = peak;
-    if (!use_lines) uni.params.log_s = {0, 0, 0};
-    if (cfg.robust_refinement) {
-      fo.model = LightModel::SunUniformSky;
-      const FitResult r = refine_fit(fit_set, uni.params, fo);
-      if (r.ok) uni = r;
+  // Peak, inliers and the refined uniform fit of one vote.
+  Attempt attempt(bool lines) {
+    Attempt a;
+    a.lines = lines;
+    a.peak.indirect = lines;
+    const EvidenceWindow& w = window;
+    for (int c = 0; c < 3; ++c) {
+      const Peak p = lines ? find_peak_2d(w.lines().channel(c), w.line_k_axis(), w.line_s_axis())
+                           : find_peak_1d(w.ratio().channel(c), w.k_axis());
+      if (!p.found) {
+        a.why = "no vote peak";
+        return a;
+      }
+      a.peak.log_k[c] = std::log(p.k);
+      a.peak.log_s[c] = lines ? std::log(p.s) : 0.0;
     }
-    const double bic_sky = robust_bic(candidates, uni.params, LightModel::SkyOnly, 0, cfg.inlier_log_tol);
+    a.tol = spread_tolerance(a.peak);
+    a.inliers = inliers_of(a.peak, LightModel::SunUniformSky, a.tol);
+    a.support = weight_of(a.inliers) / std::max(1e-12, weight_of(candidates));
+    if (static_cast<int>(a.inliers.size()) < cfg.min_inliers || a.support < cfg.min_support) {
+      std::ostringstream os;
+      os << a.inliers.size() << " of " << candidates.size() << " samples support the strongest peak";
+      a.why = os.str();
+      return a;
+    }
+    FitOptions fo = fit_options(lines);
+    const auto prior = albedo_prior_level(a.inliers, a.peak, LightModel::SunUniformSky, cfg.albedo_prior);
+    for (int c = 0; c < 3; ++c)
+      fo.log_s_prior[c] = std::isfinite(prior[c]) ? std::log(prior[c]) : a.peak.log_s[c];
+    stride_subsample(a.inliers, cfg.refine_max_samples, fit_set);
+    a.uni.params = a.peak;
+    if (!lines) a.uni.params.log_s = {0, 0, 0};
+    if (cfg.robust_refinement) {
+      // Warm start: the last solution when this vote's peak is where that solution was.
+      ModelParams init = a.uni.params;
+      if (have_last && last_fit.indirect == lines) {
+        bool near = true;
+        for (int c = 0; c < 3; ++c) near = near && std::abs(last_fit.log_k[c] - init.log_k[c]) < 0.1;
+        if (near) init.log_k = last_fit.log_k, init.log_s = lines ? last_fit.log_s : init.log_s;
+      }
+      fo.model = LightModel::SunUniformSky;
+      const FitResult r = refine_fit(fit_set, init, fo);
+      if (r.ok) a.uni = r;
+      // Inliers of the refined solution (the peak is only bin-accurate).
+      a.inliers = inliers_of(a.uni.params, LightModel::SunUniformSky, a.tol);
+      a.support = weight_of(a.inliers) / std::max(1e-12, weight_of(candidates));
+    }
+    a.ok = static_cast<int>(a.inliers.size()) >= cfg.min_inliers;
+    if (!a.ok) a.why = "the refined fit keeps too few inliers";
+    return a;
+  }
+
+  // Why G looks unreliable for the line attempt (empty: it looks fine).
+  std::string indirect_doubt(const Attempt& ln, const Attempt& ratio) const {
+    std::ostringstream os;
+    os.precision(3);
+    if (!ln.ok) return "its vote has no consistent peak (" + ln.why + ")";
+    if (ratio.ok && ln.support < cfg.min_line_support_ratio * ratio.support) {
+      os << "its fit keeps support " << ln.support << " against " << ratio.support << " without G";
+      return os.str();
+    }
+    std::vector<double> share, albedo;
+    share.reserve(ln.inliers.size());
+    albedo.reserve(ln.inliers.size());
+    const ModelParams& p = ln.uni.params;
+    for (const Sample* x : ln.inliers) {
+      if (!x->has_indirect) continue;
+      double sh = 0, al = 0;
+      for (int c = 0; c < 3; ++c) {
+        const double S = std::exp(p.log_s[c]), k = std::exp(p.log_k[c]);
+        sh += x->g_shadow[c] / (S * x->v_shadow + x->g_shadow[c]) / 3;
+        al += std::numbers::pi * x->p_lit[c] / (S * (x->v_lit + x->cos_sun * k) + x->g_lit[c]) / 3;
+      }
+      share.push_back(sh);
+      albedo.push_back(al);
+    }
+    if (share.empty()) return "no inlier carries it";
+    const auto median = [](std::vector<double>& v) {
+      auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+      std::nth_element(v.begin(), mid, v.end());
+      return *mid;
+    };
+    const double m_share = median(share), m_albedo = median(albedo);
+    if (m_share > cfg.max_indirect_share) {
+      os << "it would be " << 100 * m_share << " % of the shadowed irradiance";
+      return os.str();
+    }
+    if (m_albedo < cfg.min_implied_albedo || m_albedo > cfg.max_implied_albedo) {
+      os << "its level implies a lit albedo of " << m_albedo;
+      return os.str();
+    }
+    return {};
+  }
+
+  Illumination estimate(TimePoint t, std::int64_t idx, const SunInput& sun, const cv::Vec3d& s,
+                        const ExposureInput& ex, double level) {
+    // 3. The window's evidence; the ratio vote always, the line vote when G is carried.
+    window.candidates(t, candidates);
+    const std::int64_t votes = window.votes();
+    const bool have_lines = cfg.use_indirect && window.line_votes() > 0 && window.line_votes() * 2 >= votes;
+    const auto inlier_count = [&](std::size_t n) {
+      // Inliers among the judged samples, scaled to all votes of the window.
+      return static_cast<std::int64_t>(
+          std::llround(static_cast<double>(n) * static_cast<double>(votes) /
+                       static_cast<double>(std::max<std::size_t>(1, candidates.size()))));
+    };
+
+    // 4-6. Peak, inliers and uniform fit; G is used unless it looks unreliable.
+    Attempt ratio = attempt(false);
+    std::string note;
+    Attempt chosen;
+    if (have_lines) {
+      Attempt ln = attempt(true);
+      const std::string doubt = indirect_doubt(ln, ratio);
+      if (doubt.empty()) {
+        chosen = std::move(ln);
+      } else {
+        note = "; indirect light unreliable (" + doubt + "): ratio vote without G";
+        chosen = std::move(ratio);
+      }
+    } else {
+      chosen = std::move(ratio);
+    }
+    if (!chosen.ok) {
+      Illumination out = sky_only("SkyOnly: no consistent shadow evidence (" + chosen.why + ")" + note, sun,
+                                  s, ex, level, t, idx);
+      out.votes = votes;
+      out.inliers = inlier_count(chosen.inliers.size());
+      return out;
+    }
+    const bool use_lines = chosen.lines;
+    std::vector<const Sample*>& inl = chosen.inliers;
+    const double tol = chosen.tol;
+    FitResult uni = chosen.uni;
+
+    // 7. Model selection by BIC; the gradient model when the moments allow it.
+    FitOptions fo = fit_options(use_lines);
+    const auto prior = albedo_prior_level(inl, uni.params, LightModel::SunUniformSky, cfg.albedo_prior);
+    for (int c = 0; c < 3; ++c)
+      fo.log_s_prior[c] = std::isfinite(prior[c]) ? std::log(prior[c]) : uni.params.log_s[c];
+    const double bic_sky = robust_bic(candidates, uni.params, LightModel::SkyOnly, 0, tol);
     const int level_params = use_lines ? 3 : 0;
     const double bic_uni =
-        robust_bic(candidates, uni.params, LightModel::SunUniformSky, 3 + level_params, cfg.inlier_log_tol);
+        robust_bic(candidates, uni.params, LightModel::SunUniformSky, 3 + level_params, tol);
     LightModel model = LightModel::SunUniformSky;
     FitResult best = uni;
     std::ostringstream why;
     why.precision(4);
     if (bic_sky <= bic_uni) {
-      return sky_only(
-          "SkyOnly: BIC prefers no sun (" + std::to_string(bic_sky) + " <= " + std::to_string(bic_uni) + ")",
-          sun, s, ex, level, t, idx);
+      return sky_only("SkyOnly: BIC prefers no sun (" + std::to_string(bic_sky) +
+                          " <= " + std::to_string(bic_uni) + ")" + note,
+                      sun, s, ex, level, t, idx);
     }
     why << "SunUniformSky: BIC " << bic_uni << " < SkyOnly " << bic_sky;
     const double spread = moment_spread(inl);
@@ -316,10 +431,13 @@ struct IlluminationEstimator::Impl {
         why << "; gradient not fitted (sky-moment spread " << spread << " < " << cfg.min_moment_spread << ")";
       } else {
         fo.model = LightModel::SunGradientSky;
-        const FitResult grad = refine_fit(fit_set, uni.params, fo);
-        const double bic_grad = grad.ok ? robust_bic(candidates, grad.params, LightModel::SunGradientSky,
-                                                     4 + level_params, cfg.inlier_log_tol)
-                                        : INFINITY;
+        stride_subsample(inl, cfg.refine_max_samples, fit_set);
+        ModelParams init = uni.params;
+        if (have_last && last_fit.indirect == use_lines) init.g = std::clamp(last_fit.g, -3.0, 1.5);
+        const FitResult grad = refine_fit(fit_set, init, fo);
+        const double bic_grad =
+            grad.ok ? robust_bic(candidates, grad.params, LightModel::SunGradientSky, 4 + level_params, tol)
+                    : INFINITY;
         if (bic_grad + cfg.bic_margin < bic_uni) {
           model = LightModel::SunGradientSky;
           best = grad;
@@ -331,9 +449,12 @@ struct IlluminationEstimator::Impl {
         }
       }
     }
-    if (model == LightModel::SunGradientSky) inl = inliers_of(best.params, model);
+    if (model == LightModel::SunGradientSky) inl = inliers_of(best.params, model, tol);
+    have_last = true;
+    last_fit = best.params;
+    if (tol > cfg.inlier_log_tol) why << "; inlier tolerance widened to the data's spread: " << tol;
 
-    // 7. Level: line intersection (with the albedo prior as its prior) or the albedo prior.
+    // 8. Level: line intersection (with the albedo prior as its prior) or the albedo prior.
     EstimateState st;
     st.model = model;
     st.gradient = best.params.g;
@@ -346,22 +467,23 @@ struct IlluminationEstimator::Impl {
       S = albedo_prior_level(inl, best.params, model, cfg.albedo_prior);
       why << "; level from the albedo prior " << cfg.albedo_prior;
     }
+    why << note;
     for (int c = 0; c < 3; ++c)
       if (!(S[c] > 0) || !std::isfinite(S[c]))
         return sky_only("SkyOnly: no usable level from the lit pixels", sun, s, ex, level, t, idx);
     st.sky_rel = cfg.white_balance ? white_balanced(S, st.k, s[2]) : S;
 
-    // 8. Uncertainty and confidence.
+    // 9. Uncertainty and confidence.
     double rel = 0;
     for (int c = 0; c < 3; ++c) {
-      const double sl = std::isfinite(best.sigma_log_k[c]) ? best.sigma_log_k[c] : k_axis.width();
+      const double sl = std::isfinite(best.sigma_log_k[c]) ? best.sigma_log_k[c] : window.k_axis().width();
       st.sigma_k[c] = st.k[c] * sl;
       rel += sl / 3;
     }
     const double enough = std::min(1.0, static_cast<double>(inl.size()) / (4.0 * cfg.min_inliers));
-    st.confidence = support * enough * std::exp(-rel / 0.05);
+    st.confidence = chosen.support * enough * std::exp(-rel / 0.05);
     st.votes = votes;
-    st.inliers = inlier_count(inl);
+    st.inliers = inlier_count(inl.size());
     st.reason = why.str();
     st.evidence_t = t;
     state = st;

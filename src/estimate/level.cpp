@@ -17,7 +17,8 @@ std::array<double, 3> albedo_prior_level(const std::vector<const Sample*>& inlie
     const double k = model == LightModel::SkyOnly ? 0.0 : std::exp(p.log_k[c]);
     for (const Sample* s : inliers) {
       const double denom = effective_vsky(s->v_lit, s->m_lit, g) + s->cos_sun * k;
-      const double S = (std::numbers::pi * s->p_lit[c] / albedo_prior - s->g_lit[c]) / denom;
+      const double g_lit = p.indirect && s->has_indirect ? s->g_lit[c] : 0.0;
+      const double S = (std::numbers::pi * s->p_lit[c] / albedo_prior - g_lit) / denom;
       if (S > 0 && std::isfinite(S)) v.push_back(S);
     }
     if (v.empty()) continue;

@@ -1,67 +1,146 @@
-// Ceres refinement (see refine.hpp for the residual and the uncertainty).
+// Robust refinement by Levenberg-Marquardt (see refine.hpp for the residual,
+// the solver and the uncertainty).
 #include "refine.hpp"
 
-#include <ceres/ceres.h>
+#include "sample_terms.hpp"
+
+#include <Eigen/Dense>
 
 #include <algorithm>
 
 namespace probeless::estimate_detail {
 namespace {
 
-struct RatioResidual {
-  const Sample* s;
-  bool gradient;
-  template <typename T>
-  bool operator()(const T* log_k, const T* log_s, const T* g, T* r) const {
-    using std::exp;
-    const T gg = gradient ? g[0] : T(0);
-    for (int c = 0; c < 3; ++c) {
-      T pred;
-      const T S = s->has_indirect ? exp(log_s[c]) : T(1);
-      if (!predict_log_ratio(*s, c, S, exp(log_k[c]), gg, pred)) return false;
-      r[c] = T(s->log_ratio[c]) - pred;
-    }
-    return true;
+constexpr double kLogKLo = -9.210340371976184;  // log(1e-4): k stays in the defined region
+constexpr double kLogKHi = 9.210340371976184;
+constexpr double kGLo = -3.0, kGHi = 1.5;  // sky radiance stays >= 0
+constexpr int kMaxParams = 7;
+
+using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxParams, 1>;
+using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxParams, kMaxParams>;
+
+// Parameter layout: log k (3), then log S (3, with a free level), then g.
+struct Layout {
+  bool level = false, gradient = false;
+  int size() const { return 3 + (level ? 3 : 0) + (gradient ? 1 : 0); }
+  int sigma(int c) const { return 3 + c; }
+  int g() const { return level ? 6 : 3; }
+  Vec pack(const ModelParams& p) const {
+    Vec v(size());
+    for (int c = 0; c < 3; ++c) v[c] = p.log_k[c];
+    if (level)
+      for (int c = 0; c < 3; ++c) v[sigma(c)] = p.log_s[c];
+    if (gradient) v[g()] = p.g;
+    return v;
+  }
+  ModelParams unpack(const Vec& v, ModelParams p) const {
+    for (int c = 0; c < 3; ++c) p.log_k[c] = v[c];
+    if (level)
+      for (int c = 0; c < 3; ++c) p.log_s[c] = v[sigma(c)];
+    p.g = gradient ? v[g()] : 0.0;
+    return p;
+  }
+  void clamp(Vec& v) const {
+    for (int c = 0; c < 3; ++c) v[c] = std::clamp(v[c], kLogKLo, kLogKHi);
+    if (gradient) v[g()] = std::clamp(v[g()], kGLo, kGHi);
   }
 };
 
-struct LevelPrior {
-  std::array<double, 3> mean;
-  double sigma;
-  template <typename T>
-  bool operator()(const T* log_s, T* r) const {
-    for (int c = 0; c < 3; ++c) r[c] = (log_s[c] - T(mean[c])) / T(sigma);
-    return true;
-  }
+struct Normal {
+  bool ok = false;
+  double cost = 0;  // robust cost: sum w b^2 log(1 + e^2 / b^2) / 2 + prior
+  Mat H;            // re-weighted J^T J
+  Vec grad;         // re-weighted J^T e
 };
+
+// Robust cost and (optionally) the re-weighted normal equations at p.
+Normal evaluate(const std::vector<const Sample*>& samples, const ModelParams& p, const Layout& L,
+                const FitOptions& o, bool with_normal) {
+  Normal n;
+  const int np = L.size();
+  if (with_normal) {
+    n.H = Mat::Zero(np, np);
+    n.grad = Vec::Zero(np);
+  }
+  const double b2 = o.loss_scale * o.loss_scale;
+  const double g = L.gradient ? p.g : 0.0;
+  for (const Sample* s : samples)
+    for (int c = 0; c < 3; ++c) {
+      const auto t = channel_terms<double>(*s, c, p.log_k[c], p.log_s[c], g, p.indirect);
+      if (!t.ok) return n;  // a trial step left the defined region
+      const double e2 = t.e * t.e;
+      const double w_loss = o.robust ? 1.0 / (1.0 + e2 / b2) : 1.0;
+      n.cost += 0.5 * s->weight * (o.robust ? b2 * std::log1p(e2 / b2) : e2);
+      if (!with_normal) continue;
+      double j[kMaxParams] = {};
+      int idx[kMaxParams];
+      int m = 0;
+      idx[m] = c, j[m++] = t.d_kappa;
+      if (L.level && s->has_indirect && p.indirect) idx[m] = L.sigma(c), j[m++] = t.d_sigma;
+      if (L.gradient) idx[m] = L.g(), j[m++] = t.d_g;
+      const double w = s->weight * w_loss;
+      for (int a = 0; a < m; ++a) {
+        n.grad[idx[a]] += w * j[a] * t.e;
+        for (int b = 0; b < m; ++b) n.H(idx[a], idx[b]) += w * j[a] * j[b];
+      }
+    }
+  if (L.level)
+    for (int c = 0; c < 3; ++c) {
+      const double r = (p.log_s[c] - o.log_s_prior[c]) / o.level_prior_sigma;
+      n.cost += 0.5 * r * r;
+      if (with_normal) {
+        // The prior's residual r has the derivative 1 / sigma.
+        n.grad[L.sigma(c)] += r / o.level_prior_sigma;
+        n.H(L.sigma(c), L.sigma(c)) += 1.0 / (o.level_prior_sigma * o.level_prior_sigma);
+      }
+    }
+  n.ok = std::isfinite(n.cost);
+  return n;
+}
+
+// Pseudo-inverse of a symmetric positive semi-definite matrix.
+Mat pseudo_inverse(const Mat& H) {
+  Eigen::SelfAdjointEigenSolver<Mat> es(H);
+  const auto& ev = es.eigenvalues();
+  const double tol = 1e-10 * std::max(1e-300, ev.cwiseAbs().maxCoeff());
+  Vec inv(ev.size());
+  for (int i = 0; i < ev.size(); ++i) inv[i] = ev[i] > tol ? 1.0 / ev[i] : 0.0;
+  return es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
+}
 
 }  // namespace
 
 double residual(const Sample& s, int c, const ModelParams& p, LightModel model) {
+  const bool with_g = p.indirect && s.has_indirect;
   if (model == LightModel::SkyOnly) {
-    // No sun: the shadow/lit ratio is the ratio of sky (and indirect) terms.
-    const double S = 1.0;
-    const double es = S * s.v_shadow + s.g_shadow[c], el = S * s.v_lit + s.g_lit[c];
+    // No sun: the shadow/lit ratio is the ratio of the sky (and indirect) terms.
+    const double es = s.v_shadow + (with_g ? s.g_shadow[c] : 0.0);
+    const double el = s.v_lit + (with_g ? s.g_lit[c] : 0.0);
     return s.log_ratio[c] - std::log(es / el);
   }
   const double g = model == LightModel::SunGradientSky ? p.g : 0.0;
-  const double S = s.has_indirect ? std::exp(p.log_s[c]) : 1.0;
   double pred;
-  if (!predict_log_ratio(s, c, S, std::exp(p.log_k[c]), g, pred)) return NAN;
+  const double S = with_g ? std::exp(p.log_s[c]) : 1.0;
+  const auto G = [&](const std::array<double, 3>& v) { return with_g ? v[c] : 0.0; };
+  const double e_shadow = S * effective_vsky(s.v_shadow, s.m_shadow, g) + G(s.g_shadow);
+  const double e_lit =
+      S * (effective_vsky(s.v_lit, s.m_lit, g) + s.cos_sun * std::exp(p.log_k[c])) + G(s.g_lit);
+  if (!(e_shadow > 0) || !(e_lit > 0)) return NAN;
+  pred = std::log(e_shadow / e_lit);
   return s.log_ratio[c] - pred;
 }
 
 double robust_bic(const std::vector<const Sample*>& samples, const ModelParams& p, LightModel model,
                   int free_params, double tol) {
-  double rss = 0;
+  double rss = 0, wsum = 0;
   const double cap = tol * tol;
-  for (const Sample* s : samples)
+  for (const Sample* s : samples) {
     for (int c = 0; c < 3; ++c) {
       const double e = residual(*s, c, p, model);
       rss += s->weight * (std::isfinite(e) ? std::min(e * e, cap) : cap);
     }
-  double wsum = 0;
-  for (const Sample* s : samples) wsum += 3 * s->weight;
+    wsum += 3 * s->weight;
+  }
   const double n = std::max(1.0, wsum);
   return n * std::log(std::max(rss / n, 1e-300)) + free_params * std::log(n);
 }
@@ -71,79 +150,59 @@ FitResult refine_fit(const std::vector<const Sample*>& inliers, const ModelParam
   FitResult out;
   out.params = init;
   if (inliers.empty()) return out;
-  const bool gradient = o.model == LightModel::SunGradientSky;
+  Layout L;
+  L.level = o.fit_level;
+  L.gradient = o.model == LightModel::SunGradientSky;
   ModelParams p = init;
-  ceres::Problem::Options po;
-  po.loss_function_ownership = ceres::TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
-  double* k = p.log_k.data();
-  double* s = p.log_s.data();
-  double* g = &p.g;
-  for (const Sample* smp : inliers) {
-    auto* cost = new ceres::AutoDiffCostFunction<RatioResidual, 3, 3, 3, 1>(new RatioResidual{smp, gradient});
-    ceres::LossFunction* loss =
-        o.robust ? static_cast<ceres::LossFunction*>(new ceres::CauchyLoss(o.loss_scale)) : nullptr;
-    if (smp->weight != 1.0) loss = new ceres::ScaledLoss(loss, smp->weight, ceres::TAKE_OWNERSHIP);
-    problem.AddResidualBlock(cost, loss, k, s, g);
+  if (!L.gradient) p.g = 0;
+  {
+    Vec v = L.pack(p);
+    L.clamp(v);
+    p = L.unpack(v, p);
   }
-  if (o.fit_level) {
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<LevelPrior, 3, 3>(new LevelPrior{o.log_s_prior, o.level_prior_sigma}),
-        nullptr, s);
-  } else {
-    problem.SetParameterBlockConstant(s);
+  Normal cur = evaluate(inliers, p, L, o, true);
+  if (!cur.ok) return out;
+  double lambda = 1e-3;
+  for (int it = 0; it < o.max_iterations; ++it) {
+    Mat A = cur.H;
+    for (int i = 0; i < A.rows(); ++i) A(i, i) += lambda * std::max(A(i, i), 1e-9);
+    // cost ~ |e + J dp|^2 / 2 with J = de/dp: the damped Gauss-Newton step is -(J^T J + D)^-1 J^T e.
+    const Vec step = -A.ldlt().solve(cur.grad);
+    if (!step.allFinite()) break;
+    Vec v = L.pack(p) + step;
+    L.clamp(v);
+    const ModelParams trial = L.unpack(v, p);
+    const Normal next = evaluate(inliers, trial, L, o, true);
+    if (next.ok && next.cost <= cur.cost) {
+      const bool converged = (L.pack(trial) - L.pack(p)).cwiseAbs().maxCoeff() < 1e-7 ||
+                             cur.cost - next.cost <= 1e-12 * std::max(1.0, cur.cost);
+      p = trial;
+      cur = next;
+      lambda = std::max(1e-9, lambda / 3);
+      if (converged) break;
+    } else {
+      lambda *= 8;
+      if (lambda > 1e8) break;
+    }
   }
-  if (gradient) {
-    problem.SetParameterLowerBound(g, 0, -3.0);
-    problem.SetParameterUpperBound(g, 0, 1.5);
-  } else {
-    problem.SetParameterBlockConstant(g);
-  }
-  for (int c = 0; c < 3; ++c) {  // k within the voted range keeps the solver in the defined region
-    problem.SetParameterLowerBound(k, c, std::log(1e-4));
-    problem.SetParameterUpperBound(k, c, std::log(1e4));
-  }
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = o.max_iterations;
-  so.num_threads = 1;
-  so.logging_type = ceres::SILENT;
-  so.minimizer_progress_to_stdout = false;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  if (!summary.IsSolutionUsable()) return out;
-  for (double v : p.log_k)
-    if (!std::isfinite(v)) return out;
   out.ok = true;
   out.params = p;
 
   // Residual variance of the inliers (plain, weighted), for scaling the covariance.
   double rss = 0, wsum = 0;
-  for (const Sample* smp : inliers)
+  for (const Sample* s : inliers)
     for (int c = 0; c < 3; ++c) {
-      const double e = residual(*smp, c, p, o.model);
-      if (std::isfinite(e)) rss += smp->weight * e * e, wsum += smp->weight;
+      const double e = residual(*s, c, p, o.model);
+      if (std::isfinite(e)) rss += s->weight * e * e, wsum += s->weight;
     }
-  const int n_params = 3 + (o.fit_level ? 3 : 0) + (gradient ? 1 : 0);
-  const double dof = std::max(1.0, wsum - n_params);
+  const double dof = std::max(1.0, wsum - L.size());
   const double var = std::max(rss / dof, 1e-12);
-
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = -1;  // tolerate rank deficiency (e.g. a single normal direction)
-  ceres::Covariance cov(co);
-  std::vector<std::pair<const double*, const double*>> blocks{{k, k}};
-  if (o.fit_level) blocks.emplace_back(s, s);
-  if (gradient) blocks.emplace_back(g, g);
-  if (cov.Compute(blocks, &problem)) {
-    double ck[9];
-    if (cov.GetCovarianceBlock(k, k, ck))
-      for (int c = 0; c < 3; ++c) out.sigma_log_k[c] = std::sqrt(std::max(0.0, ck[4 * c] * var));
-    if (o.fit_level && cov.GetCovarianceBlock(s, s, ck))
-      for (int c = 0; c < 3; ++c) out.sigma_log_s[c] = std::sqrt(std::max(0.0, ck[4 * c] * var));
-    double cg;
-    if (gradient && cov.GetCovarianceBlock(g, g, &cg)) out.sigma_g = std::sqrt(std::max(0.0, cg * var));
+  const Mat cov = pseudo_inverse(cur.H) * var;
+  for (int c = 0; c < 3; ++c) {
+    out.sigma_log_k[c] = std::sqrt(std::max(0.0, cov(c, c)));
+    if (L.level) out.sigma_log_s[c] = std::sqrt(std::max(0.0, cov(L.sigma(c), L.sigma(c))));
   }
+  if (L.gradient) out.sigma_g = std::sqrt(std::max(0.0, cov(L.g(), L.g())));
   return out;
 }
 

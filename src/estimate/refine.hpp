@@ -1,5 +1,4 @@
-// Robust refinement of a vote peak with Ceres, and the residuals model
-// selection compares.
+// Robust refinement of a vote peak, and the residuals model selection compares.
 //
 // Residual per inlier sample and channel: e = log(P_shadow / P_sun) - log r_pred
 // (sample_model.hpp). The log ratio is albedo- and exposure-free, its noise is
@@ -11,9 +10,15 @@
 // not intersect well stays at the prior), and one sky gradient g for
 // SunGradientSky (bounded to [-3, 1.5] where the sky radiance stays >= 0).
 //
-// Uncertainty: the Ceres covariance of the parameters (DENSE_SVD), scaled by
-// the residual variance estimate sum(w e^2) / (n - p) of the inliers, since the
-// residuals are not pre-whitened.
+// Solver: Levenberg-Marquardt on at most 7 parameters with iteratively
+// re-weighted normal equations (Cauchy weight 1 / (1 + e^2 / scale^2) times the
+// temporal weight), analytic derivatives (sample_terms.hpp). The problem is
+// tiny and dense, so a 7x7 system per iteration replaces a general solver:
+// a few hundred samples take tens of microseconds.
+// Uncertainty: the pseudo-inverse of the re-weighted normal matrix at the
+// solution (near-zero eigenvalues dropped: rank deficiency, e.g. a single
+// normal direction), scaled by the residual variance sum(w e^2) / (n - p) of
+// the inliers, since the residuals are not pre-whitened.
 #pragma once
 
 #include "sample_model.hpp"
@@ -26,6 +31,7 @@ struct ModelParams {
   std::array<double, 3> log_k{};
   std::array<double, 3> log_s{};  // relative level; only meaningful with indirect light
   double g = 0;
+  bool indirect = true;  // false: G is ignored (the ratio model), the level cancels
 };
 
 struct FitOptions {

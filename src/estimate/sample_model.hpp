@@ -46,18 +46,6 @@ T effective_vsky(double v, double m, const T& g) {
   return T(v) + g * T(m - (2.0 / 3.0) * v);
 }
 
-// Predicted log(P_shadow / P_sun) of channel c for S (relative level), k and g.
-// Returns false when the prediction is not defined (non-positive irradiance).
-template <typename T>
-bool predict_log_ratio(const Sample& s, int c, const T& S, const T& k, const T& g, T& out) {
-  const T e_shadow = S * effective_vsky(s.v_shadow, s.m_shadow, g) + T(s.g_shadow[c]);
-  const T e_lit = S * effective_vsky(s.v_lit, s.m_lit, g) + T(s.cos_sun) * k * S + T(s.g_lit[c]);
-  if (!(e_shadow > T(0)) || !(e_lit > T(0))) return false;
-  using std::log;
-  out = log(e_shadow) - log(e_lit);
-  return true;
-}
-
 // k of one channel from the ratio alone (G ignored, uniform sky); NaN if <= 0.
 double ratio_k(const Sample& s, int c);
 

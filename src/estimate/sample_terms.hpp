@@ -1,0 +1,56 @@
+// The per-sample model with its derivatives, templated on the scalar type so
+// the same formulas serve the double solver and a float path (tests check both
+// at the extremes of the input range).
+//
+// Channel c of one sample, S = exp(sigma) (1 without indirect light: S then
+// cancels), k = exp(kappa), sky gradient g, Veff = V + g (M - 2V/3):
+//   A = S Veff_s + G_s                      (shadowed irradiance, relative)
+//   B = S Veff_l + (n.s) k S + G_l          (lit irradiance, relative)
+//   e = log(P_shadow / P_sun) - (log A - log B)
+// and the derivatives of the residual e:
+//   de/dkappa = (n.s) k S / B
+//   de/dsigma = -S Veff_s / A + S (Veff_l + (n.s) k) / B     (0 without G)
+//   de/dg     = -S (M_s - 2V_s/3) / A + S (M_l - 2V_l/3) / B
+#pragma once
+
+#include "sample_model.hpp"
+
+#include <cmath>
+
+namespace probeless::estimate_detail {
+
+template <typename T>
+struct ChannelTerms {
+  bool ok = false;  // false: non-positive irradiance, the model is undefined here
+  T e{}, d_kappa{}, d_sigma{}, d_g{};
+};
+
+// Residual and derivatives of channel c at (log k, log S, g); log_s is ignored
+// for a sample without indirect light, and G is ignored (the ratio model) when
+// `indirect` is false.
+template <typename T>
+ChannelTerms<T> channel_terms(const Sample& s, int c, T log_k, T log_s, T g, bool indirect = true) {
+  ChannelTerms<T> out;
+  const bool with_g = indirect && s.has_indirect;
+  const T S = with_g ? T(std::exp(log_s)) : T(1);
+  const T G_s = with_g ? T(s.g_shadow[c]) : T(0), G_l = with_g ? T(s.g_lit[c]) : T(0);
+  const T k = T(std::exp(log_k));
+  const T ms = T(s.m_shadow) - T(2.0 / 3.0) * T(s.v_shadow);
+  const T ml = T(s.m_lit) - T(2.0 / 3.0) * T(s.v_lit);
+  const T ves = T(s.v_shadow) + g * ms, vel = T(s.v_lit) + g * ml;
+  const T sun = T(s.cos_sun) * k;
+  const T A = S * ves + G_s;
+  const T B = S * (vel + sun) + G_l;
+  if (!(A > T(0)) || !(B > T(0)) || !std::isfinite(static_cast<double>(A)) ||
+      !std::isfinite(static_cast<double>(B)))
+    return out;
+  out.e = T(s.log_ratio[c]) - (T(std::log(A)) - T(std::log(B)));
+  if (!std::isfinite(static_cast<double>(out.e))) return out;
+  out.ok = true;
+  out.d_kappa = sun * S / B;
+  out.d_sigma = with_g ? -S * ves / A + S * (vel + sun) / B : T(0);
+  out.d_g = -S * ms / A + S * ml / B;
+  return out;
+}
+
+}  // namespace probeless::estimate_detail

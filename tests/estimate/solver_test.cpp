@@ -1,0 +1,203 @@
+// The per-sample model's derivatives (double and float paths), the
+// Levenberg-Marquardt refinement against a brute-force minimum, and the
+// running evidence sums against a re-vote of the window.
+#include "estimate/evidence.hpp"
+#include "estimate/refine.hpp"
+#include "estimate/sample_terms.hpp"
+#include "synthetic_samples.hpp"
+
+#include <gtest/gtest.h>
+
+namespace probeless::estimate_detail {
+namespace {
+
+std::vector<Sample> prepared(const test::SyntheticLight& L, const test::SyntheticOptions& o,
+                             const EstimatorConfig& cfg = {}) {
+  std::vector<Sample> out;
+  for (const auto& s : test::make_samples(L, o)) {
+    Sample p;
+    if (prepare_sample(s, L.sun / cv::norm(L.sun), 1.0, cfg, p) == Reject::None) out.push_back(p);
+  }
+  return out;
+}
+
+Sample extreme_sample(double v, double cos_sun, double ratio, double g) {
+  Sample s;
+  s.v_lit = v;
+  s.v_shadow = 0.9 * v;
+  s.m_lit = 0.5 * s.v_lit;
+  s.m_shadow = 0.6 * s.v_shadow;
+  s.cos_sun = cos_sun;
+  s.has_indirect = g > 0;
+  for (int c = 0; c < 3; ++c) {
+    s.log_ratio[c] = std::log(ratio);
+    s.g_lit[c] = g;
+    s.g_shadow[c] = 0.8 * g;
+  }
+  return s;
+}
+
+TEST(SampleTerms, DerivativesMatchFiniteDifferences) {
+  const Sample s = extreme_sample(0.6, 0.7, 0.3, 0.05);
+  const double lk = std::log(2.5), ls = std::log(0.7), g = 0.4, h = 1e-6;
+  const auto t = channel_terms<double>(s, 1, lk, ls, g);
+  ASSERT_TRUE(t.ok);
+  const auto e = [&](double a, double b, double c) { return channel_terms<double>(s, 1, a, b, c).e; };
+  EXPECT_NEAR(t.d_kappa, (e(lk + h, ls, g) - e(lk - h, ls, g)) / (2 * h), 1e-6);
+  EXPECT_NEAR(t.d_sigma, (e(lk, ls + h, g) - e(lk, ls - h, g)) / (2 * h), 1e-6);
+  EXPECT_NEAR(t.d_g, (e(lk, ls, g + h) - e(lk, ls, g - h)) / (2 * h), 1e-6);
+  // Without G the level cancels.
+  const auto no_g = channel_terms<double>(s, 1, lk, ls, g, false);
+  EXPECT_DOUBLE_EQ(no_g.d_sigma, 0.0);
+  EXPECT_NE(no_g.e, t.e);
+}
+
+TEST(SampleTerms, FloatAndDoublePathsAgreeAtTheExtremes) {
+  // k over eight decades, tiny sky view, grazing sun, ratios near 0 and 1, strong G.
+  int checked = 0;
+  for (double log_k : {std::log(1e-4), std::log(0.02), 0.0, std::log(200.0), std::log(1e4)})
+    for (double v : {0.02, 0.3, 1.0})
+      for (double cs : {0.05, 0.5, 1.0})
+        for (double r : {1.001e-3, 0.3, 0.994})
+          for (double gi : {0.0, 1e-3, 5.0}) {
+            const Sample s = extreme_sample(v, cs, r, gi);
+            const auto d = channel_terms<double>(s, 0, log_k, std::log(0.5), 0.3);
+            const auto f = channel_terms<float>(s, 0, static_cast<float>(log_k), std::log(0.5f), 0.3f);
+            ASSERT_EQ(d.ok, f.ok);
+            if (!d.ok) continue;
+            ++checked;
+            for (auto [a, b] :
+                 {std::pair{d.e, f.e}, {d.d_kappa, f.d_kappa}, {d.d_sigma, f.d_sigma}, {d.d_g, f.d_g}}) {
+              ASSERT_TRUE(std::isfinite(b));
+              EXPECT_NEAR(b, a, 1e-4 * std::max(1.0, std::abs(a)));
+            }
+          }
+  EXPECT_GT(checked, 300);
+  // Undefined (non-positive irradiance) is reported, not a NaN residual.
+  Sample bad = extreme_sample(0.5, 0.5, 0.5, 0);
+  bad.m_shadow = 0;  // Veff_s = V_s (1 - 2g/3) < 0 for g = 3
+  EXPECT_FALSE(channel_terms<double>(bad, 0, 0.0, 0.0, 3.0).ok);
+  EXPECT_FALSE(channel_terms<float>(bad, 0, 0.0f, 0.0f, 3.0f).ok);
+}
+
+TEST(Refine, MatchesBruteForceMinimumPerChannel) {
+  test::SyntheticLight L;
+  test::SyntheticOptions o;
+  o.noise = 0.05;
+  o.count = 300;
+  auto s = prepared(L, o);
+  std::vector<const Sample*> ptr;
+  for (auto& x : s) ptr.push_back(&x);
+  ModelParams init;
+  for (int c = 0; c < 3; ++c) init.log_k[c] = std::log(L.k[c]) - 0.2;
+  FitOptions fo;
+  fo.loss_scale = 0.05;
+  const FitResult r = refine_fit(ptr, init, fo);
+  ASSERT_TRUE(r.ok);
+  for (int c = 0; c < 3; ++c) {
+    // Cauchy cost of channel c on a fine grid of log k.
+    double best = INFINITY, arg = 0;
+    for (double lk = std::log(L.k[c]) - 0.3; lk < std::log(L.k[c]) + 0.3; lk += 1e-4) {
+      double cost = 0;
+      for (const Sample* x : ptr) {
+        const double e = channel_terms<double>(*x, c, lk, 0.0, 0.0).e;
+        cost += std::log1p(e * e / (fo.loss_scale * fo.loss_scale));
+      }
+      if (cost < best) best = cost, arg = lk;
+    }
+    EXPECT_NEAR(r.params.log_k[c], arg, 2e-4) << c;
+  }
+}
+
+TEST(Refine, FreeLevelAndGradientConverge) {
+  test::SyntheticLight L;
+  L.gradient = 0.8;
+  test::SyntheticOptions o;
+  o.indirect = true;
+  o.noise = 0.005;
+  o.moment_lo = 0.3;
+  o.moment_hi = 0.75;
+  auto s = prepared(L, o);
+  std::vector<const Sample*> ptr;
+  for (auto& x : s) ptr.push_back(&x);
+  ModelParams init;
+  for (int c = 0; c < 3; ++c)
+    init.log_k[c] = std::log(L.k[c]) + 0.15, init.log_s[c] = std::log(L.sky[c]) - 0.3;
+  FitOptions fo;
+  fo.fit_level = true;
+  fo.level_prior_sigma = 3;
+  fo.log_s_prior = init.log_s;
+  fo.model = LightModel::SunGradientSky;
+  fo.max_iterations = 60;
+  const FitResult r = refine_fit(ptr, init, fo);
+  ASSERT_TRUE(r.ok);
+  EXPECT_NEAR(r.params.g, 0.8, 0.1);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(std::exp(r.params.log_k[c]) / L.k[c], 1, 0.03) << c;
+    EXPECT_NEAR(std::exp(r.params.log_s[c]) / L.sky[c], 1, 0.05) << c;
+    EXPECT_GT(r.sigma_log_s[c], 0);
+  }
+  EXPECT_GT(r.sigma_g, 0);
+}
+
+// Sum of the frames' own votes, each weighted exp(-age / tau), re-voted from scratch.
+Histograms revote(const std::vector<std::pair<double, std::vector<Sample>>>& frames, double now,
+                  const EstimatorConfig& cfg) {
+  const LogAxis k(cfg.k_min, cfg.k_max, cfg.ratio_bins);
+  Histograms sum;
+  sum.clear(cfg.ratio_bins);
+  for (const auto& [t, v] : frames) {
+    if (seconds_between(test::at_seconds(t), test::at_seconds(now)) > cfg.window_s) continue;
+    Histograms h;
+    h.clear(cfg.ratio_bins);
+    vote_ratio(v, k, h);
+    sum.add_scaled(h, static_cast<float>(std::exp(-(now - t) / cfg.forgetting_s)));
+  }
+  return sum;
+}
+
+TEST(EvidenceWindow, RunningSumsEqualARevoteOfTheWindow) {
+  EstimatorConfig cfg;
+  cfg.window_s = 1.0;
+  cfg.forgetting_s = 0.4;
+  EvidenceWindow w;
+  w.configure(cfg);
+  std::vector<std::pair<double, std::vector<Sample>>> frames;
+  test::SyntheticOptions o;
+  o.count = 200;
+  for (int i = 0; i < 40; ++i) {
+    test::SyntheticLight L;
+    L.k = {1.0 + 0.1 * i, 2.0, 3.0 - 0.05 * i};  // the light drifts
+    o.seed = static_cast<unsigned>(i);
+    auto v = prepared(L, o);
+    const double t = 0.1 * i;
+    frames.emplace_back(t, v);
+    w.advance(test::at_seconds(t));
+    w.add(test::at_seconds(t), v);
+    const Histograms ref = revote(frames, t, cfg);
+    double mass = 0, diff = 0;
+    for (std::size_t b = 0; b < ref.bins.size(); ++b) {
+      mass += ref.bins[b];
+      diff += std::abs(ref.bins[b] - w.ratio().bins[b]);
+    }
+    ASSERT_GT(mass, 0);
+    EXPECT_LT(diff / mass, 1e-4) << "frame " << i;
+  }
+  // Only frames within the window are counted and judged.
+  std::int64_t in_window = 0;
+  for (const auto& [t, v] : frames)
+    if (seconds_between(test::at_seconds(t), test::at_seconds(3.9)) <= cfg.window_s)
+      in_window += static_cast<std::int64_t>(v.size());
+  EXPECT_EQ(w.votes(), in_window);
+  std::vector<const Sample*> cand;
+  w.candidates(test::at_seconds(3.9), cand);
+  EXPECT_LE(static_cast<int>(cand.size()), cfg.max_candidates);
+  EXPECT_DOUBLE_EQ(cand.front()->weight, 1.0);  // the newest sample is first, at full weight
+  // Time running backwards forgets everything.
+  w.advance(test::at_seconds(1.0));
+  EXPECT_TRUE(w.empty());
+  EXPECT_EQ(w.votes(), 0);
+}
+
+}  // namespace
+}  // namespace probeless::estimate_detail
