@@ -13,12 +13,13 @@ namespace probeless {
 
 namespace {
 
-const char* kAccuracyKeys[] = {"disparity_bad2_pct",   "disparity_density",     "normal_median_err_deg",
-                               "vsky_mae",             "shadow_precision",      "shadow_recall",
-                               "wet_false_positive_rate", "sun_present_accuracy", "ratio_rel_err_rgb",
-                               "sky_color_err_deg",    "sun_color_err_deg",     "level_tracking_rel_err",
-                               "sun_direction_err_deg"};
-const char* kStages[] = {"linearise", "disparity", "geometry", "vsky", "sun", "shadow", "samples", "estimate"};
+const char* kAccuracyKeys[] = {
+    "disparity_bad2_pct",   "disparity_density", "normal_median_err_deg",   "vsky_mae",
+    "shadow_precision",     "shadow_recall",     "wet_false_positive_rate", "sun_present_accuracy",
+    "ratio_rel_err_rgb",    "sky_color_err_deg", "sun_color_err_deg",       "level_tracking_rel_err",
+    "sun_direction_err_deg"};
+const char* kStages[] = {"linearise", "disparity", "geometry", "vsky",
+                         "sun",       "shadow",    "samples",  "estimate"};
 
 std::string num(double v) {
   if (!std::isfinite(v)) return "";
@@ -51,14 +52,15 @@ double plotted_error(const BenchRow& r) {
 
 std::string bench_csv(const std::vector<BenchRow>& rows) {
   std::ostringstream out;
-  out << "preset,recording,ms_per_frame_median,fps,bare_disparity_ms,ratio_to_bare_disparity,peak_rss_mb,frames";
+  out << "preset,recording,ms_per_frame_median,fps,bare_disparity_ms,ratio_to_bare_disparity,peak_rss_mb,"
+         "frames";
   for (const char* s : kStages) out << ",stage_" << s << "_ms";
   for (const char* k : kAccuracyKeys) out << "," << k;
   out << "\n";
   for (const auto& r : rows) {
     out << r.preset << "," << r.recording << "," << num(r.ms_per_frame_median) << "," << num(r.fps) << ","
-        << num(r.bare_disparity_ms) << "," << num(r.ratio_to_bare_disparity) << "," << num(r.peak_rss_mb) << ","
-        << r.frames;
+        << num(r.bare_disparity_ms) << "," << num(r.ratio_to_bare_disparity) << "," << num(r.peak_rss_mb)
+        << "," << r.frames;
     for (const char* s : kStages) out << "," << (r.stage_ms.count(s) ? num(r.stage_ms.at(s)) : "");
     for (const char* k : kAccuracyKeys)
       out << "," << (r.accuracy.is_object() && r.accuracy.contains(k) ? cell(r.accuracy[k]) : "");
@@ -94,17 +96,18 @@ void write_bench_plot(const std::vector<BenchRow>& rows, const std::filesystem::
   }
   cv::line(img, px(0, 0), px(max_ms, 0), axis, 2);
   cv::line(img, px(0, 0), px(0, max_err), axis, 2);
-  cv::putText(img, "ms per frame (median, end to end)", cv::Point(W / 2 - 150, H - 20), cv::FONT_HERSHEY_SIMPLEX, 0.6,
-              axis);
-  cv::putText(img, "probeless bench: ratio error (mean RGB) vs speed", cv::Point(left, 30), cv::FONT_HERSHEY_SIMPLEX,
-              0.65, axis);
+  cv::putText(img, "ms per frame (median, end to end)", cv::Point(W / 2 - 150, H - 20),
+              cv::FONT_HERSHEY_SIMPLEX, 0.6, axis);
+  cv::putText(img, "probeless bench: ratio error (mean RGB) vs speed", cv::Point(left, 30),
+              cv::FONT_HERSHEY_SIMPLEX, 0.65, axis);
 
   // Pareto front: points not beaten on both speed and error, in order of speed.
   std::vector<const BenchRow*> pts;
   for (const auto& r : rows)
     if (std::isfinite(r.ms_per_frame_median) && std::isfinite(plotted_error(r))) pts.push_back(&r);
-  std::sort(pts.begin(), pts.end(),
-            [](const BenchRow* a, const BenchRow* b) { return a->ms_per_frame_median < b->ms_per_frame_median; });
+  std::sort(pts.begin(), pts.end(), [](const BenchRow* a, const BenchRow* b) {
+    return a->ms_per_frame_median < b->ms_per_frame_median;
+  });
   std::vector<cv::Point> front;
   double best = INFINITY;
   for (const BenchRow* r : pts)
@@ -116,8 +119,8 @@ void write_bench_plot(const std::vector<BenchRow>& rows, const std::filesystem::
   for (const BenchRow* r : pts) {
     const cv::Point p = px(r->ms_per_frame_median, plotted_error(*r));
     cv::circle(img, p, 6, cv::Scalar(200, 80, 30), cv::FILLED, cv::LINE_AA);
-    cv::putText(img, r->preset + " / " + r->recording, p + cv::Point(9, -6), cv::FONT_HERSHEY_SIMPLEX, 0.45, axis, 1,
-                cv::LINE_AA);
+    cv::putText(img, r->preset + " / " + r->recording, p + cv::Point(9, -6), cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                axis, 1, cv::LINE_AA);
   }
   if (!cv::imwrite(png.string(), img)) throw std::runtime_error("cannot write " + png.string());
 }

@@ -1,5 +1,6 @@
 // The measurements behind `probeless bench`.
 #include "eval/child_process.hpp"
+#include "eval/stats.hpp"
 #include "pipeline/stage_configs.hpp"
 #include "probeless/bench.hpp"
 #include "probeless/eval.hpp"
@@ -22,15 +23,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double median(std::vector<double> v) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  if (v.empty()) return NAN;
-  const std::size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(mid), v.end());
-  return v[mid];
-}
-
-nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 double number_or_nan(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : NAN; }
 
 // Median time of the preset's disparity computation alone over the frames.
@@ -45,7 +37,7 @@ double bare_disparity_ms(const std::vector<Frame>& frames, const PipelineConfig&
     const cv::Mat disp = compute_disparity(f.left, f.right, d);
     ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
   }
-  return median(ms);
+  return median_of_finite(ms);
 }
 
 std::vector<Frame> load_all(const RecordingReader& reader) {
@@ -107,10 +99,10 @@ BenchRow bench_preset(const fs::path& recording, const std::string& preset, int 
       for (const Frame& f : all) collect(pipeline.process(f));
     }
     nlohmann::json stage_json = nlohmann::json::object();
-    for (const auto& [k, v] : stages) stage_json[k] = finite_or_null(median(v));
+    for (const auto& [k, v] : stages) stage_json[k] = number_or_null(median_of_finite(v));
     return nlohmann::json{{"frames", frames},
                           {"stages", stage_json},
-                          {"bare", finite_or_null(bare_disparity_ms(all, config))},
+                          {"bare", number_or_null(bare_disparity_ms(all, config))},
                           {"accuracy", accuracy}};
   });
   BenchRow row;
@@ -136,17 +128,18 @@ std::vector<ScalingPoint> bench_resolution_scaling(const fs::path& recording, co
       auto [rig, frames] = resampled(reader.rig(), load_all(reader), scale);
       PipelineConfig config = preset_config(preset);
       // The disparity search range grows with the image.
-      config.num_disparities = std::clamp(static_cast<int>(std::lround(config.num_disparities * scale / 16.0)) * 16, 16, 512);
+      config.num_disparities =
+          std::clamp(static_cast<int>(std::lround(config.num_disparities * scale / 16.0)) * 16, 16, 512);
       Pipeline pipeline(rig, config);
       std::vector<double> ms;
       for (const Frame& f : frames) ms.push_back(pipeline.process(f).timings_ms["total"]);
       return nlohmann::json{{"w", rig.camera.width},
                             {"h", rig.camera.height},
-                            {"ms", finite_or_null(median(ms))},
-                            {"bare", finite_or_null(bare_disparity_ms(frames, config))}};
+                            {"ms", number_or_null(median_of_finite(ms))},
+                            {"bare", number_or_null(bare_disparity_ms(frames, config))}};
     });
-    points.push_back({child.value["w"].get<int>(), child.value["h"].get<int>(), number_or_nan(child.value["ms"]),
-                      number_or_nan(child.value["bare"])});
+    points.push_back({child.value["w"].get<int>(), child.value["h"].get<int>(),
+                      number_or_nan(child.value["ms"]), number_or_nan(child.value["bare"])});
   }
   return points;
 }
@@ -175,7 +168,8 @@ std::vector<ShadowLoadPoint> bench_shadow_load(const fs::path& recording, const 
       Frame base = reader.load(0);
       // One disparity for both frames, supplied as the camera's: the static
       // scene, so only the shadow-dependent stages differ between fractions.
-      if (base.disparity.empty()) base.disparity = compute_disparity(base.left, base.right, disparity_config(config));
+      if (base.disparity.empty())
+        base.disparity = compute_disparity(base.left, base.right, disparity_config(config));
       config.disparity_source = "camera";
       // The shadow: random 16x16 blocks darkened with a bluish ratio, until the
       // fraction of the image is covered.
@@ -214,9 +208,9 @@ std::vector<ShadowLoadPoint> bench_shadow_load(const fs::path& recording, const 
           }
         }
       }
-      return nlohmann::json{{"shadow", median(shadow_ms)},
-                            {"samples", median(samples_ms)},
-                            {"estimate", median(estimate_ms)},
+      return nlohmann::json{{"shadow", median_of_finite(shadow_ms)},
+                            {"samples", median_of_finite(samples_ms)},
+                            {"estimate", median_of_finite(estimate_ms)},
                             {"verified", verified / 6}};
     });
     points.push_back({fraction, number_or_nan(child.value["shadow"]), number_or_nan(child.value["samples"]),

@@ -1,4 +1,5 @@
 // evaluate_recording: the pipeline over a recording, scored against truth-v1.
+#include "eval/stats.hpp"
 #include "probeless/eval.hpp"
 
 #include "probeless/estimate.hpp"
@@ -16,21 +17,9 @@ namespace probeless {
 
 namespace {
 
-nlohmann::json number_or_null(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
-
 nlohmann::json rgb_or_null(const Rgb& v) {
   if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2])) return nullptr;
   return nlohmann::json::array({v[0], v[1], v[2]});
-}
-
-double median(std::vector<double> v) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  if (v.empty()) return NAN;
-  const std::size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(mid), v.end());
-  return v[mid];
 }
 
 }  // namespace
@@ -121,10 +110,10 @@ nlohmann::json evaluate_recording(const std::filesystem::path& dir, const EvalOp
   out["preset"] = options.pipeline.preset;
   out["frames"] = reader.size();
   out["estimated_frames"] = est_scored.size();
-  out["ms_per_frame_median"] = number_or_null(median(frame_ms));
-  out["disparity_bad2_pct"] = number_or_null(median(bad2));
-  out["disparity_density"] = number_or_null(median(density));
-  out["normal_median_err_deg"] = number_or_null(median(normal_err));
+  out["ms_per_frame_median"] = number_or_null(median_of_finite(frame_ms));
+  out["disparity_bad2_pct"] = number_or_null(median_of_finite(bad2));
+  out["disparity_density"] = number_or_null(median_of_finite(density));
+  out["normal_median_err_deg"] = number_or_null(median_of_finite(normal_err));
   out["vsky_mae"] = number_or_null(vsky_err);
   const ShadowMaskScores& s = shadow_scores.scores();
   out["shadow_precision"] = scored_shadow ? number_or_null(s.precision()) : nullptr;

@@ -1,3 +1,3 @@
 probeless_test(pipeline_tests
-  SOURCES pipeline_config_test.cpp static_depth_test.cpp gather_maps_test.cpp
-  DEPENDS probeless_pipeline)
+  SOURCES pipeline_config_test.cpp static_depth_test.cpp gather_maps_test.cpp pipeline_test.cpp
+  DEPENDS probeless_pipeline probeless_synth)
