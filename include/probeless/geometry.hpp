@@ -44,6 +44,12 @@ struct DisparityConfig {
   double wls_lambda = 8000.0;
   double wls_sigma_color = 1.5;
   double wls_min_confidence = 0.0;  // pixels below this WLS confidence (0..255) become NaN
+  // Pad both images on the left by the search range, so the leftmost columns
+  // (which OpenCV leaves empty) are matched too; matches outside the right view drop.
+  bool pad_left = true;
+  // Fill NaN runs of up to this many full-resolution pixels along a row when
+  // both ends agree within one matching pixel (linear); 0 = off.
+  int fill_gaps_px = 0;
 
   static DisparityConfig fast();      // BM at half resolution
   static DisparityConfig balanced();  // BM at full resolution
@@ -66,19 +72,25 @@ cv::Mat points_world_from_depth(const cv::Mat& depth, const CameraIntrinsics& ca
 
 // ------------------------------------------------------------------ normals
 // Local plane fits on the organised depth map. A plane is affine in inverse
-// depth w = 1/z over the image: w = a (u-cx) + b (v-cy) + c, and its camera
-// normal is n ~ (a fx, b fy, c). The fit is least squares over a square window
-// whose sums come from integral images (O(1) per pixel and scale); the window
-// never crosses a depth discontinuity (a jump of more than max_step_px in
-// disparity between neighbours, or the border of a hole) and shrinks when the
-// fit residual shows a crease or an edge inside it.
+// depth w = k/z over the image (k = fx*baseline: w is disparity in px):
+// w = a (u-cx) + b (v-cy) + g, and its camera normal is n ~ -(a fx, b fy, g).
+// The fit is least squares over a square window whose ten moment sums come
+// from an integral image over cells of cell_px x cell_px pixels (O(1) per fit,
+// exact over the window's pixels). Per cell, largest window first, the centred
+// window and the four windows with the cell at a corner are fitted; the lowest
+// RMS residual wins when it is <= max_residual_px, else the window halves. A
+// window across a depth jump or a crease has a large residual, so a cell next
+// to one takes the window on its own side. Each pixel then takes the plane,
+// among its 2x2 nearest cells, that predicts its own w best (within
+// max_step_px); if none does (thin objects, outliers), a direct fit over the
+// 5x5 pixels within max_step_px of its w, else NaN.
 struct NormalConfig {
   int max_radius = 64;           // largest window half-size, pixels (stereo noise needs big windows)
-  int min_radius = 1;            // smallest half-size tried
-  float max_step_px = 1.0f;      // discontinuity: disparity jump between 4-neighbours
+  int min_radius = 1;            // smallest half-size tried (rounded to whole cells, >= 1 cell)
+  float max_step_px = 1.0f;      // a cell plane fits a pixel when it predicts its w within this (px)
   float max_residual_px = 0.2f;  // RMS plane-fit residual in disparity px before shrinking
   int min_support = 6;           // minimum valid pixels in a window
-  int min_edge_pixels = 20;      // shorter discontinuity fragments are outliers, not outlines
+  int cell_px = 4;               // fit grid; reduced to max_radius / 4 for small windows
 };
 // Unit world normals (CV_32FC3, ENU), oriented towards the camera; NaN where
 // no plane could be fitted. Disparity units use fx*baseline; with baseline 0

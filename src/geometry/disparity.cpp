@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/ximgproc/disparity_filter.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -98,6 +99,78 @@ cv::Mat fixed_to_float(const cv::Mat& fixed16, int min_disparity) {
   return out;
 }
 
+// OpenCV's matchers give no disparity in the leftmost min_disparity +
+// num_disparities columns (their search would leave the right image). Padding
+// both images on the left by that much lets every real pixel search; matches
+// that point into the padding (x - d < 0: the point is outside the right view)
+// are dropped afterwards.
+cv::Mat pad_left(const cv::Mat& img, int pad) {
+  cv::Mat out;
+  cv::copyMakeBorder(img, out, 0, 0, pad, 0, cv::BORDER_CONSTANT, cv::Scalar::all(0));
+  return out;
+}
+
+void drop_out_of_view(cv::Mat& disp) {
+  for (int y = 0; y < disp.rows; ++y) {
+    float* d = disp.ptr<float>(y);
+    for (int x = 0; x < disp.cols; ++x)
+      if (d[x] > static_cast<float>(x)) d[x] = NAN;
+  }
+}
+
+// Back to full resolution (x scale): bilinear where the four source samples
+// exist and agree within one matching pixel (smooth surfaces keep their
+// sub-pixel slope, which normals need), nearest neighbour elsewhere (edges
+// and NaN marks stay sharp). Values scale with the pixel size.
+cv::Mat upsample_disparity(const cv::Mat& disp, cv::Size full, int scale) {
+  cv::Mat out(full, CV_32F);
+  const float s = static_cast<float>(scale);
+  for (int y = 0; y < full.height; ++y) {
+    const float ys = (static_cast<float>(y) + 0.5f) / s - 0.5f;
+    const int y0 = std::clamp(static_cast<int>(std::floor(ys)), 0, disp.rows - 1);
+    const int y1 = std::min(y0 + 1, disp.rows - 1);
+    const float fy = std::clamp(ys - static_cast<float>(y0), 0.0f, 1.0f);
+    const int yn = std::clamp(y / scale, 0, disp.rows - 1);
+    const float *r0 = disp.ptr<float>(y0), *r1 = disp.ptr<float>(y1), *rn = disp.ptr<float>(yn);
+    float* o = out.ptr<float>(y);
+    for (int x = 0; x < full.width; ++x) {
+      const float xs = (static_cast<float>(x) + 0.5f) / s - 0.5f;
+      const int x0 = std::clamp(static_cast<int>(std::floor(xs)), 0, disp.cols - 1);
+      const int x1 = std::min(x0 + 1, disp.cols - 1);
+      const float fx = std::clamp(xs - static_cast<float>(x0), 0.0f, 1.0f);
+      const float a = r0[x0], b = r0[x1], c = r1[x0], d = r1[x1];
+      const float lo = std::min(std::min(a, b), std::min(c, d)),
+                  hi = std::max(std::max(a, b), std::max(c, d));
+      float v;
+      if (hi - lo <= 1.0f)  // false when any is NaN
+        v = (a * (1 - fx) + b * fx) * (1 - fy) + (c * (1 - fx) + d * fx) * fy;
+      else
+        v = rn[std::min(x / scale, disp.cols - 1)];
+      o[x] = v * s;
+    }
+  }
+  return out;
+}
+
+// Fills NaN runs of at most max_gap pixels along a row whose two ends exist and
+// agree within max_diff, linearly: speckle-filter holes and unmatched texture
+// gaps inside a surface; runs at a depth edge (ends disagree) stay NaN.
+void fill_row_gaps(cv::Mat& disp, int max_gap, float max_diff) {
+  if (max_gap <= 0) return;
+  for (int y = 0; y < disp.rows; ++y) {
+    float* d = disp.ptr<float>(y);
+    int last = -1;  // last valid column
+    for (int x = 0; x < disp.cols; ++x) {
+      if (!std::isfinite(d[x])) continue;
+      const int gap = x - last - 1;
+      if (last >= 0 && gap > 0 && gap <= max_gap && std::abs(d[x] - d[last]) <= max_diff)
+        for (int i = 1; i <= gap; ++i)
+          d[last + i] = d[last] + (d[x] - d[last]) * static_cast<float>(i) / static_cast<float>(gap + 1);
+      last = x;
+    }
+  }
+}
+
 }  // namespace
 
 cv::Mat compute_disparity(const cv::Mat& left_rgb, const cv::Mat& right_rgb, const DisparityConfig& config) {
@@ -110,6 +183,7 @@ cv::Mat compute_disparity(const cv::Mat& left_rgb, const cv::Mat& right_rgb, con
                      "downscale must be 1..8, got " + std::to_string(config.downscale));
   if (config.num_disparities < 1)
     throw InputError("compute_disparity", 0, "num_disparities must be positive");
+  if (config.fill_gaps_px < 0) throw InputError("compute_disparity", 0, "fill_gaps_px must be >= 0");
 
   const int s = config.downscale;
   cv::Mat l = left, r = right;
@@ -121,19 +195,21 @@ cv::Mat compute_disparity(const cv::Mat& left_rgb, const cv::Mat& right_rgb, con
 
   auto matcher = make_matcher(config);
   const int min_d = config.min_disparity / s;
+  const int pad =
+      config.pad_left ? std::max(0, matcher->getMinDisparity() + matcher->getNumDisparities()) : 0;
+  const cv::Mat lp = pad > 0 ? pad_left(l, pad) : l, rp = pad > 0 ? pad_left(r, pad) : r;
   cv::Mat fixed_left;
-  matcher->compute(l, r, fixed_left);
+  matcher->compute(lp, rp, fixed_left);
   cv::Mat disp;
   if (config.wls) {
     auto right_matcher = cv::ximgproc::createRightMatcher(matcher);
     cv::Mat fixed_right;
-    right_matcher->compute(r, l, fixed_right);
+    right_matcher->compute(rp, lp, fixed_right);
     auto wls = cv::ximgproc::createDisparityWLSFilter(matcher);
     wls->setLambda(config.wls_lambda);
     wls->setSigmaColor(config.wls_sigma_color);
     cv::Mat filtered;
-    cv::Mat guide = s > 1 ? l : left;
-    wls->filter(fixed_left, guide, filtered, fixed_right);
+    wls->filter(fixed_left, lp, filtered, fixed_right);
     disp = fixed_to_float(filtered, min_d);
     if (config.wls_min_confidence > 0) {
       const cv::Mat conf = wls->getConfidenceMap();
@@ -144,14 +220,14 @@ cv::Mat compute_disparity(const cv::Mat& left_rgb, const cv::Mat& right_rgb, con
   } else {
     disp = fixed_to_float(fixed_left, min_d);
   }
+  if (pad > 0) {
+    disp = disp(cv::Rect(pad, 0, l.cols, l.rows)).clone();
+    drop_out_of_view(disp);
+  }
+  fill_row_gaps(disp, config.fill_gaps_px / s, 1.0f);
 
   if (s == 1) return disp;
-  // Back to full resolution: nearest neighbour keeps NaN marks and edges, the
-  // values scale with the pixel size.
-  cv::Mat full;
-  cv::resize(disp, full, left.size(), 0, 0, cv::INTER_NEAREST);
-  full *= static_cast<float>(s);
-  return full;
+  return upsample_disparity(disp, left.size(), s);
 }
 
 }  // namespace probeless

@@ -5,16 +5,31 @@
 // fx*baseline, i.e. w is disparity in pixels, where stereo noise is roughly
 // uniform) a least-squares fit w = a (u-cx) + b (v-cy) + g over a window gives
 // the camera normal n ~ -(a fx, b fy, g), the sign making it face the camera.
-// The window sums (1, u, v, uu, uv, vv, w, uw, vw, ww over valid pixels) come
-// from integral images, so any window costs O(1).
+//
+// Speed: the fit needs ten sums over the window's valid pixels (1, u, v, uu,
+// uv, vv, w, uw, vw, ww). They are accumulated once per cell of cell x cell
+// pixels and integrated over the cell grid, so a fit over any block of cells
+// costs O(1) and is the exact full-resolution least-squares fit over those
+// pixels. Planes are chosen per cell; each pixel then takes, among the planes
+// of the 2x2 cells nearest to it, the one that predicts its own w best (an
+// edge-aware upsampling: a pixel next to an outline takes its own side's plane).
+//
+// Window choice per cell (largest scale first): the centred window and the
+// four windows that have the cell at a corner; the one with the lowest RMS
+// residual wins if that residual is small enough, else the scale halves. A
+// window across a depth jump or a crease has a large residual, and for a
+// straight outline through the cell one corner window lies wholly on each
+// side, so the cell gets its own side's plane instead of a blend.
 #include "probeless/error.hpp"
 #include "probeless/geometry.hpp"
 
-#include <opencv2/imgproc.hpp>
+#include <opencv2/core/utility.hpp>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 namespace probeless {
 
@@ -24,105 +39,107 @@ constexpr int kMoments = 10;  // 1, u, v, uu, uv, vv, w, uw, vw, ww
 using Moments = std::array<double, kMoments>;
 
 // Disparity-like inverse depth: w = k / z, NaN where there is no depth.
-cv::Mat inverse_depth(const cv::Mat& depth, double k) {
-  cv::Mat w(depth.size(), CV_32F);
+void inverse_depth(const cv::Mat& depth, double k, cv::Mat& w) {
+  w.create(depth.size(), CV_32F);
+  const float kf = static_cast<float>(k);
   for (int y = 0; y < depth.rows; ++y) {
     const float* z = depth.ptr<float>(y);
     float* o = w.ptr<float>(y);
     for (int x = 0; x < depth.cols; ++x) {
-      const float v = std::isfinite(z[x]) && z[x] > 0 ? static_cast<float>(k / z[x]) : NAN;
-      o[x] = std::isfinite(v) && v > 0 ? v : NAN;
+      const float v = kf / z[x];  // NaN stays NaN, 0 gives Inf, negative stays negative
+      o[x] = v > 0 && v < std::numeric_limits<float>::infinity() ? v : NAN;
     }
   }
-  return w;
 }
 
-// Chessboard distance of every pixel to the nearest depth discontinuity (a
-// jump between valid 4-neighbours, or the border of a hole); a window of
-// half-size < distance crosses none. Edge fragments of fewer than
-// min_edge_pixels (8-connected) are stereo outliers and speckle holes, not
-// object outlines, and are dropped: they would shrink every window near them.
-cv::Mat distance_to_edges(const cv::Mat& w, float max_step, int min_edge_pixels) {
-  cv::Mat edge(w.size(), CV_8U, cv::Scalar(0));
-  auto jump = [&](float a, float b) { return !std::isfinite(b) || std::abs(a - b) > max_step; };
-  for (int y = 0; y < w.rows; ++y) {
-    const float* r = w.ptr<float>(y);
-    const float* up = y > 0 ? w.ptr<float>(y - 1) : nullptr;
-    const float* dn = y + 1 < w.rows ? w.ptr<float>(y + 1) : nullptr;
-    uchar* e = edge.ptr<uchar>(y);
-    for (int x = 0; x < w.cols; ++x) {
-      const float v = r[x];
-      if (!std::isfinite(v)) continue;
-      if ((x > 0 && jump(v, r[x - 1])) || (x + 1 < w.cols && jump(v, r[x + 1])) || (up && jump(v, up[x])) ||
-          (dn && jump(v, dn[x])))
-        e[x] = 255;
-    }
+// Integral over the cell grid of the per-cell moment sums:
+// (rows+1) x (cols+1) x kMoments doubles, row-major.
+struct CellIntegral {
+  int cols = 0, rows = 0;  // cells
+  std::vector<double> I;
+  const double* at(int cy, int cx) const {
+    return &I[(static_cast<std::size_t>(cy) * (cols + 1) + cx) * kMoments];
   }
-  if (min_edge_pixels > 1) {
-    cv::Mat labels, stats, centroids;
-    const int n = cv::connectedComponentsWithStats(edge, labels, stats, centroids, 8, CV_32S);
-    std::vector<uchar> keep(static_cast<std::size_t>(n), 0);
-    for (int i = 1; i < n; ++i)
-      keep[static_cast<std::size_t>(i)] = stats.at<int>(i, cv::CC_STAT_AREA) >= min_edge_pixels;
-    for (int y = 0; y < w.rows; ++y) {
-      const int* l = labels.ptr<int>(y);
-      uchar* e = edge.ptr<uchar>(y);
-      for (int x = 0; x < w.cols; ++x)
-        if (e[x] && !keep[static_cast<std::size_t>(l[x])]) e[x] = 0;
-    }
-  }
-  cv::Mat clear = edge == 0;
-  cv::Mat dist;
-  cv::distanceTransform(clear, dist, cv::DIST_C, 3, CV_32F);
-  return dist;
-}
+};
 
-// Integral images of the moments, (rows+1) x (cols+1) x kMoments doubles.
-std::vector<double> moment_integrals(const cv::Mat& w, double cx, double cy) {
-  const int W = w.cols + 1;
-  std::vector<double> I(static_cast<std::size_t>(W) * (w.rows + 1) * kMoments, 0.0);
-  Moments row{};
-  for (int y = 0; y < w.rows; ++y) {
-    row.fill(0.0);
-    const float* r = w.ptr<float>(y);
-    const double v = y - cy;
-    double* above = &I[(static_cast<std::size_t>(y) * W + 1) * kMoments];
-    double* out = &I[(static_cast<std::size_t>(y + 1) * W + 1) * kMoments];
-    for (int x = 0; x < w.cols; ++x) {
-      const double d = r[x];
-      if (std::isfinite(d)) {
-        const double u = x - cx;
-        row[0] += 1;
-        row[1] += u;
-        row[2] += v;
-        row[3] += u * u;
-        row[4] += u * v;
-        row[5] += v * v;
-        row[6] += d;
-        row[7] += u * d;
-        row[8] += v * d;
-        row[9] += d * d;
+void cell_integral(const cv::Mat& w, int cell, double cx, double cy, CellIntegral& ci) {
+  ci.cols = (w.cols + cell - 1) / cell;
+  ci.rows = (w.rows + cell - 1) / cell;
+  const int W = ci.cols + 1;
+  ci.I.assign(static_cast<std::size_t>(W) * (ci.rows + 1) * kMoments, 0.0);
+  // Per-cell sums (stored at integral position +1,+1), in parallel over cell rows.
+  cv::parallel_for_(cv::Range(0, ci.rows), [&](const cv::Range& range) {
+    for (int gy = range.start; gy < range.end; ++gy) {
+      double* out = &ci.I[(static_cast<std::size_t>(gy + 1) * W + 1) * kMoments];
+      const int y_end = std::min(w.rows, (gy + 1) * cell);
+      for (int y = gy * cell; y < y_end; ++y) {
+        const float* r = w.ptr<float>(y);
+        const double v = y - cy;
+        for (int gx = 0; gx < ci.cols; ++gx) {
+          // Sums relative to the cell's first column keep the inner loop in float-friendly form.
+          double n = 0, su = 0, suu = 0, sw = 0, suw = 0, sww = 0;
+          const int x0 = gx * cell, x_end = std::min(w.cols, x0 + cell);
+          for (int x = x0; x < x_end; ++x) {
+            const double d = r[x];
+            if (!std::isfinite(d)) continue;
+            const double u = x - cx;
+            n += 1;
+            su += u;
+            suu += u * u;
+            sw += d;
+            suw += u * d;
+            sww += d * d;
+          }
+          double* o = out + gx * kMoments;
+          o[0] += n;
+          o[1] += su;
+          o[2] += n * v;
+          o[3] += suu;
+          o[4] += su * v;
+          o[5] += n * v * v;
+          o[6] += sw;
+          o[7] += suw;
+          o[8] += sw * v;
+          o[9] += sww;
+        }
       }
-      for (int k = 0; k < kMoments; ++k) out[x * kMoments + k] = above[x * kMoments + k] + row[k];
     }
+  });
+  // Integrate: rows first (each row independently), then columns.
+  for (int gy = 1; gy <= ci.rows; ++gy) {
+    double* row = &ci.I[static_cast<std::size_t>(gy) * W * kMoments];
+    for (int gx = 1; gx <= ci.cols; ++gx)
+      for (int k = 0; k < kMoments; ++k) row[gx * kMoments + k] += row[(gx - 1) * kMoments + k];
   }
-  return I;
+  for (int gy = 1; gy <= ci.rows; ++gy) {
+    double* row = &ci.I[static_cast<std::size_t>(gy) * W * kMoments];
+    const double* above = row - static_cast<std::size_t>(W) * kMoments;
+    for (int i = 0; i < W * kMoments; ++i) row[i] += above[i];
+  }
 }
+
+struct Plane {
+  float a = NAN, b = NAN, g = NAN;  // w = a (u-cx) + b (v-cy) + g
+  cv::Vec3f normal_world{NAN, NAN, NAN};
+  bool ok() const { return std::isfinite(g); }
+};
 
 struct PlaneFit {
   bool ok = false;
   double a = 0, b = 0, g = 0, rms = 0;
 };
 
-PlaneFit fit_window(const std::vector<double>& I, int W, int x0, int y0, int x1, int y1, int min_support) {
-  // Sums over [x0, x1) x [y0, y1).
-  const double* p11 = &I[(static_cast<std::size_t>(y1) * W + x1) * kMoments];
-  const double* p01 = &I[(static_cast<std::size_t>(y0) * W + x1) * kMoments];
-  const double* p10 = &I[(static_cast<std::size_t>(y1) * W + x0) * kMoments];
-  const double* p00 = &I[(static_cast<std::size_t>(y0) * W + x0) * kMoments];
+// Least-squares plane over cells [x0, x1) x [y0, y1) (clipped to the grid).
+PlaneFit fit_cells(const CellIntegral& ci, int x0, int y0, int x1, int y1, int min_support) {
+  x0 = std::max(0, x0);
+  y0 = std::max(0, y0);
+  x1 = std::min(ci.cols, x1);
+  y1 = std::min(ci.rows, y1);
+  PlaneFit f;
+  if (x1 <= x0 || y1 <= y0) return f;
+  const double *p11 = ci.at(y1, x1), *p01 = ci.at(y0, x1), *p10 = ci.at(y1, x0), *p00 = ci.at(y0, x0);
   Moments s;
   for (int k = 0; k < kMoments; ++k) s[k] = p11[k] - p01[k] - p10[k] + p00[k];
-  PlaneFit f;
   const double n = s[0];
   if (n < min_support) return f;
   const double mu = s[1] / n, mv = s[2] / n, mw = s[6] / n;
@@ -135,9 +152,116 @@ PlaneFit fit_window(const std::vector<double>& I, int W, int x0, int y0, int x1,
   f.b = (suu * svw - suv * suw) / det;
   f.g = mw - f.a * mu - f.b * mv;
   f.rms = std::sqrt(std::max(0.0, sww - f.a * suw - f.b * svw) / n);
-  f.ok = std::isfinite(f.a) && std::isfinite(f.b) && std::isfinite(f.g);
+  f.ok = std::isfinite(f.a) && std::isfinite(f.b) && std::isfinite(f.g) && std::isfinite(f.rms);
   return f;
 }
+
+// Plane per cell, scale by scale (largest first). A window with the cell at a
+// corner is the centred window of the cell r cells away diagonally, so one
+// centred fit per cell and scale serves all five candidates. Only the cells
+// still without a plane (and their diagonal partners) are fitted at the next
+// scale.
+struct CellChoice {
+  std::vector<PlaneFit> chosen, centred;
+  std::vector<int> open, still_open;  // cells with pixels and no plane yet
+  std::vector<uchar> need;
+};
+
+void choose_cell_planes(const CellIntegral& ci, int r_max, int r_min, double max_rms, int min_support,
+                        CellChoice& ws) {
+  const int cols = ci.cols, rows = ci.rows;
+  const std::size_t cells = static_cast<std::size_t>(cols) * rows;
+  ws.chosen.assign(cells, PlaneFit{});
+  ws.centred.assign(cells, PlaneFit{});
+  ws.need.resize(cells);
+  auto& open = ws.open;
+  auto& still_open = ws.still_open;
+  auto& need = ws.need;
+  auto& centred = ws.centred;
+  open.clear();
+  for (int gy = 0; gy < rows; ++gy)
+    for (int gx = 0; gx < cols; ++gx)
+      if (ci.at(gy + 1, gx + 1)[0] - ci.at(gy, gx + 1)[0] - ci.at(gy + 1, gx)[0] + ci.at(gy, gx)[0] >= 1)
+        open.push_back(gy * cols + gx);
+  static constexpr int kOffsets[5][2] = {{0, 0}, {-1, -1}, {1, -1}, {-1, 1}, {1, 1}};
+  for (int r = r_max; !open.empty(); r = std::max(r_min, r / 2)) {
+    std::fill(need.begin(), need.end(), uchar{0});
+    for (const int c : open)
+      for (const auto& o : kOffsets) {
+        const int gx = c % cols + o[0] * r, gy = c / cols + o[1] * r;
+        if (gx >= 0 && gx < cols && gy >= 0 && gy < rows) need[static_cast<std::size_t>(gy) * cols + gx] = 1;
+      }
+    cv::parallel_for_(cv::Range(0, rows), [&](const cv::Range& range) {
+      for (int gy = range.start; gy < range.end; ++gy)
+        for (int gx = 0; gx < cols; ++gx) {
+          const std::size_t i = static_cast<std::size_t>(gy) * cols + gx;
+          if (need[i]) centred[i] = fit_cells(ci, gx - r, gy - r, gx + r + 1, gy + r + 1, min_support);
+        }
+    });
+    still_open.clear();
+    for (const int c : open) {
+      const PlaneFit* best = nullptr;
+      for (const auto& o : kOffsets) {
+        const int gx = c % cols + o[0] * r, gy = c / cols + o[1] * r;
+        if (gx < 0 || gx >= cols || gy < 0 || gy >= rows) continue;
+        const PlaneFit& f = centred[static_cast<std::size_t>(gy) * cols + gx];
+        if (f.ok && (!best || f.rms < best->rms)) best = &f;
+      }
+      if (best && best->rms <= max_rms)
+        ws.chosen[static_cast<std::size_t>(c)] = *best;
+      else if (r > r_min)
+        still_open.push_back(c);
+    }
+    open.swap(still_open);
+  }
+}
+
+cv::Vec3f world_normal(double a, double b, double g, double fx, double fy, const cv::Matx33f& R) {
+  const cv::Vec3f n(static_cast<float>(-a * fx), static_cast<float>(-b * fy), static_cast<float>(-g));
+  const float len = static_cast<float>(cv::norm(n));
+  if (!(len > 0) || !std::isfinite(len)) return {NAN, NAN, NAN};
+  return R * (n / len);
+}
+
+// Fallback for a pixel that no nearby cell plane predicts (a thin object, a
+// small step): a direct fit over the pixels of the surrounding (2 radius + 1)^2
+// window whose w is within max_step of its own.
+cv::Vec3f local_fit(const cv::Mat& w, int x, int y, int radius, float max_step, int min_support, double cx,
+                    double cy, double fx, double fy, const cv::Matx33f& R) {
+  const float w0 = w.at<float>(y, x);
+  double s[kMoments] = {};
+  for (int yy = std::max(0, y - radius); yy <= std::min(w.rows - 1, y + radius); ++yy) {
+    const float* r = w.ptr<float>(yy);
+    const double v = yy - cy;
+    for (int xx = std::max(0, x - radius); xx <= std::min(w.cols - 1, x + radius); ++xx) {
+      const double d = r[xx];
+      if (!(std::abs(r[xx] - w0) <= max_step)) continue;
+      const double u = xx - cx;
+      s[0] += 1, s[1] += u, s[2] += v, s[3] += u * u, s[4] += u * v, s[5] += v * v;
+      s[6] += d, s[7] += u * d, s[8] += v * d;
+    }
+  }
+  const double n = s[0];
+  if (n < min_support) return {NAN, NAN, NAN};
+  const double mu = s[1] / n, mv = s[2] / n, mw = s[6] / n;
+  const double suu = s[3] - n * mu * mu, suv = s[4] - n * mu * mv, svv = s[5] - n * mv * mv;
+  const double suw = s[7] - n * mu * mw, svw = s[8] - n * mv * mw;
+  const double det = suu * svv - suv * suv;
+  if (!(det > 1e-6 * std::max(1.0, suu * svv))) return {NAN, NAN, NAN};
+  const double a = (svv * suw - suv * svw) / det, b = (suu * svw - suv * suw) / det;
+  return world_normal(a, b, mw - a * mu - b * mv, fx, fy, R);
+}
+
+const float kUniformCos = static_cast<float>(std::cos(2.0 * CV_PI / 180.0));
+
+struct Workspace {
+  cv::Mat w;
+  CellIntegral cells;
+  CellChoice choice;
+  std::vector<Plane> planes;
+  std::vector<uchar> uniform;
+  std::vector<int> col_cell, col_side;
+};
 
 }  // namespace
 
@@ -145,42 +269,120 @@ cv::Mat estimate_normals(const cv::Mat& depth, const CameraIntrinsics& camera, c
                          const NormalConfig& config) {
   if (depth.empty() || depth.type() != CV_32FC1)
     throw InputError("estimate_normals", 0, "depth must be a non-empty CV_32FC1 map");
-  if (!(camera.fx > 0) || !(camera.fy > 0))
-    throw InputError("estimate_normals", 0, "fx and fy must be positive");
+  if (!(camera.fx > 0) || !(camera.fy > 0) || !std::isfinite(camera.cx) || !std::isfinite(camera.cy))
+    throw InputError("estimate_normals", 0, "fx and fy must be positive, cx and cy finite");
   if (config.min_radius < 1 || config.max_radius < config.min_radius)
-    throw InputError("estimate_normals", 0, "need 1 <= min_radius <= max_radius");
+    throw InputError("estimate_normals", 0,
+                     "need 1 <= min_radius <= max_radius, got " + std::to_string(config.min_radius) +
+                         " and " + std::to_string(config.max_radius));
+  if (config.cell_px < 1)
+    throw InputError("estimate_normals", 0, "cell_px must be >= 1, got " + std::to_string(config.cell_px));
 
   const double k = camera.fx * (camera.baseline_m > 0 ? camera.baseline_m : 0.1);
-  const cv::Mat w = inverse_depth(depth, k);
-  const cv::Mat dist = distance_to_edges(w, config.max_step_px, config.min_edge_pixels);
-  const std::vector<double> I = moment_integrals(w, camera.cx, camera.cy);
-  const int W = depth.cols + 1;
+  // Scratch buffers reused between calls (the maps are large and per-frame).
+  thread_local Workspace ws;
+  inverse_depth(depth, k, ws.w);
+  const cv::Mat& w = ws.w;
+  // Cells no larger than a quarter of the largest window, so it spans >= 9 cells.
+  const int cell = std::clamp(config.max_radius / 4, 1, config.cell_px);
+  const int r_max = std::max(1, config.max_radius / cell), r_min = std::max(1, config.min_radius / cell);
+  CellIntegral& ci = ws.cells;
+  cell_integral(w, cell, camera.cx, camera.cy, ci);
   const cv::Matx33f R(pose.R_world_from_camera);
   const double fx = camera.fx, fy = camera.fy;
 
-  cv::Mat normals(depth.size(), CV_32FC3, cv::Scalar::all(NAN));
+  choose_cell_planes(ci, r_max, r_min, config.max_residual_px, config.min_support, ws.choice);
+  const std::vector<PlaneFit>& fits = ws.choice.chosen;
+  std::vector<Plane>& planes = ws.planes;
+  planes.assign(fits.size(), Plane{});
+  for (std::size_t i = 0; i < fits.size(); ++i)
+    if (fits[i].ok) {
+      planes[i].a = static_cast<float>(fits[i].a);
+      planes[i].b = static_cast<float>(fits[i].b);
+      planes[i].g = static_cast<float>(fits[i].g);
+      planes[i].normal_world = world_normal(fits[i].a, fits[i].b, fits[i].g, fx, fy, R);
+    }
+  // A cell is uniform when its eight neighbours carry nearly the same plane
+  // (normals within 2 deg, which stereo noise gives between neighbouring
+  // windows, and w within a quarter of max_step_px over the cell): its pixels
+  // need no choice. Creases and steps are not uniform.
+  std::vector<uchar>& uniform = ws.uniform;
+  uniform.assign(planes.size(), 0);
+  const float tol_w = 0.25f * config.max_step_px;
+  cv::parallel_for_(cv::Range(0, ci.rows), [&](const cv::Range& range) {
+    for (int gy = range.start; gy < range.end; ++gy)
+      for (int gx = 0; gx < ci.cols; ++gx) {
+        const Plane& p = planes[static_cast<std::size_t>(gy) * ci.cols + gx];
+        if (!p.ok()) continue;
+        const float u0 = static_cast<float>(gx * cell - camera.cx),
+                    v0 = static_cast<float>(gy * cell - camera.cy);
+        const float u1 = u0 + static_cast<float>(cell - 1), v1 = v0 + static_cast<float>(cell - 1);
+        bool same = true;
+        for (int ny = std::max(0, gy - 1); same && ny <= std::min(ci.rows - 1, gy + 1); ++ny)
+          for (int nx = std::max(0, gx - 1); same && nx <= std::min(ci.cols - 1, gx + 1); ++nx) {
+            const Plane& q = planes[static_cast<std::size_t>(ny) * ci.cols + nx];
+            const float da = q.a - p.a, db = q.b - p.b, dg = q.g - p.g;
+            same = q.ok() && q.normal_world.dot(p.normal_world) > kUniformCos &&
+                   std::abs(da * u0 + db * v0 + dg) <= tol_w && std::abs(da * u1 + db * v0 + dg) <= tol_w &&
+                   std::abs(da * u0 + db * v1 + dg) <= tol_w && std::abs(da * u1 + db * v1 + dg) <= tol_w;
+          }
+        uniform[static_cast<std::size_t>(gy) * ci.cols + gx] = same;
+      }
+  });
+
+  cv::Mat normals(depth.size(), CV_32FC3);  // every pixel is written below
+  const float cxf = static_cast<float>(camera.cx), cyf = static_cast<float>(camera.cy);
+  // Per column: its cell, the neighbouring cell on its side, u.
+  std::vector<int>& col_cell = ws.col_cell;
+  std::vector<int>& col_side = ws.col_side;
+  col_cell.resize(static_cast<std::size_t>(depth.cols));
+  col_side.resize(static_cast<std::size_t>(depth.cols));
+  for (int x = 0; x < depth.cols; ++x) {
+    const int gx = x / cell;
+    col_cell[static_cast<std::size_t>(x)] = gx;
+    col_side[static_cast<std::size_t>(x)] =
+        std::clamp(2 * (x - gx * cell) + 1 < cell ? gx - 1 : gx + 1, 0, ci.cols - 1);
+  }
   cv::parallel_for_(cv::Range(0, depth.rows), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y) {
       const float* wr = w.ptr<float>(y);
-      const float* dr = dist.ptr<float>(y);
       cv::Vec3f* out = normals.ptr<cv::Vec3f>(y);
+      const int gy = y / cell;
+      // The two cell rows nearest to this pixel row: its own and the one on its side.
+      const int gy2 = std::clamp(2 * (y - gy * cell) + 1 < cell ? gy - 1 : gy + 1, 0, ci.rows - 1);
+      const float v = static_cast<float>(y) - cyf;
+      const Plane* own_row = &planes[static_cast<std::size_t>(gy) * ci.cols];
+      const Plane* side_row = &planes[static_cast<std::size_t>(gy2) * ci.cols];
+      const uchar* uniform_row = &uniform[static_cast<std::size_t>(gy) * ci.cols];
       for (int x = 0; x < depth.cols; ++x) {
-        if (!std::isfinite(wr[x])) continue;
-        int r = std::clamp(static_cast<int>(dr[x]) - 1, config.min_radius, config.max_radius);
-        for (;;) {
-          const PlaneFit f =
-              fit_window(I, W, std::max(0, x - r), std::max(0, y - r), std::min(depth.cols, x + r + 1),
-                         std::min(depth.rows, y + r + 1), config.min_support);
-          if (f.ok && f.rms <= config.max_residual_px) {
-            cv::Vec3f n(static_cast<float>(-f.a * fx), static_cast<float>(-f.b * fy),
-                        static_cast<float>(-f.g));
-            const float len = static_cast<float>(cv::norm(n));
-            if (len > 0 && std::isfinite(len)) out[x] = R * (n / len);
-            break;
-          }
-          if (r <= config.min_radius) break;
-          r = std::max(config.min_radius, r / 2);
+        const float wx = wr[x];
+        if (!std::isfinite(wx)) {
+          out[x] = cv::Vec3f(NAN, NAN, NAN);
+          continue;
         }
+        const int gx = col_cell[static_cast<std::size_t>(x)];
+        if (uniform_row[gx]) {
+          out[x] = own_row[gx].normal_world;
+          continue;
+        }
+        const int gx2 = col_side[static_cast<std::size_t>(x)];
+        const float u = static_cast<float>(x) - cxf;
+        const Plane* best = nullptr;
+        float best_err = config.max_step_px;
+        auto consider = [&](const Plane* p) {
+          const float err = std::abs(p->a * u + p->b * v + p->g - wx);  // NaN for a cell without a plane
+          if (err <= best_err) {
+            best_err = err;
+            best = p;
+          }
+        };
+        consider(own_row + gx);
+        consider(own_row + gx2);
+        consider(side_row + gx);
+        consider(side_row + gx2);
+        out[x] = best ? best->normal_world
+                      : local_fit(w, x, y, std::max(2, config.min_radius), config.max_step_px,
+                                  config.min_support, camera.cx, camera.cy, fx, fy, R);
       }
     }
   });
