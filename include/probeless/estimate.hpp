@@ -35,7 +35,7 @@ struct EstimatorConfig {
   double s_min = 1e-2;   // S range of the 2-D vote, in units of the exposure level
   double s_max = 1e3;
   int max_votes = 4000;       // vote subsampling: at most this many samples per frame vote
-  int max_line_votes = 500;   // of which at most this many draw their curve into the 2-D vote
+  int max_line_votes = 300;   // of which at most this many draw their curve into the 2-D vote
   int max_candidates = 2000;  // kept samples of the window judged per frame (inliers, support, BIC)
   // --- sample screening ---
   double min_cos_sun = 0.05;  // n.s below this: grazing, the sun term is unreliable
@@ -52,7 +52,7 @@ struct EstimatorConfig {
   // around the peak (a broad peak of a noisy but clear sun), up to this.
   double max_inlier_log_tol = 0.35;
   double inlier_spread_factor = 2.5;
-  int refine_max_samples = 400;  // the solver sees at most this many inliers (deterministic stride)
+  int refine_max_samples = 250;  // the solver sees at most this many inliers (deterministic stride)
   int keep_per_frame = 400;      // samples kept per frame for refinement over the window
   // --- temporal ---
   double forgetting_s = 0.5;  // evidence weight exp(-age / forgetting_s)

@@ -225,17 +225,6 @@ struct IlluminationEstimator::Impl {
     return estimate(t, idx, sun, s, ex, level);
   }
 
-  // Largest |residual| over the channels (infinite when undefined).
-  static double worst_residual(const Sample& x, const ModelParams& p, LightModel m) {
-    double worst = 0;
-    for (int c = 0; c < 3; ++c) {
-      const double e = residual(x, c, p, m);
-      if (!std::isfinite(e)) return INFINITY;
-      worst = std::max(worst, std::abs(e));
-    }
-    return worst;
-  }
-
   // The inlier tolerance: inlier_log_tol, widened to inlier_spread_factor x the
   // data's own spread around the peak (median worst-channel residual of the
   // candidates within twice the largest tolerance), at most max_inlier_log_tol.
@@ -244,8 +233,9 @@ struct IlluminationEstimator::Impl {
   double spread_tolerance(const ModelParams& p) {
     spread_buf.clear();
     const double wide = 2 * cfg.max_inlier_log_tol;
+    const Predictor pred(p, LightModel::SunUniformSky);
     for (const Sample* x : candidates) {
-      const double e = worst_residual(*x, p, LightModel::SunUniformSky);
+      const double e = pred.worst(*x);
       if (e <= wide) spread_buf.push_back(e);
     }
     if (spread_buf.size() < static_cast<std::size_t>(cfg.min_inliers)) return cfg.inlier_log_tol;
@@ -257,8 +247,9 @@ struct IlluminationEstimator::Impl {
   std::vector<const Sample*> inliers_of(const ModelParams& p, LightModel m, double tol) const {
     std::vector<const Sample*> out;
     out.reserve(candidates.size());
+    const Predictor pred(p, m);
     for (const Sample* x : candidates)
-      if (worst_residual(*x, p, m) <= tol) out.push_back(x);
+      if (pred.worst(*x) <= tol) out.push_back(x);
     return out;
   }
 
@@ -271,8 +262,8 @@ struct IlluminationEstimator::Impl {
     return fo;
   }
 
-  // Peak, inliers and the refined uniform fit of one vote.
-  Attempt attempt(bool lines) {
+  // Peak, inliers and (with `refine`) the refined uniform fit of one vote.
+  Attempt attempt(bool lines, bool refine = true) {
     Attempt a;
     a.lines = lines;
     a.peak.indirect = lines;
@@ -296,13 +287,20 @@ struct IlluminationEstimator::Impl {
       a.why = os.str();
       return a;
     }
-    FitOptions fo = fit_options(lines);
-    const auto prior = albedo_prior_level(a.inliers, a.peak, LightModel::SunUniformSky, cfg.albedo_prior);
-    for (int c = 0; c < 3; ++c)
-      fo.log_s_prior[c] = std::isfinite(prior[c]) ? std::log(prior[c]) : a.peak.log_s[c];
-    stride_subsample(a.inliers, cfg.refine_max_samples, fit_set);
     a.uni.params = a.peak;
     if (!lines) a.uni.params.log_s = {0, 0, 0};
+    a.ok = true;
+    if (refine) refine_attempt(a);
+    return a;
+  }
+
+  void refine_attempt(Attempt& a) {
+    const bool lines = a.lines;
+    FitOptions fo = fit_options(lines);
+    stride_subsample(a.inliers, cfg.refine_max_samples, fit_set);
+    const auto prior = albedo_prior_level(fit_set, a.peak, LightModel::SunUniformSky, cfg.albedo_prior);
+    for (int c = 0; c < 3; ++c)
+      fo.log_s_prior[c] = std::isfinite(prior[c]) ? std::log(prior[c]) : a.peak.log_s[c];
     if (cfg.robust_refinement) {
       // Warm start: the last solution when this vote's peak is where that solution was.
       ModelParams init = a.uni.params;
@@ -320,7 +318,6 @@ struct IlluminationEstimator::Impl {
     }
     a.ok = static_cast<int>(a.inliers.size()) >= cfg.min_inliers;
     if (!a.ok) a.why = "the refined fit keeps too few inliers";
-    return a;
   }
 
   // Why G looks unreliable for the line attempt (empty: it looks fine).
@@ -379,7 +376,8 @@ struct IlluminationEstimator::Impl {
     };
 
     // 4-6. Peak, inliers and uniform fit; G is used unless it looks unreliable.
-    Attempt ratio = attempt(false);
+    // The ratio attempt is refined only when it is the one used.
+    Attempt ratio = attempt(false, !have_lines);
     std::string note;
     Attempt chosen;
     if (have_lines) {
@@ -390,6 +388,7 @@ struct IlluminationEstimator::Impl {
       } else {
         note = "; indirect light unreliable (" + doubt + "): ratio vote without G";
         chosen = std::move(ratio);
+        if (chosen.ok) refine_attempt(chosen);
       }
     } else {
       chosen = std::move(ratio);
@@ -408,7 +407,8 @@ struct IlluminationEstimator::Impl {
 
     // 7. Model selection by BIC; the gradient model when the moments allow it.
     FitOptions fo = fit_options(use_lines);
-    const auto prior = albedo_prior_level(inl, uni.params, LightModel::SunUniformSky, cfg.albedo_prior);
+    stride_subsample(inl, cfg.refine_max_samples, fit_set);
+    const auto prior = albedo_prior_level(fit_set, uni.params, LightModel::SunUniformSky, cfg.albedo_prior);
     for (int c = 0; c < 3; ++c)
       fo.log_s_prior[c] = std::isfinite(prior[c]) ? std::log(prior[c]) : uni.params.log_s[c];
     const double bic_sky = robust_bic(candidates, uni.params, LightModel::SkyOnly, 0, tol);
@@ -464,7 +464,8 @@ struct IlluminationEstimator::Impl {
       for (int c = 0; c < 3; ++c) S[c] = std::exp(best.params.log_s[c]);
       why << "; level from the indirect-light lines";
     } else {
-      S = albedo_prior_level(inl, best.params, model, cfg.albedo_prior);
+      stride_subsample(inl, std::max(cfg.refine_max_samples, 1000), fit_set);  // a median: a stride will do
+      S = albedo_prior_level(fit_set, best.params, model, cfg.albedo_prior);
       why << "; level from the albedo prior " << cfg.albedo_prior;
     }
     why << note;

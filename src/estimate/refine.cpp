@@ -64,9 +64,11 @@ Normal evaluate(const std::vector<const Sample*>& samples, const ModelParams& p,
   }
   const double b2 = o.loss_scale * o.loss_scale;
   const double g = L.gradient ? p.g : 0.0;
+  double k[3], S[3];
+  for (int c = 0; c < 3; ++c) k[c] = std::exp(p.log_k[c]), S[c] = std::exp(p.log_s[c]);
   for (const Sample* s : samples)
     for (int c = 0; c < 3; ++c) {
-      const auto t = channel_terms<double>(*s, c, p.log_k[c], p.log_s[c], g, p.indirect);
+      const auto t = channel_terms_at<double>(*s, c, k[c], S[c], g, p.indirect);
       if (!t.ok) return n;  // a trial step left the defined region
       const double e2 = t.e * t.e;
       const double w_loss = o.robust ? 1.0 / (1.0 + e2 / b2) : 1.0;
@@ -110,33 +112,45 @@ Mat pseudo_inverse(const Mat& H) {
 
 }  // namespace
 
-double residual(const Sample& s, int c, const ModelParams& p, LightModel model) {
-  const bool with_g = p.indirect && s.has_indirect;
+Predictor::Predictor(const ModelParams& p, LightModel m) : model(m), indirect(p.indirect) {
+  g = m == LightModel::SunGradientSky ? p.g : 0.0;
+  for (int c = 0; c < 3; ++c) k[c] = std::exp(p.log_k[c]), S[c] = std::exp(p.log_s[c]);
+}
+
+double Predictor::residual(const Sample& s, int c) const {
   if (model == LightModel::SkyOnly) {
     // No sun: the shadow/lit ratio is the ratio of the sky (and indirect) terms.
+    const bool with_g = indirect && s.has_indirect;
     const double es = s.v_shadow + (with_g ? s.g_shadow[c] : 0.0);
     const double el = s.v_lit + (with_g ? s.g_lit[c] : 0.0);
     return s.log_ratio[c] - std::log(es / el);
   }
-  const double g = model == LightModel::SunGradientSky ? p.g : 0.0;
-  double pred;
-  const double S = with_g ? std::exp(p.log_s[c]) : 1.0;
-  const auto G = [&](const std::array<double, 3>& v) { return with_g ? v[c] : 0.0; };
-  const double e_shadow = S * effective_vsky(s.v_shadow, s.m_shadow, g) + G(s.g_shadow);
-  const double e_lit =
-      S * (effective_vsky(s.v_lit, s.m_lit, g) + s.cos_sun * std::exp(p.log_k[c])) + G(s.g_lit);
-  if (!(e_shadow > 0) || !(e_lit > 0)) return NAN;
-  pred = std::log(e_shadow / e_lit);
-  return s.log_ratio[c] - pred;
+  const auto t = channel_terms_at<double>(s, c, k[c], S[c], g, indirect);
+  return t.ok ? t.e : NAN;
+}
+
+double Predictor::worst(const Sample& s) const {
+  double w = 0;
+  for (int c = 0; c < 3; ++c) {
+    const double e = residual(s, c);
+    if (!std::isfinite(e)) return INFINITY;
+    w = std::max(w, std::abs(e));
+  }
+  return w;
+}
+
+double residual(const Sample& s, int c, const ModelParams& p, LightModel model) {
+  return Predictor(p, model).residual(s, c);
 }
 
 double robust_bic(const std::vector<const Sample*>& samples, const ModelParams& p, LightModel model,
                   int free_params, double tol) {
   double rss = 0, wsum = 0;
   const double cap = tol * tol;
+  const Predictor pred(p, model);
   for (const Sample* s : samples) {
     for (int c = 0; c < 3; ++c) {
-      const double e = residual(*s, c, p, model);
+      const double e = pred.residual(*s, c);
       rss += s->weight * (std::isfinite(e) ? std::min(e * e, cap) : cap);
     }
     wsum += 3 * s->weight;
@@ -174,8 +188,9 @@ FitResult refine_fit(const std::vector<const Sample*>& inliers, const ModelParam
     const ModelParams trial = L.unpack(v, p);
     const Normal next = evaluate(inliers, trial, L, o, true);
     if (next.ok && next.cost <= cur.cost) {
-      const bool converged = (L.pack(trial) - L.pack(p)).cwiseAbs().maxCoeff() < 1e-7 ||
-                             cur.cost - next.cost <= 1e-12 * std::max(1.0, cur.cost);
+      // Converged far below the statistical precision (1e-5 in log k is 0.001 %).
+      const bool converged = (L.pack(trial) - L.pack(p)).cwiseAbs().maxCoeff() < 1e-5 ||
+                             cur.cost - next.cost <= 1e-9 * std::max(1e-12, cur.cost);
       p = trial;
       cur = next;
       lambda = std::max(1e-9, lambda / 3);
@@ -190,9 +205,10 @@ FitResult refine_fit(const std::vector<const Sample*>& inliers, const ModelParam
 
   // Residual variance of the inliers (plain, weighted), for scaling the covariance.
   double rss = 0, wsum = 0;
+  const Predictor pred(p, o.model);
   for (const Sample* s : inliers)
     for (int c = 0; c < 3; ++c) {
-      const double e = residual(*s, c, p, o.model);
+      const double e = pred.residual(*s, c);
       if (std::isfinite(e)) rss += s->weight * e * e, wsum += s->weight;
     }
   const double dof = std::max(1.0, wsum - L.size());

@@ -41,7 +41,7 @@ struct FitOptions {
   double loss_scale = 0.05;
   std::array<double, 3> log_s_prior{};
   double level_prior_sigma = 1.0;
-  int max_iterations = 30;
+  int max_iterations = 20;
 };
 
 struct FitResult {
@@ -53,6 +53,19 @@ struct FitResult {
 };
 
 FitResult refine_fit(const std::vector<const Sample*>& inliers, const ModelParams& init, const FitOptions& o);
+
+// The model at fixed parameters, exp() hoisted out of the per-sample loops.
+struct Predictor {
+  Predictor(const ModelParams& p, LightModel model);
+  // Residual of one sample and channel (NaN if undefined).
+  double residual(const Sample& s, int c) const;
+  // Largest |residual| over the channels (infinite when undefined).
+  double worst(const Sample& s) const;
+  LightModel model;
+  std::array<double, 3> k{}, S{};
+  double g = 0;
+  bool indirect = true;
+};
 
 // Residual of one sample and channel under a model (NaN if undefined).
 double residual(const Sample& s, int c, const ModelParams& p, LightModel model);

@@ -25,16 +25,15 @@ struct ChannelTerms {
   T e{}, d_kappa{}, d_sigma{}, d_g{};
 };
 
-// Residual and derivatives of channel c at (log k, log S, g); log_s is ignored
-// for a sample without indirect light, and G is ignored (the ratio model) when
-// `indirect` is false.
+// Residual and derivatives of channel c at k, S (not logs: exp() is hoisted out
+// of the per-sample loops) and g; S is ignored for a sample without indirect
+// light, and G is ignored (the ratio model) when `indirect` is false.
 template <typename T>
-ChannelTerms<T> channel_terms(const Sample& s, int c, T log_k, T log_s, T g, bool indirect = true) {
+ChannelTerms<T> channel_terms_at(const Sample& s, int c, T k, T S_level, T g, bool indirect = true) {
   ChannelTerms<T> out;
   const bool with_g = indirect && s.has_indirect;
-  const T S = with_g ? T(std::exp(log_s)) : T(1);
+  const T S = with_g ? S_level : T(1);
   const T G_s = with_g ? T(s.g_shadow[c]) : T(0), G_l = with_g ? T(s.g_lit[c]) : T(0);
-  const T k = T(std::exp(log_k));
   const T ms = T(s.m_shadow) - T(2.0 / 3.0) * T(s.v_shadow);
   const T ml = T(s.m_lit) - T(2.0 / 3.0) * T(s.v_lit);
   const T ves = T(s.v_shadow) + g * ms, vel = T(s.v_lit) + g * ml;
@@ -44,13 +43,19 @@ ChannelTerms<T> channel_terms(const Sample& s, int c, T log_k, T log_s, T g, boo
   if (!(A > T(0)) || !(B > T(0)) || !std::isfinite(static_cast<double>(A)) ||
       !std::isfinite(static_cast<double>(B)))
     return out;
-  out.e = T(s.log_ratio[c]) - (T(std::log(A)) - T(std::log(B)));
+  out.e = T(s.log_ratio[c]) - T(std::log(A / B));
   if (!std::isfinite(static_cast<double>(out.e))) return out;
   out.ok = true;
   out.d_kappa = sun * S / B;
   out.d_sigma = with_g ? -S * ves / A + S * (vel + sun) / B : T(0);
   out.d_g = -S * ms / A + S * ml / B;
   return out;
+}
+
+// The same at (log k, log S, g).
+template <typename T>
+ChannelTerms<T> channel_terms(const Sample& s, int c, T log_k, T log_s, T g, bool indirect = true) {
+  return channel_terms_at<T>(s, c, T(std::exp(log_k)), T(std::exp(log_s)), g, indirect);
 }
 
 }  // namespace probeless::estimate_detail
