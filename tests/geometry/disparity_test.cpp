@@ -107,6 +107,90 @@ TEST(Disparity, ZeroAndSearchLimitDisparityStayInRange) {
   EXPECT_LE(hi, 32.0);
 }
 
+TEST(Disparity, LeftBorderIsMatchedWithinTheRightView) {
+  // With a 96 px search range OpenCV alone leaves the leftmost 96 columns
+  // empty; padding matches them, except where x < d (outside the right view).
+  const double d = 10.0;
+  const Pair p = textured_pair(d);
+  for (const auto method : {DisparityConfig::Method::BM, DisparityConfig::Method::SGBM}) {
+    DisparityConfig c;
+    c.method = method;
+    c.block_size = method == DisparityConfig::Method::BM ? 9 : 5;
+    c.num_disparities = 96;
+    const cv::Mat padded = compute_disparity(p.left, p.right, c);
+    c.pad_left = false;
+    const cv::Mat unpadded = compute_disparity(p.left, p.right, c);
+    const cv::Mat strip = padded(cv::Rect(16, 8, 80, padded.rows - 16));
+    EXPECT_GT(cv::countNonZero(strip == strip), 0.9 * strip.total());
+    cv::Mat bad = (cv::abs(strip - d) > 0.5) & (strip == strip);
+    EXPECT_LT(cv::countNonZero(bad), 0.01 * strip.total());
+    const cv::Mat strip_unpadded = unpadded(cv::Rect(16, 8, 80, padded.rows - 16));
+    EXPECT_EQ(cv::countNonZero(strip_unpadded == strip_unpadded), 0);
+    // No match may point outside the right image.
+    for (int y = 0; y < padded.rows; ++y)
+      for (int x = 0; x < 12; ++x) {
+        const float v = padded.at<float>(y, x);
+        EXPECT_FALSE(v > static_cast<float>(x)) << x << "," << y;
+      }
+  }
+}
+
+TEST(Disparity, HalfResolutionKeepsASubPixelSlope) {
+  // A slanted plane (disparity rising 1 px per 40 rows): the upsampled half-
+  // resolution disparity follows the slope instead of 2 px steps.
+  const int w = 320, h = 240;
+  cv::Mat tex(h, w + 64, CV_32F);
+  cv::RNG(11).fill(tex, cv::RNG::UNIFORM, 0, 255);
+  cv::GaussianBlur(tex, tex, cv::Size(0, 0), 1.2);
+  cv::Mat mapx(h, w, CV_32F), mapy(h, w, CV_32F), g, left8, right8;
+  auto disparity_at = [](int y) { return 8.0 + y / 40.0; };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      mapx.at<float>(y, x) = static_cast<float>(x + disparity_at(y));
+      mapy.at<float>(y, x) = static_cast<float>(y);
+    }
+  tex(cv::Rect(0, 0, w, h)).convertTo(left8, CV_8U);
+  cv::remap(tex, g, mapx, mapy, cv::INTER_CUBIC, cv::BORDER_REFLECT);
+  g.convertTo(right8, CV_8U);
+  DisparityConfig c = DisparityConfig::fast();
+  const cv::Mat disp = compute_disparity(left8, right8, c);
+  double sum_abs = 0;
+  int n = 0;
+  for (int y = 20; y < h - 20; ++y)
+    for (int x = 40; x < w - 20; ++x) {
+      const float v = disp.at<float>(y, x);
+      if (!std::isfinite(v)) continue;
+      sum_abs += std::abs(v - disparity_at(y));
+      ++n;
+    }
+  ASSERT_GT(n, 1000);
+  EXPECT_LT(sum_abs / n, 0.25);
+}
+
+TEST(Disparity, GapFillingClosesSmallHolesButNotEdges) {
+  // A blank vertical band (no texture: BM leaves it unmatched) inside a plane.
+  cv::Mat left = textured_pair(6.0).left.clone(), right = textured_pair(6.0).right.clone();
+  left(cv::Rect(150, 0, 14, left.rows)).setTo(cv::Scalar::all(128));
+  right(cv::Rect(144, 0, 14, right.rows)).setTo(cv::Scalar::all(128));
+  DisparityConfig c = DisparityConfig::balanced();
+  c.fill_gaps_px = 0;
+  const cv::Mat holes = compute_disparity(left, right, c);
+  c.fill_gaps_px = 16;
+  const cv::Mat filled = compute_disparity(left, right, c);
+  const cv::Mat band_h = holes(cv::Rect(146, 20, 22, 200)), band_f = filled(cv::Rect(146, 20, 22, 200));
+  ASSERT_LT(cv::countNonZero(band_h == band_h), 0.9 * band_h.total());  // the band has holes
+  EXPECT_GT(cv::countNonZero(band_f == band_f), 0.99 * band_f.total());
+  cv::Mat off = (cv::abs(band_f - 6.0) > 0.5) & (band_f == band_f);
+  EXPECT_LT(cv::countNonZero(off), 0.02 * band_f.total());
+  EXPECT_THROW(
+      [&] {
+        DisparityConfig bad;
+        bad.fill_gaps_px = -1;
+        compute_disparity(left, right, bad);
+      }(),
+      InputError);
+}
+
 TEST(Disparity, BlankImagesGiveNoDisparityNotACrash) {
   const cv::Mat blank(120, 160, CV_8UC3, cv::Scalar::all(128));
   const cv::Mat disp = compute_disparity(blank, blank, DisparityConfig::fast());

@@ -3,6 +3,7 @@
 #include "synthetic_scene.hpp"
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include <cmath>
 
@@ -61,6 +62,74 @@ TEST(Normals, NoSmearingAcrossADepthEdge) {
   EXPECT_LT(bg.dot(expected_box), 0.99);
 }
 
+TEST(Normals, CreaseIsSharpOnBothSides) {
+  // Wall foot: ground and a vertical wall 5 m north meet in a crease that is
+  // continuous in depth. Pixels a few px from it keep their own side's normal.
+  const auto cam = test::test_camera();
+  const Pose pose = test::looking_north(2.0, 20);
+  test::Scene scene;
+  scene.wall = true;
+  const cv::Mat depth = test::render_depth(scene, cam, pose);
+  const cv::Mat normals = estimate_normals(depth, cam, pose);
+  const cv::Point foot = test::project({0, 5, 0}, cam, pose);
+  for (const int d : {3, 6, 12}) {
+    const cv::Vec3f wall = normals.at<cv::Vec3f>(foot.y - d, foot.x);
+    const cv::Vec3f ground = normals.at<cv::Vec3f>(foot.y + d, foot.x);
+    EXPECT_GT(wall.dot(cv::Vec3f(0, -1, 0)), 0.9995f) << d << " px above the foot";
+    EXPECT_GT(ground.dot(cv::Vec3f(0, 0, 1)), 0.9995f) << d << " px below the foot";
+  }
+}
+
+TEST(Normals, CorrelatedNoiseNeedsAndGetsLargeWindows) {
+  // A tilted plane with smooth (spatially correlated) disparity noise of
+  // 0.1 px, as block matching gives: the large windows average it out.
+  const auto cam = test::test_camera(640, 480, 490);
+  const cv::Vec3d n = cv::normalize(cv::Vec3d(0.2, -0.6, 1.0));
+  cv::Mat depth = plane_depth(cam, n, 4.0);
+  cv::Mat noise(depth.size(), CV_32F);
+  cv::RNG(3).fill(noise, cv::RNG::NORMAL, 0, 1);
+  cv::GaussianBlur(noise, noise, cv::Size(0, 0), 4);
+  cv::normalize(noise, noise, 0, 1, cv::NORM_MINMAX);
+  noise =
+      (noise - cv::mean(noise)[0]) *
+      (0.1 / std::max(1e-6, cv::norm(noise, cv::NORM_L2) / std::sqrt(static_cast<double>(noise.total()))));
+  const double k = cam.fx * cam.baseline_m;
+  for (int v = 0; v < depth.rows; ++v)
+    for (int u = 0; u < depth.cols; ++u) {
+      float& z = depth.at<float>(v, u);
+      z = static_cast<float>(k / (k / z + noise.at<float>(v, u)));
+    }
+  const cv::Mat truth(depth.size(), CV_32FC3, cv::Scalar(-n[0], -n[1], -n[2]));
+  NormalConfig small;
+  small.max_radius = 4;
+  const double err_large = normal_median_error_deg(estimate_normals(depth, cam, Pose{}), truth);
+  const double err_small = normal_median_error_deg(estimate_normals(depth, cam, Pose{}, small), truth);
+  EXPECT_LT(err_large, 1.0);
+  EXPECT_GT(err_small, 3 * err_large);
+}
+
+TEST(Normals, CellSizeDoesNotChangeAnExactPlane) {
+  const auto cam = test::test_camera();
+  const cv::Vec3d n = cv::normalize(cv::Vec3d(-0.5, 0.3, 1.0));
+  const cv::Mat depth = plane_depth(cam, n, 2.0);
+  const cv::Mat truth(depth.size(), CV_32FC3, cv::Scalar(-n[0], -n[1], -n[2]));
+  for (const int cell : {1, 2, 4, 8}) {
+    NormalConfig c;
+    c.cell_px = cell;
+    EXPECT_LT(normal_median_error_deg(estimate_normals(depth, cam, Pose{}, c), truth), 0.05) << cell;
+  }
+}
+
+TEST(Normals, ThinObjectKeepsItsOwnNormal) {
+  // A 3 px wide fronto-parallel post at z = 2 in front of a tilted plane: too
+  // thin for any cell plane, it gets the direct fit over its own pixels.
+  const auto cam = test::test_camera();
+  cv::Mat depth = plane_depth(cam, cv::normalize(cv::Vec3d(0.4, 0, 1.0)), 6.0);
+  depth(cv::Rect(150, 40, 3, 160)).setTo(2.0f);
+  const cv::Mat normals = estimate_normals(depth, cam, Pose{});
+  EXPECT_GT(normals.at<cv::Vec3f>(120, 151).dot(cv::Vec3f(0, 0, -1)), 0.999f);
+}
+
 TEST(Normals, InvalidInputsGiveNaNNotACrash) {
   const auto cam = test::test_camera();
   cv::Mat depth(cam.height, cam.width, CV_32F, cv::Scalar(NAN));
@@ -76,6 +145,16 @@ TEST(Normals, InvalidInputsGiveNaNNotACrash) {
   NormalConfig bad;
   bad.min_radius = 0;
   EXPECT_THROW(estimate_normals(depth, cam, Pose{}, bad), InputError);
+  NormalConfig bad_cell;
+  bad_cell.cell_px = 0;
+  EXPECT_THROW(estimate_normals(depth, cam, Pose{}, bad_cell), InputError);
+  // Isolated NaN/Inf pixels inside a valid plane: finite normals around them.
+  cv::Mat holes = plane_depth(cam, cv::Vec3d(0, 0, 1), 3.0);
+  holes.at<float>(50, 50) = NAN;
+  holes.at<float>(60, 60) = INFINITY;
+  n = estimate_normals(holes, cam, Pose{});
+  EXPECT_TRUE(std::isnan(n.at<cv::Vec3f>(50, 50)[0]));
+  EXPECT_NEAR(n.at<cv::Vec3f>(50, 51)[2], -1.0f, 1e-4);
 }
 
 }  // namespace
