@@ -161,6 +161,24 @@ PlaneFit fit_cells(const CellIntegral& ci, int x0, int y0, int x1, int y1, int m
 // centred fit per cell and scale serves all five candidates. Only the cells
 // still without a plane (and their diagonal partners) are fitted at the next
 // scale.
+// Median RMS residual over the fitted windows: the scene's disparity noise
+// level (most windows lie on one smooth surface).
+double median_rms(const std::vector<PlaneFit>& fits) {
+  std::vector<double> r;
+  r.reserve(fits.size());
+  for (const PlaneFit& f : fits)
+    if (f.ok) r.push_back(f.rms);
+  if (r.empty()) return 0.0;
+  const auto mid = r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2);
+  std::nth_element(r.begin(), mid, r.end());
+  return *mid;
+}
+
+// A window is accepted when its residual is within this factor of the
+// scene's noise level (or max_residual_px, whichever is larger): noisy
+// stereo keeps its large windows instead of shrinking to noise-sized ones.
+constexpr double noise_factor = 1.5;
+
 struct CellChoice {
   std::vector<PlaneFit> chosen, centred;
   std::vector<int> open, still_open;  // cells with pixels and no plane yet
@@ -198,6 +216,7 @@ void choose_cell_planes(const CellIntegral& ci, int r_max, int r_min, double max
           if (need[i]) centred[i] = fit_cells(ci, gx - r, gy - r, gx + r + 1, gy + r + 1, min_support);
         }
     });
+    if (r == r_max) max_rms = std::max(max_rms, noise_factor * median_rms(centred));
     still_open.clear();
     for (const int c : open) {
       const PlaneFit* best = nullptr;
