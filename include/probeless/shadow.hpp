@@ -46,6 +46,11 @@ struct ShadowConfig {
   // only loses a candidate, a missed one lets the moving object through.
   double disparity_k_sigma = 2.5;
   double min_disparity_change_px = 0.05;
+  // The robust sigma of the disparity difference is this quantile of |dd| over
+  // the subsample divided by the quantile's half-normal value (0.5 = the MAD).
+  // Stereo output is quantised and heavy tailed; its MAD is one quantum and
+  // flags ~7 % of a static surface as moving (see docs/shadow.md).
+  double disparity_noise_quantile = 0.5;
   // Grey rejection: |s| below max(grey_k_sigma * chromaticity noise at the
   // pixel's intensities, min_chroma_shift) is "darkened alike" (log units).
   double grey_k_sigma = 2.0;
@@ -64,6 +69,14 @@ struct ShadowConfig {
   // Moving-object margin: candidates within this many pixels of a depth change
   // are rejected as unusable (colour bleeding at the object's outline).
   int moving_margin_px = 0;
+  // The moving object's margin: the depth-change mask is opened (5x5) so the
+  // sparse changes of stereo noise vanish and the object remains; a candidate
+  // is rejected as unusable when more than moving_density_max of the pixels
+  // within moving_density_radius_px of it (square window) are in that opened
+  // mask. It removes the object's lowest parts (feet), which stereo noise lets
+  // through the per-pixel depth test (0 radius = off).
+  int moving_density_radius_px = 0;
+  double moving_density_max = 0.2;
 };
 
 // Throws InputError when a field is out of range (names the field).

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace probeless::shadow {
 
@@ -15,6 +16,16 @@ constexpr int kMinBinSamples = 20;
 float sum3(const cv::Vec3f& v) { return v[0] + v[1] + v[2]; }
 
 }  // namespace
+
+double half_normal_quantile(double q) {
+  // Solve erf(z / sqrt 2) = q by bisection: P(|x| <= z) = q for x ~ N(0, 1).
+  double lo = 0.0, hi = 10.0;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (std::erf(mid / std::numbers::sqrt2) < q ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
 
 float median_inplace(std::vector<float>& v) {
   if (v.empty()) return std::numeric_limits<float>::quiet_NaN();
@@ -43,9 +54,18 @@ float disparity_threshold(const cv::Mat& disp_now, const cv::Mat& disp_ref, cons
     for (int x = step / 2; x < disp_now.cols; x += step)
       if (std::isfinite(dn[x]) && std::isfinite(dr[x])) values.push_back(std::abs(dn[x] - dr[x]));
   }
-  // The differences of a static scene are centred on zero, so the median of
-  // their magnitude is the MAD.
-  const float sigma = values.empty() ? 0.0f : kMadToSigma * median_inplace(values);
+  // Stereo disparity differences are quantised (1/16 px for SGBM) and heavy
+  // tailed: their median magnitude is often one quantum while 10 % of a static
+  // surface moves by 3-5 quanta. Sigma comes from a high quantile of |dd|
+  // (quantile / its Gaussian value), which sees the tail, yet ignores the moving
+  // object as long as it covers less than 1 - quantile of the samples.
+  float sigma = 0.0f;
+  if (!values.empty()) {
+    const auto at = values.begin() + static_cast<std::ptrdiff_t>(config.disparity_noise_quantile *
+                                                                 static_cast<double>(values.size() - 1));
+    std::nth_element(values.begin(), at, values.end());
+    sigma = static_cast<float>(*at / half_normal_quantile(config.disparity_noise_quantile));
+  }
   return std::max(static_cast<float>(config.disparity_k_sigma) * sigma,
                   static_cast<float>(config.min_disparity_change_px));
 }

@@ -49,7 +49,8 @@ struct NoiseConfig {
   int subsample_step = 8;
   double disparity_k_sigma = 2.5;
   double min_disparity_change_px = 0.05;
-  int min_samples = 32;  // fewer usable samples: gain 1
+  double disparity_noise_quantile = 0.5;  // sigma = this quantile of |dd| / its half-normal value
+  int min_samples = 32;                   // fewer usable samples: gain 1
 };
 
 // Reusable scratch so that steady-state estimation does not allocate.
@@ -63,6 +64,10 @@ struct NoiseScratch {
   std::vector<unsigned char> inlier;
   std::array<std::vector<float>, 16> per_bin;  // one per intensity bin
 };
+
+// z with P(|x| <= z) = q for a standard normal x, q in (0, 1): the MAD's
+// 0.6745 at q = 0.5, 1.645 at q = 0.9.
+double half_normal_quantile(double q);
 
 // Median of v (reorders v). NaN when empty.
 float median_inplace(std::vector<float>& v);

@@ -56,6 +56,13 @@ void validate(const ShadowConfig& c) {
   require(c.min_votes >= 1, "min_votes", "must be >= 1");
   require(c.min_verified_neighbours >= 0 && c.min_verified_neighbours <= 8, "min_verified_neighbours",
           "must be in [0, 8]");
+  require(std::isfinite(c.disparity_noise_quantile) && c.disparity_noise_quantile >= 0.5 &&
+              c.disparity_noise_quantile <= 0.99,
+          "disparity_noise_quantile", "must be in [0.5, 0.99]");
+  require(c.moving_density_radius_px >= 0 && c.moving_density_radius_px <= 32, "moving_density_radius_px",
+          "must be in [0, 32]");
+  require(std::isfinite(c.moving_density_max) && c.moving_density_max >= 0 && c.moving_density_max <= 1,
+          "moving_density_max", "must be in [0, 1]");
   require(c.moving_margin_px >= 0 && c.moving_margin_px <= 32, "moving_margin_px", "must be in [0, 32]");
 }
 
@@ -77,6 +84,9 @@ struct ShadowDetector::Impl {
   void classify_pixels(const shadow::StoredFrame& ref, const LinearImage& image, const cv::Mat& disparity,
                        const shadow::NoiseEstimate& noise, ShadowFrameResult& out);
   void reject_near_moving(ShadowFrameResult& out);
+  void reject_in_dense_moving(ShadowFrameResult& out);
+  cv::Mat moving_open;      // CV_8UC1, the moving mask after an opening
+  cv::Mat moving_integral;  // CV_32S (rows + 1) x (cols + 1), reused
   void verify(ShadowFrameResult& out, const cv::Vec3f& gain, const shadow::StoredFrame& ref,
               const LinearImage& image);
 };
@@ -133,6 +143,7 @@ void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearI
   nc.subsample_step = config.subsample_step;
   nc.disparity_k_sigma = config.disparity_k_sigma;
   nc.min_disparity_change_px = config.min_disparity_change_px;
+  nc.disparity_noise_quantile = config.disparity_noise_quantile;
   const shadow::NoiseEstimate noise = shadow::estimate_noise(image.rgb, image.flags, disparity, ref.rgb,
                                                              ref.flags, ref.disparity, nc, scratch);
   out.gain = cv::Vec3d(noise.gain[0], noise.gain[1], noise.gain[2]);
@@ -147,6 +158,7 @@ void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearI
   out.classification = cv::Mat::zeros(size, CV_8UC1);
   classify_pixels(ref, image, disparity, noise, out);
   if (config.moving_margin_px > 0) reject_near_moving(out);
+  if (config.moving_density_radius_px > 0) reject_in_dense_moving(out);
   verify(out, noise.gain, ref, image);
 }
 
@@ -242,6 +254,39 @@ void ShadowDetector::Impl::reject_near_moving(ShadowFrameResult& out) {
   std::size_t kept = 0;
   for (const Candidate& c : candidates) {
     if (near.at<std::uint8_t>(c.y, c.x)) {
+      --out.counts.candidates;
+      ++out.counts.rejected_unusable;
+      out.candidates.at<std::uint8_t>(c.y, c.x) = 0;
+      out.classification.at<std::uint8_t>(c.y, c.x) = static_cast<std::uint8_t>(ShadowPixelClass::kUnusable);
+    } else {
+      candidates[kept++] = c;
+    }
+  }
+  candidates.resize(kept);
+}
+
+// A candidate whose neighbourhood is mostly depth change lies on (or at the
+// outline of) the moving object: stereo noise makes a few of the object's
+// pixels, those closest in depth to the surface behind (feet, legs), pass the
+// per-pixel depth test, but around them nearly every pixel changed depth. Stereo
+// noise on a static surface makes isolated, sparse depth changes instead.
+void ShadowDetector::Impl::reject_in_dense_moving(ShadowFrameResult& out) {
+  if (candidates.empty()) return;
+  // Opening first: sparse stereo-noise depth changes vanish, the object stays.
+  cv::morphologyEx(out.moving, moving_open, cv::MORPH_OPEN,
+                   cv::getStructuringElement(cv::MORPH_RECT, cv::Size(5, 5)));
+  cv::integral(moving_open, moving_integral, CV_32S);
+  const int r = config.moving_density_radius_px;
+  const int rows = out.moving.rows, cols = out.moving.cols;
+  const double max_fraction = config.moving_density_max;
+  std::size_t kept = 0;
+  for (const Candidate& c : candidates) {
+    const int x0 = std::max(c.x - r, 0), x1 = std::min(c.x + r + 1, cols);
+    const int y0 = std::max(c.y - r, 0), y1 = std::min(c.y + r + 1, rows);
+    const int sum = moving_integral.at<int>(y1, x1) - moving_integral.at<int>(y0, x1) -
+                    moving_integral.at<int>(y1, x0) + moving_integral.at<int>(y0, x0);
+    const double fraction = sum / 255.0 / ((x1 - x0) * (y1 - y0));
+    if (fraction > max_fraction) {
       --out.counts.candidates;
       ++out.counts.rejected_unusable;
       out.candidates.at<std::uint8_t>(c.y, c.x) = 0;

@@ -56,6 +56,29 @@ TEST(NoiseEstimate, DisparityThresholdFollowsItsNoise) {
   EXPECT_NEAR(noisy.disparity_threshold_px, k * 0.2f * std::sqrt(2.0f), 0.03f * k);
 }
 
+TEST(NoiseEstimate, HalfNormalQuantile) {
+  EXPECT_NEAR(half_normal_quantile(0.5), 0.6745, 1e-3);
+  EXPECT_NEAR(half_normal_quantile(0.9), 1.6449, 1e-3);
+}
+
+// Quantised, heavy-tailed stereo differences: 85 % of |dd| one 1/16 px quantum,
+// 15 % at 0.5 px. The MAD sees only the quantum; the 0.9 quantile sees the tail.
+TEST(NoiseEstimate, DisparityQuantileSeesTheHeavyTail) {
+  Pair p = make_pair({1, 1, 1}, 0.02f, 0.0f);
+  for (int y = 0; y < p.disp_now.rows; ++y)
+    for (int x = 0; x < 190; ++x)
+      p.disp_now.at<float>(y, x) = 10.0f + ((x + 3 * y) % 20 < 3 ? 0.5f : 0.0625f);
+  NoiseConfig mad;
+  NoiseConfig tail;
+  tail.disparity_noise_quantile = 0.9;
+  const float k = static_cast<float>(mad.disparity_k_sigma);
+  EXPECT_NEAR(estimate(p, mad).disparity_threshold_px, k * 0.0625f / 0.6745f, 0.01f);
+  EXPECT_NEAR(estimate(p, tail).disparity_threshold_px, k * 0.5f / 1.6449f, 0.01f);
+  // On Gaussian noise both estimate the same sigma.
+  const Pair g = make_pair({1, 1, 1}, 0.02f, 0.2f);
+  EXPECT_NEAR(estimate(g, tail).disparity_threshold_px, estimate(g, mad).disparity_threshold_px, 0.05f * k);
+}
+
 TEST(NoiseEstimate, IntensityNoiseMatchesTheData) {
   const auto e = estimate(make_pair({1, 1, 1}, 0.03f, 0.1f));
   // Common relative noise 3 %: sigma of R+G+B is 0.03 * I.

@@ -259,6 +259,51 @@ TEST(ShadowDetector, SizeChangeEmptiesBuffer) {
   EXPECT_NE(r.skip_reason.find("size changed"), std::string::npos);
 }
 
+// An object whose lowest 3 rows have the ground's disparity (stereo noise hides
+// the small depth difference of feet) and darken bluish like a shadow: without
+// the margin they are verified; the density margin makes them unusable and
+// keeps the shadow away from the object.
+TEST(ShadowDetector, MovingDensityMarginRejectsObjectFeet) {
+  const cv::Size size(160, 120);
+  const cv::Vec3f r(0.30f, 0.34f, 0.42f);
+  const cv::Rect shadow(10, 60, 40, 30), object(100, 10, 30, 70), feet(100, 74, 30, 3);
+  auto frame = [&](bool now) {
+    LinearImage im{cv::Mat(size, CV_32FC3), cv::Mat::zeros(size, CV_8UC1)};
+    cv::Mat disp(size, CV_32F);
+    for (int y = 0; y < size.height; ++y)
+      for (int x = 0; x < size.width; ++x) {
+        const cv::Vec3f a = test::SyntheticScene::albedo(x, y);
+        cv::Vec3f c = a;
+        float d = 8.0f + 0.05f * static_cast<float>(y);
+        if (now && (shadow.contains({x, y}) || feet.contains({x, y})))
+          c = cv::Vec3f(a[0] * r[0], a[1] * r[1], a[2] * r[2]);
+        else if (now && object.contains({x, y})) {
+          c = cv::Vec3f(0.2f, 0.12f, 0.06f);
+          d = 30.0f;
+        }
+        im.rgb.at<cv::Vec3f>(y, x) = c;
+        disp.at<float>(y, x) = d;
+      }
+    return std::make_pair(im, disp);
+  };
+  const auto [ref, dref] = frame(false);
+  const auto [now, dnow] = frame(true);
+  auto run_with = [&](int radius) {
+    ShadowConfig c;
+    c.moving_density_radius_px = radius;
+    ShadowDetector d(c);
+    d.process(TimePoint{}, 0, ref, dref);
+    return d.process(TimePoint{} + std::chrono::milliseconds(500), 1, now, dnow);
+  };
+  const auto without = run_with(0);
+  const auto with = run_with(6);
+  EXPECT_GT(cv::countNonZero(without.verified(feet)), feet.area() / 2);
+  EXPECT_EQ(cv::countNonZero(with.verified(feet)), 0);
+  EXPECT_GT(cv::countNonZero(with.verified(shadow)), shadow.area() * 8 / 10);
+  EXPECT_EQ(cv::countNonZero(with.verified(shadow)), cv::countNonZero(without.verified(shadow)));
+  expect_counts_consistent(with.counts);
+}
+
 TEST(ShadowConfig, ValidationNamesTheField) {
   ShadowConfig c;
   EXPECT_NO_THROW(validate(c));
@@ -272,6 +317,15 @@ TEST(ShadowConfig, ValidationNamesTheField) {
   c = ShadowConfig{};
   c.angle_tolerance_deg = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(ShadowDetector{c}, InputError);
+  c = ShadowConfig{};
+  c.disparity_noise_quantile = 1.0;
+  EXPECT_THROW(validate(c), InputError);
+  c = ShadowConfig{};
+  c.moving_density_max = -0.1;
+  EXPECT_THROW(validate(c), InputError);
+  c = ShadowConfig{};
+  c.moving_density_radius_px = 33;
+  EXPECT_THROW(validate(c), InputError);
 }
 
 }  // namespace

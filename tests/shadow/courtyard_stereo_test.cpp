@@ -1,0 +1,130 @@
+// The courtyard demo with computed stereo disparity, as the pipeline sees it:
+// the balanced preset's matcher (full-resolution SGBM, 96 px, 5 px window,
+// left-right check, no WLS), which leaves ~15 % of the pixels without a value
+// (NaN), mostly along depth edges and on the weakly textured ground in shadow.
+// Scored like `probeless eval`: verified masks against truth/dynamic_shadow,
+// pixels that showed the occluder at i - 2 excluded.
+#include "probeless/geometry.hpp"
+#include "probeless/recording.hpp"
+#include "probeless/shadow.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+
+namespace probeless {
+namespace {
+
+cv::Mat read_truth(const std::filesystem::path& demo, const char* kind, std::size_t i) {
+  char name[32];
+  std::snprintf(name, sizeof name, "%06zu.png", i);
+  cv::Mat m = cv::imread((demo / "truth" / kind / name).string(), cv::IMREAD_UNCHANGED);
+  if (m.empty()) throw InputError((demo / "truth" / kind / name).string(), 0, "missing truth image");
+  return m;
+}
+
+// The balanced preset's disparity (src/pipeline/stage_configs.cpp maps it so).
+DisparityConfig balanced_stereo() {
+  DisparityConfig d;
+  d.method = DisparityConfig::Method::SGBM;
+  d.num_disparities = 96;
+  d.block_size = 5;
+  d.lr_max_diff_px = 1;
+  d.wls = false;
+  return d;
+}
+
+ShadowMaskScores run_stereo_demo(const std::filesystem::path& demo, const DisparityConfig& stereo,
+                                 const ShadowConfig& config = {}) {
+  RecordingReader reader(demo);
+  const auto& cam = reader.rig().camera;
+  // The pipeline's response thresholds (pipeline_config.hpp defaults).
+  const ResponseConfig response{250.0 / 255.0, 8.0 / 255.0};
+  ShadowDetector detector(config);
+  ShadowMaskAccumulator scores;
+  const char* dbg = std::getenv("PROBELESS_SHADOW_DEBUG_DIR");
+  for (std::size_t i = 0; i < reader.size(); ++i) {
+    const Frame frame = reader.load(i);
+    const LinearImage image = linearise(frame.left, cam.response, response);
+    const cv::Mat disp = compute_disparity(frame.left, frame.right, stereo);
+    const auto r = detector.process(frame.t, frame.index, image, disp);
+    if (i < 2) {
+      if (dbg) {
+        char name[48];
+        std::snprintf(name, sizeof name, "/disparity_%06zu.tiff", i);
+        cv::imwrite(std::string(dbg) + name, disp);
+      }
+      continue;
+    }
+    EXPECT_TRUE(r.compared) << r.skip_reason;
+    const cv::Mat truth = read_truth(demo, "dynamic_shadow", i);
+    const cv::Mat exclude = read_truth(demo, "occluder", i - 2);
+    if (dbg) {
+      write_debug_images(r, dbg, r.index);
+      char name[48];
+      std::snprintf(name, sizeof name, "/disparity_%06zu.tiff", i);
+      cv::imwrite(std::string(dbg) + name, disp);
+      ShadowMaskAccumulator one;
+      one.add(r.verified, truth, exclude);
+      const auto& c = r.counts;
+      std::printf(
+          "frame %zu: P %.3f R %.3f | changed %lld moving %lld cand %lld verified %lld grey %lld off %lld "
+          "bright %lld unusable %lld isolated %lld | dthr %.3f\n",
+          i, one.scores().precision(), one.scores().recall(), (long long)c.changed, (long long)c.moving,
+          (long long)c.candidates, (long long)c.verified, (long long)c.rejected_grey,
+          (long long)c.rejected_off_direction, (long long)c.rejected_brightened,
+          (long long)c.rejected_unusable, (long long)c.rejected_isolated, r.disparity_threshold_px);
+    }
+    scores.add(r.verified, truth, exclude);
+  }
+  return scores.scores();
+}
+
+// Defaults: the targets (precision >= 0.97, recall >= 0.85) are not reached
+// with stereo disparity; these floors are the measured figures (0.942 / 0.540)
+// less a margin, so a regression fails.
+TEST(CourtyardStereo, BalancedSgbmDisparity) {
+  PROBELESS_REQUIRE_DEMO(demo);
+  const ShadowMaskScores s = run_stereo_demo(demo, balanced_stereo());
+  std::printf("stereo disparity (SGBM), defaults: precision %.4f recall %.4f\n", s.precision(), s.recall());
+  EXPECT_GE(s.precision(), 0.93);
+  EXPECT_GE(s.recall(), 0.52);
+}
+
+// The tail-aware disparity threshold (90th percentile of |dd|) keeps far more of
+// the new shadow (measured 0.690 vs 0.540) at a cost in precision (0.901).
+TEST(CourtyardStereo, TailAwareDisparityThresholdRaisesRecall) {
+  PROBELESS_REQUIRE_DEMO(demo);
+  const ShadowMaskScores base = run_stereo_demo(demo, balanced_stereo());
+  ShadowConfig tail;
+  tail.disparity_noise_quantile = 0.9;
+  const ShadowMaskScores s = run_stereo_demo(demo, balanced_stereo(), tail);
+  std::printf("stereo, quantile 0.9: precision %.4f recall %.4f\n", s.precision(), s.recall());
+  EXPECT_GE(s.recall(), base.recall() + 0.1);
+  EXPECT_GE(s.precision(), 0.88);
+}
+
+// The moving object's margin (opened depth-change mask, density test) removes
+// the feet that leak through the depth test: precision rises (measured 0.965 vs
+// 0.901 with the tail-aware threshold), recall falls (0.533), as the new shadow
+// on this scene is mostly next to the person.
+TEST(CourtyardStereo, MovingDensityMarginRaisesPrecision) {
+  PROBELESS_REQUIRE_DEMO(demo);
+  ShadowConfig tail;
+  tail.disparity_noise_quantile = 0.9;
+  const ShadowMaskScores base = run_stereo_demo(demo, balanced_stereo(), tail);
+  ShadowConfig margin = tail;
+  margin.moving_density_radius_px = 6;
+  margin.moving_density_max = 0.2;
+  const ShadowMaskScores s = run_stereo_demo(demo, balanced_stereo(), margin);
+  std::printf("stereo, quantile 0.9 + density margin: precision %.4f recall %.4f\n", s.precision(),
+              s.recall());
+  EXPECT_GE(s.precision(), base.precision() + 0.03);
+  EXPECT_GE(s.recall(), 0.45);
+}
+
+}  // namespace
+}  // namespace probeless
