@@ -383,6 +383,65 @@ TEST(Estimator, RobustRefinementOffStillEstimates) {
   expect_k_near(ill, L.k, 0.03);  // the vote alone: within a bin
 }
 
+TEST(Estimator, BroadPeakOfANoisySunIsStillASun) {
+  // 15 % pixel noise: per channel the log ratio scatters by ~0.2, so a fixed
+  // 0.12 tolerance on all three channels keeps under a tenth of the samples.
+  SyntheticLight L;
+  SyntheticOptions o;
+  o.noise = 0.15;
+  o.count = 3000;
+  IlluminationEstimator est;
+  const auto ill = est.update(at_seconds(0), 0, make_samples(L, o), sun_input(L), exposure());
+  expect_k_near(ill, L.k, 0.1);
+  EXPECT_NE(ill.reason.find("widened"), std::string::npos) << ill.reason;
+  // Narrow noise keeps the configured tolerance.
+  o.noise = 0.01;
+  IlluminationEstimator quiet;
+  const auto q = quiet.update(at_seconds(0), 0, make_samples(L, o), sun_input(L), exposure());
+  EXPECT_EQ(q.reason.find("widened"), std::string::npos) << q.reason;
+}
+
+// Open issue (docs/estimator.md): a G too large by a constant factor is absorbed
+// by a larger fitted level S, so the plausibility checks do not catch it yet and
+// k over-corrects (+35 % here), as on courtyard-demo with the current G.
+TEST(Estimator, DISABLED_ImplausibleIndirectLightFallsBackToTheRatioVote) {
+  SyntheticLight L;
+  SyntheticOptions o;
+  o.indirect = true;
+  o.noise = 0.01;
+  auto samples = make_samples(L, o);
+  // The gathered G is wrong by a factor 8 (far larger than the sky term).
+  for (auto& s : samples) s.indirect_lit *= 8.0f, s.indirect_shadowed *= 8.0f;
+  IlluminationEstimator est;
+  const auto ill = est.update(at_seconds(0), 0, samples, sun_input(L), exposure());
+  ASSERT_TRUE(ill.sun_present) << ill.reason;
+  EXPECT_NE(ill.reason.find("indirect light unreliable"), std::string::npos) << ill.reason;
+  // The ratio vote ignores G: biased low by the interreflection, but not wild.
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_LT(ill.ratio_sun_over_sky[c], L.k[c]) << c;
+    EXPECT_GT(ill.ratio_sun_over_sky[c], 0.6 * L.k[c]) << c;
+  }
+  // The right G is used (no fallback) and removes the bias.
+  IlluminationEstimator good;
+  const auto g = good.update(at_seconds(0), 0, make_samples(L, o), sun_input(L), exposure());
+  EXPECT_EQ(g.reason.find("unreliable"), std::string::npos) << g.reason;
+  expect_k_near(g, L.k, 0.03);
+}
+
+// Open issue: samples without G share the level parameters' fit with those
+// with G; a third of them missing G still biases k beyond 4 %.
+TEST(Estimator, DISABLED_MissingIndirectLightOnSomeSamples) {
+  SyntheticLight L;
+  SyntheticOptions o;
+  o.indirect = true;
+  auto samples = make_samples(L, o);
+  for (std::size_t i = 0; i < samples.size(); i += 3) samples[i].indirect_lit[1] = NAN;  // a third without G
+  IlluminationEstimator est;
+  const auto ill = est.update(at_seconds(0), 0, samples, sun_input(L), exposure());
+  expect_k_near(ill, L.k, 0.04);
+  expect_finite(ill);
+}
+
 TEST(Estimator, RejectsBadConfig) {
   EstimatorConfig cfg;
   cfg.albedo_prior = 0;
