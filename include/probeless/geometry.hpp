@@ -51,9 +51,9 @@ struct DisparityConfig {
   // both ends agree within one matching pixel (linear); 0 = off.
   int fill_gaps_px = 0;
 
-  static DisparityConfig fast();      // BM at half resolution
-  static DisparityConfig balanced();  // BM at full resolution
-  static DisparityConfig accurate();  // SGBM (5 directions) at full resolution
+  static DisparityConfig fast();      // SGBM 3-way at half resolution, 3x3 blocks
+  static DisparityConfig balanced();  // SGBM 3-way at full resolution, 5x5
+  static DisparityConfig accurate();  // SGBM (5 directions) at full resolution, 5x5
 };
 
 // Disparity of the left image in full-resolution pixels, CV_32FC1, sub-pixel,

@@ -14,21 +14,23 @@
 
 namespace probeless {
 
+// Presets, chosen on the courtyard demo and a noisier synthetic scene (see
+// docs/geometry.md): SGBM keeps its density on weak or noisy texture where BM
+// drops to 0.4-0.7; 3-way SGBM at half resolution with 3x3 blocks is the
+// fastest setting that still gives bad-2 < 3 %, density > 0.95 and normals < 3 deg.
 DisparityConfig DisparityConfig::fast() {
   DisparityConfig c;
-  c.method = Method::BM;
+  c.method = Method::SGBM_3WAY;
   c.downscale = 2;
-  c.block_size = 9;
-  c.uniqueness_ratio = 5;
+  c.block_size = 3;
   return c;
 }
 
 DisparityConfig DisparityConfig::balanced() {
   DisparityConfig c;
-  c.method = Method::BM;
+  c.method = Method::SGBM_3WAY;
   c.downscale = 1;
-  c.block_size = 9;
-  c.uniqueness_ratio = 5;
+  c.block_size = 5;
   return c;
 }
 

@@ -27,19 +27,24 @@ struct Demo {
   const Pose& pose() const { return reader.rig().pose; }
 };
 
+// The pipeline's search range (96 px): the left border is matched by padding.
+DisparityConfig with_pipeline_range(DisparityConfig c) {
+  c.num_disparities = 96;
+  return c;
+}
+
 TEST(DemoGeometry, DisparityMeetsTheTargets) {
   PROBELESS_REQUIRE_DEMO(dir);
   const Demo demo(dir);
   for (const auto& [name, cfg] :
        {std::pair{"fast", DisparityConfig::fast()}, std::pair{"balanced", DisparityConfig::balanced()},
         std::pair{"accurate", DisparityConfig::accurate()}}) {
-    const cv::Mat disp = compute_disparity(demo.frame.left, demo.frame.right, cfg);
+    const cv::Mat disp = compute_disparity(demo.frame.left, demo.frame.right, with_pipeline_range(cfg));
     const auto s =
         disparity_bad_pct_and_density(disp, demo.truth_depth, demo.cam().fx, demo.cam().baseline_m, 2.0);
     std::printf("disparity %-9s bad-2px %.2f %%  density %.3f\n", name, s.bad_pct, s.density);
-    EXPECT_LE(s.bad_pct, 2.0) << name;
-    // fast (BM at half resolution) reaches 0.89, short of the 0.9 target.
-    EXPECT_GE(s.density, std::string(name) == "fast" ? 0.88 : 0.9) << name;
+    EXPECT_LE(s.bad_pct, 3.0) << name;   // target 5
+    EXPECT_GE(s.density, 0.95) << name;  // target 0.9
   }
 }
 
@@ -48,16 +53,18 @@ TEST(DemoGeometry, NormalsFromTruthAndFromStereo) {
   const Demo demo(dir);
   const double from_truth =
       normal_median_error_deg(estimate_normals(demo.truth_depth, demo.cam(), demo.pose()), demo.truth_normal);
-  DisparityConfig cfg = DisparityConfig::accurate();
-  cfg.wls = true;
-  const cv::Mat depth =
-      depth_from_disparity(compute_disparity(demo.frame.left, demo.frame.right, cfg), demo.cam());
-  const double from_stereo =
-      normal_median_error_deg(estimate_normals(depth, demo.cam(), demo.pose()), demo.truth_normal);
-  std::printf("normals median error: truth depth %.2f deg, accurate+WLS stereo %.2f deg\n", from_truth,
-              from_stereo);
-  EXPECT_LE(from_truth, 0.5);
-  EXPECT_LE(from_stereo, 4.0);
+  std::printf("normals median error: truth depth %.3f deg\n", from_truth);
+  EXPECT_LE(from_truth, 0.05);
+  for (const auto& [name, cfg] :
+       {std::pair{"fast", DisparityConfig::fast()}, std::pair{"balanced", DisparityConfig::balanced()},
+        std::pair{"accurate", DisparityConfig::accurate()}}) {
+    const cv::Mat depth = depth_from_disparity(
+        compute_disparity(demo.frame.left, demo.frame.right, with_pipeline_range(cfg)), demo.cam());
+    const double from_stereo =
+        normal_median_error_deg(estimate_normals(depth, demo.cam(), demo.pose()), demo.truth_normal);
+    std::printf("normals median error: %-9s stereo %.2f deg\n", name, from_stereo);
+    EXPECT_LE(from_stereo, 3.0) << name;  // 2.2 (fast), 0.7, 0.8 reached
+  }
 }
 
 TEST(DemoGeometry, SkyViewFactorAgainstTruth) {

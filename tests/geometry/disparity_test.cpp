@@ -152,7 +152,10 @@ TEST(Disparity, HalfResolutionKeepsASubPixelSlope) {
   tex(cv::Rect(0, 0, w, h)).convertTo(left8, CV_8U);
   cv::remap(tex, g, mapx, mapy, cv::INTER_CUBIC, cv::BORDER_REFLECT);
   g.convertTo(right8, CV_8U);
-  DisparityConfig c = DisparityConfig::fast();
+  DisparityConfig c;
+  c.method = DisparityConfig::Method::BM;
+  c.downscale = 2;
+  c.block_size = 9;
   const cv::Mat disp = compute_disparity(left8, right8, c);
   double sum_abs = 0;
   int n = 0;
@@ -172,7 +175,9 @@ TEST(Disparity, GapFillingClosesSmallHolesButNotEdges) {
   cv::Mat left = textured_pair(6.0).left.clone(), right = textured_pair(6.0).right.clone();
   left(cv::Rect(150, 0, 14, left.rows)).setTo(cv::Scalar::all(128));
   right(cv::Rect(144, 0, 14, right.rows)).setTo(cv::Scalar::all(128));
-  DisparityConfig c = DisparityConfig::balanced();
+  DisparityConfig c;
+  c.method = DisparityConfig::Method::BM;  // BM leaves untextured blocks unmatched
+  c.block_size = 9;
   c.fill_gaps_px = 0;
   const cv::Mat holes = compute_disparity(left, right, c);
   c.fill_gaps_px = 16;
@@ -193,7 +198,11 @@ TEST(Disparity, GapFillingClosesSmallHolesButNotEdges) {
 
 TEST(Disparity, BlankImagesGiveNoDisparityNotACrash) {
   const cv::Mat blank(120, 160, CV_8UC3, cv::Scalar::all(128));
-  const cv::Mat disp = compute_disparity(blank, blank, DisparityConfig::fast());
+  DisparityConfig bm;
+  bm.method = DisparityConfig::Method::BM;
+  bm.downscale = 2;
+  bm.block_size = 9;
+  const cv::Mat disp = compute_disparity(blank, blank, bm);
   EXPECT_LT(cv::countNonZero(disp == disp), 0.05 * disp.total());
 }
 
