@@ -27,7 +27,7 @@ struct PipelineConfig {
 
   // [pipeline.disparity]
   std::string disparity_source = "auto";  // auto (camera if supplied, else compute) | camera | compute
-  std::string disparity_method = "sgbm";  // bm | sgbm | sgbm_hh | sgbm_3way
+  std::string disparity_method = "sgbm_3way";  // bm | sgbm | sgbm_hh | sgbm_3way
   int num_disparities = 96;               // search range in full-resolution pixels
   int block_size = 5;                     // matching window (odd)
   bool lr_check = true;                   // left-right consistency check

@@ -32,9 +32,10 @@ std::string fmt(double v, const char* f = "%.2f") {
 
 void print_row(const BenchRow& r) {
   std::printf("\n%s on %s (%zu frames)\n", r.preset.c_str(), r.recording.c_str(), r.frames);
-  std::printf("  end to end   %8s ms/frame  %6s fps   bare disparity %s ms  (pipeline/bare %s)  peak RSS %s MB\n",
-              fmt(r.ms_per_frame_median).c_str(), fmt(r.fps, "%.1f").c_str(), fmt(r.bare_disparity_ms).c_str(),
-              fmt(r.ratio_to_bare_disparity).c_str(), fmt(r.peak_rss_mb, "%.0f").c_str());
+  std::printf(
+      "  end to end   %8s ms/frame  %6s fps   bare disparity %s ms  (pipeline/bare %s)  peak RSS %s MB\n",
+      fmt(r.ms_per_frame_median).c_str(), fmt(r.fps, "%.1f").c_str(), fmt(r.bare_disparity_ms).c_str(),
+      fmt(r.ratio_to_bare_disparity).c_str(), fmt(r.peak_rss_mb, "%.0f").c_str());
   std::printf("  stages (ms):");
   for (const auto& [k, v] : r.stage_ms)
     if (k != "total") std::printf(" %s %s", k.c_str(), fmt(v).c_str());
@@ -67,8 +68,8 @@ int run(const BenchArgs& args) {
       std::printf("\nresolution scaling, %s:", preset.c_str());
       nlohmann::json pj = nlohmann::json::array();
       for (const auto& p : points) {
-        std::printf("  %dx%d %s ms (bare disparity %s ms)", p.width, p.height, fmt(p.ms_per_frame_median).c_str(),
-                    fmt(p.bare_disparity_ms).c_str());
+        std::printf("  %dx%d %s ms (bare disparity %s ms)", p.width, p.height,
+                    fmt(p.ms_per_frame_median).c_str(), fmt(p.bare_disparity_ms).c_str());
         pj.push_back({{"width", p.width}, {"height", p.height}, {"ms", p.ms_per_frame_median}});
       }
       const double exponent = scaling_exponent(points);
@@ -77,9 +78,9 @@ int run(const BenchArgs& args) {
       std::printf("shadow load, %s:", preset.c_str());
       nlohmann::json lj = nlohmann::json::array();
       for (const auto& l : load) {
-        std::printf("  %.0f%%: shadow %s + samples %s + estimate %s ms (%lld verified)", l.shadow_fraction * 100,
-                    fmt(l.shadow_ms).c_str(), fmt(l.samples_ms).c_str(), fmt(l.estimate_ms).c_str(),
-                    static_cast<long long>(l.verified));
+        std::printf("  %.0f%%: shadow %s + samples %s + estimate %s ms (%lld verified)",
+                    l.shadow_fraction * 100, fmt(l.shadow_ms).c_str(), fmt(l.samples_ms).c_str(),
+                    fmt(l.estimate_ms).c_str(), static_cast<long long>(l.verified));
         lj.push_back({{"fraction", l.shadow_fraction},
                       {"shadow_ms", l.shadow_ms},
                       {"samples_ms", l.samples_ms},
@@ -87,7 +88,8 @@ int run(const BenchArgs& args) {
                       {"verified", l.verified}});
       }
       std::printf("\n");
-      scaling.push_back({{"preset", preset}, {"resolution", pj}, {"exponent", exponent}, {"shadow_load", lj}});
+      scaling.push_back(
+          {{"preset", preset}, {"resolution", pj}, {"exponent", exponent}, {"shadow_load", lj}});
     }
   }
   if (!args.csv.empty()) {
@@ -115,21 +117,22 @@ int run(const BenchArgs& args) {
   return 0;
 }
 
-const Registration reg{"bench", [](CLI::App& app) {
-                         auto args = std::make_shared<BenchArgs>();
-                         auto* cmd = app.add_subcommand("bench", "measure speed and accuracy of each preset");
-                         cmd->add_option("dirs", args->dirs, "recordings")->required()->check(CLI::ExistingDirectory);
-                         cmd->add_option("--presets", args->presets, "presets to run (comma-separated)")
-                             ->delimiter(',')
-                             ->check(CLI::IsMember(preset_names()));
-                         cmd->add_option("--csv", args->csv, "write one CSV row per preset and recording");
-                         cmd->add_option("--plot", args->plot, "write accuracy vs speed as PNG");
-                         cmd->add_option("--repeat", args->repeat, "passes over each recording")->check(CLI::Range(1, 100));
-                         cmd->add_flag("--scaling", args->scaling,
-                                       "also measure 320x240/640x480/1280x960 and 1/10/50 % shadow on the first recording");
-                         cmd->add_flag("--json", args->json, "print all results as one JSON line at the end");
-                         cmd->callback([args] { run_command("bench", [args] { return run(*args); }); });
-                       }};
+const Registration reg{
+    "bench", [](CLI::App& app) {
+      auto args = std::make_shared<BenchArgs>();
+      auto* cmd = app.add_subcommand("bench", "measure speed and accuracy of each preset");
+      cmd->add_option("dirs", args->dirs, "recordings")->required()->check(CLI::ExistingDirectory);
+      cmd->add_option("--presets", args->presets, "presets to run (comma-separated)")
+          ->delimiter(',')
+          ->check(CLI::IsMember(preset_names()));
+      cmd->add_option("--csv", args->csv, "write one CSV row per preset and recording");
+      cmd->add_option("--plot", args->plot, "write accuracy vs speed as PNG");
+      cmd->add_option("--repeat", args->repeat, "passes over each recording")->check(CLI::Range(1, 100));
+      cmd->add_flag("--scaling", args->scaling,
+                    "also measure 320x240/640x480/1280x960 and 1/10/50 % shadow on the first recording");
+      cmd->add_flag("--json", args->json, "print all results as one JSON line at the end");
+      cmd->callback([args] { run_command("bench", [args] { return run(*args); }); });
+    }};
 
 }  // namespace
 }  // namespace probeless::cli

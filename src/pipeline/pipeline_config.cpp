@@ -15,10 +15,11 @@ PipelineConfig preset_config(const std::string& name) {
   c.preset = name;
   if (name == "balanced") return c;
   if (name == "fast") {
-    // Half-resolution block matching, few hemisphere directions, no Ceres.
-    c.disparity_method = "bm";
+    // Half-resolution 3-way SGBM (BM loses density on noisy scenes), few
+    // hemisphere directions, no refinement.
+    c.disparity_method = "sgbm_3way";
     c.processing_scale = 0.5;
-    c.block_size = 9;
+    c.block_size = 3;
     c.normal_max_radius = 32;
     c.vsky_directions = 24;
     c.vsky_steps = 16;
@@ -29,10 +30,11 @@ PipelineConfig preset_config(const std::string& name) {
     return c;
   }
   if (name == "accurate") {
-    // Full-resolution SGBM (3-way), WLS densification, dense hemisphere sampling.
-    c.disparity_method = "sgbm_3way";
+    // Full-resolution 5-direction SGBM, dense hemisphere sampling. No WLS: it
+    // bends planes (normals beyond 4 deg on a noisy scene, docs/geometry.md).
+    c.disparity_method = "sgbm";
     c.processing_scale = 1.0;
-    c.wls_filter = true;
+    c.wls_filter = false;
     c.normal_max_radius = 96;
     c.vsky_directions = 96;
     c.vsky_steps = 48;
