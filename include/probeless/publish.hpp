@@ -124,7 +124,10 @@ class Server {
   // Closes every connection and the listeners; removes the unix socket file.
   void stop();
 
-  void publish(const PublishedReport& report);
+  // Hands a report to the I/O thread. If that thread is far behind (64
+  // reports pending), the report is dropped (counted as client drops) and
+  // false returned, unless wait_for_room: then it waits (lossless replays).
+  bool publish(const PublishedReport& report, bool wait_for_room = false);
   void set_limits(const ServerLimits& limits);
   // Waits until every queued message has been written to its client (or the
   // timeout passed); true when everything was flushed.

@@ -351,14 +351,17 @@ void Server::stop() {
   }
 }
 
-void Server::publish(const PublishedReport& report) {
+bool Server::publish(const PublishedReport& report, bool wait_for_room) {
   Impl& s = *impl_;
-  if (!s.started || s.stopped) return;
-  // The I/O thread is far faster than any frame rate; if it ever falls this far
-  // behind, drop rather than queue without bound.
-  if (s.pending_posts >= 64) {
+  if (!s.started || s.stopped) return false;
+  // The I/O thread is far faster than any camera; if it ever falls this far
+  // behind, drop (or wait) rather than queue without bound.
+  constexpr std::size_t kMaxPending = 64;
+  while (wait_for_room && s.pending_posts >= kMaxPending && !s.stopped)
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  if (s.pending_posts >= kMaxPending) {
     ++s.client_drops;
-    return;
+    return false;
   }
   ++s.pending_posts;
   auto shared = std::make_shared<const PublishedReport>(report);
@@ -366,6 +369,7 @@ void Server::publish(const PublishedReport& report) {
     --s.pending_posts;
     if (!s.stopped) s.deliver(shared);
   });
+  return true;
 }
 
 void Server::set_limits(const ServerLimits& limits) {

@@ -155,7 +155,7 @@ void Service::Impl::publish_loop() {
       if (reports.closed_and_empty()) break;
       continue;
     }
-    server.publish(*r);
+    server.publish(*r, options.lossless);
     std::lock_guard lock(mutex);
     ++published;
   }

@@ -201,3 +201,22 @@ TEST_F(ServerFixture, BadAddressesAreClearErrors) {
 
 }  // namespace
 }  // namespace probeless::test
+
+namespace probeless::test {
+namespace {
+
+TEST_F(ServerFixture, PublishWaitingForRoomLosesNothing) {
+  publish::ServerLimits limits;
+  limits.client_queue = 5000;
+  start(limits);
+  publish::LineClient c(unix_ep());
+  c.send_line(R"({"cmd":"watch"})");
+  read_class(c, "WATCH");
+  wait_watchers(1);
+  // Far faster than the I/O thread can write: without waiting, reports would drop.
+  for (int i = 0; i < 2000; ++i) EXPECT_TRUE(server->publish(report(i), true));
+  for (int i = 0; i < 2000; ++i) ASSERT_EQ(read_class(c, "ILLUM")["frame_index"], i);
+}
+
+}  // namespace
+}  // namespace probeless::test

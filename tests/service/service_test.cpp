@@ -56,6 +56,7 @@ TEST_F(ServiceTest, LosslessReplayPublishesEveryFrameInOrder) {
   o.frame_queue = 2;
   o.report_queue = 2;
   o.wait_for_clients = 1;
+  o.server.limits.client_queue = 1000;  // this client reads; the test is about the pipeline's queues
   std::atomic<int> heartbeats{0};
   o.heartbeat = [&] { ++heartbeats; };
   Service service(std::make_unique<FakeSource>(300), fake_process, o);
