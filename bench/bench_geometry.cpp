@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <optional>
 
 namespace {
 
@@ -103,24 +104,49 @@ void BM_Normals(benchmark::State& state) {
 }
 BENCHMARK(BM_Normals)->Arg(8)->Arg(64)->Unit(benchmark::kMillisecond);
 
+// CPU time over all threads (MeasureProcessCPUTime): the marchers run in parallel.
+// range(2) = 1: the fill colour is computed once by the caller (as the pipeline can).
 void BM_GatherHemisphere(benchmark::State& state) {
   const Scene& s = scene();
   VskyConfig c;
   c.directions = static_cast<int>(state.range(0));
   c.steps = static_cast<int>(state.range(1));
+  std::optional<cv::Vec3f> fill;
+  if (state.range(2)) fill = mean_upward_rgb(s.normals, s.rgb);
   for (auto _ : state)
-    benchmark::DoNotOptimize(gather_hemisphere(s.pixels, s.depth, s.normals, s.rgb, s.cam, s.pose, c));
+    benchmark::DoNotOptimize(gather_hemisphere(s.pixels, s.depth, s.normals, s.rgb, s.cam, s.pose, c, fill));
 }
-BENCHMARK(BM_GatherHemisphere)->Args({32, 12})->Args({32, 24})->Args({16, 12})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GatherHemisphere)
+    ->Args({32, 12, 0})
+    ->Args({32, 12, 1})
+    ->Args({32, 24, 1})
+    ->Args({16, 12, 1})
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
 
+void BM_MeanUpwardRgb(benchmark::State& state) {
+  const Scene& s = scene();
+  for (auto _ : state) benchmark::DoNotOptimize(mean_upward_rgb(s.normals, s.rgb));
+}
+BENCHMARK(BM_MeanUpwardRgb)->Unit(benchmark::kMillisecond);
+
+// Dense V_sky: (directions, steps, dense_stride); {48, 32, 4} is the balanced preset.
 void BM_DenseVsky(benchmark::State& state) {
   const Scene& s = scene();
   VskyConfig c;
   c.directions = static_cast<int>(state.range(0));
-  c.steps = 24;
+  c.steps = static_cast<int>(state.range(1));
+  c.dense_stride = static_cast<int>(state.range(2));
   for (auto _ : state) benchmark::DoNotOptimize(sky_view_factor(s.depth, s.normals, s.cam, s.pose, c));
 }
-BENCHMARK(BM_DenseVsky)->Arg(64)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_DenseVsky)
+    ->Args({48, 32, 4})
+    ->Args({24, 16, 4})
+    ->Args({96, 48, 4})
+    ->Args({48, 32, 1})
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
 
 void BM_CacheHit(benchmark::State& state) {
   const Scene& s = scene();

@@ -122,6 +122,9 @@ struct VskyConfig {
   float start_offset_m = 0.02f;  // ray origin lifted off the surface along n
   float thickness_m = 0.3f;
   float relative_thickness = 0.03f;
+  // A step counts as behind the surface only beyond noise_margin_rel * depth
+  // (stereo depth noise: 1 % halves the stereo V_sky error on the demo).
+  float noise_margin_rel = 0.01f;
   // Dense V_sky only: march every dense_stride-th pixel in x and y and
   // upsample edge-aware (1 = march every pixel).
   int dense_stride = 4;

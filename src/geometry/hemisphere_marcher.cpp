@@ -61,7 +61,9 @@ RayEnd Marcher::march(const cv::Vec3f& o, const cv::Vec3f& d) const {
     const int u = static_cast<int>(uf + 0.5f), v = static_cast<int>(vf + 0.5f);
     const float D = depth_.ptr<float>(v)[u];
     if (std::isfinite(D)) {
-      const float behind = pz - D;
+      // Depth noise: a step less than the margin behind the surface is on it
+      // (grazing rays over noisy ground must not hit the ground they start on).
+      const float behind = pz - D - cfg_.noise_margin_rel * D;
       const float thick = cfg_.thickness_m + cfg_.relative_thickness * D;
       // Behind the surface within its assumed thickness, or crossed it since
       // the last step on a continuous surface (through a face, not past a
@@ -165,7 +167,7 @@ void check_inputs(const char* where, const cv::Mat& depth, const cv::Mat& normal
                          std::to_string(cfg.dense_stride) + ")");
   if (!std::isfinite(cfg.max_distance_m) || !std::isfinite(cfg.min_distance_m) ||
       !std::isfinite(cfg.thickness_m) || !std::isfinite(cfg.relative_thickness) ||
-      !std::isfinite(cfg.start_offset_m))
+      !std::isfinite(cfg.start_offset_m) || !std::isfinite(cfg.noise_margin_rel))
     throw InputError(where, 0, "VskyConfig distances must be finite");
 }
 

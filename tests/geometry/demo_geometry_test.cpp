@@ -70,19 +70,27 @@ TEST(DemoGeometry, NormalsFromTruthAndFromStereo) {
 TEST(DemoGeometry, SkyViewFactorAgainstTruth) {
   PROBELESS_REQUIRE_DEMO(dir);
   const Demo demo(dir);
-  VskyConfig vc;
-  vc.directions = 32;
-  vc.steps = 24;
-  vc.max_distance_m = 15;
+  VskyConfig vc;  // the balanced preset's dense settings
+  vc.directions = 48;
+  vc.steps = 32;
   const cv::Mat v_truth = sky_view_factor(demo.truth_depth, demo.truth_normal, demo.cam(), demo.pose(), vc);
-  const cv::Mat depth = depth_from_disparity(
-      compute_disparity(demo.frame.left, demo.frame.right, DisparityConfig::fast()), demo.cam());
-  const cv::Mat v_est =
-      sky_view_factor(depth, estimate_normals(depth, demo.cam(), demo.pose()), demo.cam(), demo.pose(), vc);
-  const double mae_truth = vsky_mae(v_truth, demo.truth_vsky), mae_est = vsky_mae(v_est, demo.truth_vsky);
-  std::printf("vsky MAE: truth depth+normals %.4f, fast stereo %.4f\n", mae_truth, mae_est);
-  EXPECT_LE(mae_truth, 0.065);
-  EXPECT_LE(mae_est, 0.125);  // 0.115 reached: stereo normals near creases and holes
+  const double mae_truth = vsky_mae(v_truth, demo.truth_vsky);
+  std::printf("vsky MAE: truth depth+normals %.4f\n", mae_truth);
+  EXPECT_LE(mae_truth, 0.055);
+  for (const auto& [name, dc] :
+       {std::pair{"fast", DisparityConfig::fast()}, std::pair{"balanced", DisparityConfig::balanced()}}) {
+    const cv::Mat depth =
+        depth_from_disparity(compute_disparity(demo.frame.left, demo.frame.right, dc), demo.cam());
+    const cv::Mat normals = estimate_normals(depth, demo.cam(), demo.pose());
+    for (float margin : {0.0f, 0.01f, 0.02f}) {
+      VskyConfig c = vc;
+      c.noise_margin_rel = margin;
+      const double mae =
+          vsky_mae(sky_view_factor(depth, normals, demo.cam(), demo.pose(), c), demo.truth_vsky);
+      std::printf("vsky MAE: %-8s stereo, noise margin %.2f: %.4f\n", name, margin, mae);
+      EXPECT_LE(mae, 0.125) << name;
+    }
+  }
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 namespace probeless {
@@ -121,6 +122,56 @@ TEST(Hemisphere, InvalidPixelsAndFramesGiveNaNMarks) {
   bad.directions = 0;
   EXPECT_THROW(sky_view_factor(r.depth, r.normals, r.cam, r.pose, bad), InputError);
   EXPECT_THROW(sky_view_factor(r.depth, cv::Mat(), r.cam, r.pose), InputError);
+}
+
+// The coarse-grid dense V_sky (edge-aware upsampling) against marching every
+// pixel: the same values on smooth surfaces, no blending across the crease.
+TEST(Hemisphere, StridedDenseVskyMatchesEveryPixelMarching) {
+  test::Scene scene;
+  scene.wall = true;
+  scene.wall_y = 5;
+  scene.wall_h = 2;
+  Rendered r(scene);
+  VskyConfig every, strided;
+  every.dense_stride = 1;
+  strided.dense_stride = 4;
+  const cv::Mat a = sky_view_factor(r.depth, r.normals, r.cam, r.pose, every);
+  const cv::Mat b = sky_view_factor(r.depth, r.normals, r.cam, r.pose, strided);
+  EXPECT_EQ(cv::countNonZero(a == a), cv::countNonZero(b == b));  // same NaN marks
+  const double mae = vsky_mae(b, a);
+  cv::Mat diff;
+  cv::absdiff(a, b, diff);
+  const double worst = cv::norm(diff, cv::NORM_INF, (a == a) & (b == b));
+  std::printf("strided dense V_sky vs every pixel: MAE %.4f, max %.3f\n", mae, worst);
+  EXPECT_LT(mae, 0.01);
+  EXPECT_LT(worst, 0.2);
+  // Grid nodes are marched exactly.
+  EXPECT_FLOAT_EQ(b.at<float>(200, 160), a.at<float>(200, 160));
+  VskyConfig bad;
+  bad.dense_stride = 0;
+  EXPECT_THROW(sky_view_factor(r.depth, r.normals, r.cam, r.pose, bad), InputError);
+}
+
+TEST(Hemisphere, AGivenFillColourIsUsedForUnseenGround) {
+  test::Scene scene;
+  scene.wall = true;
+  scene.wall_y = 6;
+  Rendered r(scene);
+  const cv::Mat rgb(r.depth.size(), CV_32FC3, cv::Scalar(0.2, 0.3, 0.4));
+  const cv::Point p = test::project({0, 6, 1.5}, r.cam, r.pose);
+  r.normals.at<cv::Vec3f>(p) = cv::Vec3f(0, -1, 0);
+  const auto own = gather_hemisphere({p}, r.depth, r.normals, rgb, r.cam, r.pose, fine())[0];
+  const auto same = gather_hemisphere({p}, r.depth, r.normals, rgb, r.cam, r.pose, fine(),
+                                      mean_upward_rgb(r.normals, rgb))[0];
+  const auto bright =
+      gather_hemisphere({p}, r.depth, r.normals, rgb, r.cam, r.pose, fine(), cv::Vec3f(1, 1, 1))[0];
+  EXPECT_FLOAT_EQ(own.indirect[0], same.indirect[0]);
+  EXPECT_GT(bright.indirect[0], own.indirect[0] + 0.01);  // some ground rays leave the view
+  EXPECT_FLOAT_EQ(bright.vsky, own.vsky);
+  const auto none =
+      gather_hemisphere({p}, r.depth, r.normals, rgb, r.cam, r.pose, fine(), cv::Vec3f(NAN, NAN, NAN))[0];
+  EXPECT_TRUE(std::isnan(none.indirect[0]));  // explicit invalid mark, V still finite
+  EXPECT_TRUE(std::isfinite(none.vsky));
 }
 
 TEST(Hemisphere, MeanUpwardRgbUsesOnlyUpFacingPixels) {
