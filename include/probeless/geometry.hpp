@@ -109,11 +109,14 @@ cv::Mat estimate_normals(const cv::Mat& depth, const CameraIntrinsics& camera, c
 // and the samples estimate only the visible share:
 //   V = V_open * (unoccluded sky samples / sky samples),
 //   M = M_open * (sum of d_z over unoccluded sky samples / sum of d_z over sky samples).
-// A step of a ray is "occluded" when it lies behind the depth surface seen
-// at its pixel by no more than the thickness (thickness_m + relative_thickness
-// * depth + the step's own depth increment, so no surface is tunnelled). A ray
-// that leaves the image, goes behind the camera or runs past max_distance_m is
-// open: above the horizon it is sky, below it is unseen ground.
+// A step of a ray is "occluded" when it lies behind the depth D seen at its
+// pixel (by more than noise_margin_rel * D) and either by no more than the
+// assumed thickness (thickness_m + relative_thickness * D), or the ray was in
+// front at the previous step and the seen depth changed no more than the ray's
+// own depth (+ thickness): it went through a face between two steps, not past
+// a silhouette. A ray that leaves the image, goes behind the camera or runs
+// past max_distance_m is open: above the horizon it is sky, below it is unseen
+// ground. Dense V_sky marches a dense_stride grid and upsamples edge-aware.
 struct VskyConfig {
   int directions = 32;
   int steps = 12;                // per ray, geometrically spaced
@@ -130,8 +133,8 @@ struct VskyConfig {
   int dense_stride = 4;
 };
 
-// Dense V_sky (CV_32FC1); NaN where depth or normal is NaN. Parallel; expensive
-// (use StaticGeometryCache for a static scene).
+// Dense V_sky (CV_32FC1); NaN where depth or normal is NaN. Parallel; about
+// 1/stride^2 of marching every pixel (use StaticGeometryCache for a static scene).
 cv::Mat sky_view_factor(const cv::Mat& depth, const cv::Mat& normals_world, const CameraIntrinsics& camera,
                         const Pose& pose, const VskyConfig& config = {});
 
