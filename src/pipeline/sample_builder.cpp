@@ -8,8 +8,10 @@ namespace {
 
 std::vector<HemisphereSample> gather(const std::vector<cv::Point>& pixels, const GatherMaps& maps,
                                      const VskyConfig& config) {
+  // The fill colour of unseen ground belongs to the frame: computed once per gather.
+  const cv::Vec3f fill = mean_upward_rgb(maps.normals_world, maps.linear_rgb);
   return gather_hemisphere(pixels, maps.depth, maps.normals_world, maps.linear_rgb, maps.camera, maps.pose,
-                           config);
+                           config, fill);
 }
 
 }  // namespace

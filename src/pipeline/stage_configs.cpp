@@ -44,6 +44,9 @@ VskyConfig vsky_config(const PipelineConfig& c) {
 VskyConfig gather_config(const PipelineConfig& c) {
   VskyConfig v = vsky_config(c);
   v.directions = c.gather_directions;
+  // Per-sample gathering marches fewer steps than the dense static V_sky: it
+  // runs every frame, and its samples are averaged by the vote.
+  v.steps = std::min(c.vsky_steps, 12);
   return v;
 }
 
