@@ -20,7 +20,7 @@ PipelineConfig preset_config(const std::string& name) {
     c.disparity_method = "sgbm_3way";
     c.processing_scale = 0.5;
     c.block_size = 3;
-    c.normal_max_radius = 32;
+    c.normal_max_radius = 64;  // smaller windows lose to correlated stereo noise (8 deg at 32)
     c.vsky_directions = 24;
     c.vsky_steps = 16;
     c.max_votes = 1500;
