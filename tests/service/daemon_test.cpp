@@ -130,7 +130,12 @@ TEST_F(DaemonTest, MalformedInputGetsErrorsAndTheDaemonStaysUp) {
   }
   {
     publish::LineClient huge(ep());
-    huge.send_raw(std::string(100000, '{'));
+    // The server answers ERROR and closes after the cap, possibly while the
+    // rest of the line is still being written: a broken pipe here is that close.
+    try {
+      huge.send_raw(std::string(100000, '{'));
+    } catch (const std::exception&) {
+    }
     read_class(huge, "ERROR");
     EXPECT_FALSE(huge.read_line(5000ms));
     EXPECT_TRUE(huge.closed());
