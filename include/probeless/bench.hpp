@@ -17,9 +17,9 @@ struct BenchRow {
   std::string preset;
   std::string recording;
   std::size_t frames = 0;
-  double ms_per_frame_median = 0;   // pipeline end to end (Pipeline::process), median over frames
-  double fps = 0;                   // 1000 / ms_per_frame_median
-  double bare_disparity_ms = 0;     // the preset's disparity computation alone, median (NaN: camera-supplied)
+  double ms_per_frame_median = 0;  // pipeline end to end (Pipeline::process), median over frames
+  double fps = 0;                  // 1000 / ms_per_frame_median
+  double bare_disparity_ms = 0;    // the preset's disparity computation alone, median (NaN: camera-supplied)
   double ratio_to_bare_disparity = 0;
   double peak_rss_mb = 0;
   std::map<std::string, double> stage_ms;  // median per stage
@@ -36,7 +36,8 @@ struct ScalingPoint {
   double ms_per_frame_median = 0;
   double bare_disparity_ms = 0;
 };
-std::vector<ScalingPoint> bench_resolution_scaling(const std::filesystem::path& recording, const std::string& preset,
+std::vector<ScalingPoint> bench_resolution_scaling(const std::filesystem::path& recording,
+                                                   const std::string& preset,
                                                    const std::vector<double>& scales);
 // Exponent b of time = a * pixels^b (least squares on logs).
 double scaling_exponent(const std::vector<ScalingPoint>& points);
@@ -48,7 +49,8 @@ struct ShadowLoadPoint {
   double shadow_ms = 0, samples_ms = 0, estimate_ms = 0;
   std::int64_t verified = 0;
 };
-std::vector<ShadowLoadPoint> bench_shadow_load(const std::filesystem::path& recording, const std::string& preset,
+std::vector<ShadowLoadPoint> bench_shadow_load(const std::filesystem::path& recording,
+                                               const std::string& preset,
                                                const std::vector<double>& fractions);
 
 std::string bench_csv(const std::vector<BenchRow>& rows);

@@ -26,13 +26,13 @@ struct PipelineConfig {
   double dark_level = 8.0 / 255.0;
 
   // [pipeline.disparity]
-  std::string disparity_source = "auto";  // auto (camera if supplied, else compute) | camera | compute
+  std::string disparity_source = "auto";       // auto (camera if supplied, else compute) | camera | compute
   std::string disparity_method = "sgbm_3way";  // bm | sgbm | sgbm_hh | sgbm_3way
-  int num_disparities = 96;               // search range in full-resolution pixels
-  int block_size = 5;                     // matching window (odd)
-  bool lr_check = true;                   // left-right consistency check
-  bool wls_filter = false;                // ximgproc DisparityWLSFilter densification
-  double processing_scale = 1.0;          // disparity/geometry resolution factor (0.25 .. 1)
+  int num_disparities = 96;                    // search range in full-resolution pixels
+  int block_size = 5;                          // matching window (odd)
+  bool lr_check = true;                        // left-right consistency check
+  bool wls_filter = false;                     // ximgproc DisparityWLSFilter densification
+  double processing_scale = 1.0;               // disparity/geometry resolution factor (0.25 .. 1)
 
   // [pipeline.normals]
   int normal_max_radius = 64;  // largest plane-fit window half-size (px); shrinks at depth edges
