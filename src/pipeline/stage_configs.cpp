@@ -54,6 +54,10 @@ ShadowConfig shadow_config(const PipelineConfig& c) {
   ShadowConfig s;
   s.lag_s = c.shadow_lag_s;
   s.lag_tolerance_s = c.shadow_lag_tolerance_s;
+  // Computed stereo is quantised (SGBM: 1/16 px) and a shadow moving over a
+  // surface shifts its matches slightly: on noise-free images the data-derived
+  // threshold collapses to its floor, so the floor must cover that jitter.
+  s.min_disparity_change_px = 0.25;
   return s;
 }
 
