@@ -106,8 +106,14 @@ TEST_F(DaemonTest, ClientsThatNeverReadDoNotSlowOthersOrGrowMemory) {
   EXPECT_GT(s["dropped"]["clients"].get<long>(), 0) << s.dump();
   EXPECT_EQ(s["clients"], 11);
   ASSERT_GT(rss_after_1s, 0);
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer keeps freed memory in its quarantine (up to 256 MB), so
+  // resident memory grows by design there; the bound is checked in the plain build.
+  (void)rss_end;
+#else
   EXPECT_LT(rss_end, rss_after_1s + 16 * 1024)
       << "VmRSS grew from " << rss_after_1s << " to " << rss_end << " kB";
+#endif
   d->signal(SIGTERM);
   EXPECT_EQ(d->wait_exit(5000ms), 0);
 }
