@@ -9,20 +9,6 @@ namespace {
 
 using nlohmann::json;
 
-const char* model_name(LightModel model) {
-  switch (model) {
-    case LightModel::None:
-      return "none";
-    case LightModel::SkyOnly:
-      return "sky_only";
-    case LightModel::SunUniformSky:
-      return "sun_uniform_sky";
-    case LightModel::SunGradientSky:
-      return "sun_gradient_sky";
-  }
-  return "none";
-}
-
 json vec(const cv::Vec3d& v) {
   return json::array({finite_or_null(v[0]), finite_or_null(v[1]), finite_or_null(v[2])});
 }
@@ -55,7 +41,7 @@ json illumination_to_json(const Illumination& il, VectorFrame frame) {
   json sh = sh_object(il.sh_enu, frame);
   json j{{"valid", il.valid},
          {"reason", il.reason},
-         {"model", model_name(il.model)},
+         {"model", to_string(il.model)},
          {"frame", to_string(frame)},
          {"sun_present", il.sun_present},
          {"sun_above_horizon", il.sun_above_horizon},
