@@ -21,6 +21,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -124,6 +125,10 @@ struct ShadowMaskScores {
   std::int64_t false_negatives = 0;
   std::int64_t wet_pixels = 0;           // truth/wet pixels seen
   std::int64_t wet_false_positives = 0;  // of those, marked verified
+  // Truth shadow pixels that were not verified, by the class the detector gave
+  // them (index = ShadowPixelClass): where the recall goes. Filled by add()
+  // when a classification map is passed.
+  std::array<std::int64_t, 8> missed_by_class{};
   // NaN when undefined (nothing predicted / nothing true / no wet pixels).
   double precision() const;
   double recall() const;
@@ -134,7 +139,9 @@ class ShadowMaskAccumulator {
  public:
   // verified and truth: CV_8UC1 of one size, nonzero = set. Pixels where
   // `exclude` (optional, same size) is nonzero are not scored.
-  void add(const cv::Mat& verified, const cv::Mat& truth, const cv::Mat& exclude = {});
+  // `classification` (optional, CV_8UC1 ShadowPixelClass) fills missed_by_class.
+  void add(const cv::Mat& verified, const cv::Mat& truth, const cv::Mat& exclude = {},
+           const cv::Mat& classification = {});
   // Counts truth/wet pixels and those of them marked verified.
   void add_wet(const cv::Mat& verified, const cv::Mat& wet);
   const ShadowMaskScores& scores() const { return scores_; }

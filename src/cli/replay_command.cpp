@@ -1,5 +1,6 @@
 // probeless replay DIR [--json]: the pipeline over a recording, one object per frame.
 #include "cli/commands.hpp"
+#include "cli/debug_output.hpp"
 #include "cli/pipeline_options.hpp"
 #include "cli/progress.hpp"
 #include "probeless/pipeline.hpp"
@@ -17,6 +18,7 @@ struct ReplayArgs {
   std::string dir;
   bool json = false;
   std::string frame = "enu";
+  std::string debug_dir;
   PipelineOptions pipeline;
 };
 
@@ -50,6 +52,7 @@ int run(const ReplayArgs& args) {
     pub.processing_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     pub.latency_ms = pub.processing_ms;
+    if (!args.debug_dir.empty()) write_frame_debug(pipeline, f.index, args.debug_dir);
     if (!pub.report.warning.empty()) std::cerr << "probeless replay: " << pub.report.warning << "\n";
     if (args.json)
       std::cout << publish::to_line(publish::illum_message(pub, frame)) << std::flush;
@@ -68,6 +71,8 @@ const Registration reg{
       cmd->add_flag("--json", args->json, "one ILLUM JSON line per frame (as probelessd publishes)");
       cmd->add_option("--frame", args->frame, "vector/SH frame of the JSON: enu, yup, camera")
           ->check(CLI::IsMember({"enu", "yup", "camera"}));
+      cmd->add_option("--debug-dir", args->debug_dir,
+                      "write per-frame debug images (shadow classes, disparity, V_sky) here");
       args->pipeline.add_to(*cmd);
       cmd->callback([args] { run_command("replay", [args] { return run(*args); }); });
     }};

@@ -81,7 +81,7 @@ nlohmann::json evaluate_recording(const std::filesystem::path& dir, const EvalOp
       cv::Mat exclude;
       if (i >= static_cast<std::size_t>(truth.diff_lag_frames))
         exclude = truth_mask(truth, "occluder", i - static_cast<std::size_t>(truth.diff_lag_frames));
-      shadow_scores.add(shadows.verified, dyn, exclude);
+      shadow_scores.add(shadows.verified, dyn, exclude, shadows.classification);
       scored_shadow = true;
     }
     if (truth.has_wet && !shadows.verified.empty()) {
@@ -118,6 +118,17 @@ nlohmann::json evaluate_recording(const std::filesystem::path& dir, const EvalOp
   const ShadowMaskScores& s = shadow_scores.scores();
   out["shadow_precision"] = scored_shadow ? number_or_null(s.precision()) : nullptr;
   out["shadow_recall"] = scored_shadow ? number_or_null(s.recall()) : nullptr;
+  if (scored_shadow) {
+    // Where the missed truth shadow went: the detector's class for each pixel.
+    static const char* const kClassNames[] = {"unchanged", "moving",        "unusable", "brightened",
+                                              "grey",      "off_direction", "isolated", "verified"};
+    nlohmann::json missed = nlohmann::json::object();
+    for (std::size_t c = 0; c < s.missed_by_class.size(); ++c)
+      if (s.missed_by_class[c] > 0) missed[kClassNames[c]] = s.missed_by_class[c];
+    out["shadow_missed_by_class"] = missed;
+  } else {
+    out["shadow_missed_by_class"] = nullptr;
+  }
   out["wet_false_positive_rate"] = truth.has_wet ? number_or_null(s.wet_false_positive_rate()) : nullptr;
   out["sun_present_accuracy"] = number_or_null(sun_present_accuracy(estimates, truths));
   out["ratio_rel_err_rgb"] = rgb_or_null(ratio_rel_err_rgb(est_scored, truth_scored));

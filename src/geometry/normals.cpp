@@ -179,6 +179,29 @@ double median_rms(const std::vector<PlaneFit>& fits) {
 // stereo keeps its large windows instead of shrinking to noise-sized ones.
 constexpr double noise_factor = 1.5;
 
+// The cell's own residual may exceed the window's accepted RMS by this factor
+// (a cell holds few pixels, so its RMS scatters more than the window's).
+constexpr double kCellFactor = 1.5;
+
+// Moment sums of one cell.
+Moments cell_moments(const CellIntegral& ci, int gx, int gy) {
+  const double *p11 = ci.at(gy + 1, gx + 1), *p01 = ci.at(gy, gx + 1), *p10 = ci.at(gy + 1, gx),
+               *p00 = ci.at(gy, gx);
+  Moments s;
+  for (int k = 0; k < kMoments; ++k) s[k] = p11[k] - p01[k] - p10[k] + p00[k];
+  return s;
+}
+
+// RMS of w - (a u + b v + g) over the pixels summarised by s: the squared
+// residual expanded into the ten moments (1, u, v, uu, uv, vv, w, uw, vw, ww).
+double cell_rms(const Moments& s, const PlaneFit& f) {
+  if (!(s[0] > 0)) return 0.0;
+  const double a = f.a, b = f.b, g = f.g;
+  const double ss = s[9] - 2 * (a * s[7] + b * s[8] + g * s[6]) + a * a * s[3] + 2 * a * b * s[4] +
+                    b * b * s[5] + 2 * a * g * s[1] + 2 * b * g * s[2] + g * g * s[0];
+  return std::sqrt(std::max(0.0, ss) / s[0]);
+}
+
 struct CellChoice {
   std::vector<PlaneFit> chosen, centred;
   std::vector<int> open, still_open;  // cells with pixels and no plane yet
@@ -220,11 +243,15 @@ void choose_cell_planes(const CellIntegral& ci, int r_max, int r_min, double max
     still_open.clear();
     for (const int c : open) {
       const PlaneFit* best = nullptr;
+      const Moments own = cell_moments(ci, c % cols, c / cols);
       for (const auto& o : kOffsets) {
         const int gx = c % cols + o[0] * r, gy = c / cols + o[1] * r;
         if (gx < 0 || gx >= cols || gy < 0 || gy >= rows) continue;
         const PlaneFit& f = centred[static_cast<std::size_t>(gy) * cols + gx];
-        if (f.ok && (!best || f.rms < best->rms)) best = &f;
+        // The window must fit the cell itself, not only on average: a large
+        // window mostly on the ground fits a small box standing on it well
+        // overall, and would hand the box's cells the ground's plane.
+        if (f.ok && (!best || f.rms < best->rms) && cell_rms(own, f) <= kCellFactor * max_rms) best = &f;
       }
       if (best && best->rms <= max_rms)
         ws.chosen[static_cast<std::size_t>(c)] = *best;

@@ -1,5 +1,6 @@
 #include "probeless/shadow.hpp"
 
+#include <algorithm>
 #include <limits>
 
 namespace probeless {
@@ -23,22 +24,27 @@ double ShadowMaskScores::precision() const { return ratio(true_positives, true_p
 double ShadowMaskScores::recall() const { return ratio(true_positives, true_positives + false_negatives); }
 double ShadowMaskScores::wet_false_positive_rate() const { return ratio(wet_false_positives, wet_pixels); }
 
-void ShadowMaskAccumulator::add(const cv::Mat& verified, const cv::Mat& truth, const cv::Mat& exclude) {
+void ShadowMaskAccumulator::add(const cv::Mat& verified, const cv::Mat& truth, const cv::Mat& exclude,
+                                const cv::Mat& classification) {
   if (verified.type() != CV_8UC1) throw InputError("shadow metrics", 0, "verified mask must be CV_8UC1");
   check_mask(truth, verified, "truth mask");
   if (!exclude.empty()) check_mask(exclude, verified, "exclusion mask");
+  if (!classification.empty()) check_mask(classification, verified, "classification map");
   for (int y = 0; y < verified.rows; ++y) {
     const auto* v = verified.ptr<std::uint8_t>(y);
     const auto* t = truth.ptr<std::uint8_t>(y);
     const auto* e = exclude.empty() ? nullptr : exclude.ptr<std::uint8_t>(y);
+    const auto* c = classification.empty() ? nullptr : classification.ptr<std::uint8_t>(y);
     for (int x = 0; x < verified.cols; ++x) {
       if (e && e[x]) continue;
       if (v[x] && t[x])
         ++scores_.true_positives;
       else if (v[x])
         ++scores_.false_positives;
-      else if (t[x])
+      else if (t[x]) {
         ++scores_.false_negatives;
+        if (c) ++scores_.missed_by_class[std::min<std::size_t>(c[x], scores_.missed_by_class.size() - 1)];
+      }
     }
   }
 }

@@ -111,6 +111,11 @@ TruthRun run(const fs::path& demo, bool indirect) {
     }
     const auto ill = est.update(rec.entries()[i].t, rec.entries()[i].index, samples, sun, {});
     out.push_back(ill);
+    if (std::getenv("PROBELESS_TRACE"))
+      std::printf("frame %zu n=%zu model=%s k=%.3f %.3f %.3f votes=%lld inl=%lld S=%.3f %s\n", i,
+                  samples.size(), to_string(ill.model), ill.ratio_sun_over_sky[0], ill.ratio_sun_over_sky[1],
+                  ill.ratio_sun_over_sky[2], (long long)ill.votes, (long long)ill.inliers,
+                  ill.sky_irradiance[0], ill.reason.c_str());
     TruthLight t;
     t.sun_direction_enu = s;
     for (int c = 0; c < 3; ++c) {

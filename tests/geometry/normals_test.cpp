@@ -21,6 +21,24 @@ cv::Mat plane_depth(const CameraIntrinsics& cam, const cv::Vec3d& n, double c) {
   return d;
 }
 
+// Smooth (spatially correlated, sigma 4 px) disparity noise of RMS sigma_px,
+// as block matching gives, added to a planar depth map.
+void add_correlated_disparity_noise(cv::Mat& depth, const CameraIntrinsics& cam, double sigma_px, int seed) {
+  cv::Mat noise(depth.size(), CV_32F);
+  cv::RNG(static_cast<std::uint64_t>(seed)).fill(noise, cv::RNG::NORMAL, 0, 1);
+  cv::GaussianBlur(noise, noise, cv::Size(0, 0), 4);
+  cv::normalize(noise, noise, 0, 1, cv::NORM_MINMAX);
+  noise = (noise - cv::mean(noise)[0]) *
+          (sigma_px /
+           std::max(1e-6, cv::norm(noise, cv::NORM_L2) / std::sqrt(static_cast<double>(noise.total()))));
+  const double k = cam.fx * cam.baseline_m;
+  for (int v = 0; v < depth.rows; ++v)
+    for (int u = 0; u < depth.cols; ++u) {
+      float& z = depth.at<float>(v, u);
+      if (std::isfinite(z)) z = static_cast<float>(k / (k / z + noise.at<float>(v, u)));
+    }
+}
+
 TEST(Normals, TiltedPlaneGivesItsNormalFacingTheCamera) {
   const auto cam = test::test_camera();
   const cv::Vec3d n = cv::normalize(cv::Vec3d(0.3, -0.4, 1.0));  // points away from the camera
@@ -86,19 +104,7 @@ TEST(Normals, CorrelatedNoiseNeedsAndGetsLargeWindows) {
   const auto cam = test::test_camera(640, 480, 490);
   const cv::Vec3d n = cv::normalize(cv::Vec3d(0.2, -0.6, 1.0));
   cv::Mat depth = plane_depth(cam, n, 4.0);
-  cv::Mat noise(depth.size(), CV_32F);
-  cv::RNG(3).fill(noise, cv::RNG::NORMAL, 0, 1);
-  cv::GaussianBlur(noise, noise, cv::Size(0, 0), 4);
-  cv::normalize(noise, noise, 0, 1, cv::NORM_MINMAX);
-  noise =
-      (noise - cv::mean(noise)[0]) *
-      (0.1 / std::max(1e-6, cv::norm(noise, cv::NORM_L2) / std::sqrt(static_cast<double>(noise.total()))));
-  const double k = cam.fx * cam.baseline_m;
-  for (int v = 0; v < depth.rows; ++v)
-    for (int u = 0; u < depth.cols; ++u) {
-      float& z = depth.at<float>(v, u);
-      z = static_cast<float>(k / (k / z + noise.at<float>(v, u)));
-    }
+  add_correlated_disparity_noise(depth, cam, 0.1, 3);
   const cv::Mat truth(depth.size(), CV_32FC3, cv::Scalar(-n[0], -n[1], -n[2]));
   NormalConfig small;
   small.max_radius = 4;
@@ -106,6 +112,35 @@ TEST(Normals, CorrelatedNoiseNeedsAndGetsLargeWindows) {
   const double err_small = normal_median_error_deg(estimate_normals(depth, cam, Pose{}, small), truth);
   EXPECT_LT(err_large, 1.0);
   EXPECT_GT(err_small, 3 * err_large);
+}
+
+TEST(Normals, LowFaceOnTheGroundKeepsItsOwnNormal) {
+  // A 0.4 m high vertical face (a kerb, a crate's front) standing on the ground
+  // 5 m away, about 40 px tall, continuous in depth with the ground at its
+  // foot, under 0.15 px of correlated stereo noise. A 129 px window mostly on
+  // the ground fits the face's pixels badly but its whole area within the
+  // noise; the face must not take the ground's plane. Measured: 41 % of the
+  // face within 8 deg (21 % when windows were judged by their overall RMS
+  // only); the rest is the crease blend of the 0.15 px noise.
+  const auto cam = test::test_camera(640, 480, 490);
+  const Pose pose = test::looking_north(2.0, 20);
+  test::Scene scene;
+  scene.wall = true;
+  scene.wall_h = 0.4;
+  scene.wall_y = 5;
+  cv::Mat depth = test::render_depth(scene, cam, pose);
+  add_correlated_disparity_noise(depth, cam, 0.15, 7);
+  const cv::Mat normals = estimate_normals(depth, cam, pose);
+  const cv::Point foot = test::project({0, 5, 0}, cam, pose);
+  const cv::Point top = test::project({0, 5, 0.4}, cam, pose);
+  ASSERT_GT(foot.y - top.y, 20);
+  int good = 0, total = 0;
+  for (int y = top.y + 2; y <= foot.y - 2; ++y)
+    for (int x = 100; x < 540; x += 4) {
+      ++total;
+      good += normals.at<cv::Vec3f>(y, x).dot(cv::Vec3f(0, -1, 0)) > 0.99f;  // 8 deg
+    }
+  EXPECT_GT(good, 0.35 * total) << good << " of " << total << " face pixels have the face's normal";
 }
 
 TEST(Normals, CellSizeDoesNotChangeAnExactPlane) {
