@@ -91,6 +91,10 @@ struct NormalConfig {
   float max_residual_px = 0.2f;  // RMS plane-fit residual in disparity px before shrinking
   int min_support = 6;           // minimum valid pixels in a window
   int cell_px = 4;               // fit grid; reduced to max_radius / 4 for small windows
+  // Gravity prior: world normals within this angle of up become up, those
+  // within it of horizontal become horizontal (level ground, plumb walls).
+  // 0 = off. See normals.cpp for why stereo needs it on far surfaces.
+  double gravity_snap_deg = 0;
 };
 // Unit world normals (CV_32FC3, ENU), oriented towards the camera; NaN where
 // no plane could be fitted. Disparity units use fx*baseline; with baseline 0

@@ -35,7 +35,8 @@ struct PipelineConfig {
   double processing_scale = 1.0;               // disparity/geometry resolution factor (0.25 .. 1)
 
   // [pipeline.normals]
-  int normal_max_radius = 64;  // largest plane-fit window half-size (px); shrinks at depth edges
+  double normal_gravity_snap_deg = 15;  // level ground / plumb walls prior (0 = off)
+  int normal_max_radius = 64;           // largest plane-fit window half-size (px); shrinks at depth edges
 
   // [pipeline.vsky]
   int vsky_directions = 48;           // hemisphere directions per point

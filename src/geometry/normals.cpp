@@ -262,6 +262,21 @@ void choose_cell_planes(const CellIntegral& ci, int r_max, int r_min, double max
   }
 }
 
+// Gravity prior (NormalConfig::gravity_snap_deg): a world normal within snap
+// of up becomes up; one within snap of the horizontal plane loses its up
+// component (a vertical face). Built scenes are mostly level ground and
+// plumb walls; far from the camera stereo cannot tell them from planes a few
+// degrees off (a 0.1 px disparity slope error tilts a wall 8 m away by ~10 deg).
+cv::Vec3f snap_to_gravity(const cv::Vec3f& n, float cos_snap, float sin_snap) {
+  if (!(n[2] == n[2])) return n;
+  if (n[2] >= cos_snap) return {0, 0, 1};
+  if (std::abs(n[2]) <= sin_snap) {
+    const float h = std::sqrt(n[0] * n[0] + n[1] * n[1]);
+    if (h > 0) return {n[0] / h, n[1] / h, 0};
+  }
+  return n;
+}
+
 cv::Vec3f world_normal(double a, double b, double g, double fx, double fy, const cv::Matx33f& R) {
   const cv::Vec3f n(static_cast<float>(-a * fx), static_cast<float>(-b * fy), static_cast<float>(-g));
   const float len = static_cast<float>(cv::norm(n));
@@ -338,6 +353,9 @@ cv::Mat estimate_normals(const cv::Mat& depth, const CameraIntrinsics& camera, c
   const double fx = camera.fx, fy = camera.fy;
 
   choose_cell_planes(ci, r_max, r_min, config.max_residual_px, config.min_support, ws.choice);
+  const bool snap = config.gravity_snap_deg > 0;
+  const float cos_snap = static_cast<float>(std::cos(config.gravity_snap_deg * CV_PI / 180.0));
+  const float sin_snap = static_cast<float>(std::sin(config.gravity_snap_deg * CV_PI / 180.0));
   const std::vector<PlaneFit>& fits = ws.choice.chosen;
   std::vector<Plane>& planes = ws.planes;
   planes.assign(fits.size(), Plane{});
@@ -347,6 +365,7 @@ cv::Mat estimate_normals(const cv::Mat& depth, const CameraIntrinsics& camera, c
       planes[i].b = static_cast<float>(fits[i].b);
       planes[i].g = static_cast<float>(fits[i].g);
       planes[i].normal_world = world_normal(fits[i].a, fits[i].b, fits[i].g, fx, fy, R);
+      if (snap) planes[i].normal_world = snap_to_gravity(planes[i].normal_world, cos_snap, sin_snap);
     }
   // A cell is uniform when its eight neighbours carry nearly the same plane
   // (normals within 2 deg, which stereo noise gives between neighbouring
@@ -426,9 +445,13 @@ cv::Mat estimate_normals(const cv::Mat& depth, const CameraIntrinsics& camera, c
         consider(own_row + gx2);
         consider(side_row + gx);
         consider(side_row + gx2);
-        out[x] = best ? best->normal_world
-                      : local_fit(w, x, y, std::max(2, config.min_radius), config.max_step_px,
-                                  config.min_support, camera.cx, camera.cy, fx, fy, R);
+        if (best) {
+          out[x] = best->normal_world;
+        } else {
+          out[x] = local_fit(w, x, y, std::max(2, config.min_radius), config.max_step_px, config.min_support,
+                             camera.cx, camera.cy, fx, fy, R);
+          if (snap) out[x] = snap_to_gravity(out[x], cos_snap, sin_snap);
+        }
       }
     }
   });

@@ -259,7 +259,8 @@ std::string Pipeline::reconfigure(const PipelineConfig& config) {
   }
   if (old.vsky_directions != config.vsky_directions || old.vsky_steps != config.vsky_steps ||
       old.vsky_max_distance_m != config.vsky_max_distance_m ||
-      old.normal_max_radius != config.normal_max_radius) {
+      old.normal_max_radius != config.normal_max_radius ||
+      old.normal_gravity_snap_deg != config.normal_gravity_snap_deg) {
     impl_->vsky_cache = StaticGeometryCache(impl_->rig.camera, normal_config(config), vsky_config(config));
     reset += "sky view factor cache recomputed; ";
   }

@@ -71,6 +71,7 @@ void validate(const PipelineConfig& c) {
   if (c.block_size % 2 == 0) throw std::invalid_argument("disparity.block_size: must be odd");
   range("disparity.processing_scale", c.processing_scale, 0.125, 1.0);
   range("normals.max_radius", c.normal_max_radius, 1, 256);
+  range("normals.gravity_snap_deg", c.normal_gravity_snap_deg, 0, 45);
   range("vsky.directions", c.vsky_directions, 4, 1024);
   range("vsky.steps", c.vsky_steps, 2, 512);
   range("vsky.max_distance_m", c.vsky_max_distance_m, 0.1, 10000);
@@ -121,7 +122,10 @@ PipelineConfig parse_pipeline_config(const toml::table& root, const std::string&
     f.read("wls_filter", c.wls_filter);
     f.read("processing_scale", c.processing_scale);
   });
-  section("normals", [&](TomlFields& f) { f.read("max_radius", c.normal_max_radius); });
+  section("normals", [&](TomlFields& f) {
+    f.read("max_radius", c.normal_max_radius);
+    f.read("gravity_snap_deg", c.normal_gravity_snap_deg);
+  });
   section("vsky", [&](TomlFields& f) {
     f.read("directions", c.vsky_directions);
     f.read("steps", c.vsky_steps);

@@ -29,6 +29,7 @@ DisparityConfig disparity_config(const PipelineConfig& c) {
 NormalConfig normal_config(const PipelineConfig& c) {
   NormalConfig n;
   n.max_radius = c.normal_max_radius;
+  n.gravity_snap_deg = c.normal_gravity_snap_deg;
   n.min_radius = std::min(1, n.max_radius);
   return n;
 }

@@ -143,6 +143,41 @@ TEST(Normals, LowFaceOnTheGroundKeepsItsOwnNormal) {
   EXPECT_GT(good, 0.35 * total) << good << " of " << total << " face pixels have the face's normal";
 }
 
+TEST(Normals, GravityPriorSnapsNearLevelAndNearPlumbButNotSlopes) {
+  // Ground tilted by 4 deg and by 25 deg (world normal), seen from 2 m.
+  const auto cam = test::test_camera();
+  const Pose pose = test::looking_north(2.0, 35);
+  auto tilted_ground = [&](double deg) {
+    // Rotating the camera about its x axis by -deg tilts the world's ground
+    // by deg in the camera's view, as a ramp rising towards the camera would.
+    Pose tilted = test::looking_north(2.0, 35 + deg);
+    return test::render_depth({}, cam, tilted);
+  };
+  auto up_angle = [&](const cv::Mat& depth, double snap) {
+    NormalConfig c;
+    c.gravity_snap_deg = snap;
+    const cv::Vec3f n = estimate_normals(depth, cam, pose, c).at<cv::Vec3f>(200, 160);
+    return std::acos(std::clamp(static_cast<double>(n[2]), -1.0, 1.0)) * 180 / CV_PI;
+  };
+  EXPECT_NEAR(up_angle(tilted_ground(4), 0), 4, 0.05);
+  EXPECT_NEAR(up_angle(tilted_ground(4), 10), 0, 1e-3);
+  EXPECT_NEAR(up_angle(tilted_ground(25), 10), 25, 0.05);
+  // A face 6 deg off plumb (leaning back, facing south-west) is made plumb;
+  // its azimuth is kept. plane_depth takes the camera-frame normal pointing
+  // away from the camera.
+  const double lean = 6 * CV_PI / 180, az = 0.3;
+  const cv::Vec3d n_world(-std::sin(az) * std::cos(lean), -std::cos(az) * std::cos(lean), std::sin(lean));
+  const cv::Vec3d away = -(pose.R_world_from_camera.t() * n_world);
+  const cv::Mat depth = plane_depth(cam, away, 5.0 * away[2]);
+  NormalConfig c;
+  c.gravity_snap_deg = 10;
+  const cv::Vec3f snapped = estimate_normals(depth, cam, pose, c).at<cv::Vec3f>(120, 160);
+  const cv::Vec3f raw = estimate_normals(depth, cam, pose).at<cv::Vec3f>(120, 160);
+  EXPECT_NEAR(raw[2], std::sin(lean), 1e-3);
+  EXPECT_NEAR(snapped[2], 0.0f, 1e-5f);
+  EXPECT_NEAR(std::atan2(snapped[0], snapped[1]), std::atan2(n_world[0], n_world[1]), 1e-3);
+}
+
 TEST(Normals, CellSizeDoesNotChangeAnExactPlane) {
   const auto cam = test::test_camera();
   const cv::Vec3d n = cv::normalize(cv::Vec3d(-0.5, 0.3, 1.0));

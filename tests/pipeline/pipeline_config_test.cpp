@@ -45,11 +45,13 @@ TEST(PipelineConfig, MissingTableGivesBalanced) {
 TEST(PipelineConfig, KnobsOverrideThePreset) {
   const PipelineConfig c = parse(
       "[pipeline]\npreset = \"fast\"\n[pipeline.disparity]\nmethod = \"sgbm\"\nprocessing_scale = 0.75\n"
-      "[pipeline.estimate]\nrobust_refinement = true\n[pipeline.sun]\ndelta_t_s = 69.2\n");
+      "[pipeline.estimate]\nrobust_refinement = true\n[pipeline.sun]\ndelta_t_s = 69.2\n"
+      "[pipeline.normals]\ngravity_snap_deg = 0.0\n");
   EXPECT_EQ(c.preset, "fast");
   EXPECT_EQ(c.disparity_method, "sgbm");
   EXPECT_DOUBLE_EQ(c.processing_scale, 0.75);
   EXPECT_TRUE(c.robust_refinement);
+  EXPECT_DOUBLE_EQ(c.normal_gravity_snap_deg, 0.0);
   EXPECT_EQ(c.vsky_directions, preset_config("fast").vsky_directions);  // untouched knob keeps the preset's
   ASSERT_TRUE(c.delta_t_s);
   EXPECT_DOUBLE_EQ(*c.delta_t_s, 69.2);
@@ -65,6 +67,7 @@ TEST(PipelineConfig, ErrorsNameFileLineAndKey) {
               HasSubstr("test.toml:3: pipeline.disparity.method: \"magic\" is not one of"));
   EXPECT_THAT(error_of("[pipeline.disparity]\nblock_size = 4\n"), HasSubstr("block_size: must be odd"));
   EXPECT_THAT(error_of("[pipeline]\nspeed = 3\n"), HasSubstr("pipeline.speed: unknown key"));
+  EXPECT_THAT(error_of("[pipeline.normals]\ngravity_snap_deg = 60.0\n"), HasSubstr("gravity_snap_deg"));
   EXPECT_THAT(error_of("pipeline = 3\n"), HasSubstr("pipeline: expected a table"));
   EXPECT_THAT(error_of("[pipeline.estimate]\nrobust_refinement = 1\n"), HasSubstr("expected true or false"));
 }
