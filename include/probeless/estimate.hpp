@@ -74,6 +74,17 @@ struct EstimatorConfig {
   // or the albedo it implies for the lit pixels (median) lies outside this range.
   double min_implied_albedo = 0.02;
   double max_implied_albedo = 1.0;
+  // When the lines' own level is doubtful, G is still used, at a fixed level
+  // set by an albedo: dropping G altogether biases k low by the whole
+  // interreflected share (-38 % in red on courtyard-demo). The albedo is the
+  // geometric mean of albedo_prior and the scene's median lit albedo as the
+  // last trusted line fit implied it, when that is at most this old (s), else
+  // albedo_prior. The mean hedges: on courtyard-demo the stereo pipeline's
+  // trusted lines imply 0.64 and do well with it (k 4 / 6 / 7 %), on truth
+  // geometry they imply 0.73 and over-correct (+45 %); the mean gives
+  // 8 / 6 / 5 % and 11 / 14 / 16 %. Holding the trusted per-channel level
+  // itself was worse (one bad channel persists).
+  double scene_albedo_hold_s = 120.0;
   double albedo_prior = 0.25;      // prior albedo of the lit surfaces (level = median lit / albedo)
   double level_prior_sigma = 3.0;  // with G: sigma of log S around the albedo-prior level
   double sky_only_vsky = 0.8;      // SkyOnly level from the frame median: typical V_sky

@@ -108,7 +108,8 @@ void validate(const EstimatorConfig& c) {
 struct Attempt {
   bool ok = false;
   bool lines = false;
-  std::string why;  // when !ok: why there is no consistent evidence
+  bool fixed_level = false;  // lines with log S held fixed (not fitted)
+  std::string why;           // when !ok: why there is no consistent evidence
   ModelParams peak;
   double tol = 0;      // inlier tolerance used (adaptive, see spread_tolerance)
   double support = 0;  // weighted inliers / weighted candidates
@@ -128,6 +129,20 @@ struct IlluminationEstimator::Impl {
   // The last refined fit, a warm start when the peak has not moved.
   bool have_last = false;
   ModelParams last_fit;
+  // Median lit albedo implied by the last trusted line fit (see albedo_for).
+  bool have_scene_albedo = false;
+  double scene_albedo = 0;
+  TimePoint scene_albedo_t;
+
+  // The albedo that sets the level of G at a fixed level: the geometric mean
+  // of the prior and the scene's, as the last trusted line fit measured it (at
+  // most scene_albedo_hold_s old), else the configured prior.
+  double albedo_for(TimePoint t) const {
+    if (have_scene_albedo && std::isfinite(scene_albedo) && scene_albedo > 0 &&
+        seconds_between(scene_albedo_t, t) <= cfg.scene_albedo_hold_s)
+      return std::exp(0.5 * (std::log(scene_albedo) + std::log(cfg.albedo_prior)));
+    return cfg.albedo_prior;
+  }
 
   explicit Impl(const EstimatorConfig& c) { configure(c); }
   void configure(const EstimatorConfig& c) {
@@ -136,6 +151,7 @@ struct IlluminationEstimator::Impl {
     window.configure(c);
     have_state = false;
     have_last = false;
+    have_scene_albedo = false;
   }
 
   Illumination no_estimate(const std::string& why, const SunInput& sun, const cv::Vec3d& s, TimePoint t,
@@ -296,15 +312,16 @@ struct IlluminationEstimator::Impl {
 
   void refine_attempt(Attempt& a) {
     const bool lines = a.lines;
-    FitOptions fo = fit_options(lines);
+    FitOptions fo = fit_options(lines && !a.fixed_level);
     stride_subsample(a.inliers, cfg.refine_max_samples, fit_set);
     const auto prior = albedo_prior_level(fit_set, a.peak, LightModel::SunUniformSky, cfg.albedo_prior);
     for (int c = 0; c < 3; ++c)
       fo.log_s_prior[c] = std::isfinite(prior[c]) ? std::log(prior[c]) : a.peak.log_s[c];
+    if (a.fixed_level) fo.log_s_prior = a.peak.log_s;
     if (cfg.robust_refinement) {
       // Warm start: the last solution when this vote's peak is where that solution was.
       ModelParams init = a.uni.params;
-      if (have_last && last_fit.indirect == lines) {
+      if (have_last && last_fit.indirect == lines && !a.fixed_level) {
         bool near = true;
         for (int c = 0; c < 3; ++c) near = near && std::abs(last_fit.log_k[c] - init.log_k[c]) < 0.1;
         if (near) init.log_k = last_fit.log_k, init.log_s = lines ? last_fit.log_s : init.log_s;
@@ -320,8 +337,61 @@ struct IlluminationEstimator::Impl {
     if (!a.ok) a.why = "the refined fit keeps too few inliers";
   }
 
+  // The albedo-prior level (log S per channel) of the samples at params p
+  // with G; NaN where it is undefined.
+  std::array<double, 3> prior_log_level(const std::vector<const Sample*>& samples, const ModelParams& p,
+                                        double albedo) {
+    stride_subsample(samples, std::max(cfg.refine_max_samples, 1000), fit_set);
+    const auto prior = albedo_prior_level(fit_set, p, LightModel::SunUniformSky, albedo);
+    std::array<double, 3> out{};
+    for (int c = 0; c < 3; ++c) out[c] = std::isfinite(prior[c]) && prior[c] > 0 ? std::log(prior[c]) : NAN;
+    return out;
+  }
+
+  // G at the albedo prior's level, held fixed in each fit. The prior's level
+  // S = median (pi P_lit / albedo - G_lit) / (V + (n.s) k) depends on k, and
+  // k with G depends on S, so the two are iterated to their fixed point
+  // (kFixedLevelRounds rounds; each moves k by the interreflected share's
+  // change, tens of percent at first, within the robust fit's basin). Starts
+  // from the ratio vote's peak and its inliers.
+  static constexpr int kFixedLevelRounds = 4;
+  Attempt fixed_level_attempt(const Attempt& ratio, double albedo) {
+    Attempt a;
+    a.lines = true;
+    a.fixed_level = true;
+    a.peak = ratio.peak;
+    a.peak.indirect = true;
+    a.tol = std::max(ratio.tol, cfg.inlier_log_tol);
+    a.inliers = inliers_of(ratio.peak, LightModel::SunUniformSky, a.tol);
+    if (static_cast<int>(a.inliers.size()) < cfg.min_inliers) {
+      a.why = "too few samples near the ratio vote's peak";
+      return a;
+    }
+    a.uni.params = a.peak;
+    for (int round = 0; round < kFixedLevelRounds; ++round) {
+      const auto log_s = prior_log_level(a.inliers, a.uni.params, albedo);
+      if (!(std::isfinite(log_s[0]) && std::isfinite(log_s[1]) && std::isfinite(log_s[2]))) {
+        a.why = "no albedo-prior level from the lit pixels";
+        return a;
+      }
+      a.peak.log_s = a.uni.params.log_s = log_s;
+      a.peak.log_k = a.uni.params.log_k;
+      if (!cfg.robust_refinement) break;  // the peak's k at the prior's level
+      refine_attempt(a);
+    }
+    a.tol = spread_tolerance(a.uni.params);
+    a.inliers = inliers_of(a.uni.params, LightModel::SunUniformSky, a.tol);
+    a.support = weight_of(a.inliers) / std::max(1e-12, weight_of(candidates));
+    a.ok = static_cast<int>(a.inliers.size()) >= cfg.min_inliers && a.support >= cfg.min_support;
+    if (!a.ok) a.why = "the fixed-level fit with G keeps too few inliers";
+    return a;
+  }
+
   // Why G looks unreliable for the line attempt (empty: it looks fine).
-  std::string indirect_doubt(const Attempt& ln, const Attempt& ratio) const {
+  // implied_albedo: the median lit albedo the line solution implies (NaN when
+  // not computed).
+  std::string indirect_doubt(const Attempt& ln, const Attempt& ratio, double& implied_albedo) const {
+    implied_albedo = NAN;
     std::ostringstream os;
     os.precision(3);
     if (!ln.ok) return "its vote has no consistent peak (" + ln.why + ")";
@@ -351,6 +421,7 @@ struct IlluminationEstimator::Impl {
       return *mid;
     };
     const double m_share = median(share), m_albedo = median(albedo);
+    implied_albedo = m_albedo;
     if (m_share > cfg.max_indirect_share) {
       os << "it would be " << 100 * m_share << " % of the shadowed irradiance";
       return os.str();
@@ -382,13 +453,55 @@ struct IlluminationEstimator::Impl {
     Attempt chosen;
     if (have_lines) {
       Attempt ln = attempt(true);
-      const std::string doubt = indirect_doubt(ln, ratio);
+      double implied_albedo = NAN;
+      const std::string doubt = indirect_doubt(ln, ratio, implied_albedo);
       if (doubt.empty()) {
         chosen = std::move(ln);
+        // The scene's albedo, as trusted lines measure it: the level prior
+        // for frames whose own lines are doubtful.
+        have_scene_albedo = true;
+        scene_albedo = implied_albedo;
+        scene_albedo_t = t;
       } else {
-        note = "; indirect light unreliable (" + doubt + "): ratio vote without G";
-        chosen = std::move(ratio);
-        if (chosen.ok) refine_attempt(chosen);
+        // The lines' level is doubtful, not G itself: keep G at the albedo
+        // prior's level; only without any usable fit drop G.
+        const double albedo = albedo_for(t);
+        Attempt fixed = fixed_level_attempt(ratio, albedo);
+        if (fixed.ok) {
+          std::ostringstream os;
+          os.precision(3);
+          os << "; line level doubtful (" << doubt << "): G at the level of albedo " << albedo
+             << (albedo == cfg.albedo_prior ? " (the prior)" : " (the scene's, from trusted lines)");
+          note = os.str();
+          chosen = std::move(fixed);
+        } else {
+          note = "; indirect light unreliable (" + doubt + "): ratio vote without G";
+          chosen = std::move(ratio);
+          if (chosen.ok) refine_attempt(chosen);
+        }
+      }
+      // G must earn its place: the model with G (and its level) is kept only
+      // when its BIC beats the ratio model's on the same samples and
+      // tolerance. A scene without interreflection (or whose G is wrong)
+      // fits better without it.
+      if (chosen.ok && chosen.lines) {
+        Attempt plain = attempt(false, true);
+        if (plain.ok) {
+          const double tol = std::max(chosen.tol, plain.tol);
+          const int level_params = chosen.fixed_level ? 0 : 3;
+          const double bic_g =
+              robust_bic(candidates, chosen.uni.params, LightModel::SunUniformSky, 3 + level_params, tol);
+          const double bic_plain =
+              robust_bic(candidates, plain.uni.params, LightModel::SunUniformSky, 3, tol);
+          if (!(bic_g < bic_plain)) {
+            std::ostringstream os;
+            os.precision(4);
+            os << "; G not supported by the evidence (BIC " << bic_g << " with it, " << bic_plain
+               << " without): ratio vote without G";
+            note = os.str();
+            chosen = std::move(plain);
+          }
+        }
       }
     } else {
       chosen = std::move(ratio);
@@ -401,18 +514,20 @@ struct IlluminationEstimator::Impl {
       return out;
     }
     const bool use_lines = chosen.lines;
+    const bool fixed_level = chosen.fixed_level;
     std::vector<const Sample*>& inl = chosen.inliers;
     const double tol = chosen.tol;
     FitResult uni = chosen.uni;
 
     // 7. Model selection by BIC; the gradient model when the moments allow it.
-    FitOptions fo = fit_options(use_lines);
+    FitOptions fo = fit_options(use_lines && !fixed_level);
     stride_subsample(inl, cfg.refine_max_samples, fit_set);
     const auto prior = albedo_prior_level(fit_set, uni.params, LightModel::SunUniformSky, cfg.albedo_prior);
     for (int c = 0; c < 3; ++c)
       fo.log_s_prior[c] = std::isfinite(prior[c]) ? std::log(prior[c]) : uni.params.log_s[c];
+    if (fixed_level) fo.log_s_prior = uni.params.log_s;
     const double bic_sky = robust_bic(candidates, uni.params, LightModel::SkyOnly, 0, tol);
-    const int level_params = use_lines ? 3 : 0;
+    const int level_params = use_lines && !fixed_level ? 3 : 0;
     const double bic_uni =
         robust_bic(candidates, uni.params, LightModel::SunUniformSky, 3 + level_params, tol);
     LightModel model = LightModel::SunUniformSky;
@@ -434,6 +549,7 @@ struct IlluminationEstimator::Impl {
         stride_subsample(inl, cfg.refine_max_samples, fit_set);
         ModelParams init = uni.params;
         if (have_last && last_fit.indirect == use_lines) init.g = std::clamp(last_fit.g, -3.0, 1.5);
+        if (fixed_level) init.log_s = uni.params.log_s;
         const FitResult grad = refine_fit(fit_set, init, fo);
         const double bic_grad =
             grad.ok ? robust_bic(candidates, grad.params, LightModel::SunGradientSky, 4 + level_params, tol)
@@ -462,7 +578,7 @@ struct IlluminationEstimator::Impl {
     std::array<double, 3> S{};
     if (use_lines) {
       for (int c = 0; c < 3; ++c) S[c] = std::exp(best.params.log_s[c]);
-      why << "; level from the indirect-light lines";
+      if (!fixed_level) why << "; level from the indirect-light lines";
     } else {
       stride_subsample(inl, std::max(cfg.refine_max_samples, 1000), fit_set);  // a median: a stride will do
       S = albedo_prior_level(fit_set, best.params, model, cfg.albedo_prior);

@@ -158,8 +158,12 @@ TEST(CourtyardTruth, RatioErrorWithAndWithoutIndirectLight) {
     EXPECT_TRUE(std::isfinite(with.k_err[c])) << c;
   }
   EXPECT_GT(without.k_err[0], without.k_err[2]);
-  // Known open issue (docs/estimator.md): with the gathered G the estimate
-  // over-corrects on this recording, so no accuracy bound is asserted for it yet.
+  // With G the red error (the brick wall's interreflection) drops (measured
+  // 11 / 14 / 16 % against 24 / 17 / 12 %: G over-corrects green and blue on
+  // truth geometry, where the line level is often implausible and the
+  // fixed-level fallback sets it); 5 % is not reached (docs/estimator.md).
+  EXPECT_LT(with.k_err[0], without.k_err[0]);
+  for (int c = 0; c < 3; ++c) EXPECT_LT(with.k_err[c], 0.2) << c;
 }
 
 }  // namespace

@@ -245,6 +245,42 @@ TEST(Estimator, IndirectLightRemovesBiasAndFixesLevel) {
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(ia.sky_irradiance[c] / L.sky[c], 1.0, 0.08) << c;
 }
 
+TEST(Estimator, DoubtfulLineLevelKeepsGAtTheAlbedoPriorsLevel) {
+  // G is exact, but the plausibility check on the lines' level is made to
+  // fail (max_indirect_share tiny). The estimate must not drop G (that biases
+  // k low, as `without` shows) but use it at the albedo prior's level, which
+  // is right here (every albedo is the prior's).
+  SyntheticLight L;
+  SyntheticOptions o;
+  o.indirect = true;
+  o.albedo_lo = o.albedo_hi = 0.25;
+  EstimatorConfig cfg;
+  cfg.max_indirect_share = 1e-3;
+  IlluminationEstimator est(cfg);
+  const auto ill = est.update(at_seconds(0), 0, make_samples(L, o), sun_input(L), ExposureInput{});
+  EXPECT_NE(ill.reason.find("G at the level of albedo 0.25 (the prior)"), std::string::npos) << ill.reason;
+  expect_k_near(ill, L.k, 0.03);
+  EstimatorConfig no_g = cfg;
+  no_g.use_indirect = false;
+  IlluminationEstimator without(no_g);
+  const auto ib = without.update(at_seconds(0), 0, make_samples(L, o), sun_input(L), ExposureInput{});
+  for (int c = 0; c < 3; ++c) EXPECT_LT(ib.ratio_sun_over_sky[c] / L.k[c], 0.95) << c;
+}
+
+TEST(Estimator, IndirectLightMustEarnItsPlace) {
+  // The samples carry a gathered G, but the scene has no interreflection (as
+  // `probeless synth` renders): the model with G fits worse, BIC drops it and
+  // the ratio model's k is exact.
+  SyntheticLight L;
+  SyntheticOptions o;
+  o.phantom_indirect = true;
+  o.indirect_fraction = 0.3;
+  IlluminationEstimator est;
+  const auto ill = est.update(at_seconds(0), 0, make_samples(L, o), sun_input(L), ExposureInput{});
+  EXPECT_NE(ill.reason.find("G not supported by the evidence"), std::string::npos) << ill.reason;
+  expect_k_near(ill, L.k, 0.03);
+}
+
 TEST(Estimator, HalfTheVotesAdversarial) {
   SyntheticLight L, wrong;
   wrong.k = {0.3, 0.3, 0.3};

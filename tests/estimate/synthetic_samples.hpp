@@ -22,6 +22,7 @@ struct SyntheticOptions {
   double noise = 0.01;              // relative (multiplicative) pixel noise, 1 sigma
   bool indirect = false;            // add interreflected light G and report it
   bool report_indirect = true;      // false: G is in the pixels but not in the samples (bias test)
+  bool phantom_indirect = false;    // true: G is reported but not in the pixels (a scene without it)
   double indirect_fraction = 0.15;  // G relative to the direct sky + sun on a lit neighbour
   bool moments = true;
   double moment_lo = 0.4, moment_hi = 0.7;  // M / V range
@@ -52,13 +53,14 @@ inline std::vector<ShadowSample> make_samples(const SyntheticLight& L, const Syn
       const double S = L.sky[c] * o.exposure, Usun = L.k[c] * S;
       const double veff_l = v + L.gradient * (m - 2.0 / 3.0 * v);
       const double veff_s = v_shadow + L.gradient * (m_shadow - 2.0 / 3.0 * v_shadow);
-      const double G = o.indirect ? o.indirect_fraction * (S + Usun * 0.5) : 0.0;
+      const double G = o.indirect || o.phantom_indirect ? o.indirect_fraction * (S + Usun * 0.5) : 0.0;
       const double g_l = G, g_s = G * 0.95;
-      const double lit = rho / std::numbers::pi * (S * veff_l + cs * Usun + g_l);
-      const double sh = rho / std::numbers::pi * (S * veff_s + g_s);
+      const double in_pixels = o.phantom_indirect ? 0.0 : 1.0;
+      const double lit = rho / std::numbers::pi * (S * veff_l + cs * Usun + in_pixels * g_l);
+      const double sh = rho / std::numbers::pi * (S * veff_s + in_pixels * g_s);
       smp.lit[c] = static_cast<float>(lit * (1 + o.noise * N01(rng)));
       smp.shadow[c] = static_cast<float>(sh * (1 + o.noise * N01(rng)));
-      if (o.indirect && o.report_indirect) {
+      if ((o.indirect && o.report_indirect) || o.phantom_indirect) {
         smp.indirect_lit[c] = static_cast<float>(g_l);
         smp.indirect_shadowed[c] = static_cast<float>(g_s);
       }
