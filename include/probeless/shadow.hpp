@@ -47,6 +47,10 @@ struct ShadowConfig {
   // only loses a candidate, a missed one lets the moving object through.
   double disparity_k_sigma = 2.5;
   double min_disparity_change_px = 0.05;
+  // Hysteresis: a depth change counts as the moving object only when it is
+  // connected (through depth changes) to one beyond this many pixels, or to a
+  // valid <-> invalid change (0 = off: every change beyond the threshold).
+  double strong_disparity_change_px = 1.5;
   // The robust sigma of the disparity difference is this quantile of |dd| over
   // the subsample divided by the quantile's half-normal value (0.5 = the MAD).
   // Stereo output is quantised and heavy tailed; its MAD is one quantum and
@@ -97,8 +101,15 @@ class ShadowDetector {
   // then buffers it. A time not after the last buffered frame, or a size change,
   // empties the buffer first (reported in skip_reason). Throws InputError on
   // wrong types or sizes of the inputs themselves.
+  //
+  // static_disparity (optional, CV_32FC1 of the same size, NaN = unknown): the
+  // static scene's disparity from a background model. When given, the moving
+  // object is where the current disparity departs from it, not from the
+  // reference frame's: pixels that the object covered only in the reference
+  // frame (and the stereo fattening of its outline there, ~10 px) show the
+  // static surface now and are not lost as "moving".
   ShadowFrameResult process(TimePoint t, std::int64_t index, const LinearImage& image,
-                            const cv::Mat& disparity);
+                            const cv::Mat& disparity, const cv::Mat& static_disparity = {});
 
   // Forgets all buffered frames (call when the camera pose changes).
   void reset();

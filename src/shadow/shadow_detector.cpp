@@ -46,6 +46,8 @@ void validate(const ShadowConfig& c) {
   require(c.subsample_step >= 1 && c.subsample_step <= 64, "subsample_step", "must be in [1, 64]");
   require(std::isfinite(c.intensity_k_sigma) && c.intensity_k_sigma > 0, "intensity_k_sigma", "must be > 0");
   require(std::isfinite(c.disparity_k_sigma) && c.disparity_k_sigma > 0, "disparity_k_sigma", "must be > 0");
+  require(std::isfinite(c.strong_disparity_change_px) && c.strong_disparity_change_px >= 0,
+          "strong_disparity_change_px", "must be >= 0");
   require(std::isfinite(c.min_disparity_change_px) && c.min_disparity_change_px >= 0,
           "min_disparity_change_px", "must be >= 0");
   require(std::isfinite(c.grey_k_sigma) && c.grey_k_sigma >= 0, "grey_k_sigma", "must be >= 0");
@@ -80,13 +82,16 @@ struct ShadowDetector::Impl {
   std::vector<int> histogram;
 
   void compare(const shadow::StoredFrame& ref, const LinearImage& image, const cv::Mat& disparity,
-               ShadowFrameResult& out);
+               const cv::Mat& static_disparity, ShadowFrameResult& out);
   void classify_pixels(const shadow::StoredFrame& ref, const LinearImage& image, const cv::Mat& disparity,
                        const shadow::NoiseEstimate& noise, ShadowFrameResult& out);
   void reject_near_moving(ShadowFrameResult& out);
   void reject_in_dense_moving(ShadowFrameResult& out);
-  cv::Mat moving_open;      // CV_8UC1, the moving mask after an opening
-  cv::Mat moving_integral;  // CV_32S (rows + 1) x (cols + 1), reused
+  void object_mask(const cv::Mat& before, const cv::Mat& disparity, float weak_thr);
+  cv::Mat weak_change, strong_change, labels;  // object_mask's work buffers
+  cv::Mat object;                              // CV_8UC1, 255 = depth change of the moving object
+  cv::Mat moving_open;                         // CV_8UC1, the moving mask after an opening
+  cv::Mat moving_integral;                     // CV_32S (rows + 1) x (cols + 1), reused
   void verify(ShadowFrameResult& out, const cv::Vec3f& gain, const shadow::StoredFrame& ref,
               const LinearImage& image);
 };
@@ -104,8 +109,13 @@ std::size_t ShadowDetector::buffered_frames() const { return impl_->history.size
 const ShadowConfig& ShadowDetector::config() const { return impl_->config; }
 
 ShadowFrameResult ShadowDetector::process(TimePoint t, std::int64_t index, const LinearImage& image,
-                                          const cv::Mat& disparity) {
+                                          const cv::Mat& disparity, const cv::Mat& static_disparity) {
   check_inputs(index, image, disparity);
+  if (!static_disparity.empty() &&
+      (static_disparity.type() != CV_32FC1 || static_disparity.size() != disparity.size()))
+    throw InputError(
+        kWhere, 0,
+        frame_label(index) + "static disparity must be CV_32FC1 of the image's size (NaN = unknown)");
   Impl& d = *impl_;
   ShadowFrameResult out;
   out.t = t;
@@ -128,14 +138,15 @@ ShadowFrameResult ShadowDetector::process(TimePoint t, std::int64_t index, const
         << " s (" << d.history.size() << " buffered)";
     out.skip_reason = why.str();
   } else {
-    d.compare(*ref, image, disparity, out);
+    d.compare(*ref, image, disparity, static_disparity, out);
   }
   d.history.store(t, index, image.rgb, image.flags, disparity);
   return out;
 }
 
 void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearImage& image,
-                                   const cv::Mat& disparity, ShadowFrameResult& out) {
+                                   const cv::Mat& disparity, const cv::Mat& static_disparity,
+                                   ShadowFrameResult& out) {
   out.compared = true;
   out.reference_t = ref.t;
   out.reference_index = ref.index;
@@ -156,10 +167,62 @@ void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearI
   out.moving = cv::Mat::zeros(size, CV_8UC1);
   out.candidates = cv::Mat::zeros(size, CV_8UC1);
   out.classification = cv::Mat::zeros(size, CV_8UC1);
+  object_mask(static_disparity.empty() ? ref.disparity : static_disparity, disparity,
+              noise.disparity_threshold_px);
   classify_pixels(ref, image, disparity, noise, out);
   if (config.moving_margin_px > 0) reject_near_moving(out);
   if (config.moving_density_radius_px > 0) reject_in_dense_moving(out);
   verify(out, noise.gain, ref, image);
+}
+
+// Depth change with hysteresis (as Canny thresholds edges): a pixel whose
+// disparity changed beyond the noise threshold (weak) belongs to the moving
+// object only when its connected region of weak changes holds a strong change
+// (beyond strong_disparity_change_px, or valid <-> invalid). A walker's feet
+// change little (they stand on the ground) but connect to its body, which
+// changes a lot; a shadow edge passing over a surface shifts the stereo
+// matches by a fraction of a pixel in small unconnected patches.
+// `before` is the disparity the current one is compared with: the static
+// scene's when known, else the reference frame's.
+void ShadowDetector::Impl::object_mask(const cv::Mat& before, const cv::Mat& disparity, float weak_thr) {
+  const cv::Size size = disparity.size();
+  weak_change.create(size, CV_8UC1);
+  strong_change.create(size, CV_8UC1);
+  const float strong_thr = std::max(weak_thr, static_cast<float>(config.strong_disparity_change_px));
+  for (int y = 0; y < size.height; ++y) {
+    const float* dn = disparity.ptr<float>(y);
+    const float* dr = before.ptr<float>(y);
+    auto* w = weak_change.ptr<std::uint8_t>(y);
+    auto* s = strong_change.ptr<std::uint8_t>(y);
+    for (int x = 0; x < size.width; ++x) {
+      const bool fin_n = std::isfinite(dn[x]), fin_r = std::isfinite(dr[x]);
+      // Valid <-> invalid is a depth change too (the object in front of the
+      // sky), but only a weak one: stereo drops and regains matches all over.
+      const bool flip = fin_n != fin_r;
+      const float d = fin_n && fin_r ? std::abs(dn[x] - dr[x]) : 0.0f;
+      w[x] = flip || d > weak_thr ? 255 : 0;
+      s[x] = d > strong_thr ? 255 : 0;
+    }
+  }
+  if (!(config.strong_disparity_change_px > 0)) {
+    object = weak_change;  // no hysteresis: every weak change is the object
+    return;
+  }
+  const int n = cv::connectedComponents(weak_change, labels, 8, CV_32S);
+  std::vector<std::uint8_t> has_strong(static_cast<std::size_t>(n), 0);
+  for (int y = 0; y < size.height; ++y) {
+    const int* l = labels.ptr<int>(y);
+    const auto* s = strong_change.ptr<std::uint8_t>(y);
+    for (int x = 0; x < size.width; ++x)
+      if (s[x]) has_strong[static_cast<std::size_t>(l[x])] = 1;
+  }
+  object.create(size, CV_8UC1);
+  for (int y = 0; y < size.height; ++y) {
+    const int* l = labels.ptr<int>(y);
+    auto* o = object.ptr<std::uint8_t>(y);
+    for (int x = 0; x < size.width; ++x)
+      o[x] = l[x] > 0 && has_strong[static_cast<std::size_t>(l[x])] ? 255 : 0;
+  }
 }
 
 // The single pass over all pixels: depth change, colour change, usability and,
@@ -169,7 +232,6 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
                                            ShadowFrameResult& out) {
   candidates.clear();
   const float k = static_cast<float>(config.intensity_k_sigma);
-  const float disp_thr = noise.disparity_threshold_px;
   const cv::Vec3f g = noise.gain;
   // Grey floor: |s|^2 below grey_k^2 * the chromaticity-shift variance that
   // noise alone gives at this pixel's two intensities (measured on static pixels).
@@ -184,13 +246,13 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
     const auto* fr = ref.flags.ptr<std::uint8_t>(y);
     const float* dn = disparity.ptr<float>(y);
     const float* dr = ref.disparity.ptr<float>(y);
+    const auto* obj = object.ptr<std::uint8_t>(y);
     auto* moving = out.moving.ptr<std::uint8_t>(y);
     auto* cand = out.candidates.ptr<std::uint8_t>(y);
     auto* cls = out.classification.ptr<std::uint8_t>(y);
     for (int x = 0; x < image.rgb.cols; ++x) {
       const bool fin_n = std::isfinite(dn[x]), fin_r = std::isfinite(dr[x]);
-      // Valid <-> invalid is a depth change too (the object in front of the sky).
-      const bool depth_change = (fin_n && fin_r) ? std::abs(dn[x] - dr[x]) > disp_thr : fin_n != fin_r;
+      const bool depth_change = obj[x] != 0;
       if (depth_change) {
         moving[x] = 255;
         cls[x] = static_cast<std::uint8_t>(C::kMoving);

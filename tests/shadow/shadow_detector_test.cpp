@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -302,6 +303,110 @@ TEST(ShadowDetector, MovingDensityMarginRejectsObjectFeet) {
   EXPECT_GT(cv::countNonZero(with.verified(shadow)), shadow.area() * 8 / 10);
   EXPECT_EQ(cv::countNonZero(with.verified(shadow)), cv::countNonZero(without.verified(shadow)));
   expect_counts_consistent(with.counts);
+}
+
+// A hand-built pair of frames on the textured ground (disparity 8 + 0.05 y):
+// `shadowed` pixels take the ratio r, `object` pixels the object's colour and
+// disparity 30, and `disparity_offset` adds to the ground's disparity.
+struct HandFrame {
+  LinearImage image;
+  cv::Mat disparity;
+};
+HandFrame hand_frame(const cv::Size& size, const std::function<bool(int, int)>& shadowed,
+                     const std::function<bool(int, int)>& object,
+                     const std::function<float(int, int)>& disparity_offset) {
+  const cv::Vec3f r(0.30f, 0.34f, 0.42f);
+  HandFrame f{{cv::Mat(size, CV_32FC3), cv::Mat::zeros(size, CV_8UC1)}, cv::Mat(size, CV_32F)};
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      const cv::Vec3f a = test::SyntheticScene::albedo(x, y);
+      cv::Vec3f c = a;
+      float d = 8.0f + 0.05f * static_cast<float>(y) + disparity_offset(x, y);
+      if (object(x, y)) {
+        c = cv::Vec3f(0.2f, 0.12f, 0.06f);
+        d = 30.0f;
+      } else if (shadowed(x, y)) {
+        c = cv::Vec3f(a[0] * r[0], a[1] * r[1], a[2] * r[2]);
+      }
+      f.image.rgb.at<cv::Vec3f>(y, x) = c;
+      f.disparity.at<float>(y, x) = d;
+    }
+  return f;
+}
+
+TEST(ShadowDetector, HysteresisKeepsShadowEdgeJitterAndDropsTheFeet) {
+  // The shadow shifts the stereo matches under it by 0.5 px (as a shadow edge
+  // does to block matching); the object's feet stand on the ground and change
+  // by 0.6 px, but they touch its body, which changes by ~20 px.
+  const cv::Size size(160, 120);
+  const cv::Rect shadow(10, 60, 40, 30), body(100, 10, 30, 64), feet(100, 74, 30, 4);
+  const auto none = [](int, int) { return false; };
+  const auto zero = [](int, int) { return 0.0f; };
+  const HandFrame ref = hand_frame(size, none, none, zero);
+  const HandFrame now = hand_frame(
+      size,
+      [&](int x, int y) {
+        return shadow.contains({x, y}) || feet.contains({x, y});
+      },
+      [&](int x, int y) {
+        return body.contains({x, y});
+      },
+      [&](int x, int y) {
+        return shadow.contains({x, y}) ? 0.5f : feet.contains({x, y}) ? 0.6f : 0.0f;
+      });
+  auto run_with = [&](double strong) {
+    ShadowConfig c;
+    c.strong_disparity_change_px = strong;
+    ShadowDetector d(c);
+    d.process(TimePoint{}, 0, ref.image, ref.disparity);
+    return d.process(TimePoint{} + std::chrono::milliseconds(500), 1, now.image, now.disparity);
+  };
+  const auto with = run_with(1.5), without = run_with(0);
+  EXPECT_GT(cv::countNonZero(with.verified(shadow)), shadow.area() * 8 / 10);
+  EXPECT_EQ(cv::countNonZero(with.verified(feet)), 0);
+  EXPECT_EQ(cv::countNonZero(with.moving(shadow)), 0);
+  EXPECT_EQ(cv::countNonZero(without.verified(shadow)), 0);  // all of it "moved"
+  expect_counts_consistent(with.counts);
+}
+
+TEST(ShadowDetector, StaticDisparityKeepsThePixelsTheObjectLeft) {
+  // The object stood on `left` in the reference frame and has moved on; its
+  // shadow now falls where it stood. Against the reference frame's disparity
+  // those pixels changed depth; against the static scene's they did not.
+  const cv::Size size(160, 120);
+  const cv::Rect left(20, 40, 30, 50), gone_to(110, 10, 30, 60);
+  const auto zero = [](int, int) { return 0.0f; };
+  const auto none = [](int, int) { return false; };
+  const HandFrame ref = hand_frame(
+      size, none,
+      [&](int x, int y) {
+        return left.contains({x, y});
+      },
+      zero);
+  const HandFrame now = hand_frame(
+      size,
+      [&](int x, int y) {
+        return left.contains({x, y});
+      },
+      [&](int x, int y) {
+        return gone_to.contains({x, y});
+      },
+      zero);
+  const HandFrame ground = hand_frame(size, none, none, zero);
+  auto run_with = [&](const cv::Mat& static_disparity) {
+    ShadowDetector d;
+    d.process(TimePoint{}, 0, ref.image, ref.disparity, static_disparity);
+    return d.process(TimePoint{} + std::chrono::milliseconds(500), 1, now.image, now.disparity,
+                     static_disparity);
+  };
+  const auto with = run_with(ground.disparity), without = run_with({});
+  EXPECT_EQ(cv::countNonZero(without.verified(left)), 0);
+  EXPECT_GT(cv::countNonZero(with.moving(gone_to)), gone_to.area() * 9 / 10);
+  EXPECT_EQ(cv::countNonZero(with.moving(left)), 0);
+  // The object's own colour was in the reference frame there: those
+  // "darkenings" carry the object's chromaticity, not the sky's, and the blue
+  // shift vote decides; nothing about them is a depth change any more.
+  EXPECT_THROW(run_with(cv::Mat(10, 10, CV_32F)), InputError);
 }
 
 TEST(ShadowConfig, ValidationNamesTheField) {
