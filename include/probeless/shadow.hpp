@@ -74,6 +74,10 @@ struct ShadowConfig {
   // Moving-object margin: candidates within this many pixels of a depth change
   // are rejected as unusable (colour bleeding at the object's outline).
   int moving_margin_px = 0;
+  // Candidates up to this many rows below a depth change are rejected as
+  // unusable: where an object stands on a surface, its lowest pixels (feet,
+  // wheels) have the surface's depth, and stereo cannot tell them from it.
+  int moving_margin_below_px = 0;
   // The moving object's margin: the depth-change mask is opened (5x5) so the
   // sparse changes of stereo noise vanish and the object remains; a candidate
   // is rejected as unusable when more than moving_density_max of the pixels

@@ -66,6 +66,8 @@ void validate(const ShadowConfig& c) {
   require(std::isfinite(c.moving_density_max) && c.moving_density_max >= 0 && c.moving_density_max <= 1,
           "moving_density_max", "must be in [0, 1]");
   require(c.moving_margin_px >= 0 && c.moving_margin_px <= 32, "moving_margin_px", "must be in [0, 32]");
+  require(c.moving_margin_below_px >= 0 && c.moving_margin_below_px <= 32, "moving_margin_below_px",
+          "must be in [0, 32]");
 }
 
 struct ShadowDetector::Impl {
@@ -170,7 +172,7 @@ void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearI
   object_mask(static_disparity.empty() ? ref.disparity : static_disparity, disparity,
               noise.disparity_threshold_px);
   classify_pixels(ref, image, disparity, noise, out);
-  if (config.moving_margin_px > 0) reject_near_moving(out);
+  if (config.moving_margin_px > 0 || config.moving_margin_below_px > 0) reject_near_moving(out);
   if (config.moving_density_radius_px > 0) reject_in_dense_moving(out);
   verify(out, noise.gain, ref, image);
 }
@@ -311,8 +313,19 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
 // into theirs (anti-aliasing, stereo fattening); they become unusable.
 void ShadowDetector::Impl::reject_near_moving(ShadowFrameResult& out) {
   cv::Mat near;
-  const int r = config.moving_margin_px;
-  cv::dilate(out.moving, near, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * r + 1, 2 * r + 1)));
+  const int r = config.moving_margin_px, below = config.moving_margin_below_px;
+  if (r > 0)
+    cv::dilate(out.moving, near, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * r + 1, 2 * r + 1)));
+  else
+    near = out.moving;
+  if (below > 0) {
+    // A column kernel anchored at its last row: a pixel is near when a moving
+    // pixel lies up to `below` rows above it (the object's feet on the ground).
+    const cv::Mat column = cv::Mat::ones(below + 1, 1, CV_8UC1);
+    cv::Mat down;
+    cv::dilate(out.moving, down, column, cv::Point(0, below));
+    cv::max(near, down, near);
+  }
   std::size_t kept = 0;
   for (const Candidate& c : candidates) {
     if (near.at<std::uint8_t>(c.y, c.x)) {

@@ -289,9 +289,10 @@ TEST(ShadowDetector, MovingDensityMarginRejectsObjectFeet) {
   };
   const auto [ref, dref] = frame(false);
   const auto [now, dnow] = frame(true);
-  auto run_with = [&](int radius) {
+  auto run_with = [&](int radius, int below = 0) {
     ShadowConfig c;
     c.moving_density_radius_px = radius;
+    c.moving_margin_below_px = below;
     ShadowDetector d(c);
     d.process(TimePoint{}, 0, ref, dref);
     return d.process(TimePoint{} + std::chrono::milliseconds(500), 1, now, dnow);
@@ -303,6 +304,10 @@ TEST(ShadowDetector, MovingDensityMarginRejectsObjectFeet) {
   EXPECT_GT(cv::countNonZero(with.verified(shadow)), shadow.area() * 8 / 10);
   EXPECT_EQ(cv::countNonZero(with.verified(shadow)), cv::countNonZero(without.verified(shadow)));
   expect_counts_consistent(with.counts);
+  // The margin below a depth change removes the feet too, and nothing else.
+  const auto below = run_with(0, 4);
+  EXPECT_EQ(cv::countNonZero(below.verified(feet)), 0);
+  EXPECT_EQ(cv::countNonZero(below.verified(shadow)), cv::countNonZero(without.verified(shadow)));
 }
 
 // A hand-built pair of frames on the textured ground (disparity 8 + 0.05 y):
