@@ -80,7 +80,7 @@ struct SynthConfig {
   // Sky-visibility sampling: cosine-weighted, stratified, a fixed pattern per
   // pixel (the same in every frame). Rounded up to a square number.
   int sky_samples = 256;          // static scene, once per view and pose
-  int occluder_sky_samples = 64;  // per frame, sky hidden by the moving occluder
+  int occluder_sky_samples = 1024;  // per frame, sky hidden by the moving occluder
 
   // Called after each rendered frame with (frames done, frames total).
   std::function<void(int, int)> progress;

@@ -399,32 +399,36 @@ struct IlluminationEstimator::Impl {
       os << "its fit keeps support " << ln.support << " against " << ratio.support << " without G";
       return os.str();
     }
-    std::vector<double> share, albedo;
-    share.reserve(ln.inliers.size());
+    // Per channel: one channel's level can run away on its own (its k with it).
+    std::array<std::vector<double>, 3> share;
+    std::vector<double> albedo;
     albedo.reserve(ln.inliers.size());
     const ModelParams& p = ln.uni.params;
     for (const Sample* x : ln.inliers) {
       if (!x->has_indirect) continue;
-      double sh = 0, al = 0;
+      double al = 0;
       for (int c = 0; c < 3; ++c) {
         const double S = std::exp(p.log_s[c]), k = std::exp(p.log_k[c]);
-        sh += x->g_shadow[c] / (S * x->v_shadow + x->g_shadow[c]) / 3;
+        share[static_cast<std::size_t>(c)].push_back(x->g_shadow[c] / (S * x->v_shadow + x->g_shadow[c]));
         al += std::numbers::pi * x->p_lit[c] / (S * (x->v_lit + x->cos_sun * k) + x->g_lit[c]) / 3;
       }
-      share.push_back(sh);
       albedo.push_back(al);
     }
-    if (share.empty()) return "no inlier carries it";
+    if (albedo.empty()) return "no inlier carries it";
     const auto median = [](std::vector<double>& v) {
       auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
       std::nth_element(v.begin(), mid, v.end());
       return *mid;
     };
-    const double m_share = median(share), m_albedo = median(albedo);
+    const double m_albedo = median(albedo);
     implied_albedo = m_albedo;
-    if (m_share > cfg.max_indirect_share) {
-      os << "it would be " << 100 * m_share << " % of the shadowed irradiance";
-      return os.str();
+    static const char* const kChannel[] = {"red", "green", "blue"};
+    for (int c = 0; c < 3; ++c) {
+      const double m_share = median(share[static_cast<std::size_t>(c)]);
+      if (m_share > cfg.max_indirect_share) {
+        os << "it would be " << 100 * m_share << " % of the shadowed irradiance in " << kChannel[c];
+        return os.str();
+      }
     }
     if (m_albedo < cfg.min_implied_albedo || m_albedo > cfg.max_implied_albedo) {
       os << "its level implies a lit albedo of " << m_albedo;
@@ -493,13 +497,16 @@ struct IlluminationEstimator::Impl {
               robust_bic(candidates, chosen.uni.params, LightModel::SunUniformSky, 3 + level_params, tol);
           const double bic_plain =
               robust_bic(candidates, plain.uni.params, LightModel::SunUniformSky, 3, tol);
+          std::ostringstream os;
+          os.precision(4);
           if (!(bic_g < bic_plain)) {
-            std::ostringstream os;
-            os.precision(4);
             os << "; G not supported by the evidence (BIC " << bic_g << " with it, " << bic_plain
                << " without): ratio vote without G";
             note = os.str();
             chosen = std::move(plain);
+          } else {
+            os << "; G supported (BIC " << bic_g << " with it, " << bic_plain << " without)";
+            note += os.str();
           }
         }
       }
