@@ -16,7 +16,7 @@ PipelineConfig preset_config(const std::string& name) {
   if (name == "balanced") return c;
   if (name == "fast") {
     // Half-resolution 3-way SGBM (BM loses density on noisy scenes), few
-    // hemisphere directions, no refinement.
+    // hemisphere directions.
     c.disparity_method = "sgbm_3way";
     c.processing_scale = 0.5;
     c.block_size = 3;
@@ -25,7 +25,9 @@ PipelineConfig preset_config(const std::string& name) {
     c.vsky_steps = 16;
     c.max_votes = 1500;
     c.accumulator_bins = 128;
-    c.robust_refinement = false;
+    // Refinement stays on: without it G's level is the bin-accurate peak of
+    // the line vote and k is 27 % off on courtyard-demo (9 % with it), for no
+    // measurable time.
     c.gather_directions = 16;
     return c;
   }

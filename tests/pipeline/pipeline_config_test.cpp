@@ -45,12 +45,12 @@ TEST(PipelineConfig, MissingTableGivesBalanced) {
 TEST(PipelineConfig, KnobsOverrideThePreset) {
   const PipelineConfig c = parse(
       "[pipeline]\npreset = \"fast\"\n[pipeline.disparity]\nmethod = \"sgbm\"\nprocessing_scale = 0.75\n"
-      "[pipeline.estimate]\nrobust_refinement = true\n[pipeline.sun]\ndelta_t_s = 69.2\n"
+      "[pipeline.estimate]\nrobust_refinement = false\n[pipeline.sun]\ndelta_t_s = 69.2\n"
       "[pipeline.normals]\ngravity_snap_deg = 0.0\n");
   EXPECT_EQ(c.preset, "fast");
   EXPECT_EQ(c.disparity_method, "sgbm");
   EXPECT_DOUBLE_EQ(c.processing_scale, 0.75);
-  EXPECT_TRUE(c.robust_refinement);
+  EXPECT_FALSE(c.robust_refinement);
   EXPECT_DOUBLE_EQ(c.normal_gravity_snap_deg, 0.0);
   EXPECT_EQ(c.vsky_directions, preset_config("fast").vsky_directions);  // untouched knob keeps the preset's
   ASSERT_TRUE(c.delta_t_s);
