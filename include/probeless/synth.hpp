@@ -5,10 +5,12 @@
 // scene: a textured ground plane, a brick wall, a box and a person-like capsule
 // walking along a line, lit by a point sun and a uniform sky above the horizon.
 //
-// Radiance model (exactly the estimator's, no interreflection): a Lambertian
-// point with albedo a, unit normal n and sun direction s receives
-//   E = E_sun_perp * max(0, n.s) * lit + pi * L_sky * V_sky
-// and has radiance L = a * E / pi, where lit is the sun shadow ray's verdict and
+// Radiance model: a Lambertian point with albedo a, unit normal n and sun
+// direction s receives
+//   E = E_sun_perp * max(0, n.s) * lit + pi * L_sky * V_sky + E_ind
+// and has radiance L = a * E / pi, E_ind being one bounce of interreflection
+// from the static surfaces (SynthConfig::interreflection; off = the paper's
+// model exactly), where lit is the sun shadow ray's verdict and
 // V_sky the cosine-weighted fraction of the sky (directions above the horizon)
 // visible from the point (1 for open horizontal ground, 0.5 for a free vertical
 // wall). Pixels encode pixel = round(255 * srgb(clip(K * factor[i] * L)) + noise).
@@ -76,10 +78,14 @@ struct SynthConfig {
   bool wet_patch = false;       // a grey darkening of the ground from frame frames/2 on
   bool pan_tilt = false;        // the head pans and tilts during the middle third
   bool white_surfaces = false;  // every albedo 1, no texture (for checks of the model)
+  // One bounce of interreflection from the static surfaces (as every real
+  // scene has; the estimator's G term models it). Off: the paper's model exactly.
+  bool interreflection = true;
+  int indirect_samples = 64;  // directions of that bounce per pixel
 
   // Sky-visibility sampling: cosine-weighted, stratified, a fixed pattern per
   // pixel (the same in every frame). Rounded up to a square number.
-  int sky_samples = 256;          // static scene, once per view and pose
+  int sky_samples = 256;            // static scene, once per view and pose
   int occluder_sky_samples = 1024;  // per frame, sky hidden by the moving occluder
 
   // Called after each rendered frame with (frames done, frames total).

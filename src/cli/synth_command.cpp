@@ -86,6 +86,8 @@ const probeless::cli::Registration reg{
       cmd->add_flag("--with-disparity", c.with_disparity,
                     "write camera-supplied disparity from the true depth");
       cmd->add_flag("--white", c.white_surfaces, "all surfaces white, untextured (model checks)");
+      cmd->add_flag("!--no-interreflection", c.interreflection,
+                    "no bounce of light between surfaces (the paper's model exactly)");
       cmd->add_flag("!--no-wall", c.with_wall, "leave out the wall");
       cmd->add_flag("!--no-box", c.with_box, "leave out the box");
       cmd->add_flag("!--no-occluder", c.with_occluder, "leave out the walker");

@@ -106,6 +106,8 @@ void validate_synth_config(const SynthConfig& c) {
     }
   for (const FrameFactor& s : c.exposure_steps) require(s.factor > 0, "exposure factors must be > 0");
   require(c.sky_samples >= 1 && c.sky_samples <= 65536, "sky_samples must be in 1..65536");
+  // More than sky_samples uses them all (the bounce reuses the sky pattern).
+  require(c.indirect_samples >= 1 && c.indirect_samples <= 65536, "indirect_samples must be in 1..65536");
   require(c.occluder_sky_samples >= 1 && c.occluder_sky_samples <= 65536,
           "occluder_sky_samples must be in 1..65536");
 }

@@ -70,12 +70,13 @@ double sky_hidden_by_walker(const Scene& scene, const PlacedWalker& walker, cons
   return static_cast<double>(hidden) / count;
 }
 
-cv::Vec3f shade(const cv::Vec3f& albedo, const Lighting& light, const cv::Vec3d& n, bool lit, double vsky) {
+cv::Vec3f shade(const cv::Vec3f& albedo, const Lighting& light, const cv::Vec3d& n, bool lit, double vsky,
+                const cv::Vec3f& indirect = {0, 0, 0}) {
   const double cos_s = std::max(0.0, n.dot(light.sun_direction));
   cv::Vec3f L;
   for (int c = 0; c < 3; ++c) {
-    const double E =
-        light.E_sun_perp[c] * cos_s * (lit ? 1.0 : 0.0) + std::numbers::pi * light.L_sky[c] * vsky;
+    const double E = light.E_sun_perp[c] * cos_s * (lit ? 1.0 : 0.0) +
+                     std::numbers::pi * light.L_sky[c] * vsky + indirect[c];
     L[c] = static_cast<float>(albedo[c] * E / std::numbers::pi);
   }
   return L;
@@ -106,6 +107,36 @@ double sky_visibility(const Scene& scene, const PlacedWalker* walker, const cv::
   return static_cast<double>(free) / count;
 }
 
+// One bounce: E_ind = integral over the hemisphere of L(hit) (n.d) d(omega),
+// with the cosine-weighted pattern each of `used` directions carries pi/used.
+// L(hit) = albedo_q / pi * (sun on q with a shadow ray + sky on q as if open).
+cv::Vec3f indirect_irradiance(const Scene& scene, const cv::Vec3d& p, const cv::Vec3d& n,
+                              const cv::Vec3d* dirs, int count, int wanted, const Lighting& light, double fx,
+                              const RenderOptions& options) {
+  cv::Vec3d t, b;
+  tangent_frame(n, t, b);
+  const cv::Vec3d o = p + n * kOffset;
+  const int stride = std::max(1, count / std::max(1, wanted));
+  cv::Vec3d sum(0, 0, 0);
+  int used = 0;
+  for (int k = 0; k < count; k += stride) {
+    ++used;
+    const cv::Vec3d& l = dirs[k];
+    const Ray r{o, t * l[0] + b * l[1] + n * l[2]};
+    const SurfaceHit h = trace_static(scene, r);
+    if (h.id == kIdSky) continue;
+    const cv::Vec3f a = albedo_at(h, r, fx, options);
+    const double cos_s = std::max(0.0, h.normal.dot(light.sun_direction));
+    const bool lit = sun_free(scene, nullptr, h.point, h.normal, light);
+    const double v_open = (1.0 + h.normal[2]) / 2.0;
+    for (int c = 0; c < 3; ++c) {
+      const double E = (lit ? light.E_sun_perp[c] * cos_s : 0.0) + std::numbers::pi * light.L_sky[c] * v_open;
+      sum[c] += a[c] * E / std::numbers::pi;
+    }
+  }
+  return used > 0 ? cv::Vec3f(sum * (std::numbers::pi / used)) : cv::Vec3f(0, 0, 0);
+}
+
 StaticView render_static(const Scene& scene, const ViewCamera& camera, int view, const Lighting& light,
                          const HemispherePatterns& patterns, const RenderOptions& options) {
   StaticView sv{camera, view,
@@ -126,6 +157,10 @@ StaticView render_static(const Scene& scene, const ViewCamera& camera, int view,
         px.lit = sun_free(scene, nullptr, hit.point, hit.normal, light);
         px.vsky = static_cast<float>(sky_visibility(scene, nullptr, hit.point, hit.normal,
                                                     patterns.pattern_for(x, y, view), patterns.samples()));
+        if (options.indirect_samples > 0)
+          px.indirect =
+              indirect_irradiance(scene, hit.point, hit.normal, patterns.pattern_for(x, y, view),
+                                  patterns.samples(), options.indirect_samples, light, camera.fx, options);
       }
   });
   return sv;
@@ -197,7 +232,7 @@ FrameRender render_frame(const Scene& scene, const StaticView& base, const Light
           vs[x] = kNaN;
           continue;
         }
-        rad[x] = shade(albedo, light, n, lit, v);
+        rad[x] = shade(albedo, light, n, lit, v, sees_walker ? cv::Vec3f(0, 0, 0) : px.indirect);
         depth[x] = static_cast<float>((point - cam.centre).dot(axis));
         normal[x] = cv::Vec3f(n);
         shadow[x] = lit ? 0 : 255;

@@ -39,6 +39,9 @@ struct StaticPixel {
   int id = kIdSky;
   int wet = -1;      // index into Scene::wet, -1 = none
   bool lit = false;  // n.s > 0 and the sun ray is free of static objects
+  // One bounce of interreflection: irradiance from the static surfaces the
+  // point sees (RenderOptions::indirect_samples), renderer units.
+  cv::Vec3f indirect{0, 0, 0};
 };
 
 struct StaticView {
@@ -50,7 +53,21 @@ struct StaticView {
 struct RenderOptions {
   std::uint64_t seed = 1;
   bool white_surfaces = false;
+  // > 0: one bounce of interreflection, gathered over this many of the sky
+  // pattern's directions: each hit static surface sends albedo/pi x its direct
+  // irradiance (sun with a shadow ray, sky as if unoccluded: (1 + n_z)/2).
+  // The walker neither receives nor sends it. 0 = none (the estimator's
+  // paper model exactly).
+  int indirect_samples = 0;
 };
+
+// One bounce of interreflection at p (normal n): E_ind = integral of L(hit)
+// (n.d) d(omega) over every stride-th of the `count` cosine-weighted `dirs`
+// (about `wanted` of them), L(hit) = albedo/pi x the hit static surface's sun
+// (shadow ray) and open sky ((1 + n_z)/2). Renderer units per channel.
+cv::Vec3f indirect_irradiance(const Scene& scene, const cv::Vec3d& p, const cv::Vec3d& n,
+                              const cv::Vec3d* dirs, int count, int wanted, const Lighting& light, double fx,
+                              const RenderOptions& options);
 
 StaticView render_static(const Scene& scene, const ViewCamera& camera, int view, const Lighting& light,
                          const HemispherePatterns& patterns, const RenderOptions& options);

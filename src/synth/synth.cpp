@@ -67,7 +67,8 @@ void write_synthetic_recording(const std::filesystem::path& dir, const SynthConf
   const HemispherePatterns occluder_patterns(config.occluder_sky_samples, 64, config.seed ^ 0x0cu);
   truth.sky_samples = patterns.samples();
   truth.occluder_sky_samples = occluder_patterns.samples();
-  const RenderOptions options{config.seed, config.white_surfaces};
+  const RenderOptions options{config.seed, config.white_surfaces,
+                              config.interreflection ? config.indirect_samples : 0};
 
   Lighting light;
   light.sun_present = sun.present;

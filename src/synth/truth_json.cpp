@@ -117,16 +117,22 @@ json truth_json(const TruthSummary& t) {
     j["pan_tilt_per_frame"] = pt;
   }
 
-  j["renderer"] = {{"program", "probeless synth"},
-                   {"seed", c.seed},
-                   {"method",
-                    "one ray per pixel centre; point sun with shadow rays; uniform sky above the "
-                    "horizon, visibility by stratified cosine-weighted hemisphere samples with a fixed "
-                    "pattern per pixel; no interreflection"},
-                   {"sky_samples", t.sky_samples},
-                   {"occluder_sky_samples", t.occluder_sky_samples},
-                   {"max_bounces", 0},
-                   {"white_surfaces", c.white_surfaces}};
+  j["renderer"] = {
+      {"program", "probeless synth"},
+      {"seed", c.seed},
+      {"method",
+       std::string("one ray per pixel centre; point sun with shadow rays; uniform sky above the "
+                   "horizon, visibility by stratified cosine-weighted hemisphere samples with a "
+                   "fixed pattern per pixel; ") +
+           (c.interreflection ? "one bounce of interreflection from the static surfaces (sun with a shadow "
+                                "ray and open sky on the bounce point; the walker neither receives nor "
+                                "sends it)"
+                              : "no interreflection")},
+      {"sky_samples", t.sky_samples},
+      {"occluder_sky_samples", t.occluder_sky_samples},
+      {"indirect_samples", c.interreflection ? c.indirect_samples : 0},
+      {"max_bounces", c.interreflection ? 1 : 0},
+      {"white_surfaces", c.white_surfaces}};
 
   const Pose& pose = t.rig.pose;
   j["camera_left"] = {{"fx", t.rig.camera.fx},

@@ -45,6 +45,32 @@ TEST(Renderer, FreeVerticalWallSeesHalfTheSky) {
   EXPECT_NEAR(v, 0.5, 3e-3);
 }
 
+TEST(Renderer, WallOverLitGroundReceivesHalfTheGroundsLight) {
+  // A white wall facing south over white, sunlit open ground (sun from the
+  // south, so the wall's shadow falls behind it): the lower half of the
+  // wall's hemisphere (cosine-weighted share 1/2) sees ground of radiance
+  // E_ground / pi, so E_ind = E_ground / 2, E_ground = E_sun s_z + pi L_sky.
+  const Scene s = long_wall(2.0);
+  Lighting light;
+  light.sun_direction = cv::normalize(cv::Vec3d(0, -0.7, 0.6));
+  light.E_sun_perp = {600, 580, 520};
+  light.L_sky = {70, 74, 80};
+  RenderOptions white;
+  white.white_surfaces = true;
+  const HemispherePatterns p(4096, 1, 7);
+  const cv::Vec3f e = indirect_irradiance(s, {0, 0, 1.0}, {0, -1, 0}, p.pattern_for(0, 0, 0), p.samples(),
+                                          4096, light, 500, white);
+  for (int c = 0; c < 3; ++c) {
+    const double ground = light.E_sun_perp[c] * light.sun_direction[2] + CV_PI * light.L_sky[c];
+    EXPECT_NEAR(e[c] / (ground / 2), 1.0, 0.02) << c;
+  }
+  // Open ground far from everything receives nothing.
+  const Scene open;
+  const cv::Vec3f g = indirect_irradiance(open, {0, 0, 0}, {0, 0, 1}, p.pattern_for(0, 0, 0), p.samples(),
+                                          256, light, 500, white);
+  EXPECT_EQ(g, cv::Vec3f(0, 0, 0));
+}
+
 TEST(Renderer, WalkerCastsShadowAndHidesSky) {
   SynthConfig c;
   c.width = 160;

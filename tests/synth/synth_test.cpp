@@ -71,6 +71,7 @@ TEST(Synth, WhiteGroundFollowsTheModelInSunAndShadow) {
   c.with_wall = false;
   c.with_occluder = false;
   c.white_surfaces = true;
+  c.interreflection = false;  // the paper's model exactly
   c.frames = 2;
   write_synthetic_recording(tmp.path(), c);
   const auto truth = read_json(tmp.path() / "truth.json");
