@@ -93,19 +93,23 @@ double sun_color_err_deg(const std::vector<Illumination>& est, const std::vector
 }
 
 double level_tracking_rel_err(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth) {
+  // Each frame against the first frame of the same light model: the metric is
+  // about following the camera's gain, and a model switch (SkyOnly before the
+  // first shadow evidence -> a sun model) sets the level from other evidence.
   std::vector<double> v;
-  double l0 = NAN, g0 = NAN;
+  std::array<double, 4> l0{NAN, NAN, NAN, NAN}, g0{NAN, NAN, NAN, NAN};
   for (std::size_t i = 0; i < frames(est, truth); ++i) {
     const auto& e = est[i];
     if (!e.valid || !(truth[i].exposure_factor > 0)) continue;
     const double l = up_level(e.sky_irradiance, e.sun_irradiance, e.sun_direction_enu);
     if (!(l > 0) || !std::isfinite(l)) continue;
-    if (!std::isfinite(l0)) {
-      l0 = l;
-      g0 = truth[i].exposure_factor;
+    const auto m = std::min<std::size_t>(static_cast<std::size_t>(e.model), l0.size() - 1);
+    if (!std::isfinite(l0[m])) {
+      l0[m] = l;
+      g0[m] = truth[i].exposure_factor;
       continue;
     }
-    v.push_back(std::abs((l / l0) / (truth[i].exposure_factor / g0) - 1.0));
+    v.push_back(std::abs((l / l0[m]) / (truth[i].exposure_factor / g0[m]) - 1.0));
   }
   return median(v);
 }

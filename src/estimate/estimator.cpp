@@ -134,6 +134,36 @@ struct IlluminationEstimator::Impl {
   double scene_albedo = 0;
   TimePoint scene_albedo_t;
 
+  // The level (luminance of the up-facing irradiance S (1 + s_z k), relative
+  // to the exposure) of the recent sun estimates: the published level is their
+  // median over window_s, so a frame whose lines fix the level badly does not
+  // make the renderer's light flicker; a real change (a cloud, a gain step,
+  // which the relative units already remove) shows within half the window.
+  std::deque<std::pair<TimePoint, double>> level_history;
+  std::vector<double> level_buf;
+  void smooth_level(TimePoint t, double sun_z, const std::array<double, 3>& k, std::array<double, 3>& S,
+                    std::ostringstream& why) {
+    std::array<double, 3> up{};
+    for (int c = 0; c < 3; ++c) up[c] = S[c] * (1 + std::max(0.0, sun_z) * k[c]);
+    const double y = luminance(up);
+    if (!(y > 0) || !std::isfinite(y)) return;
+    while (!level_history.empty() && (!(level_history.back().first < t) ||
+                                      seconds_between(level_history.front().first, t) > cfg.window_s))
+      if (!(level_history.back().first < t))
+        level_history.pop_back();  // time went backwards: start again
+      else
+        level_history.pop_front();
+    level_history.emplace_back(t, y);
+    level_buf.clear();
+    for (const auto& e : level_history) level_buf.push_back(e.second);
+    const auto mid = level_buf.begin() + static_cast<std::ptrdiff_t>(level_buf.size() / 2);
+    std::nth_element(level_buf.begin(), mid, level_buf.end());
+    const double scale = *mid / y;
+    for (double& v : S) v *= scale;
+    if (level_history.size() > 1)
+      why << "; level: median of the last " << level_history.size() << " estimates";
+  }
+
   // The albedo that sets the level of G at a fixed level: the geometric mean
   // of the prior and the scene's, as the last trusted line fit measured it (at
   // most scene_albedo_hold_s old), else the configured prior.
@@ -152,6 +182,7 @@ struct IlluminationEstimator::Impl {
     have_state = false;
     have_last = false;
     have_scene_albedo = false;
+    level_history.clear();
   }
 
   Illumination no_estimate(const std::string& why, const SunInput& sun, const cv::Vec3d& s, TimePoint t,
@@ -595,6 +626,7 @@ struct IlluminationEstimator::Impl {
     for (int c = 0; c < 3; ++c)
       if (!(S[c] > 0) || !std::isfinite(S[c]))
         return sky_only("SkyOnly: no usable level from the lit pixels", sun, s, ex, level, t, idx);
+    smooth_level(t, s[2], st.k, S, why);
     st.sky_rel = cfg.white_balance ? white_balanced(S, st.k, s[2]) : S;
 
     // 9. Uncertainty and confidence.

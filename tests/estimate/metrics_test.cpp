@@ -52,5 +52,29 @@ TEST(Metrics, DetectsErrors) {
   EXPECT_TRUE(std::isnan(sun_present_accuracy({}, {})));
 }
 
+TEST(Metrics, LevelTrackingComparesFramesOfTheSameModel) {
+  // Two SkyOnly frames before the first shadow evidence, at a level of their
+  // own, then sun frames that follow a 10 % gain step exactly.
+  const std::vector<TruthLight> t{truth(1), truth(1), truth(1), truth(1), truth(0.9), truth(0.9)};
+  std::vector<Illumination> e;
+  for (int i = 0; i < 2; ++i) {
+    Illumination sky = estimate_like(t[static_cast<std::size_t>(i)], 1, 5);
+    sky.model = LightModel::SkyOnly;
+    e.push_back(sky);
+  }
+  for (std::size_t i = 2; i < t.size(); ++i) {
+    Illumination sun = estimate_like(t[i], 1, 2 * t[i].exposure_factor);
+    sun.model = LightModel::SunUniformSky;
+    e.push_back(sun);
+  }
+  EXPECT_NEAR(level_tracking_rel_err(e, t), 0, 1e-12);
+  // Sun frames that do not follow the gain are caught: the errors are 0 (the
+  // second SkyOnly frame), 0 (frame 3), 1/0.9 - 1 twice; their median is half that.
+  e[5] = estimate_like(t[5], 1, 2);
+  e[5].model = LightModel::SunUniformSky;
+  e[4] = e[5];
+  EXPECT_NEAR(level_tracking_rel_err(e, t), 0.5 * (1 / 0.9 - 1), 1e-9);
+}
+
 }  // namespace
 }  // namespace probeless
