@@ -81,7 +81,7 @@ struct SynthConfig {
   // One bounce of interreflection from the static surfaces (as every real
   // scene has; the estimator's G term models it). Off: the paper's model exactly.
   bool interreflection = true;
-  int indirect_samples = 64;  // directions of that bounce per pixel
+  int indirect_samples = 32;  // directions of that bounce per pixel (a fixed pattern: static, not flicker)
 
   // Sky-visibility sampling: cosine-weighted, stratified, a fixed pattern per
   // pixel (the same in every frame). Rounded up to a square number.
