@@ -87,6 +87,10 @@ struct ShadowDetector::Impl {
                const cv::Mat& static_disparity, ShadowFrameResult& out);
   void classify_pixels(const shadow::StoredFrame& ref, const LinearImage& image, const cv::Mat& disparity,
                        const shadow::NoiseEstimate& noise, ShadowFrameResult& out);
+  // Candidates for which `unusable` holds leave the list and are marked
+  // unusable (counts, candidate mask and classification follow).
+  template <typename Predicate>
+  void reject_unusable(ShadowFrameResult& out, Predicate unusable);
   void reject_near_moving(ShadowFrameResult& out);
   void reject_in_dense_moving(ShadowFrameResult& out);
   void object_mask(const cv::Mat& before, const cv::Mat& disparity, float weak_thr);
@@ -326,9 +330,14 @@ void ShadowDetector::Impl::reject_near_moving(ShadowFrameResult& out) {
     cv::dilate(out.moving, down, column, cv::Point(0, below));
     cv::max(near, down, near);
   }
+  reject_unusable(out, [&](const Candidate& c) { return near.at<std::uint8_t>(c.y, c.x) != 0; });
+}
+
+template <typename Predicate>
+void ShadowDetector::Impl::reject_unusable(ShadowFrameResult& out, Predicate unusable) {
   std::size_t kept = 0;
   for (const Candidate& c : candidates) {
-    if (near.at<std::uint8_t>(c.y, c.x)) {
+    if (unusable(c)) {
       --out.counts.candidates;
       ++out.counts.rejected_unusable;
       out.candidates.at<std::uint8_t>(c.y, c.x) = 0;
@@ -354,23 +363,13 @@ void ShadowDetector::Impl::reject_in_dense_moving(ShadowFrameResult& out) {
   const int r = config.moving_density_radius_px;
   const int rows = out.moving.rows, cols = out.moving.cols;
   const double max_fraction = config.moving_density_max;
-  std::size_t kept = 0;
-  for (const Candidate& c : candidates) {
+  reject_unusable(out, [&](const Candidate& c) {
     const int x0 = std::max(c.x - r, 0), x1 = std::min(c.x + r + 1, cols);
     const int y0 = std::max(c.y - r, 0), y1 = std::min(c.y + r + 1, rows);
     const int sum = moving_integral.at<int>(y1, x1) - moving_integral.at<int>(y0, x1) -
                     moving_integral.at<int>(y1, x0) + moving_integral.at<int>(y0, x0);
-    const double fraction = sum / 255.0 / ((x1 - x0) * (y1 - y0));
-    if (fraction > max_fraction) {
-      --out.counts.candidates;
-      ++out.counts.rejected_unusable;
-      out.candidates.at<std::uint8_t>(c.y, c.x) = 0;
-      out.classification.at<std::uint8_t>(c.y, c.x) = static_cast<std::uint8_t>(ShadowPixelClass::kUnusable);
-    } else {
-      candidates[kept++] = c;
-    }
-  }
-  candidates.resize(kept);
+    return sum / 255.0 / ((x1 - x0) * (y1 - y0)) > max_fraction;
+  });
 }
 
 void ShadowDetector::Impl::verify(ShadowFrameResult& out, const cv::Vec3f& gain,
