@@ -129,6 +129,14 @@ struct PlaneFit {
   double a = 0, b = 0, g = 0, rms = 0;
 };
 
+// Moment sums over cells [x0, x1) x [y0, y1) of the grid (in range, non-empty).
+Moments block_moments(const CellIntegral& ci, int x0, int y0, int x1, int y1) {
+  const double *p11 = ci.at(y1, x1), *p01 = ci.at(y0, x1), *p10 = ci.at(y1, x0), *p00 = ci.at(y0, x0);
+  Moments s;
+  for (int k = 0; k < kMoments; ++k) s[k] = p11[k] - p01[k] - p10[k] + p00[k];
+  return s;
+}
+
 // Least-squares plane over cells [x0, x1) x [y0, y1) (clipped to the grid).
 PlaneFit fit_cells(const CellIntegral& ci, int x0, int y0, int x1, int y1, int min_support) {
   x0 = std::max(0, x0);
@@ -137,9 +145,7 @@ PlaneFit fit_cells(const CellIntegral& ci, int x0, int y0, int x1, int y1, int m
   y1 = std::min(ci.rows, y1);
   PlaneFit f;
   if (x1 <= x0 || y1 <= y0) return f;
-  const double *p11 = ci.at(y1, x1), *p01 = ci.at(y0, x1), *p10 = ci.at(y1, x0), *p00 = ci.at(y0, x0);
-  Moments s;
-  for (int k = 0; k < kMoments; ++k) s[k] = p11[k] - p01[k] - p10[k] + p00[k];
+  const Moments s = block_moments(ci, x0, y0, x1, y1);
   const double n = s[0];
   if (n < min_support) return f;
   const double mu = s[1] / n, mv = s[2] / n, mw = s[6] / n;
@@ -183,15 +189,6 @@ constexpr double noise_factor = 1.5;
 // (a cell holds few pixels, so its RMS scatters more than the window's).
 constexpr double kCellFactor = 1.5;
 
-// Moment sums of one cell.
-Moments cell_moments(const CellIntegral& ci, int gx, int gy) {
-  const double *p11 = ci.at(gy + 1, gx + 1), *p01 = ci.at(gy, gx + 1), *p10 = ci.at(gy + 1, gx),
-               *p00 = ci.at(gy, gx);
-  Moments s;
-  for (int k = 0; k < kMoments; ++k) s[k] = p11[k] - p01[k] - p10[k] + p00[k];
-  return s;
-}
-
 // RMS of w - (a u + b v + g) over the pixels summarised by s: the squared
 // residual expanded into the ten moments (1, u, v, uu, uv, vv, w, uw, vw, ww).
 double cell_rms(const Moments& s, const PlaneFit& f) {
@@ -222,8 +219,7 @@ void choose_cell_planes(const CellIntegral& ci, int r_max, int r_min, double max
   open.clear();
   for (int gy = 0; gy < rows; ++gy)
     for (int gx = 0; gx < cols; ++gx)
-      if (ci.at(gy + 1, gx + 1)[0] - ci.at(gy, gx + 1)[0] - ci.at(gy + 1, gx)[0] + ci.at(gy, gx)[0] >= 1)
-        open.push_back(gy * cols + gx);
+      if (block_moments(ci, gx, gy, gx + 1, gy + 1)[0] >= 1) open.push_back(gy * cols + gx);
   static constexpr int kOffsets[5][2] = {{0, 0}, {-1, -1}, {1, -1}, {-1, 1}, {1, 1}};
   for (int r = r_max; !open.empty(); r = std::max(r_min, r / 2)) {
     std::fill(need.begin(), need.end(), uchar{0});
@@ -243,7 +239,7 @@ void choose_cell_planes(const CellIntegral& ci, int r_max, int r_min, double max
     still_open.clear();
     for (const int c : open) {
       const PlaneFit* best = nullptr;
-      const Moments own = cell_moments(ci, c % cols, c / cols);
+      const Moments own = block_moments(ci, c % cols, c / cols, c % cols + 1, c / cols + 1);
       for (const auto& o : kOffsets) {
         const int gx = c % cols + o[0] * r, gy = c / cols + o[1] * r;
         if (gx < 0 || gx >= cols || gy < 0 || gy >= rows) continue;
