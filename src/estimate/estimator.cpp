@@ -520,7 +520,10 @@ struct IlluminationEstimator::Impl {
       // tolerance. A scene without interreflection (or whose G is wrong)
       // fits better without it.
       if (chosen.ok && chosen.lines) {
-        Attempt plain = attempt(false, true);
+        // The ratio vote's attempt, refined now (its peak and inliers are
+        // this frame's already; `ratio` is intact when G was chosen).
+        Attempt plain = ratio;
+        if (plain.ok) refine_attempt(plain);
         if (plain.ok) {
           const double tol = std::max(chosen.tol, plain.tol);
           const int level_params = chosen.fixed_level ? 0 : 3;
