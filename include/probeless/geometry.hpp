@@ -65,6 +65,9 @@ cv::Mat compute_disparity(const cv::Mat& left_rgb, const cv::Mat& right_rgb, con
 // depth = fx * baseline / disparity (metres along camera z); NaN where the
 // disparity is zero, negative, NaN or Inf.
 cv::Mat depth_from_disparity(const cv::Mat& disparity, const CameraIntrinsics& camera);
+// The inverse: disparity = fx * baseline / depth (px); NaN where the depth is
+// not a positive finite number.
+cv::Mat disparity_from_depth(const cv::Mat& depth, const CameraIntrinsics& camera);
 // Camera-frame points X = ((u-cx) z/fx, (v-cy) z/fy, z), CV_32FC3; NaN where depth is.
 cv::Mat points_camera_from_depth(const cv::Mat& depth, const CameraIntrinsics& camera);
 // World (ENU) points X_w = R_world_from_camera X_c + camera_position, CV_32FC3.

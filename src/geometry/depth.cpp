@@ -39,6 +39,21 @@ cv::Mat depth_from_disparity(const cv::Mat& disparity, const CameraIntrinsics& c
   return depth;
 }
 
+cv::Mat disparity_from_depth(const cv::Mat& depth, const CameraIntrinsics& camera) {
+  check_map(depth, "disparity_from_depth", "depth");
+  check_camera(camera, "disparity_from_depth");
+  if (!(camera.baseline_m > 0)) throw InputError("disparity_from_depth", 0, "baseline_m must be positive");
+  const double fb = camera.fx * camera.baseline_m;
+  cv::Mat disparity(depth.size(), CV_32F);
+  for (int y = 0; y < depth.rows; ++y) {
+    const float* z = depth.ptr<float>(y);
+    float* d = disparity.ptr<float>(y);
+    for (int x = 0; x < depth.cols; ++x)
+      d[x] = std::isfinite(z[x]) && z[x] > 0 ? static_cast<float>(fb / z[x]) : NAN;
+  }
+  return disparity;
+}
+
 cv::Mat points_camera_from_depth(const cv::Mat& depth, const CameraIntrinsics& camera) {
   check_map(depth, "points_camera_from_depth", "depth");
   check_camera(camera, "points_camera_from_depth");

@@ -76,20 +76,6 @@ ExposureInput exposure_of(const LinearImage& img) {
   return e;
 }
 
-// Disparity (px) of a depth map (m), NaN where the depth is unknown; empty
-// when the depth map is (no static model yet).
-cv::Mat static_disparity(const cv::Mat& depth, const CameraIntrinsics& cam) {
-  if (depth.empty()) return {};
-  cv::Mat d(depth.size(), CV_32FC1);
-  const float k = static_cast<float>(cam.fx * cam.baseline_m);
-  for (int y = 0; y < depth.rows; ++y) {
-    const float* z = depth.ptr<float>(y);
-    float* o = d.ptr<float>(y);
-    for (int x = 0; x < depth.cols; ++x) o[x] = z[x] > 0 ? k / z[x] : NAN;
-  }
-  return d;
-}
-
 bool same_angles(const std::optional<double>& a, const std::optional<double>& b) {
   if (a.has_value() != b.has_value()) return false;
   return !a || std::abs(*a - *b) < 1e-6;
@@ -212,7 +198,8 @@ struct Pipeline::Impl {
 
     t = Clock::now();
     const ShadowFrameResult shadow =
-        shadows.process(f.t, f.index, linear, disp, static_disparity(depth_static, rig.camera));
+        shadows.process(f.t, f.index, linear, disp,
+                        depth_static.empty() ? cv::Mat() : disparity_from_depth(depth_static, rig.camera));
     ms["shadow"] = ms_since(t);
 
     t = Clock::now();

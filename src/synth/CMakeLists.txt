@@ -1,6 +1,6 @@
 # The synthetic recording renderer (probeless synth). solar_position() comes
 # from the sun stage when it is built; without it the sun must be given.
-set(synth_depends probeless_recording nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+set(synth_depends probeless_recording probeless_geometry nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 if(TARGET probeless_sun)
   list(APPEND synth_depends probeless_sun)
 endif()

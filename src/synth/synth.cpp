@@ -2,6 +2,7 @@
 // then each frame rendered for both views, encoded and written with its truth.
 #include "probeless/synth.hpp"
 
+#include "probeless/geometry.hpp"
 #include "probeless/recording.hpp"
 #include "synth/camera.hpp"
 #include "synth/image_formation.hpp"
@@ -31,17 +32,6 @@ double saturated_fraction(const cv::Mat& rgb8) {
       n += (v[0] == 255 || v[1] == 255 || v[2] == 255) ? 1 : 0;
     }
   return static_cast<double>(n) / static_cast<double>(rgb8.total());
-}
-
-cv::Mat disparity_from_depth(const cv::Mat& depth_m, double fx, double baseline_m) {
-  cv::Mat d(depth_m.size(), CV_32F);
-  for (int y = 0; y < d.rows; ++y)
-    for (int x = 0; x < d.cols; ++x) {
-      const float z = depth_m.at<float>(y, x);
-      d.at<float>(y, x) = std::isfinite(z) && z > 0 ? static_cast<float>(fx * baseline_m / z)
-                                                    : std::numeric_limits<float>::quiet_NaN();
-    }
-  return d;
 }
 
 }  // namespace
@@ -109,8 +99,7 @@ void write_synthetic_recording(const std::filesystem::path& dir, const SynthConf
                                    std::chrono::duration<double>(config.interval_s * i));
     frame.left = encode_srgb8(views[0].radiance, gain, config.noise_sigma_dn, config.seed, i, 0);
     frame.right = encode_srgb8(views[1].radiance, gain, config.noise_sigma_dn, config.seed, i, 1);
-    if (config.with_disparity)
-      frame.disparity = disparity_from_depth(views[0].depth_m, rig.camera.fx, rig.camera.baseline_m);
+    if (config.with_disparity) frame.disparity = disparity_from_depth(views[0].depth_m, rig.camera);
     if (config.pan_tilt) {
       frame.pan_deg = pt.pan_deg;
       frame.tilt_deg = pt.tilt_deg;

@@ -32,6 +32,21 @@ TEST(DepthFromDisparity, RejectsBadInput) {
   EXPECT_THROW(depth_from_disparity(cv::Mat(2, 2, CV_32F, cv::Scalar(1)), cam), InputError);
 }
 
+TEST(DisparityFromDepth, IsTheInverseAndMarksNoDepth) {
+  const auto cam = test::test_camera();
+  cv::Mat depth(1, 5, CV_32F);
+  depth.at<float>(0, 0) = 2.0f;
+  depth.at<float>(0, 1) = 0.0f;
+  depth.at<float>(0, 2) = -1.0f;
+  depth.at<float>(0, 3) = NAN;
+  depth.at<float>(0, 4) = INFINITY;
+  const cv::Mat d = disparity_from_depth(depth, cam);
+  EXPECT_NEAR(d.at<float>(0, 0), cam.fx * cam.baseline_m / 2.0, 1e-5);
+  for (int x = 1; x < 5; ++x) EXPECT_TRUE(std::isnan(d.at<float>(0, x))) << x;
+  EXPECT_NEAR(depth_from_disparity(d, cam).at<float>(0, 0), 2.0f, 1e-6);
+  EXPECT_THROW(disparity_from_depth(cv::Mat(), cam), InputError);
+}
+
 TEST(PointsWorld, RecoverTheGroundPlane) {
   const auto cam = test::test_camera();
   const Pose pose = test::looking_north(2.0, 30);
