@@ -52,6 +52,11 @@ class RecordingReader {
   std::vector<FrameEntry> entries_;
 };
 
+// Disparity (CV_32F px, NaN = invalid) as recording-v1 stores it: 16-bit
+// round(d * scale), `invalid` where d is not finite, rounds to <= 0, above
+// 65535 or onto the invalid value itself.
+cv::Mat encode_disparity(const cv::Mat& disparity, const DisparityEncoding& encoding);
+
 // Writes a recording directory, frame by frame. Images are written as PNG.
 class RecordingWriter {
  public:

@@ -28,6 +28,21 @@ void write_png(const fs::path& path, const cv::Mat& img) {
 
 }  // namespace
 
+cv::Mat encode_disparity(const cv::Mat& disparity, const DisparityEncoding& encoding) {
+  cv::Mat raw(disparity.size(), CV_16UC1);
+  const auto invalid = static_cast<std::uint16_t>(encoding.invalid);
+  for (int y = 0; y < raw.rows; ++y) {
+    const auto* in = disparity.ptr<float>(y);
+    auto* out = raw.ptr<std::uint16_t>(y);
+    for (int x = 0; x < raw.cols; ++x) {
+      const double v = std::round(static_cast<double>(in[x]) * encoding.scale);
+      out[x] = (!std::isfinite(in[x]) || v <= 0 || v > 65535 || v == invalid) ? invalid
+                                                                              : static_cast<std::uint16_t>(v);
+    }
+  }
+  return raw;
+}
+
 RecordingWriter::RecordingWriter(fs::path dir, const Rig& rig) : dir_(std::move(dir)), rig_(rig) {
   fs::create_directories(dir_ / "left");
   fs::create_directories(dir_ / "right");
@@ -59,19 +74,7 @@ void RecordingWriter::write(const Frame& frame) {
                          {"left", "left/" + name},
                          {"right", "right/" + name}};
   if (!frame.disparity.empty() && rig_.disparity) {
-    cv::Mat raw(frame.disparity.size(), CV_16UC1);
-    const auto invalid = static_cast<std::uint16_t>(rig_.disparity->invalid);
-    for (int y = 0; y < raw.rows; ++y) {
-      const auto* in = frame.disparity.ptr<float>(y);
-      auto* out = raw.ptr<std::uint16_t>(y);
-      for (int x = 0; x < raw.cols; ++x) {
-        const double v = std::round(static_cast<double>(in[x]) * rig_.disparity->scale);
-        out[x] = (!std::isfinite(in[x]) || v <= 0 || v > 65535 || v == invalid)
-                     ? invalid
-                     : static_cast<std::uint16_t>(v);
-      }
-    }
-    write_png(dir_ / "disparity" / name, raw);
+    write_png(dir_ / "disparity" / name, encode_disparity(frame.disparity, *rig_.disparity));
     line["disparity"] = "disparity/" + name;
   }
   if (frame.pan_deg) line["pan_deg"] = *frame.pan_deg;
