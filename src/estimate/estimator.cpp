@@ -300,12 +300,25 @@ struct IlluminationEstimator::Impl {
     return out;
   }
 
-  FitOptions fit_options(bool lines) const {
+  // Options for refining a fit around `around` over `inliers`, which are also
+  // strided into fit_set (the refinement's samples). The level is free with
+  // lines, held at `around`'s with a fixed level; a free level's prior is the
+  // albedo-prior level of fit_set (around's own where that is undefined).
+  FitOptions fit_options(const std::vector<const Sample*>& inliers, const ModelParams& around, bool lines,
+                         bool fixed_level) {
     FitOptions fo;
     fo.robust = true;
     fo.loss_scale = cfg.loss_scale;
-    fo.fit_level = lines;
+    fo.fit_level = lines && !fixed_level;
     fo.level_prior_sigma = cfg.level_prior_sigma;
+    stride_subsample(inliers, cfg.refine_max_samples, fit_set);
+    if (fixed_level) {
+      fo.log_s_prior = around.log_s;
+      return fo;
+    }
+    const auto prior = albedo_prior_level(fit_set, around, LightModel::SunUniformSky, cfg.albedo_prior);
+    for (int c = 0; c < 3; ++c)
+      fo.log_s_prior[c] = std::isfinite(prior[c]) ? std::log(prior[c]) : around.log_s[c];
     return fo;
   }
 
@@ -343,12 +356,7 @@ struct IlluminationEstimator::Impl {
 
   void refine_attempt(Attempt& a) {
     const bool lines = a.lines;
-    FitOptions fo = fit_options(lines && !a.fixed_level);
-    stride_subsample(a.inliers, cfg.refine_max_samples, fit_set);
-    const auto prior = albedo_prior_level(fit_set, a.peak, LightModel::SunUniformSky, cfg.albedo_prior);
-    for (int c = 0; c < 3; ++c)
-      fo.log_s_prior[c] = std::isfinite(prior[c]) ? std::log(prior[c]) : a.peak.log_s[c];
-    if (a.fixed_level) fo.log_s_prior = a.peak.log_s;
+    FitOptions fo = fit_options(a.inliers, a.peak, lines, a.fixed_level);
     if (cfg.robust_refinement) {
       // Warm start: the last solution when this vote's peak is where that solution was.
       ModelParams init = a.uni.params;
@@ -561,12 +569,7 @@ struct IlluminationEstimator::Impl {
     FitResult uni = chosen.uni;
 
     // 7. Model selection by BIC; the gradient model when the moments allow it.
-    FitOptions fo = fit_options(use_lines && !fixed_level);
-    stride_subsample(inl, cfg.refine_max_samples, fit_set);
-    const auto prior = albedo_prior_level(fit_set, uni.params, LightModel::SunUniformSky, cfg.albedo_prior);
-    for (int c = 0; c < 3; ++c)
-      fo.log_s_prior[c] = std::isfinite(prior[c]) ? std::log(prior[c]) : uni.params.log_s[c];
-    if (fixed_level) fo.log_s_prior = uni.params.log_s;
+    FitOptions fo = fit_options(inl, uni.params, use_lines, fixed_level);
     const double bic_sky = robust_bic(candidates, uni.params, LightModel::SkyOnly, 0, tol);
     const int level_params = use_lines && !fixed_level ? 3 : 0;
     const double bic_uni =
@@ -586,8 +589,7 @@ struct IlluminationEstimator::Impl {
       if (spread < cfg.min_moment_spread) {
         why << "; gradient not fitted (sky-moment spread " << spread << " < " << cfg.min_moment_spread << ")";
       } else {
-        fo.model = LightModel::SunGradientSky;
-        stride_subsample(inl, cfg.refine_max_samples, fit_set);
+        fo.model = LightModel::SunGradientSky;  // fit_set: inl, strided by fit_options
         ModelParams init = uni.params;
         if (have_last && last_fit.indirect == use_lines) init.g = std::clamp(last_fit.g, -3.0, 1.5);
         if (fixed_level) init.log_s = uni.params.log_s;
