@@ -67,6 +67,21 @@ struct ShadowConfig {
   double angle_tolerance_deg = 60.0;
   // Fewer supporting votes than this: no direction, nothing verified.
   int min_votes = 30;
+  // Sun/sky colour-ratio vote (sun_sky_ratio_vote.hpp): the candidates along
+  // the winning direction vote for q = (log(y_R/y_G), log(y_B/y_G)),
+  // y_c = lit_c / shadow_c - 1, which all full shadows of a frame share. Any
+  // candidate within max(ratio_tolerance, ratio_noise_k * its noise) of the mode
+  // in both components is accepted, whatever its direction; the noise of q is
+  // the chromaticity noise / (1 - r), r the pixel's largest channel ratio.
+  // 0 tolerance = off (the direction test alone decides).
+  double ratio_tolerance = 0.35;
+  double ratio_noise_k = 3.0;
+  // Penumbra: an accepted pixel must have darkened (1 - I_now / I_lit) by at
+  // least penumbra_fraction of the most any accepted pixel within
+  // penumbra_radius_px (square window) did: the sun is at most half hidden
+  // there, and the estimator's model is full shadow (0 fraction = off).
+  int penumbra_radius_px = 3;
+  double penumbra_fraction = 0.5;
   // Cleaning: a verified pixel with fewer than this many verified 8-neighbours
   // is dropped (0 = no cleaning). On the courtyard demo 4 raises precision from
   // 0.88 to 0.98 for 0.01 of recall: isolated verified pixels are noise on edges.
@@ -143,7 +158,7 @@ struct ShadowMaskScores {
   // Truth shadow pixels that were not verified, by the class the detector gave
   // them (index = ShadowPixelClass): where the recall goes. Filled by add()
   // when a classification map is passed.
-  std::array<std::int64_t, 8> missed_by_class{};
+  std::array<std::int64_t, kShadowPixelClassCount> missed_by_class{};
   // NaN when undefined (nothing predicted / nothing true / no wet pixels).
   double precision() const;
   double recall() const;

@@ -6,6 +6,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -22,8 +23,9 @@ struct ShadowObservation {
 };
 
 // Pixel counts of one compared frame. Every candidate ends in exactly one of
-// verified, rejected_grey, rejected_off_direction, rejected_brightened,
-// rejected_isolated, so these five sum to `candidates`.
+// verified, rejected_grey, rejected_off_direction, rejected_off_ratio,
+// rejected_brightened, rejected_penumbra, rejected_isolated, so these seven sum
+// to `candidates`.
 struct ShadowCounts {
   std::int64_t changed = 0;                 // darkened beyond noise, any depth state
   std::int64_t moving = 0;                  // depth changed: the moving object
@@ -31,6 +33,8 @@ struct ShadowCounts {
   std::int64_t verified = 0;                // candidates consistent with the blue shift
   std::int64_t rejected_grey = 0;           // darkened alike in all channels (e.g. wet)
   std::int64_t rejected_off_direction = 0;  // chromaticity shift off the sky's direction
+  std::int64_t rejected_off_ratio = 0;      // along it, but not the frame's sun/sky colour ratio
+  std::int64_t rejected_penumbra = 0;       // darkened less than the full shadow around it
   std::int64_t rejected_brightened = 0;     // some channel got brighter (ratio >= 1)
   std::int64_t rejected_unusable = 0;       // darkened, but saturated, too dark, invalid disparity
   std::int64_t rejected_isolated = 0;       // consistent, but removed by the mask cleaning
@@ -47,7 +51,10 @@ enum class ShadowPixelClass : std::uint8_t {
   kOffDirection = 5,  // candidate, shift not along the winning blue direction
   kIsolated = 6,      // consistent, removed by cleaning
   kVerified = 7,      // verified dynamic shadow
+  kOffRatio = 8,      // candidate along the direction, sun/sky colour ratio off the mode
+  kPenumbra = 9,      // consistent, but darkened less than the full shadow around it
 };
+inline constexpr std::size_t kShadowPixelClassCount = 10;
 
 struct ShadowFrameResult {
   bool compared = false;    // false: no reference frame near t - lag
@@ -58,14 +65,19 @@ struct ShadowFrameResult {
   std::int64_t reference_index = -1;
   cv::Vec3d gain{1, 1, 1};               // estimated current/reference global gain per channel
   cv::Vec2d blue_shift_direction{0, 0};  // unit (dlog(R/G), dlog(B/G)) of the winning vote
-  bool direction_found = false;          // false: too few votes, nothing verified
-  double intensity_noise_rel = 0;        // median relative noise of R+G+B between the frames
-  double disparity_threshold_px = 0;     // |d_now - d_ref| above this is a depth change
-  double chroma_noise = 0;               // robust sigma of the static log-chromaticity change
-  cv::Mat verified;                      // CV_8UC1, 255 = verified dynamic shadow
-  cv::Mat moving;                        // CV_8UC1, 255 = depth changed (moving object)
-  cv::Mat candidates;                    // CV_8UC1, 255 = shadow candidate before verification
-  cv::Mat classification;                // CV_8UC1, ShadowPixelClass per pixel
+  // The sun/sky colour-ratio vote's mode (log(y_R/y_G), log(y_B/y_G)), see
+  // ShadowConfig::ratio_tolerance; ratio_found false when it did not run or
+  // had too few votes.
+  cv::Vec2d sun_sky_ratio{0, 0};
+  bool ratio_found = false;
+  bool direction_found = false;       // false: too few votes, nothing verified
+  double intensity_noise_rel = 0;     // median relative noise of R+G+B between the frames
+  double disparity_threshold_px = 0;  // |d_now - d_ref| above this is a depth change
+  double chroma_noise = 0;            // robust sigma of the static log-chromaticity change
+  cv::Mat verified;                   // CV_8UC1, 255 = verified dynamic shadow
+  cv::Mat moving;                     // CV_8UC1, 255 = depth changed (moving object)
+  cv::Mat candidates;                 // CV_8UC1, 255 = shadow candidate before verification
+  cv::Mat classification;             // CV_8UC1, ShadowPixelClass per pixel
   ShadowCounts counts;
   std::vector<ShadowObservation> observations;  // one per verified pixel
 };

@@ -120,8 +120,10 @@ nlohmann::json evaluate_recording(const std::filesystem::path& dir, const EvalOp
   out["shadow_recall"] = scored_shadow ? number_or_null(s.recall()) : nullptr;
   if (scored_shadow) {
     // Where the missed truth shadow went: the detector's class for each pixel.
-    static const char* const kClassNames[] = {"unchanged", "moving",        "unusable", "brightened",
-                                              "grey",      "off_direction", "isolated", "verified"};
+    static constexpr const char* kClassNames[] = {"unchanged", "moving",        "unusable", "brightened",
+                                                  "grey",      "off_direction", "isolated", "verified",
+                                                  "off_ratio", "penumbra"};
+    static_assert(std::size(kClassNames) == kShadowPixelClassCount);
     nlohmann::json missed = nlohmann::json::object();
     for (std::size_t c = 0; c < s.missed_by_class.size(); ++c)
       if (s.missed_by_class[c] > 0) missed[kClassNames[c]] = s.missed_by_class[c];

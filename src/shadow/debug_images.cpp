@@ -10,7 +10,7 @@ namespace probeless {
 namespace {
 
 // BGR (as written to disk) per ShadowPixelClass.
-constexpr std::array<std::array<std::uint8_t, 3>, 8> kClassColours = {{
+constexpr std::array<std::array<std::uint8_t, 3>, kShadowPixelClassCount> kClassColours = {{
     {0, 0, 0},        // unchanged: black
     {128, 128, 128},  // moving: grey
     {255, 0, 255},    // unusable: magenta
@@ -19,6 +19,8 @@ constexpr std::array<std::array<std::uint8_t, 3>, 8> kClassColours = {{
     {0, 0, 255},      // off direction: red
     {255, 0, 0},      // isolated: blue
     {0, 255, 0},      // verified: green
+    {0, 128, 255},    // off ratio: orange
+    {128, 0, 128},    // penumbra: purple
 }};
 
 void write_png(const std::filesystem::path& file, const cv::Mat& image) {

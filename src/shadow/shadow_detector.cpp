@@ -2,9 +2,11 @@
 #include "frame_history.hpp"
 #include "noise_estimate.hpp"
 #include "probeless/shadow.hpp"
+#include "sun_sky_ratio_vote.hpp"
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -17,7 +19,10 @@ const char* const kWhere = "shadow detector";
 
 struct Candidate {
   int x, y;
-  cv::Vec2f shift;  // (dlog(R/G), dlog(B/G)) from lit to shadow
+  cv::Vec2f shift;        // (dlog(R/G), dlog(B/G)) from lit to shadow
+  cv::Vec2f ratio;        // sun/sky colour-ratio point (sun_sky_ratio_vote.hpp)
+  float ratio_tolerance;  // how far from the mode its ratio may lie (noise included)
+  float darkening;        // 1 - I_now / I_lit
 };
 
 std::string frame_label(std::int64_t index) { return "frame " + std::to_string(index) + ": "; }
@@ -56,6 +61,12 @@ void validate(const ShadowConfig& c) {
   require(std::isfinite(c.angle_tolerance_deg) && c.angle_tolerance_deg > 0 && c.angle_tolerance_deg < 90,
           "angle_tolerance_deg", "must be in (0, 90)");
   require(c.min_votes >= 1, "min_votes", "must be >= 1");
+  require(std::isfinite(c.ratio_tolerance) && c.ratio_tolerance >= 0, "ratio_tolerance", "must be >= 0");
+  require(std::isfinite(c.ratio_noise_k) && c.ratio_noise_k >= 0, "ratio_noise_k", "must be >= 0");
+  require(c.penumbra_radius_px >= 1 && c.penumbra_radius_px <= 32, "penumbra_radius_px",
+          "must be in [1, 32]");
+  require(std::isfinite(c.penumbra_fraction) && c.penumbra_fraction >= 0 && c.penumbra_fraction < 1,
+          "penumbra_fraction", "must be in [0, 1)");
   require(c.min_verified_neighbours >= 0 && c.min_verified_neighbours <= 8, "min_verified_neighbours",
           "must be in [0, 8]");
   require(std::isfinite(c.disparity_noise_quantile) && c.disparity_noise_quantile >= 0.5 &&
@@ -82,6 +93,9 @@ struct ShadowDetector::Impl {
   std::vector<Candidate> candidates;  // non-grey candidates awaiting the vote
   std::vector<cv::Vec2f> votes;
   std::vector<int> histogram;
+  std::vector<float> vote_scratch;
+  std::vector<std::uint8_t> along_direction;  // per candidate: passed the direction test
+  cv::Mat darkening, darkest_near;            // CV_32F, the penumbra test's maps
 
   void compare(const shadow::StoredFrame& ref, const LinearImage& image, const cv::Mat& disparity,
                const cv::Mat& static_disparity, ShadowFrameResult& out);
@@ -100,6 +114,9 @@ struct ShadowDetector::Impl {
   cv::Mat moving_integral;                     // CV_32S (rows + 1) x (cols + 1), reused
   void verify(ShadowFrameResult& out, const cv::Vec3f& gain, const shadow::StoredFrame& ref,
               const LinearImage& image);
+  void accept_by_ratio(ShadowFrameResult& out, const shadow::VoteResult& direction);
+  void reject_penumbra(ShadowFrameResult& out);
+  void reject_isolated(ShadowFrameResult& out);
 };
 
 ShadowDetector::ShadowDetector(ShadowConfig config) {
@@ -243,6 +260,8 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
   // noise alone gives at this pixel's two intensities (measured on static pixels).
   const float grey_k2 = static_cast<float>(config.grey_k_sigma * config.grey_k_sigma);
   const float min_shift2 = static_cast<float>(config.min_chroma_shift * config.min_chroma_shift);
+  const float ratio_tol = static_cast<float>(config.ratio_tolerance);
+  const float ratio_k = static_cast<float>(config.ratio_noise_k);
   ShadowCounts& n = out.counts;
   using C = ShadowPixelClass;
   for (int y = 0; y < image.rgb.rows; ++y) {
@@ -308,7 +327,16 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
         continue;
       }
       cls[x] = static_cast<std::uint8_t>(C::kOffDirection);  // until the vote says otherwise
-      candidates.push_back({x, y, s});
+      Candidate c{x, y, s, {0, 0}, 0, 1.0f - i_now / i_lit};
+      if (shadow::sun_sky_ratio_point(lit, now, c.ratio)) {
+        // d log(y_c) = -d log(r_c) / (1 - r_c): a weak shadow's ratio is noisy.
+        const float r_max = std::max({now[0] / lit[0], now[1] / lit[1], now[2] / lit[2]});
+        // Capped at 1 (a factor e either way): a ratio that uncertain says
+        // nothing, and r_max -> 1 must not make the test accept anything.
+        c.ratio_tolerance = std::clamp(ratio_k * std::sqrt(noise.chroma_var(i_now, i_lit)) / (1.0f - r_max),
+                                       ratio_tol, std::max(ratio_tol, 1.0f));
+      }
+      candidates.push_back(c);
     }
   }
 }
@@ -372,6 +400,9 @@ void ShadowDetector::Impl::reject_in_dense_moving(ShadowFrameResult& out) {
   });
 }
 
+// Verification: the direction vote, the sun/sky ratio vote among the
+// candidates along that direction, the penumbra test and the cleaning, in that
+// order; then the observations of the pixels left.
 void ShadowDetector::Impl::verify(ShadowFrameResult& out, const cv::Vec3f& gain,
                                   const shadow::StoredFrame& ref, const LinearImage& image) {
   votes.clear();
@@ -379,43 +410,12 @@ void ShadowDetector::Impl::verify(ShadowFrameResult& out, const cv::Vec3f& gain,
   shadow::VoteConfig vc{config.vote_bins, config.angle_tolerance_deg, config.min_votes};
   const shadow::VoteResult vote = shadow::vote_blue_shift(votes, vc, histogram);
   out.direction_found = vote.found;
-  const float cos_tol = static_cast<float>(std::cos(config.angle_tolerance_deg * std::numbers::pi / 180.0));
-  using C = ShadowPixelClass;
-  std::size_t kept = 0;
-  for (const Candidate& c : candidates) {
-    if (vote.found && shadow::consistent_with(c.shift, vote.direction, cos_tol)) {
-      out.verified.at<std::uint8_t>(c.y, c.x) = 255;
-      candidates[kept++] = c;
-    } else {
-      ++out.counts.rejected_off_direction;
-    }
-  }
-  candidates.resize(kept);
   if (vote.found) out.blue_shift_direction = cv::Vec2d(vote.direction[0], vote.direction[1]);
+  accept_by_ratio(out, vote);
+  if (config.penumbra_fraction > 0) reject_penumbra(out);
+  if (config.min_verified_neighbours > 0) reject_isolated(out);
 
-  if (config.min_verified_neighbours > 0) {
-    const cv::Mat before = out.verified.clone();
-    const int rows = before.rows, cols = before.cols;
-    kept = 0;
-    for (const Candidate& c : candidates) {
-      int neighbours = 0;
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int yy = c.y + dy, xx = c.x + dx;
-          if ((dx || dy) && yy >= 0 && yy < rows && xx >= 0 && xx < cols && before.at<std::uint8_t>(yy, xx))
-            ++neighbours;
-        }
-      if (neighbours < config.min_verified_neighbours) {
-        out.verified.at<std::uint8_t>(c.y, c.x) = 0;
-        out.classification.at<std::uint8_t>(c.y, c.x) = static_cast<std::uint8_t>(C::kIsolated);
-        ++out.counts.rejected_isolated;
-      } else {
-        candidates[kept++] = c;
-      }
-    }
-    candidates.resize(kept);
-  }
-
+  using C = ShadowPixelClass;
   out.observations.reserve(candidates.size());
   for (const Candidate& c : candidates) {
     out.classification.at<std::uint8_t>(c.y, c.x) = static_cast<std::uint8_t>(C::kVerified);
@@ -424,6 +424,103 @@ void ShadowDetector::Impl::verify(ShadowFrameResult& out, const cv::Vec3f& gain,
                                 image.rgb.at<cv::Vec3f>(c.y, c.x)});
   }
   out.counts.verified = static_cast<std::int64_t>(candidates.size());
+}
+
+// Keeps the candidates that agree with the frame: along the winning direction
+// when the ratio test is off; otherwise within tolerance of the ratio mode that
+// the candidates along the direction voted for (whatever their own direction:
+// near the mode, a shift off the direction is noise on a weak shadow). Marks
+// them verified, the rest off-direction or off-ratio.
+void ShadowDetector::Impl::accept_by_ratio(ShadowFrameResult& out, const shadow::VoteResult& direction) {
+  const float cos_tol = static_cast<float>(std::cos(config.angle_tolerance_deg * std::numbers::pi / 180.0));
+  along_direction.assign(candidates.size(), 0);
+  votes.clear();
+  for (std::size_t i = 0; i < candidates.size(); ++i)
+    if (direction.found && shadow::consistent_with(candidates[i].shift, direction.direction, cos_tol)) {
+      along_direction[i] = 1;
+      if (candidates[i].ratio_tolerance > 0) votes.push_back(candidates[i].ratio);
+    }
+  const bool use_ratio = config.ratio_tolerance > 0;
+  shadow::RatioVoteResult ratio;
+  if (use_ratio && direction.found) {
+    shadow::RatioVoteConfig rc;
+    rc.min_votes = config.min_votes;
+    rc.refine_half_width = std::max(config.ratio_tolerance, rc.refine_half_width);
+    ratio = shadow::vote_sun_sky_ratio(votes, rc, histogram, vote_scratch);
+    out.ratio_found = ratio.found;
+    if (ratio.found) out.sun_sky_ratio = cv::Vec2d(ratio.mode[0], ratio.mode[1]);
+  }
+  using C = ShadowPixelClass;
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const Candidate& c = candidates[i];
+    bool accept = along_direction[i] != 0;
+    if (use_ratio) {
+      const float t = c.ratio_tolerance;  // 0: no ratio point, never accepted
+      accept = ratio.found && t > 0 && std::abs(c.ratio[0] - ratio.mode[0]) <= t &&
+               std::abs(c.ratio[1] - ratio.mode[1]) <= t;
+    }
+    if (accept) {
+      out.verified.at<std::uint8_t>(c.y, c.x) = 255;
+      candidates[kept++] = c;
+    } else if (along_direction[i]) {
+      ++out.counts.rejected_off_ratio;
+      out.classification.at<std::uint8_t>(c.y, c.x) = static_cast<std::uint8_t>(C::kOffRatio);
+    } else {
+      ++out.counts.rejected_off_direction;  // classification is already kOffDirection
+    }
+  }
+  candidates.resize(kept);
+}
+
+// A pixel on a shadow's edge (the sun partly hidden, or a pixel half in the
+// shadow) darkens less than the full shadow beside it and, as a ratio,
+// underestimates E_sun. It is dropped when it darkened by less than
+// penumbra_fraction of the darkest accepted pixel near it: with 0.5, the sun
+// is more than half visible there (the truth masks' own criterion).
+void ShadowDetector::Impl::reject_penumbra(ShadowFrameResult& out) {
+  if (candidates.empty()) return;
+  darkening = cv::Mat::zeros(out.verified.size(), CV_32FC1);
+  for (const Candidate& c : candidates) darkening.at<float>(c.y, c.x) = c.darkening;
+  const int side = 2 * config.penumbra_radius_px + 1;
+  cv::dilate(darkening, darkest_near, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(side, side)));
+  const float fraction = static_cast<float>(config.penumbra_fraction);
+  std::size_t kept = 0;
+  for (const Candidate& c : candidates) {
+    if (c.darkening < fraction * darkest_near.at<float>(c.y, c.x)) {
+      out.verified.at<std::uint8_t>(c.y, c.x) = 0;
+      out.classification.at<std::uint8_t>(c.y, c.x) = static_cast<std::uint8_t>(ShadowPixelClass::kPenumbra);
+      ++out.counts.rejected_penumbra;
+    } else {
+      candidates[kept++] = c;
+    }
+  }
+  candidates.resize(kept);
+}
+
+// A verified pixel with fewer than min_verified_neighbours verified
+// 8-neighbours is noise on an edge, not a shadow.
+void ShadowDetector::Impl::reject_isolated(ShadowFrameResult& out) {
+  const cv::Mat before = out.verified.clone();
+  const int rows = before.rows, cols = before.cols;
+  std::size_t kept = 0;
+  for (const Candidate& c : candidates) {
+    int neighbours = 0;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int yy = c.y + dy, xx = c.x + dx;
+        if ((dx || dy) && yy >= 0 && yy < rows && xx >= 0 && xx < cols && before.at<std::uint8_t>(yy, xx))
+          ++neighbours;
+      }
+    if (neighbours < config.min_verified_neighbours) {
+      out.verified.at<std::uint8_t>(c.y, c.x) = 0;
+      out.classification.at<std::uint8_t>(c.y, c.x) = static_cast<std::uint8_t>(ShadowPixelClass::kIsolated);
+      ++out.counts.rejected_isolated;
+    } else {
+      candidates[kept++] = c;
+    }
+  }
+  candidates.resize(kept);
 }
 
 }  // namespace probeless

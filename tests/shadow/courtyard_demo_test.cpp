@@ -65,12 +65,14 @@ DemoScores run_demo(const std::filesystem::path& demo, double noise_px, const Sh
       write_debug_images(r, dbg, r.index);
       const auto& c = r.counts;
       std::printf(
-          "frame %zu: changed %lld moving %lld cand %lld verified %lld grey %lld off %lld bright %lld "
-          "unusable %lld | gain %.3f %.3f %.3f dir %.3f %.3f noise %.4f chroma %.4f dthr %.3f\n",
+          "frame %zu: changed %lld moving %lld cand %lld verified %lld grey %lld off %lld off-ratio %lld "
+          "bright %lld penumbra %lld unusable %lld | gain %.3f %.3f %.3f dir %.3f %.3f noise %.4f chroma "
+          "%.4f dthr %.3f\n",
           i, (long long)c.changed, (long long)c.moving, (long long)c.candidates, (long long)c.verified,
-          (long long)c.rejected_grey, (long long)c.rejected_off_direction, (long long)c.rejected_brightened,
-          (long long)c.rejected_unusable, r.gain[0], r.gain[1], r.gain[2], r.blue_shift_direction[0],
-          r.blue_shift_direction[1], r.intensity_noise_rel, r.chroma_noise, r.disparity_threshold_px);
+          (long long)c.rejected_grey, (long long)c.rejected_off_direction, (long long)c.rejected_off_ratio,
+          (long long)c.rejected_brightened, (long long)c.rejected_penumbra, (long long)c.rejected_unusable,
+          r.gain[0], r.gain[1], r.gain[2], r.blue_shift_direction[0], r.blue_shift_direction[1],
+          r.intensity_noise_rel, r.chroma_noise, r.disparity_threshold_px);
     }
     all.add(r.verified, truth);
     static_before.add(r.verified, truth, read_truth(demo, "occluder", i - 2));
@@ -93,8 +95,9 @@ TEST(CourtyardDemo, NoisyDisparity) {
   std::printf("disparity noise 0.2 px: precision %.4f recall %.4f (all truth: precision %.4f recall %.4f)\n",
               s.static_before.precision(), s.static_before.recall(), s.all.precision(), s.all.recall());
   // Per-pixel disparity noise lets the moving object's lowest parts (feet,
-  // legs near the ground) pass as "no depth change": precision drops.
-  EXPECT_GE(s.static_before.precision(), 0.85);
+  // legs near the ground) pass as "no depth change"; the sun/sky ratio vote
+  // rejects them (measured 0.986).
+  EXPECT_GE(s.static_before.precision(), 0.97);
   EXPECT_GE(s.static_before.recall(), 0.85);
 }
 

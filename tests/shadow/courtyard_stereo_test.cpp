@@ -72,30 +72,32 @@ ShadowMaskScores run_stereo_demo(const std::filesystem::path& demo, const Dispar
       const auto& c = r.counts;
       std::printf(
           "frame %zu: P %.3f R %.3f | changed %lld moving %lld cand %lld verified %lld grey %lld off %lld "
-          "bright %lld unusable %lld isolated %lld | dthr %.3f\n",
+          "off-ratio %lld bright %lld penumbra %lld unusable %lld isolated %lld | dthr %.3f\n",
           i, one.scores().precision(), one.scores().recall(), (long long)c.changed, (long long)c.moving,
           (long long)c.candidates, (long long)c.verified, (long long)c.rejected_grey,
-          (long long)c.rejected_off_direction, (long long)c.rejected_brightened,
-          (long long)c.rejected_unusable, (long long)c.rejected_isolated, r.disparity_threshold_px);
+          (long long)c.rejected_off_direction, (long long)c.rejected_off_ratio,
+          (long long)c.rejected_brightened, (long long)c.rejected_penumbra, (long long)c.rejected_unusable,
+          (long long)c.rejected_isolated, r.disparity_threshold_px);
     }
     scores.add(r.verified, truth, exclude);
   }
   return scores.scores();
 }
 
-// Defaults: the targets (precision >= 0.97, recall >= 0.85) are not reached
-// with stereo disparity; these floors are the measured figures (0.942 / 0.540)
-// less a margin, so a regression fails.
+// This harness compares with the reference frame's disparity (no static-scene
+// model, unlike the pipeline), so recall stays low; the floors are the
+// measured figures (0.989 / 0.628) less a margin, so a regression fails.
 TEST(CourtyardStereo, BalancedSgbmDisparity) {
   PROBELESS_REQUIRE_DEMO(demo);
   const ShadowMaskScores s = run_stereo_demo(demo, balanced_stereo());
   std::printf("stereo disparity (SGBM), defaults: precision %.4f recall %.4f\n", s.precision(), s.recall());
-  EXPECT_GE(s.precision(), 0.93);
-  EXPECT_GE(s.recall(), 0.52);
+  EXPECT_GE(s.precision(), 0.97);
+  EXPECT_GE(s.recall(), 0.60);
 }
 
 // The tail-aware disparity threshold (90th percentile of |dd|) keeps far more of
-// the new shadow (measured 0.690 vs 0.540) at a cost in precision (0.901).
+// the new shadow (measured 0.756 vs 0.628); the feet it lets through are the
+// ratio vote's to reject (precision 0.987).
 TEST(CourtyardStereo, TailAwareDisparityThresholdRaisesRecall) {
   PROBELESS_REQUIRE_DEMO(demo);
   const ShadowMaskScores base = run_stereo_demo(demo, balanced_stereo());
@@ -104,26 +106,28 @@ TEST(CourtyardStereo, TailAwareDisparityThresholdRaisesRecall) {
   const ShadowMaskScores s = run_stereo_demo(demo, balanced_stereo(), tail);
   std::printf("stereo, quantile 0.9: precision %.4f recall %.4f\n", s.precision(), s.recall());
   EXPECT_GE(s.recall(), base.recall() + 0.1);
-  EXPECT_GE(s.precision(), 0.88);
+  EXPECT_GE(s.precision(), 0.97);
 }
 
-// The moving object's margin (opened depth-change mask, density test) removes
-// the feet that leak through the depth test: precision rises (measured 0.965 vs
-// 0.901 with the tail-aware threshold), recall falls (0.533), as the new shadow
-// on this scene is mostly next to the person.
-TEST(CourtyardStereo, MovingDensityMarginRaisesPrecision) {
+// The walker's feet stand at the ground's depth and darken it bluish: the
+// direction test verifies them, the sun/sky ratio vote does not. Measured with
+// the tail-aware threshold: precision 0.919 / recall 0.717 with the direction
+// test alone, 0.987 / 0.756 with the ratio vote (which also keeps weak shadows
+// whose noisy shift is off the direction but whose ratio is the shadows').
+TEST(CourtyardStereo, RatioVoteRemovesTheFeet) {
   PROBELESS_REQUIRE_DEMO(demo);
   ShadowConfig tail;
   tail.disparity_noise_quantile = 0.9;
-  const ShadowMaskScores base = run_stereo_demo(demo, balanced_stereo(), tail);
-  ShadowConfig margin = tail;
-  margin.moving_density_radius_px = 6;
-  margin.moving_density_max = 0.2;
-  const ShadowMaskScores s = run_stereo_demo(demo, balanced_stereo(), margin);
-  std::printf("stereo, quantile 0.9 + density margin: precision %.4f recall %.4f\n", s.precision(),
-              s.recall());
-  EXPECT_GE(s.precision(), base.precision() + 0.03);
-  EXPECT_GE(s.recall(), 0.45);
+  ShadowConfig direction_only = tail;
+  direction_only.ratio_tolerance = 0;
+  const ShadowMaskScores without = run_stereo_demo(demo, balanced_stereo(), direction_only);
+  const ShadowMaskScores with = run_stereo_demo(demo, balanced_stereo(), tail);
+  std::printf(
+      "stereo, quantile 0.9: direction test only precision %.4f recall %.4f; with the ratio vote "
+      "%.4f / %.4f\n",
+      without.precision(), without.recall(), with.precision(), with.recall());
+  EXPECT_GE(with.precision(), without.precision() + 0.04);
+  EXPECT_GE(with.recall(), without.recall());
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace probeless {
@@ -33,8 +34,8 @@ ShadowMaskScores score(const SyntheticScene& scene, const std::vector<ShadowFram
 }
 
 void expect_counts_consistent(const ShadowCounts& c) {
-  EXPECT_EQ(c.candidates, c.verified + c.rejected_grey + c.rejected_off_direction + c.rejected_brightened +
-                              c.rejected_isolated);
+  EXPECT_EQ(c.candidates, c.verified + c.rejected_grey + c.rejected_off_direction + c.rejected_off_ratio +
+                              c.rejected_brightened + c.rejected_penumbra + c.rejected_isolated);
   EXPECT_LE(c.candidates + c.rejected_unusable, c.changed);
 }
 
@@ -414,6 +415,99 @@ TEST(ShadowDetector, StaticDisparityKeepsThePixelsTheObjectLeft) {
   EXPECT_THROW(run_with(cv::Mat(10, 10, CV_32F)), InputError);
 }
 
+// The textured ground (disparity 8 + 0.05 y) lit, then with each pixel's colour
+// multiplied by factor(x, y) and its depth unchanged: shadows, partial shadows
+// and albedo changes that stereo cannot see.
+std::pair<HandFrame, HandFrame> factor_frames(const cv::Size& size,
+                                              const std::function<cv::Vec3f(int, int)>& factor) {
+  const auto none = [](int, int) { return false; };
+  const auto zero = [](int, int) { return 0.0f; };
+  HandFrame ref = hand_frame(size, none, none, zero);
+  HandFrame now = hand_frame(size, none, none, zero);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      const cv::Vec3f f = factor(x, y);
+      cv::Vec3f& c = now.image.rgb.at<cv::Vec3f>(y, x);
+      c = cv::Vec3f(c[0] * f[0], c[1] * f[1], c[2] * f[2]);
+    }
+  return {std::move(ref), std::move(now)};
+}
+
+ShadowFrameResult compare_pair(const std::pair<HandFrame, HandFrame>& frames, const ShadowConfig& config) {
+  ShadowDetector d(config);
+  d.process(TimePoint{}, 0, frames.first.image, frames.first.disparity);
+  return d.process(TimePoint{} + std::chrono::milliseconds(500), 1, frames.second.image,
+                   frames.second.disparity);
+}
+
+// Shoes darker and bluer than the asphalt they stand on, at its depth: their
+// chromaticity moves along the shadows' blue direction (the direction test
+// verifies them), but their sun/sky ratio point is far from the shadows'
+// (y = 1/f - 1: (7.3, 5.7, 2.3) against the shadow's (2.3, 1.9, 1.4), so
+// log(y_B / y_G) is -0.89 against -0.34).
+TEST(ShadowDetector, RatioVoteRejectsABlueShiftedAlbedoChange) {
+  const cv::Size size(160, 120);
+  const cv::Rect shadow(10, 60, 40, 30), shoes(100, 74, 30, 6);
+  const cv::Vec3f r(0.30f, 0.34f, 0.42f), shoe(0.12f, 0.15f, 0.30f);
+  const auto frames = factor_frames(size, [&](int x, int y) {
+    if (shadow.contains({x, y})) return r;
+    if (shoes.contains({x, y})) return shoe;
+    return cv::Vec3f(1, 1, 1);
+  });
+  ShadowConfig direction_only;
+  direction_only.ratio_tolerance = 0;
+  const auto before = compare_pair(frames, direction_only);
+  const auto with = compare_pair(frames, ShadowConfig{});
+  EXPECT_GT(cv::countNonZero(before.verified(shoes)), shoes.area() * 9 / 10);
+  EXPECT_FALSE(before.ratio_found);
+  EXPECT_EQ(cv::countNonZero(with.verified(shoes)), 0);
+  EXPECT_GE(with.counts.rejected_off_ratio, shoes.area() * 9 / 10);
+  EXPECT_EQ(cv::countNonZero(with.verified(shadow)), cv::countNonZero(before.verified(shadow)));
+  EXPECT_GT(cv::countNonZero(with.verified(shadow)), shadow.area() * 9 / 10);
+  ASSERT_TRUE(with.ratio_found);
+  EXPECT_NEAR(with.sun_sky_ratio[1], std::log((1 / r[2] - 1) / (1 / r[1] - 1)), 0.01);
+  EXPECT_NEAR(with.sun_sky_ratio[0], std::log((1 / r[0] - 1) / (1 / r[1] - 1)), 0.01);
+  expect_counts_consistent(with.counts);
+  const cv::Mat classes = with.classification(shoes);
+  EXPECT_EQ(cv::countNonZero(classes == static_cast<int>(ShadowPixelClass::kOffRatio)), shoes.area());
+}
+
+// A shadow with a 2 px rim where the sun is partly hidden (lit fraction f:
+// r_rim = r + f (1 - r)). With f = 0.7 the rim darkens by 0.3 of the full
+// shadow and is dropped as penumbra; with f = 0.3 (0.7 of it) it is kept.
+TEST(ShadowDetector, PenumbraKeepsPixelsDarkenedLikeTheFullShadow) {
+  const cv::Size size(160, 120);
+  const cv::Rect outer(20, 40, 60, 40), inner(22, 42, 56, 36);
+  const cv::Vec3f r(0.30f, 0.34f, 0.42f);
+  auto frames_with_rim = [&](float lit_fraction) {
+    return factor_frames(size, [&](int x, int y) {
+      if (inner.contains({x, y})) return r;
+      if (outer.contains({x, y})) return r + lit_fraction * (cv::Vec3f(1, 1, 1) - r);
+      return cv::Vec3f(1, 1, 1);
+    });
+  };
+  cv::Mat rim = cv::Mat::zeros(size, CV_8UC1);
+  rim(outer).setTo(255);
+  rim(inner).setTo(0);
+  const int rim_area = cv::countNonZero(rim);
+  auto verified_on_rim = [&](const ShadowFrameResult& res) {
+    cv::Mat both;
+    cv::bitwise_and(res.verified, rim, both);
+    return cv::countNonZero(both);
+  };
+  const auto mostly_lit = frames_with_rim(0.7f);
+  ShadowConfig no_penumbra_test;
+  no_penumbra_test.penumbra_fraction = 0;
+  EXPECT_GT(verified_on_rim(compare_pair(mostly_lit, no_penumbra_test)), rim_area * 9 / 10);
+  const auto dropped = compare_pair(mostly_lit, ShadowConfig{});
+  EXPECT_EQ(verified_on_rim(dropped), 0);
+  EXPECT_GE(dropped.counts.rejected_penumbra, rim_area * 9 / 10);
+  EXPECT_GT(cv::countNonZero(dropped.verified(inner)), inner.area() * 9 / 10);
+  expect_counts_consistent(dropped.counts);
+  const auto mostly_shadowed = compare_pair(frames_with_rim(0.3f), ShadowConfig{});
+  EXPECT_GT(verified_on_rim(mostly_shadowed), rim_area * 9 / 10);
+}
+
 TEST(ShadowConfig, ValidationNamesTheField) {
   ShadowConfig c;
   EXPECT_NO_THROW(validate(c));
@@ -435,6 +529,15 @@ TEST(ShadowConfig, ValidationNamesTheField) {
   EXPECT_THROW(validate(c), InputError);
   c = ShadowConfig{};
   c.moving_density_radius_px = 33;
+  EXPECT_THROW(validate(c), InputError);
+  c = ShadowConfig{};
+  c.ratio_tolerance = -0.1;
+  EXPECT_THROW(validate(c), InputError);
+  c = ShadowConfig{};
+  c.penumbra_fraction = 1.0;
+  EXPECT_THROW(validate(c), InputError);
+  c = ShadowConfig{};
+  c.penumbra_radius_px = 0;
   EXPECT_THROW(validate(c), InputError);
 }
 
