@@ -480,14 +480,24 @@ void ShadowDetector::Impl::accept_by_ratio(ShadowFrameResult& out, const shadow:
 // is more than half visible there (the truth masks' own criterion).
 void ShadowDetector::Impl::reject_penumbra(ShadowFrameResult& out) {
   if (candidates.empty()) return;
-  darkening = cv::Mat::zeros(out.verified.size(), CV_32FC1);
-  for (const Candidate& c : candidates) darkening.at<float>(c.y, c.x) = c.darkening;
-  const int side = 2 * config.penumbra_radius_px + 1;
+  // Only the candidates' bounding box (plus the radius) is mapped: shadows
+  // cover a small part of most frames.
+  const int r = config.penumbra_radius_px;
+  int x0 = out.verified.cols, y0 = out.verified.rows, x1 = -1, y1 = -1;
+  for (const Candidate& c : candidates) {
+    x0 = std::min(x0, c.x), y0 = std::min(y0, c.y), x1 = std::max(x1, c.x), y1 = std::max(y1, c.y);
+  }
+  const cv::Rect box = cv::Rect(cv::Point(x0 - r, y0 - r), cv::Point(x1 + r + 1, y1 + r + 1)) &
+                       cv::Rect(cv::Point(0, 0), out.verified.size());
+  darkening.create(box.size(), CV_32FC1);
+  darkening.setTo(0);
+  for (const Candidate& c : candidates) darkening.at<float>(c.y - box.y, c.x - box.x) = c.darkening;
+  const int side = 2 * r + 1;
   cv::dilate(darkening, darkest_near, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(side, side)));
   const float fraction = static_cast<float>(config.penumbra_fraction);
   std::size_t kept = 0;
   for (const Candidate& c : candidates) {
-    if (c.darkening < fraction * darkest_near.at<float>(c.y, c.x)) {
+    if (c.darkening < fraction * darkest_near.at<float>(c.y - box.y, c.x - box.x)) {
       out.verified.at<std::uint8_t>(c.y, c.x) = 0;
       out.classification.at<std::uint8_t>(c.y, c.x) = static_cast<std::uint8_t>(ShadowPixelClass::kPenumbra);
       ++out.counts.rejected_penumbra;
