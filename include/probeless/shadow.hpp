@@ -12,6 +12,12 @@
 // same way (geometry scales E_sun and E_sky, not their colours). A wet patch
 // darkens all channels alike (|s| below noise); brightening or off-direction
 // changes are not sun -> shadow transitions.
+//
+// The direction alone admits albedo changes that happen to move the same way
+// (a walker's shoes on asphalt); a second vote, on the sun-to-sky colour ratio
+// that every full shadow of a frame shares, rejects them, and a penumbra test
+// keeps only pixels darkened like the full shadow around them (see
+// ShadowConfig::ratio_tolerance, penumbra_fraction and docs/shadow.md).
 #pragma once
 
 #include "probeless/error.hpp"
