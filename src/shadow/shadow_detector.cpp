@@ -117,6 +117,8 @@ struct ShadowDetector::Impl {
   void accept_by_ratio(ShadowFrameResult& out, const shadow::VoteResult& direction);
   void reject_penumbra(ShadowFrameResult& out);
   void reject_isolated(ShadowFrameResult& out);
+  template <typename Predicate>
+  void drop_verified(ShadowFrameResult& out, ShadowPixelClass why, std::int64_t& counter, Predicate drop);
 };
 
 ShadowDetector::ShadowDetector(ShadowConfig config) {
@@ -328,7 +330,7 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
       }
       cls[x] = static_cast<std::uint8_t>(C::kOffDirection);  // until the vote says otherwise
       Candidate c{x, y, s, {0, 0}, 0, 1.0f - i_now / i_lit};
-      if (shadow::sun_sky_ratio_point(lit, now, c.ratio)) {
+      if (ratio_tol > 0 && shadow::sun_sky_ratio_point(lit, now, c.ratio)) {
         // d log(y_c) = -d log(r_c) / (1 - r_c): a weak shadow's ratio is noisy.
         const float r_max = std::max({now[0] / lit[0], now[1] / lit[1], now[2] / lit[2]});
         // Capped at 1 (a factor e either way): a ratio that uncertain says
@@ -495,17 +497,9 @@ void ShadowDetector::Impl::reject_penumbra(ShadowFrameResult& out) {
   const int side = 2 * r + 1;
   cv::dilate(darkening, darkest_near, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(side, side)));
   const float fraction = static_cast<float>(config.penumbra_fraction);
-  std::size_t kept = 0;
-  for (const Candidate& c : candidates) {
-    if (c.darkening < fraction * darkest_near.at<float>(c.y - box.y, c.x - box.x)) {
-      out.verified.at<std::uint8_t>(c.y, c.x) = 0;
-      out.classification.at<std::uint8_t>(c.y, c.x) = static_cast<std::uint8_t>(ShadowPixelClass::kPenumbra);
-      ++out.counts.rejected_penumbra;
-    } else {
-      candidates[kept++] = c;
-    }
-  }
-  candidates.resize(kept);
+  drop_verified(out, ShadowPixelClass::kPenumbra, out.counts.rejected_penumbra, [&](const Candidate& c) {
+    return c.darkening < fraction * darkest_near.at<float>(c.y - box.y, c.x - box.x);
+  });
 }
 
 // A verified pixel with fewer than min_verified_neighbours verified
@@ -513,8 +507,7 @@ void ShadowDetector::Impl::reject_penumbra(ShadowFrameResult& out) {
 void ShadowDetector::Impl::reject_isolated(ShadowFrameResult& out) {
   const cv::Mat before = out.verified.clone();
   const int rows = before.rows, cols = before.cols;
-  std::size_t kept = 0;
-  for (const Candidate& c : candidates) {
+  drop_verified(out, ShadowPixelClass::kIsolated, out.counts.rejected_isolated, [&](const Candidate& c) {
     int neighbours = 0;
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
@@ -522,10 +515,21 @@ void ShadowDetector::Impl::reject_isolated(ShadowFrameResult& out) {
         if ((dx || dy) && yy >= 0 && yy < rows && xx >= 0 && xx < cols && before.at<std::uint8_t>(yy, xx))
           ++neighbours;
       }
-    if (neighbours < config.min_verified_neighbours) {
+    return neighbours < config.min_verified_neighbours;
+  });
+}
+
+// Verified candidates for which `drop` holds leave the list and the verified
+// mask, and take class `why` (counted in `counter`).
+template <typename Predicate>
+void ShadowDetector::Impl::drop_verified(ShadowFrameResult& out, ShadowPixelClass why, std::int64_t& counter,
+                                         Predicate drop) {
+  std::size_t kept = 0;
+  for (const Candidate& c : candidates) {
+    if (drop(c)) {
       out.verified.at<std::uint8_t>(c.y, c.x) = 0;
-      out.classification.at<std::uint8_t>(c.y, c.x) = static_cast<std::uint8_t>(ShadowPixelClass::kIsolated);
-      ++out.counts.rejected_isolated;
+      out.classification.at<std::uint8_t>(c.y, c.x) = static_cast<std::uint8_t>(why);
+      ++counter;
     } else {
       candidates[kept++] = c;
     }
