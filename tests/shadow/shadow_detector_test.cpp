@@ -521,24 +521,18 @@ TEST(ShadowConfig, ValidationNamesTheField) {
   c = ShadowConfig{};
   c.angle_tolerance_deg = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(ShadowDetector{c}, InputError);
-  c = ShadowConfig{};
-  c.disparity_noise_quantile = 1.0;
-  EXPECT_THROW(validate(c), InputError);
-  c = ShadowConfig{};
-  c.moving_density_max = -0.1;
-  EXPECT_THROW(validate(c), InputError);
-  c = ShadowConfig{};
-  c.moving_density_radius_px = 33;
-  EXPECT_THROW(validate(c), InputError);
-  c = ShadowConfig{};
-  c.ratio_tolerance = -0.1;
-  EXPECT_THROW(validate(c), InputError);
-  c = ShadowConfig{};
-  c.penumbra_fraction = 1.0;
-  EXPECT_THROW(validate(c), InputError);
-  c = ShadowConfig{};
-  c.penumbra_radius_px = 0;
-  EXPECT_THROW(validate(c), InputError);
+  // One field out of range, the rest default: validate() throws.
+  const auto rejects = [](const std::function<void(ShadowConfig&)>& set) {
+    ShadowConfig bad;
+    set(bad);
+    EXPECT_THROW(validate(bad), InputError);
+  };
+  rejects([](ShadowConfig& b) { b.disparity_noise_quantile = 1.0; });
+  rejects([](ShadowConfig& b) { b.moving_density_max = -0.1; });
+  rejects([](ShadowConfig& b) { b.moving_density_radius_px = 33; });
+  rejects([](ShadowConfig& b) { b.ratio_tolerance = -0.1; });
+  rejects([](ShadowConfig& b) { b.penumbra_fraction = 1.0; });
+  rejects([](ShadowConfig& b) { b.penumbra_radius_px = 0; });
 }
 
 }  // namespace
