@@ -161,6 +161,14 @@ double sun_present_accuracy(const std::vector<Illumination>& est, const std::vec
 // Median over frames where both the estimate and the truth have a sun of
 // |k_est - k_true| / k_true, per channel. NaN when there are no such frames.
 Rgb ratio_rel_err_rgb(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth);
+// The 90th percentile over the same frames of the worst channel's
+// |k_est - k_true| / k_true: how far one frame's estimate can be off.
+double ratio_p90_rel_err(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth);
+// Fraction of the same frames whose truth lies within +-n_sigma published
+// ratio_uncertainty of the estimate in every channel (calibration of the
+// uncertainty). NaN when there are no such frames.
+double ratio_uncertainty_coverage(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth,
+                                  double n_sigma = 2.0);
 // Median angle (degrees) between the estimated and true sky (sun) RGB, both
 // white-balanced by E_sky_up + max(0, s_z) E_sun_perp of their own illumination.
 double sky_color_err_deg(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth);

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace probeless {
 
@@ -26,5 +27,18 @@ struct EvalOptions {
 // the keys of docs/eval.md. Keys whose truth is missing are null. Throws
 // InputError for a recording without truth.json.
 nlohmann::json evaluate_recording(const std::filesystem::path& dir, const EvalOptions& options);
+
+// The summary of several recordings' evaluate_recording objects:
+// {"summary": {key: {"median", "worst", "worst_is", "recordings"}}, "recordings": [names]}.
+// Per key the median and the worst value over the recordings that have it
+// (null where none has); "worst" is the minimum for scores where higher is
+// better (precision, recall, accuracy, coverage, density) and the maximum for
+// errors; arrays (R/G/B) are summarised per channel.
+nlohmann::json summarize_evaluations(const std::vector<nlohmann::json>& recordings);
+
+// The same as a Markdown table: a row per key, a column per recording, then
+// the median and the worst.
+std::string evaluation_table_markdown(const std::vector<nlohmann::json>& recordings,
+                                      const nlohmann::json& summary);
 
 }  // namespace probeless

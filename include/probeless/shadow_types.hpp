@@ -55,6 +55,8 @@ enum class ShadowPixelClass : std::uint8_t {
   kPenumbra = 9,      // consistent, but darkened less than the full shadow around it
 };
 inline constexpr std::size_t kShadowPixelClassCount = 10;
+// The class's name as eval and the debug output write it ("off_ratio", ...).
+const char* to_string(ShadowPixelClass c);
 
 struct ShadowFrameResult {
   bool compared = false;    // false: no reference frame near t - lag

@@ -80,6 +80,56 @@ Rgb ratio_rel_err_rgb(const std::vector<Illumination>& est, const std::vector<Tr
   return out;
 }
 
+namespace {
+
+// Frames where both the estimate and the truth have a sun: f(e, t, k_true).
+template <typename F>
+void for_sun_frames(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth, F f) {
+  for (std::size_t i = 0; i < frames(est, truth); ++i) {
+    const auto& e = est[i];
+    const auto& t = truth[i];
+    if (!e.valid || !e.sun_present || !t.sun_present) continue;
+    Rgb k_true{};
+    bool ok = true;
+    for (int c = 0; c < 3; ++c) {
+      ok = ok && t.sky_irradiance[c] > 0;
+      k_true[c] = ok ? t.sun_irradiance[c] / t.sky_irradiance[c] : NAN;
+    }
+    if (ok) f(e, k_true);
+  }
+}
+
+}  // namespace
+
+double ratio_p90_rel_err(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth) {
+  std::vector<double> worst;
+  for_sun_frames(est, truth, [&](const Illumination& e, const Rgb& k) {
+    double w = 0;
+    for (int c = 0; c < 3; ++c) w = std::max(w, std::abs(e.ratio_sun_over_sky[c] - k[c]) / k[c]);
+    worst.push_back(std::isfinite(e.ratio_sun_over_sky[0] + e.ratio_sun_over_sky[1] + e.ratio_sun_over_sky[2])
+                        ? w
+                        : INFINITY);
+  });
+  if (worst.empty()) return NAN;
+  std::sort(worst.begin(), worst.end());
+  // Nearest rank: the smallest value with at least 90 % of the frames at or below it.
+  const auto rank = static_cast<std::size_t>(std::ceil(0.9 * static_cast<double>(worst.size()) - 1e-9));
+  return worst[std::max<std::size_t>(rank, 1) - 1];
+}
+
+double ratio_uncertainty_coverage(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth,
+                                  double n_sigma) {
+  std::size_t n = 0, inside = 0;
+  for_sun_frames(est, truth, [&](const Illumination& e, const Rgb& k) {
+    bool in = true;
+    for (int c = 0; c < 3; ++c)
+      in = in && std::abs(e.ratio_sun_over_sky[c] - k[c]) <= n_sigma * e.ratio_uncertainty[c];
+    ++n;
+    inside += in ? 1 : 0;
+  });
+  return n == 0 ? NAN : static_cast<double>(inside) / static_cast<double>(n);
+}
+
 double sky_color_err_deg(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth) {
   return median_color(est, truth, [](const Rgb& sky, const Rgb&) { return sky; });
 }

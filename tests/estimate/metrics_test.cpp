@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace probeless {
 namespace {
 
@@ -77,4 +79,32 @@ TEST(Metrics, LevelTrackingComparesFramesOfTheSameModel) {
 }
 
 }  // namespace
+TEST(Metrics, P90IsTheWorstChannelOfTheNinetiethPercentileFrame) {
+  std::vector<TruthLight> t;
+  std::vector<Illumination> e;
+  // Ten frames whose k is off by 1 %, 2 %, ... 10 %: the 90th percentile (nearest
+  // rank) is the ninth, 9 %.
+  for (int i = 1; i <= 10; ++i) {
+    t.push_back(truth());
+    e.push_back(estimate_like(t.back(), 1 + 0.01 * i, 1));
+  }
+  EXPECT_NEAR(ratio_p90_rel_err(e, t), 0.09, 1e-9);
+  // One bad channel makes its frame (4 %) the worst (56 %): the ninth of ten is now 10 %.
+  e[3].ratio_sun_over_sky[2] *= 1.5;
+  EXPECT_NEAR(ratio_p90_rel_err(e, t), 0.10, 1e-9);
+}
+
+TEST(Metrics, CoverageCountsFramesWithTheTruthInsideTwoSigmaOnEveryChannel) {
+  std::vector<TruthLight> t{truth(), truth(), truth(), truth()};
+  std::vector<Illumination> e;
+  for (const TruthLight& x : t) e.push_back(estimate_like(x, 1.10, 1));  // k 10 % high
+  for (auto& x : e)
+    for (int c = 0; c < 3; ++c) x.ratio_uncertainty[c] = 0.06 * x.ratio_sun_over_sky[c];  // 2 sigma = 12 %
+  EXPECT_DOUBLE_EQ(ratio_uncertainty_coverage(e, t), 1.0);
+  e[0].ratio_uncertainty[1] = 0.01 * e[0].ratio_sun_over_sky[1];  // one channel too confident
+  EXPECT_DOUBLE_EQ(ratio_uncertainty_coverage(e, t), 0.75);
+  for (auto& x : e) x.sun_present = false;
+  EXPECT_TRUE(std::isnan(ratio_uncertainty_coverage(e, t)));
+}
+
 }  // namespace probeless
