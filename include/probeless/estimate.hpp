@@ -64,6 +64,13 @@ struct EstimatorConfig {
   double bic_margin = 0.0;          // a richer model must beat the simpler one's BIC by this
   int min_inliers = 15;             // fewer supporting samples: no consistent shadow evidence
   double min_support = 0.15;        // inliers / votes below this: no consistent evidence
+  // --- the sun test ---
+  // A sun is published only when the luminance-weighted k = E_sun_perp / E_sky_up
+  // is above min_sun_ratio by sun_test_sigmas of its uncertainty; when it is
+  // below by as much, the shadows are too faint for a sun (the moving object's
+  // own occlusion of an overcast sky) and there is none; in between: unknown.
+  double min_sun_ratio = 0.5;
+  double sun_test_sigmas = 2.0;
   // --- absolute level ---
   bool use_indirect = true;  // use G when at least half the samples carry it
   // G is unreliable for a frame (fall back to the ratio vote) when at the line
@@ -112,6 +119,15 @@ struct ExposureInput {
   cv::Vec3d frame_median{NAN, NAN, NAN};
 };
 
+// What the shadow stage saw in the frame, beyond its samples: whether the frame
+// could be compared at all and whether something moved through the view. A
+// moving object that casts no consistent shadow under a sun above the horizon
+// is evidence of no sun; a frame without either is no evidence either way.
+struct ShadowEvidence {
+  bool compared = false;       // a 0.5 s reference frame existed
+  bool moving_object = false;  // a moving object was in view
+};
+
 class IlluminationEstimator {
  public:
   explicit IlluminationEstimator(EstimatorConfig config = {});
@@ -123,7 +139,7 @@ class IlluminationEstimator {
   // estimate. Never throws for bad sample content (NaN, Inf, zero normals are
   // screened out and counted); throws std::invalid_argument for an invalid config.
   Illumination update(TimePoint t, std::int64_t frame_index, const std::vector<ShadowSample>& samples,
-                      const SunInput& sun, const ExposureInput& exposure);
+                      const SunInput& sun, const ExposureInput& exposure, const ShadowEvidence& evidence = {});
 
   // Forgets all evidence and the held estimate.
   void reset();
@@ -155,8 +171,9 @@ struct TruthLight {
   double exposure_factor = 1;  // the frame's exposure factor g(t)
 };
 
-// Fraction of frames whose sun_present (valid estimates only; a frame without
-// an estimate counts as "no sun") matches the truth. NaN for no frames.
+// Fraction of frames whose sun presence matches the truth: Present where the
+// truth has a sun, Absent where it has none; Unknown and frames without an
+// estimate count as wrong. NaN for no frames.
 double sun_present_accuracy(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth);
 // Median over frames where both the estimate and the truth have a sun of
 // |k_est - k_true| / k_true, per channel. NaN when there are no such frames.

@@ -43,6 +43,12 @@ enum class LightModel {
 };
 const char* to_string(LightModel model);
 
+// Whether there is a direct sun, as the evidence says it. Unknown until a
+// frame has shown evidence either way (no 0.5 s predecessor yet, nothing moving
+// through the view, or a fitted sun too uncertain to tell from no sun).
+enum class SunPresence { Unknown, Absent, Present };
+const char* to_string(SunPresence presence);
+
 // The published illumination. Units: "camera units" are linear pixel values
 // (1.0 = full scale) of a white Lambertian surface, so irradiance E renders as
 // E / pi on such a surface; the level follows the camera's exposure.
@@ -52,7 +58,8 @@ struct Illumination {
   bool valid = false;  // an estimate exists (possibly stale)
   std::string reason;  // why this model / why no estimate
   LightModel model = LightModel::None;
-  bool sun_present = false;
+  SunPresence sun_presence = SunPresence::Unknown;
+  bool sun_present = false;  // sun_presence == Present
   bool sun_above_horizon = false;
   cv::Vec3d sun_direction_enu{0, 0, 1};     // unit, towards the sun
   cv::Vec3d sun_direction_camera{0, 0, 1};  // same, left camera frame (OpenCV)

@@ -60,7 +60,10 @@ double sun_present_accuracy(const std::vector<Illumination>& est, const std::vec
   const std::size_t n = frames(est, truth);
   if (n == 0) return NAN;
   std::size_t right = 0;
-  for (std::size_t i = 0; i < n; ++i) right += ((est[i].valid && est[i].sun_present) == truth[i].sun_present);
+  for (std::size_t i = 0; i < n; ++i) {
+    const SunPresence want = truth[i].sun_present ? SunPresence::Present : SunPresence::Absent;
+    right += est[i].valid && est[i].sun_presence == want ? 1 : 0;
+  }
   return static_cast<double>(right) / n;
 }
 

@@ -4,11 +4,13 @@
 #include "level.hpp"
 #include "output.hpp"
 #include "refine.hpp"
+#include "sun_presence.hpp"
 
 #include <algorithm>
 #include <deque>
 #include <numbers>
 #include <numeric>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -98,6 +100,9 @@ void validate(const EstimatorConfig& c) {
   if (!(c.level_prior_sigma > 0)) fail("level_prior_sigma must be > 0");
   if (!(c.sky_only_vsky > 0 && c.sky_only_vsky <= 1)) fail("sky_only_vsky must be in (0, 1]");
   if (!(c.ground_albedo >= 0 && c.ground_albedo <= 1)) fail("ground_albedo must be in [0, 1]");
+  if (!(c.min_sun_ratio >= 0) || !(c.sun_test_sigmas >= 0) || !std::isfinite(c.min_sun_ratio) ||
+      !std::isfinite(c.sun_test_sigmas))
+    fail("min_sun_ratio and sun_test_sigmas must be finite and >= 0");
   if (c.min_inliers < 1 || !(c.min_support >= 0 && c.min_support < 1))
     fail("min_inliers >= 1, min_support in [0, 1)");
 }
@@ -183,6 +188,7 @@ struct IlluminationEstimator::Impl {
     have_last = false;
     have_scene_albedo = false;
     level_history.clear();
+    presence_memory.clear();
   }
 
   Illumination no_estimate(const std::string& why, const SunInput& sun, const cv::Vec3d& s, TimePoint t,
@@ -194,10 +200,12 @@ struct IlluminationEstimator::Impl {
   }
 
   // SkyOnly: grey (white-balanced) sky whose level comes from the frame median.
-  Illumination sky_only(const std::string& why, const SunInput& sun, const cv::Vec3d& s,
-                        const ExposureInput& ex, double level, TimePoint t, std::int64_t idx) {
+  Illumination sky_only(std::string why, const SunInput& sun, const cv::Vec3d& s,
+                        const ExposureInput& ex, double level, TimePoint t, std::int64_t idx,
+                        SunPresence presence) {
     EstimateState st;
     st.model = LightModel::SkyOnly;
+    st.presence = presence_memory.decide(presence, t, cfg.hold_max_s, why);
     st.reason = why;
     st.evidence_t = t;
     const cv::Vec3d& m = ex.frame_median;
@@ -221,8 +229,25 @@ struct IlluminationEstimator::Impl {
     return make_illumination(st, sun, s, level, t, idx, cfg);
   }
 
+  ShadowEvidence evidence;  // this frame's
+  PresenceMemory presence_memory;  // keeps a decided "no sun" through undecided frames
+
+  // Without a consistent sun in the evidence: there is none when something
+  // moved through a compared frame and cast no consistent shadow; otherwise
+  // the frame says nothing either way.
+  static std::string presence_note(SunPresence p) {
+    return p == SunPresence::Absent ? "; no sun: the moving object cast no consistent shadow"
+                                    : "; sun unknown: nothing has moved through a compared frame yet";
+  }
+  Illumination no_sun(const std::string& why, const SunInput& sun, const cv::Vec3d& s, const ExposureInput& ex,
+                      double level, TimePoint t, std::int64_t idx) {
+    const SunPresence p = presence_without_sun(evidence);
+    return sky_only(why + presence_note(p), sun, s, ex, level, t, idx, p);
+  }
+
   Illumination update(TimePoint t, std::int64_t idx, const std::vector<ShadowSample>& in, const SunInput& sun,
-                      const ExposureInput& ex) {
+                      const ExposureInput& ex, const ShadowEvidence& ev) {
+    evidence = ev;
     cv::Vec3d s = sun.direction_enu;
     const double sn = cv::norm(s);
     const bool s_ok = std::isfinite(sn) && sn > 0.5 && sn < 1.5;
@@ -232,7 +257,7 @@ struct IlluminationEstimator::Impl {
       return no_estimate("no estimate: the sun direction is not a unit vector", sun, {0, 0, 1}, t, idx);
     if (!sun.above_horizon || s[2] <= 0) {
       window.clear();  // shadows of a sun below the horizon are not evidence
-      return sky_only("SkyOnly: the sun is below the horizon", sun, s, ex, level, t, idx);
+      return sky_only("SkyOnly: the sun is below the horizon", sun, s, ex, level, t, idx, SunPresence::Absent);
     }
 
     // 1. Screen this frame's samples (a stride of at most max_votes of them).
@@ -258,18 +283,23 @@ struct IlluminationEstimator::Impl {
     window.add(t, usable);
 
     if (counts.used == 0) {
-      // No new evidence: hold the last estimate, stale, or fall back to SkyOnly.
+      // No new evidence: hold the last sun estimate, stale, or fall back to SkyOnly.
       const std::string why = counts.total == 0 ? "no shadow samples" : describe(counts);
-      if (have_state && state.model != LightModel::None &&
-          seconds_between(state.evidence_t, t) <= cfg.hold_max_s) {
-        Illumination held = make_illumination(state, sun, s, level, t, idx, cfg);
-        held.stale = true;
-        held.reason = state.reason + " [stale: " + why + "]";
-        return held;
-      }
-      return sky_only("SkyOnly: no consistent shadow evidence (" + why + ")", sun, s, ex, level, t, idx);
+      if (auto held = held_sun(why, sun, s, level, t, idx)) return *held;
+      return no_sun("SkyOnly: no consistent shadow evidence (" + why + ")", sun, s, ex, level, t, idx);
     }
     return estimate(t, idx, sun, s, ex, level);
+  }
+
+  // The last sun estimate, stale, while it is at most hold_max_s old; else nothing.
+  std::optional<Illumination> held_sun(const std::string& why, const SunInput& sun, const cv::Vec3d& s,
+                                       double level, TimePoint t, std::int64_t idx) const {
+    const bool sun_model = state.model == LightModel::SunUniformSky || state.model == LightModel::SunGradientSky;
+    if (!have_state || !sun_model || seconds_between(state.evidence_t, t) > cfg.hold_max_s) return std::nullopt;
+    Illumination held = make_illumination(state, sun, s, level, t, idx, cfg);
+    held.stale = true;
+    held.reason = state.reason + " [stale: " + why + "]";
+    return held;
   }
 
   // The inlier tolerance: inlier_log_tol, widened to inlier_spread_factor x the
@@ -556,8 +586,8 @@ struct IlluminationEstimator::Impl {
       chosen = std::move(ratio);
     }
     if (!chosen.ok) {
-      Illumination out = sky_only("SkyOnly: no consistent shadow evidence (" + chosen.why + ")" + note, sun,
-                                  s, ex, level, t, idx);
+      Illumination out =
+          no_sun("SkyOnly: no consistent shadow evidence (" + chosen.why + ")" + note, sun, s, ex, level, t, idx);
       out.votes = votes;
       out.inliers = inlier_count(chosen.inliers.size());
       return out;
@@ -581,7 +611,7 @@ struct IlluminationEstimator::Impl {
     if (bic_sky <= bic_uni) {
       return sky_only("SkyOnly: BIC prefers no sun (" + std::to_string(bic_sky) +
                           " <= " + std::to_string(bic_uni) + ")" + note,
-                      sun, s, ex, level, t, idx);
+                      sun, s, ex, level, t, idx, SunPresence::Absent);
     }
     why << "SunUniformSky: BIC " << bic_uni << " < SkyOnly " << bic_sky;
     const double spread = moment_spread(inl);
@@ -630,7 +660,8 @@ struct IlluminationEstimator::Impl {
     why << note;
     for (int c = 0; c < 3; ++c)
       if (!(S[c] > 0) || !std::isfinite(S[c]))
-        return sky_only("SkyOnly: no usable level from the lit pixels", sun, s, ex, level, t, idx);
+        return sky_only("SkyOnly: no usable level from the lit pixels", sun, s, ex, level, t, idx,
+                        SunPresence::Unknown);
     smooth_level(t, s[2], st.k, S, why);
     st.sky_rel = cfg.white_balance ? white_balanced(S, st.k, s[2]) : S;
 
@@ -641,12 +672,19 @@ struct IlluminationEstimator::Impl {
       st.sigma_k[c] = st.k[c] * sl;
       rel += sl / 3;
     }
+    if (const SunTest test = test_fitted_sun(st, cfg); test.presence != SunPresence::Present) {
+      if (test.presence == SunPresence::Unknown)
+        if (auto held = held_sun(test.why, sun, s, level, t, idx)) return *held;
+      return sky_only("SkyOnly: " + test.why + " (" + why.str() + ")", sun, s, ex, level, t, idx, test.presence);
+    }
     const double enough = std::min(1.0, static_cast<double>(inl.size()) / (4.0 * cfg.min_inliers));
     st.confidence = chosen.support * enough * std::exp(-rel / 0.05);
     st.votes = votes;
     st.inliers = inlier_count(inl.size());
     st.reason = why.str();
     st.evidence_t = t;
+    st.presence = SunPresence::Present;
+    presence_memory.decide(SunPresence::Present, t, cfg.hold_max_s, st.reason);
     state = st;
     have_state = true;
     return make_illumination(st, sun, s, level, t, idx, cfg);
@@ -661,8 +699,8 @@ IlluminationEstimator& IlluminationEstimator::operator=(IlluminationEstimator&&)
 
 Illumination IlluminationEstimator::update(TimePoint t, std::int64_t frame_index,
                                            const std::vector<ShadowSample>& samples, const SunInput& sun,
-                                           const ExposureInput& exposure) {
-  return impl_->update(t, frame_index, samples, sun, exposure);
+                                           const ExposureInput& exposure, const ShadowEvidence& evidence) {
+  return impl_->update(t, frame_index, samples, sun, exposure, evidence);
 }
 
 void IlluminationEstimator::reset() { impl_->configure(impl_->cfg); }

@@ -23,6 +23,18 @@ const char* to_string(LightModel model) {
   return "unknown";
 }
 
+const char* to_string(SunPresence presence) {
+  switch (presence) {
+    case SunPresence::Unknown:
+      return "unknown";
+    case SunPresence::Absent:
+      return "absent";
+    case SunPresence::Present:
+      return "present";
+  }
+  return "unknown";
+}
+
 double shadow_intensity(const Rgb& sky, const Rgb& sun, const cv::Vec3d& s) {
   const double z = std::isfinite(s[2]) ? std::max(0.0, s[2]) : 0.0;
   const auto Y = [](double r, double g, double b) { return 0.2126 * r + 0.7152 * g + 0.0722 * b; };
@@ -52,6 +64,7 @@ Illumination make_illumination(const EstimateState& st, const SunInput& sun, con
   out.age_s = std::max(0.0, seconds_between(st.evidence_t, t));
   if (!out.valid) return out;
   const bool sun_on = st.model == LightModel::SunUniformSky || st.model == LightModel::SunGradientSky;
+  out.sun_presence = sun_on ? SunPresence::Present : st.presence;
   out.sun_present = sun_on;
   out.sky_gradient = st.model == LightModel::SunGradientSky ? st.gradient : 0.0;
   const double zenith_factor = 1 + out.sky_gradient / 3.0;  // L(zenith) / L0

@@ -150,6 +150,19 @@ struct Pipeline::Impl {
     return r;
   }
 
+  // A moving object is in view when its depth change covers at least this
+  // fraction of the frame (0.05 %: 150 px at 640x480, a walker's head at 30 m);
+  // stereo noise alone is filtered out by the detector's hysteresis.
+  static constexpr double kMovingObjectFraction = 5e-4;
+  static ShadowEvidence evidence_of(const ShadowFrameResult& shadow) {
+    ShadowEvidence e;
+    e.compared = shadow.compared;
+    const double pixels = static_cast<double>(shadow.moving.total());
+    e.moving_object = shadow.compared && pixels > 0 &&
+                      static_cast<double>(shadow.counts.moving) >= kMovingObjectFraction * pixels;
+    return e;
+  }
+
   FrameReport process(const Frame& f) {
     if (std::string problem = check_frame(f, rig); !problem.empty()) return stale_report(f, problem);
     FrameReport report;
@@ -221,7 +234,7 @@ struct Pipeline::Impl {
     sun_in.azimuth_deg = sun.azimuth_deg;
     sun_in.elevation_deg = sun.elevation_deg;
     sun_in.R_world_from_camera = pose.R_world_from_camera;
-    report.illumination = estimator.update(f.t, f.index, batch, sun_in, exposure_of(linear));
+    report.illumination = estimator.update(f.t, f.index, batch, sun_in, exposure_of(linear), evidence_of(shadow));
     ms["estimate"] = ms_since(t);
     ms["total"] = ms_since(t_total);
 

@@ -43,7 +43,7 @@ json illumination_to_json(const Illumination& il, VectorFrame frame) {
          {"reason", il.reason},
          {"model", to_string(il.model)},
          {"frame", to_string(frame)},
-         {"sun_present", il.sun_present},
+         {"sun_present", il.sun_presence == SunPresence::Unknown ? json(nullptr) : json(il.sun_present)},
          {"sun_above_horizon", il.sun_above_horizon},
          {"primaryLightDirection", vec(sun)},
          {"primaryLightIntensity", rgb(il.sun_irradiance)},

@@ -20,6 +20,7 @@ TruthLight truth(double f = 1) {
 Illumination estimate_like(const TruthLight& t, double k_scale, double level) {
   Illumination e;
   e.valid = e.sun_present = true;
+  e.sun_presence = SunPresence::Present;
   e.sun_direction_enu = t.sun_direction_enu;
   for (int c = 0; c < 3; ++c) {
     e.sky_irradiance[c] = t.sky_irradiance[c] * level;
@@ -52,6 +53,18 @@ TEST(Metrics, DetectsErrors) {
   e[1].valid = false;
   EXPECT_DOUBLE_EQ(sun_present_accuracy(e, t), 0.5);
   EXPECT_TRUE(std::isnan(sun_present_accuracy({}, {})));
+}
+
+TEST(Metrics, UnknownSunPresenceIsNeverRight) {
+  TruthLight overcast = truth();
+  overcast.sun_present = false;
+  const std::vector<TruthLight> t{truth(), overcast, overcast};
+  std::vector<Illumination> e{estimate_like(t[0], 1, 1), estimate_like(t[0], 1, 1), estimate_like(t[0], 1, 1)};
+  e[1].sun_present = false;
+  e[1].sun_presence = SunPresence::Absent;
+  e[2].sun_present = false;
+  e[2].sun_presence = SunPresence::Unknown;  // not "no sun": undecided
+  EXPECT_NEAR(sun_present_accuracy(e, t), 2.0 / 3.0, 1e-12);
 }
 
 TEST(Metrics, LevelTrackingComparesFramesOfTheSameModel) {

@@ -17,6 +17,7 @@ Illumination sample() {
   il.reason = "sun and sky";
   il.model = LightModel::SunUniformSky;
   il.sun_present = il.sun_above_horizon = true;
+  il.sun_presence = SunPresence::Present;
   il.sun_direction_enu = {0.6747, -0.4036, 0.6179};
   il.sun_direction_camera = {0.1, -0.2, 0.97};
   il.sun_azimuth_deg = 120.9;
@@ -31,6 +32,16 @@ Illumination sample() {
   il.inliers = 700;
   il.age_s = 0.25;
   return il;
+}
+
+TEST(IlluminationToJson, SunPresentIsNullUntilTheEvidenceDecides) {
+  Illumination il = sample();
+  EXPECT_EQ(publish::illumination_to_json(il, publish::VectorFrame::Enu)["sun_present"], true);
+  il.sun_present = false;
+  il.sun_presence = SunPresence::Absent;
+  EXPECT_EQ(publish::illumination_to_json(il, publish::VectorFrame::Enu)["sun_present"], false);
+  il.sun_presence = SunPresence::Unknown;
+  EXPECT_TRUE(publish::illumination_to_json(il, publish::VectorFrame::Enu)["sun_present"].is_null());
 }
 
 TEST(IlluminationToJson, CarriesEveryField) {

@@ -1,0 +1,95 @@
+// The sun / no-sun decision: the k test, evidence without a sun, and the memory.
+#include "estimate/sun_presence.hpp"
+
+#include "probeless/estimate.hpp"
+#include "synthetic_samples.hpp"
+
+#include <gtest/gtest.h>
+
+namespace probeless {
+namespace {
+
+using estimate_detail::EstimateState;
+using estimate_detail::PresenceMemory;
+using estimate_detail::presence_without_sun;
+using estimate_detail::test_fitted_sun;
+
+EstimateState fitted(double k, double sigma) {
+  EstimateState st;
+  st.model = LightModel::SunUniformSky;
+  st.sky_rel = {0.8, 1.0, 1.3};
+  st.k = {k, k, k};
+  st.sigma_k = {sigma, sigma, sigma};
+  return st;
+}
+
+TEST(SunPresence, FittedSunIsPresentOnlyWellAboveTheFloor) {
+  const EstimatorConfig c;  // floor 0.5, 2 sigma
+  EXPECT_EQ(test_fitted_sun(fitted(3.0, 0.2), c).presence, SunPresence::Present);
+  EXPECT_EQ(test_fitted_sun(fitted(0.8, 0.1), c).presence, SunPresence::Present);   // 0.6 >= 0.5
+  EXPECT_EQ(test_fitted_sun(fitted(0.8, 0.2), c).presence, SunPresence::Unknown);   // 0.4 .. 1.2
+  EXPECT_EQ(test_fitted_sun(fitted(0.1, 0.15), c).presence, SunPresence::Absent);   // 0.4 < 0.5
+  EXPECT_NE(test_fitted_sun(fitted(0.1, 0.15), c).why.find("no sun"), std::string::npos);
+}
+
+TEST(SunPresence, ExtremesGiveAnAnswerNotANaN) {
+  const EstimatorConfig c;
+  EXPECT_EQ(test_fitted_sun(fitted(1e6, 1e5), c).presence, SunPresence::Present);
+  EXPECT_EQ(test_fitted_sun(fitted(0, 0), c).presence, SunPresence::Absent);
+  EXPECT_EQ(test_fitted_sun(fitted(NAN, 0.1), c).presence, SunPresence::Unknown);
+  EstimateState no_sky = fitted(3, 0.1);
+  no_sky.sky_rel = {0, 0, 0};
+  EXPECT_EQ(test_fitted_sun(no_sky, c).presence, SunPresence::Unknown);
+}
+
+TEST(SunPresence, NoShadowIsEvidenceOfNoSunOnlyWhenSomethingMoved) {
+  EXPECT_EQ(presence_without_sun({}), SunPresence::Unknown);
+  EXPECT_EQ(presence_without_sun({true, false}), SunPresence::Unknown);  // compared, nothing moved
+  EXPECT_EQ(presence_without_sun({false, true}), SunPresence::Unknown);  // no reference yet
+  EXPECT_EQ(presence_without_sun({true, true}), SunPresence::Absent);
+}
+
+TEST(SunPresence, MemoryHoldsADecidedNoSunThroughUndecidedFrames) {
+  PresenceMemory m;
+  std::string why;
+  EXPECT_EQ(m.decide(SunPresence::Unknown, test::at_seconds(0), 60, why), SunPresence::Unknown);
+  EXPECT_EQ(m.decide(SunPresence::Absent, test::at_seconds(1), 60, why), SunPresence::Absent);
+  why.clear();
+  EXPECT_EQ(m.decide(SunPresence::Unknown, test::at_seconds(2), 60, why), SunPresence::Absent);
+  EXPECT_NE(why.find("as decided"), std::string::npos);
+  EXPECT_EQ(m.decide(SunPresence::Unknown, test::at_seconds(70), 60, why), SunPresence::Unknown);  // too old
+  EXPECT_EQ(m.decide(SunPresence::Present, test::at_seconds(71), 60, why), SunPresence::Present);
+  EXPECT_EQ(m.decide(SunPresence::Unknown, test::at_seconds(72), 60, why), SunPresence::Unknown);
+}
+
+// The estimator end to end: faint "shadows" (k = 0.1, a walker's own occlusion
+// of an overcast sky) are no sun; strong ones are a sun; nothing is unknown.
+TEST(SunPresence, EstimatorSaysNoSunForFaintShadowsAndUnknownWithoutEvidence) {
+  test::SyntheticLight faint;
+  faint.k = {0.1, 0.1, 0.1};
+  test::SyntheticOptions o;
+  o.noise = 0.01;
+  ExposureInput ex;
+  ex.level = 1;
+  ex.frame_median = {0.2, 0.2, 0.2};
+  IlluminationEstimator est;
+  const ShadowEvidence seen{true, true};
+  Illumination a = est.update(test::at_seconds(0), 0, test::make_samples(faint, o), test::sun_input(faint), ex, seen);
+  EXPECT_EQ(a.sun_presence, SunPresence::Absent) << a.reason;
+  EXPECT_FALSE(a.sun_present);
+  EXPECT_EQ(a.model, LightModel::SkyOnly);
+
+  IlluminationEstimator fresh;
+  Illumination b = fresh.update(test::at_seconds(0), 0, {}, test::sun_input(faint), ex);
+  EXPECT_EQ(b.sun_presence, SunPresence::Unknown) << b.reason;
+  Illumination c = fresh.update(test::at_seconds(0.25), 1, {}, test::sun_input(faint), ex, seen);
+  EXPECT_EQ(c.sun_presence, SunPresence::Absent) << c.reason;
+
+  test::SyntheticLight clear;  // the default light: a clear sun
+  IlluminationEstimator sunny;
+  Illumination d = sunny.update(test::at_seconds(0), 0, test::make_samples(clear, o), test::sun_input(clear), ex, seen);
+  EXPECT_EQ(d.sun_presence, SunPresence::Present) << d.reason;
+}
+
+}  // namespace
+}  // namespace probeless
