@@ -6,6 +6,7 @@
 #include <opencv2/core.hpp>
 
 #include <cstdint>
+#include <utility>
 
 namespace probeless {
 
@@ -25,9 +26,20 @@ struct ResponseConfig {
 };
 
 struct LinearImage {
+  LinearImage() = default;
+  LinearImage(cv::Mat rgb_in, cv::Mat flags_in) : rgb(std::move(rgb_in)), flags(std::move(flags_in)) {}
   cv::Mat rgb;    // CV_32FC3, RGB, linear; 1.0 = the radiance that encodes to full scale
   cv::Mat flags;  // CV_8UC1, PixelFlag bits
+  // Where the values came from, for their quantisation noise: the response and
+  // the encoded full scale (255, 65535; 0 = float input, not quantised).
+  CameraResponse response;
+  double full_scale = 0;
 };
+
+// Variance of log(linear) that rounding the encoded value to an integer level
+// adds (a uniform error of one level: variance 1/12 level^2, carried through
+// d log(linear) / d level). 0 for full_scale 0; +inf for linear <= 0.
+double log_quantisation_variance(double linear, const CameraResponse& response, double full_scale);
 
 // Inverse of the camera response for one normalised encoded value v in [0, 1].
 double linearise_value(double v, const CameraResponse& response);

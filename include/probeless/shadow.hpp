@@ -62,10 +62,17 @@ struct ShadowConfig {
   // Stereo output is quantised and heavy tailed; its MAD is one quantum and
   // flags ~7 % of a static surface as moving (see docs/shadow.md).
   double disparity_noise_quantile = 0.5;
-  // Grey rejection: |s| below max(grey_k_sigma * chromaticity noise at the
-  // pixel's intensities, min_chroma_shift) is "darkened alike" (log units).
-  double grey_k_sigma = 2.0;
-  double min_chroma_shift = 0.005;
+  // Grey rejection, per neighbourhood: the mean chromaticity shift s of the
+  // candidates in the (2 grey_region_radius_px + 1)^2 box around a candidate
+  // must satisfy |mean s|^2 >= max(grey_k_sigma^2 * mean noise variance / N,
+  // min_chroma_shift^2) with N >= min_region_candidates candidates in the box;
+  // else the candidate darkened alike in every channel (wet ground), or too
+  // alone to tell (log units). The noise variance per candidate is the one
+  // measured on static pixels plus its own quantisation.
+  double grey_k_sigma = 4.0;
+  double min_chroma_shift = 0.03;
+  int grey_region_radius_px = 3;
+  int min_region_candidates = 5;
   // Direction vote: histogram of atan2(s_B, s_R) in vote_bins bins over 360 deg;
   // a window of +-angle_tolerance_deg is slid over the blue half-plane
   // (s_B > 0); accepted pixels lie within angle_tolerance_deg of the winner.
@@ -92,6 +99,19 @@ struct ShadowConfig {
   // is dropped (0 = no cleaning). On the courtyard demo 4 raises precision from
   // 0.88 to 0.98 for 0.01 of recall: isolated verified pixels are noise on edges.
   int min_verified_neighbours = 4;
+  // Umbra test, per frame, after the cleaning: a sun's shadow is an umbra, as
+  // dark on a surface as the sun's share of its light and uniformly so; the
+  // sky a moving object hides from the ground next to it (an overcast sky's
+  // only "shadow") darkens it by a share that falls off with the distance. The
+  // frame's verified pixels are kept when at least umbra_min_share of them
+  // darkened (1 - I_now / I_lit) by umbra_relative_depth x their
+  // umbra_quantile or more; else they are all rejected as no_umbra.
+  // Relative, so a weak sun's uniformly faint umbra passes. 0 = off.
+  // Measured on the public scenes (balanced): sunny frames 0.84-0.99 (median
+  // 0.95), overcast frames 0.47-0.76 and one of 34 px at 0.88.
+  double umbra_min_share = 0.8;
+  double umbra_relative_depth = 0.7;
+  double umbra_quantile = 0.95;
   // Moving-object margin: candidates within this many pixels of a depth change
   // are rejected as unusable (colour bleeding at the object's outline).
   int moving_margin_px = 0;

@@ -24,8 +24,8 @@ struct ShadowObservation {
 
 // Pixel counts of one compared frame. Every candidate ends in exactly one of
 // verified, rejected_grey, rejected_off_direction, rejected_off_ratio,
-// rejected_brightened, rejected_penumbra, rejected_isolated, so these seven sum
-// to `candidates`.
+// rejected_brightened, rejected_penumbra, rejected_isolated, rejected_no_umbra,
+// so these eight sum to `candidates`.
 struct ShadowCounts {
   std::int64_t changed = 0;                 // darkened beyond noise, any depth state
   std::int64_t moving = 0;                  // depth changed: the moving object
@@ -38,6 +38,7 @@ struct ShadowCounts {
   std::int64_t rejected_brightened = 0;     // some channel got brighter (ratio >= 1)
   std::int64_t rejected_unusable = 0;       // darkened, but saturated, too dark, invalid disparity
   std::int64_t rejected_isolated = 0;       // consistent, but removed by the mask cleaning
+  std::int64_t rejected_no_umbra = 0;       // the frame's darkening is graded, not a sun's umbra
   std::int64_t brightened = 0;  // brightened beyond noise, depth unchanged (a shadow leaving); not candidates
 };
 
@@ -53,8 +54,9 @@ enum class ShadowPixelClass : std::uint8_t {
   kVerified = 7,      // verified dynamic shadow
   kOffRatio = 8,      // candidate along the direction, sun/sky colour ratio off the mode
   kPenumbra = 9,      // consistent, but darkened less than the full shadow around it
+  kNoUmbra = 10,      // consistent, but the frame's darkening is not a sun's umbra (overcast)
 };
-inline constexpr std::size_t kShadowPixelClassCount = 10;
+inline constexpr std::size_t kShadowPixelClassCount = 11;
 // The class's name as eval and the debug output write it ("off_ratio", ...).
 const char* to_string(ShadowPixelClass c);
 
@@ -73,6 +75,9 @@ struct ShadowFrameResult {
   cv::Vec2d sun_sky_ratio{0, 0};
   bool ratio_found = false;
   bool direction_found = false;       // false: too few votes, nothing verified
+  // Share of the verified pixels darkened by at least umbra_relative_depth of
+  // their umbra_quantile (the umbra test); NaN when it did not run.
+  double umbra_share = NAN;
   double intensity_noise_rel = 0;     // median relative noise of R+G+B between the frames
   double disparity_threshold_px = 0;  // |d_now - d_ref| above this is a depth change
   double chroma_noise = 0;            // robust sigma of the static log-chromaticity change

@@ -2,6 +2,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
@@ -65,6 +66,8 @@ LinearImage linearise_integer(const cv::Mat& encoded, const CameraResponse& resp
       flags[x] = f;
     }
   }
+  out.response = response;
+  out.full_scale = full_scale;
   return out;
 }
 
@@ -97,6 +100,22 @@ LinearImage linearise_float(const cv::Mat& encoded, const CameraResponse& respon
 }
 
 }  // namespace
+
+double log_quantisation_variance(double linear, const CameraResponse& response, double full_scale) {
+  if (!(full_scale > 0)) return 0.0;
+  if (!(linear > 0)) return INFINITY;
+  // d log(L) / dv by a central difference over one level around the encoded value.
+  const double v = encode_value(linear, response);
+  const double h = 0.5 / full_scale;
+  const double lo = linearise_value(std::max(v - h, 0.0), response);
+  const double hi = linearise_value(std::min(v + h, 1.0), response);
+  if (!(lo > 0)) {
+    const double step = std::log(hi / linear) * 2;  // one-sided at the bottom of the curve
+    return step * step / 12.0;
+  }
+  const double step = std::log(hi / lo) * (2 * h) / (std::min(v + h, 1.0) - std::max(v - h, 0.0));
+  return step * step / 12.0;
+}
 
 LinearImage linearise(const cv::Mat& encoded, const CameraResponse& response, const ResponseConfig& config) {
   if (encoded.channels() != 3)

@@ -15,6 +15,7 @@ const char* to_string(ShadowPixelClass c) {
     case ShadowPixelClass::kVerified: return "verified";
     case ShadowPixelClass::kOffRatio: return "off_ratio";
     case ShadowPixelClass::kPenumbra: return "penumbra";
+    case ShadowPixelClass::kNoUmbra: return "no_umbra";
   }
   return "unknown";
 }

@@ -1,6 +1,7 @@
 #include "blue_shift_vote.hpp"
 #include "frame_history.hpp"
 #include "noise_estimate.hpp"
+#include "quantisation_noise.hpp"
 #include "probeless/shadow.hpp"
 #include "sun_sky_ratio_vote.hpp"
 
@@ -23,6 +24,7 @@ struct Candidate {
   cv::Vec2f ratio;        // sun/sky colour-ratio point (sun_sky_ratio_vote.hpp)
   float ratio_tolerance;  // how far from the mode its ratio may lie (noise included)
   float darkening;        // 1 - I_now / I_lit
+  float shift_var;        // noise variance of one component of `shift` (measured + quantisation)
 };
 
 std::string frame_label(std::int64_t index) { return "frame " + std::to_string(index) + ": "; }
@@ -57,6 +59,9 @@ void validate(const ShadowConfig& c) {
           "min_disparity_change_px", "must be >= 0");
   require(std::isfinite(c.grey_k_sigma) && c.grey_k_sigma >= 0, "grey_k_sigma", "must be >= 0");
   require(std::isfinite(c.min_chroma_shift) && c.min_chroma_shift >= 0, "min_chroma_shift", "must be >= 0");
+  require(c.grey_region_radius_px >= 0 && c.grey_region_radius_px <= 32, "grey_region_radius_px",
+          "must be in [0, 32]");
+  require(c.min_region_candidates >= 1, "min_region_candidates", "must be >= 1");
   require(c.vote_bins >= 8 && c.vote_bins <= 3600, "vote_bins", "must be in [8, 3600]");
   require(std::isfinite(c.angle_tolerance_deg) && c.angle_tolerance_deg > 0 && c.angle_tolerance_deg < 90,
           "angle_tolerance_deg", "must be in (0, 90)");
@@ -67,6 +72,12 @@ void validate(const ShadowConfig& c) {
           "must be in [1, 32]");
   require(std::isfinite(c.penumbra_fraction) && c.penumbra_fraction >= 0 && c.penumbra_fraction < 1,
           "penumbra_fraction", "must be in [0, 1)");
+  require(std::isfinite(c.umbra_min_share) && c.umbra_min_share >= 0 && c.umbra_min_share <= 1,
+          "umbra_min_share", "must be in [0, 1]");
+  require(std::isfinite(c.umbra_relative_depth) && c.umbra_relative_depth > 0 && c.umbra_relative_depth <= 1,
+          "umbra_relative_depth", "must be in (0, 1]");
+  require(std::isfinite(c.umbra_quantile) && c.umbra_quantile >= 0.5 && c.umbra_quantile <= 1,
+          "umbra_quantile", "must be in [0.5, 1]");
   require(c.min_verified_neighbours >= 0 && c.min_verified_neighbours <= 8, "min_verified_neighbours",
           "must be in [0, 8]");
   require(std::isfinite(c.disparity_noise_quantile) && c.disparity_noise_quantile >= 0.5 &&
@@ -90,6 +101,7 @@ struct ShadowDetector::Impl {
   ShadowConfig config;
   shadow::FrameHistory history;
   shadow::NoiseScratch scratch;
+  shadow::QuantisationNoise quantisation;
   std::vector<Candidate> candidates;  // non-grey candidates awaiting the vote
   std::vector<cv::Vec2f> votes;
   std::vector<int> histogram;
@@ -106,6 +118,8 @@ struct ShadowDetector::Impl {
   template <typename Predicate>
   void reject_unusable(ShadowFrameResult& out, Predicate unusable);
   void reject_near_moving(ShadowFrameResult& out);
+  void reject_grey_regions(ShadowFrameResult& out);
+  cv::Mat box_sums, box_integral;  // reject_grey_regions' work buffers
   void reject_in_dense_moving(ShadowFrameResult& out);
   void object_mask(const cv::Mat& before, const cv::Mat& disparity, float weak_thr);
   cv::Mat weak_change, strong_change, labels;  // object_mask's work buffers
@@ -117,6 +131,8 @@ struct ShadowDetector::Impl {
   void accept_by_ratio(ShadowFrameResult& out, const shadow::VoteResult& direction);
   void reject_penumbra(ShadowFrameResult& out);
   void reject_isolated(ShadowFrameResult& out);
+  void reject_without_umbra(ShadowFrameResult& out);
+  std::vector<float> darkening_buf;
   template <typename Predicate>
   void drop_verified(ShadowFrameResult& out, ShadowPixelClass why, std::int64_t& counter, Predicate drop);
 };
@@ -194,7 +210,9 @@ void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearI
   out.classification = cv::Mat::zeros(size, CV_8UC1);
   object_mask(static_disparity.empty() ? ref.disparity : static_disparity, disparity,
               noise.disparity_threshold_px);
+  quantisation.configure(image.response, image.full_scale);
   classify_pixels(ref, image, disparity, noise, out);
+  reject_grey_regions(out);
   if (config.moving_margin_px > 0 || config.moving_margin_below_px > 0) reject_near_moving(out);
   if (config.moving_density_radius_px > 0) reject_in_dense_moving(out);
   verify(out, noise.gain, ref, image);
@@ -258,10 +276,6 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
   candidates.clear();
   const float k = static_cast<float>(config.intensity_k_sigma);
   const cv::Vec3f g = noise.gain;
-  // Grey floor: |s|^2 below grey_k^2 * the chromaticity-shift variance that
-  // noise alone gives at this pixel's two intensities (measured on static pixels).
-  const float grey_k2 = static_cast<float>(config.grey_k_sigma * config.grey_k_sigma);
-  const float min_shift2 = static_cast<float>(config.min_chroma_shift * config.min_chroma_shift);
   const float ratio_tol = static_cast<float>(config.ratio_tolerance);
   const float ratio_k = static_cast<float>(config.ratio_noise_k);
   ShadowCounts& n = out.counts;
@@ -321,15 +335,15 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
       const float log_rg = std::log((now[1] * lit[0]) / (now[0] * lit[1]));  // -dlog(R/G)
       const float log_bg = std::log((now[2] * lit[1]) / (now[1] * lit[2]));  // dlog(B/G)
       const cv::Vec2f s(-log_rg, log_bg);
-      const float s2 = s[0] * s[0] + s[1] * s[1];
-      const float floor2 = std::max(grey_k2 * noise.chroma_var(i_now, i_lit), min_shift2);
-      if (!(s2 >= floor2)) {
-        ++n.rejected_grey;
-        cls[x] = static_cast<std::uint8_t>(C::kGrey);
-        continue;
-      }
-      cls[x] = static_cast<std::uint8_t>(C::kOffDirection);  // until the vote says otherwise
-      Candidate c{x, y, s, {0, 0}, 0, 1.0f - i_now / i_lit};
+      // Per component: the noise measured on static pixels plus the rounding
+      // of the four channel values each component is made of (independent
+      // between the frames where the value changed; the static pixels, mostly
+      // the same level in both frames, do not show it).
+      const auto q = [&](const cv::Vec3f& v, int ch) { return quantisation.log_var(v[ch]); };
+      const cv::Vec3f& ref_px = cr[x];
+      const float var_q = 0.5f * (q(now, 0) + q(now, 2) + q(ref_px, 0) + q(ref_px, 2)) + q(now, 1) + q(ref_px, 1);
+      cls[x] = static_cast<std::uint8_t>(C::kOffDirection);  // until the grey test and the votes say otherwise
+      Candidate c{x, y, s, {0, 0}, 0, 1.0f - i_now / i_lit, noise.chroma_var(i_now, i_lit) + var_q};
       if (ratio_tol > 0 && shadow::sun_sky_ratio_point(lit, now, c.ratio)) {
         // d log(y_c) = -d log(r_c) / (1 - r_c): a weak shadow's ratio is noisy.
         const float r_max = std::max({now[0] / lit[0], now[1] / lit[1], now[2] / lit[2]});
@@ -341,6 +355,52 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
       candidates.push_back(c);
     }
   }
+}
+
+// The grey test, on the evidence of a neighbourhood rather than of a pixel: at
+// 2-3 DN of sensor noise one pixel's chromaticity shift is as large as a
+// shadow's, but a shadow is a region and the mean shift of the candidates in a
+// (2r+1)^2 box around each one has the noise variance / N. A candidate is grey
+// ("darkened alike", e.g. wet ground) when fewer than min_region_candidates
+// candidates share its box, or when |mean s|^2 < max(grey_k^2 mean var / N,
+// min_chroma_shift^2): the floor, on a mean that noise no longer moves, is the
+// shift no sun's shadow lacks and no albedo change has.
+void ShadowDetector::Impl::reject_grey_regions(ShadowFrameResult& out) {
+  if (candidates.empty()) return;
+  const int r = config.grey_region_radius_px;
+  int x0 = out.candidates.cols, y0 = out.candidates.rows, x1 = -1, y1 = -1;
+  for (const Candidate& c : candidates)
+    x0 = std::min(x0, c.x), y0 = std::min(y0, c.y), x1 = std::max(x1, c.x), y1 = std::max(y1, c.y);
+  const cv::Rect box = cv::Rect(cv::Point(x0, y0), cv::Point(x1 + 1, y1 + 1));
+  box_sums.create(box.size(), CV_32FC4);
+  box_sums.setTo(cv::Scalar::all(0));
+  for (const Candidate& c : candidates)
+    box_sums.at<cv::Vec4f>(c.y - box.y, c.x - box.x) = cv::Vec4f(c.shift[0], c.shift[1], c.shift_var, 1.0f);
+  cv::integral(box_sums, box_integral, CV_64F);
+  const double k2 = config.grey_k_sigma * config.grey_k_sigma;
+  const double floor2 = config.min_chroma_shift * config.min_chroma_shift;
+  const int rows = box.height, cols = box.width;
+  std::size_t kept = 0;
+  for (const Candidate& c : candidates) {
+    const int cx = c.x - box.x, cy = c.y - box.y;
+    const int bx0 = std::max(cx - r, 0), bx1 = std::min(cx + r + 1, cols);
+    const int by0 = std::max(cy - r, 0), by1 = std::min(cy + r + 1, rows);
+    const cv::Vec4d sum = box_integral.at<cv::Vec4d>(by1, bx1) - box_integral.at<cv::Vec4d>(by0, bx1) -
+                          box_integral.at<cv::Vec4d>(by1, bx0) + box_integral.at<cv::Vec4d>(by0, bx0);
+    const double n = sum[3];
+    bool grey = n < config.min_region_candidates;
+    if (!grey) {
+      const double mr = sum[0] / n, mb = sum[1] / n, mean_var = sum[2] / n;
+      grey = !(mr * mr + mb * mb >= std::max(k2 * mean_var / n, floor2));
+    }
+    if (grey) {
+      ++out.counts.rejected_grey;
+      out.classification.at<std::uint8_t>(c.y, c.x) = static_cast<std::uint8_t>(ShadowPixelClass::kGrey);
+    } else {
+      candidates[kept++] = c;
+    }
+  }
+  candidates.resize(kept);
 }
 
 // Candidates next to a depth change see the moving object's colour bleeding
@@ -416,6 +476,7 @@ void ShadowDetector::Impl::verify(ShadowFrameResult& out, const cv::Vec3f& gain,
   accept_by_ratio(out, vote);
   if (config.penumbra_fraction > 0) reject_penumbra(out);
   if (config.min_verified_neighbours > 0) reject_isolated(out);
+  if (config.umbra_min_share > 0) reject_without_umbra(out);
 
   using C = ShadowPixelClass;
   out.observations.reserve(candidates.size());
@@ -517,6 +578,23 @@ void ShadowDetector::Impl::reject_isolated(ShadowFrameResult& out) {
       }
     return neighbours < config.min_verified_neighbours;
   });
+}
+
+// The umbra test (ShadowConfig::umbra_min_share): the frame's verified pixels
+// must be mostly about as dark as its deepest ones.
+void ShadowDetector::Impl::reject_without_umbra(ShadowFrameResult& out) {
+  if (candidates.empty()) return;
+  darkening_buf.clear();
+  for (const Candidate& c : candidates) darkening_buf.push_back(c.darkening);
+  const auto q = static_cast<std::ptrdiff_t>(config.umbra_quantile * static_cast<double>(darkening_buf.size() - 1));
+  std::nth_element(darkening_buf.begin(), darkening_buf.begin() + q, darkening_buf.end());
+  const float deep = static_cast<float>(config.umbra_relative_depth) * darkening_buf[static_cast<std::size_t>(q)];
+  std::size_t n_deep = 0;
+  for (const Candidate& c : candidates) n_deep += c.darkening >= deep ? 1 : 0;
+  out.umbra_share = static_cast<double>(n_deep) / static_cast<double>(candidates.size());
+  if (out.umbra_share >= config.umbra_min_share) return;
+  drop_verified(out, ShadowPixelClass::kNoUmbra, out.counts.rejected_no_umbra,
+                [](const Candidate&) { return true; });
 }
 
 // Verified candidates for which `drop` holds leave the list and the verified
