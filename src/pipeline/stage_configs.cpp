@@ -58,7 +58,7 @@ ShadowConfig shadow_config(const PipelineConfig& c) {
   // Computed stereo is quantised (SGBM: 1/16 px) and a shadow moving over a
   // surface shifts its matches slightly: on noise-free images the data-derived
   // threshold collapses to its floor, so the floor must cover that jitter.
-  s.min_disparity_change_px = 0.25;
+  s.min_disparity_change_px = 0.75;
   return s;
 }
 
