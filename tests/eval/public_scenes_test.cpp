@@ -1,0 +1,80 @@
+// The whole pipeline (balanced preset) over each public path-traced scene,
+// scored by evaluate_recording against its truth, with floors (and ceilings)
+// at the figures reached, so that a regression on any one scene fails.
+#include "probeless/eval.hpp"
+#include "probeless/pipeline_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+namespace probeless {
+namespace {
+
+struct SceneFloors {
+  const char* name;
+  double min_precision;  // NaN: no sun shadow in the scene
+  double min_recall;
+  double max_k_err;               // worst channel of ratio_rel_err_rgb; NaN: no sun
+  double min_sun_present = 0.98;  // from the first frame with a 0.5 s predecessor
+  double max_verified_fraction = 0.02;
+  double max_wet_false_positive = 0.005;
+};
+
+// Reached with this revision (docs/eval.md's table): precision and recall
+// 0.02 below, k error ceilings ~0.03 above, so build-type rounding does not flip them.
+const SceneFloors kScenes[] = {
+    {"courtyard-demo", 0.96, 0.90, 0.14},
+    {"agc-gusty", 0.955, 0.82, 0.16},
+    {"winter-low-sun", 0.975, 0.89, 0.27},
+    {"wet-glossy-square", 0.965, 0.86, 0.09},
+    {"bright-horizon", 0.975, 0.92, 0.25},
+    {"overcast-plaza", NAN, NAN, NAN, 0.98, 1e-4},
+};
+
+std::filesystem::path scene_dir(const std::string& name) {
+  return std::filesystem::path(PROBELESS_SOURCE_DIR) / ".." / "shared" / "data" / name;
+}
+
+double number(const nlohmann::json& j, const char* key) {
+  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN;
+}
+
+class PublicScene : public ::testing::TestWithParam<SceneFloors> {};
+
+TEST_P(PublicScene, MeetsItsFloors) {
+  const SceneFloors& f = GetParam();
+  const auto dir = scene_dir(f.name);
+  if (!std::filesystem::exists(dir / "truth.json")) GTEST_SKIP() << dir << " not present";
+  EvalOptions options;
+  options.pipeline = preset_config("balanced");
+  options.geometry_every = 0;  // scored elsewhere; costly here
+  const nlohmann::json r = evaluate_recording(dir, options);
+  SCOPED_TRACE(r.dump());
+  if (std::isfinite(f.min_precision)) {
+    EXPECT_GE(number(r, "shadow_precision"), f.min_precision);
+    EXPECT_GE(number(r, "shadow_recall"), f.min_recall);
+  } else {
+    EXPECT_FALSE(std::isfinite(number(r, "shadow_recall")));  // no truth shadow to find
+  }
+  if (std::isfinite(f.max_k_err)) {
+    ASSERT_TRUE(r["ratio_rel_err_rgb"].is_array());
+    for (const auto& e : r["ratio_rel_err_rgb"]) EXPECT_LE(e.get<double>(), f.max_k_err);
+  }
+  EXPECT_GE(number(r, "sun_present_accuracy"), f.min_sun_present);
+  EXPECT_LE(number(r, "verified_pixel_fraction"), f.max_verified_fraction);
+  if (r["wet_false_positive_rate"].is_number())
+    EXPECT_LE(number(r, "wet_false_positive_rate"), f.max_wet_false_positive);
+}
+
+INSTANTIATE_TEST_SUITE_P(Balanced, PublicScene, ::testing::ValuesIn(kScenes),
+                         [](const ::testing::TestParamInfo<SceneFloors>& info) {
+                           std::string n = info.param.name;
+                           for (char& c : n)
+                             if (c == '-') c = '_';
+                           return n;
+                         });
+
+}  // namespace
+}  // namespace probeless
