@@ -139,7 +139,8 @@ class IlluminationEstimator {
   // estimate. Never throws for bad sample content (NaN, Inf, zero normals are
   // screened out and counted); throws std::invalid_argument for an invalid config.
   Illumination update(TimePoint t, std::int64_t frame_index, const std::vector<ShadowSample>& samples,
-                      const SunInput& sun, const ExposureInput& exposure, const ShadowEvidence& evidence = {});
+                      const SunInput& sun, const ExposureInput& exposure,
+                      const ShadowEvidence& evidence = {});
 
   // Forgets all evidence and the held estimate.
   void reset();

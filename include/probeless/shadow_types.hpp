@@ -74,7 +74,7 @@ struct ShadowFrameResult {
   // had too few votes.
   cv::Vec2d sun_sky_ratio{0, 0};
   bool ratio_found = false;
-  bool direction_found = false;       // false: too few votes, nothing verified
+  bool direction_found = false;  // false: too few votes, nothing verified
   // Share of the verified pixels darkened by at least umbra_relative_depth of
   // their umbra_quantile (the umbra test); NaN when it did not run.
   double umbra_share = NAN;

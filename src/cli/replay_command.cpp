@@ -27,9 +27,12 @@ void print_text(const FrameReport& r) {
   std::printf(
       "frame %lld %s  %-16s sun %s  k = %.3f %.3f %.3f  shadow %.2f  conf %.2f  votes %lld%s  %.1f ms\n",
       static_cast<long long>(il.frame_index), format_iso8601_utc(il.t).c_str(), to_string(il.model),
-      il.sun_present ? "yes" : il.sun_presence == SunPresence::Absent ? "no " : "?  ", il.ratio_sun_over_sky[0], il.ratio_sun_over_sky[1],
-      il.ratio_sun_over_sky[2], il.shadow_intensity, il.confidence, static_cast<long long>(il.votes),
-      il.stale ? "  (stale)" : "", r.timings_ms.count("total") ? r.timings_ms.at("total") : 0.0);
+      il.sun_present                           ? "yes"
+      : il.sun_presence == SunPresence::Absent ? "no "
+                                               : "?  ",
+      il.ratio_sun_over_sky[0], il.ratio_sun_over_sky[1], il.ratio_sun_over_sky[2], il.shadow_intensity,
+      il.confidence, static_cast<long long>(il.votes), il.stale ? "  (stale)" : "",
+      r.timings_ms.count("total") ? r.timings_ms.at("total") : 0.0);
 }
 
 int run(const ReplayArgs& args) {

@@ -200,9 +200,8 @@ struct IlluminationEstimator::Impl {
   }
 
   // SkyOnly: grey (white-balanced) sky whose level comes from the frame median.
-  Illumination sky_only(std::string why, const SunInput& sun, const cv::Vec3d& s,
-                        const ExposureInput& ex, double level, TimePoint t, std::int64_t idx,
-                        SunPresence presence) {
+  Illumination sky_only(std::string why, const SunInput& sun, const cv::Vec3d& s, const ExposureInput& ex,
+                        double level, TimePoint t, std::int64_t idx, SunPresence presence) {
     EstimateState st;
     st.model = LightModel::SkyOnly;
     st.presence = presence_memory.decide(presence, t, cfg.hold_max_s, why);
@@ -229,7 +228,7 @@ struct IlluminationEstimator::Impl {
     return make_illumination(st, sun, s, level, t, idx, cfg);
   }
 
-  ShadowEvidence evidence;  // this frame's
+  ShadowEvidence evidence;         // this frame's
   PresenceMemory presence_memory;  // keeps a decided "no sun" through undecided frames
 
   // Without a consistent sun in the evidence: there is none when something
@@ -239,8 +238,8 @@ struct IlluminationEstimator::Impl {
     return p == SunPresence::Absent ? "; no sun: the moving object cast no consistent shadow"
                                     : "; sun unknown: nothing has moved through a compared frame yet";
   }
-  Illumination no_sun(const std::string& why, const SunInput& sun, const cv::Vec3d& s, const ExposureInput& ex,
-                      double level, TimePoint t, std::int64_t idx) {
+  Illumination no_sun(const std::string& why, const SunInput& sun, const cv::Vec3d& s,
+                      const ExposureInput& ex, double level, TimePoint t, std::int64_t idx) {
     const SunPresence p = presence_without_sun(evidence);
     return sky_only(why + presence_note(p), sun, s, ex, level, t, idx, p);
   }
@@ -257,7 +256,8 @@ struct IlluminationEstimator::Impl {
       return no_estimate("no estimate: the sun direction is not a unit vector", sun, {0, 0, 1}, t, idx);
     if (!sun.above_horizon || s[2] <= 0) {
       window.clear();  // shadows of a sun below the horizon are not evidence
-      return sky_only("SkyOnly: the sun is below the horizon", sun, s, ex, level, t, idx, SunPresence::Absent);
+      return sky_only("SkyOnly: the sun is below the horizon", sun, s, ex, level, t, idx,
+                      SunPresence::Absent);
     }
 
     // 1. Screen this frame's samples (a stride of at most max_votes of them).
@@ -294,8 +294,10 @@ struct IlluminationEstimator::Impl {
   // The last sun estimate, stale, while it is at most hold_max_s old; else nothing.
   std::optional<Illumination> held_sun(const std::string& why, const SunInput& sun, const cv::Vec3d& s,
                                        double level, TimePoint t, std::int64_t idx) const {
-    const bool sun_model = state.model == LightModel::SunUniformSky || state.model == LightModel::SunGradientSky;
-    if (!have_state || !sun_model || seconds_between(state.evidence_t, t) > cfg.hold_max_s) return std::nullopt;
+    const bool sun_model =
+        state.model == LightModel::SunUniformSky || state.model == LightModel::SunGradientSky;
+    if (!have_state || !sun_model || seconds_between(state.evidence_t, t) > cfg.hold_max_s)
+      return std::nullopt;
     Illumination held = make_illumination(state, sun, s, level, t, idx, cfg);
     held.stale = true;
     held.reason = state.reason + " [stale: " + why + "]";
@@ -586,8 +588,8 @@ struct IlluminationEstimator::Impl {
       chosen = std::move(ratio);
     }
     if (!chosen.ok) {
-      Illumination out =
-          no_sun("SkyOnly: no consistent shadow evidence (" + chosen.why + ")" + note, sun, s, ex, level, t, idx);
+      Illumination out = no_sun("SkyOnly: no consistent shadow evidence (" + chosen.why + ")" + note, sun, s,
+                                ex, level, t, idx);
       out.votes = votes;
       out.inliers = inlier_count(chosen.inliers.size());
       return out;
@@ -675,7 +677,8 @@ struct IlluminationEstimator::Impl {
     if (const SunTest test = test_fitted_sun(st, cfg); test.presence != SunPresence::Present) {
       if (test.presence == SunPresence::Unknown)
         if (auto held = held_sun(test.why, sun, s, level, t, idx)) return *held;
-      return sky_only("SkyOnly: " + test.why + " (" + why.str() + ")", sun, s, ex, level, t, idx, test.presence);
+      return sky_only("SkyOnly: " + test.why + " (" + why.str() + ")", sun, s, ex, level, t, idx,
+                      test.presence);
     }
     const double enough = std::min(1.0, static_cast<double>(inl.size()) / (4.0 * cfg.min_inliers));
     st.confidence = chosen.support * enough * std::exp(-rel / 0.05);

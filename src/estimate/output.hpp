@@ -13,8 +13,8 @@ namespace probeless::estimate_detail {
 struct EstimateState {
   LightModel model = LightModel::None;
   SunPresence presence = SunPresence::Unknown;  // Present for the sun models
-  std::array<double, 3> sky_rel{};  // S / exposure level
-  std::array<double, 3> k{};        // sun / sky ratio (0 for SkyOnly)
+  std::array<double, 3> sky_rel{};              // S / exposure level
+  std::array<double, 3> k{};                    // sun / sky ratio (0 for SkyOnly)
   std::array<double, 3> sigma_k{};
   double gradient = 0;
   double confidence = 0;

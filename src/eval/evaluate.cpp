@@ -111,15 +111,17 @@ nlohmann::json shadow_keys(const Truth& truth, const Collected& c) {
     // Where the missed truth shadow went: the detector's class for each pixel.
     nlohmann::json missed = nlohmann::json::object();
     for (std::size_t k = 0; k < s.missed_by_class.size(); ++k)
-      if (s.missed_by_class[k] > 0) missed[to_string(static_cast<ShadowPixelClass>(k))] = s.missed_by_class[k];
+      if (s.missed_by_class[k] > 0)
+        missed[to_string(static_cast<ShadowPixelClass>(k))] = s.missed_by_class[k];
     out["shadow_missed_by_class"] = missed;
   }
   out["wet_false_positive_rate"] = truth.has_wet ? number_or_null(s.wet_false_positive_rate()) : nullptr;
   // Mean over compared frames: on a scene without sun it is all false.
   double sum = 0;
   for (double v : c.verified_fraction) sum += v;
-  out["verified_pixel_fraction"] =
-      c.verified_fraction.empty() ? nlohmann::json(nullptr) : nlohmann::json(sum / c.verified_fraction.size());
+  out["verified_pixel_fraction"] = c.verified_fraction.empty()
+                                       ? nlohmann::json(nullptr)
+                                       : nlohmann::json(sum / c.verified_fraction.size());
   return out;
 }
 
@@ -157,7 +159,8 @@ nlohmann::json light_keys(const Truth& truth, const Collected& c) {
   out["sun_color_err_deg"] = number_or_null(sun_color_err_deg(est, tru));
   const bool exposure_varies = std::any_of(truth.exposure_factor.begin(), truth.exposure_factor.end(),
                                            [](double f) { return std::abs(f - 1.0) > 1e-9; });
-  out["level_tracking_rel_err"] = exposure_varies ? number_or_null(level_tracking_rel_err(est, tru)) : nullptr;
+  out["level_tracking_rel_err"] =
+      exposure_varies ? number_or_null(level_tracking_rel_err(est, tru)) : nullptr;
   out["sun_direction_err_deg"] = number_or_null(sun_direction_err_deg(c.estimates, c.truths));
   return out;
 }

@@ -22,9 +22,8 @@ bool is_descriptive(const std::string& key) {
 
 // The worst of a column: its minimum for these, its maximum for the rest.
 bool higher_is_better(const std::string& key) {
-  static const std::set<std::string> kHigher = {"shadow_precision",     "shadow_recall",
-                                                "disparity_density",    "sun_present_accuracy",
-                                                "ratio_coverage_2sigma"};
+  static const std::set<std::string> kHigher = {"shadow_precision", "shadow_recall", "disparity_density",
+                                                "sun_present_accuracy", "ratio_coverage_2sigma"};
   return kHigher.count(key) > 0;
 }
 
@@ -141,7 +140,8 @@ std::string evaluation_table_markdown(const std::vector<nlohmann::json>& recordi
   const nlohmann::json& s = summary.at("summary");
   for (const auto& [key, stats] : s.items()) {
     os << "| " << key << " |";
-    for (const nlohmann::json& r : recordings) os << " " << format_cell(r.value(key, nlohmann::json())) << " |";
+    for (const nlohmann::json& r : recordings)
+      os << " " << format_cell(r.value(key, nlohmann::json())) << " |";
     os << " " << format_cell(stats.at("median")) << " | " << format_cell(stats.at("worst")) << " |\n";
   }
   return os.str();

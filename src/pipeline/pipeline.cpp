@@ -234,7 +234,8 @@ struct Pipeline::Impl {
     sun_in.azimuth_deg = sun.azimuth_deg;
     sun_in.elevation_deg = sun.elevation_deg;
     sun_in.R_world_from_camera = pose.R_world_from_camera;
-    report.illumination = estimator.update(f.t, f.index, batch, sun_in, exposure_of(linear), evidence_of(shadow));
+    report.illumination =
+        estimator.update(f.t, f.index, batch, sun_in, exposure_of(linear), evidence_of(shadow));
     ms["estimate"] = ms_since(t);
     ms["total"] = ms_since(t_total);
 

@@ -5,7 +5,8 @@
 namespace probeless::shadow {
 
 void QuantisationNoise::configure(const CameraResponse& response, double full_scale) {
-  if (full_scale == full_scale_ && response.kind == response_.kind && response.gamma == response_.gamma) return;
+  if (full_scale == full_scale_ && response.kind == response_.kind && response.gamma == response_.gamma)
+    return;
   response_ = response;
   full_scale_ = full_scale;
   quantised_ = full_scale > 0;

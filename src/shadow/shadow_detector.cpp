@@ -1,8 +1,8 @@
 #include "blue_shift_vote.hpp"
 #include "frame_history.hpp"
 #include "noise_estimate.hpp"
-#include "quantisation_noise.hpp"
 #include "probeless/shadow.hpp"
+#include "quantisation_noise.hpp"
 #include "sun_sky_ratio_vote.hpp"
 
 #include <opencv2/imgproc.hpp>
@@ -341,8 +341,10 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
       // the same level in both frames, do not show it).
       const auto q = [&](const cv::Vec3f& v, int ch) { return quantisation.log_var(v[ch]); };
       const cv::Vec3f& ref_px = cr[x];
-      const float var_q = 0.5f * (q(now, 0) + q(now, 2) + q(ref_px, 0) + q(ref_px, 2)) + q(now, 1) + q(ref_px, 1);
-      cls[x] = static_cast<std::uint8_t>(C::kOffDirection);  // until the grey test and the votes say otherwise
+      const float var_q =
+          0.5f * (q(now, 0) + q(now, 2) + q(ref_px, 0) + q(ref_px, 2)) + q(now, 1) + q(ref_px, 1);
+      cls[x] =
+          static_cast<std::uint8_t>(C::kOffDirection);  // until the grey test and the votes say otherwise
       Candidate c{x, y, s, {0, 0}, 0, 1.0f - i_now / i_lit, noise.chroma_var(i_now, i_lit) + var_q};
       if (ratio_tol > 0 && shadow::sun_sky_ratio_point(lit, now, c.ratio)) {
         // d log(y_c) = -d log(r_c) / (1 - r_c): a weak shadow's ratio is noisy.
@@ -586,9 +588,11 @@ void ShadowDetector::Impl::reject_without_umbra(ShadowFrameResult& out) {
   if (candidates.empty()) return;
   darkening_buf.clear();
   for (const Candidate& c : candidates) darkening_buf.push_back(c.darkening);
-  const auto q = static_cast<std::ptrdiff_t>(config.umbra_quantile * static_cast<double>(darkening_buf.size() - 1));
+  const auto q =
+      static_cast<std::ptrdiff_t>(config.umbra_quantile * static_cast<double>(darkening_buf.size() - 1));
   std::nth_element(darkening_buf.begin(), darkening_buf.begin() + q, darkening_buf.end());
-  const float deep = static_cast<float>(config.umbra_relative_depth) * darkening_buf[static_cast<std::size_t>(q)];
+  const float deep =
+      static_cast<float>(config.umbra_relative_depth) * darkening_buf[static_cast<std::size_t>(q)];
   std::size_t n_deep = 0;
   for (const Candidate& c : candidates) n_deep += c.darkening >= deep ? 1 : 0;
   out.umbra_share = static_cast<double>(n_deep) / static_cast<double>(candidates.size());

@@ -59,7 +59,8 @@ TEST(Metrics, UnknownSunPresenceIsNeverRight) {
   TruthLight overcast = truth();
   overcast.sun_present = false;
   const std::vector<TruthLight> t{truth(), overcast, overcast};
-  std::vector<Illumination> e{estimate_like(t[0], 1, 1), estimate_like(t[0], 1, 1), estimate_like(t[0], 1, 1)};
+  std::vector<Illumination> e{estimate_like(t[0], 1, 1), estimate_like(t[0], 1, 1),
+                              estimate_like(t[0], 1, 1)};
   e[1].sun_present = false;
   e[1].sun_presence = SunPresence::Absent;
   e[2].sun_present = false;

@@ -10,8 +10,8 @@ namespace probeless {
 namespace {
 
 using estimate_detail::EstimateState;
-using estimate_detail::PresenceMemory;
 using estimate_detail::presence_without_sun;
+using estimate_detail::PresenceMemory;
 using estimate_detail::test_fitted_sun;
 
 EstimateState fitted(double k, double sigma) {
@@ -26,9 +26,9 @@ EstimateState fitted(double k, double sigma) {
 TEST(SunPresence, FittedSunIsPresentOnlyWellAboveTheFloor) {
   const EstimatorConfig c;  // floor 0.5, 2 sigma
   EXPECT_EQ(test_fitted_sun(fitted(3.0, 0.2), c).presence, SunPresence::Present);
-  EXPECT_EQ(test_fitted_sun(fitted(0.8, 0.1), c).presence, SunPresence::Present);   // 0.6 >= 0.5
-  EXPECT_EQ(test_fitted_sun(fitted(0.8, 0.2), c).presence, SunPresence::Unknown);   // 0.4 .. 1.2
-  EXPECT_EQ(test_fitted_sun(fitted(0.1, 0.15), c).presence, SunPresence::Absent);   // 0.4 < 0.5
+  EXPECT_EQ(test_fitted_sun(fitted(0.8, 0.1), c).presence, SunPresence::Present);  // 0.6 >= 0.5
+  EXPECT_EQ(test_fitted_sun(fitted(0.8, 0.2), c).presence, SunPresence::Unknown);  // 0.4 .. 1.2
+  EXPECT_EQ(test_fitted_sun(fitted(0.1, 0.15), c).presence, SunPresence::Absent);  // 0.4 < 0.5
   EXPECT_NE(test_fitted_sun(fitted(0.1, 0.15), c).why.find("no sun"), std::string::npos);
 }
 
@@ -74,7 +74,8 @@ TEST(SunPresence, EstimatorSaysNoSunForFaintShadowsAndUnknownWithoutEvidence) {
   ex.frame_median = {0.2, 0.2, 0.2};
   IlluminationEstimator est;
   const ShadowEvidence seen{true, true};
-  Illumination a = est.update(test::at_seconds(0), 0, test::make_samples(faint, o), test::sun_input(faint), ex, seen);
+  Illumination a =
+      est.update(test::at_seconds(0), 0, test::make_samples(faint, o), test::sun_input(faint), ex, seen);
   EXPECT_EQ(a.sun_presence, SunPresence::Absent) << a.reason;
   EXPECT_FALSE(a.sun_present);
   EXPECT_EQ(a.model, LightModel::SkyOnly);
@@ -87,7 +88,8 @@ TEST(SunPresence, EstimatorSaysNoSunForFaintShadowsAndUnknownWithoutEvidence) {
 
   test::SyntheticLight clear;  // the default light: a clear sun
   IlluminationEstimator sunny;
-  Illumination d = sunny.update(test::at_seconds(0), 0, test::make_samples(clear, o), test::sun_input(clear), ex, seen);
+  Illumination d =
+      sunny.update(test::at_seconds(0), 0, test::make_samples(clear, o), test::sun_input(clear), ex, seen);
   EXPECT_EQ(d.sun_presence, SunPresence::Present) << d.reason;
 }
 

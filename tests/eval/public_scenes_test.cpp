@@ -25,12 +25,9 @@ struct SceneFloors {
 // Reached with this revision (docs/eval.md's table): precision and recall
 // 0.02 below, k error ceilings ~0.03 above, so build-type rounding does not flip them.
 const SceneFloors kScenes[] = {
-    {"courtyard-demo", 0.96, 0.90, 0.14},
-    {"agc-gusty", 0.955, 0.82, 0.16},
-    {"winter-low-sun", 0.975, 0.89, 0.27},
-    {"wet-glossy-square", 0.965, 0.86, 0.09},
-    {"bright-horizon", 0.975, 0.92, 0.25},
-    {"overcast-plaza", NAN, NAN, NAN, 0.98, 1e-4},
+    {"courtyard-demo", 0.96, 0.90, 0.14},  {"agc-gusty", 0.955, 0.82, 0.16},
+    {"winter-low-sun", 0.975, 0.89, 0.27}, {"wet-glossy-square", 0.965, 0.86, 0.09},
+    {"bright-horizon", 0.975, 0.92, 0.25}, {"overcast-plaza", NAN, NAN, NAN, 0.98, 1e-4},
 };
 
 std::filesystem::path scene_dir(const std::string& name) {

@@ -8,11 +8,20 @@ using nlohmann::json;
 namespace {
 
 std::vector<json> three_recordings() {
-  return {json{{"recording", "a"}, {"frames", 10}, {"shadow_recall", 0.9}, {"sky_color_err_deg", 0.5},
+  return {json{{"recording", "a"},
+               {"frames", 10},
+               {"shadow_recall", 0.9},
+               {"sky_color_err_deg", 0.5},
                {"ratio_rel_err_rgb", {0.01, 0.02, 0.30}}},
-          json{{"recording", "b"}, {"frames", 12}, {"shadow_recall", 0.5}, {"sky_color_err_deg", 2.5},
+          json{{"recording", "b"},
+               {"frames", 12},
+               {"shadow_recall", 0.5},
+               {"sky_color_err_deg", 2.5},
                {"ratio_rel_err_rgb", {0.05, 0.01, 0.02}}},
-          json{{"recording", "c"}, {"frames", 14}, {"shadow_recall", nullptr}, {"sky_color_err_deg", 1.0},
+          json{{"recording", "c"},
+               {"frames", 14},
+               {"shadow_recall", nullptr},
+               {"sky_color_err_deg", 1.0},
                {"ratio_rel_err_rgb", nullptr}}};
 }
 
@@ -56,6 +65,7 @@ TEST(EvalSummary, TableHasARowPerKeyAndAColumnPerRecording) {
 }
 
 TEST(EvalSummary, MedianOfAnEvenCountIsTheMeanOfTheMiddleTwo) {
-  const std::vector<json> r{json{{"recording", "a"}, {"vsky_mae", 0.1}}, json{{"recording", "b"}, {"vsky_mae", 0.3}}};
+  const std::vector<json> r{json{{"recording", "a"}, {"vsky_mae", 0.1}},
+                            json{{"recording", "b"}, {"vsky_mae", 0.3}}};
   EXPECT_DOUBLE_EQ(summarize_evaluations(r)["summary"]["vsky_mae"]["median"].get<double>(), 0.2);
 }

@@ -35,7 +35,8 @@ ShadowMaskScores score(const SyntheticScene& scene, const std::vector<ShadowFram
 
 void expect_counts_consistent(const ShadowCounts& c) {
   EXPECT_EQ(c.candidates, c.verified + c.rejected_grey + c.rejected_off_direction + c.rejected_off_ratio +
-                              c.rejected_brightened + c.rejected_penumbra + c.rejected_isolated + c.rejected_no_umbra);
+                              c.rejected_brightened + c.rejected_penumbra + c.rejected_isolated +
+                              c.rejected_no_umbra);
   EXPECT_LE(c.candidates + c.rejected_unusable, c.changed);
 }
 
