@@ -61,8 +61,9 @@ TEST_P(PublicScene, MeetsItsFloors) {
   }
   EXPECT_GE(number(r, "sun_present_accuracy"), f.min_sun_present);
   EXPECT_LE(number(r, "verified_pixel_fraction"), f.max_verified_fraction);
-  if (r["wet_false_positive_rate"].is_number())
+  if (r["wet_false_positive_rate"].is_number()) {
     EXPECT_LE(number(r, "wet_false_positive_rate"), f.max_wet_false_positive);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Balanced, PublicScene, ::testing::ValuesIn(kScenes),
