@@ -143,6 +143,84 @@ TEST(ShadowDetector, OvercastMovingObjectVerifiesNothing) {
   }
 }
 
+// The grey test per neighbourhood: at 1-3 DN of sensor noise one pixel's
+// chromaticity shift is as large as the shadow's, the box mean's is not.
+class NoisyShadow : public ::testing::TestWithParam<double> {};
+TEST_P(NoisyShadow, IsFoundAtTheRegionLevel) {
+  SyntheticScene scene;
+  scene.noise_dn = GetParam();
+  ShadowDetector detector;
+  const auto results = run(scene, 10, detector);
+  const auto s = score(scene, results);
+  EXPECT_GE(s.precision(), 0.97) << "sigma " << GetParam() << " DN";
+  EXPECT_GE(s.recall(), 0.85) << "sigma " << GetParam() << " DN";
+  // Per pixel, the shift test would have rejected most: the box test keeps them.
+  ShadowConfig per_pixel;
+  per_pixel.grey_region_radius_px = 0;  // a 1 x 1 "box": the pixel alone
+  per_pixel.min_region_candidates = 1;
+  ShadowDetector alone(per_pixel);
+  const auto s_alone = score(scene, run(scene, 10, alone));
+  if (GetParam() >= 2.0) {
+    EXPECT_LT(s_alone.recall(), s.recall() - 0.2) << "sigma " << GetParam();
+  }
+}
+INSTANTIATE_TEST_SUITE_P(SensorNoise, NoisyShadow, ::testing::Values(1.0, 2.0, 3.0));
+
+TEST(ShadowDetector, RejectsGreyWetPatchUnderThreeDnNoise) {
+  SyntheticScene scene;
+  scene.wet = true;
+  scene.noise_dn = 3.0;
+  ShadowDetector detector;
+  const auto results = run(scene, 6, detector);
+  ShadowMaskAccumulator acc;
+  for (int i = 3; i <= 4; ++i) acc.add_wet(results[i].verified, scene.wet_mask(i));
+  EXPECT_LE(acc.scores().wet_false_positive_rate(), 0.005);
+}
+
+// An overcast sky's only "shadow": a moving object hides sky from the ground
+// beside it, darkening it by a share that falls off with the distance and with
+// a little blue shift. The umbra test rejects the frame's pixels as no_umbra.
+TEST(ShadowDetector, GradedSkyOcclusionIsNoUmbra) {
+  const cv::Size size(160, 120);
+  auto frame = [&](bool occluded) {
+    cv::Mat encoded(size, CV_8UC3);
+    for (int y = 0; y < size.height; ++y)
+      for (int x = 0; x < size.width; ++x) {
+        const cv::Vec3f alb = SyntheticScene::albedo(x, y);
+        // Darkening 0.6 at the object's foot (80, 60), falling linearly to 0 at 30 px;
+        // what is left is bluer (light bounced off a blue object), so blue loses less.
+        const float d = std::hypot(x - 80.0f, y - 60.0f);
+        const float share = occluded ? std::max(0.0f, 0.6f * (1 - d / 30.0f)) : 0.0f;
+        for (int c = 0; c < 3; ++c) {
+          const float loss = share * (c == 2 ? 0.8f : c == 1 ? 1.0f : 1.1f);
+          const float lin = 0.6f * alb[c] * (1 - std::min(loss, 0.95f));
+          encoded.at<cv::Vec3b>(y, x)[c] =
+              cv::saturate_cast<std::uint8_t>(std::lround(255 * encode_value(lin, {})));
+        }
+      }
+    return linearise(encoded, CameraResponse{});
+  };
+  const cv::Mat disparity(size, CV_32F, cv::Scalar(10.0f));
+  ShadowConfig config;
+  config.min_votes = 10;
+  ShadowDetector detector(config);
+  SyntheticScene timing;
+  detector.process(timing.t(0), 0, frame(false), disparity);
+  detector.process(timing.t(1), 1, frame(false), disparity);
+  const ShadowFrameResult r = detector.process(timing.t(2), 2, frame(true), disparity);
+  ASSERT_TRUE(r.compared);
+  EXPECT_EQ(r.counts.verified, 0) << "umbra share " << r.umbra_share;
+  EXPECT_GT(r.counts.rejected_no_umbra, 0) << "the test must be what rejected it";
+  EXPECT_LT(r.umbra_share, config.umbra_min_share);
+  expect_counts_consistent(r.counts);
+  // The same frame with the test off verifies the graded darkening.
+  config.umbra_min_share = 0;
+  ShadowDetector without(config);
+  without.process(timing.t(0), 0, frame(false), disparity);
+  without.process(timing.t(1), 1, frame(false), disparity);
+  EXPECT_GT(without.process(timing.t(2), 2, frame(true), disparity).counts.verified, 0);
+}
+
 TEST(ShadowDetector, SkipsWithoutReferenceNearLag) {
   SyntheticScene scene;
   ShadowDetector detector;
