@@ -6,6 +6,7 @@
 
 #include "probeless/response.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -19,7 +20,8 @@ class QuantisationNoise {
   // below the table, 0 when the input was not quantised.
   float log_var(float linear) const {
     if (!quantised_) return 0.0f;
-    const float u = (std::log2(std::max(linear, kMin)) - kLog2Min) * kScale;
+    if (!(linear > kMin)) return table_[0];  // also NaN: no float-to-int cast of it
+    const float u = std::min((std::log2(linear) - kLog2Min) * kScale, static_cast<float>(kBins - 1));
     const int i = std::clamp(static_cast<int>(u), 0, kBins - 1);
     return table_[static_cast<std::size_t>(i)];
   }
