@@ -29,6 +29,16 @@ struct Candidate {
 
 std::string frame_label(std::int64_t index) { return "frame " + std::to_string(index) + ": "; }
 
+// The candidates' bounding box grown by `margin` px, within the image: the
+// neighbourhood tests map only this part of the frame (shadows cover little of it).
+cv::Rect candidate_bounds(const std::vector<Candidate>& candidates, int margin, cv::Size image) {
+  int x0 = image.width, y0 = image.height, x1 = -1, y1 = -1;
+  for (const Candidate& c : candidates)
+    x0 = std::min(x0, c.x), y0 = std::min(y0, c.y), x1 = std::max(x1, c.x), y1 = std::max(y1, c.y);
+  return cv::Rect(cv::Point(x0 - margin, y0 - margin), cv::Point(x1 + margin + 1, y1 + margin + 1)) &
+         cv::Rect(cv::Point(0, 0), image);
+}
+
 void check_inputs(std::int64_t index, const LinearImage& image, const cv::Mat& disparity) {
   const std::string at = frame_label(index);
   if (image.rgb.empty() || image.rgb.type() != CV_32FC3)
@@ -370,10 +380,8 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
 void ShadowDetector::Impl::reject_grey_regions(ShadowFrameResult& out) {
   if (candidates.empty()) return;
   const int r = config.grey_region_radius_px;
-  int x0 = out.candidates.cols, y0 = out.candidates.rows, x1 = -1, y1 = -1;
-  for (const Candidate& c : candidates)
-    x0 = std::min(x0, c.x), y0 = std::min(y0, c.y), x1 = std::max(x1, c.x), y1 = std::max(y1, c.y);
-  const cv::Rect box = cv::Rect(cv::Point(x0, y0), cv::Point(x1 + 1, y1 + 1));
+  // No margin: the box sums outside the candidates' bounds would be empty.
+  const cv::Rect box = candidate_bounds(candidates, 0, out.candidates.size());
   box_sums.create(box.size(), CV_32FC4);
   box_sums.setTo(cv::Scalar::all(0));
   for (const Candidate& c : candidates)
@@ -548,12 +556,7 @@ void ShadowDetector::Impl::reject_penumbra(ShadowFrameResult& out) {
   // Only the candidates' bounding box (plus the radius) is mapped: shadows
   // cover a small part of most frames.
   const int r = config.penumbra_radius_px;
-  int x0 = out.verified.cols, y0 = out.verified.rows, x1 = -1, y1 = -1;
-  for (const Candidate& c : candidates) {
-    x0 = std::min(x0, c.x), y0 = std::min(y0, c.y), x1 = std::max(x1, c.x), y1 = std::max(y1, c.y);
-  }
-  const cv::Rect box = cv::Rect(cv::Point(x0 - r, y0 - r), cv::Point(x1 + r + 1, y1 + r + 1)) &
-                       cv::Rect(cv::Point(0, 0), out.verified.size());
+  const cv::Rect box = candidate_bounds(candidates, r, out.verified.size());
   darkening.create(box.size(), CV_32FC1);
   darkening.setTo(0);
   for (const Candidate& c : candidates) darkening.at<float>(c.y - box.y, c.x - box.x) = c.darkening;
