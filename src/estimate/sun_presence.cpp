@@ -1,5 +1,7 @@
 #include "sun_presence.hpp"
 
+#include "level.hpp"
+
 #include <array>
 #include <cmath>
 #include <sstream>
@@ -7,13 +9,12 @@
 namespace probeless::estimate_detail {
 
 SunTest test_fitted_sun(const EstimateState& st, const EstimatorConfig& config) {
-  static constexpr std::array<double, 3> kY{0.2126, 0.7152, 0.0722};  // Rec. 709 luminance
-  double sky = 0, sun = 0, sigma = 0;
+  std::array<double, 3> sun_rel{}, sigma_rel{};
   for (std::size_t c = 0; c < 3; ++c) {
-    sky += kY[c] * st.sky_rel[c];
-    sun += kY[c] * st.sky_rel[c] * st.k[c];
-    sigma += kY[c] * st.sky_rel[c] * std::abs(st.sigma_k[c]);
+    sun_rel[c] = st.sky_rel[c] * st.k[c];
+    sigma_rel[c] = st.sky_rel[c] * std::abs(st.sigma_k[c]);
   }
+  const double sky = luminance(st.sky_rel), sun = luminance(sun_rel), sigma = luminance(sigma_rel);
   SunTest out;
   if (!(sky > 0) || !std::isfinite(sun) || !std::isfinite(sigma)) {
     out.why = "sun unknown: no finite sky level or k";
