@@ -42,6 +42,10 @@ enum class LightModel {
   SunGradientSky  // sun disc + a sky whose radiance varies with elevation
 };
 const char* to_string(LightModel model);
+// The models with a sun disc.
+inline bool is_sun_model(LightModel m) {
+  return m == LightModel::SunUniformSky || m == LightModel::SunGradientSky;
+}
 
 // Whether there is a direct sun, as the evidence says it. Unknown until a
 // frame has shown evidence either way (no 0.5 s predecessor yet, nothing moving

@@ -294,9 +294,7 @@ struct IlluminationEstimator::Impl {
   // The last sun estimate, stale, while it is at most hold_max_s old; else nothing.
   std::optional<Illumination> held_sun(const std::string& why, const SunInput& sun, const cv::Vec3d& s,
                                        double level, TimePoint t, std::int64_t idx) const {
-    const bool sun_model =
-        state.model == LightModel::SunUniformSky || state.model == LightModel::SunGradientSky;
-    if (!have_state || !sun_model || seconds_between(state.evidence_t, t) > cfg.hold_max_s)
+    if (!have_state || !is_sun_model(state.model) || seconds_between(state.evidence_t, t) > cfg.hold_max_s)
       return std::nullopt;
     Illumination held = make_illumination(state, sun, s, level, t, idx, cfg);
     held.stale = true;
@@ -686,7 +684,6 @@ struct IlluminationEstimator::Impl {
     st.inliers = inlier_count(inl.size());
     st.reason = why.str();
     st.evidence_t = t;
-    st.presence = SunPresence::Present;
     presence_memory.decide(SunPresence::Present, t, cfg.hold_max_s, st.reason);
     state = st;
     have_state = true;

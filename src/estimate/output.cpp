@@ -63,9 +63,9 @@ Illumination make_illumination(const EstimateState& st, const SunInput& sun, con
   out.sun_elevation_deg = sun.elevation_deg;
   out.age_s = std::max(0.0, seconds_between(st.evidence_t, t));
   if (!out.valid) return out;
-  const bool sun_on = st.model == LightModel::SunUniformSky || st.model == LightModel::SunGradientSky;
+  const bool sun_on = is_sun_model(st.model);
   out.sun_presence = sun_on ? SunPresence::Present : st.presence;
-  out.sun_present = sun_on;
+  out.sun_present = out.sun_presence == SunPresence::Present;
   out.sky_gradient = st.model == LightModel::SunGradientSky ? st.gradient : 0.0;
   const double zenith_factor = 1 + out.sky_gradient / 3.0;  // L(zenith) / L0
   for (int c = 0; c < 3; ++c) {

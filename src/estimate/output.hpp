@@ -12,7 +12,7 @@ namespace probeless::estimate_detail {
 // level of the evidence (multiplied by the current level on output).
 struct EstimateState {
   LightModel model = LightModel::None;
-  SunPresence presence = SunPresence::Unknown;  // Present for the sun models
+  SunPresence presence = SunPresence::Unknown;  // of a SkyOnly state; a sun model is Present
   std::array<double, 3> sky_rel{};              // S / exposure level
   std::array<double, 3> k{};                    // sun / sky ratio (0 for SkyOnly)
   std::array<double, 3> sigma_k{};

@@ -129,7 +129,7 @@ nlohmann::json shadow_keys(const Truth& truth, const Collected& c) {
 double gradient_sky_fraction(const std::vector<Illumination>& est) {
   std::size_t sun = 0, gradient = 0;
   for (const Illumination& e : est) {
-    if (e.model != LightModel::SunUniformSky && e.model != LightModel::SunGradientSky) continue;
+    if (!is_sun_model(e.model)) continue;
     ++sun;
     gradient += e.model == LightModel::SunGradientSky ? 1 : 0;
   }
