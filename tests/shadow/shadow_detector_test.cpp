@@ -85,10 +85,12 @@ TEST(ShadowDetector, FindsShadowUnderSensorNoise) {
   EXPECT_GE(s.recall(), 0.85);
 }
 
-TEST(ShadowDetector, RejectsGreyWetPatch) {
+// A grey wet patch appearing, at 1 and 3 DN of sensor noise.
+class WetPatch : public ::testing::TestWithParam<double> {};
+TEST_P(WetPatch, IsRejectedAsGrey) {
   SyntheticScene scene;
   scene.wet = true;
-  scene.noise_dn = 1.0;
+  scene.noise_dn = GetParam();
   ShadowDetector detector;
   const auto results = run(scene, 6, detector);
   // Frames 3 and 4 compare a wet patch with the dry ground 2 frames earlier.
@@ -97,9 +99,10 @@ TEST(ShadowDetector, RejectsGreyWetPatch) {
     acc.add_wet(results[i].verified, scene.wet_mask(i));
     EXPECT_GT(results[i].counts.rejected_grey, 1000) << "frame " << i;
   }
-  EXPECT_LE(acc.scores().wet_false_positive_rate(), 0.01);
+  EXPECT_LE(acc.scores().wet_false_positive_rate(), 0.005);
   EXPECT_GE(score(scene, results).precision(), 0.97);
 }
+INSTANTIATE_TEST_SUITE_P(SensorNoise, WetPatch, ::testing::Values(1.0, 3.0));
 
 class ExposureStep : public ::testing::TestWithParam<double> {};
 
@@ -165,17 +168,6 @@ TEST_P(NoisyShadow, IsFoundAtTheRegionLevel) {
   }
 }
 INSTANTIATE_TEST_SUITE_P(SensorNoise, NoisyShadow, ::testing::Values(1.0, 2.0, 3.0));
-
-TEST(ShadowDetector, RejectsGreyWetPatchUnderThreeDnNoise) {
-  SyntheticScene scene;
-  scene.wet = true;
-  scene.noise_dn = 3.0;
-  ShadowDetector detector;
-  const auto results = run(scene, 6, detector);
-  ShadowMaskAccumulator acc;
-  for (int i = 3; i <= 4; ++i) acc.add_wet(results[i].verified, scene.wet_mask(i));
-  EXPECT_LE(acc.scores().wet_false_positive_rate(), 0.005);
-}
 
 // An overcast sky's only "shadow": a moving object hides sky from the ground
 // beside it, darkening it by a share that falls off with the distance and with
