@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <ostream>
 #include <string>
 
 namespace probeless {
@@ -29,6 +30,9 @@ const SceneFloors kScenes[] = {
     {"winter-low-sun", 0.975, 0.89, 0.27}, {"wet-glossy-square", 0.965, 0.86, 0.09},
     {"bright-horizon", 0.975, 0.92, 0.25}, {"overcast-plaza", NAN, NAN, NAN, 0.98, 1e-4},
 };
+
+// gtest prints a parameter's bytes unless told how: the scene's name.
+void PrintTo(const SceneFloors& f, std::ostream* os) { *os << f.name; }
 
 std::filesystem::path scene_dir(const std::string& name) {
   return std::filesystem::path(PROBELESS_SOURCE_DIR) / ".." / "shared" / "data" / name;
