@@ -4,6 +4,7 @@ project(probeless VERSION 0.1.0 LANGUAGES CXX)
 # probeless: outdoor illumination estimation from a stereo camera.
 # One library per pipeline stage (src/<stage>), linked in pipeline order:
 #   recording -> geometry -> sun -> shadow -> estimate -> pipeline -> publish -> service
+# plus client (the protocol's client library, which depends on no stage)
 # plus synth (synthetic recordings) and eval (scoring against truth).
 
 set(CMAKE_CXX_STANDARD 20)
@@ -42,18 +43,14 @@ enable_testing()
 
 # Stages in pipeline order; a stage links only the stages before it.
 foreach(dir src/recording src/geometry src/sun src/shadow src/estimate src/pipeline
-            src/publish drivers src/synth src/eval src/service src/cli)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
+            src/publish src/client drivers src/synth src/eval src/service src/cli)
+  add_subdirectory(${dir})
 endforeach()
 
 # probeless_core: the whole pipeline as one library, for the daemon, the CLI and the tests.
 add_library(probeless_core INTERFACE)
-foreach(stage recording geometry sun shadow estimate pipeline publish drivers synth eval service)
-  if(TARGET probeless_${stage})
-    target_link_libraries(probeless_core INTERFACE probeless_${stage})
-  endif()
+foreach(stage recording geometry sun shadow estimate pipeline publish client drivers synth eval service)
+  target_link_libraries(probeless_core INTERFACE probeless_${stage})
 endforeach()
 
 if(PROBELESS_BUILD_TESTS)
@@ -63,4 +60,4 @@ if(PROBELESS_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-install(FILES config/probeless.toml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/probeless OPTIONAL)
+include(ProbelessInstall)

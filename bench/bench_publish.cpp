@@ -1,7 +1,9 @@
 // Publishing cost: serialising one ILLUM, rotating SH, and fanning a report out
 // through the socket server to N watching clients on a unix socket.
+#include "probeless/client.hpp"
 #include "probeless/publish.hpp"
-#include "publish/line_client.hpp"
+
+#include <thread>
 
 #include <benchmark/benchmark.h>
 

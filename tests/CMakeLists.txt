@@ -1,7 +1,4 @@
-# One test directory per stage, mirroring src/.
-file(GLOB test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
-foreach(dir ${test_dirs})
-  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
+# One test directory per stage, mirroring src/ (and drivers/).
+foreach(stage recording geometry sun shadow estimate pipeline publish client drivers synth eval service cli)
+  add_subdirectory(${stage})
 endforeach()

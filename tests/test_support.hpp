@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -38,8 +39,22 @@ inline std::filesystem::path courtyard_demo() {
   return std::filesystem::exists(p / "recording.json") ? p : std::filesystem::path{};
 }
 
+// Tests on the shared recordings skip when they are absent, except where
+// PROBELESS_REQUIRE_SHARED=1 (the CI sets it): there an absent recording fails
+// the test, so a run cannot pass by skipping.
+inline bool shared_data_required() {
+  const char* v = std::getenv("PROBELESS_REQUIRE_SHARED");
+  return v != nullptr && std::string(v) == "1";
+}
+
+#define PROBELESS_SKIP_WITHOUT_SHARED(what)                                \
+  if (::probeless::test::shared_data_required())                           \
+    GTEST_FAIL() << what << " not present and PROBELESS_REQUIRE_SHARED=1"; \
+  else                                                                     \
+    GTEST_SKIP() << what << " not present"
+
 #define PROBELESS_REQUIRE_DEMO(var)                     \
   const auto var = ::probeless::test::courtyard_demo(); \
-  if (var.empty()) GTEST_SKIP() << "../shared/data/courtyard-demo not present"
+  if (var.empty()) PROBELESS_SKIP_WITHOUT_SHARED("../shared/data/courtyard-demo")
 
 }  // namespace probeless::test

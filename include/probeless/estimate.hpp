@@ -97,6 +97,9 @@ struct EstimatorConfig {
   double sky_only_vsky = 0.8;      // SkyOnly level from the frame median: typical V_sky
   bool white_balance = true;       // the paper's normalisation: a white up-facing surface is grey
   double ground_albedo = 0.0;      // SH: radiance below the horizon = albedo * E_up / pi (0 = black)
+
+  // Every knob equal: a reload that changes none keeps the evidence.
+  bool operator==(const EstimatorConfig&) const = default;
 };
 
 // The sun as the sun stage computed it, and the camera's attitude.

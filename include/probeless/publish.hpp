@@ -82,6 +82,8 @@ struct StatusInfo {
   std::uint64_t watchers = 0;         // filled in by the server
   std::uint64_t client_drops = 0;     // reports not delivered to slow clients (filled in by the server)
   std::uint64_t clients_disconnected_slow = 0;
+  std::uint64_t accept_errors =
+      0;  // connections the OS refused (e.g. out of descriptors; filled in by the server)
   double uptime_s = 0;
 };
 nlohmann::json status_message(const StatusInfo& status);
@@ -104,6 +106,8 @@ struct ServerOptions {
   std::string tcp_host;        // empty: no TCP listener
   std::uint16_t tcp_port = 0;  // 0: an ephemeral port (see Server::tcp_port)
   ServerLimits limits;
+  // Warnings from the I/O thread (accept failures), once per burst; none when empty.
+  std::function<void(const std::string&)> log;
 };
 
 // Serves VERSION/ILLUM/STATUS/ERROR to its clients on its own I/O thread

@@ -43,6 +43,8 @@ struct SourceSection {
 // Kept as given (a number in degrees or a string such as "48d12'29.5\"N") and
 // passed on to the site parser (site.hpp).
 using SiteValue = std::variant<double, std::string>;
+// The value as the site parser reads it (a number printed with 12 digits).
+std::string site_text(const SiteValue& value);
 struct SiteSection {
   std::optional<SiteValue> latitude;
   std::optional<SiteValue> longitude;

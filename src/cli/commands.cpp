@@ -1,5 +1,8 @@
 #include "cli/commands.hpp"
 
+#include "probeless/error.hpp"
+#include "probeless/exit_codes.hpp"
+
 #include <algorithm>
 #include <exception>
 #include <iostream>
@@ -23,6 +26,10 @@ int& exit_code() {
 void run_command(const std::string& name, const std::function<int()>& body) {
   try {
     exit_code() = body();
+  } catch (const InputError& e) {
+    // A recording, truth or config file that is missing or malformed.
+    std::cerr << "probeless " << name << ": " << e.what() << "\n";
+    exit_code() = kExitNoInput;
   } catch (const std::exception& e) {
     std::cerr << "probeless " << name << ": " << e.what() << "\n";
     exit_code() = 1;

@@ -4,8 +4,9 @@
 //   static const probeless::cli::Registration reg{"sun", [](CLI::App& app) {...}};
 //
 // The callback adds its subcommand to `app` and sets its callback. Commands run
-// through `run_command`, which turns exceptions into a message and exit code 1
-// (2 for usage errors), so no command crashes on bad input.
+// through `run_command`, which turns exceptions into a message and an exit code
+// (exit_codes.hpp: 66 for a missing or malformed input file, 1 otherwise; main
+// returns 64 for usage errors), so no command crashes on bad input.
 #pragma once
 
 #include <CLI/CLI.hpp>

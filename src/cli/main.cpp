@@ -1,10 +1,12 @@
 // probeless: the command-line tools (replay, eval, synth, sun, bench, ...).
 #include "cli/commands.hpp"
+#include "probeless/exit_codes.hpp"
 
 #include <algorithm>
 
 int main(int argc, char** argv) {
   CLI::App app{"probeless: outdoor illumination from a stereo camera, without a light probe"};
+  app.set_version_flag("--version", std::string("probeless ") + PROBELESS_VERSION);
   app.require_subcommand(1);
   auto& reg = probeless::cli::registry();
   std::sort(reg.begin(), reg.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -12,7 +14,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return app.exit(e) == 0 ? probeless::kExitOk : probeless::kExitUsage;  // --help, --version: 0
   }
   return probeless::cli::exit_code();
 }

@@ -1,7 +1,7 @@
 // probeless poll: print the daemon's current illumination (ILLUM).
 #include "cli/commands.hpp"
+#include "probeless/client.hpp"
 #include "probeless/service_config.hpp"
-#include "publish/client_session.hpp"
 
 #include <iostream>
 

@@ -3,6 +3,7 @@
 #include "cli/debug_output.hpp"
 #include "cli/pipeline_options.hpp"
 #include "cli/progress.hpp"
+#include "probeless/exit_codes.hpp"
 #include "probeless/pipeline.hpp"
 #include "probeless/publish.hpp"
 #include "probeless/recording.hpp"
@@ -40,6 +41,7 @@ int run(const ReplayArgs& args) {
   Pipeline pipeline(reader.rig(), args.pipeline.resolve());
   const auto frame = publish::parse_vector_frame(args.frame).value_or(publish::VectorFrame::Enu);
   ProgressBar progress("replay", reader.size());
+  std::size_t processed = 0;
   for (std::size_t i = 0; i < reader.size(); ++i) {
     Frame f;
     try {
@@ -48,6 +50,7 @@ int run(const ReplayArgs& args) {
       std::cerr << "probeless replay: " << e.what() << " (frame skipped)\n";
       continue;
     }
+    ++processed;
     const auto start = std::chrono::steady_clock::now();
     publish::PublishedReport pub;
     pub.report = pipeline.process(f);
@@ -63,7 +66,12 @@ int run(const ReplayArgs& args) {
       print_text(pub.report);
     progress.update(i + 1);
   }
-  return 0;
+  if (processed == 0) {
+    std::cerr << "probeless replay: no usable frame in " << args.dir << " (" << reader.size()
+              << " could not be read)\n";
+    return kExitNoInput;
+  }
+  return kExitOk;
 }
 
 const Registration reg{

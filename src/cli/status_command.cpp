@@ -1,7 +1,7 @@
 // probeless status: print the daemon's STATUS (source state, fps, latency, drops, clients).
 #include "cli/commands.hpp"
+#include "probeless/client.hpp"
 #include "probeless/service_config.hpp"
-#include "publish/client_session.hpp"
 
 #include <iostream>
 

@@ -1,7 +1,7 @@
 // probeless watch: print every new illumination report (ILLUM) the daemon publishes.
 #include "cli/commands.hpp"
+#include "probeless/client.hpp"
 #include "probeless/service_config.hpp"
-#include "publish/client_session.hpp"
 
 #include <iostream>
 

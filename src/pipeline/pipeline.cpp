@@ -284,7 +284,13 @@ std::string Pipeline::reconfigure(const PipelineConfig& config) {
     impl_->vsky_cache = StaticGeometryCache(impl_->rig.camera, normal_config(config), vsky_config(config));
     reset += "sky view factor cache recomputed; ";
   }
-  impl_->estimator.set_config(estimator_config(config));
+  // A new estimator config clears the evidence window and the held estimate
+  // (they were gathered under the old knobs); an unchanged one must not.
+  const EstimatorConfig estimator = estimator_config(config);
+  if (!(estimator == estimator_config(old))) {
+    impl_->estimator.set_config(estimator);
+    reset += "estimator evidence and held estimate reset; ";
+  }
   return reset;
 }
 

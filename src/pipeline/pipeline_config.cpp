@@ -71,7 +71,11 @@ void validate(const PipelineConfig& c) {
   range("disparity.num_disparities", c.num_disparities, 16, 512);
   range("disparity.block_size", c.block_size, 1, 51);
   if (c.block_size % 2 == 0) throw std::invalid_argument("disparity.block_size: must be odd");
-  range("disparity.processing_scale", c.processing_scale, 0.125, 1.0);
+  // Matching runs at an integer fraction of the image (stage_configs.cpp); other
+  // scales would be rounded to one of these without saying so.
+  if (c.processing_scale != 1.0 && c.processing_scale != 0.5 && c.processing_scale != 0.25)
+    throw std::invalid_argument("disparity.processing_scale: " + std::to_string(c.processing_scale) +
+                                " is not one of 1, 0.5, 0.25");
   range("normals.max_radius", c.normal_max_radius, 1, 256);
   range("normals.gravity_snap_deg", c.normal_gravity_snap_deg, 0, 45);
   range("vsky.directions", c.vsky_directions, 4, 1024);

@@ -2,6 +2,6 @@
 # It needs the pipeline's FrameReport type (a header) and the estimate stage's
 # names of the light models.
 probeless_stage(publish
-  SOURCES sh_frames.cpp messages.cpp request.cpp server.cpp line_client.cpp client_session.cpp
+  SOURCES sh_frames.cpp messages.cpp request.cpp server.cpp
   DEPENDS probeless_recording probeless_estimate ${OpenCV_LIBS} nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(probeless_publish PUBLIC ASIO_STANDALONE PRIVATE PROBELESS_VERSION="${PROJECT_VERSION}")

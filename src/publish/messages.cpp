@@ -110,6 +110,7 @@ json status_message(const StatusInfo& s) {
       {"clients", s.clients},
       {"watchers", s.watchers},
       {"clients_disconnected_slow", s.clients_disconnected_slow},
+      {"accept_errors", s.accept_errors},
       {"uptime_s", finite_or_null(s.uptime_s)}};
 }
 

@@ -40,7 +40,14 @@ struct Server::Impl {
   StatusFn status_fn;
   asio::io_context io;
   std::optional<asio::executor_work_guard<asio::io_context::executor_type>> work;
-  std::vector<std::unique_ptr<asio::basic_socket_acceptor<Protocol>>> acceptors;
+  // A listening socket, and the timer that re-arms it after a failed accept.
+  struct Listener {
+    explicit Listener(asio::io_context& io) : acceptor(io), backoff(io) {}
+    asio::basic_socket_acceptor<Protocol> acceptor;
+    asio::steady_timer backoff;
+    std::uint64_t failures_in_burst = 0;
+  };
+  std::vector<std::unique_ptr<Listener>> listeners;
   std::thread thread;
 
   // I/O thread only.
@@ -49,12 +56,14 @@ struct Server::Impl {
   std::shared_ptr<const PublishedReport> latest;
 
   std::atomic<std::size_t> n_clients{0}, n_watchers{0}, queued_total{0}, pending_posts{0};
-  std::atomic<std::uint64_t> client_drops{0}, slow_disconnects{0};
+  std::atomic<std::uint64_t> client_drops{0}, slow_disconnects{0}, accept_errors{0};
   std::atomic<std::uint16_t> port{0};
   bool started = false;
   std::atomic<bool> stopped{false};
 
-  void accept(asio::basic_socket_acceptor<Protocol>& acceptor);
+  void accept(Listener& listener);
+  void accept_failed(Listener& listener, const asio::error_code& ec);
+  void add_session(Protocol::socket socket);
   void deliver(const std::shared_ptr<const PublishedReport>& report);
   nlohmann::json status() const;
 };
@@ -80,6 +89,16 @@ class Session : public std::enable_shared_from_this<Session> {
       }
       return;
     }
+    out_.push_back(line);
+    ++server_.queued_total;
+    if (!writing_) write();
+  }
+
+  // The answer to a request is never dropped: it is queued even past the limit,
+  // and reading stops while the queue is full (see on_read), so a client that
+  // pipelines requests without reading is slowed by TCP, and keeps its answers.
+  void reply(const Line& line) {
+    if (closed_) return;
     out_.push_back(line);
     ++server_.queued_total;
     if (!writing_) write();
@@ -146,19 +165,23 @@ class Session : public std::enable_shared_from_this<Session> {
     in_.consume(n);
     while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
     if (!line.empty()) handle(line);
-    if (!closed_ && !close_after_flush_) read();
+    if (closed_ || close_after_flush_) return;
+    if (out_.size() >= server_.limits.client_queue)
+      read_paused_ = true;  // on_written resumes once the client has read some
+    else
+      read();
   }
 
   void handle(const std::string& line) {
     auto parsed = parse_request(line);
     if (auto* err = std::get_if<std::string>(&parsed)) {
-      enqueue(make_line(error_message(*err)));
+      reply(make_line(error_message(*err)));
       return;
     }
     const Request& r = std::get<Request>(parsed);
     switch (r.kind) {
       case Request::Kind::Poll:
-        enqueue(
+        reply(
             make_line(server_.latest ? illum_message(*server_.latest, r.frame) : no_illum_message(r.frame)));
         break;
       case Request::Kind::Watch:
@@ -166,14 +189,14 @@ class Session : public std::enable_shared_from_this<Session> {
         every_ = r.every;
         frame_ = r.frame;
         seen_ = 0;
-        enqueue(make_line(nlohmann::json{
+        reply(make_line(nlohmann::json{
             {"class", "WATCH"}, {"enable", r.enable}, {"every", r.every}, {"frame", to_string(r.frame)}}));
         break;
       case Request::Kind::Status:
-        enqueue(make_line(server_.status()));
+        reply(make_line(server_.status()));
         break;
       case Request::Kind::Version:
-        enqueue(make_line(version_message()));
+        reply(make_line(version_message()));
         break;
     }
   }
@@ -195,6 +218,10 @@ class Session : public std::enable_shared_from_this<Session> {
     out_.pop_front();
     --server_.queued_total;
     dropped_in_row_ = 0;
+    if (read_paused_ && out_.size() < server_.limits.client_queue && !close_after_flush_) {
+      read_paused_ = false;
+      read();
+    }
     if (!out_.empty())
       write();
     else if (close_after_flush_)
@@ -205,29 +232,50 @@ class Session : public std::enable_shared_from_this<Session> {
   Protocol::socket socket_;
   asio::streambuf in_;
   std::deque<Line> out_;
-  bool writing_ = false, closed_ = false, close_after_flush_ = false, watching_ = false;
+  bool writing_ = false, closed_ = false, close_after_flush_ = false, watching_ = false, read_paused_ = false;
   VectorFrame frame_ = VectorFrame::Enu;
   long every_ = 1;
   std::uint64_t seen_ = 0;
   std::size_t dropped_in_row_ = 0;
 };
 
-void Server::Impl::accept(asio::basic_socket_acceptor<Protocol>& acceptor) {
-  acceptor.async_accept([this, &acceptor](asio::error_code ec, Protocol::socket socket) {
-    if (stopped) return;
-    if (!ec) {
-      auto session = std::make_shared<Session>(*this, std::move(socket));
-      const bool full = sessions.size() >= limits.max_clients;
-      sessions.insert(session);
-      n_clients = sessions.size();
-      if (full) {
-        session->enqueue_then_close(make_line(
-            error_message("too many clients (" + std::to_string(limits.max_clients) + "); closing")));
-      } else {
-        session->start();
-      }
-    }
-    if (acceptor.is_open()) accept(acceptor);
+void Server::Impl::add_session(Protocol::socket socket) {
+  auto session = std::make_shared<Session>(*this, std::move(socket));
+  const bool full = sessions.size() >= limits.max_clients;
+  sessions.insert(session);
+  n_clients = sessions.size();
+  if (full) {
+    session->enqueue_then_close(
+        make_line(error_message("too many clients (" + std::to_string(limits.max_clients) + "); closing")));
+  } else {
+    session->start();
+  }
+}
+
+// Accept fails when the process is out of descriptors (EMFILE) or the kernel of
+// memory; re-arming at once would spin a core while nothing frees. Wait 10 ms,
+// doubling to 1 s, and say so once per burst rather than per failure.
+void Server::Impl::accept_failed(Listener& listener, const asio::error_code& ec) {
+  ++accept_errors;
+  if (listener.failures_in_burst++ == 0 && options.log)
+    options.log("accept failed: " + ec.message() + "; retrying with backoff until it succeeds");
+  const int doublings = static_cast<int>(std::min<std::uint64_t>(listener.failures_in_burst - 1, 7));
+  const auto delay = std::min(std::chrono::milliseconds(10 << doublings), std::chrono::milliseconds(1000));
+  listener.backoff.expires_after(delay);
+  listener.backoff.async_wait([this, &listener](asio::error_code wait_ec) {
+    if (!wait_ec && !stopped && listener.acceptor.is_open()) accept(listener);
+  });
+}
+
+void Server::Impl::accept(Listener& listener) {
+  listener.acceptor.async_accept([this, &listener](asio::error_code ec, Protocol::socket socket) {
+    if (stopped || ec == asio::error::operation_aborted) return;
+    if (ec) return accept_failed(listener, ec);
+    if (listener.failures_in_burst > 0 && options.log)
+      options.log("accepting again after " + std::to_string(listener.failures_in_burst) + " failed accepts");
+    listener.failures_in_burst = 0;
+    add_session(std::move(socket));
+    if (listener.acceptor.is_open()) accept(listener);
   });
 }
 
@@ -250,6 +298,7 @@ nlohmann::json Server::Impl::status() const {
   info.watchers = n_watchers;
   info.client_drops = client_drops;
   info.clients_disconnected_slow = slow_disconnects;
+  info.accept_errors = accept_errors;
   return status_message(info);
 }
 
@@ -291,14 +340,15 @@ void Server::start() {
     if (!s.options.unix_path.empty()) {
       prepare_unix_path(s.io, s.options.unix_path);
       asio::local::stream_protocol::endpoint ep(s.options.unix_path);
-      auto acc = std::make_unique<asio::basic_socket_acceptor<Protocol>>(s.io);
+      auto listener = std::make_unique<Impl::Listener>(s.io);
+      auto& acc = listener->acceptor;
       const Protocol::endpoint gep(ep);
-      acc->open(gep.protocol());
-      acc->bind(gep);
+      acc.open(gep.protocol());
+      acc.bind(gep);
       if (::chmod(s.options.unix_path.c_str(), s.options.unix_mode) != 0)
         throw std::runtime_error("cannot set mode of " + s.options.unix_path);
-      acc->listen();
-      s.acceptors.push_back(std::move(acc));
+      acc.listen();
+      s.listeners.push_back(std::move(listener));
     }
   } catch (const asio::system_error& e) {
     throw std::runtime_error("unix socket " + s.options.unix_path + ": " + e.code().message());
@@ -311,21 +361,22 @@ void Server::start() {
                                             asio::ip::tcp::resolver::numeric_service);
       if (results.empty()) throw std::runtime_error("tcp " + where + ": address not found");
       const asio::ip::tcp::endpoint tep = results.begin()->endpoint();
-      auto acc = std::make_unique<asio::basic_socket_acceptor<Protocol>>(s.io);
+      auto listener = std::make_unique<Impl::Listener>(s.io);
+      auto& acc = listener->acceptor;
       const Protocol::endpoint gep(tep);
-      acc->open(gep.protocol());
-      acc->set_option(asio::socket_base::reuse_address(true));
-      acc->bind(gep);
-      acc->listen();
+      acc.open(gep.protocol());
+      acc.set_option(asio::socket_base::reuse_address(true));
+      acc.bind(gep);
+      acc.listen();
       // The bound port (an ephemeral one when 0 was asked for).
-      const Protocol::endpoint bound = acc->local_endpoint();
+      const Protocol::endpoint bound = acc.local_endpoint();
       s.port = port_of(bound);
-      s.acceptors.push_back(std::move(acc));
+      s.listeners.push_back(std::move(listener));
     } catch (const asio::system_error& e) {
       throw std::runtime_error("tcp " + where + ": " + e.code().message());
     }
   }
-  for (auto& acc : s.acceptors) s.accept(*acc);
+  for (auto& listener : s.listeners) s.accept(*listener);
   s.work.emplace(s.io.get_executor());
   s.started = true;
   s.thread = std::thread([&s] { s.io.run(); });
@@ -336,9 +387,10 @@ void Server::stop() {
   if (!s.started || s.stopped) return;
   asio::post(s.io, [&s] {
     s.stopped = true;
-    for (auto& acc : s.acceptors) {
+    for (auto& listener : s.listeners) {
       asio::error_code ec;
-      acc->close(ec);
+      listener->acceptor.close(ec);
+      listener->backoff.cancel();
     }
     const std::vector<std::shared_ptr<Session>> all(s.sessions.begin(), s.sessions.end());
     for (const auto& session : all) session->close();

@@ -62,8 +62,11 @@ FrameEntry parse_entry(const std::string& line_text, const std::string& file, in
   return e;
 }
 
+// `colour_required`: the left image feeds the shadow stage's chromaticity test,
+// which a grey image would pass for every pixel; the right one only feeds
+// stereo matching and may be grey.
 cv::Mat read_colour(const fs::path& path, const std::string& index_file, int line,
-                    const CameraIntrinsics& cam) {
+                    const CameraIntrinsics& cam, bool colour_required) {
   if (!fs::exists(path)) throw InputError(index_file, line, "image " + path.string() + " does not exist");
   cv::Mat img = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
   if (img.empty())
@@ -76,6 +79,10 @@ cv::Mat read_colour(const fs::path& path, const std::string& index_file, int lin
     cv::cvtColor(img, img, cv::COLOR_BGRA2RGB);
   else if (img.channels() == 3)
     cv::cvtColor(img, img, cv::COLOR_BGR2RGB);
+  else if (img.channels() == 1 && colour_required)
+    throw InputError(
+        path.string(), 0,
+        "the left image is greyscale; the shadow test needs colour (only the right image may be grey)");
   else if (img.channels() == 1)
     cv::cvtColor(img, img, cv::COLOR_GRAY2RGB);
   else
@@ -154,8 +161,8 @@ Frame RecordingReader::load(std::size_t i) const {
   f.t = e.t;
   f.pan_deg = e.pan_deg;
   f.tilt_deg = e.tilt_deg;
-  f.left = read_colour(dir_ / e.left, index_file, e.line, rig_.camera);
-  f.right = read_colour(dir_ / e.right, index_file, e.line, rig_.camera);
+  f.left = read_colour(dir_ / e.left, index_file, e.line, rig_.camera, true);
+  f.right = read_colour(dir_ / e.right, index_file, e.line, rig_.camera, false);
   if (f.left.depth() != f.right.depth())
     throw InputError(index_file, e.line, "left and right images differ in bit depth");
   if (e.disparity) f.disparity = read_disparity(dir_ / *e.disparity, index_file, e.line, rig_);

@@ -1,11 +1,13 @@
 // probelessd's main: options, config, source, processor, service, and the
-// signal loop (SIGHUP reload, SIGTERM/SIGINT stop) on the main thread.
+// signal loop (SIGHUP reload, SIGTERM/SIGINT stop) on the main thread. Exit
+// codes are exit_codes.hpp's; docs/service.md lists them.
 #include "daemon.hpp"
 
+#include "fd_limit.hpp"
 #include "journal_log.hpp"
+#include "probeless/client.hpp"
 #include "processor.hpp"
-#include "publish/line_client.hpp"
-#include "replay/replay_source.hpp"
+#include "startup.hpp"
 #include "systemd_notify.hpp"
 
 #include <spdlog/spdlog.h>
@@ -50,14 +52,28 @@ spdlog::level::level_enum level_of(const ServiceConfig& c) {
   return parse_log_level(c.log.level).value_or(spdlog::level::info);
 }
 
-int check_config(const std::string& file) {
+// The config file (if any) with the command line applied, checked as start-up
+// checks it; throws StartupError.
+ServiceConfig load_checked(const std::string& file, const Overrides& overrides) {
+  ServiceConfig config;
   try {
-    check_pipeline_config(load_service_config(file));
-    std::cout << "ok\n";
-    return 0;
+    if (!file.empty()) config = load_service_config(file);
+    apply(overrides, config);
   } catch (const std::exception& e) {
+    throw StartupError(kExitConfig, e.what());
+  }
+  check_settings(config);
+  return config;
+}
+
+int check_config(const std::string& file, const Overrides& overrides) {
+  try {
+    check_startup(load_checked(file, overrides));
+    std::cout << "ok\n";
+    return kExitOk;
+  } catch (const StartupError& e) {
     std::cerr << e.what() << "\n";
-    return 1;
+    return e.code();
   }
 }
 
@@ -69,9 +85,7 @@ void reload(const Overrides& overrides, ServiceConfig& current, Service& service
   }
   ServiceConfig next;
   try {
-    next = load_service_config(current.file);
-    apply(overrides, next);
-    check_pipeline_config(next);
+    next = load_checked(current.file, overrides);
   } catch (const std::exception& e) {
     spdlog::error("reload of {} failed, keeping the previous configuration: {}", current.file, e.what());
     return;
@@ -82,8 +96,8 @@ void reload(const Overrides& overrides, ServiceConfig& current, Service& service
   if (!restart.empty()) spdlog::warn("reload: restart probelessd to apply: {}", restart);
   service.run_between_frames([reconfigure = processor.reconfigure, next] {
     try {
-      const std::string pending = reconfigure(next);
-      if (!pending.empty()) spdlog::warn("reload: pipeline keys that need a restart: {}", pending);
+      const std::string reset = reconfigure(next);
+      if (!reset.empty()) spdlog::info("reload: the changed pipeline keys reset: {}", reset);
     } catch (const std::exception& e) {
       spdlog::error("reload: pipeline reconfiguration failed, keeping the previous knobs: {}", e.what());
     }
@@ -105,16 +119,101 @@ bool socket_dir_ok(const std::string& socket) {
   return false;
 }
 
-int serve(const Overrides& overrides, ServiceConfig config, bool socket_given, bool estimate) {
-  if (!socket_given && !socket_dir_ok(config.service.socket)) return 1;
-  if (config.source.kind != "replay") {
-    spdlog::error("[source] kind = \"{}\": this build has only the replay source", config.source.kind);
-    return 1;
+// Each client holds a descriptor: more clients than RLIMIT_NOFILE leaves room
+// for would starve the source of file handles.
+publish::ServerLimits capped_by_descriptors(publish::ServerLimits limits) {
+  const auto soft = descriptor_soft_limit();
+  const auto allowed = clients_allowed_by(soft);
+  if (allowed && limits.max_clients > *allowed) {
+    spdlog::warn(
+        "max_clients {} capped to {}: RLIMIT_NOFILE is {} and {} descriptors are kept for the source",
+        limits.max_clients, *allowed, *soft, kReservedDescriptors);
+    limits.max_clients = std::max<std::size_t>(*allowed, 1);
   }
-  if (config.source.path.empty()) {
-    spdlog::error("no recording to replay: pass --replay DIR or set [source] path");
-    return 1;
+  return limits;
+}
+
+ServiceOptions service_options(const ServiceConfig& config, const Overrides& overrides,
+                               const OpenedSource& source) {
+  ServiceOptions options;
+  options.server.unix_path = config.service.socket;
+  options.server.unix_mode = config.service.socket_mode;
+  // --tcp HOST:0 asks for an ephemeral port (logged), which the file cannot express.
+  if (config.service.tcp_port != 0 || !overrides.tcp.empty()) {
+    options.server.tcp_host = config.service.tcp_address;
+    options.server.tcp_port = config.service.tcp_port;
   }
+  options.server.limits = capped_by_descriptors(config.service.limits);
+  options.server.log = [](const std::string& m) { spdlog::warn("{}", m); };
+  options.frame_queue = config.service.frame_queue;
+  options.report_queue = config.service.report_queue;
+  options.lossless = config.source.max_rate;
+  options.wait_for_clients = config.source.wait_for_clients;
+  options.interrupt_source = source.interrupt;
+  options.source_errors = source.errors;
+  auto watchdog = std::make_shared<Watchdog>();
+  options.heartbeat = [watchdog] { watchdog->kick(); };
+  return options;
+}
+
+void log_serving(const ServiceOptions& options, const Service& service, const std::string& source,
+                 const std::string& processing) {
+  const std::string unix_part = options.server.unix_path.empty() ? "" : "unix " + options.server.unix_path;
+  std::string tcp_part;
+  if (!options.server.tcp_host.empty())
+    tcp_part = std::string(unix_part.empty() ? "" : " and ") + "tcp " + options.server.tcp_host + ":" +
+               std::to_string(service.tcp_port());
+  spdlog::info("probelessd {} (protocol {}.{}) serving {}{}; source {}; processing: {}", PROBELESS_VERSION,
+               publish::kProtoMajor, publish::kProtoMinor, unix_part, tcp_part, source, processing);
+}
+
+// A source that ended: a replay that finished is success; one that delivered
+// nothing, or a loop that stopped (a pass without a readable frame), is not.
+int finished_exit_code(const Service& service, const ServiceConfig& config) {
+  const std::string error = service.source_error();
+  if (!error.empty()) {
+    spdlog::error("the source failed: {}", error);
+    return kExitIoError;
+  }
+  const publish::StatusInfo status = service.status();
+  if (status.frames_captured == 0) {
+    spdlog::error("the source delivered no usable frame ({} could not be read)", status.source_errors);
+    return kExitNoInput;
+  }
+  if (config.source.loop) {
+    spdlog::error("the looping replay stopped: a whole pass had no readable frame");
+    return kExitIoError;
+  }
+  return kExitOk;
+}
+
+int signal_loop(const sigset_t& signals, const Overrides& overrides, ServiceConfig& config, Service& service,
+                const Processor& processor) {
+  auto last_status = std::chrono::steady_clock::now();
+  for (;;) {
+    const timespec wait{0, 100'000'000};
+    const int sig = sigtimedwait(&signals, nullptr, &wait);
+    if (sig == SIGTERM || sig == SIGINT) {
+      spdlog::info("{}: stopping", sig == SIGTERM ? "SIGTERM" : "SIGINT");
+      notify_stopping();
+      service.stop();
+      return kExitOk;
+    }
+    if (sig == SIGHUP) reload(overrides, config, service, processor);
+    if (service.finished()) {
+      notify_stopping();
+      service.stop();
+      return finished_exit_code(service, config);
+    }
+    if (std::chrono::steady_clock::now() - last_status >= std::chrono::seconds(1)) {
+      last_status = std::chrono::steady_clock::now();
+      notify_status(status_line(service.status()));
+    }
+  }
+}
+
+int serve(const Overrides& overrides, ServiceConfig config, bool estimate) {
+  if (overrides.socket.empty() && !socket_dir_ok(config.service.socket)) return kExitCantCreate;
 
   // Signals are taken synchronously by the main thread (sigtimedwait); every
   // thread started from here on inherits the mask.
@@ -124,78 +223,27 @@ int serve(const Overrides& overrides, ServiceConfig config, bool socket_given, b
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   std::signal(SIGPIPE, SIG_IGN);
 
-  std::unique_ptr<drivers::ReplaySource> source;
+  OpenedSource source;
   Processor processor;
   try {
-    drivers::ReplayOptions ro{config.source.rate, config.source.max_rate, config.source.loop};
-    source =
-        std::make_unique<drivers::ReplaySource>(config.source.path, ro, drivers::make_steady_pacing_clock(),
-                                                [](const std::string& m) { spdlog::error("{}", m); });
-    processor = make_processor(source->rig(), config, estimate);
-  } catch (const std::exception& e) {
+    source = open_source(config, [](const std::string& m) { spdlog::error("{}", m); });
+    processor = make_processor(source.source->rig(), config, estimate);
+  } catch (const StartupError& e) {
     spdlog::error("{}", e.what());
-    return 1;
+    return e.code();
   }
-
-  ServiceOptions options;
-  options.server.unix_path = config.service.socket;
-  options.server.unix_mode = config.service.socket_mode;
-  // --tcp HOST:0 asks for an ephemeral port (logged), which the file cannot express.
-  if (config.service.tcp_port != 0 || !overrides.tcp.empty()) {
-    options.server.tcp_host = config.service.tcp_address;
-    options.server.tcp_port = config.service.tcp_port;
-  }
-  options.server.limits = config.service.limits;
-  options.frame_queue = config.service.frame_queue;
-  options.report_queue = config.service.report_queue;
-  options.lossless = config.source.max_rate;
-  options.wait_for_clients = config.source.wait_for_clients;
-  drivers::ReplaySource* raw_source = source.get();
-  options.interrupt_source = [raw_source] { raw_source->stop(); };
-  options.source_errors = [raw_source] { return raw_source->errors(); };
-  auto watchdog = std::make_shared<Watchdog>();
-  options.heartbeat = [watchdog] { watchdog->kick(); };
-
-  const std::string description = source->describe();
-  Service service(std::move(source), processor.process, options);
+  const ServiceOptions options = service_options(config, overrides, source);
+  const std::string description = source.source->describe();
+  Service service(std::move(source.source), processor.process, options);
   try {
     service.start();
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
-    return 1;
+    return kExitCantCreate;
   }
-  spdlog::info("probelessd {} (protocol {}.{}) serving {}{}; source {}; processing: {}", PROBELESS_VERSION,
-               publish::kProtoMajor, publish::kProtoMinor,
-               options.server.unix_path.empty() ? "" : "unix " + options.server.unix_path,
-               options.server.tcp_host.empty()
-                   ? std::string()
-                   : std::string(options.server.unix_path.empty() ? "" : " and ") + "tcp " +
-                         options.server.tcp_host + ":" + std::to_string(service.tcp_port()),
-               description, processor.description);
+  log_serving(options, service, description, processor.description);
   notify_ready();
-
-  auto last_status = std::chrono::steady_clock::now();
-  for (;;) {
-    const timespec wait{0, 100'000'000};
-    const int sig = sigtimedwait(&signals, nullptr, &wait);
-    if (sig == SIGTERM || sig == SIGINT) {
-      spdlog::info("{}: stopping", sig == SIGTERM ? "SIGTERM" : "SIGINT");
-      notify_stopping();
-      service.stop();
-      return 0;
-    }
-    if (sig == SIGHUP) reload(overrides, config, service, processor);
-    if (service.finished()) {
-      notify_stopping();
-      service.stop();
-      const std::string error = service.source_error();
-      return error.empty() ? 0 : 1;
-    }
-    if (std::chrono::steady_clock::now() - last_status >= std::chrono::seconds(1)) {
-      last_status = std::chrono::steady_clock::now();
-      notify_status(status_line(service.status()));
-    }
-  }
+  return signal_loop(signals, overrides, config, service, processor);
 }
 
 }  // namespace
@@ -207,8 +255,13 @@ int run_probelessd(int argc, char** argv) {
   bool no_estimate = false;
   double rate = 0;
   std::size_t wait_clients = 0;
+  app.set_version_flag("--version", std::string("probelessd ") + PROBELESS_VERSION + " (protocol " +
+                                        std::to_string(publish::kProtoMajor) + "." +
+                                        std::to_string(publish::kProtoMinor) + ")");
   app.add_option("--config", config_file, "TOML config file (see /etc/probeless/probeless.toml)");
-  app.add_option("--check-config", check_file, "validate a config file: prints ok or the errors");
+  app.add_option("--check-config", check_file,
+                 "validate a config file as start-up does (site, sockets, pipeline, source): prints ok or "
+                 "the error and exits with its code");
   app.add_option("--replay", o.replay, "replay a recording directory instead of [source]");
   auto* rate_opt =
       app.add_option("--rate", rate, "replay speed factor (1 = as recorded)")->check(CLI::PositiveNumber);
@@ -222,29 +275,29 @@ int run_probelessd(int argc, char** argv) {
   auto* wait_opt = app.add_option("--wait-clients", wait_clients, "start the source once N clients watch");
   app.add_flag("--no-estimate", no_estimate,
                "publish frames without running the estimator (transport tests)");
+  app.footer(
+      "Exit codes: 0 replay finished or stopped by a signal; 64 usage; 66 no usable source; 73 cannot create "
+      "the socket; 74 the source failed while running; 78 invalid configuration; 1 anything else.");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitUsage;
   }
   if (rate_opt->count()) o.rate = rate;
   if (wait_opt->count()) o.wait_clients = wait_clients;
   install_journal_logger(spdlog::level::info);
-  if (!check_file.empty()) return check_config(check_file);
+  if (!check_file.empty()) return check_config(check_file, o);
 
   ServiceConfig config;
   try {
-    if (!config_file.empty()) config = load_service_config(config_file);
-    apply(o, config);
-    if (!parse_log_level(config.log.level))
-      throw std::invalid_argument("unknown log level " + config.log.level);
-    check_pipeline_config(config);
-  } catch (const std::exception& e) {
+    config = load_checked(config_file, o);
+  } catch (const StartupError& e) {
     spdlog::error("{}", e.what());
-    return 1;
+    return e.code();
   }
   spdlog::default_logger()->set_level(level_of(config));
-  return serve(o, std::move(config), !o.socket.empty(), !no_estimate);
+  return serve(o, std::move(config), !no_estimate);
 }
 
 }  // namespace probeless::service

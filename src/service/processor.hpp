@@ -1,6 +1,6 @@
-// What probelessd runs per frame: the Pipeline when it is built in, otherwise
-// (and with --no-estimate) a pass-through that publishes frames without an
-// estimate, which is what transport tests and client development need.
+// What probelessd runs per frame: the Pipeline, or with --no-estimate a
+// pass-through that publishes frames without an estimate, which is what
+// transport tests and client development need.
 #pragma once
 
 #include "probeless/rig.hpp"
@@ -20,6 +20,10 @@ struct Processor {
   std::function<std::string(const ServiceConfig&)> reconfigure;
   std::string description;
 };
+
+// `rig` with the config's [site] values in place of its site; throws InputError
+// (file, line) when they do not parse.
+Rig apply_site(Rig rig, const ServiceConfig& config);
 
 // Throws InputError (file, line, key) when the config's [pipeline] tables are invalid.
 void check_pipeline_config(const ServiceConfig& config);

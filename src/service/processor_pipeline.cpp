@@ -12,33 +12,6 @@
 namespace probeless::service {
 namespace {
 
-std::string as_text(const SiteValue& v) {
-  if (const double* d = std::get_if<double>(&v)) {
-    std::ostringstream s;
-    s.precision(12);
-    s << *d;
-    return s.str();
-  }
-  return std::get<std::string>(v);
-}
-
-Rig with_site(Rig rig, const ServiceConfig& config) {
-  const SiteSection& site = config.site;
-  if (site.latitude || site.longitude) {
-    if (!site.latitude || !site.longitude)
-      throw InputError(config.file, 0, "[site] latitude and longitude must be given together");
-    try {
-      const LatLon ll = parse_latitude_longitude(as_text(*site.latitude), as_text(*site.longitude));
-      rig.site.latitude_deg = ll.latitude_deg;
-      rig.site.longitude_deg = ll.longitude_deg;
-    } catch (const std::invalid_argument& e) {
-      throw InputError(config.file, 0, std::string("[site] latitude/longitude: ") + e.what());
-    }
-  }
-  if (site.height_m) rig.site.height_m = *site.height_m;
-  return rig;
-}
-
 PipelineConfig pipeline_config(const ServiceConfig& config) {
   PipelineConfig pc = parse_pipeline_config(config.root, config.file.empty() ? "(defaults)" : config.file);
   if (config.site.magnetic_declination_deg) pc.north_offset_deg = *config.site.magnetic_declination_deg;
@@ -52,6 +25,23 @@ PipelineConfig pipeline_config(const ServiceConfig& config) {
 
 }  // namespace
 
+Rig apply_site(Rig rig, const ServiceConfig& config) {
+  const SiteSection& site = config.site;
+  if (site.latitude || site.longitude) {
+    if (!site.latitude || !site.longitude)
+      throw InputError(config.file, 0, "[site] latitude and longitude must be given together");
+    try {
+      const LatLon ll = parse_latitude_longitude(site_text(*site.latitude), site_text(*site.longitude));
+      rig.site.latitude_deg = ll.latitude_deg;
+      rig.site.longitude_deg = ll.longitude_deg;
+    } catch (const std::invalid_argument& e) {
+      throw InputError(config.file, 0, std::string("[site] latitude/longitude: ") + e.what());
+    }
+  }
+  if (site.height_m) rig.site.height_m = *site.height_m;
+  return rig;
+}
+
 void check_pipeline_config(const ServiceConfig& config) { (void)pipeline_config(config); }
 
 Processor make_processor(const Rig& rig, const ServiceConfig& config, bool estimate) {
@@ -62,7 +52,7 @@ Processor make_processor(const Rig& rig, const ServiceConfig& config, bool estim
     p.reconfigure = [](const ServiceConfig&) { return std::string(); };
     return p;
   }
-  auto pipeline = std::make_shared<Pipeline>(with_site(rig, config), pipeline_config(config));
+  auto pipeline = std::make_shared<Pipeline>(apply_site(rig, config), pipeline_config(config));
   p.description = "pipeline (preset " + pipeline_config(config).preset + ")";
   p.process = [pipeline](const Frame& f) { return pipeline->process(f); };
   p.reconfigure = [pipeline](const ServiceConfig& c) { return pipeline->reconfigure(pipeline_config(c)); };

@@ -1,6 +1,7 @@
 #include "probeless/service_config.hpp"
 
 #include "config_fields.hpp"
+#include "probeless/site.hpp"
 
 #include <spdlog/common.h>
 
@@ -10,6 +11,17 @@
 #include <vector>
 
 namespace probeless {
+
+std::string site_text(const SiteValue& v) {
+  if (const double* d = std::get_if<double>(&v)) {
+    std::ostringstream out;
+    out.precision(12);
+    out << *d;
+    return out.str();
+  }
+  return std::get<std::string>(v);
+}
+
 namespace {
 
 using service::ConfigTable;
@@ -77,6 +89,16 @@ void parse_site(const toml::table* table, const std::string& file, SiteSection& 
   if (s.longitude && std::holds_alternative<double>(*s.longitude) &&
       std::abs(std::get<double>(*s.longitude)) > 360)
     t.fail("longitude", "must be from -360 to 360 degrees");
+  if (s.latitude.has_value() != s.longitude.has_value())
+    t.fail(s.latitude ? "latitude" : "longitude", "latitude and longitude must be given together");
+  if (s.latitude) {
+    // Parsed here (and again when applied) so the error names the line.
+    try {
+      (void)parse_latitude_longitude(site_text(*s.latitude), site_text(*s.longitude));
+    } catch (const std::invalid_argument& e) {
+      t.fail("latitude", e.what());
+    }
+  }
   s.height_m = t.read_optional("height_m", -1000, 100000);
   s.magnetic_declination_deg = t.read_optional("magnetic_declination_deg", -180, 180);
   t.unknown_keys_are_errors();

@@ -2,9 +2,7 @@
 
 #include "probeless/error.hpp"
 
-#if PROBELESS_SYNTH_HAVE_SOLAR
 #include "probeless/sun.hpp"
-#endif
 
 #include <cmath>
 
@@ -38,17 +36,11 @@ SunSetup resolve_sun(const SynthConfig& config) {
   } else if (config.sun_azimuth_deg || config.sun_elevation_deg) {
     throw InputError("synth", 0, "sun_azimuth_deg and sun_elevation_deg must be given together");
   } else {
-#if PROBELESS_SYNTH_HAVE_SOLAR
     const SolarPosition p = solar_position(config.site, config.t_first);
     sun.azimuth_deg = p.azimuth_deg;
     sun.elevation_deg = p.elevation_deg;
     sun.elevation_geometric_deg = p.elevation_geometric_deg;
     sun.ephemeris = "probeless solar_position() (ERFA), apparent topocentric position at t_first_frame";
-#else
-    throw InputError("synth", 0,
-                     "solar_position() is not available in this build: give the sun position with "
-                     "--sun-azimuth and --sun-elevation");
-#endif
   }
   sun.direction_enu = direction_from_az_el(sun.azimuth_deg, sun.elevation_deg);
   sun.present = config.sun && sun.elevation_deg > 0;

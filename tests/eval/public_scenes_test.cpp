@@ -3,6 +3,7 @@
 // at the figures reached, so that a regression on any one scene fails.
 #include "probeless/eval.hpp"
 #include "probeless/pipeline_config.hpp"
+#include "test_support.hpp"
 
 #include <gtest/gtest.h>
 
@@ -47,7 +48,7 @@ class PublicScene : public ::testing::TestWithParam<SceneFloors> {};
 TEST_P(PublicScene, MeetsItsFloors) {
   const SceneFloors& f = GetParam();
   const auto dir = scene_dir(f.name);
-  if (!std::filesystem::exists(dir / "truth.json")) GTEST_SKIP() << dir << " not present";
+  if (!std::filesystem::exists(dir / "truth.json")) PROBELESS_SKIP_WITHOUT_SHARED(dir);
   EvalOptions options;
   options.pipeline = preset_config("balanced");
   options.geometry_every = 0;  // scored elsewhere; costly here

@@ -44,12 +44,12 @@ TEST(PipelineConfig, MissingTableGivesBalanced) {
 
 TEST(PipelineConfig, KnobsOverrideThePreset) {
   const PipelineConfig c = parse(
-      "[pipeline]\npreset = \"fast\"\n[pipeline.disparity]\nmethod = \"sgbm\"\nprocessing_scale = 0.75\n"
+      "[pipeline]\npreset = \"fast\"\n[pipeline.disparity]\nmethod = \"sgbm\"\nprocessing_scale = 0.25\n"
       "[pipeline.estimate]\nrobust_refinement = false\n[pipeline.sun]\ndelta_t_s = 69.2\n"
       "[pipeline.normals]\ngravity_snap_deg = 0.0\n");
   EXPECT_EQ(c.preset, "fast");
   EXPECT_EQ(c.disparity_method, "sgbm");
-  EXPECT_DOUBLE_EQ(c.processing_scale, 0.75);
+  EXPECT_DOUBLE_EQ(c.processing_scale, 0.25);
   EXPECT_FALSE(c.robust_refinement);
   EXPECT_DOUBLE_EQ(c.normal_gravity_snap_deg, 0.0);
   EXPECT_EQ(c.vsky_directions, preset_config("fast").vsky_directions);  // untouched knob keeps the preset's
@@ -66,6 +66,9 @@ TEST(PipelineConfig, ErrorsNameFileLineAndKey) {
   EXPECT_THAT(error_of("[pipeline.disparity]\n\nmethod = \"magic\"\n"),
               HasSubstr("test.toml:3: pipeline.disparity.method: \"magic\" is not one of"));
   EXPECT_THAT(error_of("[pipeline.disparity]\nblock_size = 4\n"), HasSubstr("block_size: must be odd"));
+  EXPECT_THAT(
+      error_of("[pipeline.disparity]\n\nprocessing_scale = 0.3\n"),
+      HasSubstr("test.toml:3: pipeline.disparity.processing_scale: 0.300000 is not one of 1, 0.5, 0.25"));
   EXPECT_THAT(error_of("[pipeline]\nspeed = 3\n"), HasSubstr("pipeline.speed: unknown key"));
   EXPECT_THAT(error_of("[pipeline.normals]\ngravity_snap_deg = 60.0\n"), HasSubstr("gravity_snap_deg"));
   EXPECT_THAT(error_of("pipeline = 3\n"), HasSubstr("pipeline: expected a table"));

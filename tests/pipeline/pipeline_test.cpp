@@ -128,3 +128,25 @@ TEST(Pipeline, ReconfigureAppliesLiveAndRejectsInvalid) {
   EXPECT_THROW(pipeline.reconfigure(bad), std::invalid_argument);
   EXPECT_TRUE(pipeline.process(reader.load(0)).warning.empty());
 }
+
+// A reload (SIGHUP) that changes no estimator knob keeps the evidence window
+// and the held estimate: the reports go on exactly as without it.
+TEST(Pipeline, ReconfigureWithoutEstimatorChangesKeepsTheEvidence) {
+  test::TempDir tmp;
+  write_synthetic_recording(tmp.path(), small_scene());
+  const RecordingReader reader(tmp.path());
+  const PipelineConfig c = preset_config("fast");
+  Pipeline plain(reader.rig(), c), reloaded(reader.rig(), c);
+  for (std::size_t i = 0; i < reader.size(); ++i) {
+    const Frame f = reader.load(i);
+    if (i == 4) EXPECT_EQ(reloaded.reconfigure(c), "") << "nothing changed, nothing may be reset";
+    const Illumination a = plain.process(f).illumination, b = reloaded.process(f).illumination;
+    EXPECT_EQ(a.model, b.model) << "frame " << i;
+    EXPECT_EQ(a.votes, b.votes) << "frame " << i;
+    for (int ch = 0; ch < 3; ++ch)
+      EXPECT_EQ(a.ratio_sun_over_sky[ch], b.ratio_sun_over_sky[ch]) << "frame " << i;
+  }
+  PipelineConfig window = c;
+  window.temporal_window_s = c.temporal_window_s + 1;
+  EXPECT_NE(reloaded.reconfigure(window).find("estimator evidence"), std::string::npos);
+}

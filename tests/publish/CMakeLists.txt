@@ -1,4 +1,3 @@
 probeless_test(publish_tests
   SOURCES sh_frames_test.cpp messages_test.cpp request_test.cpp bounded_queue_test.cpp server_test.cpp
-          line_client_test.cpp client_session_test.cpp
-  DEPENDS probeless_publish)
+  DEPENDS probeless_publish probeless_client)

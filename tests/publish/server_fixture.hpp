@@ -1,8 +1,8 @@
 // A Server on a temporary unix socket and an ephemeral loopback TCP port.
 #pragma once
 
+#include "probeless/client.hpp"
 #include "probeless/publish.hpp"
-#include "publish/line_client.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -39,9 +39,11 @@ struct ServerFixture : ::testing::Test {
   TempDir tmp;
   std::unique_ptr<publish::Server> server;
   publish::StatusInfo status_info;
+  std::function<void(const std::string&)> log;  // the server's warnings, when set
 
   void start(publish::ServerLimits limits = {}) {
     publish::ServerOptions o;
+    o.log = log;
     o.unix_path = (tmp.path() / "p.sock").string();
     o.tcp_host = "127.0.0.1";
     o.tcp_port = 0;

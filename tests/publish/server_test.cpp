@@ -1,5 +1,7 @@
 #include "server_fixture.hpp"
 
+#include <poll.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
@@ -7,6 +9,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <mutex>
 #include <thread>
 
 namespace probeless::test {
@@ -118,6 +121,106 @@ TEST_F(ServerFixture, TooManyClientsAreTurnedAway) {
   read_class(b, "VERSION");
   publish::LineClient c(unix_ep());
   EXPECT_NE(read_class(c, "ERROR")["message"].get<std::string>().find("too many"), std::string::npos);
+}
+
+// Fills the process's descriptor table (RLIMIT_NOFILE lowered to just above
+// what is open) and gives it back on destruction.
+class DescriptorExhaustion {
+ public:
+  DescriptorExhaustion() {
+    ::getrlimit(RLIMIT_NOFILE, &saved_);
+    int highest = 0;
+    for (const auto& entry : std::filesystem::directory_iterator("/proc/self/fd"))
+      highest = std::max(highest, std::stoi(entry.path().filename().string()));
+    rlimit low = saved_;
+    low.rlim_cur = static_cast<rlim_t>(highest + 2);
+    ::setrlimit(RLIMIT_NOFILE, &low);
+    for (int fd; (fd = ::dup(0)) >= 0;) fillers_.push_back(fd);
+  }
+  ~DescriptorExhaustion() {
+    release_all();
+    ::setrlimit(RLIMIT_NOFILE, &saved_);
+  }
+  void release_one() {
+    ::close(fillers_.back());
+    fillers_.pop_back();
+  }
+  void release_all() {
+    while (!fillers_.empty()) release_one();
+  }
+
+ private:
+  rlimit saved_{};
+  std::vector<int> fillers_;
+};
+
+int raw_unix_connect(const std::string& path) {
+  const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  std::snprintf(addr.sun_path, sizeof addr.sun_path, "%s", path.c_str());
+  if (fd >= 0 && ::connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+// Out of descriptors, accept(2) fails with EMFILE while the connection waits in
+// the backlog. The server must back off (a handful of retries, not a loop
+// spinning a core), warn once, and serve the client when a descriptor frees.
+TEST_F(ServerFixture, AcceptOutOfDescriptorsBacksOffWarnsOnceAndRecovers) {
+  std::mutex m;
+  std::vector<std::string> warnings;
+  log = [&](const std::string& w) {
+    const std::lock_guard lock(m);
+    warnings.push_back(w);
+  };
+  start();
+  int client = -1;
+  {
+    DescriptorExhaustion full;
+    full.release_one();
+    client = raw_unix_connect(unix_ep().unix_path);  // takes the one free descriptor
+    ASSERT_GE(client, 0);
+    std::this_thread::sleep_for(500ms);
+    {
+      const std::lock_guard lock(m);
+      ASSERT_EQ(warnings.size(), 1u);
+      EXPECT_NE(warnings[0].find("accept failed"), std::string::npos) << warnings[0];
+    }
+  }
+  pollfd p{client, POLLIN, 0};
+  ASSERT_EQ(::poll(&p, 1, 3000), 1) << "the waiting client was never served";
+  char buf[256] = {};
+  ASSERT_GT(::read(client, buf, sizeof buf - 1), 0);
+  EXPECT_NE(std::string(buf).find("VERSION"), std::string::npos);
+  ::close(client);
+  const std::lock_guard lock(m);
+  ASSERT_EQ(warnings.size(), 2u);
+  // 10 ms doubling: about six attempts in half a second; a spinning loop makes thousands.
+  const long failures = std::stol(warnings[1].substr(warnings[1].find("after ") + 6));
+  EXPECT_GE(failures, 2);
+  EXPECT_LE(failures, 12);
+}
+
+// Requests sent in one burst, far more than the client's queue holds, before
+// reading anything: every one is answered, in order (the server stops reading
+// while the queue is full instead of dropping answers).
+TEST_F(ServerFixture, PipelinedRequestsPastTheQueueAreAllAnswered) {
+  publish::ServerLimits limits;
+  limits.client_queue = 4;
+  start(limits);
+  publish::LineClient c(unix_ep());
+  std::string burst;
+  for (int i = 0; i < 200; ++i) burst += i % 2 ? "{\"cmd\":\"version\"}\n" : "{\"cmd\":\"fly\"}\n";
+  c.send_raw(burst);
+  ASSERT_EQ(read_class(c, "VERSION")["class"], "VERSION");  // the greeting
+  for (int i = 0; i < 200; ++i) {
+    const auto line = c.read_line(5000ms);
+    ASSERT_TRUE(line) << "answer " << i << " missing";
+    EXPECT_EQ(json::parse(*line)["class"], i % 2 ? "VERSION" : "ERROR") << "answer " << i;
+  }
 }
 
 TEST_F(ServerFixture, SlowClientLosesReportsAndIsDroppedWithoutSlowingOthers) {

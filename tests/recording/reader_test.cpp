@@ -100,6 +100,15 @@ TEST(RecordingReader, SizeMismatchIsAnError) {
   EXPECT_THAT(error_of(tmp.path(), true), HasSubstr("9x6"));
 }
 
+TEST(RecordingReader, AGreyLeftImageIsAnErrorAGreyRightOneIsNot) {
+  TempDir tmp;
+  write_small_recording(tmp.path());
+  cv::imwrite((tmp.path() / "right" / "000000.png").string(), cv::Mat(6, 8, CV_8UC1, cv::Scalar::all(9)));
+  EXPECT_EQ(error_of(tmp.path(), true), "");
+  cv::imwrite((tmp.path() / "left" / "000001.png").string(), cv::Mat(6, 8, CV_8UC1, cv::Scalar::all(9)));
+  EXPECT_THAT(error_of(tmp.path(), true), HasSubstr("left/000001.png: the left image is greyscale"));
+}
+
 TEST(RecordingReader, MissingKeysAndBadValuesNameTheKey) {
   TempDir tmp;
   write_small_recording(tmp.path());

@@ -1,6 +1,7 @@
 probeless_test(service_tests
   SOURCES config_test.cpp journal_log_test.cpp service_test.cpp passthrough_test.cpp systemd_notify_test.cpp
-          daemon_test.cpp
+          daemon_test.cpp startup_test.cpp fd_limit_test.cpp
   DEPENDS probeless_service)
 # The daemon tests start the real probelessd.
 add_dependencies(service_tests probelessd)
+target_compile_definitions(service_tests PRIVATE PROBELESS_TEST_VERSION="${PROJECT_VERSION}")

@@ -28,8 +28,11 @@ inline std::filesystem::path probelessd_path() {
 
 class DaemonProcess {
  public:
-  DaemonProcess(const std::vector<std::string>& args, std::filesystem::path log) : log_(std::move(log)) {
-    std::vector<std::string> argv{probelessd_path().string()};
+  // Runs `program` (probelessd unless given) with `args`.
+  DaemonProcess(const std::vector<std::string>& args, std::filesystem::path log,
+                const std::filesystem::path& program = probelessd_path())
+      : log_(std::move(log)) {
+    std::vector<std::string> argv{program.string()};
     argv.insert(argv.end(), args.begin(), args.end());
     pid_ = ::fork();
     if (pid_ == 0) {

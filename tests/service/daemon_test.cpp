@@ -2,8 +2,11 @@
 // real clients. --no-estimate keeps these about the transport (the estimator's
 // speed is measured elsewhere); --wait-clients makes "every frame arrives" exact.
 #include "drivers/tiny_recording.hpp"
+#include "probeless/exit_codes.hpp"
 #include "publish/server_fixture.hpp"
 #include "service/daemon_process.hpp"
+
+#include <sys/resource.h>
 
 #include <random>
 #include <regex>
@@ -191,21 +194,103 @@ TEST_F(DaemonTest, SigtermStopsCleanlyWithinOneSecond) {
 }
 
 TEST_F(DaemonTest, CheckConfig) {
-  const std::string good = write_config("good.toml", "[service]\nmax_clients = 3\n");
+  const std::string good =
+      write_config("good.toml", "[service]\nmax_clients = 3\n[source]\npath = \"" + rec().string() + "\"\n");
   const std::string bad = write_config("bad.toml", "[service]\n\nmax_clients = \"three\"\n");
   DaemonProcess ok({"--check-config", good}, tmp.path() / "ok.log");
   EXPECT_EQ(ok.wait_exit(10000ms), 0);
   EXPECT_EQ(ok.log(), "ok\n");
   DaemonProcess ko({"--check-config", bad}, tmp.path() / "ko.log");
-  EXPECT_EQ(ko.wait_exit(10000ms), 1);
+  EXPECT_EQ(ko.wait_exit(10000ms), kExitConfig);
   EXPECT_NE(ko.log().find(bad + ":3: [service] max_clients: expected an integer"), std::string::npos)
       << ko.log();
+}
+
+// --check-config builds what start-up builds: what it passes starts, what it
+// refuses would not have.
+TEST_F(DaemonTest, CheckConfigRefusesWhatStartUpWouldRefuse) {
+  const std::string source = "[source]\npath = \"" + rec().string() + "\"\n";
+  auto check = [&](const std::string& name, const std::string& text) {
+    DaemonProcess d({"--check-config", write_config(name, text)}, tmp.path() / (name + ".log"));
+    const auto code = d.wait_exit(10000ms);
+    return std::make_pair(code, d.log());
+  };
+  EXPECT_EQ(check("ok.toml", source).first, kExitOk);
+  const auto [site_code, site_log] =
+      check("site.toml", source + "[site]\nlatitude = \"garbage\"\nlongitude = 1\n");
+  EXPECT_EQ(site_code, kExitConfig);
+  EXPECT_NE(site_log.find("site.toml:4: [site] latitude: cannot read position"), std::string::npos)
+      << site_log;
+  const std::string long_socket = "[service]\nsocket = \"/tmp/" + std::string(200, 'x') + "\"\n";
+  EXPECT_EQ(check("sock.toml", source + long_socket).first, kExitConfig);
+  const auto [none_code, none_log] = check("none.toml", "[source]\nkind = \"replay\"\n");
+  EXPECT_EQ(none_code, kExitConfig);
+  EXPECT_NE(none_log.find("[source] path"), std::string::npos) << none_log;
+  EXPECT_EQ(check("gone.toml", "[source]\npath = \"/nonexistent-rec\"\n").first, kExitNoInput);
+}
+
+TEST_F(DaemonTest, VersionPrintsTheReleaseAndProtocol) {
+  DaemonProcess d({"--version"}, tmp.path() / "v.log");
+  EXPECT_EQ(d.wait_exit(10000ms), kExitOk);
+  EXPECT_NE(d.log().find(std::string("probelessd ") + PROBELESS_TEST_VERSION + " (protocol "),
+            std::string::npos)
+      << d.log();
+}
+
+TEST_F(DaemonTest, AnUnknownOptionIsAUsageError) {
+  DaemonProcess d({"--frobnicate"}, tmp.path() / "u.log");
+  EXPECT_EQ(d.wait_exit(10000ms), kExitUsage);
+}
+
+// Every frame fails (recording.json's camera is wider than the images): nothing
+// was served, which a supervisor must see as a failure, not as a finished replay.
+TEST_F(DaemonTest, ARecordingWithNoUsableFrameExitsNoInput) {
+  const auto dir = rec();
+  std::string json;
+  {
+    std::ifstream in(dir / "recording.json");
+    json.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const auto at = json.find("\"width\": 8");
+  ASSERT_NE(at, std::string::npos) << json;
+  json.replace(at, 11, "\"width\": 16");
+  std::ofstream(dir / "recording.json") << json;
+  DaemonProcess d({"--replay", dir.string(), "--max-rate", "--socket", sock(), "--no-estimate"},
+                  tmp.path() / "n.log");
+  EXPECT_EQ(d.wait_exit(10000ms), kExitNoInput) << d.log();
+  EXPECT_NE(d.log().find("no usable frame (20 could not be read)"), std::string::npos) << d.log();
+}
+
+// RLIMIT_NOFILE 96 leaves 32 descriptors for clients: max_clients is capped
+// (and said), the clients past it are turned away, and the replay, which
+// needs descriptors of its own for the images, goes on.
+TEST_F(DaemonTest, TheDescriptorLimitCapsClientsAndTheReplayGoesOn) {
+  rlimit saved{};
+  ::getrlimit(RLIMIT_NOFILE, &saved);
+  rlimit low = saved;
+  low.rlim_cur = 96;
+  ::setrlimit(RLIMIT_NOFILE, &low);
+  auto d =
+      std::make_unique<DaemonProcess>(std::vector<std::string>{"--replay", rec().string(), "--loop", "--rate",
+                                                               "20", "--no-estimate", "--socket", sock()},
+                                      tmp.path() / "fd.log");
+  ::setrlimit(RLIMIT_NOFILE, &saved);
+  ASSERT_TRUE(d->wait_log("serving")) << d->log();
+  EXPECT_NE(d->log().find("max_clients 256 capped to 32"), std::string::npos) << d->log();
+  std::vector<std::unique_ptr<publish::LineClient>> held;
+  for (int i = 0; i < 100; ++i) held.push_back(std::make_unique<publish::LineClient>(ep()));
+  held.front()->send_line(R"({"cmd":"watch"})");
+  const std::int64_t first = read_class(*held.front(), "ILLUM")["frame_index"];
+  EXPECT_GT(read_class(*held.front(), "ILLUM")["frame_index"].get<std::int64_t>(), first);
+  EXPECT_NE(read_class(*held.back(), "ERROR")["message"].get<std::string>().find("too many clients"),
+            std::string::npos);
+  EXPECT_FALSE(d->wait_exit(200ms)) << d->log();
 }
 
 TEST_F(DaemonTest, UnwritableSocketDirectoryIsAClearError) {
   const std::string cfg = write_config("s.toml", "[service]\nsocket = \"/nonexistent-probeless/x.sock\"\n");
   DaemonProcess d({"--config", cfg, "--replay", rec().string()}, tmp.path() / "s.log");
-  EXPECT_EQ(d.wait_exit(10000ms), 1);
+  EXPECT_EQ(d.wait_exit(10000ms), kExitCantCreate);
   EXPECT_NE(d.log().find("not writable"), std::string::npos) << d.log();
   EXPECT_NE(d.log().find("--socket"), std::string::npos) << d.log();
 }
@@ -215,7 +300,7 @@ TEST_F(DaemonTest, CorruptRecordingExitsWithTheError) {
   write_tiny_recording(dir, 3);
   std::ofstream(dir / "frames.jsonl", std::ios::app) << "{\"index\": 3, \"t\": \"yesterday\"}\n";
   DaemonProcess d({"--replay", dir.string(), "--socket", sock()}, tmp.path() / "c.log");
-  EXPECT_EQ(d.wait_exit(10000ms), 1);
+  EXPECT_EQ(d.wait_exit(10000ms), kExitNoInput);
   EXPECT_NE(d.log().find("frames.jsonl:4"), std::string::npos) << d.log();
 }
 

@@ -43,7 +43,6 @@ TEST(SunSetup, OverridesAreUsedAsGiven) {
   EXPECT_THROW(resolve_sun(c), InputError);
 }
 
-#if PROBELESS_SYNTH_HAVE_SOLAR
 TEST(SunSetup, ComputedPositionMatchesTheDemoEphemeris) {
   // The courtyard demo's site and time; its truth comes from PyEphem.
   const SunSetup s = resolve_sun(SynthConfig{});
@@ -51,4 +50,3 @@ TEST(SunSetup, ComputedPositionMatchesTheDemoEphemeris) {
   EXPECT_NEAR(s.elevation_deg, 38.1659, 0.02);
   EXPECT_NEAR(s.elevation_geometric_deg, 38.1457, 0.02);
 }
-#endif

@@ -1,4 +1,4 @@
-#include "client_session.hpp"
+#include "probeless/client.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -6,13 +6,6 @@
 #include <thread>
 
 namespace probeless::publish {
-
-Endpoint client_endpoint(const std::string& socket, const std::string& tcp) {
-  if (!tcp.empty()) return parse_tcp_endpoint(tcp);
-  Endpoint e;
-  e.unix_path = socket;
-  return e;
-}
 
 int run_client_request(const Endpoint& endpoint, const ClientRequest& r, std::ostream& out,
                        std::ostream& err) {

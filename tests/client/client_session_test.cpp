@@ -1,6 +1,6 @@
-#include "publish/client_session.hpp"
+#include "probeless/client.hpp"
 
-#include "server_fixture.hpp"
+#include "publish/server_fixture.hpp"
 
 #include <sstream>
 

@@ -1,6 +1,6 @@
-#include "publish/line_client.hpp"
+#include "probeless/client.hpp"
 
-#include "server_fixture.hpp"
+#include "publish/server_fixture.hpp"
 
 namespace probeless::test {
 namespace {
