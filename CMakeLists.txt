@@ -61,3 +61,4 @@ if(PROBELESS_BUILD_BENCH)
 endif()
 
 include(ProbelessInstall)
+include(ProbelessPackaging)

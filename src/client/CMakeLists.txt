@@ -6,7 +6,8 @@ add_library(probeless::client ALIAS probeless_client)
 target_include_directories(probeless_client PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                                    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(probeless_client PRIVATE ASIO_STANDALONE)
-target_link_libraries(probeless_client PRIVATE nlohmann_json::nlohmann_json PUBLIC Threads::Threads)
+# nlohmann-json is header-only and private: installed consumers need only Threads.
+target_link_libraries(probeless_client PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> PUBLIC Threads::Threads)
 set_target_properties(probeless_client PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME client
                                                   OUTPUT_NAME probeless-client)
 

@@ -5,3 +5,7 @@ probeless_test(service_tests
 # The daemon tests start the real probelessd.
 add_dependencies(service_tests probelessd)
 target_compile_definitions(service_tests PRIVATE PROBELESS_TEST_VERSION="${PROJECT_VERSION}")
+# The unit generated with the install paths is hardened to exposure <= 2.0.
+add_test(NAME SystemdUnit.ExposureAtMostTwo
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/service/unit_exposure.sh
+                 ${PROJECT_BINARY_DIR}/systemd/probelessd.service 2.0)
