@@ -54,16 +54,32 @@ struct EstimatorConfig {
   double inlier_spread_factor = 2.5;
   int refine_max_samples = 250;  // the solver sees at most this many inliers (deterministic stride)
   int keep_per_frame = 400;      // samples kept per frame for refinement over the window
+  // Samples within a cell of this many pixels share their errors (stereo V_sky
+  // and normals are smooth over a block, and a pixel keeps its error from frame
+  // to frame): the uncertainty of k counts cells, not samples (cluster-robust).
+  int correlation_px = 16;
   // --- temporal ---
   double forgetting_s = 0.5;  // evidence weight exp(-age / forgetting_s)
   double window_s = 2.0;      // evidence older than this is dropped
   double hold_max_s = 60.0;   // a stale estimate is held this long, then SkyOnly
+  // Kalman filter on log k over frames (ratio_filter.hpp): random-walk drift
+  // per sqrt(s), and the innovation (in sigmas) beyond which a change is
+  // followed at once instead of averaged away.
+  bool filter_ratio = true;
+  double filter_drift_per_sqrt_s = 0.01;
+  double filter_change_sigmas = 3.0;
   // --- model selection ---
   bool allow_gradient_sky = true;
-  double min_moment_spread = 0.03;  // std of the sky moment per V below this: gradient not fitted
-  double bic_margin = 0.0;          // a richer model must beat the simpler one's BIC by this
-  int min_inliers = 15;             // fewer supporting samples: no consistent shadow evidence
-  double min_support = 0.15;        // inliers / votes below this: no consistent evidence
+  // std of the sky moment per V below this: the gradient's regressor does not
+  // vary, g is not identifiable and is not fitted (otherwise the BIC decides).
+  double min_moment_spread = 0.01;
+  // The sky model changes when the other one's BIC (samples counted as image
+  // cells) is better by more than bic_margin in model_switch_frames
+  // consecutive frames (2: "positive" evidence on the BIC scale).
+  double bic_margin = 2.0;
+  int model_switch_frames = 2;
+  int min_inliers = 15;       // fewer supporting samples: no consistent shadow evidence
+  double min_support = 0.15;  // inliers / votes below this: no consistent evidence
   // --- the sun test ---
   // A sun is published only when the luminance-weighted k = E_sun_perp / E_sky_up
   // is above min_sun_ratio by sun_test_sigmas of its uncertainty; when it is
@@ -92,6 +108,11 @@ struct EstimatorConfig {
   // 8 / 6 / 5 % and 11 / 14 / 16 %. Holding the trusted per-channel level
   // itself was worse (one bad channel persists).
   double scene_albedo_hold_s = 120.0;
+  // The relative 1-sigma of the interreflection correction: the gathered G
+  // sees only the surfaces in view, and its level relative to the sky rests
+  // on an albedo; k's published uncertainty includes this share of how far G
+  // moved log k.
+  double indirect_rel_sigma = 0.5;
   double albedo_prior = 0.25;      // prior albedo of the lit surfaces (level = median lit / albedo)
   double level_prior_sigma = 3.0;  // with G: sigma of log S around the albedo-prior level
   double sky_only_vsky = 0.8;      // SkyOnly level from the frame median: typical V_sky

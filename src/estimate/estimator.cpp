@@ -3,7 +3,9 @@
 #include "evidence.hpp"
 #include "level.hpp"
 #include "output.hpp"
+#include "ratio_filter.hpp"
 #include "refine.hpp"
+#include "sky_model_choice.hpp"
 #include "sun_presence.hpp"
 
 #include <algorithm>
@@ -94,15 +96,22 @@ void validate(const EstimatorConfig& c) {
         "0 <= min_implied_albedo < max_implied_albedo");
   if (c.refine_max_samples < 1 || c.keep_per_frame < 1)
     fail("refine_max_samples and keep_per_frame must be >= 1");
+  if (c.correlation_px < 1 || c.correlation_px > 4096) fail("correlation_px must be in [1, 4096]");
   if (!(c.forgetting_s > 0) || !(c.window_s > 0) || !(c.hold_max_s >= 0))
     fail("temporal constants must be > 0");
+  if (!(c.filter_drift_per_sqrt_s > 0) || !(c.filter_change_sigmas > 0) ||
+      !std::isfinite(c.filter_drift_per_sqrt_s) || !std::isfinite(c.filter_change_sigmas))
+    fail("filter_drift_per_sqrt_s and filter_change_sigmas must be finite and > 0");
   if (!(c.albedo_prior > 0 && c.albedo_prior <= 1)) fail("albedo_prior must be in (0, 1]");
+  if (!(c.indirect_rel_sigma >= 0) || !std::isfinite(c.indirect_rel_sigma))
+    fail("indirect_rel_sigma must be finite and >= 0");
   if (!(c.level_prior_sigma > 0)) fail("level_prior_sigma must be > 0");
   if (!(c.sky_only_vsky > 0 && c.sky_only_vsky <= 1)) fail("sky_only_vsky must be in (0, 1]");
   if (!(c.ground_albedo >= 0 && c.ground_albedo <= 1)) fail("ground_albedo must be in [0, 1]");
   if (!(c.min_sun_ratio >= 0) || !(c.sun_test_sigmas >= 0) || !std::isfinite(c.min_sun_ratio) ||
       !std::isfinite(c.sun_test_sigmas))
     fail("min_sun_ratio and sun_test_sigmas must be finite and >= 0");
+  if (c.model_switch_frames < 1 || !(c.bic_margin >= 0)) fail("model_switch_frames >= 1, bic_margin >= 0");
   if (c.min_inliers < 1 || !(c.min_support >= 0 && c.min_support < 1))
     fail("min_inliers >= 1, min_support in [0, 1)");
 }
@@ -189,6 +198,8 @@ struct IlluminationEstimator::Impl {
     have_scene_albedo = false;
     level_history.clear();
     presence_memory.clear();
+    ratio_filter.reset();
+    sky_choice.reset();
   }
 
   Illumination no_estimate(const std::string& why, const SunInput& sun, const cv::Vec3d& s, TimePoint t,
@@ -205,6 +216,7 @@ struct IlluminationEstimator::Impl {
     EstimateState st;
     st.model = LightModel::SkyOnly;
     st.presence = presence_memory.decide(presence, t, cfg.hold_max_s, why);
+    if (st.presence == SunPresence::Absent) ratio_filter.reset();  // a sun that comes back is new
     st.reason = why;
     st.evidence_t = t;
     const cv::Vec3d& m = ex.frame_median;
@@ -228,6 +240,8 @@ struct IlluminationEstimator::Impl {
     return make_illumination(st, sun, s, level, t, idx, cfg);
   }
 
+  RatioFilter ratio_filter;        // log k over frames
+  SkyModelChoice sky_choice;       // uniform or gradient sky, with hysteresis
   ShadowEvidence evidence;         // this frame's
   PresenceMemory presence_memory;  // keeps a decided "no sun" through undecided frames
 
@@ -522,6 +536,10 @@ struct IlluminationEstimator::Impl {
     // 4-6. Peak, inliers and uniform fit; G is used unless it looks unreliable.
     // The ratio attempt is refined only when it is the one used.
     Attempt ratio = attempt(false, !have_lines);
+    // Samples of one image cell share their errors: the BICs count cells.
+    const double eff = cell_fraction(candidates);
+    // Variance of log k from interreflection: whether and how much G applies.
+    std::array<double, 3> indirect_var{};
     std::string note;
     Attempt chosen;
     if (have_lines) {
@@ -565,10 +583,19 @@ struct IlluminationEstimator::Impl {
         if (plain.ok) {
           const double tol = std::max(chosen.tol, plain.tol);
           const int level_params = chosen.fixed_level ? 0 : 3;
-          const double bic_g =
-              robust_bic(candidates, chosen.uni.params, LightModel::SunUniformSky, 3 + level_params, tol);
+          const double bic_g = robust_bic(candidates, chosen.uni.params, LightModel::SunUniformSky,
+                                          3 + level_params, tol, eff);
           const double bic_plain =
-              robust_bic(candidates, plain.uni.params, LightModel::SunUniformSky, 3, tol);
+              robust_bic(candidates, plain.uni.params, LightModel::SunUniformSky, 3, tol, eff);
+          // The two fits disagree by G's correction d: as a mixture weighted
+          // by their BIC evidence its spread is w (1 - w) d^2, and G, when
+          // used, is itself known to indirect_rel_sigma of its size.
+          const double w = 1.0 / (1.0 + std::exp(std::clamp(0.5 * (bic_g - bic_plain), -50.0, 50.0)));
+          for (int c = 0; c < 3; ++c) {
+            const double d = chosen.uni.params.log_k[c] - plain.uni.params.log_k[c];
+            indirect_var[c] = w * (1 - w) * d * d;
+            if (bic_g < bic_plain) indirect_var[c] += std::pow(cfg.indirect_rel_sigma * d, 2);
+          }
           std::ostringstream os;
           os.precision(4);
           if (!(bic_g < bic_plain)) {
@@ -600,12 +627,13 @@ struct IlluminationEstimator::Impl {
 
     // 7. Model selection by BIC; the gradient model when the moments allow it.
     FitOptions fo = fit_options(inl, uni.params, use_lines, fixed_level);
-    const double bic_sky = robust_bic(candidates, uni.params, LightModel::SkyOnly, 0, tol);
+    const double bic_sky = robust_bic(candidates, uni.params, LightModel::SkyOnly, 0, tol, eff);
     const int level_params = use_lines && !fixed_level ? 3 : 0;
     const double bic_uni =
-        robust_bic(candidates, uni.params, LightModel::SunUniformSky, 3 + level_params, tol);
+        robust_bic(candidates, uni.params, LightModel::SunUniformSky, 3 + level_params, tol, eff);
     LightModel model = LightModel::SunUniformSky;
     FitResult best = uni;
+    std::array<double, 3> model_var{};  // variance of log k from the sky model's choice
     std::ostringstream why;
     why.precision(4);
     if (bic_sky <= bic_uni) {
@@ -615,6 +643,9 @@ struct IlluminationEstimator::Impl {
     }
     why << "SunUniformSky: BIC " << bic_uni << " < SkyOnly " << bic_sky;
     const double spread = moment_spread(inl);
+    double bic_difference = NAN;  // BIC_uniform - BIC_gradient; NaN: gradient not fitted
+    FitResult grad;
+    double bic_grad = INFINITY;
     if (cfg.allow_gradient_sky && cfg.robust_refinement) {
       if (spread < cfg.min_moment_spread) {
         why << "; gradient not fitted (sky-moment spread " << spread << " < " << cfg.min_moment_spread << ")";
@@ -623,24 +654,59 @@ struct IlluminationEstimator::Impl {
         ModelParams init = uni.params;
         if (have_last && last_fit.indirect == use_lines) init.g = std::clamp(last_fit.g, -3.0, 1.5);
         if (fixed_level) init.log_s = uni.params.log_s;
-        const FitResult grad = refine_fit(fit_set, init, fo);
-        const double bic_grad =
-            grad.ok ? robust_bic(candidates, grad.params, LightModel::SunGradientSky, 4 + level_params, tol)
-                    : INFINITY;
-        if (bic_grad + cfg.bic_margin < bic_uni) {
-          model = LightModel::SunGradientSky;
-          best = grad;
-          why.str("");
-          why << "SunGradientSky: BIC " << bic_grad << " < SunUniformSky " << bic_uni << " < SkyOnly "
-              << bic_sky << " (g = " << grad.params.g << ")";
-        } else {
-          why << "; gradient model not supported (BIC " << bic_grad << ")";
+        grad = refine_fit(fit_set, init, fo);
+        if (grad.ok)
+          bic_grad =
+              robust_bic(candidates, grad.params, LightModel::SunGradientSky, 4 + level_params, tol, eff);
+        if (grad.ok && std::isfinite(bic_grad)) {
+          bic_difference = bic_uni - bic_grad;
+          // The two sky models as a mixture weighted by their BIC evidence:
+          // its spread w (1 - w) (log k_grad - log k_uni)^2 is the part of k's
+          // uncertainty that the choice between them carries.
+          const double w = 1.0 / (1.0 + std::exp(std::clamp(0.5 * (bic_grad - bic_uni), -50.0, 50.0)));
+          for (int c = 0; c < 3; ++c) {
+            const double d = grad.params.log_k[c] - uni.params.log_k[c];
+            model_var[c] = w * (1 - w) * d * d;
+          }
         }
       }
+    }
+    // The published sky changes only on evidence that persists over frames.
+    const LightModel sky = sky_choice.decide(bic_difference, cfg.bic_margin, cfg.model_switch_frames);
+    if (sky == LightModel::SunGradientSky && std::isfinite(bic_difference)) {
+      model = LightModel::SunGradientSky;
+      best = grad;
+      why.str("");
+      why << "SunGradientSky: BIC " << bic_grad << " vs SunUniformSky " << bic_uni << " < SkyOnly " << bic_sky
+          << " (g = " << grad.params.g << ")";
+    } else if (std::isfinite(bic_difference)) {
+      why << "; gradient model "
+          << (bic_difference > cfg.bic_margin ? "not yet supported over " : "not supported, ")
+          << cfg.model_switch_frames << " frames (BIC " << bic_grad << ")";
     }
     if (model == LightModel::SunGradientSky) inl = inliers_of(best.params, model, tol);
     have_last = true;
     last_fit = best.params;
+    std::array<double, 3> sigma_log_k{};
+    for (int c = 0; c < 3; ++c)
+      sigma_log_k[c] = std::isfinite(best.sigma_log_k[c]) ? best.sigma_log_k[c] : window.k_axis().width();
+    // Systematic terms, the same in every frame (so not averaged by the
+    // filter): the sky model's choice and the interreflection correction.
+    std::array<double, 3> systematic_var{};
+    for (int c = 0; c < 3; ++c) systematic_var[c] = model_var[c] + indirect_var[c];
+    if (cfg.filter_ratio) {
+      // 7b. The frame's fit is one measurement of log k; the filter combines them.
+      RatioFilterParams fp;
+      fp.drift_per_sqrt_s = cfg.filter_drift_per_sqrt_s;
+      fp.change_sigmas = cfg.filter_change_sigmas;
+      fp.forgetting_s = cfg.forgetting_s;
+      const RatioFilterOutput f = ratio_filter.update(t, best.params.log_k, sigma_log_k, systematic_var, fp);
+      best.params.log_k = f.log_k;
+      sigma_log_k = f.sigma_log_k;
+      if (f.change) why << "; k changed: the filter follows the frame";
+    }
+    for (int c = 0; c < 3; ++c)
+      sigma_log_k[c] = std::sqrt(sigma_log_k[c] * sigma_log_k[c] + systematic_var[c]);
     if (tol > cfg.inlier_log_tol) why << "; inlier tolerance widened to the data's spread: " << tol;
 
     // 8. Level: line intersection (with the albedo prior as its prior) or the albedo prior.
@@ -668,9 +734,8 @@ struct IlluminationEstimator::Impl {
     // 9. Uncertainty and confidence.
     double rel = 0;
     for (int c = 0; c < 3; ++c) {
-      const double sl = std::isfinite(best.sigma_log_k[c]) ? best.sigma_log_k[c] : window.k_axis().width();
-      st.sigma_k[c] = st.k[c] * sl;
-      rel += sl / 3;
+      st.sigma_k[c] = st.k[c] * sigma_log_k[c];
+      rel += sigma_log_k[c] / 3;
     }
     if (const SunTest test = test_fitted_sun(st, cfg); test.presence != SunPresence::Present) {
       if (test.presence == SunPresence::Unknown)

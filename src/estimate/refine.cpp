@@ -15,6 +15,7 @@ constexpr double kLogKLo = -9.210340371976184;  // log(1e-4): k stays in the def
 constexpr double kLogKHi = 9.210340371976184;
 constexpr double kGLo = -3.0, kGHi = 1.5;  // sky radiance stays >= 0
 constexpr int kMaxParams = 7;
+constexpr int kMinClusters = 5;  // fewer cells cannot measure their own scatter
 
 using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxParams, 1>;
 using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxParams, kMaxParams>;
@@ -110,6 +111,47 @@ Mat pseudo_inverse(const Mat& H) {
   return es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
 }
 
+// Cluster-robust ("sandwich") pieces: the robustly weighted score J^T W e
+// summed per image cell, and the sum over cells of its outer product. Samples
+// of one cell share their errors, so their scores add before squaring.
+struct ClusterScores {
+  int clusters = 0;
+  Mat meat;
+};
+
+ClusterScores cluster_scores(const std::vector<const Sample*>& samples, const ModelParams& p, const Layout& L,
+                             const FitOptions& o) {
+  ClusterScores out;
+  const int np = L.size();
+  out.meat = Mat::Zero(np, np);
+  std::vector<const Sample*> sorted(samples);
+  std::sort(sorted.begin(), sorted.end(), [](const Sample* a, const Sample* b) { return a->cell < b->cell; });
+  const double b2 = o.loss_scale * o.loss_scale;
+  const double g = L.gradient ? p.g : 0.0;
+  double k[3], S[3];
+  for (int c = 0; c < 3; ++c) k[c] = std::exp(p.log_k[c]), S[c] = std::exp(p.log_s[c]);
+  Vec score = Vec::Zero(np);
+  const auto close_cell = [&] {
+    out.meat += score * score.transpose();
+    score.setZero();
+    ++out.clusters;
+  };
+  for (std::size_t i = 0; i < sorted.size(); ++i) {
+    const Sample& s = *sorted[i];
+    if (i > 0 && s.cell != sorted[i - 1]->cell) close_cell();
+    for (int c = 0; c < 3; ++c) {
+      const auto t = channel_terms_at<double>(s, c, k[c], S[c], g, p.indirect);
+      if (!t.ok) continue;
+      const double w = s.weight * (o.robust ? 1.0 / (1.0 + t.e * t.e / b2) : 1.0);
+      score[c] += w * t.d_kappa * t.e;
+      if (L.level && s.has_indirect && p.indirect) score[L.sigma(c)] += w * t.d_sigma * t.e;
+      if (L.gradient) score[L.g()] += w * t.d_g * t.e;
+    }
+  }
+  if (!sorted.empty()) close_cell();
+  return out;
+}
+
 }  // namespace
 
 Predictor::Predictor(const ModelParams& p, LightModel m) : model(m), indirect(p.indirect) {
@@ -143,8 +185,18 @@ double residual(const Sample& s, int c, const ModelParams& p, LightModel model) 
   return Predictor(p, model).residual(s, c);
 }
 
+double cell_fraction(const std::vector<const Sample*>& samples) {
+  if (samples.empty()) return 1.0;
+  std::vector<std::int32_t> cells;
+  cells.reserve(samples.size());
+  for (const Sample* s : samples) cells.push_back(s->cell);
+  std::sort(cells.begin(), cells.end());
+  const auto distinct = std::unique(cells.begin(), cells.end()) - cells.begin();
+  return static_cast<double>(distinct) / static_cast<double>(samples.size());
+}
+
 double robust_bic(const std::vector<const Sample*>& samples, const ModelParams& p, LightModel model,
-                  int free_params, double tol) {
+                  int free_params, double tol, double effective_fraction) {
   double rss = 0, wsum = 0;
   const double cap = tol * tol;
   const Predictor pred(p, model);
@@ -156,7 +208,10 @@ double robust_bic(const std::vector<const Sample*>& samples, const ModelParams& 
     wsum += 3 * s->weight;
   }
   const double n = std::max(1.0, wsum);
-  return n * std::log(std::max(rss / n, 1e-300)) + free_params * std::log(n);
+  // Correlated samples: the log-likelihood of n samples is worth that of
+  // f n independent ones (f = effective_fraction), and so is the penalty's n.
+  const double f = std::clamp(effective_fraction, 1e-6, 1.0);
+  return f * n * std::log(std::max(rss / n, 1e-300)) + free_params * std::log(std::max(1.0, f * n));
 }
 
 FitResult refine_fit(const std::vector<const Sample*>& inliers, const ModelParams& init,
@@ -213,8 +268,24 @@ FitResult refine_fit(const std::vector<const Sample*>& inliers, const ModelParam
     }
   const double dof = std::max(1.0, wsum - L.size());
   const double var = std::max(rss / dof, 1e-12);
-  const Mat cov = pseudo_inverse(cur.H) * var;
+  const Mat h_inv = pseudo_inverse(cur.H);
+  const Mat cov_iid = h_inv * var;
+  const ClusterScores scores = cluster_scores(inliers, p, L, o);
+  out.clusters = scores.clusters;
+  Mat cov = cov_iid;
+  if (scores.clusters >= kMinClusters) {
+    // Sandwich H^-1 (sum over cells of g g^T) H^-1 with the small-sample
+    // factor G / (G - 1); never below the independent-sample covariance.
+    const double gc = scores.clusters;
+    const Mat sandwich = h_inv * scores.meat * h_inv * (gc / (gc - 1));
+    for (int i = 0; i < cov.rows(); ++i) cov(i, i) = std::max(cov_iid(i, i), sandwich(i, i));
+  } else {
+    // Too few cells to measure their scatter: each cell counts as one sample.
+    const double n = static_cast<double>(inliers.size());
+    cov *= n / std::max(1, scores.clusters);
+  }
   for (int c = 0; c < 3; ++c) {
+    out.sigma_log_k_iid[c] = std::sqrt(std::max(0.0, cov_iid(c, c)));
     out.sigma_log_k[c] = std::sqrt(std::max(0.0, cov(c, c)));
     if (L.level) out.sigma_log_s[c] = std::sqrt(std::max(0.0, cov(L.sigma(c), L.sigma(c))));
   }

@@ -18,7 +18,11 @@
 // Uncertainty: the pseudo-inverse of the re-weighted normal matrix at the
 // solution (near-zero eigenvalues dropped: rank deficiency, e.g. a single
 // normal direction), scaled by the residual variance sum(w e^2) / (n - p) of
-// the inliers, since the residuals are not pre-whitened.
+// the inliers, since the residuals are not pre-whitened; then cluster-robust:
+// neighbouring samples share their V_sky, normal and G errors, so the scores
+// are summed per image cell before their scatter is taken (the sandwich
+// H^-1 B H^-1, B = sum over cells of g g^T), which is the precision the data
+// supports when the effective sample count is the number of cells, not pixels.
 #pragma once
 
 #include "sample_model.hpp"
@@ -47,7 +51,12 @@ struct FitOptions {
 struct FitResult {
   bool ok = false;
   ModelParams params;
+  // Cluster-robust: samples of one image cell (Sample::cell) count as one
+  // measurement (the sandwich estimator over cells, never below the
+  // independent-sample figure, sigma_log_k_iid).
   std::array<double, 3> sigma_log_k{NAN, NAN, NAN};
+  std::array<double, 3> sigma_log_k_iid{NAN, NAN, NAN};
+  int clusters = 0;  // distinct cells among the fitted samples
   std::array<double, 3> sigma_log_s{NAN, NAN, NAN};
   double sigma_g = NAN;
 };
@@ -73,7 +82,14 @@ double residual(const Sample& s, int c, const ModelParams& p, LightModel model);
 // Robust BIC over a fixed set of samples: n ln(RSS_t / n) + p ln n with the
 // squared residuals truncated at tol^2 (so outliers cost the same in every
 // model), n = 3 * samples, p = the model's free parameters.
+// effective_fraction f in (0, 1]: the samples are worth f times as many
+// independent ones (cell_fraction), so the log-likelihood term is scaled by f
+// and the penalty uses ln(f n): n f ln(RSS_t / n) + p ln(f n).
 double robust_bic(const std::vector<const Sample*>& samples, const ModelParams& p, LightModel model,
-                  int free_params, double tol);
+                  int free_params, double tol, double effective_fraction = 1.0);
+
+// Distinct image cells (Sample::cell) per sample: the effective fraction of
+// independent samples when the samples of one cell share their errors.
+double cell_fraction(const std::vector<const Sample*>& samples);
 
 }  // namespace probeless::estimate_detail

@@ -58,6 +58,8 @@ Reject prepare_sample(const ShadowSample& in, const cv::Vec3d& sun_enu, double e
       out.g_shadow[c] = std::max(0.0, static_cast<double>(in.indirect_shadowed[c])) / exposure_level;
     }
   }
+  const int cx = std::max(0, in.x) / config.correlation_px, cy = std::max(0, in.y) / config.correlation_px;
+  out.cell = (cy << 16) | (cx & 0xffff);
   return Reject::None;
 }
 

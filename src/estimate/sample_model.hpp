@@ -17,6 +17,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 
 namespace probeless::estimate_detail {
@@ -31,6 +32,11 @@ struct Sample {
   std::array<double, 3> g_lit{}, g_shadow{};  // divided by the exposure level; 0 without G
   double log_ratio[3] = {0, 0, 0};            // log(P_shadow / P_sun)
   double weight = 1;                          // temporal weight (set when combined)
+  // Image cell of correlation_px x correlation_px pixels the sample lies in:
+  // samples of one cell share their errors (stereo V and normals are smooth
+  // over a block; one pixel keeps its V error from frame to frame), so the
+  // uncertainty treats a cell, not a sample, as one independent measurement.
+  std::int32_t cell = 0;
 };
 
 // Why a sample was screened out (counted per frame).

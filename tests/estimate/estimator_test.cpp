@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <random>
 
 namespace probeless {
 namespace {
@@ -93,10 +94,94 @@ TEST(Estimator, StrongGradientSelectsGradientModel) {
   o.moment_lo = 0.3;
   o.moment_hi = 0.75;
   IlluminationEstimator est;
-  const auto ill = est.update(at_seconds(0), 0, make_samples(L, o), sun_input(L), exposure());
+  // A model change must be supported over model_switch_frames frames: the
+  // first frame publishes the uniform sky, the second the gradient.
+  const auto first = est.update(at_seconds(0), 0, make_samples(L, o), sun_input(L), exposure());
+  EXPECT_EQ(first.model, LightModel::SunUniformSky) << first.reason;
+  EXPECT_NE(first.reason.find("not yet supported"), std::string::npos) << first.reason;
+  o.seed += 1;
+  const auto ill = est.update(at_seconds(0.25), 1, make_samples(L, o), sun_input(L), exposure());
   EXPECT_EQ(ill.model, LightModel::SunGradientSky) << ill.reason;
   EXPECT_NEAR(ill.sky_gradient, 1.2, 0.2);
   expect_k_near(ill, L.k, 0.05);
+}
+
+TEST(Estimator, SkyModelIsStableOverFrames) {
+  // Noisy frames of a uniform sky: the gradient in at most a fifth of them;
+  // of a graded sky (brighter at the zenith): in at least half.
+  for (double g : {0.0, 1.0}) {
+    SyntheticLight L;
+    L.gradient = g;
+    SyntheticOptions o;
+    o.noise = 0.04;
+    o.count = 800;
+    o.moment_lo = 0.3;
+    o.moment_hi = 0.75;
+    IlluminationEstimator est;
+    int gradient = 0, n = 0;
+    for (int i = 0; i < 20; ++i) {
+      o.seed = 500 + i;
+      const auto ill = est.update(at_seconds(i * 0.25), i, make_samples(L, o), sun_input(L), exposure());
+      ASSERT_TRUE(ill.sun_present) << ill.reason;
+      gradient += ill.model == LightModel::SunGradientSky ? 1 : 0;
+      ++n;
+    }
+    if (g == 0.0)
+      EXPECT_LE(gradient, n / 5);
+    else
+      EXPECT_GE(gradient, n / 2);
+  }
+}
+
+TEST(Estimator, UncertaintyCoversTheTruthOverSyntheticScenes) {
+  // Lights from a faint to a strong sun, noise from 1 to 5 %: the truth lies
+  // within the published +-2 sigma in every channel in >= 90 % of the frames.
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> K(0.8, 9.0), noise(0.01, 0.05);
+  int inside = 0, n = 0;
+  for (int scene = 0; scene < 6; ++scene) {
+    SyntheticLight L;
+    L.k = {K(rng), K(rng), K(rng)};
+    SyntheticOptions o;
+    o.noise = noise(rng);
+    o.count = 600;
+    IlluminationEstimator est;
+    for (int i = 0; i < 12; ++i) {
+      o.seed = 100 * scene + i;
+      const auto ill = est.update(at_seconds(i * 0.25), i, make_samples(L, o), sun_input(L), exposure());
+      ASSERT_TRUE(ill.sun_present) << ill.reason;
+      bool all_in = true;
+      for (int c = 0; c < 3; ++c)
+        all_in = all_in && std::abs(ill.ratio_sun_over_sky[c] - L.k[c]) <= 2 * ill.ratio_uncertainty[c];
+      inside += all_in ? 1 : 0;
+      ++n;
+    }
+  }
+  EXPECT_GE(static_cast<double>(inside) / n, 0.9);
+}
+
+TEST(Estimator, CloudStepIsFollowedWithinOneSecond) {
+  // The sun drops to 30 % and to 55 % of its strength between two frames
+  // 0.25 s apart: within 1 s the published k is within 10 % of the new one.
+  for (double factor : {0.3, 0.55}) {
+    SyntheticLight before, after;
+    for (int c = 0; c < 3; ++c) after.k[c] = before.k[c] * factor;
+    IlluminationEstimator est;
+    SyntheticOptions o;
+    o.count = 400;
+    o.noise = 0.02;
+    int i = 0;
+    for (; i < 12; ++i) {
+      o.seed = i;
+      est.update(at_seconds(i * 0.25), i, make_samples(before, o), sun_input(before), exposure());
+    }
+    Illumination ill;
+    for (int j = 0; j < 4; ++j, ++i) {
+      o.seed = i;
+      ill = est.update(at_seconds(i * 0.25), i, make_samples(after, o), sun_input(after), exposure());
+    }
+    expect_k_near(ill, after.k, 0.10);
+  }
 }
 
 TEST(Estimator, GradientNotFittedWhenMomentsDoNotVary) {

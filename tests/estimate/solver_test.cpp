@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 namespace probeless::estimate_detail {
 namespace {
 
@@ -197,6 +199,103 @@ TEST(EvidenceWindow, RunningSumsEqualARevoteOfTheWindow) {
   w.advance(test::at_seconds(1.0));
   EXPECT_TRUE(w.empty());
   EXPECT_EQ(w.votes(), 0);
+}
+
+}  // namespace
+}  // namespace probeless::estimate_detail
+
+namespace probeless::estimate_detail {
+namespace {
+
+// Samples whose errors are shared within image cells: each cell's samples
+// carry one common offset of log r (as a V_sky error over a block would).
+std::vector<Sample> cells_with_shared_error(int cells, int per_cell, double cell_sigma, unsigned seed) {
+  test::SyntheticLight L;
+  test::SyntheticOptions o;
+  o.noise = 0.002;
+  o.count = cells * per_cell;
+  o.seed = seed;
+  std::vector<Sample> out = prepared(L, o);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n01(0, 1);
+  for (int cell = 0; cell * per_cell < static_cast<int>(out.size()); ++cell) {
+    const double offset = cell_sigma * n01(rng);
+    for (int i = cell * per_cell; i < std::min<int>((cell + 1) * per_cell, static_cast<int>(out.size()));
+         ++i) {
+      out[static_cast<std::size_t>(i)].cell = cell;
+      for (double& lr : out[static_cast<std::size_t>(i)].log_ratio) lr += offset;
+    }
+  }
+  return out;
+}
+
+FitResult fit_uniform(const std::vector<Sample>& samples) {
+  std::vector<const Sample*> ptr;
+  for (const Sample& s : samples) ptr.push_back(&s);
+  ModelParams init;
+  init.indirect = false;
+  for (int c = 0; c < 3; ++c) init.log_k[c] = std::log(test::SyntheticLight{}.k[c]);
+  FitOptions fo;
+  fo.loss_scale = 0.05;
+  return refine_fit(ptr, init, fo);
+}
+
+TEST(Refine, SharedErrorsWithinCellsWidenTheUncertainty) {
+  // 20 cells of 25 samples: the data hold 20 independent measurements, not
+  // 500; the cluster-robust sigma is several times the independent one and
+  // covers the scatter of k over repeated draws.
+  std::vector<double> log_k;
+  double sigma_sum = 0;
+  for (unsigned seed = 1; seed <= 30; ++seed) {
+    const FitResult r = fit_uniform(cells_with_shared_error(20, 25, 0.03, seed));
+    ASSERT_TRUE(r.ok);
+    EXPECT_EQ(r.clusters, 20);
+    EXPECT_GT(r.sigma_log_k[1], 2.5 * r.sigma_log_k_iid[1]);
+    log_k.push_back(r.params.log_k[1]);
+    sigma_sum += r.sigma_log_k[1];
+  }
+  double mean = 0, var = 0;
+  for (double v : log_k) mean += v / log_k.size();
+  for (double v : log_k) var += (v - mean) * (v - mean) / (log_k.size() - 1);
+  const double sigma_mean = sigma_sum / log_k.size();
+  EXPECT_GT(sigma_mean, 0.7 * std::sqrt(var));
+  EXPECT_LT(sigma_mean, 1.5 * std::sqrt(var));
+}
+
+TEST(Refine, IndependentSamplesKeepTheirUncertainty) {
+  // One sample per cell: the cluster-robust sigma is the independent one
+  // (within the sandwich's own scatter).
+  const FitResult r = fit_uniform(cells_with_shared_error(400, 1, 0.0, 5));
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(r.clusters, 400);
+  for (int c = 0; c < 3; ++c) EXPECT_LT(r.sigma_log_k[c], 1.3 * r.sigma_log_k_iid[c]);
+}
+
+TEST(Refine, FewCellsCountOneSampleEach) {
+  // Three cells cannot measure their scatter: each counts as one sample.
+  const auto samples = cells_with_shared_error(3, 100, 0.0, 9);
+  const FitResult r = fit_uniform(samples);
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(r.clusters, 3);
+  EXPECT_NEAR(r.sigma_log_k[0] / r.sigma_log_k_iid[0], std::sqrt(samples.size() / 3.0), 1e-6);
+}
+
+TEST(Refine, EffectiveCountScalesTheBicEvidence) {
+  // 20 cells of 25 samples: cell_fraction is 1/25, and the log-likelihood
+  // part of a BIC difference shrinks by that factor.
+  const auto samples = cells_with_shared_error(20, 25, 0.03, 3);
+  std::vector<const Sample*> ptr;
+  for (const Sample& x : samples) ptr.push_back(&x);
+  EXPECT_NEAR(cell_fraction(ptr), 20.0 / samples.size(), 1e-12);
+  const FitResult r = fit_uniform(samples);
+  const double full = robust_bic(ptr, r.params, LightModel::SkyOnly, 0, 0.12) -
+                      robust_bic(ptr, r.params, LightModel::SunUniformSky, 3, 0.12);
+  const double f = cell_fraction(ptr);
+  const double eff = robust_bic(ptr, r.params, LightModel::SkyOnly, 0, 0.12, f) -
+                     robust_bic(ptr, r.params, LightModel::SunUniformSky, 3, 0.12, f);
+  EXPECT_GT(eff, 0.0);  // the sun still wins
+  const double n = 3.0 * samples.size();
+  EXPECT_NEAR(eff + 3 * std::log(f * n), f * (full + 3 * std::log(n)), 1e-6 * std::abs(full));
 }
 
 }  // namespace

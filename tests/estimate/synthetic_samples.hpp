@@ -35,6 +35,10 @@ inline std::vector<ShadowSample> make_samples(const SyntheticLight& L, const Syn
   std::mt19937 rng(o.seed);
   std::uniform_real_distribution<double> U01(0, 1);
   std::normal_distribution<double> N01(0, 1);
+  // Pixel positions from their own generator (the light's samples stay as they were):
+  // spread over a VGA image, so each sample is its own error cell.
+  std::mt19937 pos_rng(o.seed ^ 0x9e3779b9u);
+  std::uniform_int_distribution<int> px(0, 639), py(0, 479);
   std::vector<ShadowSample> out;
   const cv::Vec3d s = L.sun / cv::norm(L.sun);
   while (static_cast<int>(out.size()) < o.count) {
@@ -67,6 +71,8 @@ inline std::vector<ShadowSample> make_samples(const SyntheticLight& L, const Syn
     }
     smp.normal_world =
         cv::Vec3f(static_cast<float>(n[0]), static_cast<float>(n[1]), static_cast<float>(n[2]));
+    smp.x = px(pos_rng);
+    smp.y = py(pos_rng);
     smp.vsky_lit = static_cast<float>(v);
     smp.vsky_shadowed = static_cast<float>(v_shadow);
     if (o.moments) {

@@ -21,14 +21,49 @@ struct SceneFloors {
   double min_sun_present = 0.98;  // from the first frame with a 0.5 s predecessor
   double max_verified_fraction = 0.02;
   double max_wet_false_positive = 0.005;
+  double min_coverage = NAN;           // ratio_coverage_2sigma; NaN: not asserted
+  double max_gradient_fraction = NAN;  // gradient_sky_fraction on a uniform sky; NaN: not asserted
 };
 
-// Reached with this revision (docs/eval.md's table): precision and recall
-// 0.02 below, k error ceilings ~0.03 above, so build-type rounding does not flip them.
+// Reached with this revision (docs/estimator.md's table): precision and recall
+// 0.02 below, k error ceilings ~0.03 above, coverage ~0.05 below, so
+// build-type rounding does not flip them. Every sky but bright-horizon's is
+// uniform: the gradient model in at most a fifth of their frames.
 const SceneFloors kScenes[] = {
-    {"courtyard-demo", 0.96, 0.90, 0.14},  {"agc-gusty", 0.955, 0.82, 0.16},
-    {"winter-low-sun", 0.975, 0.89, 0.27}, {"wet-glossy-square", 0.965, 0.86, 0.09},
-    {"bright-horizon", 0.975, 0.92, 0.25}, {"overcast-plaza", NAN, NAN, NAN, 0.98, 1e-4},
+    {.name = "courtyard-demo",
+     .min_precision = 0.96,
+     .min_recall = 0.90,
+     .max_k_err = 0.16,
+     .min_coverage = 0.95,
+     .max_gradient_fraction = 0.2},
+    {.name = "agc-gusty",
+     .min_precision = 0.955,
+     .min_recall = 0.82,
+     .max_k_err = 0.14,
+     .min_coverage = 0.78,
+     .max_gradient_fraction = 0.2},
+    {.name = "winter-low-sun",
+     .min_precision = 0.975,
+     .min_recall = 0.89,
+     .max_k_err = 0.25,
+     .max_gradient_fraction = 0.2},
+    {.name = "wet-glossy-square",
+     .min_precision = 0.965,
+     .min_recall = 0.86,
+     .max_k_err = 0.14,
+     .min_coverage = 0.95,
+     .max_gradient_fraction = 0.2},
+    {.name = "bright-horizon",
+     .min_precision = 0.975,
+     .min_recall = 0.92,
+     .max_k_err = 0.09,
+     .min_coverage = 0.95},
+    {.name = "overcast-plaza",
+     .min_precision = NAN,
+     .min_recall = NAN,
+     .max_k_err = NAN,
+     .min_sun_present = 0.98,
+     .max_verified_fraction = 1e-4},
 };
 
 // gtest prints a parameter's bytes unless told how: the scene's name.
@@ -63,6 +98,9 @@ TEST_P(PublicScene, MeetsItsFloors) {
     ASSERT_TRUE(r["ratio_rel_err_rgb"].is_array());
     for (const auto& e : r["ratio_rel_err_rgb"]) EXPECT_LE(e.get<double>(), f.max_k_err);
   }
+  if (std::isfinite(f.min_coverage)) EXPECT_GE(number(r, "ratio_coverage_2sigma"), f.min_coverage);
+  if (std::isfinite(f.max_gradient_fraction))
+    EXPECT_LE(number(r, "gradient_sky_fraction"), f.max_gradient_fraction);
   EXPECT_GE(number(r, "sun_present_accuracy"), f.min_sun_present);
   EXPECT_LE(number(r, "verified_pixel_fraction"), f.max_verified_fraction);
   if (r["wet_false_positive_rate"].is_number()) {
