@@ -22,26 +22,6 @@ using namespace estimate_detail;
 
 namespace {
 
-struct ScreenCounts {
-  std::int64_t total = 0, used = 0;
-  std::array<std::int64_t, 8> rejected{};
-};
-
-std::string describe(const ScreenCounts& n) {
-  static const char* names[] = {"",      "non-finite", "bad normal",        "grazing sun", "low sky view",
-                                "black", "saturated",  "ratio out of range"};
-  std::ostringstream os;
-  os << n.total << " samples, none usable (";
-  bool first = true;
-  for (int i = 1; i < 8; ++i)
-    if (n.rejected[i] > 0) {
-      os << (first ? "" : ", ") << names[i] << " " << n.rejected[i];
-      first = false;
-    }
-  os << ")";
-  return os.str();
-}
-
 // Every `stride`-th element so that at most `limit` remain, deterministic.
 void stride_subsample(const std::vector<const Sample*>& v, int limit, std::vector<const Sample*>& out) {
   out.clear();
@@ -288,7 +268,7 @@ struct IlluminationEstimator::Impl {
       Sample p;
       const Reject r = prepare_sample(in[i], s, level, cfg, p);
       if (r == Reject::None) usable.push_back(p);
-      ++counts.rejected[static_cast<int>(r)];
+      counts.count(r);
     }
     counts.used = static_cast<std::int64_t>(usable.size());
 
@@ -298,7 +278,7 @@ struct IlluminationEstimator::Impl {
 
     if (counts.used == 0) {
       // No new evidence: hold the last sun estimate, stale, or fall back to SkyOnly.
-      const std::string why = counts.total == 0 ? "no shadow samples" : describe(counts);
+      const std::string why = counts.total == 0 ? "no shadow samples" : counts.describe();
       if (auto held = held_sun(why, sun, s, level, t, idx)) return *held;
       return no_sun("SkyOnly: no consistent shadow evidence (" + why + ")", sun, s, ex, level, t, idx);
     }

@@ -4,6 +4,7 @@
 #include "sample_model.hpp"
 
 #include <algorithm>
+#include <sstream>
 
 namespace probeless::estimate_detail {
 namespace {
@@ -61,6 +62,41 @@ Reject prepare_sample(const ShadowSample& in, const cv::Vec3d& sun_enu, double e
   const int cx = std::max(0, in.x) / config.correlation_px, cy = std::max(0, in.y) / config.correlation_px;
   out.cell = (cy << 16) | (cx & 0xffff);
   return Reject::None;
+}
+
+const char* to_string(Reject r) {
+  switch (r) {
+    case Reject::None:
+      return "usable";
+    case Reject::NonFinite:
+      return "non-finite";
+    case Reject::BadNormal:
+      return "bad normal";
+    case Reject::Grazing:
+      return "grazing sun";
+    case Reject::LowSky:
+      return "low sky view";
+    case Reject::Dark:
+      return "black";
+    case Reject::Saturated:
+      return "saturated";
+    case Reject::RatioOutOfRange:
+      return "ratio out of range";
+  }
+  return "unknown";
+}
+
+std::string ScreenCounts::describe() const {
+  std::ostringstream os;
+  os << total << " samples, none usable (";
+  bool first = true;
+  for (std::size_t i = 1; i < kRejectKinds; ++i)
+    if (rejected[i] > 0) {
+      os << (first ? "" : ", ") << to_string(static_cast<Reject>(i)) << " " << rejected[i];
+      first = false;
+    }
+  os << ")";
+  return os.str();
 }
 
 double ratio_k(const Sample& s, int c) {

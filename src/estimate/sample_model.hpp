@@ -17,8 +17,10 @@
 
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <string>
 
 namespace probeless::estimate_detail {
 
@@ -39,8 +41,22 @@ struct Sample {
   std::int32_t cell = 0;
 };
 
-// Why a sample was screened out (counted per frame).
+// Why a sample was screened out (counted per frame). kRejectKinds follows
+// the enum (its last value); to_string names every value (a switch without a
+// default, so the compiler flags a value without a name).
 enum class Reject { None, NonFinite, BadNormal, Grazing, LowSky, Dark, Saturated, RatioOutOfRange };
+inline constexpr std::size_t kRejectKinds = static_cast<std::size_t>(Reject::RatioOutOfRange) + 1;
+const char* to_string(Reject r);
+
+// One frame's screening: samples seen, used, and rejected per reason.
+struct ScreenCounts {
+  std::int64_t total = 0, used = 0;
+  std::array<std::int64_t, kRejectKinds> rejected{};
+  void count(Reject r) { ++rejected[static_cast<std::size_t>(r)]; }
+  std::int64_t of(Reject r) const { return rejected[static_cast<std::size_t>(r)]; }
+  // "N samples, none usable (reason n, ...)": the reasons with a count.
+  std::string describe() const;
+};
 
 // Screens one input sample; returns the reason when it cannot be used.
 Reject prepare_sample(const ShadowSample& in, const cv::Vec3d& sun_enu, double exposure_level,
