@@ -255,6 +255,24 @@ struct IlluminationEstimator::Impl {
     }
 
     // 1. Screen this frame's samples (a stride of at most max_votes of them).
+    const ScreenCounts counts = screen(in, s, level);
+
+    // 2. Forget old evidence; add this frame's votes.
+    window.advance(t);
+    window.add(t, usable);
+
+    if (counts.used == 0) {
+      // No new evidence: hold the last sun estimate, stale, or fall back to SkyOnly.
+      const std::string why = counts.total == 0 ? "no shadow samples" : counts.describe();
+      if (auto held = held_sun(why, sun, s, level, t, idx)) return *held;
+      return no_sun("SkyOnly: no consistent shadow evidence (" + why + ")", sun, s, ex, level, t, idx);
+    }
+    return estimate(t, idx, sun, s, ex, level);
+  }
+
+  // Step 1: screens a stride of at most max_votes of the frame's samples into
+  // `usable`; every sample is counted, by the reason it was rejected.
+  ScreenCounts screen(const std::vector<ShadowSample>& in, const cv::Vec3d& s, double level) {
     ScreenCounts counts;
     usable.clear();
     const std::size_t n_in = in.size();
@@ -271,18 +289,7 @@ struct IlluminationEstimator::Impl {
       counts.count(r);
     }
     counts.used = static_cast<std::int64_t>(usable.size());
-
-    // 2. Forget old evidence; add this frame's votes.
-    window.advance(t);
-    window.add(t, usable);
-
-    if (counts.used == 0) {
-      // No new evidence: hold the last sun estimate, stale, or fall back to SkyOnly.
-      const std::string why = counts.total == 0 ? "no shadow samples" : counts.describe();
-      if (auto held = held_sun(why, sun, s, level, t, idx)) return *held;
-      return no_sun("SkyOnly: no consistent shadow evidence (" + why + ")", sun, s, ex, level, t, idx);
-    }
-    return estimate(t, idx, sun, s, ex, level);
+    return counts;
   }
 
   // The last sun estimate, stale, while it is at most hold_max_s old; else nothing.
@@ -500,6 +507,217 @@ struct IlluminationEstimator::Impl {
     return {};
   }
 
+  // Steps 4-6: which vote explains the window -- the ratio vote (G ignored),
+  // the line vote (G with a free level) or G at a fixed level -- and, when G
+  // is used, whether it earns its place against the ratio model.
+  struct AttemptChoice {
+    Attempt chosen;
+    std::string note;                      // appended to the reason
+    std::array<double, 3> indirect_var{};  // variance of log k from G (see docs)
+  };
+  AttemptChoice choose_attempt(TimePoint t, bool have_lines, double eff) {
+    AttemptChoice out;
+    // The ratio attempt is refined only when it is the one used.
+    Attempt ratio = attempt(false, !have_lines);
+    if (!have_lines) {
+      out.chosen = std::move(ratio);
+      return out;
+    }
+    Attempt ln = attempt(true);
+    double implied_albedo = NAN;
+    const std::string doubt = indirect_doubt(ln, ratio, implied_albedo);
+    if (doubt.empty()) {
+      out.chosen = std::move(ln);
+      // The scene's albedo, as trusted lines measure it: the level prior for
+      // frames whose own lines are doubtful.
+      have_scene_albedo = true;
+      scene_albedo = implied_albedo;
+      scene_albedo_t = t;
+    } else {
+      // The lines' level is doubtful, not G itself: keep G at the albedo
+      // prior's level; only without any usable fit drop G.
+      const double albedo = albedo_for(t);
+      Attempt fixed = fixed_level_attempt(ratio, albedo);
+      if (fixed.ok) {
+        std::ostringstream os;
+        os.precision(3);
+        os << "; line level doubtful (" << doubt << "): G at the level of albedo " << albedo
+           << (albedo == cfg.albedo_prior ? " (the prior)" : " (the scene's, from trusted lines)");
+        out.note = os.str();
+        out.chosen = std::move(fixed);
+      } else {
+        out.note = "; indirect light unreliable (" + doubt + "): ratio vote without G";
+        out.chosen = std::move(ratio);
+        if (out.chosen.ok) refine_attempt(out.chosen);
+        return out;
+      }
+    }
+    if (out.chosen.ok) indirect_must_earn_its_place(ratio, eff, out);
+    return out;
+  }
+
+  // G must earn its place: the model with G (and its level) is kept only when
+  // its BIC beats the ratio model's on the same samples and tolerance. A scene
+  // without interreflection (or whose G is wrong) fits better without it.
+  void indirect_must_earn_its_place(const Attempt& ratio, double eff, AttemptChoice& out) {
+    // The ratio vote's attempt, refined now (its peak and inliers are this
+    // frame's already; `ratio` is intact when G was chosen).
+    Attempt plain = ratio;
+    if (plain.ok) refine_attempt(plain);
+    if (!plain.ok) return;
+    const Attempt& with_g = out.chosen;
+    const double tol = std::max(with_g.tol, plain.tol);
+    const int level_params = with_g.fixed_level ? 0 : 3;
+    const double bic_g =
+        robust_bic(candidates, with_g.uni.params, LightModel::SunUniformSky, 3 + level_params, tol, eff);
+    const double bic_plain = robust_bic(candidates, plain.uni.params, LightModel::SunUniformSky, 3, tol, eff);
+    // The two fits disagree by G's correction d: as a mixture weighted by
+    // their BIC evidence its spread is w (1 - w) d^2, and G, when used, is
+    // itself known to indirect_rel_sigma of its size.
+    const double w = bic_weight(bic_g, bic_plain);
+    for (int c = 0; c < 3; ++c) {
+      const double d = with_g.uni.params.log_k[c] - plain.uni.params.log_k[c];
+      out.indirect_var[c] = w * (1 - w) * d * d;
+      if (bic_g < bic_plain) out.indirect_var[c] += std::pow(cfg.indirect_rel_sigma * d, 2);
+    }
+    std::ostringstream os;
+    os.precision(4);
+    if (!(bic_g < bic_plain)) {
+      os << "; G not supported by the evidence (BIC " << bic_g << " with it, " << bic_plain
+         << " without): ratio vote without G";
+      out.note = os.str();
+      out.chosen = std::move(plain);
+    } else {
+      os << "; G supported (BIC " << bic_g << " with it, " << bic_plain << " without)";
+      out.note += os.str();
+    }
+  }
+
+  // Weight of model a in the two-model mixture exp(-BIC / 2) of a and b.
+  static double bic_weight(double bic_a, double bic_b) {
+    return 1.0 / (1.0 + std::exp(std::clamp(0.5 * (bic_a - bic_b), -50.0, 50.0)));
+  }
+
+  // Step 7: no sun, the uniform or the gradient sky. The gradient is fitted
+  // when the sky moments vary; the published sky follows sky_choice.
+  struct SkyFit {
+    bool sun = true;  // false: the BIC prefers no sun (why says so)
+    LightModel model = LightModel::SunUniformSky;
+    FitResult best;
+    std::array<double, 3> model_var{};  // variance of log k from the sky model's choice
+    std::string why;
+  };
+  SkyFit choose_sky(const Attempt& chosen, double eff) {
+    SkyFit out;
+    const FitResult& uni = chosen.uni;
+    const double tol = chosen.tol;
+    const int level_params = chosen.lines && !chosen.fixed_level ? 3 : 0;
+    const double bic_sky = robust_bic(candidates, uni.params, LightModel::SkyOnly, 0, tol, eff);
+    const double bic_uni =
+        robust_bic(candidates, uni.params, LightModel::SunUniformSky, 3 + level_params, tol, eff);
+    std::ostringstream why;
+    why.precision(4);
+    if (bic_sky <= bic_uni) {
+      out.sun = false;
+      out.why =
+          "SkyOnly: BIC prefers no sun (" + std::to_string(bic_sky) + " <= " + std::to_string(bic_uni) + ")";
+      return out;
+    }
+    out.best = uni;
+    why << "SunUniformSky: BIC " << bic_uni << " < SkyOnly " << bic_sky;
+    double bic_difference = NAN;  // BIC_uniform - BIC_gradient; NaN: gradient not fitted
+    double bic_grad = INFINITY;
+    FitResult grad;
+    const double spread = moment_spread(chosen.inliers);
+    if (cfg.allow_gradient_sky && cfg.robust_refinement && spread < cfg.min_moment_spread) {
+      why << "; gradient not fitted (sky-moment spread " << spread << " < " << cfg.min_moment_spread << ")";
+    } else if (cfg.allow_gradient_sky && cfg.robust_refinement) {
+      FitOptions fo = fit_options(chosen.inliers, uni.params, chosen.lines, chosen.fixed_level);
+      fo.model = LightModel::SunGradientSky;  // fit_set: the inliers, strided by fit_options
+      ModelParams init = uni.params;
+      if (have_last && last_fit.indirect == chosen.lines) init.g = std::clamp(last_fit.g, -3.0, 1.5);
+      if (chosen.fixed_level) init.log_s = uni.params.log_s;
+      grad = refine_fit(fit_set, init, fo);
+      if (grad.ok)
+        bic_grad =
+            robust_bic(candidates, grad.params, LightModel::SunGradientSky, 4 + level_params, tol, eff);
+      if (grad.ok && std::isfinite(bic_grad)) {
+        bic_difference = bic_uni - bic_grad;
+        // The two sky models as a mixture weighted by their BIC evidence: its
+        // spread w (1 - w) (log k_grad - log k_uni)^2 is the part of k's
+        // uncertainty that the choice between them carries.
+        const double w = bic_weight(bic_grad, bic_uni);
+        for (int c = 0; c < 3; ++c) {
+          const double d = grad.params.log_k[c] - uni.params.log_k[c];
+          out.model_var[c] = w * (1 - w) * d * d;
+        }
+      }
+    }
+    // The published sky changes only on evidence that persists over frames.
+    const LightModel sky = sky_choice.decide(bic_difference, cfg.bic_margin, cfg.model_switch_frames);
+    if (sky == LightModel::SunGradientSky && std::isfinite(bic_difference)) {
+      out.model = LightModel::SunGradientSky;
+      out.best = grad;
+      why.str("");
+      why << "SunGradientSky: BIC " << bic_grad << " vs SunUniformSky " << bic_uni << " < SkyOnly " << bic_sky
+          << " (g = " << grad.params.g << ")";
+    } else if (std::isfinite(bic_difference)) {
+      why << "; gradient model "
+          << (bic_difference > cfg.bic_margin ? "not yet supported over " : "not supported, ")
+          << cfg.model_switch_frames << " frames (BIC " << bic_grad << ")";
+    }
+    out.why = why.str();
+    return out;
+  }
+
+  // Step 7b: the frame's log k through the temporal filter; returns the
+  // published sigma of log k (the filter's plus the systematic terms).
+  std::array<double, 3> filter_ratio(TimePoint t, FitResult& best,
+                                     const std::array<double, 3>& systematic_var, std::string& why) {
+    std::array<double, 3> sigma{};
+    for (int c = 0; c < 3; ++c)
+      sigma[c] = std::isfinite(best.sigma_log_k[c]) ? best.sigma_log_k[c] : window.k_axis().width();
+    if (cfg.filter_ratio) {
+      RatioFilterParams fp;
+      fp.drift_per_sqrt_s = cfg.filter_drift_per_sqrt_s;
+      fp.change_sigmas = cfg.filter_change_sigmas;
+      fp.forgetting_s = cfg.forgetting_s;
+      const RatioFilterOutput f = ratio_filter.update(t, best.params.log_k, sigma, systematic_var, fp);
+      best.params.log_k = f.log_k;
+      sigma = f.sigma_log_k;
+      if (f.change) why += "; k changed: the filter follows the frame";
+    }
+    // Systematic terms are the same in every frame: not averaged by the filter.
+    for (int c = 0; c < 3; ++c) sigma[c] = std::sqrt(sigma[c] * sigma[c] + systematic_var[c]);
+    return sigma;
+  }
+
+  // Step 8: the level S per channel -- the lines' (free or fixed) or the
+  // albedo prior's over the inliers; false when it is not positive and finite.
+  bool level_of(const Attempt& chosen, const SkyFit& sky, std::array<double, 3>& S, std::string& why) {
+    if (chosen.lines) {
+      for (int c = 0; c < 3; ++c) S[c] = std::exp(sky.best.params.log_s[c]);
+      if (!chosen.fixed_level) why += "; level from the indirect-light lines";
+    } else {
+      stride_subsample(chosen.inliers, std::max(cfg.refine_max_samples, 1000),
+                       fit_set);  // a median: a stride will do
+      S = albedo_prior_level(fit_set, sky.best.params, sky.model, cfg.albedo_prior);
+      std::ostringstream os;
+      os << "; level from the albedo prior " << cfg.albedo_prior;
+      why += os.str();
+    }
+    for (int c = 0; c < 3; ++c)
+      if (!(S[c] > 0) || !std::isfinite(S[c])) return false;
+    return true;
+  }
+
+  // Step 9: confidence in [0, 1]: support x enough inliers x precision.
+  double confidence_of(double support, std::size_t inliers, const std::array<double, 3>& sigma_log_k) const {
+    const double rel = (sigma_log_k[0] + sigma_log_k[1] + sigma_log_k[2]) / 3;
+    const double enough = std::min(1.0, static_cast<double>(inliers) / (4.0 * cfg.min_inliers));
+    return support * enough * std::exp(-rel / 0.05);
+  }
+
   Illumination estimate(TimePoint t, std::int64_t idx, const SunInput& sun, const cv::Vec3d& s,
                         const ExposureInput& ex, double level) {
     // 3. The window's evidence; the ratio vote always, the line vote when G is carried.
@@ -512,222 +730,67 @@ struct IlluminationEstimator::Impl {
           std::llround(static_cast<double>(n) * static_cast<double>(votes) /
                        static_cast<double>(std::max<std::size_t>(1, candidates.size()))));
     };
-
-    // 4-6. Peak, inliers and uniform fit; G is used unless it looks unreliable.
-    // The ratio attempt is refined only when it is the one used.
-    Attempt ratio = attempt(false, !have_lines);
     // Samples of one image cell share their errors: the BICs count cells.
     const double eff = cell_fraction(candidates);
-    // Variance of log k from interreflection: whether and how much G applies.
-    std::array<double, 3> indirect_var{};
-    std::string note;
-    Attempt chosen;
-    if (have_lines) {
-      Attempt ln = attempt(true);
-      double implied_albedo = NAN;
-      const std::string doubt = indirect_doubt(ln, ratio, implied_albedo);
-      if (doubt.empty()) {
-        chosen = std::move(ln);
-        // The scene's albedo, as trusted lines measure it: the level prior
-        // for frames whose own lines are doubtful.
-        have_scene_albedo = true;
-        scene_albedo = implied_albedo;
-        scene_albedo_t = t;
-      } else {
-        // The lines' level is doubtful, not G itself: keep G at the albedo
-        // prior's level; only without any usable fit drop G.
-        const double albedo = albedo_for(t);
-        Attempt fixed = fixed_level_attempt(ratio, albedo);
-        if (fixed.ok) {
-          std::ostringstream os;
-          os.precision(3);
-          os << "; line level doubtful (" << doubt << "): G at the level of albedo " << albedo
-             << (albedo == cfg.albedo_prior ? " (the prior)" : " (the scene's, from trusted lines)");
-          note = os.str();
-          chosen = std::move(fixed);
-        } else {
-          note = "; indirect light unreliable (" + doubt + "): ratio vote without G";
-          chosen = std::move(ratio);
-          if (chosen.ok) refine_attempt(chosen);
-        }
-      }
-      // G must earn its place: the model with G (and its level) is kept only
-      // when its BIC beats the ratio model's on the same samples and
-      // tolerance. A scene without interreflection (or whose G is wrong)
-      // fits better without it.
-      if (chosen.ok && chosen.lines) {
-        // The ratio vote's attempt, refined now (its peak and inliers are
-        // this frame's already; `ratio` is intact when G was chosen).
-        Attempt plain = ratio;
-        if (plain.ok) refine_attempt(plain);
-        if (plain.ok) {
-          const double tol = std::max(chosen.tol, plain.tol);
-          const int level_params = chosen.fixed_level ? 0 : 3;
-          const double bic_g = robust_bic(candidates, chosen.uni.params, LightModel::SunUniformSky,
-                                          3 + level_params, tol, eff);
-          const double bic_plain =
-              robust_bic(candidates, plain.uni.params, LightModel::SunUniformSky, 3, tol, eff);
-          // The two fits disagree by G's correction d: as a mixture weighted
-          // by their BIC evidence its spread is w (1 - w) d^2, and G, when
-          // used, is itself known to indirect_rel_sigma of its size.
-          const double w = 1.0 / (1.0 + std::exp(std::clamp(0.5 * (bic_g - bic_plain), -50.0, 50.0)));
-          for (int c = 0; c < 3; ++c) {
-            const double d = chosen.uni.params.log_k[c] - plain.uni.params.log_k[c];
-            indirect_var[c] = w * (1 - w) * d * d;
-            if (bic_g < bic_plain) indirect_var[c] += std::pow(cfg.indirect_rel_sigma * d, 2);
-          }
-          std::ostringstream os;
-          os.precision(4);
-          if (!(bic_g < bic_plain)) {
-            os << "; G not supported by the evidence (BIC " << bic_g << " with it, " << bic_plain
-               << " without): ratio vote without G";
-            note = os.str();
-            chosen = std::move(plain);
-          } else {
-            os << "; G supported (BIC " << bic_g << " with it, " << bic_plain << " without)";
-            note += os.str();
-          }
-        }
-      }
-    } else {
-      chosen = std::move(ratio);
-    }
+
+    // 4-6. Peak, inliers and uniform fit; G is used unless it looks unreliable.
+    AttemptChoice choice = choose_attempt(t, have_lines, eff);
+    Attempt& chosen = choice.chosen;
     if (!chosen.ok) {
-      Illumination out = no_sun("SkyOnly: no consistent shadow evidence (" + chosen.why + ")" + note, sun, s,
-                                ex, level, t, idx);
+      Illumination out = no_sun("SkyOnly: no consistent shadow evidence (" + chosen.why + ")" + choice.note,
+                                sun, s, ex, level, t, idx);
       out.votes = votes;
       out.inliers = inlier_count(chosen.inliers.size());
       return out;
     }
-    const bool use_lines = chosen.lines;
-    const bool fixed_level = chosen.fixed_level;
-    std::vector<const Sample*>& inl = chosen.inliers;
-    const double tol = chosen.tol;
-    FitResult uni = chosen.uni;
 
-    // 7. Model selection by BIC; the gradient model when the moments allow it.
-    FitOptions fo = fit_options(inl, uni.params, use_lines, fixed_level);
-    const double bic_sky = robust_bic(candidates, uni.params, LightModel::SkyOnly, 0, tol, eff);
-    const int level_params = use_lines && !fixed_level ? 3 : 0;
-    const double bic_uni =
-        robust_bic(candidates, uni.params, LightModel::SunUniformSky, 3 + level_params, tol, eff);
-    LightModel model = LightModel::SunUniformSky;
-    FitResult best = uni;
-    std::array<double, 3> model_var{};  // variance of log k from the sky model's choice
-    std::ostringstream why;
-    why.precision(4);
-    if (bic_sky <= bic_uni) {
-      return sky_only("SkyOnly: BIC prefers no sun (" + std::to_string(bic_sky) +
-                          " <= " + std::to_string(bic_uni) + ")" + note,
-                      sun, s, ex, level, t, idx, SunPresence::Absent);
-    }
-    why << "SunUniformSky: BIC " << bic_uni << " < SkyOnly " << bic_sky;
-    const double spread = moment_spread(inl);
-    double bic_difference = NAN;  // BIC_uniform - BIC_gradient; NaN: gradient not fitted
-    FitResult grad;
-    double bic_grad = INFINITY;
-    if (cfg.allow_gradient_sky && cfg.robust_refinement) {
-      if (spread < cfg.min_moment_spread) {
-        why << "; gradient not fitted (sky-moment spread " << spread << " < " << cfg.min_moment_spread << ")";
-      } else {
-        fo.model = LightModel::SunGradientSky;  // fit_set: inl, strided by fit_options
-        ModelParams init = uni.params;
-        if (have_last && last_fit.indirect == use_lines) init.g = std::clamp(last_fit.g, -3.0, 1.5);
-        if (fixed_level) init.log_s = uni.params.log_s;
-        grad = refine_fit(fit_set, init, fo);
-        if (grad.ok)
-          bic_grad =
-              robust_bic(candidates, grad.params, LightModel::SunGradientSky, 4 + level_params, tol, eff);
-        if (grad.ok && std::isfinite(bic_grad)) {
-          bic_difference = bic_uni - bic_grad;
-          // The two sky models as a mixture weighted by their BIC evidence:
-          // its spread w (1 - w) (log k_grad - log k_uni)^2 is the part of k's
-          // uncertainty that the choice between them carries.
-          const double w = 1.0 / (1.0 + std::exp(std::clamp(0.5 * (bic_grad - bic_uni), -50.0, 50.0)));
-          for (int c = 0; c < 3; ++c) {
-            const double d = grad.params.log_k[c] - uni.params.log_k[c];
-            model_var[c] = w * (1 - w) * d * d;
-          }
-        }
-      }
-    }
-    // The published sky changes only on evidence that persists over frames.
-    const LightModel sky = sky_choice.decide(bic_difference, cfg.bic_margin, cfg.model_switch_frames);
-    if (sky == LightModel::SunGradientSky && std::isfinite(bic_difference)) {
-      model = LightModel::SunGradientSky;
-      best = grad;
-      why.str("");
-      why << "SunGradientSky: BIC " << bic_grad << " vs SunUniformSky " << bic_uni << " < SkyOnly " << bic_sky
-          << " (g = " << grad.params.g << ")";
-    } else if (std::isfinite(bic_difference)) {
-      why << "; gradient model "
-          << (bic_difference > cfg.bic_margin ? "not yet supported over " : "not supported, ")
-          << cfg.model_switch_frames << " frames (BIC " << bic_grad << ")";
-    }
-    if (model == LightModel::SunGradientSky) inl = inliers_of(best.params, model, tol);
+    // 7. Model selection by BIC (samples counted as cells), with hysteresis.
+    SkyFit sky = choose_sky(chosen, eff);
+    if (!sky.sun) return sky_only(sky.why + choice.note, sun, s, ex, level, t, idx, SunPresence::Absent);
+    if (sky.model == LightModel::SunGradientSky)
+      chosen.inliers = inliers_of(sky.best.params, sky.model, chosen.tol);
     have_last = true;
-    last_fit = best.params;
-    std::array<double, 3> sigma_log_k{};
-    for (int c = 0; c < 3; ++c)
-      sigma_log_k[c] = std::isfinite(best.sigma_log_k[c]) ? best.sigma_log_k[c] : window.k_axis().width();
-    // Systematic terms, the same in every frame (so not averaged by the
-    // filter): the sky model's choice and the interreflection correction.
+    last_fit = sky.best.params;
+    std::string why = sky.why;
+
+    // 7b. Temporal filter; the systematic terms of the sky model and of G.
     std::array<double, 3> systematic_var{};
-    for (int c = 0; c < 3; ++c) systematic_var[c] = model_var[c] + indirect_var[c];
-    if (cfg.filter_ratio) {
-      // 7b. The frame's fit is one measurement of log k; the filter combines them.
-      RatioFilterParams fp;
-      fp.drift_per_sqrt_s = cfg.filter_drift_per_sqrt_s;
-      fp.change_sigmas = cfg.filter_change_sigmas;
-      fp.forgetting_s = cfg.forgetting_s;
-      const RatioFilterOutput f = ratio_filter.update(t, best.params.log_k, sigma_log_k, systematic_var, fp);
-      best.params.log_k = f.log_k;
-      sigma_log_k = f.sigma_log_k;
-      if (f.change) why << "; k changed: the filter follows the frame";
+    for (int c = 0; c < 3; ++c) systematic_var[c] = sky.model_var[c] + choice.indirect_var[c];
+    const std::array<double, 3> sigma_log_k = filter_ratio(t, sky.best, systematic_var, why);
+    if (chosen.tol > cfg.inlier_log_tol) {
+      std::ostringstream os;
+      os.precision(4);
+      os << "; inlier tolerance widened to the data's spread: " << chosen.tol;
+      why += os.str();
     }
-    for (int c = 0; c < 3; ++c)
-      sigma_log_k[c] = std::sqrt(sigma_log_k[c] * sigma_log_k[c] + systematic_var[c]);
-    if (tol > cfg.inlier_log_tol) why << "; inlier tolerance widened to the data's spread: " << tol;
 
     // 8. Level: line intersection (with the albedo prior as its prior) or the albedo prior.
     EstimateState st;
-    st.model = model;
-    st.gradient = best.params.g;
-    for (int c = 0; c < 3; ++c) st.k[c] = std::exp(best.params.log_k[c]);
+    st.model = sky.model;
+    st.gradient = sky.best.params.g;
+    for (int c = 0; c < 3; ++c) st.k[c] = std::exp(sky.best.params.log_k[c]);
     std::array<double, 3> S{};
-    if (use_lines) {
-      for (int c = 0; c < 3; ++c) S[c] = std::exp(best.params.log_s[c]);
-      if (!fixed_level) why << "; level from the indirect-light lines";
-    } else {
-      stride_subsample(inl, std::max(cfg.refine_max_samples, 1000), fit_set);  // a median: a stride will do
-      S = albedo_prior_level(fit_set, best.params, model, cfg.albedo_prior);
-      why << "; level from the albedo prior " << cfg.albedo_prior;
-    }
-    why << note;
-    for (int c = 0; c < 3; ++c)
-      if (!(S[c] > 0) || !std::isfinite(S[c]))
-        return sky_only("SkyOnly: no usable level from the lit pixels", sun, s, ex, level, t, idx,
-                        SunPresence::Unknown);
-    smooth_level(t, s[2], st.k, S, why);
+    const bool level_ok = level_of(chosen, sky, S, why);
+    why += choice.note;
+    if (!level_ok)
+      return sky_only("SkyOnly: no usable level from the lit pixels", sun, s, ex, level, t, idx,
+                      SunPresence::Unknown);
+    std::ostringstream level_note;
+    smooth_level(t, s[2], st.k, S, level_note);
+    why += level_note.str();
     st.sky_rel = cfg.white_balance ? white_balanced(S, st.k, s[2]) : S;
 
-    // 9. Uncertainty and confidence.
-    double rel = 0;
-    for (int c = 0; c < 3; ++c) {
-      st.sigma_k[c] = st.k[c] * sigma_log_k[c];
-      rel += sigma_log_k[c] / 3;
-    }
+    // 9. Uncertainty, the sun test and confidence.
+    for (int c = 0; c < 3; ++c) st.sigma_k[c] = st.k[c] * sigma_log_k[c];
     if (const SunTest test = test_fitted_sun(st, cfg); test.presence != SunPresence::Present) {
       if (test.presence == SunPresence::Unknown)
         if (auto held = held_sun(test.why, sun, s, level, t, idx)) return *held;
-      return sky_only("SkyOnly: " + test.why + " (" + why.str() + ")", sun, s, ex, level, t, idx,
-                      test.presence);
+      return sky_only("SkyOnly: " + test.why + " (" + why + ")", sun, s, ex, level, t, idx, test.presence);
     }
-    const double enough = std::min(1.0, static_cast<double>(inl.size()) / (4.0 * cfg.min_inliers));
-    st.confidence = chosen.support * enough * std::exp(-rel / 0.05);
+    st.confidence = confidence_of(chosen.support, chosen.inliers.size(), sigma_log_k);
     st.votes = votes;
-    st.inliers = inlier_count(inl.size());
-    st.reason = why.str();
+    st.inliers = inlier_count(chosen.inliers.size());
+    st.reason = why;
     st.evidence_t = t;
     presence_memory.decide(SunPresence::Present, t, cfg.hold_max_s, st.reason);
     state = st;
