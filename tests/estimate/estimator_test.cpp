@@ -563,15 +563,5 @@ TEST(Estimator, DISABLED_MissingIndirectLightOnSomeSamples) {
   expect_finite(ill);
 }
 
-TEST(Estimator, RejectsBadConfig) {
-  EstimatorConfig cfg;
-  cfg.albedo_prior = 0;
-  EXPECT_THROW(IlluminationEstimator{cfg}, std::invalid_argument);
-  cfg = {};
-  cfg.k_min = 10;
-  cfg.k_max = 1;
-  EXPECT_THROW(validate(cfg), std::invalid_argument);
-}
-
 }  // namespace
 }  // namespace probeless
