@@ -212,8 +212,10 @@ double ratio_uncertainty_coverage(const std::vector<Illumination>& est, const st
 // white-balanced by E_sky_up + max(0, s_z) E_sun_perp of their own illumination.
 double sky_color_err_deg(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth);
 double sun_color_err_deg(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth);
-// Median over valid frames of |(level(t)/level(t0)) / (g(t)/g(t0)) - 1|, with
-// level = luminance of E_sky_up + max(0, s_z) E_sun_perp and t0 the first valid frame.
+// Median over valid frames of |(level(t)/level(t0)) / (g(t) L(t) / (g(t0) L(t0))) - 1|,
+// with level = luminance of E_sky_up + max(0, s_z) E_sun_perp, L the same of
+// the truth's light (a cloud changes it), and t0 the first valid frame of the
+// same light model.
 double level_tracking_rel_err(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth);
 // Median angle (degrees) between estimated and true sun directions (sun frames).
 double sun_direction_err_deg(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth);

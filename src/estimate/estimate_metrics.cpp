@@ -150,19 +150,26 @@ double level_tracking_rel_err(const std::vector<Illumination>& est, const std::v
   // about following the camera's gain, and a model switch (SkyOnly before the
   // first shadow evidence -> a sun model) sets the level from other evidence.
   std::vector<double> v;
+  // The expected level follows the gain times the true light (a cloud lowers
+  // the true level as much as a gain step does); with constant light it is
+  // the gain alone.
   std::array<double, 4> l0{NAN, NAN, NAN, NAN}, g0{NAN, NAN, NAN, NAN};
   for (std::size_t i = 0; i < frames(est, truth); ++i) {
     const auto& e = est[i];
-    if (!e.valid || !(truth[i].exposure_factor > 0)) continue;
+    const auto& t = truth[i];
+    if (!e.valid || !(t.exposure_factor > 0)) continue;
     const double l = up_level(e.sky_irradiance, e.sun_irradiance, e.sun_direction_enu);
+    double light = up_level(t.sky_irradiance, t.sun_present ? t.sun_irradiance : Rgb{}, t.sun_direction_enu);
+    if (!(light > 0) || !std::isfinite(light)) light = 1;  // no true light given: the gain alone
     if (!(l > 0) || !std::isfinite(l)) continue;
     const auto m = std::min<std::size_t>(static_cast<std::size_t>(e.model), l0.size() - 1);
+    const double g = t.exposure_factor * light;
     if (!std::isfinite(l0[m])) {
       l0[m] = l;
-      g0[m] = truth[i].exposure_factor;
+      g0[m] = g;
       continue;
     }
-    v.push_back(std::abs((l / l0[m]) / (truth[i].exposure_factor / g0[m]) - 1.0));
+    v.push_back(std::abs((l / l0[m]) / (g / g0[m]) - 1.0));
   }
   return median(v);
 }

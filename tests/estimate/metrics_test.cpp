@@ -92,6 +92,19 @@ TEST(Metrics, LevelTrackingComparesFramesOfTheSameModel) {
   EXPECT_NEAR(level_tracking_rel_err(e, t), 0.5 * (1 / 0.9 - 1), 1e-9);
 }
 
+TEST(Metrics, LevelTrackingFollowsTheTrueLightThroughACloud) {
+  // The sun drops to 55 % at frame 2 at a constant gain: an estimate whose
+  // level drops with the true light is right, one that keeps it is not.
+  std::vector<TruthLight> t{truth(1), truth(1), truth(1), truth(1)};
+  for (std::size_t i = 2; i < t.size(); ++i)
+    for (double& u : t[i].sun_irradiance) u *= 0.55;
+  std::vector<Illumination> follows, keeps;
+  for (const auto& f : t) follows.push_back(estimate_like(f, 1, 2));
+  for (std::size_t i = 0; i < t.size(); ++i) keeps.push_back(estimate_like(t[0], 1, 2));
+  EXPECT_NEAR(level_tracking_rel_err(follows, t), 0, 1e-12);
+  EXPECT_GT(level_tracking_rel_err(keeps, t), 0.1);
+}
+
 }  // namespace
 TEST(Metrics, P90IsTheWorstChannelOfTheNinetiethPercentileFrame) {
   std::vector<TruthLight> t;
