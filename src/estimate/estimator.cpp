@@ -3,7 +3,9 @@
 #include "evidence.hpp"
 #include "level.hpp"
 #include "output.hpp"
+#include "ratio_filter.hpp"
 #include "refine.hpp"
+#include "sky_model_choice.hpp"
 #include "sun_presence.hpp"
 
 #include <algorithm>
@@ -19,26 +21,6 @@ namespace probeless {
 using namespace estimate_detail;
 
 namespace {
-
-struct ScreenCounts {
-  std::int64_t total = 0, used = 0;
-  std::array<std::int64_t, 8> rejected{};
-};
-
-std::string describe(const ScreenCounts& n) {
-  static const char* names[] = {"",      "non-finite", "bad normal",        "grazing sun", "low sky view",
-                                "black", "saturated",  "ratio out of range"};
-  std::ostringstream os;
-  os << n.total << " samples, none usable (";
-  bool first = true;
-  for (int i = 1; i < 8; ++i)
-    if (n.rejected[i] > 0) {
-      os << (first ? "" : ", ") << names[i] << " " << n.rejected[i];
-      first = false;
-    }
-  os << ")";
-  return os.str();
-}
 
 // Every `stride`-th element so that at most `limit` remain, deterministic.
 void stride_subsample(const std::vector<const Sample*>& v, int limit, std::vector<const Sample*>& out) {
@@ -69,43 +51,6 @@ double moment_spread(const std::vector<const Sample*>& s) {
 }
 
 }  // namespace
-
-void validate(const EstimatorConfig& c) {
-  auto fail = [](const char* what) { throw std::invalid_argument(std::string("estimate config: ") + what); };
-  if (c.ratio_bins < 8 || c.ratio_bins > 65536) fail("ratio_bins must be in [8, 65536]");
-  if (c.line_k_bins < 8 || c.line_s_bins < 8 || c.line_k_bins * c.line_s_bins > 1 << 20)
-    fail("line_k_bins and line_s_bins must be >= 8 with a product <= 2^20");
-  if (!(c.k_min > 0 && c.k_max > c.k_min)) fail("need 0 < k_min < k_max");
-  if (!(c.s_min > 0 && c.s_max > c.s_min)) fail("need 0 < s_min < s_max");
-  if (c.max_votes < 1 || c.max_line_votes < 1 || c.max_candidates < 1)
-    fail("max_votes, max_line_votes and max_candidates must be >= 1");
-  if (!(c.min_cos_sun > 0 && c.min_cos_sun < 1)) fail("min_cos_sun must be in (0, 1)");
-  if (!(c.min_vsky > 0 && c.min_vsky < 1)) fail("min_vsky must be in (0, 1)");
-  if (!(c.min_ratio > 0 && c.max_ratio < 1 && c.min_ratio < c.max_ratio))
-    fail("need 0 < min_ratio < max_ratio < 1");
-  if (!(c.loss_scale > 0) || !(c.inlier_log_tol > 0)) fail("loss_scale and inlier_log_tol must be > 0");
-  if (!(c.max_inlier_log_tol >= c.inlier_log_tol) || !(c.inlier_spread_factor > 0))
-    fail("need max_inlier_log_tol >= inlier_log_tol and inlier_spread_factor > 0");
-  if (!(c.max_indirect_share > 0 && c.max_indirect_share <= 1) ||
-      !(c.min_line_support_ratio >= 0 && c.min_line_support_ratio <= 1) ||
-      !(c.min_implied_albedo >= 0 && c.max_implied_albedo > c.min_implied_albedo))
-    fail(
-        "indirect-light plausibility: max_indirect_share in (0, 1], min_line_support_ratio in [0, 1], "
-        "0 <= min_implied_albedo < max_implied_albedo");
-  if (c.refine_max_samples < 1 || c.keep_per_frame < 1)
-    fail("refine_max_samples and keep_per_frame must be >= 1");
-  if (!(c.forgetting_s > 0) || !(c.window_s > 0) || !(c.hold_max_s >= 0))
-    fail("temporal constants must be > 0");
-  if (!(c.albedo_prior > 0 && c.albedo_prior <= 1)) fail("albedo_prior must be in (0, 1]");
-  if (!(c.level_prior_sigma > 0)) fail("level_prior_sigma must be > 0");
-  if (!(c.sky_only_vsky > 0 && c.sky_only_vsky <= 1)) fail("sky_only_vsky must be in (0, 1]");
-  if (!(c.ground_albedo >= 0 && c.ground_albedo <= 1)) fail("ground_albedo must be in [0, 1]");
-  if (!(c.min_sun_ratio >= 0) || !(c.sun_test_sigmas >= 0) || !std::isfinite(c.min_sun_ratio) ||
-      !std::isfinite(c.sun_test_sigmas))
-    fail("min_sun_ratio and sun_test_sigmas must be finite and >= 0");
-  if (c.min_inliers < 1 || !(c.min_support >= 0 && c.min_support < 1))
-    fail("min_inliers >= 1, min_support in [0, 1)");
-}
 
 // One way of explaining the window's evidence: the peak of one vote (the ratio
 // vote ignoring G, or the line vote using it), its inliers and the refined
@@ -189,6 +134,8 @@ struct IlluminationEstimator::Impl {
     have_scene_albedo = false;
     level_history.clear();
     presence_memory.clear();
+    ratio_filter.reset();
+    sky_choice.reset();
   }
 
   Illumination no_estimate(const std::string& why, const SunInput& sun, const cv::Vec3d& s, TimePoint t,
@@ -205,6 +152,7 @@ struct IlluminationEstimator::Impl {
     EstimateState st;
     st.model = LightModel::SkyOnly;
     st.presence = presence_memory.decide(presence, t, cfg.hold_max_s, why);
+    if (st.presence == SunPresence::Absent) ratio_filter.reset();  // a sun that comes back is new
     st.reason = why;
     st.evidence_t = t;
     const cv::Vec3d& m = ex.frame_median;
@@ -228,6 +176,8 @@ struct IlluminationEstimator::Impl {
     return make_illumination(st, sun, s, level, t, idx, cfg);
   }
 
+  RatioFilter ratio_filter;        // log k over frames
+  SkyModelChoice sky_choice;       // uniform or gradient sky, with hysteresis
   ShadowEvidence evidence;         // this frame's
   PresenceMemory presence_memory;  // keeps a decided "no sun" through undecided frames
 
@@ -261,6 +211,24 @@ struct IlluminationEstimator::Impl {
     }
 
     // 1. Screen this frame's samples (a stride of at most max_votes of them).
+    const ScreenCounts counts = screen(in, s, level);
+
+    // 2. Forget old evidence; add this frame's votes.
+    window.advance(t);
+    window.add(t, usable);
+
+    if (counts.used == 0) {
+      // No new evidence: hold the last sun estimate, stale, or fall back to SkyOnly.
+      const std::string why = counts.total == 0 ? "no shadow samples" : counts.describe();
+      if (auto held = held_sun(why, sun, s, level, t, idx)) return *held;
+      return no_sun("SkyOnly: no consistent shadow evidence (" + why + ")", sun, s, ex, level, t, idx);
+    }
+    return estimate(t, idx, sun, s, ex, level);
+  }
+
+  // Step 1: screens a stride of at most max_votes of the frame's samples into
+  // `usable`; every sample is counted, by the reason it was rejected.
+  ScreenCounts screen(const std::vector<ShadowSample>& in, const cv::Vec3d& s, double level) {
     ScreenCounts counts;
     usable.clear();
     const std::size_t n_in = in.size();
@@ -274,21 +242,10 @@ struct IlluminationEstimator::Impl {
       Sample p;
       const Reject r = prepare_sample(in[i], s, level, cfg, p);
       if (r == Reject::None) usable.push_back(p);
-      ++counts.rejected[static_cast<int>(r)];
+      counts.count(r);
     }
     counts.used = static_cast<std::int64_t>(usable.size());
-
-    // 2. Forget old evidence; add this frame's votes.
-    window.advance(t);
-    window.add(t, usable);
-
-    if (counts.used == 0) {
-      // No new evidence: hold the last sun estimate, stale, or fall back to SkyOnly.
-      const std::string why = counts.total == 0 ? "no shadow samples" : describe(counts);
-      if (auto held = held_sun(why, sun, s, level, t, idx)) return *held;
-      return no_sun("SkyOnly: no consistent shadow evidence (" + why + ")", sun, s, ex, level, t, idx);
-    }
-    return estimate(t, idx, sun, s, ex, level);
+    return counts;
   }
 
   // The last sun estimate, stale, while it is at most hold_max_s old; else nothing.
@@ -506,6 +463,217 @@ struct IlluminationEstimator::Impl {
     return {};
   }
 
+  // Steps 4-6: which vote explains the window -- the ratio vote (G ignored),
+  // the line vote (G with a free level) or G at a fixed level -- and, when G
+  // is used, whether it earns its place against the ratio model.
+  struct AttemptChoice {
+    Attempt chosen;
+    std::string note;                      // appended to the reason
+    std::array<double, 3> indirect_var{};  // variance of log k from G (see docs)
+  };
+  AttemptChoice choose_attempt(TimePoint t, bool have_lines, double eff) {
+    AttemptChoice out;
+    // The ratio attempt is refined only when it is the one used.
+    Attempt ratio = attempt(false, !have_lines);
+    if (!have_lines) {
+      out.chosen = std::move(ratio);
+      return out;
+    }
+    Attempt ln = attempt(true);
+    double implied_albedo = NAN;
+    const std::string doubt = indirect_doubt(ln, ratio, implied_albedo);
+    if (doubt.empty()) {
+      out.chosen = std::move(ln);
+      // The scene's albedo, as trusted lines measure it: the level prior for
+      // frames whose own lines are doubtful.
+      have_scene_albedo = true;
+      scene_albedo = implied_albedo;
+      scene_albedo_t = t;
+    } else {
+      // The lines' level is doubtful, not G itself: keep G at the albedo
+      // prior's level; only without any usable fit drop G.
+      const double albedo = albedo_for(t);
+      Attempt fixed = fixed_level_attempt(ratio, albedo);
+      if (fixed.ok) {
+        std::ostringstream os;
+        os.precision(3);
+        os << "; line level doubtful (" << doubt << "): G at the level of albedo " << albedo
+           << (albedo == cfg.albedo_prior ? " (the prior)" : " (the scene's, from trusted lines)");
+        out.note = os.str();
+        out.chosen = std::move(fixed);
+      } else {
+        out.note = "; indirect light unreliable (" + doubt + "): ratio vote without G";
+        out.chosen = std::move(ratio);
+        if (out.chosen.ok) refine_attempt(out.chosen);
+        return out;
+      }
+    }
+    if (out.chosen.ok) indirect_must_earn_its_place(ratio, eff, out);
+    return out;
+  }
+
+  // G must earn its place: the model with G (and its level) is kept only when
+  // its BIC beats the ratio model's on the same samples and tolerance. A scene
+  // without interreflection (or whose G is wrong) fits better without it.
+  void indirect_must_earn_its_place(const Attempt& ratio, double eff, AttemptChoice& out) {
+    // The ratio vote's attempt, refined now (its peak and inliers are this
+    // frame's already; `ratio` is intact when G was chosen).
+    Attempt plain = ratio;
+    if (plain.ok) refine_attempt(plain);
+    if (!plain.ok) return;
+    const Attempt& with_g = out.chosen;
+    const double tol = std::max(with_g.tol, plain.tol);
+    const int level_params = with_g.fixed_level ? 0 : 3;
+    const double bic_g =
+        robust_bic(candidates, with_g.uni.params, LightModel::SunUniformSky, 3 + level_params, tol, eff);
+    const double bic_plain = robust_bic(candidates, plain.uni.params, LightModel::SunUniformSky, 3, tol, eff);
+    // The two fits disagree by G's correction d: as a mixture weighted by
+    // their BIC evidence its spread is w (1 - w) d^2, and G, when used, is
+    // itself known to indirect_rel_sigma of its size.
+    const double w = bic_weight(bic_g, bic_plain);
+    for (int c = 0; c < 3; ++c) {
+      const double d = with_g.uni.params.log_k[c] - plain.uni.params.log_k[c];
+      out.indirect_var[c] = w * (1 - w) * d * d;
+      if (bic_g < bic_plain) out.indirect_var[c] += std::pow(cfg.indirect_rel_sigma * d, 2);
+    }
+    std::ostringstream os;
+    os.precision(4);
+    if (!(bic_g < bic_plain)) {
+      os << "; G not supported by the evidence (BIC " << bic_g << " with it, " << bic_plain
+         << " without): ratio vote without G";
+      out.note = os.str();
+      out.chosen = std::move(plain);
+    } else {
+      os << "; G supported (BIC " << bic_g << " with it, " << bic_plain << " without)";
+      out.note += os.str();
+    }
+  }
+
+  // Weight of model a in the two-model mixture exp(-BIC / 2) of a and b.
+  static double bic_weight(double bic_a, double bic_b) {
+    return 1.0 / (1.0 + std::exp(std::clamp(0.5 * (bic_a - bic_b), -50.0, 50.0)));
+  }
+
+  // Step 7: no sun, the uniform or the gradient sky. The gradient is fitted
+  // when the sky moments vary; the published sky follows sky_choice.
+  struct SkyFit {
+    bool sun = true;  // false: the BIC prefers no sun (why says so)
+    LightModel model = LightModel::SunUniformSky;
+    FitResult best;
+    std::array<double, 3> model_var{};  // variance of log k from the sky model's choice
+    std::string why;
+  };
+  SkyFit choose_sky(const Attempt& chosen, double eff) {
+    SkyFit out;
+    const FitResult& uni = chosen.uni;
+    const double tol = chosen.tol;
+    const int level_params = chosen.lines && !chosen.fixed_level ? 3 : 0;
+    const double bic_sky = robust_bic(candidates, uni.params, LightModel::SkyOnly, 0, tol, eff);
+    const double bic_uni =
+        robust_bic(candidates, uni.params, LightModel::SunUniformSky, 3 + level_params, tol, eff);
+    std::ostringstream why;
+    why.precision(4);
+    if (bic_sky <= bic_uni) {
+      out.sun = false;
+      out.why =
+          "SkyOnly: BIC prefers no sun (" + std::to_string(bic_sky) + " <= " + std::to_string(bic_uni) + ")";
+      return out;
+    }
+    out.best = uni;
+    why << "SunUniformSky: BIC " << bic_uni << " < SkyOnly " << bic_sky;
+    double bic_difference = NAN;  // BIC_uniform - BIC_gradient; NaN: gradient not fitted
+    double bic_grad = INFINITY;
+    FitResult grad;
+    const double spread = moment_spread(chosen.inliers);
+    if (cfg.allow_gradient_sky && cfg.robust_refinement && spread < cfg.min_moment_spread) {
+      why << "; gradient not fitted (sky-moment spread " << spread << " < " << cfg.min_moment_spread << ")";
+    } else if (cfg.allow_gradient_sky && cfg.robust_refinement) {
+      FitOptions fo = fit_options(chosen.inliers, uni.params, chosen.lines, chosen.fixed_level);
+      fo.model = LightModel::SunGradientSky;  // fit_set: the inliers, strided by fit_options
+      ModelParams init = uni.params;
+      if (have_last && last_fit.indirect == chosen.lines) init.g = std::clamp(last_fit.g, -3.0, 1.5);
+      if (chosen.fixed_level) init.log_s = uni.params.log_s;
+      grad = refine_fit(fit_set, init, fo);
+      if (grad.ok)
+        bic_grad =
+            robust_bic(candidates, grad.params, LightModel::SunGradientSky, 4 + level_params, tol, eff);
+      if (grad.ok && std::isfinite(bic_grad)) {
+        bic_difference = bic_uni - bic_grad;
+        // The two sky models as a mixture weighted by their BIC evidence: its
+        // spread w (1 - w) (log k_grad - log k_uni)^2 is the part of k's
+        // uncertainty that the choice between them carries.
+        const double w = bic_weight(bic_grad, bic_uni);
+        for (int c = 0; c < 3; ++c) {
+          const double d = grad.params.log_k[c] - uni.params.log_k[c];
+          out.model_var[c] = w * (1 - w) * d * d;
+        }
+      }
+    }
+    // The published sky changes only on evidence that persists over frames.
+    const LightModel sky = sky_choice.decide(bic_difference, cfg.bic_margin, cfg.model_switch_frames);
+    if (sky == LightModel::SunGradientSky && std::isfinite(bic_difference)) {
+      out.model = LightModel::SunGradientSky;
+      out.best = grad;
+      why.str("");
+      why << "SunGradientSky: BIC " << bic_grad << " vs SunUniformSky " << bic_uni << " < SkyOnly " << bic_sky
+          << " (g = " << grad.params.g << ")";
+    } else if (std::isfinite(bic_difference)) {
+      why << "; gradient model "
+          << (bic_difference > cfg.bic_margin ? "not yet supported over " : "not supported, ")
+          << cfg.model_switch_frames << " frames (BIC " << bic_grad << ")";
+    }
+    out.why = why.str();
+    return out;
+  }
+
+  // Step 7b: the frame's log k through the temporal filter; returns the
+  // published sigma of log k (the filter's plus the systematic terms).
+  std::array<double, 3> filter_ratio(TimePoint t, FitResult& best,
+                                     const std::array<double, 3>& systematic_var, std::string& why) {
+    std::array<double, 3> sigma{};
+    for (int c = 0; c < 3; ++c)
+      sigma[c] = std::isfinite(best.sigma_log_k[c]) ? best.sigma_log_k[c] : window.k_axis().width();
+    if (cfg.filter_ratio) {
+      RatioFilterParams fp;
+      fp.drift_per_sqrt_s = cfg.filter_drift_per_sqrt_s;
+      fp.change_sigmas = cfg.filter_change_sigmas;
+      fp.forgetting_s = cfg.forgetting_s;
+      const RatioFilterOutput f = ratio_filter.update(t, best.params.log_k, sigma, systematic_var, fp);
+      best.params.log_k = f.log_k;
+      sigma = f.sigma_log_k;
+      if (f.change) why += "; k changed: the filter follows the frame";
+    }
+    // Systematic terms are the same in every frame: not averaged by the filter.
+    for (int c = 0; c < 3; ++c) sigma[c] = std::sqrt(sigma[c] * sigma[c] + systematic_var[c]);
+    return sigma;
+  }
+
+  // Step 8: the level S per channel -- the lines' (free or fixed) or the
+  // albedo prior's over the inliers; false when it is not positive and finite.
+  bool level_of(const Attempt& chosen, const SkyFit& sky, std::array<double, 3>& S, std::string& why) {
+    if (chosen.lines) {
+      for (int c = 0; c < 3; ++c) S[c] = std::exp(sky.best.params.log_s[c]);
+      if (!chosen.fixed_level) why += "; level from the indirect-light lines";
+    } else {
+      stride_subsample(chosen.inliers, std::max(cfg.refine_max_samples, 1000),
+                       fit_set);  // a median: a stride will do
+      S = albedo_prior_level(fit_set, sky.best.params, sky.model, cfg.albedo_prior);
+      std::ostringstream os;
+      os << "; level from the albedo prior " << cfg.albedo_prior;
+      why += os.str();
+    }
+    for (int c = 0; c < 3; ++c)
+      if (!(S[c] > 0) || !std::isfinite(S[c])) return false;
+    return true;
+  }
+
+  // Step 9: confidence in [0, 1]: support x enough inliers x precision.
+  double confidence_of(double support, std::size_t inliers, const std::array<double, 3>& sigma_log_k) const {
+    const double rel = (sigma_log_k[0] + sigma_log_k[1] + sigma_log_k[2]) / 3;
+    const double enough = std::min(1.0, static_cast<double>(inliers) / (4.0 * cfg.min_inliers));
+    return support * enough * std::exp(-rel / 0.05);
+  }
+
   Illumination estimate(TimePoint t, std::int64_t idx, const SunInput& sun, const cv::Vec3d& s,
                         const ExposureInput& ex, double level) {
     // 3. The window's evidence; the ratio vote always, the line vote when G is carried.
@@ -518,171 +686,67 @@ struct IlluminationEstimator::Impl {
           std::llround(static_cast<double>(n) * static_cast<double>(votes) /
                        static_cast<double>(std::max<std::size_t>(1, candidates.size()))));
     };
+    // Samples of one image cell share their errors: the BICs count cells.
+    const double eff = cell_fraction(candidates);
 
     // 4-6. Peak, inliers and uniform fit; G is used unless it looks unreliable.
-    // The ratio attempt is refined only when it is the one used.
-    Attempt ratio = attempt(false, !have_lines);
-    std::string note;
-    Attempt chosen;
-    if (have_lines) {
-      Attempt ln = attempt(true);
-      double implied_albedo = NAN;
-      const std::string doubt = indirect_doubt(ln, ratio, implied_albedo);
-      if (doubt.empty()) {
-        chosen = std::move(ln);
-        // The scene's albedo, as trusted lines measure it: the level prior
-        // for frames whose own lines are doubtful.
-        have_scene_albedo = true;
-        scene_albedo = implied_albedo;
-        scene_albedo_t = t;
-      } else {
-        // The lines' level is doubtful, not G itself: keep G at the albedo
-        // prior's level; only without any usable fit drop G.
-        const double albedo = albedo_for(t);
-        Attempt fixed = fixed_level_attempt(ratio, albedo);
-        if (fixed.ok) {
-          std::ostringstream os;
-          os.precision(3);
-          os << "; line level doubtful (" << doubt << "): G at the level of albedo " << albedo
-             << (albedo == cfg.albedo_prior ? " (the prior)" : " (the scene's, from trusted lines)");
-          note = os.str();
-          chosen = std::move(fixed);
-        } else {
-          note = "; indirect light unreliable (" + doubt + "): ratio vote without G";
-          chosen = std::move(ratio);
-          if (chosen.ok) refine_attempt(chosen);
-        }
-      }
-      // G must earn its place: the model with G (and its level) is kept only
-      // when its BIC beats the ratio model's on the same samples and
-      // tolerance. A scene without interreflection (or whose G is wrong)
-      // fits better without it.
-      if (chosen.ok && chosen.lines) {
-        // The ratio vote's attempt, refined now (its peak and inliers are
-        // this frame's already; `ratio` is intact when G was chosen).
-        Attempt plain = ratio;
-        if (plain.ok) refine_attempt(plain);
-        if (plain.ok) {
-          const double tol = std::max(chosen.tol, plain.tol);
-          const int level_params = chosen.fixed_level ? 0 : 3;
-          const double bic_g =
-              robust_bic(candidates, chosen.uni.params, LightModel::SunUniformSky, 3 + level_params, tol);
-          const double bic_plain =
-              robust_bic(candidates, plain.uni.params, LightModel::SunUniformSky, 3, tol);
-          std::ostringstream os;
-          os.precision(4);
-          if (!(bic_g < bic_plain)) {
-            os << "; G not supported by the evidence (BIC " << bic_g << " with it, " << bic_plain
-               << " without): ratio vote without G";
-            note = os.str();
-            chosen = std::move(plain);
-          } else {
-            os << "; G supported (BIC " << bic_g << " with it, " << bic_plain << " without)";
-            note += os.str();
-          }
-        }
-      }
-    } else {
-      chosen = std::move(ratio);
-    }
+    AttemptChoice choice = choose_attempt(t, have_lines, eff);
+    Attempt& chosen = choice.chosen;
     if (!chosen.ok) {
-      Illumination out = no_sun("SkyOnly: no consistent shadow evidence (" + chosen.why + ")" + note, sun, s,
-                                ex, level, t, idx);
+      Illumination out = no_sun("SkyOnly: no consistent shadow evidence (" + chosen.why + ")" + choice.note,
+                                sun, s, ex, level, t, idx);
       out.votes = votes;
       out.inliers = inlier_count(chosen.inliers.size());
       return out;
     }
-    const bool use_lines = chosen.lines;
-    const bool fixed_level = chosen.fixed_level;
-    std::vector<const Sample*>& inl = chosen.inliers;
-    const double tol = chosen.tol;
-    FitResult uni = chosen.uni;
 
-    // 7. Model selection by BIC; the gradient model when the moments allow it.
-    FitOptions fo = fit_options(inl, uni.params, use_lines, fixed_level);
-    const double bic_sky = robust_bic(candidates, uni.params, LightModel::SkyOnly, 0, tol);
-    const int level_params = use_lines && !fixed_level ? 3 : 0;
-    const double bic_uni =
-        robust_bic(candidates, uni.params, LightModel::SunUniformSky, 3 + level_params, tol);
-    LightModel model = LightModel::SunUniformSky;
-    FitResult best = uni;
-    std::ostringstream why;
-    why.precision(4);
-    if (bic_sky <= bic_uni) {
-      return sky_only("SkyOnly: BIC prefers no sun (" + std::to_string(bic_sky) +
-                          " <= " + std::to_string(bic_uni) + ")" + note,
-                      sun, s, ex, level, t, idx, SunPresence::Absent);
-    }
-    why << "SunUniformSky: BIC " << bic_uni << " < SkyOnly " << bic_sky;
-    const double spread = moment_spread(inl);
-    if (cfg.allow_gradient_sky && cfg.robust_refinement) {
-      if (spread < cfg.min_moment_spread) {
-        why << "; gradient not fitted (sky-moment spread " << spread << " < " << cfg.min_moment_spread << ")";
-      } else {
-        fo.model = LightModel::SunGradientSky;  // fit_set: inl, strided by fit_options
-        ModelParams init = uni.params;
-        if (have_last && last_fit.indirect == use_lines) init.g = std::clamp(last_fit.g, -3.0, 1.5);
-        if (fixed_level) init.log_s = uni.params.log_s;
-        const FitResult grad = refine_fit(fit_set, init, fo);
-        const double bic_grad =
-            grad.ok ? robust_bic(candidates, grad.params, LightModel::SunGradientSky, 4 + level_params, tol)
-                    : INFINITY;
-        if (bic_grad + cfg.bic_margin < bic_uni) {
-          model = LightModel::SunGradientSky;
-          best = grad;
-          why.str("");
-          why << "SunGradientSky: BIC " << bic_grad << " < SunUniformSky " << bic_uni << " < SkyOnly "
-              << bic_sky << " (g = " << grad.params.g << ")";
-        } else {
-          why << "; gradient model not supported (BIC " << bic_grad << ")";
-        }
-      }
-    }
-    if (model == LightModel::SunGradientSky) inl = inliers_of(best.params, model, tol);
+    // 7. Model selection by BIC (samples counted as cells), with hysteresis.
+    SkyFit sky = choose_sky(chosen, eff);
+    if (!sky.sun) return sky_only(sky.why + choice.note, sun, s, ex, level, t, idx, SunPresence::Absent);
+    if (sky.model == LightModel::SunGradientSky)
+      chosen.inliers = inliers_of(sky.best.params, sky.model, chosen.tol);
     have_last = true;
-    last_fit = best.params;
-    if (tol > cfg.inlier_log_tol) why << "; inlier tolerance widened to the data's spread: " << tol;
+    last_fit = sky.best.params;
+    std::string why = sky.why;
+
+    // 7b. Temporal filter; the systematic terms of the sky model and of G.
+    std::array<double, 3> systematic_var{};
+    for (int c = 0; c < 3; ++c) systematic_var[c] = sky.model_var[c] + choice.indirect_var[c];
+    const std::array<double, 3> sigma_log_k = filter_ratio(t, sky.best, systematic_var, why);
+    if (chosen.tol > cfg.inlier_log_tol) {
+      std::ostringstream os;
+      os.precision(4);
+      os << "; inlier tolerance widened to the data's spread: " << chosen.tol;
+      why += os.str();
+    }
 
     // 8. Level: line intersection (with the albedo prior as its prior) or the albedo prior.
     EstimateState st;
-    st.model = model;
-    st.gradient = best.params.g;
-    for (int c = 0; c < 3; ++c) st.k[c] = std::exp(best.params.log_k[c]);
+    st.model = sky.model;
+    st.gradient = sky.best.params.g;
+    for (int c = 0; c < 3; ++c) st.k[c] = std::exp(sky.best.params.log_k[c]);
     std::array<double, 3> S{};
-    if (use_lines) {
-      for (int c = 0; c < 3; ++c) S[c] = std::exp(best.params.log_s[c]);
-      if (!fixed_level) why << "; level from the indirect-light lines";
-    } else {
-      stride_subsample(inl, std::max(cfg.refine_max_samples, 1000), fit_set);  // a median: a stride will do
-      S = albedo_prior_level(fit_set, best.params, model, cfg.albedo_prior);
-      why << "; level from the albedo prior " << cfg.albedo_prior;
-    }
-    why << note;
-    for (int c = 0; c < 3; ++c)
-      if (!(S[c] > 0) || !std::isfinite(S[c]))
-        return sky_only("SkyOnly: no usable level from the lit pixels", sun, s, ex, level, t, idx,
-                        SunPresence::Unknown);
-    smooth_level(t, s[2], st.k, S, why);
+    const bool level_ok = level_of(chosen, sky, S, why);
+    why += choice.note;
+    if (!level_ok)
+      return sky_only("SkyOnly: no usable level from the lit pixels", sun, s, ex, level, t, idx,
+                      SunPresence::Unknown);
+    std::ostringstream level_note;
+    smooth_level(t, s[2], st.k, S, level_note);
+    why += level_note.str();
     st.sky_rel = cfg.white_balance ? white_balanced(S, st.k, s[2]) : S;
 
-    // 9. Uncertainty and confidence.
-    double rel = 0;
-    for (int c = 0; c < 3; ++c) {
-      const double sl = std::isfinite(best.sigma_log_k[c]) ? best.sigma_log_k[c] : window.k_axis().width();
-      st.sigma_k[c] = st.k[c] * sl;
-      rel += sl / 3;
-    }
+    // 9. Uncertainty, the sun test and confidence.
+    for (int c = 0; c < 3; ++c) st.sigma_k[c] = st.k[c] * sigma_log_k[c];
     if (const SunTest test = test_fitted_sun(st, cfg); test.presence != SunPresence::Present) {
       if (test.presence == SunPresence::Unknown)
         if (auto held = held_sun(test.why, sun, s, level, t, idx)) return *held;
-      return sky_only("SkyOnly: " + test.why + " (" + why.str() + ")", sun, s, ex, level, t, idx,
-                      test.presence);
+      return sky_only("SkyOnly: " + test.why + " (" + why + ")", sun, s, ex, level, t, idx, test.presence);
     }
-    const double enough = std::min(1.0, static_cast<double>(inl.size()) / (4.0 * cfg.min_inliers));
-    st.confidence = chosen.support * enough * std::exp(-rel / 0.05);
+    st.confidence = confidence_of(chosen.support, chosen.inliers.size(), sigma_log_k);
     st.votes = votes;
-    st.inliers = inlier_count(inl.size());
-    st.reason = why.str();
+    st.inliers = inlier_count(chosen.inliers.size());
+    st.reason = why;
     st.evidence_t = t;
     presence_memory.decide(SunPresence::Present, t, cfg.hold_max_s, st.reason);
     state = st;

@@ -17,7 +17,10 @@
 
 #include <array>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <optional>
+#include <string>
 
 namespace probeless::estimate_detail {
 
@@ -31,10 +34,29 @@ struct Sample {
   std::array<double, 3> g_lit{}, g_shadow{};  // divided by the exposure level; 0 without G
   double log_ratio[3] = {0, 0, 0};            // log(P_shadow / P_sun)
   double weight = 1;                          // temporal weight (set when combined)
+  // Image cell of correlation_px x correlation_px pixels the sample lies in:
+  // samples of one cell share their errors (stereo V and normals are smooth
+  // over a block; one pixel keeps its V error from frame to frame), so the
+  // uncertainty treats a cell, not a sample, as one independent measurement.
+  std::int32_t cell = 0;
 };
 
-// Why a sample was screened out (counted per frame).
+// Why a sample was screened out (counted per frame). kRejectKinds follows
+// the enum (its last value); to_string names every value (a switch without a
+// default, so the compiler flags a value without a name).
 enum class Reject { None, NonFinite, BadNormal, Grazing, LowSky, Dark, Saturated, RatioOutOfRange };
+inline constexpr std::size_t kRejectKinds = static_cast<std::size_t>(Reject::RatioOutOfRange) + 1;
+const char* to_string(Reject r);
+
+// One frame's screening: samples seen, used, and rejected per reason.
+struct ScreenCounts {
+  std::int64_t total = 0, used = 0;
+  std::array<std::int64_t, kRejectKinds> rejected{};
+  void count(Reject r) { ++rejected[static_cast<std::size_t>(r)]; }
+  std::int64_t of(Reject r) const { return rejected[static_cast<std::size_t>(r)]; }
+  // "N samples, none usable (reason n, ...)": the reasons with a count.
+  std::string describe() const;
+};
 
 // Screens one input sample; returns the reason when it cannot be used.
 Reject prepare_sample(const ShadowSample& in, const cv::Vec3d& sun_enu, double exposure_level,
