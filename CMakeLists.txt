@@ -3,7 +3,7 @@ project(probeless VERSION 0.1.0 LANGUAGES CXX)
 
 # probeless: outdoor illumination estimation from a stereo camera.
 # One library per pipeline stage (src/<stage>), linked in pipeline order:
-#   recording -> geometry -> sun -> shadow -> estimate -> pipeline -> publish -> service
+#   recording -> geometry -> sun -> shadow -> estimate -> pipeline -> render -> publish -> service
 # plus synth (synthetic recordings) and eval (scoring against truth).
 
 set(CMAKE_CXX_STANDARD 20)
@@ -41,7 +41,7 @@ include(ProbelessStage)
 enable_testing()
 
 # Stages in pipeline order; a stage links only the stages before it.
-foreach(dir src/recording src/geometry src/sun src/shadow src/estimate src/pipeline
+foreach(dir src/recording src/geometry src/sun src/shadow src/estimate src/pipeline src/render
             src/publish drivers src/synth src/eval src/service src/cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
@@ -50,7 +50,7 @@ endforeach()
 
 # probeless_core: the whole pipeline as one library, for the daemon, the CLI and the tests.
 add_library(probeless_core INTERFACE)
-foreach(stage recording geometry sun shadow estimate pipeline publish drivers synth eval service)
+foreach(stage recording geometry sun shadow estimate pipeline render publish drivers synth eval service)
   if(TARGET probeless_${stage})
     target_link_libraries(probeless_core INTERFACE probeless_${stage})
   endif()

@@ -96,7 +96,11 @@ struct EstimatorConfig {
   double level_prior_sigma = 3.0;  // with G: sigma of log S around the albedo-prior level
   double sky_only_vsky = 0.8;      // SkyOnly level from the frame median: typical V_sky
   bool white_balance = true;       // the paper's normalisation: a white up-facing surface is grey
-  double ground_albedo = 0.0;      // SH: radiance below the horizon = albedo * E_up / pi (0 = black)
+  // SH below the horizon: radiance = albedo * E_up / pi. The albedo is measured
+  // on the visible up-facing ground (ExposureInput::ground_mean) when
+  // ground_from_image and some ground is in view; else ground_albedo.
+  bool ground_from_image = true;
+  double ground_albedo = 0.2;
 };
 
 // The sun as the sun stage computed it, and the camera's attitude.
@@ -117,6 +121,10 @@ struct ExposureInput {
   // Median linear RGB of the frame's usable pixels: the level of a SkyOnly
   // estimate when there are no shadow samples. NaN = unknown.
   cv::Vec3d frame_median{NAN, NAN, NAN};
+  // Mean linear RGB of the visible up-facing ground (usable pixels whose
+  // normal is within 30 deg of up): what a Lambertian ground sends upwards, in
+  // camera units. NaN = no ground in view.
+  cv::Vec3d ground_mean{NAN, NAN, NAN};
 };
 
 // What the shadow stage saw in the frame, beyond its samples: whether the frame

@@ -170,6 +170,14 @@ std::vector<HemisphereSample> gather_hemisphere(const std::vector<cv::Point>& pi
                                                 const VskyConfig& config = {},
                                                 std::optional<cv::Vec3f> fill_rgb = std::nullopt);
 
+// 1 where the surface point of a pixel sees the sun (its ray towards sun_enu,
+// from the point lifted by start_offset_m along the normal, leaves the view or
+// the march unoccluded, by the test above), 0 where a seen surface blocks it;
+// NaN without depth or normal. Nothing is known about what the camera does not
+// see, so a blocker outside the view does not count (CV_32FC1).
+cv::Mat sun_visibility(const cv::Mat& depth, const cv::Mat& normals_world, const CameraIntrinsics& camera,
+                       const Pose& pose, const cv::Vec3d& sun_enu, const VskyConfig& config = {});
+
 // The fill colour of gather_hemisphere: mean linear RGB over pixels whose normal
 // has z > min_normal_z; (NaN, NaN, NaN) when there are none.
 cv::Vec3f mean_upward_rgb(const cv::Mat& normals_world, const cv::Mat& linear_rgb, float min_normal_z = 0.9f);

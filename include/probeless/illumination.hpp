@@ -76,16 +76,23 @@ struct Illumination {
   // SunGradientSky: sky radiance L(d) = L0 * (1 + g * (d_z - 2/3)), L0 = E_sky_up / pi,
   // d_z = sin(elevation); 0 for the other models (docs/estimator.md).
   double sky_gradient = 0;
-  Rgb ratio_sun_over_sky{};        // k = E_sun_perp / E_sky_up per channel
-  Rgb ratio_uncertainty{};         // 1-sigma of k per channel
-  double shadow_intensity = 0;     // E_sun on an up-facing surface / total: the shadow opacity
-  std::array<float, 27> sh_enu{};  // L2 SH of radiance, RGB interleaved, ENU frame (sh.hpp)
-  std::array<float, 27> sh_yup{};  // the same in the y-up frame of WebXR/three.js/glTF: x=E, y=U, z=-N
-  double confidence = 0;           // [0, 1]
-  std::int64_t votes = 0;          // samples that voted
-  std::int64_t inliers = 0;        // samples supporting the winner
-  bool stale = false;              // no new evidence this frame
-  double age_s = 0;                // time since the evidence behind this estimate
+  Rgb ratio_sun_over_sky{};     // k = E_sun_perp / E_sky_up per channel
+  Rgb ratio_uncertainty{};      // 1-sigma of k per channel
+  double shadow_intensity = 0;  // E_sun on an up-facing surface / total: the shadow opacity
+  // Below the horizon: a Lambertian ground of albedo ground_albedo under the
+  // estimated light sends ground_radiance = albedo * (E_sky_up + s_z E_sun_perp) / pi.
+  Rgb ground_albedo{};
+  Rgb ground_radiance{};
+  // L2 SH of radiance, RGB interleaved (sh.hpp). Total: sky, ground and the sun
+  // as a delta; ambient: sky and ground only, so total - ambient = E_sun_perp Y_i(s).
+  std::array<float, 27> sh_enu{};          // total, ENU frame
+  std::array<float, 27> sh_yup{};          // total, y-up frame of WebXR/three.js/glTF: x=E, y=U, z=-N
+  std::array<float, 27> sh_ambient_enu{};  // ambient, ENU frame
+  double confidence = 0;                   // [0, 1]
+  std::int64_t votes = 0;                  // samples that voted
+  std::int64_t inliers = 0;                // samples supporting the winner
+  bool stale = false;                      // no new evidence this frame
+  double age_s = 0;                        // time since the evidence behind this estimate
 };
 
 }  // namespace probeless

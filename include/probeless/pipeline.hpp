@@ -19,11 +19,25 @@ namespace probeless {
 // "samples", "estimate", "total").
 using StageTimings = std::map<std::string, double>;
 
+// What the pipeline keeps of a frame for renderers (PipelineConfig::keep_scene):
+// the image and the static scene's geometry (scene_model.hpp builds the mesh).
+struct SceneSnapshot {
+  std::int64_t frame_index = -1;
+  cv::Mat left_encoded;   // the left image as captured (RGB, 8- or 16-bit)
+  cv::Mat linear_rgb;     // CV_32FC3, camera units
+  cv::Mat depth;          // CV_32FC1, the static scene's depth (metres, camera z)
+  cv::Mat normals_world;  // CV_32FC3, its unit ENU normals
+  cv::Mat vsky;           // CV_32FC1, its sky view factor
+  CameraIntrinsics camera;
+  Pose pose;
+};
+
 // What the pipeline hands to publishers for each frame.
 struct FrameReport {
   Illumination illumination;
   StageTimings timings_ms;
   std::string warning;  // non-empty when the frame was degraded (e.g. bad input), said once per frame
+  std::shared_ptr<const SceneSnapshot> scene;  // with PipelineConfig::keep_scene, else null
 };
 
 struct PipelineConfig;  // pipeline_config.hpp

@@ -73,6 +73,10 @@ struct PipelineConfig {
   double tilt_axis_yaw_deg = 0.0;        // tilt axis turned from camera x about camera y
   double tilt_axis_roll_deg = 0.0;       // tilt axis turned from camera x about camera z
   double north_offset_deg = 0.0;         // rig zero to true north (e.g. magnetic declination)
+
+  // Not a file knob: hand each frame's image and static geometry on in
+  // FrameReport::scene (for the HTTP endpoint's scene mesh and frame).
+  bool keep_scene = false;
 };
 
 // The named presets: "fast", "balanced", "accurate". Throws std::invalid_argument

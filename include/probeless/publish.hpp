@@ -29,7 +29,7 @@ namespace probeless::publish {
 
 // Protocol version: major changes break clients, minor ones only add fields.
 inline constexpr int kProtoMajor = 1;
-inline constexpr int kProtoMinor = 0;
+inline constexpr int kProtoMinor = 1;
 
 enum class VectorFrame { Enu, Yup, Camera };
 const char* to_string(VectorFrame frame);
@@ -128,6 +128,9 @@ class Server {
   // reports pending), the report is dropped (counted as client drops) and
   // false returned, unless wait_for_room: then it waits (lossless replays).
   bool publish(const PublishedReport& report, bool wait_for_room = false);
+  // Serves an already connected stream socket (e.g. one end of a socket pair)
+  // as a client, under the same limits; the server owns and closes `fd`.
+  void adopt(int fd);
   void set_limits(const ServerLimits& limits);
   // Waits until every queued message has been written to its client (or the
   // timeout passed); true when everything was flushed.
@@ -138,6 +141,46 @@ class Server {
   std::size_t watchers() const;
 
   struct Impl;  // opaque; public so the I/O code can name it
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+// ------------------------------------------------------ HTTP and WebSocket
+// An optional second listener for browsers (websocketpp on standalone Asio):
+// - WebSocket (any path): exactly the socket protocol, one text message per
+//   line each way, bridged to `lines` as one of its clients (same limits);
+// - GET /frame.jpg: the current left frame;
+// - GET /scene.json[?frame=enu|yup]: the static scene as a decimated mesh in
+//   world coordinates with normals, the camera, and where its albedo map is;
+// - GET /albedo.png: that albedo map (scene_model.hpp), sRGB-encoded;
+// - GET / and other paths: the files of web_root (the page), read-only.
+// docs/protocol.md ("HTTP and WebSocket") has the formats.
+struct HttpOptions {
+  std::string host = "127.0.0.1";
+  std::uint16_t port = 8080;  // 0: an ephemeral port (see HttpServer::port)
+  std::string web_root;       // the page's directory; "" = no page, only the data
+  std::size_t max_clients = 64;
+  std::size_t max_message_bytes = 4096;      // longest WebSocket message (the line limit)
+  std::size_t max_buffered_bytes = 1 << 20;  // unsent bytes before a WebSocket client counts as slow
+  double scene_rebuild_s = 5.0;              // a newer frame rebuilds the scene mesh at most this often
+};
+
+class HttpServer {
+ public:
+  HttpServer(HttpOptions options, Server& lines);
+  ~HttpServer();
+  HttpServer(const HttpServer&) = delete;
+  HttpServer& operator=(const HttpServer&) = delete;
+
+  // Listens (throws std::runtime_error naming the address) and serves.
+  void start();
+  void stop();
+  // The newest frame's image, scene and light (any thread; never blocks on clients).
+  void publish(const PublishedReport& report);
+  std::uint16_t port() const;
+
+  struct Impl;
 
  private:
   std::unique_ptr<Impl> impl_;

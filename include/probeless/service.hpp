@@ -19,6 +19,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace probeless {
@@ -36,6 +37,8 @@ struct ServiceOptions {
   std::function<void()> heartbeat;
   // Frames the source could not deliver (STATUS source_errors).
   std::function<std::uint64_t()> source_errors;
+  // The HTTP + WebSocket endpoint ([http]); none when empty.
+  std::optional<publish::HttpOptions> http;
 };
 
 class Service {
@@ -60,6 +63,7 @@ class Service {
 
   publish::StatusInfo status() const;
   std::uint16_t tcp_port() const;
+  std::uint16_t http_port() const;  // 0 without the HTTP endpoint
   // Non-empty when the source failed (threw); the daemon then exits 1.
   std::string source_error() const;
 

@@ -1,5 +1,5 @@
 // probelessd's configuration file (TOML; every key is documented in
-// config/probeless.toml). Sections: [service], [source], [site], [log], and the
+// config/probeless.toml). Sections: [service], [source], [site], [http], [log], and the
 // pipeline's [pipeline] tables (parsed by parse_pipeline_config). Unknown
 // sections and keys are errors, so typos do not pass silently; every error is
 // an InputError naming the file, the line and the key.
@@ -50,6 +50,18 @@ struct SiteSection {
   std::optional<double> magnetic_declination_deg;
 };
 
+#ifndef PROBELESS_DEFAULT_WEB_ROOT
+#define PROBELESS_DEFAULT_WEB_ROOT "/usr/local/share/probeless/web"
+#endif
+
+struct HttpSection {
+  bool enabled = false;
+  std::string host = "127.0.0.1";  // TOML: bind = "HOST:PORT"
+  std::uint16_t port = 8080;
+  std::string web_root = PROBELESS_DEFAULT_WEB_ROOT;
+  std::size_t max_clients = 64;
+};
+
 struct LogSection {
   std::string level = "info";  // trace | debug | info | warning | error | critical
 };
@@ -59,6 +71,7 @@ struct ServiceConfig {
   ServiceSection service;
   SourceSection source;
   SiteSection site;
+  HttpSection http;
   LogSection log;
   toml::table root;  // the whole document, for parse_pipeline_config
 };
@@ -67,6 +80,10 @@ struct ServiceConfig {
 ServiceConfig parse_service_config(const toml::table& root, const std::string& file);
 // Reads and parses a file; TOML syntax errors become InputErrors with the line.
 ServiceConfig load_service_config(const std::filesystem::path& file);
+
+// The HTTP endpoint's options from [http] (and [service] max_line_bytes for its
+// WebSocket messages); none when it is not enabled.
+std::optional<publish::HttpOptions> http_options(const ServiceConfig& config);
 
 // What differs between two configs in keys that only a restart applies
 // (sockets, queues, source): "[service] socket, [source] path", or "".

@@ -700,7 +700,12 @@ IlluminationEstimator& IlluminationEstimator::operator=(IlluminationEstimator&&)
 Illumination IlluminationEstimator::update(TimePoint t, std::int64_t frame_index,
                                            const std::vector<ShadowSample>& samples, const SunInput& sun,
                                            const ExposureInput& exposure, const ShadowEvidence& evidence) {
-  return impl_->update(t, frame_index, samples, sun, exposure, evidence);
+  Illumination il = impl_->update(t, frame_index, samples, sun, exposure, evidence);
+  if (il.valid && impl_->cfg.ground_from_image) {
+    if (const auto albedo = estimate_detail::measured_ground_albedo(il, exposure.ground_mean))
+      estimate_detail::set_environment_sh(il, *albedo);
+  }
+  return il;
 }
 
 void IlluminationEstimator::reset() { impl_->configure(impl_->cfg); }

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 namespace probeless {
 
@@ -48,6 +49,42 @@ namespace estimate_detail {
 
 double sun_solid_angle_sr() { return 2 * std::numbers::pi * (1 - std::cos(0.265 * std::numbers::pi / 180)); }
 
+void set_environment_sh(Illumination& out, const Rgb& ground_albedo) {
+  const cv::Vec3d s = out.sun_direction_enu;
+  const double s_up = std::isfinite(s[2]) ? std::max(0.0, s[2]) : 0.0;
+  ShEnvironment env;
+  env.sun_irradiance = out.sun_irradiance;
+  env.sun_enu = s;
+  env.sky_irradiance = out.sky_irradiance;
+  env.sky_gradient = out.sky_gradient;
+  for (int c = 0; c < 3; ++c) {
+    out.ground_albedo[c] = ground_albedo[c];
+    // A Lambertian ground under the whole estimated light (sun and open sky).
+    env.ground_radiance[c] =
+        ground_albedo[c] * (out.sky_irradiance[c] + s_up * out.sun_irradiance[c]) / std::numbers::pi;
+    out.ground_radiance[c] = env.ground_radiance[c];
+  }
+  const ShCoefficients total = project_environment_enu(env);
+  ShEnvironment ambient = env;
+  ambient.sun_irradiance = {0, 0, 0};
+  out.sh_enu = to_float(total);
+  out.sh_yup = to_float(rotate_sh(total, yup_from_enu()));
+  out.sh_ambient_enu = to_float(project_environment_enu(ambient));
+}
+
+std::optional<Rgb> measured_ground_albedo(const Illumination& il, const cv::Vec3d& ground_mean) {
+  const double s_up = std::isfinite(il.sun_direction_enu[2]) ? std::max(0.0, il.sun_direction_enu[2]) : 0.0;
+  Rgb albedo{};
+  for (int c = 0; c < 3; ++c) {
+    const double E_up = il.sky_irradiance[c] + s_up * il.sun_irradiance[c];
+    // A Lambertian surface of albedo a under irradiance E shows a E / pi.
+    const double a = std::numbers::pi * ground_mean[c] / E_up;
+    if (!std::isfinite(a) || !(E_up > 0) || a < 0) return std::nullopt;
+    albedo[c] = std::min(a, 1.0);
+  }
+  return albedo;
+}
+
 Illumination make_illumination(const EstimateState& st, const SunInput& sun, const cv::Vec3d& s, double level,
                                TimePoint t, std::int64_t frame_index, const EstimatorConfig& config) {
   Illumination out;
@@ -79,18 +116,7 @@ Illumination make_illumination(const EstimateState& st, const SunInput& sun, con
     out.ratio_uncertainty[c] = sun_on ? st.sigma_k[c] : 0.0;
   }
   out.shadow_intensity = shadow_intensity(out.sky_irradiance, out.sun_irradiance, s);
-  ShEnvironment env;
-  env.sun_irradiance = out.sun_irradiance;
-  env.sun_enu = s;
-  env.sky_irradiance = out.sky_irradiance;
-  env.sky_gradient = out.sky_gradient;
-  for (int c = 0; c < 3; ++c)
-    env.ground_radiance[c] = config.ground_albedo *
-                             (out.sky_irradiance[c] + std::max(0.0, s[2]) * out.sun_irradiance[c]) /
-                             std::numbers::pi;
-  const ShCoefficients enu = project_environment_enu(env);
-  out.sh_enu = to_float(enu);
-  out.sh_yup = to_float(rotate_sh(enu, yup_from_enu()));
+  set_environment_sh(out, {config.ground_albedo, config.ground_albedo, config.ground_albedo});
   out.confidence = std::clamp(st.confidence, 0.0, 1.0);
   out.votes = st.votes;
   out.inliers = st.inliers;

@@ -76,6 +76,28 @@ ExposureInput exposure_of(const LinearImage& img) {
   return e;
 }
 
+// Mean linear colour of the usable pixels whose world normal is within 30 deg
+// of up (subsampled): the visible ground, whose upwelling light the SH carry
+// below the horizon. NaN when no such pixel is in view.
+cv::Vec3d ground_mean_of(const LinearImage& img, const cv::Mat& normals_world) {
+  const double min_up = std::cos(30.0 * CV_PI / 180.0);
+  cv::Vec3d sum(0, 0, 0);
+  long n = 0;
+  const int step = 4;
+  for (int y = 0; y < img.rgb.rows && y < normals_world.rows; y += step) {
+    const auto* p = img.rgb.ptr<cv::Vec3f>(y);
+    const auto* f = img.flags.ptr<std::uint8_t>(y);
+    const auto* nw = normals_world.ptr<cv::Vec3f>(y);
+    for (int x = 0; x < img.rgb.cols && x < normals_world.cols; x += step) {
+      if (f[x] != 0 || !(nw[x][2] >= min_up)) continue;  // NaN normals fail the test
+      sum += cv::Vec3d(p[x][0], p[x][1], p[x][2]);
+      ++n;
+    }
+  }
+  if (n == 0) return {NAN, NAN, NAN};
+  return sum / static_cast<double>(n);
+}
+
 bool same_angles(const std::optional<double>& a, const std::optional<double>& b) {
   if (a.has_value() != b.has_value()) return false;
   return !a || std::abs(*a - *b) < 1e-6;
@@ -234,11 +256,13 @@ struct Pipeline::Impl {
     sun_in.azimuth_deg = sun.azimuth_deg;
     sun_in.elevation_deg = sun.elevation_deg;
     sun_in.R_world_from_camera = pose.R_world_from_camera;
-    report.illumination =
-        estimator.update(f.t, f.index, batch, sun_in, exposure_of(linear), evidence_of(shadow));
+    ExposureInput exposure = exposure_of(linear);
+    exposure.ground_mean = ground_mean_of(linear, normals_world);
+    report.illumination = estimator.update(f.t, f.index, batch, sun_in, exposure, evidence_of(shadow));
     ms["estimate"] = ms_since(t);
     ms["total"] = ms_since(t_total);
 
+    if (config.keep_scene && vsky_cache.valid()) report.scene = snapshot_of(f, linear, pose);
     last = report.illumination;
     have_frame = true;
     geometry.disparity = disp;
@@ -247,6 +271,21 @@ struct Pipeline::Impl {
     geometry.vsky = vsky_cache.vsky();
     last_shadow = shadow;
     return report;
+  }
+
+  // Copies of the static maps: the cache updates its own in place.
+  std::shared_ptr<const SceneSnapshot> snapshot_of(const Frame& f, const LinearImage& linear,
+                                                   const Pose& pose) {
+    auto snap = std::make_shared<SceneSnapshot>();
+    snap->frame_index = f.index;
+    snap->left_encoded = f.left;
+    snap->linear_rgb = linear.rgb;
+    snap->depth = vsky_cache.depth().clone();
+    snap->normals_world = vsky_cache.normals_world().clone();
+    snap->vsky = vsky_cache.vsky().clone();
+    snap->camera = rig.camera;
+    snap->pose = pose;
+    return snap;
   }
 
   FrameGeometry geometry;

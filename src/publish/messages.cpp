@@ -9,6 +9,9 @@ namespace {
 
 using nlohmann::json;
 
+constexpr const char* kTotalLight = "sun+sky+ground";
+constexpr const char* kAmbientLight = "sky+ground";
+
 json vec(const cv::Vec3d& v) {
   return json::array({finite_or_null(v[0]), finite_or_null(v[1]), finite_or_null(v[2])});
 }
@@ -16,7 +19,7 @@ json rgb(const Rgb& v) {
   return json::array({finite_or_null(v[0]), finite_or_null(v[1]), finite_or_null(v[2])});
 }
 
-json sh_object(const std::array<float, 27>& sh, VectorFrame frame) {
+json sh_object(const std::array<float, 27>& sh, VectorFrame frame, const char* light) {
   const bool yup = frame == VectorFrame::Yup;
   const std::array<float, 27> coeffs = yup ? sh_enu_to_yup(sh) : sh;
   json list = json::array();
@@ -26,6 +29,7 @@ json sh_object(const std::array<float, 27>& sh, VectorFrame frame) {
               {"index", "l*(l+1)+m"},
               {"layout", "rgb_interleaved"},
               {"quantity", "radiance"},
+              {"light", light},
               {"frame", yup ? "yup" : "enu"},
               {"coefficients", std::move(list)}};
 }
@@ -38,7 +42,8 @@ json illumination_to_json(const Illumination& il, VectorFrame frame) {
   cv::Vec3d sun = il.sun_direction_enu;
   if (frame == VectorFrame::Yup) sun = enu_to_yup(sun);
   if (frame == VectorFrame::Camera) sun = il.sun_direction_camera;
-  json sh = sh_object(il.sh_enu, frame);
+  json sh = sh_object(il.sh_enu, frame, kTotalLight);
+  json ambient = sh_object(il.sh_ambient_enu, frame, kAmbientLight);
   json j{{"valid", il.valid},
          {"reason", il.reason},
          {"model", to_string(il.model)},
@@ -56,8 +61,13 @@ json illumination_to_json(const Illumination& il, VectorFrame frame) {
          {"ratio_sun_over_sky", rgb(il.ratio_sun_over_sky)},
          {"ratio_uncertainty", rgb(il.ratio_uncertainty)},
          {"shadow_intensity", finite_or_null(il.shadow_intensity)},
-         {"sphericalHarmonicsCoefficients", sh["coefficients"]},
-         {"sh", std::move(sh)},
+         {"ground_albedo", rgb(il.ground_albedo)},
+         {"ground_radiance", rgb(il.ground_radiance)},
+         // WebXR and ARCore mean the SH beside a primary (directional) light.
+         {"sphericalHarmonicsCoefficients", ambient["coefficients"]},
+         {"sh", sh},
+         {"sh_total", std::move(sh)},
+         {"sh_ambient", std::move(ambient)},
          {"confidence", finite_or_null(il.confidence)},
          {"votes", il.votes},
          {"inliers", il.inliers},

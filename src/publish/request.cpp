@@ -7,6 +7,8 @@ namespace {
 
 using nlohmann::json;
 
+constexpr double kMaxSmoothS = 3600;
+
 std::string check_keys(const json& j, const std::set<std::string>& allowed, const std::string& cmd) {
   for (const auto& [key, value] : j.items()) {
     if (!allowed.count(key)) return "unknown key \"" + key + "\" for cmd \"" + cmd + "\"";
@@ -39,7 +41,7 @@ std::variant<Request, std::string> parse_request(std::string_view line) {
     if (err.empty()) err = read_frame(j, r.frame);
   } else if (cmd == "watch") {
     r.kind = Request::Kind::Watch;
-    err = check_keys(j, {"cmd", "enable", "every", "frame"}, cmd);
+    err = check_keys(j, {"cmd", "enable", "every", "frame", "smooth_s"}, cmd);
     if (err.empty()) err = read_frame(j, r.frame);
     if (err.empty() && j.contains("enable")) {
       if (!j["enable"].is_boolean())
@@ -53,6 +55,13 @@ std::variant<Request, std::string> parse_request(std::string_view line) {
         err = "\"every\" must be an integer from 1 to 1000000";
       else
         r.every = static_cast<long>(j["every"].get<long long>());
+    }
+    if (err.empty() && j.contains("smooth_s")) {
+      const double tau = j["smooth_s"].is_number() ? j["smooth_s"].get<double>() : -1.0;
+      if (!(tau >= 0 && tau <= kMaxSmoothS))
+        err = "\"smooth_s\" must be a number of seconds from 0 to " + std::to_string(int(kMaxSmoothS));
+      else
+        r.smooth_s = tau;
     }
   } else if (cmd == "status") {
     r.kind = Request::Kind::Status;

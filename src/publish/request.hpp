@@ -15,6 +15,7 @@ struct Request {
   VectorFrame frame = VectorFrame::Enu;  // poll, watch
   bool enable = true;                    // watch
   long every = 1;                        // watch: push every N-th report
+  double smooth_s = 0;                   // watch: smoothing time constant (s), 0 = none
 };
 
 // A request, or the text of the ERROR to answer with. Strict: unknown

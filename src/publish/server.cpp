@@ -3,12 +3,15 @@
 #include "probeless/publish.hpp"
 
 #include "request.hpp"
+#include "smoothing.hpp"
 
 #include <asio.hpp>
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <array>
 #include <atomic>
@@ -55,6 +58,7 @@ struct Server::Impl {
   std::atomic<bool> stopped{false};
 
   void accept(asio::basic_socket_acceptor<Protocol>& acceptor);
+  void add_session(Protocol::socket socket);
   void deliver(const std::shared_ptr<const PublishedReport>& report);
   nlohmann::json status() const;
 };
@@ -92,13 +96,27 @@ class Session : public std::enable_shared_from_this<Session> {
   }
 
   // A new report: queued when watching and this one is not decimated away.
-  void offer(const std::array<Line, 3>& lines) {
+  // A smoothing client gets its own line; the smoother sees every report, so
+  // its time constant does not depend on "every".
+  void offer(const std::array<Line, 3>& lines, const PublishedReport& report) {
     if (!watching_) return;
+    std::optional<PublishedReport> smoothed;
+    if (smoother_) {
+      smoothed = report;
+      smoothed->report.illumination = smoother_->apply(report.report.illumination);
+    }
     if (seen_++ % static_cast<std::uint64_t>(every_) != 0) return;
-    enqueue(lines[static_cast<int>(frame_)]);
+    if (!smoothed) {
+      enqueue(lines[static_cast<int>(frame_)]);
+      return;
+    }
+    nlohmann::json j = illum_message(*smoothed, frame_);
+    j["smooth_s"] = smoother_->tau_s();
+    enqueue(make_line(j));
   }
 
   bool watching() const { return watching_; }
+  bool smoothing() const { return smoother_.has_value(); }
   VectorFrame frame() const { return frame_; }
 
   void close() {
@@ -166,8 +184,13 @@ class Session : public std::enable_shared_from_this<Session> {
         every_ = r.every;
         frame_ = r.frame;
         seen_ = 0;
-        enqueue(make_line(nlohmann::json{
-            {"class", "WATCH"}, {"enable", r.enable}, {"every", r.every}, {"frame", to_string(r.frame)}}));
+        smoother_.reset();
+        if (r.smooth_s > 0) smoother_.emplace(r.smooth_s);
+        enqueue(make_line(nlohmann::json{{"class", "WATCH"},
+                                         {"enable", r.enable},
+                                         {"every", r.every},
+                                         {"frame", to_string(r.frame)},
+                                         {"smooth_s", r.smooth_s}}));
         break;
       case Request::Kind::Status:
         enqueue(make_line(server_.status()));
@@ -210,24 +233,45 @@ class Session : public std::enable_shared_from_this<Session> {
   long every_ = 1;
   std::uint64_t seen_ = 0;
   std::size_t dropped_in_row_ = 0;
+  std::optional<LightSmoother> smoother_;
 };
+
+void Server::Impl::add_session(Protocol::socket socket) {
+  auto session = std::make_shared<Session>(*this, std::move(socket));
+  const bool full = sessions.size() >= limits.max_clients;
+  sessions.insert(session);
+  n_clients = sessions.size();
+  if (full) {
+    session->enqueue_then_close(
+        make_line(error_message("too many clients (" + std::to_string(limits.max_clients) + "); closing")));
+  } else {
+    session->start();
+  }
+}
 
 void Server::Impl::accept(asio::basic_socket_acceptor<Protocol>& acceptor) {
   acceptor.async_accept([this, &acceptor](asio::error_code ec, Protocol::socket socket) {
     if (stopped) return;
-    if (!ec) {
-      auto session = std::make_shared<Session>(*this, std::move(socket));
-      const bool full = sessions.size() >= limits.max_clients;
-      sessions.insert(session);
-      n_clients = sessions.size();
-      if (full) {
-        session->enqueue_then_close(make_line(
-            error_message("too many clients (" + std::to_string(limits.max_clients) + "); closing")));
-      } else {
-        session->start();
-      }
-    }
+    if (!ec) add_session(std::move(socket));
     if (acceptor.is_open()) accept(acceptor);
+  });
+}
+
+void Server::adopt(int fd) {
+  Impl& s = *impl_;
+  if (!s.started || s.stopped) {
+    ::close(fd);
+    return;
+  }
+  asio::post(s.io, [&s, fd] {
+    Protocol::socket socket(s.io);
+    asio::error_code ec;
+    if (!s.stopped) socket.assign(Protocol(AF_UNIX, 0), fd, ec);
+    if (s.stopped || ec) {
+      ::close(fd);
+      return;
+    }
+    s.add_session(std::move(socket));
   });
 }
 
@@ -236,12 +280,12 @@ void Server::Impl::deliver(const std::shared_ptr<const PublishedReport>& report)
   std::array<Line, 3> lines;
   bool need[3] = {false, false, false};
   for (const auto& s : sessions)
-    if (s->watching()) need[static_cast<int>(s->frame())] = true;
+    if (s->watching() && !s->smoothing()) need[static_cast<int>(s->frame())] = true;
   for (int f = 0; f < 3; ++f)
     if (need[f]) lines[f] = make_line(illum_message(*report, static_cast<VectorFrame>(f)));
   // offer() may close a session (erasing it from `sessions`), so iterate a copy.
   const std::vector<std::shared_ptr<Session>> targets(sessions.begin(), sessions.end());
-  for (const auto& s : targets) s->offer(lines);
+  for (const auto& s : targets) s->offer(lines, *report);
 }
 
 nlohmann::json Server::Impl::status() const {

@@ -11,7 +11,8 @@ else()
   list(APPEND service_sources processor_stub.cpp)
 endif()
 probeless_stage(service SOURCES ${service_sources} DEPENDS ${service_deps})
-target_compile_definitions(probeless_service PRIVATE PROBELESS_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(probeless_service PRIVATE PROBELESS_VERSION="${PROJECT_VERSION}"
+  PUBLIC PROBELESS_DEFAULT_WEB_ROOT="${CMAKE_INSTALL_FULL_DATADIR}/probeless/web")
 
 add_executable(probelessd probelessd_main.cpp)
 target_link_libraries(probelessd PRIVATE probeless_service)

@@ -150,6 +150,7 @@ int serve(const Overrides& overrides, ServiceConfig config, bool socket_given, b
   options.report_queue = config.service.report_queue;
   options.lossless = config.source.max_rate;
   options.wait_for_clients = config.source.wait_for_clients;
+  options.http = http_options(config);
   drivers::ReplaySource* raw_source = source.get();
   options.interrupt_source = [raw_source] { raw_source->stop(); };
   options.source_errors = [raw_source] { return raw_source->errors(); };
@@ -172,6 +173,9 @@ int serve(const Overrides& overrides, ServiceConfig config, bool socket_given, b
                    : std::string(options.server.unix_path.empty() ? "" : " and ") + "tcp " +
                          options.server.tcp_host + ":" + std::to_string(service.tcp_port()),
                description, processor.description);
+  if (options.http)
+    spdlog::info("http and websocket on {}:{}, page from {}", options.http->host, service.http_port(),
+                 options.http->web_root);
   notify_ready();
 
   auto last_status = std::chrono::steady_clock::now();

@@ -42,6 +42,7 @@ Rig with_site(Rig rig, const ServiceConfig& config) {
 PipelineConfig pipeline_config(const ServiceConfig& config) {
   PipelineConfig pc = parse_pipeline_config(config.root, config.file.empty() ? "(defaults)" : config.file);
   if (config.site.magnetic_declination_deg) pc.north_offset_deg = *config.site.magnetic_declination_deg;
+  pc.keep_scene = config.http.enabled;  // the HTTP endpoint serves the frame and the scene
   try {
     validate(pc);
   } catch (const std::invalid_argument& e) {

@@ -35,7 +35,9 @@ struct Service::Impl {
         description(source->describe()),
         frames(options.frame_queue),
         reports(options.report_queue),
-        server(options.server, [this] { return status(); }) {}
+        server(options.server, [this] { return status(); }) {
+    if (options.http) http = std::make_unique<publish::HttpServer>(*options.http, server);
+  }
 
   std::unique_ptr<FrameSource> source;
   ProcessFn process;
@@ -46,6 +48,7 @@ struct Service::Impl {
   publish::BoundedQueue<CapturedFrame> frames;
   publish::BoundedQueue<publish::PublishedReport> reports;
   publish::Server server;
+  std::unique_ptr<publish::HttpServer> http;
   std::thread capture_thread, processing_thread, publish_thread;
   std::atomic<bool> stopping{false};
 
@@ -155,6 +158,7 @@ void Service::Impl::publish_loop() {
       if (reports.closed_and_empty()) break;
       continue;
     }
+    if (http) http->publish(*r);
     server.publish(*r, options.lossless);
     std::lock_guard lock(mutex);
     ++published;
@@ -198,6 +202,7 @@ Service::~Service() { stop(); }
 
 void Service::start() {
   impl_->server.start();
+  if (impl_->http) impl_->http->start();
   impl_->publish_thread = std::thread([this] { impl_->publish_loop(); });
   impl_->processing_thread = std::thread([this] { impl_->processing_loop(); });
   impl_->capture_thread = std::thread([this] { impl_->capture_loop(); });
@@ -211,6 +216,7 @@ void Service::stop() {
   s.reports.close();
   for (std::thread* t : {&s.capture_thread, &s.processing_thread, &s.publish_thread})
     if (t->joinable()) t->join();
+  if (s.http) s.http->stop();
   s.server.stop();
 }
 
@@ -239,6 +245,7 @@ publish::StatusInfo Service::status() const {
 }
 
 std::uint16_t Service::tcp_port() const { return impl_->server.tcp_port(); }
+std::uint16_t Service::http_port() const { return impl_->http ? impl_->http->port() : 0; }
 
 std::string Service::source_error() const {
   std::lock_guard lock(impl_->mutex);

@@ -1,6 +1,7 @@
 #include "probeless/service_config.hpp"
 
 #include "config_fields.hpp"
+#include "publish/line_client.hpp"
 
 #include <spdlog/common.h>
 
@@ -82,6 +83,25 @@ void parse_site(const toml::table* table, const std::string& file, SiteSection& 
   t.unknown_keys_are_errors();
 }
 
+void parse_http(const toml::table* table, const std::string& file, HttpSection& s) {
+  ConfigTable t(table, "http", file);
+  t.read("enabled", s.enabled);
+  std::string bind;
+  t.read("bind", bind);
+  if (!bind.empty()) {
+    try {
+      const publish::Endpoint e = publish::parse_tcp_endpoint(bind);
+      s.host = e.tcp_host;
+      s.port = e.tcp_port;
+    } catch (const std::invalid_argument& e) {
+      t.fail("bind", std::string("expected HOST:PORT such as \"127.0.0.1:8080\": ") + e.what());
+    }
+  }
+  t.read("web_root", s.web_root);
+  s.max_clients = read_size(t, "max_clients", s.max_clients, 1, 100000);
+  t.unknown_keys_are_errors();
+}
+
 void parse_log(const toml::table* table, const std::string& file, LogSection& s) {
   ConfigTable t(table, "log", file);
   t.read("level", s.level);
@@ -98,13 +118,14 @@ ServiceConfig parse_service_config(const toml::table& root, const std::string& f
   c.file = file;
   for (const auto& [key, node] : root) {
     const std::string k(key.str());
-    if (k != "service" && k != "source" && k != "site" && k != "log" && k != "pipeline")
+    if (k != "service" && k != "source" && k != "site" && k != "http" && k != "log" && k != "pipeline")
       throw InputError(file, static_cast<int>(node.source().begin.line),
-                       k + ": unknown section (service, source, site, log, pipeline)");
+                       k + ": unknown section (service, source, site, http, log, pipeline)");
   }
   parse_service(section(root, "service", file), file, c.service);
   parse_source(section(root, "source", file), file, c.source);
   parse_site(section(root, "site", file), file, c.site);
+  parse_http(section(root, "http", file), file, c.http);
   parse_log(section(root, "log", file), file, c.log);
   c.root = root;
   return c;
@@ -120,6 +141,17 @@ ServiceConfig load_service_config(const std::filesystem::path& file) {
   } catch (const toml::parse_error& e) {
     throw InputError(name, static_cast<int>(e.source().begin.line), std::string(e.description()));
   }
+}
+
+std::optional<publish::HttpOptions> http_options(const ServiceConfig& c) {
+  if (!c.http.enabled) return std::nullopt;
+  publish::HttpOptions o;
+  o.host = c.http.host;
+  o.port = c.http.port;
+  o.web_root = c.http.web_root;
+  o.max_clients = c.http.max_clients;
+  o.max_message_bytes = c.service.limits.max_line_bytes;
+  return o;
 }
 
 std::string restart_only_changes(const ServiceConfig& a, const ServiceConfig& b) {
@@ -147,6 +179,9 @@ std::string restart_only_changes(const ServiceConfig& a, const ServiceConfig& b)
             a.site.height_m != b.site.height_m ||
             a.site.magnetic_declination_deg != b.site.magnetic_declination_deg,
         "[site]");
+  check(a.http.enabled != b.http.enabled || a.http.host != b.http.host || a.http.port != b.http.port ||
+            a.http.web_root != b.http.web_root || a.http.max_clients != b.http.max_clients,
+        "[http]");
   std::ostringstream out;
   for (std::size_t i = 0; i < changed.size(); ++i) out << (i ? ", " : "") << changed[i];
   return out.str();

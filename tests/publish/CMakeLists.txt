@@ -1,4 +1,4 @@
 probeless_test(publish_tests
-  SOURCES sh_frames_test.cpp messages_test.cpp request_test.cpp bounded_queue_test.cpp server_test.cpp
-          line_client_test.cpp client_session_test.cpp
+  SOURCES sh_frames_test.cpp messages_test.cpp smoothing_test.cpp request_test.cpp bounded_queue_test.cpp server_test.cpp
+          line_client_test.cpp client_session_test.cpp http_server_test.cpp
   DEPENDS probeless_publish)

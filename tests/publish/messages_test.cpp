@@ -1,4 +1,5 @@
 #include "probeless/publish.hpp"
+#include "probeless/sh.hpp"
 
 #include <gtest/gtest.h>
 
@@ -27,6 +28,9 @@ Illumination sample() {
   il.ratio_sun_over_sky = {2.831, 2.5, 2.084};
   il.shadow_intensity = 0.6;
   for (int i = 0; i < 27; ++i) il.sh_enu[i] = static_cast<float>(i) * 0.1f;
+  for (int i = 0; i < 27; ++i) il.sh_ambient_enu[i] = static_cast<float>(i) * 0.07f;
+  il.ground_albedo = {0.2, 0.21, 0.22};
+  il.ground_radiance = {0.03, 0.031, 0.032};
   il.confidence = 0.8;
   il.votes = 1000;
   il.inliers = 700;
@@ -65,6 +69,10 @@ TEST(IlluminationToJson, CarriesEveryField) {
                           "shadow_intensity",
                           "sphericalHarmonicsCoefficients",
                           "sh",
+                          "sh_total",
+                          "sh_ambient",
+                          "ground_albedo",
+                          "ground_radiance",
                           "confidence",
                           "votes",
                           "inliers",
@@ -75,7 +83,8 @@ TEST(IlluminationToJson, CarriesEveryField) {
   EXPECT_DOUBLE_EQ(j["primaryLightIntensity"][1].get<double>(), 582.8);
   EXPECT_DOUBLE_EQ(j["primaryLightDirection"][1].get<double>(), -0.4036);
   EXPECT_EQ(j["sphericalHarmonicsCoefficients"].size(), 27u);
-  EXPECT_FLOAT_EQ(j["sphericalHarmonicsCoefficients"][5].get<float>(), 0.5f);
+  EXPECT_FLOAT_EQ(j["sphericalHarmonicsCoefficients"][5].get<float>(), 5 * 0.07f);  // the ambient SH
+  EXPECT_FLOAT_EQ(j["sh_total"]["coefficients"][5].get<float>(), 0.5f);
   EXPECT_EQ(j["sh"]["frame"], "enu");
   EXPECT_EQ(j["sh"]["layout"], "rgb_interleaved");
   EXPECT_EQ(j["votes"], 1000);
@@ -87,19 +96,58 @@ TEST(IlluminationToJson, FramesChangeVectorsAndSh) {
   EXPECT_DOUBLE_EQ(yup["primaryLightDirection"][1].get<double>(), 0.6179);  // up
   EXPECT_DOUBLE_EQ(yup["primaryLightDirection"][2].get<double>(), 0.4036);  // south = -north
   EXPECT_EQ(yup["sh"]["frame"], "yup");
-  const auto rotated = publish::sh_enu_to_yup(il.sh_enu);
+  const auto rotated = publish::sh_enu_to_yup(il.sh_ambient_enu);
   EXPECT_FLOAT_EQ(yup["sphericalHarmonicsCoefficients"][3 * 2].get<float>(), rotated[3 * 2]);
+  EXPECT_FLOAT_EQ(yup["sh_ambient"]["coefficients"][3 * 2].get<float>(), rotated[3 * 2]);
+  EXPECT_FLOAT_EQ(yup["sh_total"]["coefficients"][3 * 2].get<float>(),
+                  publish::sh_enu_to_yup(il.sh_enu)[3 * 2]);
   const json cam = publish::illumination_to_json(il, publish::VectorFrame::Camera);
   EXPECT_DOUBLE_EQ(cam["primaryLightDirection"][2].get<double>(), 0.97);
   EXPECT_EQ(cam["frame"], "camera");
   EXPECT_EQ(cam["sh"]["frame"], "enu");  // SH are not available in the camera frame
 }
 
+TEST(IlluminationToJson, AmbientIsTheWebXrShAndTotalIsTheOneOfVersion10) {
+  const json j = publish::illumination_to_json(sample(), publish::VectorFrame::Enu);
+  EXPECT_EQ(j["sphericalHarmonicsCoefficients"], j["sh_ambient"]["coefficients"]);
+  EXPECT_EQ(j["sh"], j["sh_total"]);
+  EXPECT_NE(j["sh_total"]["coefficients"], j["sh_ambient"]["coefficients"]);
+  EXPECT_EQ(j["sh_total"]["light"], "sun+sky+ground");
+  EXPECT_EQ(j["sh_ambient"]["light"], "sky+ground");
+  EXPECT_EQ(j["sh_ambient"]["quantity"], "radiance");
+  EXPECT_DOUBLE_EQ(j["ground_albedo"][1].get<double>(), 0.21);
+  EXPECT_DOUBLE_EQ(j["ground_radiance"][2].get<double>(), 0.032);
+}
+
+// Total - ambient, as a client reads them in the y-up frame, is the sun's delta
+// E_sun_perp Y_i(s) at the y-up sun direction it is sent with.
+TEST(IlluminationToJson, TotalMinusAmbientIsTheSunDeltaInTheYupFrame) {
+  Illumination il = sample();
+  ShEnvironment env;
+  env.sun_irradiance = il.sun_irradiance;
+  env.sun_enu = il.sun_direction_enu;
+  env.sky_irradiance = il.sky_irradiance;
+  env.ground_radiance = il.ground_radiance;
+  il.sh_enu = to_float(project_environment_enu(env));
+  env.sun_irradiance = {0, 0, 0};
+  il.sh_ambient_enu = to_float(project_environment_enu(env));
+  const json j = publish::illumination_to_json(il, publish::VectorFrame::Yup);
+  const auto& d = j["primaryLightDirection"];
+  const auto y =
+      sh_basis(cv::normalize(cv::Vec3d(d[0].get<double>(), d[1].get<double>(), d[2].get<double>())));
+  for (int i = 0; i < 9; ++i)
+    for (int c = 0; c < 3; ++c) {
+      const double delta = j["sh_total"]["coefficients"][3 * i + c].get<double>() -
+                           j["sh_ambient"]["coefficients"][3 * i + c].get<double>();
+      EXPECT_NEAR(delta, j["primaryLightIntensity"][c].get<double>() * y[i], 1e-6 * 620) << i << " " << c;
+    }
+}
+
 TEST(IlluminationToJson, NonFiniteNumbersBecomeNull) {
   Illumination il = sample();
   il.sun_irradiance[0] = std::nan("");
   il.confidence = INFINITY;
-  il.sh_enu[4] = -INFINITY;
+  il.sh_ambient_enu[4] = -INFINITY;
   il.sun_direction_enu[2] = NAN;
   const json j = publish::illumination_to_json(il, publish::VectorFrame::Enu);
   EXPECT_TRUE(j["primaryLightIntensity"][0].is_null());

@@ -31,6 +31,9 @@ TEST(ParseRequest, Commands) {
   EXPECT_TRUE(d.enable);
   EXPECT_EQ(d.every, 1);
   EXPECT_EQ(d.frame, VectorFrame::Enu);
+  EXPECT_EQ(d.smooth_s, 0.0);
+  EXPECT_DOUBLE_EQ(ok(R"({"cmd":"watch","smooth_s":2.5})").smooth_s, 2.5);
+  EXPECT_DOUBLE_EQ(ok(R"({"cmd":"watch","smooth_s":3})").smooth_s, 3.0);
 }
 
 TEST(ParseRequest, ErrorsSayWhat) {
@@ -44,6 +47,10 @@ TEST(ParseRequest, ErrorsSayWhat) {
   EXPECT_NE(error(R"({"cmd":"watch","enable":"yes"})").find("enable"), std::string::npos);
   EXPECT_NE(error(R"({"cmd":"watch","every":0})").find("every"), std::string::npos);
   EXPECT_NE(error(R"({"cmd":"watch","every":1.5})").find("every"), std::string::npos);
+  EXPECT_NE(error(R"({"cmd":"watch","smooth_s":-1})").find("smooth_s"), std::string::npos);
+  EXPECT_NE(error(R"({"cmd":"watch","smooth_s":"2"})").find("smooth_s"), std::string::npos);
+  EXPECT_NE(error(R"({"cmd":"watch","smooth_s":1e9})").find("smooth_s"), std::string::npos);
+  EXPECT_NE(error(R"({"cmd":"poll","smooth_s":1})").find("smooth_s"), std::string::npos);
   EXPECT_NE(error(std::string("\x00\xff\xfe", 3)).find("JSON"), std::string::npos);
 }
 

@@ -5,6 +5,7 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <thread>
@@ -53,6 +54,28 @@ TEST_F(ServerFixture, WatchDeliversEveryReportInOrderWithDecimation) {
   third.send_line(R"({"cmd":"watch","enable":false})");
   read_class(third, "WATCH");
   wait_watchers(1);
+}
+
+TEST_F(ServerFixture, WatchWithSmoothingLowPassesThatClientOnly) {
+  start();
+  publish::LineClient plain(unix_ep()), smooth(unix_ep());
+  plain.send_line(R"({"cmd":"watch"})");
+  smooth.send_line(R"({"cmd":"watch","smooth_s":1.0})");
+  EXPECT_EQ(read_class(plain, "WATCH")["smooth_s"], 0.0);
+  EXPECT_EQ(read_class(smooth, "WATCH")["smooth_s"], 1.0);
+  wait_watchers(2);
+  for (int i = 0; i < 2; ++i) {
+    auto r = report(i);
+    r.report.illumination.t = TimePoint{} + std::chrono::seconds(i);  // 1 s = tau apart
+    r.report.illumination.sky_irradiance = {i == 0 ? 1.0 : 2.0, 1.0, 1.0};
+    server->publish(r);
+  }
+  EXPECT_EQ(read_class(plain, "ILLUM")["sky_irradiance"][0], 1.0);
+  EXPECT_EQ(read_class(plain, "ILLUM")["sky_irradiance"][0], 2.0);
+  EXPECT_EQ(read_class(smooth, "ILLUM")["sky_irradiance"][0], 1.0);  // the first passes as it is
+  const json second = read_class(smooth, "ILLUM");
+  EXPECT_EQ(second["smooth_s"], 1.0);
+  EXPECT_NEAR(second["sky_irradiance"][0].get<double>(), 1.0 + (1.0 - std::exp(-1.0)), 1e-9);
 }
 
 TEST_F(ServerFixture, StatusCountsClients) {

@@ -137,6 +137,35 @@ TEST(ServiceConfig, ErrorsNameFileLineAndKey) {
   }
 }
 
+TEST(ServiceConfig, HttpSectionIsOffByDefaultAndOnLoopback) {
+  const ServiceConfig d = parse("");
+  EXPECT_FALSE(d.http.enabled);
+  EXPECT_EQ(d.http.host, "127.0.0.1");
+  EXPECT_EQ(d.http.port, 8080);
+  EXPECT_FALSE(http_options(d));
+  const ServiceConfig c = parse(R"(
+[service]
+max_line_bytes = 2048
+[http]
+enabled = true
+bind = "[::1]:9090"
+web_root = "/srv/page"
+max_clients = 5
+)");
+  const auto o = http_options(c);
+  ASSERT_TRUE(o);
+  EXPECT_EQ(o->host, "::1");
+  EXPECT_EQ(o->port, 9090);
+  EXPECT_EQ(o->web_root, "/srv/page");
+  EXPECT_EQ(o->max_clients, 5u);
+  EXPECT_EQ(o->max_message_bytes, 2048u);  // a WebSocket message is one request line
+  const std::string bad = error_of("[http]\nbind = \"localhost\"\n").what();
+  EXPECT_NE(bad.find("bind"), std::string::npos);
+  EXPECT_NE(bad.find("test.toml:2"), std::string::npos) << bad;
+  EXPECT_NE(std::string(error_of("[http]\nport = 1\n").what()).find("port"), std::string::npos);
+  EXPECT_NE(restart_only_changes(d, c).find("[http]"), std::string::npos);
+}
+
 TEST(ServiceConfig, LoadReportsSyntaxErrorsWithTheLine) {
   test::TempDir tmp;
   const auto file = tmp.path() / "bad.toml";

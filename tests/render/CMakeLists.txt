@@ -1,0 +1,3 @@
+probeless_test(render_tests
+  SOURCES scene_model_test.cpp
+  DEPENDS probeless_render)
