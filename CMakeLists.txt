@@ -58,6 +58,7 @@ endforeach()
 
 if(PROBELESS_BUILD_TESTS)
   add_subdirectory(tests)
+  add_subdirectory(web)
 endif()
 if(PROBELESS_BUILD_BENCH)
   add_subdirectory(bench)
