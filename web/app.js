@@ -2,7 +2,8 @@
 // by the estimate (sun as a shadow-casting directional light, ambient SH as a
 // LightProbe), merged by differential rendering; an overlay with the light.
 // URL parameters: freeze=1 stops after the first complete picture (tests);
-// need=sun waits for an estimate with a sun for it.
+// need=sun waits for an estimate with a sun for it, min_confidence=C for one
+// at least that confident.
 import * as THREE from 'three';
 import { ProbelessClient, irradianceFromSh } from './probeless-client.js';
 import { DifferentialRenderer, cameraFromScene, meshFromScene } from './mixed-reality.js';
@@ -10,6 +11,7 @@ import { DifferentialRenderer, cameraFromScene, meshFromScene } from './mixed-re
 const params = new URLSearchParams(location.search);
 const freeze = params.get('freeze') === '1';
 const needSun = params.get('need') === 'sun';
+const minConfidence = Number(params.get('min_confidence') ?? 0);
 const state = { ready: false, illum: null, scene: null, frameIndex: null, error: null, placed: null };
 window.probeless = state;
 
@@ -170,7 +172,7 @@ async function main() {
     const il = e.detail;
     if (busy || (freeze && state.ready)) return;
     showOverlay(il);
-    if (!il.valid || (needSun && !il.model.startsWith('sun_'))) return;
+    if (!il.valid || (needSun && !il.model.startsWith('sun_')) || il.confidence < minConfidence) return;
     busy = true;
     try {
       if (!state.scene || (!freeze && performance.now() - sceneAt > RESCENE_MS)) {

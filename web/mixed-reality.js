@@ -78,7 +78,11 @@ export function meshFromScene(scene, albedoTexture) {
   g.setAttribute('uv', new THREE.BufferAttribute(uv, 2));
   g.setIndex(scene.indices);
   albedoTexture.colorSpace = THREE.SRGBColorSpace;
-  const mesh = new THREE.Mesh(g, new THREE.MeshLambertMaterial({ map: albedoTexture }));
+  // The PNG holds albedo / albedo_scale (the albedo may exceed 1, see docs/protocol.md).
+  const material = new THREE.MeshLambertMaterial({ map: albedoTexture });
+  const k = scene.albedo_scale ?? 1;
+  material.color.setRGB(k, k, k, THREE.LinearSRGBColorSpace);
+  const mesh = new THREE.Mesh(g, material);
   mesh.castShadow = true;
   mesh.receiveShadow = true;
   return mesh;

@@ -22,7 +22,12 @@ struct SceneModelConfig {
   // (|cos| of its normal to the view ray below this) joins two surfaces.
   float min_view_cos = 0.1f;
   int iterations = 4;  // render / divide rounds for the albedo
-  int bounces = 2;     // interreflection bounces in each rendering
+  // The albedo is relative to the estimate's level, which follows the
+  // exposure and may be off by a factor, so it is not clamped at 1: the
+  // rendering must give back the image wherever the estimate puts the level.
+  // Beyond this it is a light, not a surface.
+  float max_albedo = 4.0f;
+  int bounces = 2;  // interreflection bounces in each rendering
   // The marcher for gathering and the sun's visibility (the balanced preset's steps and reach).
   VskyConfig rays = [] {
     VskyConfig c;
@@ -41,14 +46,14 @@ struct SceneModel {
   std::vector<cv::Vec3f> normals_enu;    // per vertex, unit
   std::vector<cv::Vec2f> uv;             // per vertex: (x + 0.5) / W, (y + 0.5) / H of its pixel
   std::vector<std::uint32_t> indices;    // triangles, counter-clockwise seen from the camera, none edge-on
-  cv::Mat albedo;                        // CV_32FC3, grid-sized, linear in [0, 1]; NaN where no surface
-  cv::Mat sun_visible;                   // CV_32FC1, grid-sized: 1 sunlit, 0 shadowed by the scene
+  cv::Mat albedo;       // CV_32FC3, grid-sized, linear in [0, max_albedo]; NaN where no surface
+  cv::Mat sun_visible;  // CV_32FC1, grid-sized: 1 sunlit, 0 shadowed by the scene
   // Mean relative change of the albedo at each iteration (its convergence).
   std::vector<double> albedo_change;
 };
 
 // Builds the mesh and estimates the albedo: A_0 = the image, then `iterations`
-// times A_k+1 = clamp(A_k * image / render(A_k), 0, 1), where render(A) is the
+// times A_k+1 = clamp(A_k * image / render(A_k), 0, max_albedo), where render(A) is the
 // radiance (camera units) A (D + G) / pi of each vertex under `light`:
 // D = E_sky V_sky + E_sun max(0, n.s) sun_visible, and G the light of the
 // scene's other surfaces gathered through the depth map from the rendering

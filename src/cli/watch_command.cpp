@@ -3,6 +3,8 @@
 #include "probeless/service_config.hpp"
 #include "publish/client_session.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <iostream>
 
 namespace {
@@ -11,6 +13,7 @@ struct WatchArgs {
   std::string socket = probeless::kDefaultSocketPath, tcp, frame = "enu";
   bool json = false;
   long count = 0, every = 1;
+  double smooth_s = 0;
 };
 
 const probeless::cli::Registration reg{
@@ -23,14 +26,20 @@ const probeless::cli::Registration reg{
       sub->add_option("--frame", args->frame, "enu, yup or camera")
           ->check(CLI::IsMember({"enu", "yup", "camera"}));
       sub->add_option("--every", args->every, "only every N-th report")->check(CLI::PositiveNumber);
+      sub->add_option("--smooth", args->smooth_s, "low-pass the light with this time constant (s, 0..3600)")
+          ->check(CLI::Range(0.0, 3600.0));
       sub->add_flag("--json", args->json, "one compact JSON line per object");
       sub->add_option("--count", args->count, "stop after N reports (default: until the daemon ends)")
           ->check(CLI::NonNegativeNumber);
       sub->callback([args] {
         probeless::cli::run_command("watch", [args] {
           probeless::publish::ClientRequest r;
-          r.line = R"({"cmd":"watch","enable":true,"every":)" + std::to_string(args->every) +
-                   R"(,"frame":")" + args->frame + "\"}";
+          r.line = nlohmann::json{{"cmd", "watch"},
+                                  {"enable", true},
+                                  {"every", args->every},
+                                  {"frame", args->frame},
+                                  {"smooth_s", args->smooth_s}}
+                       .dump();
           r.answer_class = "ILLUM";
           r.count = args->count;
           r.timeout = std::chrono::milliseconds(0);  // reports may be far apart

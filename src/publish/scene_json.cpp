@@ -5,6 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace probeless::publish {
@@ -73,6 +74,7 @@ json scene_json(const SceneModel& m, const SceneSnapshot& s, const Illumination&
       {"uv", std::move(uv)},
       {"indices", m.indices},
       {"albedo", "/albedo.png?frame_index=" + std::to_string(m.frame_index)},
+      {"albedo_scale", albedo_scale(m)},
       {"albedo_change", std::move(change)},
       {"light",
        {{"frame_index", light.frame_index},
@@ -83,7 +85,19 @@ json scene_json(const SceneModel& m, const SceneSnapshot& s, const Illumination&
          json::array({light.sun_irradiance[0], light.sun_irradiance[1], light.sun_irradiance[2]})}}}};
 }
 
+double albedo_scale(const SceneModel& m) {
+  double top = 1;
+  for (int y = 0; y < m.albedo.rows; ++y)
+    for (int x = 0; x < m.albedo.cols; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const float a = m.albedo.at<cv::Vec3f>(y, x)[c];
+        if (std::isfinite(a)) top = std::max(top, static_cast<double>(a));
+      }
+  return top;
+}
+
 std::string albedo_png(const SceneModel& m) {
+  const double scale = albedo_scale(m);
   cv::Mat bgra(m.albedo.size(), CV_8UC4, cv::Scalar(0, 0, 0, 0));
   CameraResponse srgb;
   srgb.kind = CameraResponse::Kind::Srgb;
@@ -92,7 +106,7 @@ std::string albedo_png(const SceneModel& m) {
       const cv::Vec3f a = m.albedo.at<cv::Vec3f>(y, x);
       if (!(std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]))) continue;
       auto enc = [&](float v) {
-        return cv::saturate_cast<uchar>(std::lround(255.0 * encode_value(v, srgb)));
+        return cv::saturate_cast<uchar>(std::lround(255.0 * encode_value(v / scale, srgb)));
       };
       bgra.at<cv::Vec4b>(y, x) = cv::Vec4b(enc(a[2]), enc(a[1]), enc(a[0]), 255);
     }

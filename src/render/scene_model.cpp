@@ -87,7 +87,7 @@ SceneModel build_scene_model(const SceneSnapshot& s, const Illumination& light, 
         }
         for (int c = 0; c < 3; ++c) {
           // Where the rendering is black (no light reaches), the albedo is unknowable: keep it.
-          const float next = r[c] > 1e-6f ? std::clamp(a[c] * im[c] / r[c], 0.0f, 1.0f) : a[c];
+          const float next = r[c] > 1e-6f ? std::clamp(a[c] * im[c] / r[c], 0.0f, cfg.max_albedo) : a[c];
           change += std::abs(next - a[c]) / std::max(1e-3f, next);
           a[c] = next;
         }

@@ -60,6 +60,25 @@ TEST(SceneModel, OpenGroundGetsItsAlbedoBack) {
   EXPECT_LT(m.albedo_change.back(), 1e-4);  // converged
 }
 
+// The albedo is relative to the estimate's level: an estimate at half the
+// true light gives twice the albedo, above 1, so that rendering under that
+// same estimate still gives back the image.
+TEST(SceneModel, AnEstimateAtHalfTheLightDoublesTheAlbedoBeyondOne) {
+  const Illumination truth = sunny_light();
+  Illumination half = truth;
+  for (int c = 0; c < 3; ++c) {
+    half.sky_irradiance[c] /= 2;
+    half.sun_irradiance[c] /= 2;
+  }
+  SceneModelConfig cfg;
+  cfg.step_px = 4;
+  const SceneModel m = build_scene_model(ground_snapshot(0.8, truth), half, cfg);
+  EXPECT_NEAR(m.albedo.at<cv::Vec3f>(10, 10)[1], 1.6, 5e-3);
+  cfg.max_albedo = 1.2f;
+  EXPECT_NEAR(build_scene_model(ground_snapshot(0.8, truth), half, cfg).albedo.at<cv::Vec3f>(10, 10)[1], 1.2,
+              1e-6);
+}
+
 TEST(SceneModel, AFlatGroundIsOneSheetOfTrianglesInWorldCoordinates) {
   const Illumination il = sunny_light();
   SceneModelConfig cfg;

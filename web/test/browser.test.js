@@ -98,7 +98,8 @@ async function measure(browser, recording) {
     const page = await browser.newPage({ viewport: { width: 800, height: 600 } });
     const consoleLines = [];
     page.on('console', (m) => consoleLines.push(m.text()));
-    await page.goto(`http://127.0.0.1:${d.port}/?freeze=1&need=sun`);
+    // A sun estimate worth drawing (docs/protocol.md, confidence thresholds).
+    await page.goto(`http://127.0.0.1:${d.port}/?freeze=1&need=sun&min_confidence=0.3`);
     await page.waitForFunction(() => window.probeless && (window.probeless.ready || window.probeless.error), null, { timeout: 240000 });
     const err = await page.evaluate(() => window.probeless.error);
     assert.equal(err, null, `page error: ${err}\n${consoleLines.join('\n')}`);
