@@ -154,8 +154,8 @@ export class DifferentialRenderer {
     r.render(this.quadScene, this.quadCamera);
   }
 
-  // For inspection: the mask and the shadow (L_without - L_with, luminance) as
-  // arrays of width x height, rows from the top.
+  // For inspection: the mask and the shadow's depth (L_without - L_with) /
+  // L_without in luminance, arrays of width x height, rows from the top.
   readMasks(width, height) {
     const r = this.renderer;
     const mask = new Uint8Array(width * height * 4);
@@ -169,9 +169,13 @@ export class DifferentialRenderer {
       for (let x = 0; x < width; x++) {
         const src = ((height - 1 - y) * width + x) * 4;
         covered[y * width + x] = mask[src] > 127 ? 1 : 0;
-        let d = 0;
-        for (let c = 0; c < 3; c++) d += [0.2126, 0.7152, 0.0722][c] * (half(b[src + c]) - half(a[src + c]));
-        shadow[y * width + x] = d;
+        let d = 0, base = 0;
+        for (let c = 0; c < 3; c++) {
+          const w = [0.2126, 0.7152, 0.0722][c];
+          d += w * (half(b[src + c]) - half(a[src + c]));
+          base += w * half(b[src + c]);
+        }
+        shadow[y * width + x] = base > 0 ? d / base : 0;
       }
     return { covered: Array.from(covered), shadow: Array.from(shadow) };
   }

@@ -46,7 +46,11 @@ struct SceneModel {
   std::vector<cv::Vec3f> normals_enu;    // per vertex, unit
   std::vector<cv::Vec2f> uv;             // per vertex: (x + 0.5) / W, (y + 0.5) / H of its pixel
   std::vector<std::uint32_t> indices;    // triangles, counter-clockwise seen from the camera, none edge-on
-  cv::Mat albedo;       // CV_32FC3, grid-sized, linear in [0, max_albedo]; NaN where no surface
+  cv::Mat albedo;  // CV_32FC3, grid-sized, linear in [0, max_albedo]; NaN where no surface
+  // Image-sized: the image times the grid's albedo / image ratio (bilinear),
+  // so the texture keeps the image's own detail within each cell (what the
+  // scene renders back as the image); NaN where no surface.
+  cv::Mat albedo_image;
   cv::Mat sun_visible;  // CV_32FC1, grid-sized: 1 sunlit, 0 shadowed by the scene
   // Mean relative change of the albedo at each iteration (its convergence).
   std::vector<double> albedo_change;

@@ -87,28 +87,30 @@ json scene_json(const SceneModel& m, const SceneSnapshot& s, const Illumination&
 
 double albedo_scale(const SceneModel& m) {
   double top = 1;
-  for (int y = 0; y < m.albedo.rows; ++y)
-    for (int x = 0; x < m.albedo.cols; ++x)
+  const cv::Mat& a = m.albedo_image;
+  for (int y = 0; y < a.rows; ++y)
+    for (int x = 0; x < a.cols; ++x)
       for (int c = 0; c < 3; ++c) {
-        const float a = m.albedo.at<cv::Vec3f>(y, x)[c];
-        if (std::isfinite(a)) top = std::max(top, static_cast<double>(a));
+        const float v = a.at<cv::Vec3f>(y, x)[c];
+        if (std::isfinite(v)) top = std::max(top, static_cast<double>(v));
       }
   return top;
 }
 
 std::string albedo_png(const SceneModel& m) {
   const double scale = albedo_scale(m);
-  cv::Mat bgra(m.albedo.size(), CV_8UC4, cv::Scalar(0, 0, 0, 0));
+  const cv::Mat& a = m.albedo_image;
+  cv::Mat bgra(a.size(), CV_8UC4, cv::Scalar(0, 0, 0, 0));
   CameraResponse srgb;
   srgb.kind = CameraResponse::Kind::Srgb;
-  for (int y = 0; y < m.albedo.rows; ++y)
-    for (int x = 0; x < m.albedo.cols; ++x) {
-      const cv::Vec3f a = m.albedo.at<cv::Vec3f>(y, x);
-      if (!(std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]))) continue;
-      auto enc = [&](float v) {
-        return cv::saturate_cast<uchar>(std::lround(255.0 * encode_value(v / scale, srgb)));
+  for (int y = 0; y < a.rows; ++y)
+    for (int x = 0; x < a.cols; ++x) {
+      const cv::Vec3f v = a.at<cv::Vec3f>(y, x);
+      if (!(std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]))) continue;
+      auto enc = [&](float u) {
+        return cv::saturate_cast<uchar>(std::lround(255.0 * encode_value(u / scale, srgb)));
       };
-      bgra.at<cv::Vec4b>(y, x) = cv::Vec4b(enc(a[2]), enc(a[1]), enc(a[0]), 255);
+      bgra.at<cv::Vec4b>(y, x) = cv::Vec4b(enc(v[2]), enc(v[1]), enc(v[0]), 255);
     }
   std::vector<uchar> buf;
   cv::imencode(".png", bgra, buf);

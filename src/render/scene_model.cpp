@@ -3,6 +3,8 @@
 
 #include "scene_grid.hpp"
 
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <cmath>
 
@@ -57,6 +59,34 @@ void build_mesh(const render::SceneGrid& g, const Pose& pose, const SceneSnapsho
     }
 }
 
+// The albedo at the image's resolution: per cell the estimate divides the
+// cell's mean colour; the same ratio (interpolated between cell centres)
+// divides each pixel, keeping the texture the mesh grid is too coarse for.
+cv::Mat image_albedo(const cv::Mat& A, const cv::Mat& I_grid, const cv::Mat& image, int step) {
+  cv::Mat ratio(A.size(), CV_32FC3), valid(A.size(), CV_8UC1, cv::Scalar(0));
+  for (int y = 0; y < A.rows; ++y)
+    for (int x = 0; x < A.cols; ++x) {
+      const cv::Vec3f a = A.at<cv::Vec3f>(y, x), i = I_grid.at<cv::Vec3f>(y, x);
+      cv::Vec3f r(0, 0, 0);
+      bool ok = finite(a);
+      for (int c = 0; c < 3 && ok; ++c) r[c] = i[c] > 1e-6f ? a[c] / i[c] : 0.0f;
+      ratio.at<cv::Vec3f>(y, x) = ok ? r : cv::Vec3f(0, 0, 0);
+      valid.at<uchar>(y, x) = ok ? 255 : 0;
+    }
+  const cv::Size covered(A.cols * step, A.rows * step);
+  cv::Mat ratio_up, valid_up;
+  cv::resize(ratio, ratio_up, covered, 0, 0, cv::INTER_LINEAR);
+  cv::resize(valid, valid_up, covered, 0, 0, cv::INTER_NEAREST);
+  cv::Mat out(image.size(), CV_32FC3, cv::Scalar::all(NAN));
+  for (int y = 0; y < covered.height; ++y)
+    for (int x = 0; x < covered.width; ++x) {
+      if (!valid_up.at<uchar>(y, x)) continue;
+      const cv::Vec3f p = image.at<cv::Vec3f>(y, x), r = ratio_up.at<cv::Vec3f>(y, x);
+      out.at<cv::Vec3f>(y, x) = cv::Vec3f(p[0] * r[0], p[1] * r[1], p[2] * r[2]);
+    }
+  return out;
+}
+
 }  // namespace
 
 SceneModel build_scene_model(const SceneSnapshot& s, const Illumination& light, const SceneModelConfig& cfg) {
@@ -96,6 +126,7 @@ SceneModel build_scene_model(const SceneSnapshot& s, const Illumination& light, 
     m.albedo_change.push_back(n ? change / (3.0 * static_cast<double>(n)) : 0.0);
   }
   m.albedo = A;
+  m.albedo_image = image_albedo(A, I, s.linear_rgb, g.step);
   return m;
 }
 

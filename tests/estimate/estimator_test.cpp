@@ -63,6 +63,28 @@ TEST(Estimator, RandomisedRecoveryOfK) {
   }
 }
 
+// The ground below the horizon of the SH is the visible ground's mean colour
+// when the frame shows some; else the configured albedo under the estimate.
+TEST(Estimator, GroundRadianceIsTheVisibleGroundsColour) {
+  SyntheticLight L;
+  SyntheticOptions o;
+  ExposureInput e = exposure();
+  e.ground_mean = {0.11, 0.10, 0.08};
+  IlluminationEstimator measured;
+  const auto a = measured.update(at_seconds(0), 0, make_samples(L, o), sun_input(L), e);
+  ASSERT_TRUE(a.valid) << a.reason;
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(a.ground_radiance[c], e.ground_mean[c], 1e-9) << c;
+
+  EstimatorConfig fixed;
+  fixed.ground_from_image = false;
+  fixed.ground_albedo = 0.3;
+  IlluminationEstimator configured(fixed);
+  const auto b = configured.update(at_seconds(0), 0, make_samples(L, o), sun_input(L), e);
+  const double s_up = b.sun_direction_enu[2];
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(b.ground_radiance[c], 0.3 * (b.sky_irradiance[c] + s_up * b.sun_irradiance[c]) / CV_PI, 1e-9);
+}
+
 TEST(Estimator, UncertaintyGrowsWithNoise) {
   SyntheticLight L;
   SyntheticOptions quiet, noisy;

@@ -101,13 +101,13 @@ TEST_F(HttpFixture, ServesTheFrameTheSceneMeshAndItsAlbedo) {
   ASSERT_EQ(png.status, 200);
   const cv::Mat albedo =
       cv::imdecode(std::vector<uchar>(png.body.begin(), png.body.end()), cv::IMREAD_UNCHANGED);
-  ASSERT_EQ(albedo.size(), cv::Size(8, 6));
+  ASSERT_EQ(albedo.size(), cv::Size(64, 48));  // the image's size: the texture keeps its detail
   // 0.1 = a (0.3 + s_z 0.9) / pi: a = 0.308 (below 1: albedo_scale 1), sRGB-encoded 150.
   EXPECT_EQ(scene["albedo_scale"], 1.0);
   const double a = 0.1 * CV_PI / (0.3 + cv::normalize(cv::Vec3d(0.2, -0.5, 0.8))[2] * 0.9);
   const double encoded = 255 * (1.055 * std::pow(a, 1 / 2.4) - 0.055);
-  EXPECT_NEAR(albedo.at<cv::Vec4b>(3, 3)[1], encoded, 1.5);
-  EXPECT_EQ(albedo.at<cv::Vec4b>(3, 3)[3], 255);
+  EXPECT_NEAR(albedo.at<cv::Vec4b>(20, 30)[1], encoded, 1.5);
+  EXPECT_EQ(albedo.at<cv::Vec4b>(20, 30)[3], 255);
 }
 
 TEST_F(HttpFixture, TheWebSocketSpeaksTheSocketProtocol) {

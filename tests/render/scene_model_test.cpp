@@ -58,6 +58,23 @@ TEST(SceneModel, OpenGroundGetsItsAlbedoBack) {
     }
   EXPECT_EQ(checked, 40 * 30);
   EXPECT_LT(m.albedo_change.back(), 1e-4);  // converged
+  ASSERT_EQ(m.albedo_image.size(), cv::Size(160, 120));
+  EXPECT_NEAR(m.albedo_image.at<cv::Vec3f>(57, 91)[2], 0.3, 2e-3);
+}
+
+// The image-sized albedo keeps the texture the 4 px grid averages away.
+TEST(SceneModel, TheImageSizedAlbedoKeepsTheTexture) {
+  const Illumination il = sunny_light();
+  SceneSnapshot s = ground_snapshot(0.3, il);
+  for (int y = 0; y < s.linear_rgb.rows; ++y)
+    for (int x = 0; x < s.linear_rgb.cols; ++x)
+      s.linear_rgb.at<cv::Vec3f>(y, x) *= ((x + y) % 2) ? 1.2f : 0.8f;
+  SceneModelConfig cfg;
+  cfg.step_px = 4;
+  const SceneModel m = build_scene_model(s, il, cfg);
+  EXPECT_NEAR(m.albedo.at<cv::Vec3f>(10, 10)[0], 0.3, 2e-3);         // a cell: the mean
+  EXPECT_NEAR(m.albedo_image.at<cv::Vec3f>(42, 41)[0], 0.36, 3e-3);  // a bright pixel
+  EXPECT_NEAR(m.albedo_image.at<cv::Vec3f>(42, 42)[0], 0.24, 3e-3);  // a dark one
 }
 
 // The albedo is relative to the estimate's level: an estimate at half the

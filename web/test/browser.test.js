@@ -129,7 +129,7 @@ async function measure(browser, recording) {
     }
 
     // 2. Far from the objects and their shadows the picture is the frame.
-    const near = dilate(Uint8Array.from(covered.map((c, i) => c || shadow[i] > 1e-5)), w, h, 6);
+    const near = dilate(Uint8Array.from(covered.map((c, i) => c || shadow[i] > 1e-4)), w, h, 6);
     let nFar = 0, farWithin2 = 0, farMax = 0;
     for (let i = 0; i < w * h; i++) {
       if (near[i]) continue;
@@ -145,12 +145,12 @@ async function measure(browser, recording) {
     const eAmbUp = irradianceFromSh(sh, up);
     const sunUp = Math.max(0, s[1]);
     const predictedShadow = Y(eAmbUp) / (Y(eAmbUp) + sunUp * Y(E));
-    // The umbra: pixels the renderer darkened the most (within 10 % of the deepest).
+    // The umbra: pixels whose rendered light the objects cut the most (within 5 % of the deepest share).
     const darkening = [];
     let deepest = 0;
     for (let i = 0; i < w * h; i++) if (!covered[i] && shadow[i] > deepest) deepest = shadow[i];
     for (let i = 0; i < w * h; i++) {
-      if (covered[i] || shadow[i] < 0.9 * deepest) continue;
+      if (covered[i] || shadow[i] < 0.95 * deepest) continue;
       const fy = Y(lin(frame, i));
       if (fy > 0.02) darkening.push(Y(lin(shot, i)) / fy);
     }
