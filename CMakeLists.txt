@@ -3,7 +3,7 @@ project(probeless VERSION 0.1.0 LANGUAGES CXX)
 
 # probeless: outdoor illumination estimation from a stereo camera.
 # One library per pipeline stage (src/<stage>), linked in pipeline order:
-#   recording -> geometry -> sun -> shadow -> estimate -> pipeline -> publish -> service
+#   recording -> geometry -> sun -> shadow -> estimate -> pipeline -> render -> publish -> service
 # plus client (the protocol's client library, which depends on no stage)
 # plus synth (synthetic recordings) and eval (scoring against truth).
 
@@ -42,19 +42,20 @@ include(ProbelessStage)
 enable_testing()
 
 # Stages in pipeline order; a stage links only the stages before it.
-foreach(dir src/recording src/geometry src/sun src/shadow src/estimate src/pipeline
+foreach(dir src/recording src/geometry src/sun src/shadow src/estimate src/pipeline src/render
             src/publish src/client drivers src/synth src/eval src/service src/cli)
   add_subdirectory(${dir})
 endforeach()
 
 # probeless_core: the whole pipeline as one library, for the daemon, the CLI and the tests.
 add_library(probeless_core INTERFACE)
-foreach(stage recording geometry sun shadow estimate pipeline publish client drivers synth eval service)
+foreach(stage recording geometry sun shadow estimate pipeline render publish client drivers synth eval service)
   target_link_libraries(probeless_core INTERFACE probeless_${stage})
 endforeach()
 
 if(PROBELESS_BUILD_TESTS)
   add_subdirectory(tests)
+  add_subdirectory(web)
 endif()
 if(PROBELESS_BUILD_BENCH)
   add_subdirectory(bench)

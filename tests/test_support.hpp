@@ -48,13 +48,16 @@ inline bool shared_data_required() {
 }
 
 #define PROBELESS_SKIP_WITHOUT_SHARED(what)                                \
-  if (::probeless::test::shared_data_required())                           \
+  if (::probeless::test::shared_data_required()) {                         \
     GTEST_FAIL() << what << " not present and PROBELESS_REQUIRE_SHARED=1"; \
-  else                                                                     \
+  } else                                                                   \
     GTEST_SKIP() << what << " not present"
 
-#define PROBELESS_REQUIRE_DEMO(var)                     \
-  const auto var = ::probeless::test::courtyard_demo(); \
-  if (var.empty()) PROBELESS_SKIP_WITHOUT_SHARED("../shared/data/courtyard-demo")
+#define PROBELESS_REQUIRE_DEMO(var)                                 \
+  const auto var = ::probeless::test::courtyard_demo();             \
+  if (var.empty()) {                                                \
+    PROBELESS_SKIP_WITHOUT_SHARED("../shared/data/courtyard-demo"); \
+  } else                                                            \
+    (void)0
 
 }  // namespace probeless::test

@@ -65,7 +65,10 @@ struct IllumReading {
   std::array<double, 3> sun_irradiance{};      // primaryLightIntensity, RGB
   std::array<double, 3> sky_irradiance{};      // RGB
   std::array<double, 3> ratio_sun_over_sky{};  // RGB
-  std::array<double, 27> sh{};                 // sphericalHarmonicsCoefficients, 9 x RGB interleaved
+  // Radiance SH, 9 x RGB interleaved (docs/protocol.md says which an engine takes):
+  std::array<double, 27> sh_ambient{};  // sphericalHarmonicsCoefficients: sky and ground, no sun;
+                                        // use it beside a directional light for the sun
+  std::array<double, 27> sh_total{};    // sh_total: the sun included; use it alone
   double confidence = 0;
   double shadow_intensity = 0;
   std::string json;  // the line as received

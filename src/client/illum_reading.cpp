@@ -13,14 +13,19 @@ using nlohmann::json;
 // null on the wire (a value the daemon could not compute) reads as NaN.
 double number_or_nan(const json& v) { return v.is_number() ? v.get<double>() : std::nan(""); }
 
+// `v` as N numbers; `key` names it in the error.
 template <std::size_t N>
-std::array<double, N> numbers(const json& j, const char* key) {
-  const json& v = j.at(key);
+std::array<double, N> numbers_of(const json& v, const std::string& key) {
   if (!v.is_array() || v.size() != N)
-    throw std::invalid_argument(std::string("ILLUM ") + key + ": expected " + std::to_string(N) + " numbers");
+    throw std::invalid_argument("ILLUM " + key + ": expected " + std::to_string(N) + " numbers");
   std::array<double, N> out{};
   for (std::size_t i = 0; i < N; ++i) out[i] = number_or_nan(v[i]);
   return out;
+}
+
+template <std::size_t N>
+std::array<double, N> numbers(const json& j, const char* key) {
+  return numbers_of<N>(j.at(key), key);
 }
 
 IllumReading read_fields(const json& j) {
@@ -37,7 +42,8 @@ IllumReading read_fields(const json& j) {
   r.sun_irradiance = numbers<3>(j, "primaryLightIntensity");
   r.sky_irradiance = numbers<3>(j, "sky_irradiance");
   r.ratio_sun_over_sky = numbers<3>(j, "ratio_sun_over_sky");
-  r.sh = numbers<27>(j, "sphericalHarmonicsCoefficients");
+  r.sh_ambient = numbers<27>(j, "sphericalHarmonicsCoefficients");
+  r.sh_total = numbers_of<27>(j.at("sh_total").at("coefficients"), "sh_total.coefficients");
   r.confidence = number_or_nan(j.at("confidence"));
   r.shadow_intensity = number_or_nan(j.at("shadow_intensity"));
   return r;

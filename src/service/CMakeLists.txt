@@ -4,7 +4,8 @@ probeless_stage(service
           processor_pipeline.cpp startup.cpp fd_limit.cpp daemon.cpp
   DEPENDS probeless_publish probeless_client probeless_drivers probeless_pipeline PkgConfig::TOMLPP PkgConfig::SYSTEMD
           spdlog::spdlog CLI11::CLI11 Threads::Threads)
-target_compile_definitions(probeless_service PRIVATE PROBELESS_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(probeless_service PRIVATE PROBELESS_VERSION="${PROJECT_VERSION}"
+  PUBLIC PROBELESS_DEFAULT_WEB_ROOT="${CMAKE_INSTALL_FULL_DATADIR}/probeless/web")
 
 add_executable(probelessd probelessd_main.cpp)
 target_link_libraries(probelessd PRIVATE probeless_service)

@@ -149,6 +149,7 @@ ServiceOptions service_options(const ServiceConfig& config, const Overrides& ove
   options.report_queue = config.service.report_queue;
   options.lossless = config.source.max_rate;
   options.wait_for_clients = config.source.wait_for_clients;
+  options.http = http_options(config);
   options.interrupt_source = source.interrupt;
   options.source_errors = source.errors;
   auto watchdog = std::make_shared<Watchdog>();
@@ -242,6 +243,9 @@ int serve(const Overrides& overrides, ServiceConfig config, bool estimate) {
     return kExitCantCreate;
   }
   log_serving(options, service, description, processor.description);
+  if (options.http)
+    spdlog::info("http and websocket on {}:{}, page from {}", options.http->host, service.http_port(),
+                 options.http->web_root);
   notify_ready();
   return signal_loop(signals, overrides, config, service, processor);
 }

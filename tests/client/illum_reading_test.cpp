@@ -21,7 +21,10 @@ PublishedReport a_report() {
   il.sun_irradiance = {3, 2, 1};
   il.ratio_sun_over_sky = {4, 3, 2};
   il.confidence = 0.75;
-  for (std::size_t i = 0; i < il.sh_enu.size(); ++i) il.sh_enu[i] = static_cast<float>(i) / 10.0f;
+  for (std::size_t i = 0; i < il.sh_enu.size(); ++i) {
+    il.sh_enu[i] = static_cast<float>(i) / 10.0f;
+    il.sh_ambient_enu[i] = static_cast<float>(i) / 20.0f;
+  }
   return r;
 }
 
@@ -40,7 +43,10 @@ TEST(IllumReading, ReadsTheDaemonsOwnMessage) {
   EXPECT_NEAR(r->sun_direction[2], 0.8, 1e-9);
   EXPECT_DOUBLE_EQ(r->ratio_sun_over_sky[0], 4);
   EXPECT_DOUBLE_EQ(r->confidence, 0.75);
-  for (std::size_t i = 0; i < 27; ++i) EXPECT_NEAR(r->sh[i], static_cast<double>(i) / 10.0, 1e-6) << i;
+  for (std::size_t i = 0; i < 27; ++i) {
+    EXPECT_NEAR(r->sh_total[i], static_cast<double>(i) / 10.0, 1e-6) << i;
+    EXPECT_NEAR(r->sh_ambient[i], static_cast<double>(i) / 20.0, 1e-6) << i;
+  }
   EXPECT_EQ(r->json, line);
 }
 

@@ -83,7 +83,9 @@ class PublicScene : public ::testing::TestWithParam<SceneFloors> {};
 TEST_P(PublicScene, MeetsItsFloors) {
   const SceneFloors& f = GetParam();
   const auto dir = scene_dir(f.name);
-  if (!std::filesystem::exists(dir / "truth.json")) PROBELESS_SKIP_WITHOUT_SHARED(dir);
+  if (!std::filesystem::exists(dir / "truth.json")) {
+    PROBELESS_SKIP_WITHOUT_SHARED(dir);
+  }
   EvalOptions options;
   options.pipeline = preset_config("balanced");
   options.geometry_every = 0;  // scored elsewhere; costly here
@@ -99,9 +101,12 @@ TEST_P(PublicScene, MeetsItsFloors) {
     ASSERT_TRUE(r["ratio_rel_err_rgb"].is_array());
     for (const auto& e : r["ratio_rel_err_rgb"]) EXPECT_LE(e.get<double>(), f.max_k_err);
   }
-  if (std::isfinite(f.min_coverage)) EXPECT_GE(number(r, "ratio_coverage_2sigma"), f.min_coverage);
-  if (std::isfinite(f.max_gradient_fraction))
+  if (std::isfinite(f.min_coverage)) {
+    EXPECT_GE(number(r, "ratio_coverage_2sigma"), f.min_coverage);
+  }
+  if (std::isfinite(f.max_gradient_fraction)) {
     EXPECT_LE(number(r, "gradient_sky_fraction"), f.max_gradient_fraction);
+  }
   EXPECT_GE(number(r, "sun_present_accuracy"), f.min_sun_present);
   EXPECT_LE(number(r, "verified_pixel_fraction"), f.max_verified_fraction);
   if (r["wet_false_positive_rate"].is_number()) {

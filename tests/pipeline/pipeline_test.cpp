@@ -139,7 +139,9 @@ TEST(Pipeline, ReconfigureWithoutEstimatorChangesKeepsTheEvidence) {
   Pipeline plain(reader.rig(), c), reloaded(reader.rig(), c);
   for (std::size_t i = 0; i < reader.size(); ++i) {
     const Frame f = reader.load(i);
-    if (i == 4) EXPECT_EQ(reloaded.reconfigure(c), "") << "nothing changed, nothing may be reset";
+    if (i == 4) {
+      EXPECT_EQ(reloaded.reconfigure(c), "") << "nothing changed, nothing may be reset";
+    }
     const Illumination a = plain.process(f).illumination, b = reloaded.process(f).illumination;
     EXPECT_EQ(a.model, b.model) << "frame " << i;
     EXPECT_EQ(a.votes, b.votes) << "frame " << i;

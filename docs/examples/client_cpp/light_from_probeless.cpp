@@ -1,5 +1,6 @@
 // Watches probelessd and prints, per estimate, what a renderer sets: the sun as
-// a directional light and the ambient SH. Usage: light_from_probeless SOCKET [N]
+// a directional light and, beside it, the ambient SH (the sun not included). Usage: light_from_probeless
+// SOCKET [N]
 #include <probeless/client.hpp>
 
 #include <cstdio>
@@ -18,10 +19,11 @@ int main(int argc, char** argv) {
     for (long i = 0; i < n; ++i) {
       const auto r = client.next();
       if (!r) return 1;
-      std::printf("frame %lld sun %s dir %.3f %.3f %.3f  sh0 %.4f %.4f %.4f\n",
+      std::printf("frame %lld sun %s dir %.3f %.3f %.3f  ambient sh0 %.4f %.4f %.4f\n",
                   static_cast<long long>(r->frame_index),
                   !r->sun_present ? "unknown" : (*r->sun_present ? "yes" : "no"), r->sun_direction[0],
-                  r->sun_direction[1], r->sun_direction[2], r->sh[0], r->sh[1], r->sh[2]);
+                  r->sun_direction[1], r->sun_direction[2], r->sh_ambient[0], r->sh_ambient[1],
+                  r->sh_ambient[2]);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());

@@ -1,0 +1,107 @@
+#!/usr/bin/python3
+"""Soak test of probelessd (a bench job, not CI): replays a recording in a loop
+at max rate to N watching clients for a while and samples the daemon's memory
+(VmRSS), open descriptors and the published latency, then reports the RSS
+slope (least squares, MB/h), the descriptor counts and latency p50/p99 over the
+first and the last tenth of the run.
+
+  bench/soak.py --probelessd build/src/service/probelessd --recording DIR \
+      --minutes 30 --watchers 50 [--json out.json]
+"""
+import argparse, json, os, socket, statistics, subprocess, sys, tempfile, threading, time
+
+
+def watcher(path, stop, latencies, lock):
+    s = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    s.connect(path)
+    s.sendall(b'{"cmd":"watch"}\n')
+    buf = b""
+    while not stop.is_set():
+        chunk = s.recv(65536)
+        if not chunk:
+            break
+        buf += chunk
+        *lines, buf = buf.split(b"\n")
+        for line in lines:
+            if b'"ILLUM"' in line:
+                msg = json.loads(line)
+                if msg.get("latency_ms") is not None:
+                    with lock:
+                        latencies.append((time.monotonic(), msg["latency_ms"]))
+    s.close()
+
+
+def rss_kb(pid):
+    with open(f"/proc/{pid}/status") as f:
+        for line in f:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1])
+    return 0
+
+
+def percentile(values, q):
+    if not values:
+        return float("nan")
+    values = sorted(values)
+    return values[min(len(values) - 1, int(q * len(values)))]
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--probelessd", required=True)
+    ap.add_argument("--recording", required=True)
+    ap.add_argument("--minutes", type=float, default=30)
+    ap.add_argument("--watchers", type=int, default=50)
+    ap.add_argument("--sample-s", type=float, default=10)
+    ap.add_argument("--json")
+    a = ap.parse_args()
+    tmp = tempfile.mkdtemp()
+    sock = os.path.join(tmp, "soak.sock")
+    daemon = subprocess.Popen([a.probelessd, "--replay", a.recording, "--loop", "--max-rate", "--socket", sock,
+                               "--log-level", "warning"], stderr=open(os.path.join(tmp, "daemon.log"), "w"))
+    for _ in range(200):
+        if os.path.exists(sock):
+            break
+        time.sleep(0.05)
+    stop, lock, latencies = threading.Event(), threading.Lock(), []
+    threads = [threading.Thread(target=watcher, args=(sock, stop, latencies, lock), daemon=True)
+               for _ in range(a.watchers)]
+    for t in threads:
+        t.start()
+    t0 = time.monotonic()
+    samples = []  # (s since start, rss MB, fds)
+    while time.monotonic() - t0 < a.minutes * 60:
+        if daemon.poll() is not None:
+            print(f"probelessd exited with {daemon.returncode}", file=sys.stderr)
+            return 1
+        samples.append((time.monotonic() - t0, rss_kb(daemon.pid) / 1024.0, len(os.listdir(f"/proc/{daemon.pid}/fd"))))
+        time.sleep(a.sample_s)
+    stop.set()
+    daemon.terminate()
+    code = daemon.wait(timeout=10)
+    # The RSS slope after the first tenth (allocator and caches warm up).
+    warm = [s for s in samples if s[0] >= 0.1 * a.minutes * 60] or samples
+    xs, ys = [s[0] / 3600.0 for s in warm], [s[1] for s in warm]
+    mx, my = statistics.fmean(xs), statistics.fmean(ys)
+    slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / max(1e-12, sum((x - mx) ** 2 for x in xs))
+    span = a.minutes * 60
+    first = [l for t, l in latencies if t - t0 < 0.1 * span]
+    last = [l for t, l in latencies if t - t0 > 0.9 * span]
+    report = {
+        "minutes": a.minutes, "watchers": a.watchers, "reports_received": len(latencies),
+        "rss_mb_start": samples[0][1], "rss_mb_end": samples[-1][1], "rss_slope_mb_per_h": slope,
+        "fds_start": samples[0][2], "fds_end": samples[-1][2], "fds_min": min(s[2] for s in samples),
+        "fds_max": max(s[2] for s in samples),
+        "latency_ms_first_tenth": {"p50": percentile(first, 0.5), "p99": percentile(first, 0.99)},
+        "latency_ms_last_tenth": {"p50": percentile(last, 0.5), "p99": percentile(last, 0.99)},
+        "exit_code_after_sigterm": code,
+    }
+    print(json.dumps(report, indent=2))
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump(report, f, indent=2)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
