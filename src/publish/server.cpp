@@ -209,10 +209,10 @@ class Session : public std::enable_shared_from_this<Session> {
         smoother_.reset();
         if (r.smooth_s > 0) smoother_.emplace(r.smooth_s);
         reply(make_line(nlohmann::json{{"class", "WATCH"},
-                                         {"enable", r.enable},
-                                         {"every", r.every},
-                                         {"frame", to_string(r.frame)},
-                                         {"smooth_s", r.smooth_s}}));
+                                       {"enable", r.enable},
+                                       {"every", r.every},
+                                       {"frame", to_string(r.frame)},
+                                       {"smooth_s", r.smooth_s}}));
         break;
       case Request::Kind::Status:
         reply(make_line(server_.status()));
