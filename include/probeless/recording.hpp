@@ -27,6 +27,9 @@ struct FrameEntry {
 
 // Parses recording.json text. Throws InputError naming `file` and the key.
 Rig parse_rig_json(const std::string& text, const std::string& file);
+// Parses one line of frames.jsonl (line = its 1-based number in `file`).
+// Throws InputError naming `file`, the line and the key.
+FrameEntry parse_frame_entry(const std::string& line_text, const std::string& file, int line);
 // Serialises a rig to recording.json text (pretty-printed).
 std::string rig_to_json(const Rig& rig);
 

@@ -28,6 +28,10 @@ double require_number(const nlohmann::json& obj, const std::string& key, const J
 double require_positive(const nlohmann::json& obj, const std::string& key, const JsonContext& ctx);
 int require_int(const nlohmann::json& obj, const std::string& key, const JsonContext& ctx);
 std::string require_string(const nlohmann::json& obj, const std::string& key, const JsonContext& ctx);
+// Optional keys: `fallback` when absent; a value of another type is an error.
+std::string optional_string(const nlohmann::json& obj, const std::string& key, const std::string& fallback,
+                            const JsonContext& ctx);
+bool optional_bool(const nlohmann::json& obj, const std::string& key, bool fallback, const JsonContext& ctx);
 const nlohmann::json& require_object(const nlohmann::json& obj, const std::string& key,
                                      const JsonContext& ctx);
 std::vector<double> require_numbers(const nlohmann::json& obj, const std::string& key, std::size_t count,

@@ -52,11 +52,11 @@ Rig parse_rig_json(const std::string& text, const std::string& file) {
   Rig rig;
   const json& cam = require_object(doc, "camera", ctx);
   const JsonContext cctx = ctx.within("camera");
-  rig.camera.model = cam.value("model", std::string{});
+  rig.camera.model = optional_string(cam, "model", "", cctx);
   rig.camera.width = require_int(cam, "width", cctx);
   rig.camera.height = require_int(cam, "height", cctx);
   if (rig.camera.width <= 0 || rig.camera.height <= 0) cctx.fail("width/height must be positive");
-  rig.camera.rectified = cam.value("rectified", true);
+  rig.camera.rectified = optional_bool(cam, "rectified", true, cctx);
   rig.camera.fx = require_positive(cam, "fx", cctx);
   rig.camera.fy = require_positive(cam, "fy", cctx);
   rig.camera.cx = require_number(cam, "cx", cctx);
