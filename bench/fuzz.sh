@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Bench job: every libFuzzer target for 10 million executions (RUNS=N to
+# change), from the seed corpus; prints executions and executions per second
+# per target and fails on any crash. Builds the targets in build-fuzz (clang)
+# first; BUILD_DIR=... to use another directory. See docs/fuzzing.md.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+exec fuzz/run-fuzzers.sh "${BUILD_DIR:-build-fuzz}" -runs="${RUNS:-10000000}" "$@"

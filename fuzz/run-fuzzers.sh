@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (clang, in BUILD_DIR) and runs each one from its
+# seed corpus (fuzz/corpus/<target>, copied: the repository's seeds stay as
+# they are) with its dictionary, then prints one line per target: executions,
+# seconds, executions per second. Exits non-zero when any target crashes,
+# leaks, hangs or runs out of memory; the input that did it is kept in
+# BUILD_DIR/fuzz-artifacts/<target>/.
+#
+# Usage: fuzz/run-fuzzers.sh BUILD_DIR LIBFUZZER_ARGS...
+#   e.g. fuzz/run-fuzzers.sh build-fuzz -max_total_time=60
+#        fuzz/run-fuzzers.sh build-fuzz -runs=10000000
+# FUZZ_TARGETS="request config" runs only those targets.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:?usage: fuzz/run-fuzzers.sh BUILD_DIR LIBFUZZER_ARGS...}
+shift
+targets=${FUZZ_TARGETS:-request config recording_json frames_line frame_image}
+
+if [ ! -f "$build/CMakeCache.txt" ]; then
+  CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPROBELESS_BUILD_FUZZ=ON \
+    -DPROBELESS_BUILD_TESTS=OFF -DPROBELESS_BUILD_BENCH=OFF >/dev/null
+fi
+cmake --build "$build" --target fuzzers -j2 >/dev/null
+
+dictionary() {
+  case $1 in
+    request) echo fuzz/dict/request.dict ;;
+    config) echo fuzz/dict/config.dict ;;
+    *) echo fuzz/dict/recording.dict ;;
+  esac
+}
+
+failed=0
+summary=()
+for t in $targets; do
+  work="$build/fuzz-work/$t"
+  artifacts="$build/fuzz-artifacts/$t"
+  rm -rf "$work"
+  mkdir -p "$work" "$artifacts"
+  cp fuzz/corpus/"$t"/* "$work"/
+  log="$build/fuzz-work/$t.log"
+  echo "== fuzz_$t $*"
+  start=$(date +%s)
+  # OpenCV reports each corrupt PNG on stderr; only libFuzzer's lines matter.
+  # -timeout: an input taking 10 s is a hang (the parsers take microseconds).
+  if "$build/fuzz/fuzz_$t" -timeout=10 "$@" -dict="$(dictionary "$t")" -print_final_stats=1 \
+       -artifact_prefix="$artifacts/" "$work" >"$log" 2>&1; then
+    status=ok
+  else
+    status=FAILED
+    failed=1
+    grep -E "ERROR|SUMMARY|what\(\)|Test unit written" "$log" | head -n 20 || true
+  fi
+  seconds=$(($(date +%s) - start))
+  runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
+  rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -n 1)
+  summary+=("$(printf '%-16s %-6s %12s runs %6d s %8s exec/s' "$t" "$status" "${runs:-?}" "$seconds" "${rate:-?}")")
+  echo "${summary[-1]}"
+done
+echo "== fuzzing summary"
+printf '%s\n' "${summary[@]}"
+exit $failed
