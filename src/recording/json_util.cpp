@@ -1,27 +1,10 @@
 #include "recording/json_util.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 namespace probeless {
 
 using nlohmann::json;
-
-json parse_json_text(const std::string& text, const std::string& file, int base_line) {
-  try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
-    // e.byte is 1-based offset of the error; count newlines before it.
-    const auto upto = std::min<std::size_t>(e.byte, text.size());
-    const int line =
-        base_line + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(upto), '\n')) +
-        (base_line > 0 ? 0 : 1);
-    std::string msg = e.what();
-    // nlohmann's message starts with "[json.exception.parse_error.101] "; keep the explanation.
-    if (const auto pos = msg.find("] "); pos != std::string::npos) msg = msg.substr(pos + 2);
-    throw InputError(file, line, "invalid JSON: " + msg);
-  }
-}
 
 double require_number(const json& obj, const std::string& key, const JsonContext& ctx) {
   if (!obj.contains(key)) ctx.fail(key + ": missing");
@@ -52,6 +35,19 @@ std::string require_string(const json& obj, const std::string& key, const JsonCo
   const json& v = obj[key];
   if (!v.is_string()) ctx.fail(key + ": expected a string, got " + v.dump());
   return v.get<std::string>();
+}
+
+std::string optional_string(const json& obj, const std::string& key, const std::string& fallback,
+                            const JsonContext& ctx) {
+  if (!obj.contains(key)) return fallback;
+  return require_string(obj, key, ctx);
+}
+
+bool optional_bool(const json& obj, const std::string& key, bool fallback, const JsonContext& ctx) {
+  if (!obj.contains(key)) return fallback;
+  const json& v = obj[key];
+  if (!v.is_boolean()) ctx.fail(key + ": expected true or false, got " + v.dump());
+  return v.get<bool>();
 }
 
 const json& require_object(const json& obj, const std::string& key, const JsonContext& ctx) {
