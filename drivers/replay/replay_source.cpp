@@ -63,6 +63,7 @@ std::optional<Frame> ReplaySource::next() {
       frame.t += static_cast<long>(pass_) * period_;
       frame.index += static_cast<std::int64_t>(pass_) * index_span_;
       ++good_in_pass_;
+      ++delivered_;
       return frame;
     } catch (const std::exception& e) {
       ++errors_;

@@ -47,9 +47,8 @@ class ReplaySource : public FrameSource {
   std::optional<Frame> next() override;
   SourceState state() const override { return finished_ ? SourceState::Finished : SourceState::Replay; }
   std::string describe() const override;
-
-  // Makes a waiting or later next() return nullopt at once.
-  void stop();
+  SourceStats stats() const override { return SourceStats{delivered_, 0, errors_, 0}; }
+  void stop() override;
   std::uint64_t errors() const { return errors_; }
   std::uint64_t passes_completed() const { return pass_; }
 
@@ -67,6 +66,7 @@ class ReplaySource : public FrameSource {
   std::atomic<bool> finished_{false};
   std::atomic<bool> stopped_{false};
   std::atomic<std::uint64_t> errors_{0};
+  std::atomic<std::uint64_t> delivered_{0};
 };
 
 }  // namespace probeless::drivers

@@ -14,14 +14,27 @@ namespace probeless {
 // - colour images are RGB channel order (channel 0 = red), CV_8UC3 or CV_16UC3
 //   as encoded by the camera (not yet linearised);
 // - disparity is CV_32FC1 in pixels, NaN where there is no valid disparity.
+// What the camera says about how it took the frame, when it says it.
+struct ExposureInfo {
+  std::optional<double> exposure_us;       // exposure time, microseconds
+  std::optional<double> gain_db;           // analogue gain, dB
+  std::optional<cv::Vec3d> white_balance;  // R, G, B multipliers applied by the camera
+  bool any() const { return exposure_us || gain_db || white_balance; }
+};
+
 struct Frame {
   std::int64_t index = 0;
   TimePoint t;                                      // acquisition time, UTC
   std::optional<std::int64_t> device_timestamp_ns;  // camera clock, if any
-  cv::Mat left;                                     // rectified left, RGB
-  cv::Mat right;                                    // rectified right, RGB
-  cv::Mat disparity;                                // empty when not supplied
-  std::optional<double> pan_deg;                    // encoder angles, if any
+  std::optional<TimePoint> host_time;               // when the host received it, UTC (live sources)
+  ExposureInfo exposure;
+  // The source lost frames or its device before this one (a reconnect, a
+  // dropped pair): nothing may be compared across it (no differencing).
+  bool after_gap = false;
+  cv::Mat left;                   // rectified left, RGB
+  cv::Mat right;                  // rectified right, RGB
+  cv::Mat disparity;              // empty when not supplied
+  std::optional<double> pan_deg;  // encoder angles, if any
   std::optional<double> tilt_deg;
 };
 

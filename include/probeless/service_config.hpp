@@ -7,6 +7,7 @@
 
 #include "probeless/error.hpp"
 #include "probeless/publish.hpp"
+#include "probeless/source_registry.hpp"
 
 #include <toml++/toml.h>
 
@@ -31,12 +32,9 @@ struct ServiceSection {
   publish::ServerLimits limits;             // max_clients, client_queue, client_max_dropped, max_line_bytes
 };
 
-struct SourceSection {
-  std::string kind = "replay";       // replay | v4l2 | aravis
-  std::string path;                  // replay: recording directory; cameras: device
-  double rate = 1.0;                 // replay speed factor
-  bool max_rate = false;             // replay as fast as the pipeline goes (never drops)
-  bool loop = false;                 // replay: start over at the end
+// The source itself (kind, replay keys, [source.<kind>]) is the registry's
+// SourceSpec (source_registry.hpp).
+struct SourceSection : SourceSpec {
   std::size_t wait_for_clients = 0;  // start the source once this many clients watch
 };
 

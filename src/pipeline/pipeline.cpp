@@ -169,9 +169,11 @@ struct Pipeline::Impl {
     auto& ms = report.timings_ms;
     const auto t_total = Clock::now();
 
-    // Pose: a pan/tilt move invalidates every comparison across it.
+    // Pose: a pan/tilt move invalidates every comparison across it, and so
+    // does a gap in the stream (a reconnected camera may have moved or changed).
     const Pose pose = pose_at(rig.pose, f.pan_deg, f.tilt_deg, pan_tilt, config.north_offset_deg);
-    if (have_frame && (!same_angles(f.pan_deg, last_pan) || !same_angles(f.tilt_deg, last_tilt))) {
+    if (have_frame &&
+        (f.after_gap || !same_angles(f.pan_deg, last_pan) || !same_angles(f.tilt_deg, last_tilt))) {
       shadows.reset();
       history.clear();
       static_depth.reset();

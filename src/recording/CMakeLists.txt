@@ -1,3 +1,4 @@
 probeless_stage(recording
   SOURCES time.cpp response.cpp json_util.cpp rig_json.cpp reader.cpp writer.cpp source_state.cpp
-  DEPENDS ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+          config_table.cpp
+  DEPENDS ${OpenCV_LIBS} nlohmann_json::nlohmann_json PkgConfig::TOMLPP)

@@ -1,5 +1,5 @@
 # probelessd: config, threads, signals, systemd integration.
-set(service_sources service.cpp service_config.cpp config_fields.cpp journal_log.cpp systemd_notify.cpp
+set(service_sources service.cpp service_config.cpp journal_log.cpp systemd_notify.cpp
     passthrough.cpp daemon.cpp)
 set(service_deps probeless_publish probeless_drivers PkgConfig::TOMLPP PkgConfig::SYSTEMD spdlog::spdlog
     CLI11::CLI11 Threads::Threads)

@@ -3,9 +3,9 @@
 #include "daemon.hpp"
 
 #include "journal_log.hpp"
+#include "probeless/source_registry.hpp"
 #include "processor.hpp"
 #include "publish/line_client.hpp"
-#include "replay/replay_source.hpp"
 #include "systemd_notify.hpp"
 
 #include <spdlog/spdlog.h>
@@ -44,6 +44,13 @@ void apply(const Overrides& o, ServiceConfig& c) {
     c.service.tcp_port = e.tcp_port;
   }
   if (!o.log_level.empty()) c.log.level = o.log_level;
+}
+
+void log_source_message(SourceLogLevel level, const std::string& message) {
+  spdlog::log(level == SourceLogLevel::Error     ? spdlog::level::err
+              : level == SourceLogLevel::Warning ? spdlog::level::warn
+                                                 : spdlog::level::info,
+              "{}", message);
 }
 
 spdlog::level::level_enum level_of(const ServiceConfig& c) {
@@ -107,14 +114,6 @@ bool socket_dir_ok(const std::string& socket) {
 
 int serve(const Overrides& overrides, ServiceConfig config, bool socket_given, bool estimate) {
   if (!socket_given && !socket_dir_ok(config.service.socket)) return 1;
-  if (config.source.kind != "replay") {
-    spdlog::error("[source] kind = \"{}\": this build has only the replay source", config.source.kind);
-    return 1;
-  }
-  if (config.source.path.empty()) {
-    spdlog::error("no recording to replay: pass --replay DIR or set [source] path");
-    return 1;
-  }
 
   // Signals are taken synchronously by the main thread (sigtimedwait); every
   // thread started from here on inherits the mask.
@@ -124,13 +123,10 @@ int serve(const Overrides& overrides, ServiceConfig config, bool socket_given, b
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   std::signal(SIGPIPE, SIG_IGN);
 
-  std::unique_ptr<drivers::ReplaySource> source;
+  std::unique_ptr<FrameSource> source;
   Processor processor;
   try {
-    drivers::ReplayOptions ro{config.source.rate, config.source.max_rate, config.source.loop};
-    source =
-        std::make_unique<drivers::ReplaySource>(config.source.path, ro, drivers::make_steady_pacing_clock(),
-                                                [](const std::string& m) { spdlog::error("{}", m); });
+    source = make_source(config.source, config.file, log_source_message);
     processor = make_processor(source->rig(), config, estimate);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
@@ -150,9 +146,9 @@ int serve(const Overrides& overrides, ServiceConfig config, bool socket_given, b
   options.report_queue = config.service.report_queue;
   options.lossless = config.source.max_rate;
   options.wait_for_clients = config.source.wait_for_clients;
-  drivers::ReplaySource* raw_source = source.get();
+  FrameSource* raw_source = source.get();
   options.interrupt_source = [raw_source] { raw_source->stop(); };
-  options.source_errors = [raw_source] { return raw_source->errors(); };
+  options.source_errors = [raw_source] { return raw_source->stats().errors; };
   auto watchdog = std::make_shared<Watchdog>();
   options.heartbeat = [watchdog] { watchdog->kick(); };
 
@@ -222,6 +218,8 @@ int run_probelessd(int argc, char** argv) {
   auto* wait_opt = app.add_option("--wait-clients", wait_clients, "start the source once N clients watch");
   app.add_flag("--no-estimate", no_estimate,
                "publish frames without running the estimator (transport tests)");
+  bool list = false;
+  app.add_flag("--list-sources", list, "list the built-in source back ends and the devices they find");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -229,6 +227,10 @@ int run_probelessd(int argc, char** argv) {
   }
   if (rate_opt->count()) o.rate = rate;
   if (wait_opt->count()) o.wait_clients = wait_clients;
+  if (list) {
+    std::cout << list_sources();
+    return 0;
+  }
   install_journal_logger(spdlog::level::info);
   if (!check_file.empty()) return check_config(check_file);
 

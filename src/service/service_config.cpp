@@ -1,6 +1,6 @@
 #include "probeless/service_config.hpp"
 
-#include "config_fields.hpp"
+#include "probeless/config_table.hpp"
 
 #include <spdlog/common.h>
 
@@ -11,8 +11,6 @@
 
 namespace probeless {
 namespace {
-
-using service::ConfigTable;
 
 const toml::table* section(const toml::table& root, const std::string& name, const std::string& file) {
   const toml::node* n = root.get(name);
@@ -57,14 +55,23 @@ void parse_service(const toml::table* table, const std::string& file, ServiceSec
 void parse_source(const toml::table* table, const std::string& file, SourceSection& s) {
   ConfigTable t(table, "source", file);
   t.read("kind", s.kind);
-  if (s.kind != "replay" && s.kind != "v4l2" && s.kind != "aravis")
-    t.fail("kind", "expected \"replay\", \"v4l2\" or \"aravis\", got \"" + s.kind + "\"");
+  const int kind_line = table && table->get("kind")
+                            ? static_cast<int>(table->get("kind")->source().begin.line)
+                            : (table ? static_cast<int>(table->source().begin.line) : 0);
+  // [source.<kind>] tables of other built-in kinds may stay in the file (switching kind is one edit).
+  if (table)
+    for (const auto& [key, node] : *table)
+      if (node.is_table() && find_source_kind(std::string(key.str()))) t.read_table(std::string(key.str()));
+  const toml::table* own = t.read_table(s.kind);
+  if (own) s.options = *own;
   t.read("path", s.path);
   t.read("rate", s.rate, 1e-3, 1e3);
   t.read("max_rate", s.max_rate);
   t.read("loop", s.loop);
   s.wait_for_clients = read_size(t, "wait_for_clients", s.wait_for_clients, 0, 100000);
   t.unknown_keys_are_errors();
+  static const toml::table none;
+  check_source(s.kind, own ? *own : none, file, kind_line);  // the parsed table itself: it knows its lines
 }
 
 void parse_site(const toml::table* table, const std::string& file, SiteSection& s) {
@@ -142,6 +149,7 @@ std::string restart_only_changes(const ServiceConfig& a, const ServiceConfig& b)
   check(a.source.rate != b.source.rate, "[source] rate");
   check(a.source.max_rate != b.source.max_rate, "[source] max_rate");
   check(a.source.loop != b.source.loop, "[source] loop");
+  check(a.source.options != b.source.options, "[source.<kind>]");
   check(a.source.wait_for_clients != b.source.wait_for_clients, "[source] wait_for_clients");
   check(a.site.latitude != b.site.latitude || a.site.longitude != b.site.longitude ||
             a.site.height_m != b.site.height_m ||

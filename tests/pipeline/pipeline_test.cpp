@@ -115,6 +115,25 @@ TEST(Pipeline, APanTiltMoveIsNeverDifferencedAcross) {
   }
 }
 
+TEST(Pipeline, AFrameAfterASourceGapIsNeverDifferencedAcross) {
+  test::TempDir tmp;
+  write_synthetic_recording(tmp.path(), small_scene());
+  const RecordingReader reader(tmp.path());
+  Pipeline pipeline(reader.rig(), preset_config("fast"));
+  for (std::size_t i = 0; i < reader.size(); ++i) {
+    Frame f = reader.load(i);
+    f.after_gap = i == 3;  // the camera was lost and reopened before frame 3
+    pipeline.process(f);
+    const bool compared = pipeline.last_shadows().compared;
+    if (i == 2) {
+      EXPECT_TRUE(compared);
+    }
+    if (i == 3 || i == 4) {
+      EXPECT_FALSE(compared) << "frame " << i << " was differenced against a frame from before the gap";
+    }
+  }
+}
+
 TEST(Pipeline, ReconfigureAppliesLiveAndRejectsInvalid) {
   test::TempDir tmp;
   write_synthetic_recording(tmp.path(), small_scene());

@@ -50,7 +50,7 @@ client_queue = 33
 client_max_dropped = 99
 max_line_bytes = 2048
 [source]
-kind = "v4l2"
+kind = "replay"
 path = "/dev/video0"
 rate = 2.5
 max_rate = true
@@ -76,7 +76,7 @@ preset = "fast"
   EXPECT_EQ(c.service.limits.client_queue, 33u);
   EXPECT_EQ(c.service.limits.client_max_dropped, 99u);
   EXPECT_EQ(c.service.limits.max_line_bytes, 2048u);
-  EXPECT_EQ(c.source.kind, "v4l2");
+  EXPECT_EQ(c.source.kind, "replay");
   EXPECT_EQ(c.source.path, "/dev/video0");
   EXPECT_DOUBLE_EQ(c.source.rate, 2.5);
   EXPECT_TRUE(c.source.max_rate);
@@ -110,7 +110,8 @@ TEST(ServiceConfig, ErrorsNameFileLineAndKey) {
       {"[service]\nclient_queue = 0\n", 2, "client_queue"},
       {"[service]\nclient_max_dropped = true\n", 2, "client_max_dropped"},
       {"[service]\nmax_line_bytes = 10\n", 2, "max_line_bytes"},
-      {"[source]\nkind = \"gige\"\n", 2, "[source] kind: expected \"replay\""},
+      {"[source]\nkind = \"gige\"\n", 2,
+       "[source] kind: \"gige\" is not built into this program (built-in kinds: replay"},
       {"[source]\npath = [1]\n", 2, "[source] path: expected a string"},
       {"[source]\nrate = 0\n", 2, "[source] rate: must be from"},
       {"[source]\nrate = \"fast\"\n", 2, "[source] rate: expected a number"},
@@ -118,6 +119,8 @@ TEST(ServiceConfig, ErrorsNameFileLineAndKey) {
       {"[source]\nloop = \"yes\"\n", 2, "[source] loop"},
       {"[source]\nwait_for_clients = -2\n", 2, "wait_for_clients"},
       {"[source]\nlop = true\n", 2, "[source] lop: unknown key"},
+      {"[source]\nkind = \"replay\"\n[source.replay]\nspeed = 2\n", 4, "[source.replay] speed: unknown key"},
+      {"[source.gige]\nx = 1\n", 1, "[source] gige: unknown key"},
       {"[site]\nlatitude = 91.0\n", 2, "[site] latitude"},
       {"[site]\nlongitude = true\n", 2, "[site] longitude: expected a number"},
       {"[site]\nheight_m = \"high\"\n", 2, "[site] height_m: expected a number"},

@@ -25,6 +25,8 @@ class FakeSource : public FrameSource {
   }
   SourceState state() const override { return finished_ ? SourceState::Finished : SourceState::Replay; }
   std::string describe() const override { return "fake"; }
+  SourceStats stats() const override { return SourceStats{static_cast<std::uint64_t>(produced_), 0, 0, 0}; }
+  void stop() override {}
 
  private:
   Rig rig_;

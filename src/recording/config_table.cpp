@@ -1,8 +1,8 @@
-#include "config_fields.hpp"
+#include "probeless/config_table.hpp"
 
 #include <cmath>
 
-namespace probeless::service {
+namespace probeless {
 
 ConfigTable::ConfigTable(const toml::table* table, std::string section, std::string file)
     : table_(table), section_(std::move(section)), file_(std::move(file)) {}
@@ -74,6 +74,29 @@ std::optional<std::variant<double, std::string>> ConfigTable::read_number_or_str
   fail(key, "expected a number (degrees) or a string");
 }
 
+void ConfigTable::read(const std::string& key, std::vector<std::string>& out) {
+  const toml::node* n = find(key);
+  if (!n) return;
+  if (n->is_string()) {
+    out = {n->as_string()->get()};
+    return;
+  }
+  if (!n->is_array()) fail(key, "expected a string or an array of strings");
+  std::vector<std::string> values;
+  for (const toml::node& item : *n->as_array()) {
+    if (!item.is_string()) fail(key, "expected an array of strings");
+    values.push_back(item.as_string()->get());
+  }
+  out = std::move(values);
+}
+
+const toml::table* ConfigTable::read_table(const std::string& key) {
+  const toml::node* n = find(key);
+  if (!n) return nullptr;
+  if (!n->is_table()) fail(key, "expected a [" + section_ + "." + key + "] table");
+  return n->as_table();
+}
+
 void ConfigTable::unknown_keys_are_errors() const {
   if (!table_) return;
   for (const auto& [key, node] : *table_) {
@@ -84,4 +107,4 @@ void ConfigTable::unknown_keys_are_errors() const {
   }
 }
 
-}  // namespace probeless::service
+}  // namespace probeless

@@ -1,6 +1,7 @@
 // Typed, checked access to one TOML table of the config: every read names the
 // file, line and key on error, and unknown_keys_are_errors() rejects whatever
-// was not read (typos).
+// was not read (typos). Every stage's config and every source back end's
+// [source.<kind>] table are read through it.
 #pragma once
 
 #include "probeless/error.hpp"
@@ -12,8 +13,9 @@
 #include <set>
 #include <string>
 #include <variant>
+#include <vector>
 
-namespace probeless::service {
+namespace probeless {
 
 class ConfigTable {
  public:
@@ -27,6 +29,10 @@ class ConfigTable {
   // A string or a number; nullopt when absent.
   std::optional<std::variant<double, std::string>> read_number_or_string(const std::string& key);
   std::optional<double> read_optional(const std::string& key, double min, double max);
+  // A string or an array of strings (a single string becomes a list of one).
+  void read(const std::string& key, std::vector<std::string>& out);
+  // A sub-table ([section.key]); null when absent, an error when `key` is not a table.
+  const toml::table* read_table(const std::string& key);
   // After all reads: any key not read is an error.
   void unknown_keys_are_errors() const;
 
@@ -42,4 +48,4 @@ class ConfigTable {
   std::set<std::string> read_;
 };
 
-}  // namespace probeless::service
+}  // namespace probeless

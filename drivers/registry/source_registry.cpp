@@ -1,0 +1,66 @@
+#include "probeless/source_registry.hpp"
+
+#include "probeless/error.hpp"
+#include "replay/replay_kind.hpp"
+#ifdef PROBELESS_WITH_ARAVIS
+#include "aravis/aravis_kind.hpp"
+#endif
+
+#include <sstream>
+
+namespace probeless {
+namespace {
+
+std::vector<SourceKind> make_kinds() {
+  std::vector<SourceKind> kinds{drivers::replay_source_kind()};
+#ifdef PROBELESS_WITH_ARAVIS
+  kinds.push_back(drivers::aravis_source_kind());
+#endif
+  return kinds;
+}
+
+}  // namespace
+
+const std::vector<SourceKind>& built_in_source_kinds() {
+  static const std::vector<SourceKind> kinds = make_kinds();
+  return kinds;
+}
+
+std::string built_in_source_names() {
+  std::string names;
+  for (const SourceKind& k : built_in_source_kinds()) names += (names.empty() ? "" : ", ") + k.name;
+  return names;
+}
+
+const SourceKind* find_source_kind(const std::string& name) {
+  for (const SourceKind& k : built_in_source_kinds())
+    if (k.name == name) return &k;
+  return nullptr;
+}
+
+void check_source(const std::string& name, const toml::table& options, const std::string& file, int line) {
+  const SourceKind* kind = find_source_kind(name);
+  if (!kind)
+    throw InputError(file, line,
+                     "[source] kind: \"" + name + "\" is not built into this program (built-in kinds: " +
+                         built_in_source_names() + ")");
+  kind->check(options, file);
+}
+
+std::unique_ptr<FrameSource> make_source(const SourceSpec& spec, const std::string& file, SourceLogFn log) {
+  check_source(spec.kind, spec.options, file, 0);
+  return find_source_kind(spec.kind)->make(spec, file, std::move(log));
+}
+
+std::string list_sources() {
+  std::ostringstream out;
+  for (const SourceKind& k : built_in_source_kinds()) {
+    out << k.name << ": " << k.summary << "\n";
+    const std::vector<std::string> devices = k.devices();
+    if (devices.empty()) out << "  (no devices found)\n";
+    for (const std::string& d : devices) out << "  " << d << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace probeless

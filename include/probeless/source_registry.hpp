@@ -1,0 +1,55 @@
+// The built-in frame source back ends, by the [source] kind that selects them.
+//
+// [source] holds what every kind shares (kind; replay's path, rate, max_rate,
+// loop); each back end reads its own table, [source.<kind>], and nothing else
+// in the program knows a back end's name or type.
+#pragma once
+
+#include "probeless/frame_source.hpp"
+
+#include <toml++/toml.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace probeless {
+
+struct SourceSpec {
+  std::string kind = "replay";  // one of built_in_source_kinds()
+  std::string path;             // replay: the recording directory
+  double rate = 1.0;            // replay speed factor
+  bool max_rate = false;        // replay as fast as the pipeline goes (never drops)
+  bool loop = false;            // replay: start over at the end
+  toml::table options;          // [source.<kind>] (empty when absent)
+};
+
+struct SourceKind {
+  std::string name;
+  std::string summary;  // one line: what it captures from
+  // Validates [source.<kind>]; throws InputError naming `file`, the line and the key.
+  std::function<void(const toml::table& options, const std::string& file)> check;
+  std::function<std::unique_ptr<FrameSource>(const SourceSpec& spec, const std::string& file,
+                                             SourceLogFn log)>
+      make;
+  // The devices this back end finds now, one line each ("" when it has none to find).
+  std::function<std::vector<std::string>()> devices;
+};
+
+const std::vector<SourceKind>& built_in_source_kinds();
+// "replay, aravis, ..."
+std::string built_in_source_names();
+// nullptr when `name` is not built in.
+const SourceKind* find_source_kind(const std::string& name);
+
+// Checks kind and its [source.<kind>] table `options`: InputError (at `line`
+// for an unknown kind). Pass the table as parsed from the file: a copy of a
+// TOML table (such as SourceSpec::options) no longer knows its lines.
+void check_source(const std::string& kind, const toml::table& options, const std::string& file, int line);
+// Opens the configured source; throws with a message naming what is wrong.
+std::unique_ptr<FrameSource> make_source(const SourceSpec& spec, const std::string& file, SourceLogFn log);
+// probelessd --list-sources: every back end and the devices it finds.
+std::string list_sources();
+
+}  // namespace probeless
