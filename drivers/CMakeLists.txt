@@ -6,3 +6,14 @@ probeless_stage(drivers
   DEPENDS probeless_recording PkgConfig::TOMLPP Threads::Threads)
 # Sources are named by their back end: #include "replay/replay_source.hpp".
 target_include_directories(probeless_drivers PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
+
+# Aravis (GigE Vision / USB3 Vision cameras), when its development package is installed.
+pkg_check_modules(ARAVIS IMPORTED_TARGET GLOBAL aravis-0.8)
+if(ARAVIS_FOUND)
+  target_sources(probeless_drivers PRIVATE aravis/pixel_format.cpp aravis/aravis_device.cpp
+                 aravis/aravis_settings.cpp aravis/aravis_source.cpp aravis/aravis_kind.cpp)
+  target_link_libraries(probeless_drivers PUBLIC PkgConfig::ARAVIS)
+  target_compile_definitions(probeless_drivers PRIVATE PROBELESS_WITH_ARAVIS)
+else()
+  message(STATUS "aravis-0.8 not found: probelessd is built without the aravis source")
+endif()

@@ -4,3 +4,11 @@ probeless_test(drivers_tests
           base/device_clock_test.cpp registry/source_registry_test.cpp
   DEPENDS probeless_drivers)
 target_include_directories(drivers_tests PRIVATE ${PROJECT_SOURCE_DIR}/drivers)
+
+# Aravis: the pure parts, and end to end against Aravis' fake cameras.
+if(TARGET PkgConfig::ARAVIS)
+  probeless_test(aravis_tests
+    SOURCES aravis/pixel_format_test.cpp aravis/frame_pairer_test.cpp aravis/aravis_source_test.cpp
+    DEPENDS probeless_drivers)
+  target_include_directories(aravis_tests PRIVATE ${PROJECT_SOURCE_DIR}/drivers)
+endif()

@@ -1,0 +1,151 @@
+#include "aravis/aravis_source.hpp"
+
+#include <arv.h>
+
+#include <stdexcept>
+
+namespace probeless::drivers {
+namespace {
+
+// Exposure and gain are read back from the camera this often (auto exposure
+// changes them; reading costs a control-channel round trip).
+constexpr std::chrono::seconds kExposurePoll{1};
+// How long one camera of a pair is asked before the other one's turn.
+constexpr std::chrono::milliseconds kPairPoll{2};
+// Frames of one camera waiting for their mate before the oldest is discarded.
+constexpr std::size_t kMaxWaiting = 4;
+
+}  // namespace
+
+AravisSource::AravisSource(AravisSettings settings, Rig rig, SourceLogFn log)
+    : DeviceSource(std::move(rig), settings.reconnect, std::move(log)),
+      settings_(std::move(settings)),
+      pairer_(settings_.pair_tolerance_ns, kMaxWaiting) {
+  if (settings_.fake_interface) arv_enable_interface("Fake");
+}
+
+AravisSource::~AravisSource() { close_if_open(); }
+
+std::string AravisSource::describe() const {
+  std::string d = "aravis";
+  for (const auto& c : settings_.devices) d += " " + c.id;
+  return d;
+}
+
+void AravisSource::open_device() {
+  devices_.clear();
+  for (const AravisDeviceConfig& c : settings_.devices) devices_.push_back(std::make_unique<AravisDevice>(c));
+  underruns_counted_.assign(devices_.size(), 0);
+  pairer_.clear();
+  clock_.reset();
+  exposure_read_at_ = {};
+}
+
+void AravisSource::close_device() noexcept { devices_.clear(); }
+
+std::optional<Frame> AravisSource::read_device(std::chrono::milliseconds timeout) {
+  count_underruns();
+  if (std::chrono::steady_clock::now() - exposure_read_at_ >= kExposurePoll) {
+    exposure_ = devices_.front()->exposure();
+    exposure_read_at_ = std::chrono::steady_clock::now();
+  }
+  return settings_.layout == StereoLayout::Pair ? read_pair(timeout) : read_single(timeout);
+}
+
+void AravisSource::count_underruns() {
+  for (std::size_t i = 0; i < devices_.size(); ++i) {
+    const std::uint64_t n = devices_[i]->underruns();
+    if (n > underruns_counted_[i]) count_drops(n - underruns_counted_[i]);
+    underruns_counted_[i] = n;
+  }
+}
+
+std::optional<AravisDevice::Buffer> AravisSource::pop_complete(AravisDevice& device,
+                                                               std::chrono::milliseconds timeout) {
+  std::optional<AravisDevice::Buffer> b = device.pop(timeout);
+  if (!b) return std::nullopt;
+  if (const std::uint64_t skipped = device.skipped_before(b->frame_id())) count_drops(skipped);
+  if (!b->complete()) {
+    count_drops();
+    return std::nullopt;
+  }
+  return b;
+}
+
+void AravisSource::stamp(Frame& frame, std::int64_t device_ns, TimePoint host) {
+  frame.device_timestamp_ns = device_ns;
+  frame.host_time = host;
+  frame.t = clock_.to_utc(device_ns, host);
+  frame.exposure = exposure_;
+}
+
+std::optional<Frame> AravisSource::read_single(std::chrono::milliseconds timeout) {
+  std::optional<AravisDevice::Buffer> b = pop_complete(*devices_.front(), timeout);
+  if (!b) return std::nullopt;
+  Frame frame;
+  try {
+    frame = split(*b);
+  } catch (const std::invalid_argument& e) {
+    count_errors();
+    log(SourceLogLevel::Error, describe() + ": frame " + std::to_string(b->frame_id()) + ": " + e.what());
+    return std::nullopt;
+  }
+  stamp(frame, b->device_ns(), b->host_time());
+  return frame;
+}
+
+Frame AravisSource::split(const AravisDevice::Buffer& buffer) const {
+  const int w = rig().camera.width, h = rig().camera.height;
+  Frame f;
+  if (settings_.layout == StereoLayout::MultiPart) {
+    if (buffer.parts() < 2)
+      throw std::runtime_error(describe() + ": layout = \"multipart\" but the camera sends " +
+                               std::to_string(buffer.parts()) + " part(s)");
+    f.left = to_rgb(buffer.part(0));
+    f.right = to_rgb(buffer.part(1));
+    if (buffer.parts() >= 3) {
+      const DisparityEncoding enc = rig().disparity.value_or(DisparityEncoding{});
+      f.disparity = to_disparity(buffer.part(2), enc.scale, enc.invalid);
+    }
+    return f;
+  }
+  const cv::Mat both = to_rgb(buffer.part(0));
+  if (both.cols != 2 * w || both.rows != h)
+    throw std::runtime_error(describe() + ": the camera sends " + std::to_string(both.cols) + "x" +
+                             std::to_string(both.rows) + " images; side by side views of the rig's " +
+                             std::to_string(w) + "x" + std::to_string(h) + " need " + std::to_string(2 * w) +
+                             "x" + std::to_string(h) + " (set width/height in [source.aravis])");
+  f.left = both(cv::Rect(0, 0, w, h)).clone();
+  f.right = both(cv::Rect(w, 0, w, h)).clone();
+  return f;
+}
+
+std::optional<Frame> AravisSource::read_pair(std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  do {
+    for (Side side : {Side::Left, Side::Right}) {
+      std::optional<AravisDevice::Buffer> b = pop_complete(*devices_[static_cast<int>(side)], kPairPoll);
+      if (!b) continue;
+      View view;
+      try {
+        view = View{to_rgb(b->part(0)), b->device_ns(), b->host_time()};
+      } catch (const std::invalid_argument& e) {
+        count_errors();
+        log(SourceLogLevel::Error, describe() + ": " + e.what());
+        continue;
+      }
+      auto pair = pairer_.push(side, view.device_ns, std::move(view));
+      if (pairer_.unpaired() > unpaired_counted_) count_drops(pairer_.unpaired() - unpaired_counted_);
+      unpaired_counted_ = pairer_.unpaired();
+      if (!pair) continue;
+      Frame frame;
+      frame.left = std::move(pair->first.rgb);
+      frame.right = std::move(pair->second.rgb);
+      stamp(frame, pair->first.device_ns, pair->first.host);
+      return frame;
+    }
+  } while (std::chrono::steady_clock::now() < deadline);
+  return std::nullopt;
+}
+
+}  // namespace probeless::drivers
