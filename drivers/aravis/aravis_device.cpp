@@ -100,12 +100,14 @@ void AravisDevice::configure(const AravisDeviceConfig& c) {
     else
       arv_camera_gv_auto_packet_size(camera_, &error);
     check(error, at + "GevSCPSPacketSize");
+    packet_size_ = arv_camera_gv_get_packet_size(camera_, nullptr);
   }
 }
 
 AravisDevice::~AravisDevice() {
   // A lost camera answers nothing: do not wait for it to acknowledge the stop.
-  if (!*control_lost_) arv_camera_stop_acquisition(camera_, nullptr);
+  const bool silent = std::chrono::steady_clock::now() - last_buffer_at_ > std::chrono::milliseconds(300);
+  if (!*control_lost_ && !silent) arv_camera_stop_acquisition(camera_, nullptr);
   g_object_unref(stream_);
   g_object_unref(camera_);
 }
@@ -114,23 +116,28 @@ std::optional<AravisDevice::Buffer> AravisDevice::pop(std::chrono::milliseconds 
   if (*control_lost_) throw DeviceLost("camera " + id_ + ": control channel lost");
   ArvBuffer* buffer = arv_stream_timeout_pop_buffer(stream_, static_cast<guint64>(timeout.count()) * 1000);
   if (!buffer) return std::nullopt;
+  last_buffer_at_ = std::chrono::steady_clock::now();
   return Buffer(stream_, buffer, payload_);
 }
 
-std::uint64_t AravisDevice::skipped_before(std::uint64_t frame_id) {
-  const std::optional<std::uint64_t> last = last_frame_id_;
+AravisDevice::Arrival AravisDevice::arrive(std::uint64_t frame_id) {
+  if (!last_frame_id_) {
+    last_frame_id_ = frame_id;
+    return {};
+  }
+  const std::uint64_t last = *last_frame_id_;
+  std::int64_t ahead;  // frames from the newest one to this one
+  if (last <= 0xFFFF && frame_id <= 0xFFFF) {
+    constexpr std::int64_t kCycle = 0xFFFF;  // ids 1..65535
+    ahead =
+        ((static_cast<std::int64_t>(frame_id) - static_cast<std::int64_t>(last)) % kCycle + kCycle) % kCycle;
+    if (ahead > kCycle / 2) ahead -= kCycle;
+  } else {
+    ahead = static_cast<std::int64_t>(frame_id - last);
+  }
+  if (ahead <= 0) return {0, true};
   last_frame_id_ = frame_id;
-  if (!last) return 0;
-  if (frame_id > *last) return frame_id - *last - 1;
-  // GigE Vision block ids are 16 bits and skip 0 when they wrap.
-  if (*last >= 0xF000 && frame_id < 0x1000) return (0xFFFF - *last) + (frame_id - 1);
-  return 0;  // the camera restarted its count
-}
-
-std::uint64_t AravisDevice::underruns() const {
-  guint64 completed = 0, failures = 0, underruns = 0;
-  arv_stream_get_statistics(stream_, &completed, &failures, &underruns);
-  return underruns;
+  return {static_cast<std::uint64_t>(ahead - 1), false};
 }
 
 ExposureInfo AravisDevice::exposure() {

@@ -68,14 +68,19 @@ class AravisDevice {
 
   // The next buffer, nullopt on timeout; DeviceLost once the control channel is lost.
   std::optional<Buffer> pop(std::chrono::milliseconds timeout);
-  // Frames the camera sent that never reached us, judged by the frame id
-  // before `frame_id` (GigE Vision's 16-bit block ids wrap from 65535 to 1).
-  std::uint64_t skipped_before(std::uint64_t frame_id);
+  // Where a complete buffer's frame id stands relative to the newest one:
+  // how many frames were skipped before it, or that it is a late or repeated
+  // buffer of a frame already counted (GigE Vision's 16-bit block ids count
+  // 1..65535 and start over at 1).
+  struct Arrival {
+    std::uint64_t skipped = 0;
+    bool stale = false;
+  };
+  Arrival arrive(std::uint64_t frame_id);
   // Exposure and gain as the camera reports them now.
   ExposureInfo exposure();
   const std::string& id() const { return id_; }
-  // Frames the stream itself discarded for want of a free buffer.
-  std::uint64_t underruns() const;
+  std::size_t packet_size() const { return packet_size_; }
 
  private:
   void configure(const AravisDeviceConfig& config);
@@ -83,6 +88,9 @@ class AravisDevice {
   _ArvCamera* camera_ = nullptr;
   _ArvStream* stream_ = nullptr;
   std::size_t payload_ = 0;
+  std::size_t packet_size_ = 0;  // GigE Vision stream packets, bytes
+  // The last buffer's arrival: a camera silent for long is not asked to stop.
+  std::chrono::steady_clock::time_point last_buffer_at_ = std::chrono::steady_clock::now();
   std::unique_ptr<std::atomic<bool>> control_lost_ = std::make_unique<std::atomic<bool>>(false);
   std::optional<std::uint64_t> last_frame_id_;
 };

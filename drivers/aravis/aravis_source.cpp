@@ -35,7 +35,6 @@ std::string AravisSource::describe() const {
 void AravisSource::open_device() {
   devices_.clear();
   for (const AravisDeviceConfig& c : settings_.devices) devices_.push_back(std::make_unique<AravisDevice>(c));
-  underruns_counted_.assign(devices_.size(), 0);
   pairer_.clear();
   clock_.reset();
   exposure_read_at_ = {};
@@ -44,35 +43,36 @@ void AravisSource::open_device() {
 void AravisSource::close_device() noexcept { devices_.clear(); }
 
 std::optional<Frame> AravisSource::read_device(std::chrono::milliseconds timeout) {
-  count_underruns();
-  if (std::chrono::steady_clock::now() - exposure_read_at_ >= kExposurePoll) {
-    exposure_ = devices_.front()->exposure();
-    exposure_read_at_ = std::chrono::steady_clock::now();
-  }
   return settings_.layout == StereoLayout::Pair ? read_pair(timeout) : read_single(timeout);
 }
 
-void AravisSource::count_underruns() {
-  for (std::size_t i = 0; i < devices_.size(); ++i) {
-    const std::uint64_t n = devices_[i]->underruns();
-    if (n > underruns_counted_[i]) count_drops(n - underruns_counted_[i]);
-    underruns_counted_[i] = n;
-  }
+// Only right after a frame arrived: a camera that went away would block each
+// register read for its whole retry time.
+void AravisSource::poll_exposure() {
+  if (std::chrono::steady_clock::now() - exposure_read_at_ < kExposurePoll) return;
+  exposure_ = devices_.front()->exposure();
+  exposure_read_at_ = std::chrono::steady_clock::now();
 }
 
+// Drops are counted by frame id: the ids between two delivered frames are
+// frames the camera sent that did not arrive complete (missing packets, or
+// not at all). Incomplete buffers carry unreliable ids, so only complete
+// ones are counted against.
 std::optional<AravisDevice::Buffer> AravisSource::pop_complete(AravisDevice& device,
                                                                std::chrono::milliseconds timeout) {
   std::optional<AravisDevice::Buffer> b = device.pop(timeout);
   if (!b) return std::nullopt;
-  if (const std::uint64_t skipped = device.skipped_before(b->frame_id())) count_drops(skipped);
-  if (!b->complete()) {
-    count_drops();
-    return std::nullopt;
-  }
+  device_alive();  // an incomplete buffer still shows the camera is there
+  if (!b->complete()) return std::nullopt;
+  const AravisDevice::Arrival arrival = device.arrive(b->frame_id());
+  if (arrival.stale) return std::nullopt;  // a late frame, counted as dropped already
+  if (arrival.skipped) count_drops(arrival.skipped);
   return b;
 }
 
-void AravisSource::stamp(Frame& frame, std::int64_t device_ns, TimePoint host) {
+void AravisSource::stamp(Frame& frame, std::uint64_t frame_id, std::int64_t device_ns, TimePoint host) {
+  poll_exposure();
+  frame.device_frame_id = frame_id;
   frame.device_timestamp_ns = device_ns;
   frame.host_time = host;
   frame.t = clock_.to_utc(device_ns, host);
@@ -90,7 +90,7 @@ std::optional<Frame> AravisSource::read_single(std::chrono::milliseconds timeout
     log(SourceLogLevel::Error, describe() + ": frame " + std::to_string(b->frame_id()) + ": " + e.what());
     return std::nullopt;
   }
-  stamp(frame, b->device_ns(), b->host_time());
+  stamp(frame, b->frame_id(), b->device_ns(), b->host_time());
   return frame;
 }
 
@@ -128,7 +128,7 @@ std::optional<Frame> AravisSource::read_pair(std::chrono::milliseconds timeout) 
       if (!b) continue;
       View view;
       try {
-        view = View{to_rgb(b->part(0)), b->device_ns(), b->host_time()};
+        view = View{to_rgb(b->part(0)), b->frame_id(), b->device_ns(), b->host_time()};
       } catch (const std::invalid_argument& e) {
         count_errors();
         log(SourceLogLevel::Error, describe() + ": " + e.what());
@@ -141,7 +141,7 @@ std::optional<Frame> AravisSource::read_pair(std::chrono::milliseconds timeout) 
       Frame frame;
       frame.left = std::move(pair->first.rgb);
       frame.right = std::move(pair->second.rgb);
-      stamp(frame, pair->first.device_ns, pair->first.host);
+      stamp(frame, pair->first.frame_id, pair->first.device_ns, pair->first.host);
       return frame;
     }
   } while (std::chrono::steady_clock::now() < deadline);

@@ -9,7 +9,7 @@
 //
 // Lost frames: a buffer with missing packets, a gap in the block ids, a frame
 // of one camera without its mate, and a frame the stream discarded for want
-// of a buffer are each one drop in stats().
+// of a buffer (which leaves a gap in the ids) are each one drop in stats().
 #pragma once
 
 #include "aravis/aravis_device.hpp"
@@ -37,6 +37,7 @@ class AravisSource : public DeviceSource {
  private:
   struct View {
     cv::Mat rgb;
+    std::uint64_t frame_id = 0;
     std::int64_t device_ns = 0;
     TimePoint host;
   };
@@ -45,14 +46,13 @@ class AravisSource : public DeviceSource {
   // A complete buffer, or nullopt (incomplete ones and id gaps are counted as drops).
   std::optional<AravisDevice::Buffer> pop_complete(AravisDevice& device, std::chrono::milliseconds timeout);
   Frame split(const AravisDevice::Buffer& buffer) const;
-  void stamp(Frame& frame, std::int64_t device_ns, TimePoint host);
-  void count_underruns();
+  void stamp(Frame& frame, std::uint64_t frame_id, std::int64_t device_ns, TimePoint host);
+  void poll_exposure();
 
   AravisSettings settings_;
   std::vector<std::unique_ptr<AravisDevice>> devices_;
   FramePairer<View> pairer_;
   std::uint64_t unpaired_counted_ = 0;
-  std::vector<std::uint64_t> underruns_counted_;
   DeviceClock clock_;
   ExposureInfo exposure_;
   std::chrono::steady_clock::time_point exposure_read_at_{};

@@ -81,10 +81,10 @@ bool DeviceSource::try_open() {
 }
 
 void DeviceSource::lose(const std::string& why) {
+  state_ = SourceState::Disconnected;
   close_device();
   open_ = false;
   gap_ = true;
-  state_ = SourceState::Disconnected;
   log(SourceLogLevel::Warning, describe() + ": device lost (" + why + "), reconnecting");
   backoff_ = std::chrono::milliseconds(0);
   retry_at_ = Clock::now() + policy_.first_retry;

@@ -26,6 +26,7 @@ struct Frame {
   std::int64_t index = 0;
   TimePoint t;                                      // acquisition time, UTC
   std::optional<std::int64_t> device_timestamp_ns;  // camera clock, if any
+  std::optional<std::uint64_t> device_frame_id;     // the camera's frame counter, if any
   std::optional<TimePoint> host_time;               // when the host received it, UTC (live sources)
   ExposureInfo exposure;
   // The source lost frames or its device before this one (a reconnect, a

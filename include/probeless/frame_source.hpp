@@ -68,8 +68,8 @@ class DeviceLost : public std::runtime_error {
 struct ReconnectPolicy {
   std::chrono::milliseconds first_retry{50};  // after a loss, the first reopen attempt
   std::chrono::milliseconds max_retry{500};   // backoff doubles up to this
-  // No frame for this long while streaming counts as a lost device (a GigE
-  // camera unplugged mid-stream often just stops sending).
+  // Nothing from the device for this long while streaming counts as a lost
+  // device (a GigE camera unplugged mid-stream often just stops sending).
   std::chrono::milliseconds frame_timeout{1000};
 };
 
@@ -97,6 +97,9 @@ class DeviceSource : public FrameSource {
   // and frames that arrived but could not be decoded.
   void count_drops(std::uint64_t n = 1);
   void count_errors(std::uint64_t n = 1);
+  // The device was heard from without delivering a frame (an incomplete
+  // one): it is not lost, however long it delivers nothing usable.
+  void device_alive() { last_frame_at_ = Clock::now(); }
   void log(SourceLogLevel level, const std::string& message) const {
     if (log_) log_(level, message);
   }

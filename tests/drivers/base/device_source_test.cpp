@@ -69,6 +69,19 @@ TEST(DeviceSource, ADeviceThatStopsSendingCountsAsLost) {
   EXPECT_NE(source.messages[0].find("no frame for 30 ms"), std::string::npos);
 }
 
+TEST(DeviceSource, ADeviceSendingOnlyIncompleteFramesIsNotLost) {
+  ScriptedDevice source({{0, 1, true, true}}, quick_policy());
+  ASSERT_TRUE(source.next());
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(milliseconds(150));  // five frame timeouts
+    source.stop();
+  });
+  EXPECT_FALSE(source.next());
+  stopper.join();
+  EXPECT_EQ(source.closes, 0);
+  EXPECT_EQ(source.state(), SourceState::Streaming);
+}
+
 TEST(DeviceSource, AConfigurationErrorEndsTheSource) {
   ScriptedDevice source({{0, 1, false}}, quick_policy());
   source.throw_config_error = true;

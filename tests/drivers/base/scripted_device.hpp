@@ -17,6 +17,7 @@ struct Connection {
   int failed_opens = 0;  // DeviceLost from open_device before this connection opens
   int frames = 0;        // then this many frames
   bool stall = false;    // then silence (read_device times out) instead of DeviceLost
+  bool alive = false;    // while stalled, the device still answers (incomplete frames)
 };
 
 class ScriptedDevice : public DeviceSource {
@@ -56,6 +57,7 @@ class ScriptedDevice : public DeviceSource {
     const bool stall = script_.front().stall;
     if (stall) {
       std::this_thread::sleep_for(timeout);
+      if (script_.front().alive) device_alive();
       return std::nullopt;
     }
     throw DeviceLost("cable pulled");
