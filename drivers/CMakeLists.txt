@@ -3,7 +3,7 @@
 probeless_stage(drivers
   SOURCES base/device_source.cpp base/device_clock.cpp registry/source_registry.cpp
           replay/pacing_clock.cpp replay/replay_source.cpp replay/replay_kind.cpp
-          encoder/quadrature_decoder.cpp
+          encoder/quadrature_decoder.cpp encoder/encoder_angles.cpp
   DEPENDS probeless_recording PkgConfig::TOMLPP Threads::Threads)
 # Sources are named by their back end: #include "replay/replay_source.hpp".
 target_include_directories(probeless_drivers PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
@@ -17,4 +17,13 @@ if(ARAVIS_FOUND)
   target_compile_definitions(probeless_drivers PRIVATE PROBELESS_WITH_ARAVIS)
 else()
   message(STATUS "aravis-0.8 not found: probelessd is built without the aravis source")
+endif()
+
+# GPIO quadrature encoders (libgpiod v1 API).
+pkg_check_modules(GPIOD IMPORTED_TARGET GLOBAL libgpiod)
+if(GPIOD_FOUND)
+  target_sources(probeless_drivers PRIVATE encoder/gpiod_edge_reader.cpp)
+  target_link_libraries(probeless_drivers PUBLIC PkgConfig::GPIOD)
+else()
+  message(STATUS "libgpiod not found: built without GPIO encoders")
 endif()

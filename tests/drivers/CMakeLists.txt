@@ -13,3 +13,9 @@ if(TARGET PkgConfig::ARAVIS)
     DEPENDS probeless_drivers)
   target_include_directories(aravis_tests PRIVATE ${PROJECT_SOURCE_DIR}/drivers)
 endif()
+
+# Encoders on GPIO lines: the angle source through a scripted edge reader, and libgpiod's errors.
+if(TARGET PkgConfig::GPIOD)
+  probeless_test(encoder_tests SOURCES encoder/encoder_angles_test.cpp DEPENDS probeless_drivers)
+  target_include_directories(encoder_tests PRIVATE ${PROJECT_SOURCE_DIR}/drivers)
+endif()

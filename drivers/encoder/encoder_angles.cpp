@@ -1,0 +1,92 @@
+#include "encoder/encoder_angles.hpp"
+
+#include <ctime>
+
+namespace probeless::drivers {
+namespace {
+
+std::int64_t monotonic_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+// Edge times are CLOCK_MONOTONIC; a sample is stamped in UTC by the offset
+// between the two clocks now (the host's clock, not the encoder's, is the
+// reference; NTP slews reach it at once).
+TimePoint utc_of_monotonic(std::int64_t t_ns) {
+  const auto now_utc =
+      std::chrono::time_point_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now());
+  return now_utc - std::chrono::nanoseconds(monotonic_ns() - t_ns);
+}
+
+std::optional<double> angle_of(const QuadratureDecoder& d) {
+  if (!d.certain()) return std::nullopt;
+  return d.degrees();
+}
+
+}  // namespace
+
+EncoderAngles::EncoderAngles(std::unique_ptr<EdgeReader> reader, std::optional<EncoderAxis> pan,
+                             std::optional<EncoderAxis> tilt)
+    : reader_(std::move(reader)) {
+  const std::map<unsigned, bool> levels = reader_->initial_levels();
+  auto level = [&](unsigned line) {
+    const auto it = levels.find(line);
+    return it != levels.end() && it->second;
+  };
+  auto make = [&](const std::optional<EncoderAxis>& w, std::optional<Axis>& out) {
+    if (w) out.emplace(Axis{*w, QuadratureDecoder(w->decoder, level(w->line_a), level(w->line_b))});
+  };
+  make(pan, pan_);
+  make(tilt, tilt_);
+  thread_ = std::thread([this] { run(); });
+}
+
+EncoderAngles::~EncoderAngles() {
+  stopping_ = true;
+  thread_.join();
+}
+
+std::string EncoderAngles::describe() const { return "encoders on " + reader_->describe(); }
+
+void EncoderAngles::feed(Axis& axis, const LineEdge& edge) {
+  const EncoderAxis& w = axis.wiring;
+  if (edge.offset == w.line_a)
+    axis.decoder.on_edge({edge.t_ns, EncoderLine::A, edge.rising});
+  else if (edge.offset == w.line_b)
+    axis.decoder.on_edge({edge.t_ns, EncoderLine::B, edge.rising});
+  else if (w.line_index && edge.offset == *w.line_index)
+    axis.decoder.on_edge({edge.t_ns, EncoderLine::Index, edge.rising});
+}
+
+void EncoderAngles::run() {
+  while (!stopping_) {
+    const std::vector<LineEdge> edges = reader_->wait(std::chrono::milliseconds(50));
+    std::lock_guard lock(mutex_);
+    for (const LineEdge& e : edges)
+      for (std::optional<Axis>* axis : {&pan_, &tilt_})
+        if (*axis) feed(**axis, e);
+    const std::int64_t now = monotonic_ns();
+    for (std::optional<Axis>* axis : {&pan_, &tilt_})
+      if (*axis) (*axis)->decoder.settle(now);
+    read_at_ns_ = now;
+  }
+}
+
+std::optional<AngleSample> EncoderAngles::latest() const {
+  std::lock_guard lock(mutex_);
+  if (!read_at_ns_) return std::nullopt;
+  AngleSample s;
+  s.t = utc_of_monotonic(*read_at_ns_);
+  if (pan_) s.pan_deg = angle_of(pan_->decoder);
+  if (tilt_) s.tilt_deg = angle_of(tilt_->decoder);
+  return s;
+}
+
+std::uint64_t EncoderAngles::missed_edges() const {
+  std::lock_guard lock(mutex_);
+  return (pan_ ? pan_->decoder.missed_edges() : 0) + (tilt_ ? tilt_->decoder.missed_edges() : 0);
+}
+
+}  // namespace probeless::drivers
