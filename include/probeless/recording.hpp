@@ -57,11 +57,21 @@ class RecordingReader {
 // 65535 or onto the invalid value itself.
 cv::Mat encode_disparity(const cv::Mat& disparity, const DisparityEncoding& encoding);
 
+struct RecordingWriteOptions {
+  // Crash-safe: every image is written to a temporary name, synced and renamed
+  // (and its directory synced) before the frame's line is appended to
+  // frames.jsonl with one write and synced, so a recorder killed at any
+  // moment leaves only complete frames listed. recording.json is written the
+  // same way. Costs a few disk syncs per frame.
+  bool synced = false;
+  int png_level = 3;  // PNG compression, 0 (fastest, largest) to 9
+};
+
 // Writes a recording directory, frame by frame. Images are written as PNG.
 class RecordingWriter {
  public:
   // Creates dir (and left/, right/, disparity/ as needed) and writes recording.json.
-  RecordingWriter(std::filesystem::path dir, const Rig& rig);
+  RecordingWriter(std::filesystem::path dir, const Rig& rig, RecordingWriteOptions options = {});
   // Appends a frame: writes its images and a line of frames.jsonl (flushed).
   // t must be strictly after the previous frame's. Disparity (CV_32F px, NaN =
   // invalid) is written only when the rig has a DisparityEncoding.
@@ -69,8 +79,12 @@ class RecordingWriter {
   std::size_t frames_written() const { return count_; }
 
  private:
+  void write_image(const std::filesystem::path& path, const cv::Mat& image) const;
+  void append_line(const std::string& line) const;
+
   std::filesystem::path dir_;
   Rig rig_;
+  RecordingWriteOptions options_;
   std::size_t count_ = 0;
   std::optional<TimePoint> last_t_;
 };

@@ -6,8 +6,13 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 
 namespace probeless {
@@ -22,8 +27,31 @@ std::string frame_name(std::size_t n) {
   return buf;
 }
 
-void write_png(const fs::path& path, const cv::Mat& img) {
-  if (!cv::imwrite(path.string(), img)) throw InputError(path.string(), 0, "cannot write image");
+[[noreturn]] void fail(const fs::path& path, const std::string& what) {
+  throw InputError(path.string(), 0, what + (errno ? std::string(": ") + std::strerror(errno) : ""));
+}
+
+// fsync on a read-only descriptor is enough on Linux (for files and directories).
+void sync_path(const fs::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) fail(path, "cannot open to sync");
+  const int r = ::fsync(fd);
+  ::close(fd);
+  if (r != 0) fail(path, "cannot sync");
+}
+
+// Writes `text` to path.tmp, syncs it and renames it into place.
+void write_file_synced(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc | std::ios::binary);
+    out << text;
+    out.flush();
+    if (!out) fail(tmp, "cannot write");
+  }
+  sync_path(tmp);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail(path, "cannot rename into place");
+  sync_path(path.parent_path());
 }
 
 }  // namespace
@@ -43,16 +71,60 @@ cv::Mat encode_disparity(const cv::Mat& disparity, const DisparityEncoding& enco
   return raw;
 }
 
-RecordingWriter::RecordingWriter(fs::path dir, const Rig& rig) : dir_(std::move(dir)), rig_(rig) {
-  fs::create_directories(dir_ / "left");
-  fs::create_directories(dir_ / "right");
-  if (rig_.disparity) fs::create_directories(dir_ / "disparity");
+RecordingWriter::RecordingWriter(fs::path dir, const Rig& rig, RecordingWriteOptions options)
+    : dir_(std::move(dir)), rig_(rig), options_(options) {
+  std::error_code ec;
+  for (const char* sub : {"left", "right", "disparity"}) {
+    if (std::string(sub) == "disparity" && !rig_.disparity) continue;
+    fs::create_directories(dir_ / sub, ec);
+    if (ec) throw InputError((dir_ / sub).string(), 0, "cannot create the directory: " + ec.message());
+  }
+  if (options_.synced) {
+    // frames.jsonl first: a recording.json in place means its index exists too.
+    write_file_synced(dir_ / "frames.jsonl", "");
+    write_file_synced(dir_ / "recording.json", rig_to_json(rig_));
+    return;
+  }
   {
     std::ofstream out(dir_ / "recording.json", std::ios::trunc);
     out << rig_to_json(rig_);
     if (!out) throw InputError((dir_ / "recording.json").string(), 0, "cannot write");
   }
   std::ofstream(dir_ / "frames.jsonl", std::ios::trunc);
+}
+
+void RecordingWriter::write_image(const fs::path& path, const cv::Mat& image) const {
+  const std::vector<int> params = {cv::IMWRITE_PNG_COMPRESSION, options_.png_level};
+  errno = 0;
+  if (!options_.synced) {
+    if (!cv::imwrite(path.string(), image, params)) fail(path, "cannot write image");
+    return;
+  }
+  const fs::path tmp = path.string() + ".tmp.png";  // the extension tells imwrite the format
+  if (!cv::imwrite(tmp.string(), image, params)) fail(tmp, "cannot write image");
+  sync_path(tmp);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail(path, "cannot rename into place");
+}
+
+void RecordingWriter::append_line(const std::string& line) const {
+  const fs::path index = dir_ / "frames.jsonl";
+  errno = 0;
+  if (!options_.synced) {
+    std::ofstream out(index, std::ios::app);
+    out << line;
+    out.flush();
+    if (!out) throw InputError(index.string(), static_cast<int>(count_ + 1), "cannot append");
+    return;
+  }
+  const int fd = ::open(index.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (fd < 0) fail(index, "cannot open to append");
+  // One write: a line is appended whole or not at all.
+  const ssize_t n = ::write(fd, line.data(), line.size());
+  const int synced = n == static_cast<ssize_t>(line.size()) ? ::fdatasync(fd) : -1;
+  ::close(fd);
+  if (synced != 0)
+    throw InputError(index.string(), static_cast<int>(count_ + 1),
+                     std::string("cannot append: ") + std::strerror(errno ? errno : EIO));
 }
 
 void RecordingWriter::write(const Frame& frame) {
@@ -65,24 +137,31 @@ void RecordingWriter::write(const Frame& frame) {
   const std::string name = frame_name(count_);
   cv::Mat bgr;
   cv::cvtColor(frame.left, bgr, cv::COLOR_RGB2BGR);
-  write_png(dir_ / "left" / name, bgr);
+  write_image(dir_ / "left" / name, bgr);
   cv::cvtColor(frame.right, bgr, cv::COLOR_RGB2BGR);
-  write_png(dir_ / "right" / name, bgr);
+  write_image(dir_ / "right" / name, bgr);
 
   nlohmann::json line = {{"index", frame.index},
                          {"t", format_iso8601_utc(frame.t, 9)},
                          {"left", "left/" + name},
                          {"right", "right/" + name}};
   if (!frame.disparity.empty() && rig_.disparity) {
-    write_png(dir_ / "disparity" / name, encode_disparity(frame.disparity, *rig_.disparity));
+    write_image(dir_ / "disparity" / name, encode_disparity(frame.disparity, *rig_.disparity));
     line["disparity"] = "disparity/" + name;
   }
   if (frame.pan_deg) line["pan_deg"] = *frame.pan_deg;
   if (frame.tilt_deg) line["tilt_deg"] = *frame.tilt_deg;
-  std::ofstream out(index_file, std::ios::app);
-  out << line.dump() << "\n";
-  out.flush();
-  if (!out) throw InputError(index_file, static_cast<int>(count_ + 1), "cannot append");
+  // Optional per-frame fields from live cameras (readers ignore unknown keys).
+  if (frame.device_timestamp_ns) line["device_timestamp_ns"] = *frame.device_timestamp_ns;
+  if (frame.exposure.exposure_us) line["exposure_us"] = *frame.exposure.exposure_us;
+  if (frame.exposure.gain_db) line["gain_db"] = *frame.exposure.gain_db;
+  if (options_.synced) {
+    // The images' renames reach the disk before the line that lists them.
+    sync_path(dir_ / "left");
+    sync_path(dir_ / "right");
+    if (line.contains("disparity")) sync_path(dir_ / "disparity");
+  }
+  append_line(line.dump() + "\n");
   last_t_ = frame.t;
   ++count_;
 }

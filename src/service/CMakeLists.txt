@@ -1,6 +1,6 @@
 # probelessd: config, threads, signals, systemd integration.
 set(service_sources service.cpp service_config.cpp journal_log.cpp systemd_notify.cpp
-    passthrough.cpp daemon.cpp)
+    passthrough.cpp daemon.cpp recording_source.cpp)
 set(service_deps probeless_publish probeless_drivers PkgConfig::TOMLPP PkgConfig::SYSTEMD spdlog::spdlog
     CLI11::CLI11 Threads::Threads)
 # The estimator when the pipeline is part of the build; a pass-through otherwise.

@@ -6,6 +6,7 @@
 #include "probeless/source_registry.hpp"
 #include "processor.hpp"
 #include "publish/line_client.hpp"
+#include "recording_source.hpp"
 #include "systemd_notify.hpp"
 
 #include <spdlog/spdlog.h>
@@ -21,7 +22,7 @@ namespace probeless::service {
 namespace {
 
 struct Overrides {
-  std::string replay, socket, tcp, log_level;
+  std::string replay, socket, tcp, log_level, record;
   std::optional<double> rate;
   bool max_rate = false, loop = false;
   std::optional<std::size_t> wait_clients;
@@ -127,6 +128,9 @@ int serve(const Overrides& overrides, ServiceConfig config, bool socket_given, b
   Processor processor;
   try {
     source = make_source(config.source, config.file, log_source_message);
+    if (!overrides.record.empty())
+      source = std::make_unique<RecordingSource>(std::move(source), overrides.record,
+                                                 RecordingWriteOptions{true, 1}, log_source_message);
     processor = make_processor(source->rig(), config, estimate);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
@@ -218,6 +222,7 @@ int run_probelessd(int argc, char** argv) {
   auto* wait_opt = app.add_option("--wait-clients", wait_clients, "start the source once N clients watch");
   app.add_flag("--no-estimate", no_estimate,
                "publish frames without running the estimator (transport tests)");
+  app.add_option("--record", o.record, "also write the frames to a recording directory (crash-safe)");
   bool list = false;
   app.add_flag("--list-sources", list, "list the built-in source back ends and the devices they find");
   try {

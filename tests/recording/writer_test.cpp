@@ -3,7 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <iostream>
 #include <random>
+#include <thread>
 
 using namespace probeless;
 using namespace probeless::test;
@@ -92,4 +99,79 @@ TEST(RecordingWriter, RejectsNonIncreasingTime) {
   EXPECT_THROW(w.write(f), InputError);
   RecordingReader r(tmp.path());
   EXPECT_EQ(r.size(), 1u);  // what was written stays a valid recording
+}
+
+namespace {
+
+// Frame k of the crash test: its content follows from k alone.
+Frame numbered_frame(std::int64_t k) {
+  Frame f;
+  f.index = k;
+  f.t = *parse_iso8601_utc("2026-06-21T12:00:00Z") + std::chrono::milliseconds(40 * k);
+  f.left = cv::Mat(12, 16, CV_8UC3);
+  f.right = cv::Mat(12, 16, CV_8UC3);
+  cv::RNG rng(static_cast<std::uint64_t>(k) + 1);
+  rng.fill(f.left, cv::RNG::UNIFORM, 0, 256);
+  rng.fill(f.right, cv::RNG::UNIFORM, 0, 256);
+  f.exposure.exposure_us = 1000.0 + static_cast<double>(k);
+  return f;
+}
+
+// A child process that records numbered frames until it is killed.
+[[noreturn]] void record_forever(const std::filesystem::path& dir) {
+  try {
+    RecordingWriter w(dir, small_rig(false), RecordingWriteOptions{true, 1});
+    for (std::int64_t k = 0;; ++k) w.write(numbered_frame(k));
+  } catch (...) {
+    _exit(3);
+  }
+}
+
+}  // namespace
+
+TEST(RecordingWriter, SyncedRecordingSurvivesKillNineAnywhere) {
+  std::mt19937 rng(14);
+  std::uniform_int_distribution<int> delay_us(0, 250000);
+  std::size_t total_listed = 0;
+  for (int run = 0; run < 50; ++run) {
+    TempDir tmp;
+    const auto dir = tmp.path() / "rec";
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) record_forever(dir);
+    std::this_thread::sleep_for(std::chrono::microseconds(delay_us(rng)));
+    kill(child, SIGKILL);
+    int status = 0;
+    waitpid(child, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status)) << "run " << run << ": the recorder stopped by itself";
+    // Killed before recording.json was in place, or before the first line: nothing is listed.
+    if (!std::filesystem::exists(dir / "recording.json") ||
+        std::filesystem::file_size(dir / "frames.jsonl") == 0)
+      continue;
+    const RecordingReader reader(dir);
+    for (std::size_t i = 0; i < reader.size(); ++i) {
+      const Frame f = reader.load(i);
+      const Frame expected = numbered_frame(static_cast<std::int64_t>(i));
+      ASSERT_EQ(cv::norm(f.left, expected.left, cv::NORM_INF), 0) << "run " << run << " frame " << i;
+      ASSERT_EQ(cv::norm(f.right, expected.right, cv::NORM_INF), 0) << "run " << run << " frame " << i;
+    }
+    total_listed += reader.size();
+  }
+  // Most kills land mid-recording, after some frames.
+  EXPECT_GT(total_listed, 50u);
+  std::cout << total_listed << " listed frames checked in 50 kills\n";
+}
+
+TEST(RecordingWriter, AnUnwritableDirectoryIsAClearError) {
+  if (geteuid() == 0) {
+    // root writes anywhere; a path under a regular file cannot be created by anyone.
+    TempDir tmp;
+    std::ofstream(tmp.path() / "file") << "x";
+    EXPECT_THROW(
+        RecordingWriter(tmp.path() / "file" / "rec", small_rig(false), RecordingWriteOptions{true, 1}),
+        InputError);
+    return;
+  }
+  EXPECT_THROW(RecordingWriter("/proc/probeless-rec", small_rig(false), RecordingWriteOptions{true, 1}),
+               InputError);
 }
