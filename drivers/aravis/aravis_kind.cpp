@@ -37,7 +37,10 @@ std::vector<std::string> find_cameras() {
 SourceKind aravis_source_kind() {
   return SourceKind{
       "aravis", "GigE Vision and USB3 Vision cameras through Aravis ([source.aravis] devices)",
-      [](const toml::table& options, const std::string& file) { parse_aravis_settings(options, file); },
+      // --check-config also reads the rig file, so a wrong path shows before the camera is opened.
+      [](const toml::table& options, const std::string& file) {
+        load_rig(parse_aravis_settings(options, file).rig_file);
+      },
       [](const SourceSpec& spec, const std::string& file, SourceLogFn log) -> std::unique_ptr<FrameSource> {
         AravisSettings settings = parse_aravis_settings(spec.options, file);
         Rig rig = load_rig(settings.rig_file);

@@ -9,7 +9,7 @@ target_include_directories(drivers_tests PRIVATE ${PROJECT_SOURCE_DIR}/drivers)
 if(TARGET PkgConfig::ARAVIS)
   probeless_test(aravis_tests
     SOURCES aravis/pixel_format_test.cpp aravis/frame_pairer_test.cpp aravis/aravis_source_test.cpp
-            aravis/aravis_gv_test.cpp
+            aravis/aravis_gv_test.cpp aravis/aravis_settings_test.cpp
     DEPENDS probeless_drivers)
   target_include_directories(aravis_tests PRIVATE ${PROJECT_SOURCE_DIR}/drivers)
 endif()
