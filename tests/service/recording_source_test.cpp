@@ -1,6 +1,9 @@
 #include "service/recording_source.hpp"
 
 #include "drivers/tiny_recording.hpp"
+#include "probeless/pipeline.hpp"
+#include "probeless/pipeline_config.hpp"
+#include "probeless/publish.hpp"
 #include "probeless/source_registry.hpp"
 #include "test_support.hpp"
 
@@ -39,6 +42,30 @@ TEST(RecordingSource, RecordsEveryFrameItPassesOn) {
     EXPECT_EQ(cv::norm(f.left, passed[i].left, cv::NORM_INF), 0);
     EXPECT_EQ(cv::norm(f.right, passed[i].right, cv::NORM_INF), 0);
   }
+}
+
+// The estimates of frames as they pass through record mode, and of the same
+// frames replayed from the recording it made, are the same JSON.
+TEST(RecordingSource, ReplayingARecordingReproducesTheLiveEstimates) {
+  PROBELESS_REQUIRE_DEMO(demo);
+  test::TempDir tmp;
+  std::vector<std::string> live, replayed;
+  {
+    RecordingSource source(tiny_replay(demo), tmp.path() / "rec", RecordingWriteOptions{true, 1}, {});
+    Pipeline pipeline(source.rig(), preset_config("fast"));
+    while (auto f = source.next())
+      live.push_back(
+          illumination_to_json(pipeline.process(*f).illumination, publish::VectorFrame::Enu).dump());
+    source.flush();
+  }
+  std::unique_ptr<FrameSource> again = tiny_replay(tmp.path() / "rec");
+  Pipeline pipeline(again->rig(), preset_config("fast"));
+  while (auto f = again->next())
+    replayed.push_back(
+        illumination_to_json(pipeline.process(*f).illumination, publish::VectorFrame::Enu).dump());
+  ASSERT_FALSE(live.empty());
+  ASSERT_EQ(replayed.size(), live.size());
+  for (std::size_t i = 0; i < live.size(); ++i) EXPECT_EQ(replayed[i], live[i]) << "frame " << i;
 }
 
 TEST(RecordingSource, AnUnwritableDirectoryCostsRecordingNotFrames) {
