@@ -4,6 +4,7 @@ probeless_stage(drivers
   SOURCES base/device_source.cpp base/device_clock.cpp registry/source_registry.cpp
           replay/pacing_clock.cpp replay/replay_source.cpp replay/replay_kind.cpp
           encoder/quadrature_decoder.cpp encoder/encoder_angles.cpp
+          v4l2/v4l2_io.cpp v4l2/v4l2_source.cpp v4l2/v4l2_kind.cpp
   DEPENDS probeless_recording PkgConfig::TOMLPP Threads::Threads)
 # Sources are named by their back end: #include "replay/replay_source.hpp".
 target_include_directories(probeless_drivers PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)

@@ -2,6 +2,7 @@
 
 #include "probeless/error.hpp"
 #include "replay/replay_kind.hpp"
+#include "v4l2/v4l2_kind.hpp"
 #ifdef PROBELESS_WITH_ARAVIS
 #include "aravis/aravis_kind.hpp"
 #endif
@@ -12,7 +13,7 @@ namespace probeless {
 namespace {
 
 std::vector<SourceKind> make_kinds() {
-  std::vector<SourceKind> kinds{drivers::replay_source_kind()};
+  std::vector<SourceKind> kinds{drivers::replay_source_kind(), drivers::v4l2_source_kind()};
 #ifdef PROBELESS_WITH_ARAVIS
   kinds.push_back(drivers::aravis_source_kind());
 #endif
