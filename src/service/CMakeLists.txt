@@ -1,6 +1,6 @@
 # probelessd: config, threads, signals, systemd integration.
 probeless_stage(service
-  SOURCES service.cpp service_config.cpp config_fields.cpp journal_log.cpp systemd_notify.cpp passthrough.cpp
+  SOURCES service.cpp service_config.cpp journal_log.cpp systemd_notify.cpp passthrough.cpp recording_source.cpp
           processor_pipeline.cpp startup.cpp fd_limit.cpp daemon.cpp
   DEPENDS probeless_publish probeless_client probeless_drivers probeless_pipeline PkgConfig::TOMLPP PkgConfig::SYSTEMD
           spdlog::spdlog CLI11::CLI11 Threads::Threads)

@@ -7,6 +7,7 @@
 #include "journal_log.hpp"
 #include "probeless/client.hpp"
 #include "processor.hpp"
+#include "recording_source.hpp"
 #include "startup.hpp"
 #include "systemd_notify.hpp"
 
@@ -23,7 +24,7 @@ namespace probeless::service {
 namespace {
 
 struct Overrides {
-  std::string replay, socket, tcp, log_level;
+  std::string replay, socket, tcp, log_level, record;
   std::optional<double> rate;
   bool max_rate = false, loop = false;
   std::optional<std::size_t> wait_clients;
@@ -46,6 +47,13 @@ void apply(const Overrides& o, ServiceConfig& c) {
     c.service.tcp_port = e.tcp_port;
   }
   if (!o.log_level.empty()) c.log.level = o.log_level;
+}
+
+void log_source_message(SourceLogLevel level, const std::string& message) {
+  spdlog::log(level == SourceLogLevel::Error     ? spdlog::level::err
+              : level == SourceLogLevel::Warning ? spdlog::level::warn
+                                                 : spdlog::level::info,
+              "{}", message);
 }
 
 spdlog::level::level_enum level_of(const ServiceConfig& c) {
@@ -227,7 +235,10 @@ int serve(const Overrides& overrides, ServiceConfig config, bool estimate) {
   OpenedSource source;
   Processor processor;
   try {
-    source = open_source(config, [](const std::string& m) { spdlog::error("{}", m); });
+    source = open_source(config, log_source_message);
+    if (!overrides.record.empty())
+      source.source = std::make_unique<RecordingSource>(std::move(source.source), overrides.record,
+                                                        RecordingWriteOptions{true, 1}, log_source_message);
     processor = make_processor(source.source->rig(), config, estimate);
   } catch (const StartupError& e) {
     spdlog::error("{}", e.what());
@@ -279,6 +290,9 @@ int run_probelessd(int argc, char** argv) {
   auto* wait_opt = app.add_option("--wait-clients", wait_clients, "start the source once N clients watch");
   app.add_flag("--no-estimate", no_estimate,
                "publish frames without running the estimator (transport tests)");
+  app.add_option("--record", o.record, "also write the frames to a recording directory (crash-safe)");
+  bool list = false;
+  app.add_flag("--list-sources", list, "list the built-in source back ends and the devices they find");
   app.footer(
       "Exit codes: 0 replay finished or stopped by a signal; 64 usage; 66 no usable source; 73 cannot create "
       "the socket; 74 the source failed while running; 78 invalid configuration; 1 anything else.");
@@ -290,6 +304,10 @@ int run_probelessd(int argc, char** argv) {
   }
   if (rate_opt->count()) o.rate = rate;
   if (wait_opt->count()) o.wait_clients = wait_clients;
+  if (list) {
+    std::cout << list_sources();
+    return 0;
+  }
   install_journal_logger(spdlog::level::info);
   if (!check_file.empty()) return check_config(check_file, o);
 

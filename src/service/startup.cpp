@@ -1,8 +1,8 @@
 #include "startup.hpp"
 
 #include "journal_log.hpp"
+#include "probeless/source_registry.hpp"
 #include "processor.hpp"
-#include "replay/replay_source.hpp"
 
 #include <netdb.h>
 #include <sys/socket.h>
@@ -56,22 +56,13 @@ void check_settings(const ServiceConfig& config) {
   }
 }
 
-OpenedSource open_source(const ServiceConfig& config, SourceErrorFn on_error) {
-  if (config.source.kind != "replay")
-    config_error(config, "[source] kind = \"" + config.source.kind +
-                             "\" is not built into this probelessd (built in: replay)");
-  if (config.source.path.empty())
-    config_error(config,
-                 "[source] path: no recording to replay; set it to a recording directory, or pass "
-                 "--replay DIR");
+OpenedSource open_source(const ServiceConfig& config, SourceLogFn log) {
   try {
-    const drivers::ReplayOptions options{config.source.rate, config.source.max_rate, config.source.loop};
-    auto replay = std::make_unique<drivers::ReplaySource>(config.source.path, options,
-                                                          drivers::make_steady_pacing_clock(), on_error);
-    drivers::ReplaySource* raw = replay.get();
-    return {std::move(replay), [raw] { raw->stop(); }, [raw] { return raw->errors(); }};
+    std::unique_ptr<FrameSource> source = make_source(config.source, config.file, std::move(log));
+    FrameSource* raw = source.get();
+    return {std::move(source), [raw] { raw->stop(); }, [raw] { return raw->stats().errors; }};
   } catch (const std::invalid_argument& e) {
-    config_error(config, std::string("[source] ") + e.what());
+    config_error(config, e.what());
   } catch (const std::exception& e) {
     throw StartupError(kExitNoInput, e.what());
   }

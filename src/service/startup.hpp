@@ -30,16 +30,17 @@ void check_settings(const ServiceConfig& config);
 // The longest unix socket path the kernel takes (sockaddr_un::sun_path less its NUL).
 std::size_t max_unix_socket_path();
 
-using SourceErrorFn = std::function<void(const std::string&)>;
 struct OpenedSource {
   std::unique_ptr<FrameSource> source;
   std::function<void()> interrupt;        // wakes a blocked next() (stop)
   std::function<std::uint64_t()> errors;  // frames it could not deliver
 };
-// Opens the configured source (for replay: reads recording.json and the frame
-// index, not the images). A kind that is not built in or a missing path is
-// kExitConfig; a source that cannot be opened, kExitNoInput.
-OpenedSource open_source(const ServiceConfig& config, SourceErrorFn on_error);
+// Opens the configured source through the registry (source_registry.hpp; for a
+// replay: reads recording.json and the frame index, not the images). What the
+// config lacks or gets wrong (a back end throws std::invalid_argument) is
+// kExitConfig; a source that cannot be opened, kExitNoInput. A camera that is
+// absent is not an error here: its back end keeps reconnecting.
+OpenedSource open_source(const ServiceConfig& config, SourceLogFn log);
 
 // --check-config: check_settings plus open_source, as start-up does them.
 void check_startup(const ServiceConfig& config);

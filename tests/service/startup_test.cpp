@@ -78,9 +78,13 @@ TEST_F(StartupTest, AnInvalidPipelineKnobIsAConfigError) {
 }
 
 TEST_F(StartupTest, AKindThatIsNotBuiltInNamesTheBuiltInOnes) {
-  const StartupError e = failure_of(parse("[source]\nkind = \"v4l2\"\npath = \"/dev/video0\"\n"));
-  EXPECT_EQ(e.code(), kExitConfig);
-  EXPECT_THAT(e.what(), HasSubstr("built in: replay"));
+  try {
+    parse("[source]\n\nkind = \"gige\"\n");
+    ADD_FAILURE() << "parsed";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("s.toml:3: [source] kind: \"gige\" is not built into"));
+    EXPECT_THAT(e.what(), HasSubstr("replay"));
+  }
 }
 
 TEST_F(StartupTest, NoRecordingToReplaySaysWhatToSet) {
