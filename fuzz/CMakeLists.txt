@@ -23,16 +23,18 @@ target_include_directories(probeless_fuzz_request PUBLIC ${PROJECT_SOURCE_DIR}/i
 target_link_libraries(probeless_fuzz_request PUBLIC nlohmann_json::nlohmann_json opencv_core)
 target_compile_definitions(probeless_fuzz_request PUBLIC ASIO_STANDALONE)
 
-# The config loaders: [service], [source], [site], [log] and the [pipeline]
-# tables. toml++ is compiled in (header-only mode) so that its parser is
-# instrumented too, not only the code that reads the parsed tables.
+# The config loaders: [service], [source] (with the back ends' own tables, read
+# by the drivers' registry), [site], [log] and the [pipeline] tables. toml++ is
+# compiled in (header-only mode) so that its parser is instrumented too, not
+# only the code that reads the parsed tables.
 add_library(probeless_fuzz_config STATIC
-            ${PROJECT_SOURCE_DIR}/src/service/service_config.cpp ${PROJECT_SOURCE_DIR}/src/service/config_fields.cpp
+            ${PROJECT_SOURCE_DIR}/src/service/service_config.cpp ${PROJECT_SOURCE_DIR}/src/sun/site_parse.cpp
             ${PROJECT_SOURCE_DIR}/src/pipeline/pipeline_config.cpp ${PROJECT_SOURCE_DIR}/src/pipeline/toml_fields.cpp)
 target_include_directories(probeless_fuzz_config PUBLIC ${PROJECT_SOURCE_DIR}/include
                            PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/src/service)
 target_compile_definitions(probeless_fuzz_config PUBLIC TOML_HEADER_ONLY=1 ASIO_STANDALONE)
-target_link_libraries(probeless_fuzz_config PUBLIC nlohmann_json::nlohmann_json spdlog::spdlog opencv_core)
+target_link_libraries(probeless_fuzz_config PUBLIC probeless_drivers probeless_client probeless_geographiclib
+                      nlohmann_json::nlohmann_json spdlog::spdlog opencv_core)
 
 probeless_fuzzer(fuzz_request SOURCES fuzz_request.cpp DEPENDS probeless_fuzz_request)
 probeless_fuzzer(fuzz_config SOURCES fuzz_config.cpp DEPENDS probeless_fuzz_config)
