@@ -193,6 +193,12 @@ int raw_unix_connect(const std::string& path) {
 // the backlog. The server must back off (a handful of retries, not a loop
 // spinning a core), warn once, and serve the client when a descriptor frees.
 TEST_F(ServerFixture, AcceptOutOfDescriptorsBacksOffWarnsOnceAndRecovers) {
+#if defined(__SANITIZE_ADDRESS__)
+  // With the descriptor table full, the sanitizer runtime cannot create the pipe
+  // it probes memory with, and then reports every virtual call as a bad vptr.
+  // The build without sanitizers runs this test.
+  GTEST_SKIP() << "needs a descriptor table the sanitizer runtime does not share";
+#endif
   std::mutex m;
   std::vector<std::string> warnings;
   log = [&](const std::string& w) {
