@@ -104,4 +104,12 @@ void validate_synth_config(const SynthConfig& config);
 FrameFactor parse_frame_factor(std::string_view text, const std::string& option);
 cv::Vec3d parse_rgb(std::string_view text, const std::string& option);
 
+namespace synth {
+// The truth images' encodings (docs/truth.md), also used for debug images:
+// 16-bit planar depth in mm (0 = none, clipped at 65535) and 16-bit normals
+// (n + 1) / 2 * 65535, RGB order in memory.
+cv::Mat encode_depth_mm(const cv::Mat& depth_m);
+cv::Mat encode_normals(const cv::Mat& normals);
+}  // namespace synth
+
 }  // namespace probeless

@@ -3,7 +3,7 @@
 #include "probeless/error.hpp"
 #include "probeless/recording.hpp"
 #include "probeless/shadow.hpp"
-#include "synth/truth_writer.hpp"
+#include "probeless/synth.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>

@@ -1,11 +1,11 @@
 // The measurements behind `probeless bench`.
 #include "eval/child_process.hpp"
 #include "eval/stats.hpp"
-#include "pipeline/stage_configs.hpp"
 #include "probeless/bench.hpp"
 #include "probeless/eval.hpp"
 #include "probeless/pipeline.hpp"
 #include "probeless/recording.hpp"
+#include "probeless/stage_configs.hpp"
 #include "probeless/truth.hpp"
 
 #include <opencv2/imgproc.hpp>

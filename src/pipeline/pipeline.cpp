@@ -6,10 +6,10 @@
 
 #include "pipeline/gather_maps.hpp"
 #include "pipeline/sample_builder.hpp"
-#include "pipeline/stage_configs.hpp"
 #include "pipeline/static_depth.hpp"
 #include "probeless/pipeline_config.hpp"
 #include "probeless/pose.hpp"
+#include "probeless/stage_configs.hpp"
 
 #include <opencv2/imgproc.hpp>
 

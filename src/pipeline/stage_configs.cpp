@@ -1,4 +1,4 @@
-#include "pipeline/stage_configs.hpp"
+#include "probeless/stage_configs.hpp"
 
 #include <algorithm>
 #include <cmath>

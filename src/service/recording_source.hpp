@@ -5,9 +5,9 @@
 // source_errors), never live ones.
 #pragma once
 
+#include "probeless/bounded_queue.hpp"
 #include "probeless/frame_source.hpp"
 #include "probeless/recording.hpp"
-#include "publish/bounded_queue.hpp"
 
 #include <atomic>
 #include <filesystem>

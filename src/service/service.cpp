@@ -1,6 +1,6 @@
 #include "probeless/service.hpp"
 
-#include "publish/bounded_queue.hpp"
+#include "probeless/bounded_queue.hpp"
 
 #include <spdlog/spdlog.h>
 

@@ -47,9 +47,4 @@ void write_truth_frame(const std::filesystem::path& dir, int frame, const FrameR
 // truth/vsky.png and truth/object_id.png of the static scene at frame 0.
 void write_truth_static(const std::filesystem::path& dir, const StaticView& left, const Scene& scene);
 
-// Encodings, exposed for tests: 16-bit planar depth in mm (0 = none, clipped
-// at 65535) and 16-bit normals (n + 1) / 2 * 65535, RGB order in memory.
-cv::Mat encode_depth_mm(const cv::Mat& depth_m);
-cv::Mat encode_normals(const cv::Mat& normals);
-
 }  // namespace probeless::synth

@@ -1,4 +1,4 @@
-#include "publish/bounded_queue.hpp"
+#include "probeless/bounded_queue.hpp"
 
 #include <gtest/gtest.h>
 

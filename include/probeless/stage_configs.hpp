@@ -1,5 +1,6 @@
-// Internal: the pipeline's knobs (PipelineConfig) mapped onto each stage's own
-// configuration struct. One place decides what a preset means to a stage.
+// The pipeline's knobs (PipelineConfig) mapped onto each stage's own
+// configuration struct: one place decides what a preset means to a stage, for
+// the pipeline and for tools that run one stage alone (probeless bench).
 #pragma once
 
 #include "probeless/estimate.hpp"
