@@ -7,7 +7,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawn } from 'node:child_process';
-import { mkdtempSync, mkdirSync, writeFileSync, readFileSync } from 'node:fs';
+import { existsSync, mkdtempSync, mkdirSync, writeFileSync, readFileSync } from 'node:fs';
 import { createServer } from 'node:net';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
@@ -217,7 +217,15 @@ async function measure(browser, recording) {
   }
 }
 
-test('differential rendering in Chromium matches the estimate', { timeout: 900000 }, async () => {
+// The shared recordings skip this test when absent, as the C++ tests do, except
+// where PROBELESS_REQUIRE_SHARED=1 (then their absence fails it).
+const sharedMissing =
+  !existsSync(path.join(dataDir, 'courtyard-demo', 'recording.json')) && process.env.PROBELESS_REQUIRE_SHARED !== '1';
+
+test('differential rendering in Chromium matches the estimate', {
+  timeout: 900000,
+  skip: sharedMissing ? `${dataDir} not present` : false,
+}, async () => {
   const browser = await chromium.launch({
     executablePath: browserPath,
     args: ['--no-sandbox', '--disable-gpu', '--enable-unsafe-swiftshader', '--use-angle=swiftshader'],
