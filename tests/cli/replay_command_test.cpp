@@ -22,15 +22,7 @@ TEST(ReplayCommand, NoUsableFrameIsNoInput) {
   TempDir tmp;
   const auto dir = tmp.path() / "rec";
   write_tiny_recording(dir, 3);
-  std::string json;
-  {
-    std::ifstream in(dir / "recording.json");
-    json.assign(std::istreambuf_iterator<char>(in), {});
-  }
-  const auto at = json.find("\"width\": 8");
-  ASSERT_NE(at, std::string::npos) << json;
-  json.replace(at, 11, "\"width\": 16");
-  std::ofstream(dir / "recording.json") << json;
+  ASSERT_TRUE(widen_camera_past_the_images(dir));
   const auto [code, out] = run_cli({"replay", dir.string()}, tmp.path() / "log");
   EXPECT_EQ(code, kExitNoInput) << out;
   EXPECT_NE(out.find("no usable frame"), std::string::npos) << out;

@@ -5,6 +5,9 @@
 #include "probeless/recording.hpp"
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
 
 namespace probeless::test {
 
@@ -33,6 +36,21 @@ inline void write_tiny_recording(const std::filesystem::path& dir, int frames, i
     f.right = f.left.clone();
     writer.write(f);
   }
+}
+
+// Makes every frame of a tiny recording unusable: recording.json's camera
+// becomes 16 px wide while the images stay 8. False when the width was not found.
+inline bool widen_camera_past_the_images(const std::filesystem::path& dir) {
+  std::string json;
+  {
+    std::ifstream in(dir / "recording.json");
+    json.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const auto at = json.find("\"width\": 8");
+  if (at == std::string::npos) return false;
+  json.replace(at, 11, "\"width\": 16");
+  std::ofstream(dir / "recording.json") << json;
+  return true;
 }
 
 }  // namespace probeless::test

@@ -246,15 +246,7 @@ TEST_F(DaemonTest, AnUnknownOptionIsAUsageError) {
 // was served, which a supervisor must see as a failure, not as a finished replay.
 TEST_F(DaemonTest, ARecordingWithNoUsableFrameExitsNoInput) {
   const auto dir = rec();
-  std::string json;
-  {
-    std::ifstream in(dir / "recording.json");
-    json.assign(std::istreambuf_iterator<char>(in), {});
-  }
-  const auto at = json.find("\"width\": 8");
-  ASSERT_NE(at, std::string::npos) << json;
-  json.replace(at, 11, "\"width\": 16");
-  std::ofstream(dir / "recording.json") << json;
+  ASSERT_TRUE(widen_camera_past_the_images(dir));
   DaemonProcess d({"--replay", dir.string(), "--max-rate", "--socket", sock(), "--no-estimate"},
                   tmp.path() / "n.log");
   EXPECT_EQ(d.wait_exit(10000ms), kExitNoInput) << d.log();
