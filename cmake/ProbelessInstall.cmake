@@ -6,7 +6,10 @@
 set(PROBELESS_DOCDIR ${CMAKE_INSTALL_FULL_DOCDIR})
 configure_file(${PROJECT_SOURCE_DIR}/systemd/probelessd.service.in
                ${PROJECT_BINARY_DIR}/systemd/probelessd.service @ONLY)
-install(FILES ${PROJECT_BINARY_DIR}/systemd/probelessd.service DESTINATION lib/systemd/system)
+configure_file(${PROJECT_SOURCE_DIR}/systemd/probelessd.socket.in
+               ${PROJECT_BINARY_DIR}/systemd/probelessd.socket @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/systemd/probelessd.service ${PROJECT_BINARY_DIR}/systemd/probelessd.socket
+        DESTINATION lib/systemd/system)
 install(FILES ${PROJECT_SOURCE_DIR}/systemd/probeless-sysusers.conf DESTINATION lib/sysusers.d
         RENAME probeless.conf)
 install(FILES ${PROJECT_SOURCE_DIR}/systemd/probeless-tmpfiles.conf DESTINATION lib/tmpfiles.d

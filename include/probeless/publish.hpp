@@ -24,6 +24,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace probeless::publish {
 
@@ -105,6 +106,10 @@ struct ServerOptions {
   unsigned unix_mode = 0660;
   std::string tcp_host;        // empty: no TCP listener
   std::uint16_t tcp_port = 0;  // 0: an ephemeral port (see Server::tcp_port)
+  // Sockets already bound and listening, handed over by the service manager
+  // (socket activation): served besides the above; the server owns and closes
+  // them but never unlinks their paths.
+  std::vector<int> listen_fds;
   ServerLimits limits;
   // Warnings from the I/O thread (accept failures), once per burst; none when empty.
   std::function<void(const std::string&)> log;

@@ -374,48 +374,78 @@ std::uint16_t port_of(const Protocol::endpoint& ep) {
 
 }  // namespace
 
+namespace {
+
+using Listener = Server::Impl::Listener;
+
+std::unique_ptr<Listener> listen_unix(asio::io_context& io, const ServerOptions& o) {
+  try {
+    prepare_unix_path(io, o.unix_path);
+    const Protocol::endpoint ep(asio::local::stream_protocol::endpoint(o.unix_path));
+    auto listener = std::make_unique<Listener>(io);
+    listener->acceptor.open(ep.protocol());
+    listener->acceptor.bind(ep);
+    if (::chmod(o.unix_path.c_str(), o.unix_mode) != 0)
+      throw std::runtime_error("cannot set mode of " + o.unix_path);
+    listener->acceptor.listen();
+    return listener;
+  } catch (const asio::system_error& e) {
+    throw std::runtime_error("unix socket " + o.unix_path + ": " + e.code().message());
+  }
+}
+
+std::unique_ptr<Listener> listen_tcp(asio::io_context& io, const ServerOptions& o) {
+  const std::string where = o.tcp_host + ":" + std::to_string(o.tcp_port);
+  try {
+    asio::ip::tcp::resolver resolver(io);
+    const auto results =
+        resolver.resolve(o.tcp_host, std::to_string(o.tcp_port), asio::ip::tcp::resolver::numeric_service);
+    if (results.empty()) throw std::runtime_error("tcp " + where + ": address not found");
+    const Protocol::endpoint ep(results.begin()->endpoint());
+    auto listener = std::make_unique<Listener>(io);
+    listener->acceptor.open(ep.protocol());
+    listener->acceptor.set_option(asio::socket_base::reuse_address(true));
+    listener->acceptor.bind(ep);
+    listener->acceptor.listen();
+    return listener;
+  } catch (const asio::system_error& e) {
+    throw std::runtime_error("tcp " + where + ": " + e.code().message());
+  }
+}
+
+// A socket some other process (systemd) created, bound and listens on: the
+// server only accepts on it, and never unlinks its path.
+std::unique_ptr<Listener> adopt_listener(asio::io_context& io, int fd) {
+  sockaddr_storage addr{};
+  socklen_t len = sizeof addr;
+  if (::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) != 0)
+    throw std::runtime_error("inherited descriptor " + std::to_string(fd) + ": " + std::strerror(errno));
+  const int family = addr.ss_family;
+  if (family != AF_UNIX && family != AF_INET && family != AF_INET6)
+    throw std::runtime_error("inherited descriptor " + std::to_string(fd) +
+                             ": not a unix or TCP socket (address family " + std::to_string(family) + ")");
+  auto listener = std::make_unique<Listener>(io);
+  try {
+    listener->acceptor.assign(Protocol(family, family == AF_UNIX ? 0 : IPPROTO_TCP), fd);
+  } catch (const asio::system_error& e) {
+    throw std::runtime_error("inherited descriptor " + std::to_string(fd) + ": " + e.code().message());
+  }
+  return listener;
+}
+
+}  // namespace
+
 void Server::start() {
   Impl& s = *impl_;
   if (s.started) return;
-  try {
-    if (!s.options.unix_path.empty()) {
-      prepare_unix_path(s.io, s.options.unix_path);
-      asio::local::stream_protocol::endpoint ep(s.options.unix_path);
-      auto listener = std::make_unique<Impl::Listener>(s.io);
-      auto& acc = listener->acceptor;
-      const Protocol::endpoint gep(ep);
-      acc.open(gep.protocol());
-      acc.bind(gep);
-      if (::chmod(s.options.unix_path.c_str(), s.options.unix_mode) != 0)
-        throw std::runtime_error("cannot set mode of " + s.options.unix_path);
-      acc.listen();
-      s.listeners.push_back(std::move(listener));
-    }
-  } catch (const asio::system_error& e) {
-    throw std::runtime_error("unix socket " + s.options.unix_path + ": " + e.code().message());
-  }
-  if (!s.options.tcp_host.empty()) {
-    const std::string where = s.options.tcp_host + ":" + std::to_string(s.options.tcp_port);
-    try {
-      asio::ip::tcp::resolver resolver(s.io);
-      const auto results = resolver.resolve(s.options.tcp_host, std::to_string(s.options.tcp_port),
-                                            asio::ip::tcp::resolver::numeric_service);
-      if (results.empty()) throw std::runtime_error("tcp " + where + ": address not found");
-      const asio::ip::tcp::endpoint tep = results.begin()->endpoint();
-      auto listener = std::make_unique<Impl::Listener>(s.io);
-      auto& acc = listener->acceptor;
-      const Protocol::endpoint gep(tep);
-      acc.open(gep.protocol());
-      acc.set_option(asio::socket_base::reuse_address(true));
-      acc.bind(gep);
-      acc.listen();
-      // The bound port (an ephemeral one when 0 was asked for).
-      const Protocol::endpoint bound = acc.local_endpoint();
-      s.port = port_of(bound);
-      s.listeners.push_back(std::move(listener));
-    } catch (const asio::system_error& e) {
-      throw std::runtime_error("tcp " + where + ": " + e.code().message());
-    }
+  if (!s.options.unix_path.empty()) s.listeners.push_back(listen_unix(s.io, s.options));
+  if (!s.options.tcp_host.empty()) s.listeners.push_back(listen_tcp(s.io, s.options));
+  for (int fd : s.options.listen_fds) s.listeners.push_back(adopt_listener(s.io, fd));
+  // The bound TCP port (an ephemeral one when 0 was asked for), also of an
+  // inherited TCP socket.
+  for (const auto& listener : s.listeners) {
+    const std::uint16_t port = port_of(listener->acceptor.local_endpoint());
+    if (port != 0 && s.port == 0) s.port = port;
   }
   for (auto& listener : s.listeners) s.accept(*listener);
   s.work.emplace(s.io.get_executor());

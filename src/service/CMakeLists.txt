@@ -1,7 +1,7 @@
 # probelessd: config, threads, signals, systemd integration.
 probeless_stage(service
   SOURCES service.cpp service_config.cpp journal_log.cpp systemd_notify.cpp passthrough.cpp recording_source.cpp
-          processor_pipeline.cpp startup.cpp fd_limit.cpp daemon.cpp
+          processor_pipeline.cpp startup.cpp fd_limit.cpp socket_activation.cpp daemon.cpp
   DEPENDS probeless_publish probeless_client probeless_drivers probeless_pipeline PkgConfig::TOMLPP PkgConfig::SYSTEMD
           spdlog::spdlog CLI11::CLI11 Threads::Threads)
 target_compile_definitions(probeless_service PRIVATE PROBELESS_VERSION="${PROJECT_VERSION}"

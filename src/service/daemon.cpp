@@ -8,6 +8,7 @@
 #include "probeless/client.hpp"
 #include "processor.hpp"
 #include "recording_source.hpp"
+#include "socket_activation.hpp"
 #include "startup.hpp"
 #include "systemd_notify.hpp"
 
@@ -141,16 +142,27 @@ publish::ServerLimits capped_by_descriptors(publish::ServerLimits limits) {
   return limits;
 }
 
-ServiceOptions service_options(const ServiceConfig& config, const Overrides& overrides,
-                               const OpenedSource& source) {
-  ServiceOptions options;
-  options.server.unix_path = config.service.socket;
-  options.server.unix_mode = config.service.socket_mode;
+// Where clients connect: the sockets the service manager passed, if any (the
+// socket unit then owns the addresses), else the configured ones.
+void set_listeners(publish::ServerOptions& server, const ServiceConfig& config, const Overrides& overrides,
+                   const InheritedSockets& inherited) {
+  if (!inherited.fds.empty()) {
+    server.listen_fds = inherited.fds;
+    return;
+  }
+  server.unix_path = config.service.socket;
+  server.unix_mode = config.service.socket_mode;
   // --tcp HOST:0 asks for an ephemeral port (logged), which the file cannot express.
   if (config.service.tcp_port != 0 || !overrides.tcp.empty()) {
-    options.server.tcp_host = config.service.tcp_address;
-    options.server.tcp_port = config.service.tcp_port;
+    server.tcp_host = config.service.tcp_address;
+    server.tcp_port = config.service.tcp_port;
   }
+}
+
+ServiceOptions service_options(const ServiceConfig& config, const Overrides& overrides,
+                               const OpenedSource& source, const InheritedSockets& inherited) {
+  ServiceOptions options;
+  set_listeners(options.server, config, overrides, inherited);
   options.server.limits = capped_by_descriptors(config.service.limits);
   options.server.log = [](const std::string& m) { spdlog::warn("{}", m); };
   options.frame_queue = config.service.frame_queue;
@@ -165,15 +177,29 @@ ServiceOptions service_options(const ServiceConfig& config, const Overrides& ove
   return options;
 }
 
-void log_serving(const ServiceOptions& options, const Service& service, const std::string& source,
-                 const std::string& processing) {
-  const std::string unix_part = options.server.unix_path.empty() ? "" : "unix " + options.server.unix_path;
-  std::string tcp_part;
+void log_serving(const ServiceOptions& options, const Service& service, const InheritedSockets& inherited,
+                 const std::string& source, const std::string& processing) {
+  std::string where = options.server.unix_path.empty() ? "" : "unix " + options.server.unix_path;
   if (!options.server.tcp_host.empty())
-    tcp_part = std::string(unix_part.empty() ? "" : " and ") + "tcp " + options.server.tcp_host + ":" +
-               std::to_string(service.tcp_port());
-  spdlog::info("probelessd {} (protocol {}.{}) serving {}{}; source {}; processing: {}", PROBELESS_VERSION,
-               publish::kProtoMajor, publish::kProtoMinor, unix_part, tcp_part, source, processing);
+    where += std::string(where.empty() ? "" : " and ") + "tcp " + options.server.tcp_host + ":" +
+             std::to_string(service.tcp_port());
+  if (!inherited.fds.empty()) where = describe(inherited);
+  spdlog::info("probelessd {} (protocol {}.{}) serving {}; source {}; processing: {}", PROBELESS_VERSION,
+               publish::kProtoMajor, publish::kProtoMinor, where, source, processing);
+}
+
+// The sockets of socket activation; nullopt (after logging why) when they are
+// unusable.
+std::optional<InheritedSockets> inherited_sockets() {
+  try {
+    InheritedSockets sockets = take_inherited_sockets();
+    if (!sockets.fds.empty())
+      spdlog::info("{}: the configured socket and TCP address are not used", describe(sockets));
+    return sockets;
+  } catch (const std::invalid_argument& e) {
+    spdlog::error("{}", e.what());
+    return std::nullopt;
+  }
 }
 
 // A source that ended: a replay that finished is success; one that delivered
@@ -222,7 +248,10 @@ int signal_loop(const sigset_t& signals, const Overrides& overrides, ServiceConf
 }
 
 int serve(const Overrides& overrides, ServiceConfig config, bool estimate) {
-  if (overrides.socket.empty() && !socket_dir_ok(config.service.socket)) return kExitCantCreate;
+  const std::optional<InheritedSockets> inherited = inherited_sockets();
+  if (!inherited) return kExitConfig;
+  if (inherited->fds.empty() && overrides.socket.empty() && !socket_dir_ok(config.service.socket))
+    return kExitCantCreate;
 
   // Signals are taken synchronously by the main thread (sigtimedwait); every
   // thread started from here on inherits the mask.
@@ -244,7 +273,7 @@ int serve(const Overrides& overrides, ServiceConfig config, bool estimate) {
     spdlog::error("{}", e.what());
     return e.code();
   }
-  const ServiceOptions options = service_options(config, overrides, source);
+  const ServiceOptions options = service_options(config, overrides, source, *inherited);
   const std::string description = source.source->describe();
   Service service(std::move(source.source), processor.process, options);
   try {
@@ -253,7 +282,7 @@ int serve(const Overrides& overrides, ServiceConfig config, bool estimate) {
     spdlog::error("{}", e.what());
     return kExitCantCreate;
   }
-  log_serving(options, service, description, processor.description);
+  log_serving(options, service, *inherited, description, processor.description);
   if (options.http)
     spdlog::info("http and websocket on {}:{}, page from {}", options.http->host, service.http_port(),
                  options.http->web_root);

@@ -1,5 +1,6 @@
 #include "server_fixture.hpp"
 
+#include <netinet/in.h>
 #include <poll.h>
 #include <sys/resource.h>
 #include <sys/socket.h>
@@ -336,6 +337,65 @@ TEST_F(ServerFixture, BadAddressesAreClearErrors) {
 
 namespace probeless::test {
 namespace {
+
+// A socket bound and listening as a service manager would pass it.
+int listening_unix_socket(const std::string& path) {
+  const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  std::snprintf(addr.sun_path, sizeof addr.sun_path, "%s", path.c_str());
+  EXPECT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  EXPECT_EQ(::listen(fd, 16), 0);
+  return fd;
+}
+
+int listening_tcp_socket() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  EXPECT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  EXPECT_EQ(::listen(fd, 16), 0);
+  return fd;
+}
+
+TEST_F(ServerFixture, ServesInheritedListeningSocketsAndLeavesTheirPaths) {
+  const std::string path = (tmp.path() / "activated.sock").string();
+  publish::ServerOptions o;
+  o.listen_fds = {listening_unix_socket(path), listening_tcp_socket()};
+  {
+    publish::Server s(o, [this] { return status_info; });
+    s.start();
+    ASSERT_NE(s.tcp_port(), 0);  // the inherited TCP socket's port
+    for (const publish::Endpoint& ep :
+         {publish::Endpoint{path, "", 0}, publish::Endpoint{"", "127.0.0.1", s.tcp_port()}}) {
+      publish::LineClient c(ep);
+      EXPECT_EQ(read_class(c, "VERSION")["proto_major"], publish::kProtoMajor) << ep.describe();
+      c.send_line(R"({"cmd":"poll"})");
+      EXPECT_FALSE(read_class(c, "ILLUM")["valid"].get<bool>());
+    }
+    s.stop();
+  }
+  // The socket file belongs to whoever created it (the socket unit).
+  EXPECT_TRUE(std::filesystem::exists(path));
+}
+
+TEST_F(ServerFixture, AnInheritedDescriptorThatIsNoSocketIsNamedInTheError) {
+  int pipe_fds[2];
+  ASSERT_EQ(::pipe(pipe_fds), 0);
+  publish::ServerOptions o;
+  o.listen_fds = {pipe_fds[0]};
+  publish::Server s(o, {});
+  try {
+    s.start();
+    ADD_FAILURE() << "a pipe was accepted as a listening socket";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("descriptor " + std::to_string(pipe_fds[0])), std::string::npos)
+        << e.what();
+  }
+  ::close(pipe_fds[0]);
+  ::close(pipe_fds[1]);
+}
 
 TEST_F(ServerFixture, PublishWaitingForRoomLosesNothing) {
   publish::ServerLimits limits;
