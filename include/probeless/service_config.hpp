@@ -7,6 +7,7 @@
 
 #include "probeless/error.hpp"
 #include "probeless/publish.hpp"
+#include "probeless/site.hpp"
 #include "probeless/source_registry.hpp"
 
 #include <toml++/toml.h>
@@ -44,8 +45,9 @@ using SiteValue = std::variant<double, std::string>;
 // The value as the site parser reads it (a number printed with 12 digits).
 std::string site_text(const SiteValue& value);
 struct SiteSection {
-  std::optional<SiteValue> latitude;
+  std::optional<SiteValue> latitude;  // as written: a number or a position string
   std::optional<SiteValue> longitude;
+  std::optional<LatLon> position;  // parsed from both when the file is loaded
   std::optional<double> height_m;
   std::optional<double> magnetic_declination_deg;
 };

@@ -21,8 +21,8 @@ struct Processor {
   std::string description;
 };
 
-// `rig` with the config's [site] values in place of its site; throws InputError
-// (file, line) when they do not parse.
+// `rig` with the config's [site] values (parsed and checked when the file was
+// loaded) in place of its site.
 Rig apply_site(Rig rig, const ServiceConfig& config);
 
 // Throws InputError (file, line, key) when the config's [pipeline] tables are invalid.

@@ -28,16 +28,9 @@ PipelineConfig pipeline_config(const ServiceConfig& config) {
 
 Rig apply_site(Rig rig, const ServiceConfig& config) {
   const SiteSection& site = config.site;
-  if (site.latitude || site.longitude) {
-    if (!site.latitude || !site.longitude)
-      throw InputError(config.file, 0, "[site] latitude and longitude must be given together");
-    try {
-      const LatLon ll = parse_latitude_longitude(site_text(*site.latitude), site_text(*site.longitude));
-      rig.site.latitude_deg = ll.latitude_deg;
-      rig.site.longitude_deg = ll.longitude_deg;
-    } catch (const std::invalid_argument& e) {
-      throw InputError(config.file, 0, std::string("[site] latitude/longitude: ") + e.what());
-    }
+  if (site.position) {
+    rig.site.latitude_deg = site.position->latitude_deg;
+    rig.site.longitude_deg = site.position->longitude_deg;
   }
   if (site.height_m) rig.site.height_m = *site.height_m;
   return rig;

@@ -100,9 +100,9 @@ void parse_site(const toml::table* table, const std::string& file, SiteSection& 
   if (s.latitude.has_value() != s.longitude.has_value())
     t.fail(s.latitude ? "latitude" : "longitude", "latitude and longitude must be given together");
   if (s.latitude) {
-    // Parsed here (and again when applied) so the error names the line.
+    // Parsed once, here, so the error names the line.
     try {
-      (void)parse_latitude_longitude(site_text(*s.latitude), site_text(*s.longitude));
+      s.position = parse_latitude_longitude(site_text(*s.latitude), site_text(*s.longitude));
     } catch (const std::invalid_argument& e) {
       t.fail("latitude", e.what());
     }

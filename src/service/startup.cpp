@@ -49,7 +49,6 @@ void check_settings(const ServiceConfig& config) {
   check_unix_socket(config);
   check_tcp_address(config);
   try {
-    (void)apply_site(Rig{}, config);
     check_pipeline_config(config);
   } catch (const std::exception& e) {
     throw StartupError(kExitConfig, e.what());

@@ -84,6 +84,9 @@ preset = "fast"
   EXPECT_EQ(c.source.wait_for_clients, 2u);
   EXPECT_EQ(std::get<std::string>(*c.site.latitude), "48d12'29.5\"N");
   EXPECT_DOUBLE_EQ(std::get<double>(*c.site.longitude), 16.3738);
+  ASSERT_TRUE(c.site.position);  // 48 deg 12' 29.5" = 48.208194 deg
+  EXPECT_NEAR(c.site.position->latitude_deg, 48.0 + 12.0 / 60 + 29.5 / 3600, 1e-9);
+  EXPECT_DOUBLE_EQ(c.site.position->longitude_deg, 16.3738);
   EXPECT_DOUBLE_EQ(*c.site.height_m, 190);
   EXPECT_DOUBLE_EQ(*c.site.magnetic_declination_deg, 4.5);
   EXPECT_EQ(c.log.level, "debug");
