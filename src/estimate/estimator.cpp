@@ -147,11 +147,14 @@ struct IlluminationEstimator::Impl {
   }
 
   // SkyOnly: grey (white-balanced) sky whose level comes from the frame median.
+  // `decided`: the presence has been through presence_memory already.
   Illumination sky_only(std::string why, const SunInput& sun, const cv::Vec3d& s, const ExposureInput& ex,
-                        double level, TimePoint t, std::int64_t idx, SunPresence presence) {
+                        double level, TimePoint t, std::int64_t idx, SunPresence presence,
+                        bool decided = false) {
     EstimateState st;
     st.model = LightModel::SkyOnly;
-    st.presence = presence_memory.decide(presence, t, cfg.hold_max_s, why);
+    st.presence = decided ? presence
+                          : presence_memory.decide(presence, t, cfg.hold_max_s, cfg.model_switch_frames, why);
     if (st.presence == SunPresence::Absent) ratio_filter.reset();  // a sun that comes back is new
     st.reason = why;
     st.evidence_t = t;
@@ -650,10 +653,15 @@ struct IlluminationEstimator::Impl {
 
   // Step 8: the level S per channel -- the lines' (free or fixed) or the
   // albedo prior's over the inliers; false when it is not positive and finite.
+  // A fixed-level fit publishes the albedo prior's level, not the level its G
+  // was held at: that albedo switches between the prior and the scene's (from
+  // trusted lines) as the lines come and go, and the light would step by
+  // their ratio (x0.66 for 0.25 -> 0.38) with no change of gain or light.
+  // The scene's albedo only sets how much of the shadowed light G claims.
   bool level_of(const Attempt& chosen, const SkyFit& sky, std::array<double, 3>& S, std::string& why) {
-    if (chosen.lines) {
+    if (chosen.lines && !chosen.fixed_level) {
       for (int c = 0; c < 3; ++c) S[c] = std::exp(sky.best.params.log_s[c]);
-      if (!chosen.fixed_level) why += "; level from the indirect-light lines";
+      why += "; level from the indirect-light lines";
     } else {
       stride_subsample(chosen.inliers, std::max(cfg.refine_max_samples, 1000),
                        fit_set);  // a median: a stride will do
@@ -738,17 +746,26 @@ struct IlluminationEstimator::Impl {
 
     // 9. Uncertainty, the sun test and confidence.
     for (int c = 0; c < 3; ++c) st.sigma_k[c] = st.k[c] * sigma_log_k[c];
-    if (const SunTest test = test_fitted_sun(st, cfg); test.presence != SunPresence::Present) {
+    // A sun decided present stays so through frames whose test is undecided:
+    // such a frame publishes its own fit (with its wide sigma), not an older one.
+    const SunTest test = test_fitted_sun(st, cfg);
+    if (test.presence == SunPresence::Unknown &&
+        presence_memory.holds(SunPresence::Present, t, cfg.hold_max_s))
+      why += "; " + test.why + ": a sun, as decided before";
+    else if (test.presence != SunPresence::Present) {
       if (test.presence == SunPresence::Unknown)
         if (auto held = held_sun(test.why, sun, s, level, t, idx)) return *held;
       return sky_only("SkyOnly: " + test.why + " (" + why + ")", sun, s, ex, level, t, idx, test.presence);
     }
+    std::string pending;
+    if (presence_memory.decide(SunPresence::Present, t, cfg.hold_max_s, cfg.model_switch_frames, pending) !=
+        SunPresence::Present)
+      return sky_only("SkyOnly: " + why + pending, sun, s, ex, level, t, idx, SunPresence::Absent, true);
     st.confidence = confidence_of(chosen.support, chosen.inliers.size(), sigma_log_k);
     st.votes = votes;
     st.inliers = inlier_count(chosen.inliers.size());
     st.reason = why;
     st.evidence_t = t;
-    presence_memory.decide(SunPresence::Present, t, cfg.hold_max_s, st.reason);
     state = st;
     have_state = true;
     return make_illumination(st, sun, s, level, t, idx, cfg);

@@ -15,9 +15,9 @@ struct SunTest {
 };
 
 // Luminance-weighted k = Y(S k) / Y(S) (S: the sky's colour in `st`) against
-// config.min_sun_ratio: Present when k - n sigma >= the floor, Absent when
-// k + n sigma < it, Unknown in between (n = sun_test_sigmas; the channels'
-// sigmas are added as fully correlated, the cautious choice).
+// config.min_sun_ratio: Present when k - n sigma >= the floor in luminance and
+// in every channel, Absent when k + n sigma < it in luminance, Unknown otherwise (n = sun_test_sigmas; the
+// channels' sigmas are added as fully correlated, the cautious choice).
 SunTest test_fitted_sun(const EstimateState& st, const EstimatorConfig& config);
 
 // A frame without a consistent sun: Absent when something moved through a
@@ -31,12 +31,19 @@ SunPresence presence_without_sun(const ShadowEvidence& evidence);
 class PresenceMemory {
  public:
   // The presence to publish for a frame whose own evidence says `p`; appends
-  // to `why` when it holds an earlier decision.
-  SunPresence decide(SunPresence p, TimePoint t, double hold_s, std::string& why);
-  void clear() { last_ = SunPresence::Unknown; }
+  // to `why` when it holds an earlier decision. A held "no sun" becomes a sun
+  // only when `p` is Present in confirm_frames consecutive frames.
+  SunPresence decide(SunPresence p, TimePoint t, double hold_s, int confirm_frames, std::string& why);
+  void clear() { last_ = SunPresence::Unknown, present_streak_ = 0; }
+  // Whether the last decision was `p`, at most hold_s before t.
+  bool holds(SunPresence p, TimePoint t, double hold_s) const {
+    const double age = seconds_between(last_t_, t);
+    return last_ == p && age >= 0 && age <= hold_s;
+  }
 
  private:
   SunPresence last_ = SunPresence::Unknown;
+  int present_streak_ = 0;
   TimePoint last_t_;
 };
 

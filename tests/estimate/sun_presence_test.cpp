@@ -32,6 +32,23 @@ TEST(SunPresence, FittedSunIsPresentOnlyWellAboveTheFloor) {
   EXPECT_NE(test_fitted_sun(fitted(0.1, 0.15), c).why.find("no sun"), std::string::npos);
 }
 
+// A direct sun is broadband: a fit whose luminance k clears the floor but whose
+// blue k cannot be told from it is no confirmed sun.
+TEST(SunPresence, EveryChannelMustConfirmTheSun) {
+  const EstimatorConfig c;
+  EstimateState st = fitted(3.0, 0.2);
+  st.k[2] = 0.34;
+  st.sigma_k[2] = 0.23;  // 0.34 + 2 x 0.23 straddles 0.5
+  const auto t = test_fitted_sun(st, c);
+  EXPECT_EQ(t.presence, SunPresence::Unknown);
+  EXPECT_NE(t.why.find("blue"), std::string::npos) << t.why;
+  st.sigma_k[2] = 0.01;  // surely below the floor in blue, luminance well above it: still not "no sun"
+  EXPECT_EQ(test_fitted_sun(st, c).presence, SunPresence::Unknown);
+  st.k[2] = 1.2;
+  st.sigma_k[2] = 0.3;  // 0.6 >= 0.5
+  EXPECT_EQ(test_fitted_sun(st, c).presence, SunPresence::Present);
+}
+
 TEST(SunPresence, ExtremesGiveAnAnswerNotANaN) {
   const EstimatorConfig c;
   EXPECT_EQ(test_fitted_sun(fitted(1e6, 1e5), c).presence, SunPresence::Present);
@@ -52,14 +69,33 @@ TEST(SunPresence, NoShadowIsEvidenceOfNoSunOnlyWhenSomethingMoved) {
 TEST(SunPresence, MemoryHoldsADecidedNoSunThroughUndecidedFrames) {
   PresenceMemory m;
   std::string why;
-  EXPECT_EQ(m.decide(SunPresence::Unknown, test::at_seconds(0), 60, why), SunPresence::Unknown);
-  EXPECT_EQ(m.decide(SunPresence::Absent, test::at_seconds(1), 60, why), SunPresence::Absent);
+  EXPECT_EQ(m.decide(SunPresence::Unknown, test::at_seconds(0), 60, 1, why), SunPresence::Unknown);
+  EXPECT_EQ(m.decide(SunPresence::Absent, test::at_seconds(1), 60, 1, why), SunPresence::Absent);
   why.clear();
-  EXPECT_EQ(m.decide(SunPresence::Unknown, test::at_seconds(2), 60, why), SunPresence::Absent);
+  EXPECT_EQ(m.decide(SunPresence::Unknown, test::at_seconds(2), 60, 1, why), SunPresence::Absent);
   EXPECT_NE(why.find("as decided"), std::string::npos);
-  EXPECT_EQ(m.decide(SunPresence::Unknown, test::at_seconds(70), 60, why), SunPresence::Unknown);  // too old
-  EXPECT_EQ(m.decide(SunPresence::Present, test::at_seconds(71), 60, why), SunPresence::Present);
-  EXPECT_EQ(m.decide(SunPresence::Unknown, test::at_seconds(72), 60, why), SunPresence::Unknown);
+  EXPECT_EQ(m.decide(SunPresence::Unknown, test::at_seconds(70), 60, 1, why),
+            SunPresence::Unknown);  // too old
+  EXPECT_EQ(m.decide(SunPresence::Present, test::at_seconds(71), 60, 1, why), SunPresence::Present);
+  EXPECT_EQ(m.decide(SunPresence::Unknown, test::at_seconds(72), 60, 1, why), SunPresence::Unknown);
+}
+
+TEST(SunPresence, ADecidedNoSunNeedsASunOverSeveralFramesToTurn) {
+  PresenceMemory m;
+  std::string why;
+  EXPECT_EQ(m.decide(SunPresence::Absent, test::at_seconds(0), 60, 2, why), SunPresence::Absent);
+  EXPECT_EQ(m.decide(SunPresence::Present, test::at_seconds(1), 60, 2, why), SunPresence::Absent);
+  EXPECT_NE(why.find("not yet confirmed"), std::string::npos) << why;
+  EXPECT_EQ(m.decide(SunPresence::Unknown, test::at_seconds(2), 60, 2, why), SunPresence::Absent);
+  EXPECT_EQ(m.decide(SunPresence::Present, test::at_seconds(3), 60, 2, why),
+            SunPresence::Absent);  // restarted
+  EXPECT_EQ(m.decide(SunPresence::Present, test::at_seconds(4), 60, 2, why), SunPresence::Present);
+  // Without a decided "no sun" (start-up: unknown) the first sun is published at once.
+  PresenceMemory fresh;
+  EXPECT_EQ(fresh.decide(SunPresence::Present, test::at_seconds(0), 60, 2, why), SunPresence::Present);
+  // Nor after the "no sun" has expired.
+  EXPECT_EQ(m.decide(SunPresence::Absent, test::at_seconds(5), 60, 2, why), SunPresence::Absent);
+  EXPECT_EQ(m.decide(SunPresence::Present, test::at_seconds(70), 60, 2, why), SunPresence::Present);
 }
 
 // The estimator end to end: faint "shadows" (k = 0.1, a walker's own occlusion
@@ -91,6 +127,29 @@ TEST(SunPresence, EstimatorSaysNoSunForFaintShadowsAndUnknownWithoutEvidence) {
   Illumination d =
       sunny.update(test::at_seconds(0), 0, test::make_samples(clear, o), test::sun_input(clear), ex, seen);
   EXPECT_EQ(d.sun_presence, SunPresence::Present) << d.reason;
+}
+
+// After frames that decided "no sun", a sun must show in two consecutive
+// frames before it is published; frames of no new evidence keep the "no sun".
+TEST(SunPresence, EstimatorPublishesASunAfterANoSunOnlyWhenItPersists) {
+  test::SyntheticOptions o;
+  o.noise = 0.01;
+  ExposureInput ex;
+  ex.level = 1;
+  ex.frame_median = {0.2, 0.2, 0.2};
+  const ShadowEvidence seen{true, true};
+  test::SyntheticLight clear;
+  IlluminationEstimator est;
+  Illumination a = est.update(test::at_seconds(0), 0, {}, test::sun_input(clear), ex, seen);
+  ASSERT_EQ(a.sun_presence, SunPresence::Absent) << a.reason;
+  const auto samples = test::make_samples(clear, o);
+  Illumination b = est.update(test::at_seconds(0.25), 1, samples, test::sun_input(clear), ex, seen);
+  EXPECT_EQ(b.sun_presence, SunPresence::Absent) << b.reason;
+  EXPECT_NE(b.reason.find("not yet confirmed"), std::string::npos) << b.reason;
+  Illumination c = est.update(test::at_seconds(0.5), 2, samples, test::sun_input(clear), ex, seen);
+  EXPECT_EQ(c.sun_presence, SunPresence::Present) << c.reason;
+  EXPECT_TRUE(c.sun_present);
+  EXPECT_EQ(c.model, LightModel::SunUniformSky);
 }
 
 }  // namespace

@@ -24,6 +24,7 @@ struct SceneFloors {
   double max_wet_false_positive = 0.005;
   double min_coverage = NAN;           // ratio_coverage_2sigma; NaN: not asserted
   double max_gradient_fraction = NAN;  // gradient_sky_fraction on a uniform sky; NaN: not asserted
+  double max_level_tracking = NAN;     // level_tracking_rel_err (auto-gain); NaN: not asserted
 };
 
 // Reached with this revision (docs/estimator.md's table): precision and recall
@@ -42,7 +43,8 @@ const SceneFloors kScenes[] = {
      .min_recall = 0.82,
      .max_k_err = 0.14,
      .min_coverage = 0.78,
-     .max_gradient_fraction = 0.2},
+     .max_gradient_fraction = 0.2,
+     .max_level_tracking = 0.03},
     {.name = "winter-low-sun",
      .min_precision = 0.975,
      .min_recall = 0.89,
@@ -107,6 +109,9 @@ TEST_P(PublicScene, MeetsItsFloors) {
   if (std::isfinite(f.max_gradient_fraction)) {
     EXPECT_LE(number(r, "gradient_sky_fraction"), f.max_gradient_fraction);
   }
+  if (std::isfinite(f.max_level_tracking)) {
+    EXPECT_LE(number(r, "level_tracking_rel_err"), f.max_level_tracking);
+  }
   EXPECT_GE(number(r, "sun_present_accuracy"), f.min_sun_present);
   EXPECT_LE(number(r, "verified_pixel_fraction"), f.max_verified_fraction);
   if (r["wet_false_positive_rate"].is_number()) {
@@ -121,6 +126,22 @@ INSTANTIATE_TEST_SUITE_P(Balanced, PublicScene, ::testing::ValuesIn(kScenes),
                              if (c == '-') c = '_';
                            return n;
                          });
+
+// The sun / no-sun decision holds on every preset: fast lets a little more of
+// the walker's own sky occlusion through the shadow stage, which must not be
+// read as a sun.
+TEST(PublicSceneFast, OvercastHasNoSun) {
+  const auto dir = scene_dir("overcast-plaza");
+  if (!std::filesystem::exists(dir / "truth.json")) {
+    PROBELESS_SKIP_WITHOUT_SHARED(dir);
+  }
+  EvalOptions options;
+  options.pipeline = preset_config("fast");
+  options.geometry_every = 0;
+  const nlohmann::json r = evaluate_recording(dir, options);
+  SCOPED_TRACE(r.dump());
+  EXPECT_GE(number(r, "sun_present_accuracy"), 0.98);
+}
 
 }  // namespace
 }  // namespace probeless
