@@ -153,8 +153,8 @@ struct IlluminationEstimator::Impl {
                         bool decided = false) {
     EstimateState st;
     st.model = LightModel::SkyOnly;
-    st.presence = decided ? presence
-                          : presence_memory.decide(presence, t, cfg.hold_max_s, cfg.model_switch_frames, why);
+    st.presence =
+        decided ? presence : presence_memory.decide(presence, t, cfg.hold_max_s, sun_confirm_s(), why);
     if (st.presence == SunPresence::Absent) ratio_filter.reset();  // a sun that comes back is new
     st.reason = why;
     st.evidence_t = t;
@@ -179,6 +179,11 @@ struct IlluminationEstimator::Impl {
     return make_illumination(st, sun, s, level, t, idx, cfg);
   }
 
+  // How long a sun must persist to overturn a decided "no sun": 2 forgetting
+  // times, after which e^-2 = 14 % of the window's weight is from before the
+  // first frame that saw it (the confirmation rests on mostly new evidence).
+  double sun_confirm_s() const { return 2 * cfg.forgetting_s; }
+  double sun_z = 1;                // the sun direction's up component, this frame
   RatioFilter ratio_filter;        // log k over frames
   SkyModelChoice sky_choice;       // uniform or gradient sky, with hysteresis
   ShadowEvidence evidence;         // this frame's
@@ -204,6 +209,7 @@ struct IlluminationEstimator::Impl {
     const double sn = cv::norm(s);
     const bool s_ok = std::isfinite(sn) && sn > 0.5 && sn < 1.5;
     if (s_ok) s /= sn;
+    sun_z = s_ok ? s[2] : 1.0;
     const double level = std::isfinite(ex.level) && ex.level > 0 ? ex.level : 1.0;
     if (!s_ok)
       return no_estimate("no estimate: the sun direction is not a unit vector", sun, {0, 0, 1}, t, idx);
@@ -371,7 +377,17 @@ struct IlluminationEstimator::Impl {
   std::array<double, 3> prior_log_level(const std::vector<const Sample*>& samples, const ModelParams& p,
                                         double albedo) {
     stride_subsample(samples, std::max(cfg.refine_max_samples, 1000), fit_set);
-    const auto prior = albedo_prior_level(fit_set, p, LightModel::SunUniformSky, albedo);
+    auto prior = albedo_prior_level(fit_set, p, LightModel::SunUniformSky, albedo);
+    if (cfg.white_balance && std::isfinite(prior[0] + prior[1] + prior[2])) {
+      // The albedo is grey but the ground need not be: per channel it would
+      // carry the ground's colour into S (a red brick's S_red too high, so G's
+      // share of its shadowed red light too small). The camera is white-
+      // balanced (docs: "Level and white balance"), so the up-facing
+      // irradiance S (1 + s_z k) is grey: the albedo sets only its luminance.
+      std::array<double, 3> k{};
+      for (int c = 0; c < 3; ++c) k[c] = std::exp(p.log_k[c]);
+      prior = white_balanced(prior, k, sun_z);
+    }
     std::array<double, 3> out{};
     for (int c = 0; c < 3; ++c) out[c] = std::isfinite(prior[c]) && prior[c] > 0 ? std::log(prior[c]) : NAN;
     return out;
@@ -758,7 +774,7 @@ struct IlluminationEstimator::Impl {
       return sky_only("SkyOnly: " + test.why + " (" + why + ")", sun, s, ex, level, t, idx, test.presence);
     }
     std::string pending;
-    if (presence_memory.decide(SunPresence::Present, t, cfg.hold_max_s, cfg.model_switch_frames, pending) !=
+    if (presence_memory.decide(SunPresence::Present, t, cfg.hold_max_s, sun_confirm_s(), pending) !=
         SunPresence::Present)
       return sky_only("SkyOnly: " + why + pending, sun, s, ex, level, t, idx, SunPresence::Absent, true);
     st.confidence = confidence_of(chosen.support, chosen.inliers.size(), sigma_log_k);

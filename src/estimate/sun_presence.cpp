@@ -57,17 +57,24 @@ SunPresence presence_without_sun(const ShadowEvidence& evidence) {
   return evidence.compared && evidence.moving_object ? SunPresence::Absent : SunPresence::Unknown;
 }
 
-SunPresence PresenceMemory::decide(SunPresence p, TimePoint t, double hold_s, int confirm_frames,
+SunPresence PresenceMemory::decide(SunPresence p, TimePoint t, double hold_s, double confirm_s,
                                    std::string& why) {
-  const double age = seconds_between(last_t_, t);
   const bool absent_held = holds(SunPresence::Absent, t, hold_s);
-  present_streak_ = p == SunPresence::Present ? present_streak_ + 1 : 0;
-  if (p == SunPresence::Present && absent_held && present_streak_ < confirm_frames) {
-    // A decided "no sun" is overturned only by a sun over confirm_frames
-    // consecutive frames: each frame's 2-sigma test errs now and then, and
-    // frames share most of their evidence window.
+  if (p != SunPresence::Present) {
+    in_streak_ = false;
+  } else if (!in_streak_ || !(streak_start_ <= t)) {
+    in_streak_ = true;
+    streak_start_ = t;
+  }
+  const double streak_s = seconds_between(streak_start_, t);
+  if (p == SunPresence::Present && absent_held && !(streak_s >= confirm_s)) {
+    // A decided "no sun" is overturned only by a sun in every frame over
+    // confirm_s: each frame's 2-sigma test errs now and then, and frames
+    // share most of their evidence window, so the confirmation must come
+    // from evidence that is mostly new.
     std::ostringstream os;
-    os << "; a sun, not yet confirmed over " << confirm_frames << " frames: no sun, as decided";
+    os.precision(3);
+    os << "; a sun, not yet confirmed over " << confirm_s << " s (" << streak_s << " s): no sun, as decided";
     why += os.str();
     return SunPresence::Absent;
   }
@@ -79,7 +86,7 @@ SunPresence PresenceMemory::decide(SunPresence p, TimePoint t, double hold_s, in
   if (absent_held) {
     std::ostringstream os;
     os.precision(3);
-    os << "; no sun, as decided " << age << " s ago";
+    os << "; no sun, as decided " << seconds_between(last_t_, t) << " s ago";
     why += os.str();
     return last_;
   }

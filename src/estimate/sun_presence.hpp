@@ -32,9 +32,9 @@ class PresenceMemory {
  public:
   // The presence to publish for a frame whose own evidence says `p`; appends
   // to `why` when it holds an earlier decision. A held "no sun" becomes a sun
-  // only when `p` is Present in confirm_frames consecutive frames.
-  SunPresence decide(SunPresence p, TimePoint t, double hold_s, int confirm_frames, std::string& why);
-  void clear() { last_ = SunPresence::Unknown, present_streak_ = 0; }
+  // only when `p` is Present in every frame over at least confirm_s.
+  SunPresence decide(SunPresence p, TimePoint t, double hold_s, double confirm_s, std::string& why);
+  void clear() { last_ = SunPresence::Unknown, in_streak_ = false; }
   // Whether the last decision was `p`, at most hold_s before t.
   bool holds(SunPresence p, TimePoint t, double hold_s) const {
     const double age = seconds_between(last_t_, t);
@@ -43,7 +43,8 @@ class PresenceMemory {
 
  private:
   SunPresence last_ = SunPresence::Unknown;
-  int present_streak_ = 0;
+  bool in_streak_ = false;  // the frames since streak_start_ all said Present
+  TimePoint streak_start_;
   TimePoint last_t_;
 };
 

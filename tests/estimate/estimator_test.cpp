@@ -352,12 +352,21 @@ TEST(Estimator, IndirectLightRemovesBiasAndFixesLevel) {
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(ia.sky_irradiance[c] / L.sky[c], 1.0, 0.08) << c;
 }
 
+// A light whose up-facing irradiance S (1 + s_z k) is grey: what a
+// white-balanced camera sees (the estimator's white-balance assumption).
+SyntheticLight white_balanced_light() {
+  SyntheticLight L;
+  const double sz = L.sun[2] / cv::norm(L.sun);
+  for (int c = 0; c < 3; ++c) L.sky[c] = 1.5 / (1 + sz * L.k[c]);
+  return L;
+}
+
 TEST(Estimator, DoubtfulLineLevelKeepsGAtTheAlbedoPriorsLevel) {
   // G is exact, but the plausibility check on the lines' level is made to
   // fail (max_indirect_share tiny). The estimate must not drop G (that biases
   // k low, as `without` shows) but use it at the albedo prior's level, which
   // is right here (every albedo is the prior's).
-  SyntheticLight L;
+  const SyntheticLight L = white_balanced_light();
   SyntheticOptions o;
   o.indirect = true;
   o.albedo_lo = o.albedo_hi = 0.25;
@@ -372,6 +381,33 @@ TEST(Estimator, DoubtfulLineLevelKeepsGAtTheAlbedoPriorsLevel) {
   IlluminationEstimator without(no_g);
   const auto ib = without.update(at_seconds(0), 0, make_samples(L, o), sun_input(L), ExposureInput{});
   for (int c = 0; c < 3; ++c) EXPECT_LT(ib.ratio_sun_over_sky[c] / L.k[c], 0.95) << c;
+}
+
+// G at a fixed level on a coloured ground (red albedo 1.4x, blue 0.7x the
+// grey prior's): the prior sets only the luminance of the up-facing light,
+// whose colour the white balance fixes, so the ground's colour does not move
+// G's share of the shadowed light between channels. Per channel, the red S
+// comes out 1.4x too high and G's red share too small (k_red low).
+TEST(Estimator, FixedLevelGIsNotBiasedByTheGroundsColour) {
+  const SyntheticLight L = white_balanced_light();
+  SyntheticOptions o;
+  o.indirect = true;
+  o.indirect_fraction = 0.3;
+  o.albedo_lo = o.albedo_hi = 0.25;
+  o.albedo_tint = {1.4, 0.912, 0.7};  // luminance 1: the prior is right in luminance
+  EstimatorConfig cfg;
+  cfg.max_indirect_share = 1e-3;  // the lines' level is doubtful: G at a fixed level
+  IlluminationEstimator est(cfg);
+  const auto ill = est.update(at_seconds(0), 0, make_samples(L, o), sun_input(L), ExposureInput{});
+  ASSERT_NE(ill.reason.find("G at the level of albedo 0.25 (the prior)"), std::string::npos) << ill.reason;
+  expect_k_near(ill, L.k, 0.04);
+  EstimatorConfig per_channel = cfg;
+  per_channel.white_balance = false;  // the albedo prior per channel
+  per_channel.sun_test_sigmas = 0;    // its blue k is too uncertain for the sun test: publish it anyway
+  IlluminationEstimator tinted(per_channel);
+  const auto ib = tinted.update(at_seconds(0), 0, make_samples(L, o), sun_input(L), ExposureInput{});
+  EXPECT_LT(ib.ratio_sun_over_sky[0] / L.k[0], 0.96) << ib.reason;
+  EXPECT_GT(ib.ratio_sun_over_sky[2] / L.k[2], 1.02) << ib.reason;
 }
 
 TEST(Estimator, IndirectLightMustEarnItsPlace) {

@@ -69,33 +69,36 @@ TEST(SunPresence, NoShadowIsEvidenceOfNoSunOnlyWhenSomethingMoved) {
 TEST(SunPresence, MemoryHoldsADecidedNoSunThroughUndecidedFrames) {
   PresenceMemory m;
   std::string why;
-  EXPECT_EQ(m.decide(SunPresence::Unknown, test::at_seconds(0), 60, 1, why), SunPresence::Unknown);
-  EXPECT_EQ(m.decide(SunPresence::Absent, test::at_seconds(1), 60, 1, why), SunPresence::Absent);
+  EXPECT_EQ(m.decide(SunPresence::Unknown, test::at_seconds(0), 60, 0, why), SunPresence::Unknown);
+  EXPECT_EQ(m.decide(SunPresence::Absent, test::at_seconds(1), 60, 0, why), SunPresence::Absent);
   why.clear();
-  EXPECT_EQ(m.decide(SunPresence::Unknown, test::at_seconds(2), 60, 1, why), SunPresence::Absent);
+  EXPECT_EQ(m.decide(SunPresence::Unknown, test::at_seconds(2), 60, 0, why), SunPresence::Absent);
   EXPECT_NE(why.find("as decided"), std::string::npos);
-  EXPECT_EQ(m.decide(SunPresence::Unknown, test::at_seconds(70), 60, 1, why),
+  EXPECT_EQ(m.decide(SunPresence::Unknown, test::at_seconds(70), 60, 0, why),
             SunPresence::Unknown);  // too old
-  EXPECT_EQ(m.decide(SunPresence::Present, test::at_seconds(71), 60, 1, why), SunPresence::Present);
-  EXPECT_EQ(m.decide(SunPresence::Unknown, test::at_seconds(72), 60, 1, why), SunPresence::Unknown);
+  EXPECT_EQ(m.decide(SunPresence::Present, test::at_seconds(71), 60, 0, why), SunPresence::Present);
+  EXPECT_EQ(m.decide(SunPresence::Unknown, test::at_seconds(72), 60, 0, why), SunPresence::Unknown);
 }
 
 TEST(SunPresence, ADecidedNoSunNeedsASunOverSeveralFramesToTurn) {
   PresenceMemory m;
   std::string why;
-  EXPECT_EQ(m.decide(SunPresence::Absent, test::at_seconds(0), 60, 2, why), SunPresence::Absent);
-  EXPECT_EQ(m.decide(SunPresence::Present, test::at_seconds(1), 60, 2, why), SunPresence::Absent);
+  const double confirm = 1.0;
+  EXPECT_EQ(m.decide(SunPresence::Absent, test::at_seconds(0), 60, confirm, why), SunPresence::Absent);
+  EXPECT_EQ(m.decide(SunPresence::Present, test::at_seconds(1), 60, confirm, why), SunPresence::Absent);
   EXPECT_NE(why.find("not yet confirmed"), std::string::npos) << why;
-  EXPECT_EQ(m.decide(SunPresence::Unknown, test::at_seconds(2), 60, 2, why), SunPresence::Absent);
-  EXPECT_EQ(m.decide(SunPresence::Present, test::at_seconds(3), 60, 2, why),
-            SunPresence::Absent);  // restarted
-  EXPECT_EQ(m.decide(SunPresence::Present, test::at_seconds(4), 60, 2, why), SunPresence::Present);
+  EXPECT_EQ(m.decide(SunPresence::Present, test::at_seconds(1.5), 60, confirm, why), SunPresence::Absent);
+  EXPECT_EQ(m.decide(SunPresence::Unknown, test::at_seconds(2), 60, confirm, why), SunPresence::Absent);
+  EXPECT_EQ(m.decide(SunPresence::Present, test::at_seconds(2.5), 60, confirm, why),
+            SunPresence::Absent);  // the streak restarted at 2.5 s
+  EXPECT_EQ(m.decide(SunPresence::Present, test::at_seconds(3), 60, confirm, why), SunPresence::Absent);
+  EXPECT_EQ(m.decide(SunPresence::Present, test::at_seconds(3.5), 60, confirm, why), SunPresence::Present);
   // Without a decided "no sun" (start-up: unknown) the first sun is published at once.
   PresenceMemory fresh;
-  EXPECT_EQ(fresh.decide(SunPresence::Present, test::at_seconds(0), 60, 2, why), SunPresence::Present);
+  EXPECT_EQ(fresh.decide(SunPresence::Present, test::at_seconds(0), 60, confirm, why), SunPresence::Present);
   // Nor after the "no sun" has expired.
-  EXPECT_EQ(m.decide(SunPresence::Absent, test::at_seconds(5), 60, 2, why), SunPresence::Absent);
-  EXPECT_EQ(m.decide(SunPresence::Present, test::at_seconds(70), 60, 2, why), SunPresence::Present);
+  EXPECT_EQ(m.decide(SunPresence::Absent, test::at_seconds(5), 60, confirm, why), SunPresence::Absent);
+  EXPECT_EQ(m.decide(SunPresence::Present, test::at_seconds(70), 60, confirm, why), SunPresence::Present);
 }
 
 // The estimator end to end: faint "shadows" (k = 0.1, a walker's own occlusion
@@ -129,8 +132,8 @@ TEST(SunPresence, EstimatorSaysNoSunForFaintShadowsAndUnknownWithoutEvidence) {
   EXPECT_EQ(d.sun_presence, SunPresence::Present) << d.reason;
 }
 
-// After frames that decided "no sun", a sun must show in two consecutive
-// frames before it is published; frames of no new evidence keep the "no sun".
+// After frames that decided "no sun", a sun must show in every frame over two
+// forgetting times (1 s at the default 0.5 s) before it is published.
 TEST(SunPresence, EstimatorPublishesASunAfterANoSunOnlyWhenItPersists) {
   test::SyntheticOptions o;
   o.noise = 0.01;
@@ -140,13 +143,16 @@ TEST(SunPresence, EstimatorPublishesASunAfterANoSunOnlyWhenItPersists) {
   const ShadowEvidence seen{true, true};
   test::SyntheticLight clear;
   IlluminationEstimator est;
+  ASSERT_EQ(est.config().forgetting_s, 0.5);
   Illumination a = est.update(test::at_seconds(0), 0, {}, test::sun_input(clear), ex, seen);
   ASSERT_EQ(a.sun_presence, SunPresence::Absent) << a.reason;
   const auto samples = test::make_samples(clear, o);
-  Illumination b = est.update(test::at_seconds(0.25), 1, samples, test::sun_input(clear), ex, seen);
-  EXPECT_EQ(b.sun_presence, SunPresence::Absent) << b.reason;
-  EXPECT_NE(b.reason.find("not yet confirmed"), std::string::npos) << b.reason;
-  Illumination c = est.update(test::at_seconds(0.5), 2, samples, test::sun_input(clear), ex, seen);
+  for (int i = 1; i <= 4; ++i) {  // 0.25 .. 1.0 s: the streak spans 0 .. 0.75 s
+    Illumination b = est.update(test::at_seconds(0.25 * i), i, samples, test::sun_input(clear), ex, seen);
+    EXPECT_EQ(b.sun_presence, SunPresence::Absent) << i << ": " << b.reason;
+    EXPECT_NE(b.reason.find("not yet confirmed"), std::string::npos) << b.reason;
+  }
+  Illumination c = est.update(test::at_seconds(1.25), 5, samples, test::sun_input(clear), ex, seen);
   EXPECT_EQ(c.sun_presence, SunPresence::Present) << c.reason;
   EXPECT_TRUE(c.sun_present);
   EXPECT_EQ(c.model, LightModel::SunUniformSky);

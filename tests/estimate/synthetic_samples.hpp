@@ -28,6 +28,7 @@ struct SyntheticOptions {
   double moment_lo = 0.4, moment_hi = 0.7;  // M / V range
   double exposure = 1.0;                    // scales every pixel (and G)
   double albedo_lo = 0.1, albedo_hi = 0.6;
+  Rgb albedo_tint{1, 1, 1};  // per-channel factor on the albedo (a coloured ground)
   unsigned seed = 1234;
 };
 
@@ -53,7 +54,7 @@ inline std::vector<ShadowSample> make_samples(const SyntheticLight& L, const Syn
     const double u = o.moment_lo + (o.moment_hi - o.moment_lo) * U01(rng);
     const double m = u * v, m_shadow = u * v_shadow;
     for (int c = 0; c < 3; ++c) {
-      const double rho = o.albedo_lo + (o.albedo_hi - o.albedo_lo) * U01(rng);
+      const double rho = (o.albedo_lo + (o.albedo_hi - o.albedo_lo) * U01(rng)) * o.albedo_tint[c];
       const double S = L.sky[c] * o.exposure, Usun = L.k[c] * S;
       const double veff_l = v + L.gradient * (m - 2.0 / 3.0 * v);
       const double veff_s = v_shadow + L.gradient * (m_shadow - 2.0 / 3.0 * v_shadow);
