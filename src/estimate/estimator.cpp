@@ -350,9 +350,11 @@ struct IlluminationEstimator::Impl {
     return a;
   }
 
-  void refine_attempt(Attempt& a) {
+  // uncertainty = false: an intermediate fit whose sigma is never used.
+  void refine_attempt(Attempt& a, bool uncertainty = true) {
     const bool lines = a.lines;
     FitOptions fo = fit_options(a.inliers, a.peak, lines, a.fixed_level);
+    fo.uncertainty = uncertainty;
     if (cfg.robust_refinement) {
       // Warm start: the last solution when this vote's peak is where that solution was.
       ModelParams init = a.uni.params;
@@ -422,7 +424,7 @@ struct IlluminationEstimator::Impl {
       a.peak.log_s = a.uni.params.log_s = log_s;
       a.peak.log_k = a.uni.params.log_k;
       if (!cfg.robust_refinement) break;  // the peak's k at the prior's level
-      refine_attempt(a);
+      refine_attempt(a, round == kFixedLevelRounds - 1);
     }
     a.tol = spread_tolerance(a.uni.params);
     a.inliers = inliers_of(a.uni.params, LightModel::SunUniformSky, a.tol);

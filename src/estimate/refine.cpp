@@ -257,6 +257,7 @@ FitResult refine_fit(const std::vector<const Sample*>& inliers, const ModelParam
   }
   out.ok = true;
   out.params = p;
+  if (!o.uncertainty) return out;
 
   // Residual variance of the inliers (plain, weighted), for scaling the covariance.
   double rss = 0, wsum = 0;

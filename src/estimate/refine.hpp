@@ -46,6 +46,10 @@ struct FitOptions {
   std::array<double, 3> log_s_prior{};
   double level_prior_sigma = 1.0;
   int max_iterations = 20;
+  // false: the parameters only (sigmas NaN) -- for intermediate fits whose
+  // uncertainty is never used; the cluster-robust scores cost a pass over
+  // the samples.
+  bool uncertainty = true;
 };
 
 struct FitResult {

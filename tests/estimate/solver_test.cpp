@@ -82,6 +82,29 @@ TEST(SampleTerms, FloatAndDoublePathsAgreeAtTheExtremes) {
   EXPECT_FALSE(channel_terms<float>(bad, 0, 0.0f, 0.0f, 3.0f).ok);
 }
 
+// Without the uncertainty the fit is the same; only the sigmas are left NaN.
+TEST(Refine, WithoutUncertaintyTheParametersAreTheSame) {
+  test::SyntheticLight L;
+  test::SyntheticOptions o;
+  o.noise = 0.05;
+  o.count = 300;
+  auto s = prepared(L, o);
+  std::vector<const Sample*> ptr;
+  for (auto& x : s) ptr.push_back(&x);
+  ModelParams init;
+  for (int c = 0; c < 3; ++c) init.log_k[c] = std::log(L.k[c]) - 0.2;
+  FitOptions fo;
+  const FitResult full = refine_fit(ptr, init, fo);
+  fo.uncertainty = false;
+  const FitResult bare = refine_fit(ptr, init, fo);
+  ASSERT_TRUE(full.ok && bare.ok);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_EQ(bare.params.log_k[c], full.params.log_k[c]) << c;
+    EXPECT_TRUE(std::isfinite(full.sigma_log_k[c])) << c;
+    EXPECT_TRUE(std::isnan(bare.sigma_log_k[c])) << c;
+  }
+}
+
 TEST(Refine, MatchesBruteForceMinimumPerChannel) {
   test::SyntheticLight L;
   test::SyntheticOptions o;
