@@ -491,6 +491,7 @@ struct IlluminationEstimator::Impl {
     Attempt chosen;
     std::string note;                      // appended to the reason
     std::array<double, 3> indirect_var{};  // variance of log k from G (see docs)
+    std::array<double, 3> level_var{};     // k's squared relative sigma from G's doubtful level (bracket_var)
   };
   AttemptChoice choose_attempt(TimePoint t, bool have_lines, double eff) {
     AttemptChoice out;
@@ -515,6 +516,7 @@ struct IlluminationEstimator::Impl {
       // prior's level; only without any usable fit drop G.
       const double albedo = albedo_for(t);
       Attempt fixed = fixed_level_attempt(ratio, albedo);
+      if (fixed.ok && ln.ok) out.level_var = bracket_var(ln, fixed);
       if (fixed.ok) {
         std::ostringstream os;
         os.precision(3);
@@ -530,6 +532,54 @@ struct IlluminationEstimator::Impl {
       }
     }
     if (out.chosen.ok) indirect_must_earn_its_place(ratio, eff, out);
+    return out;
+  }
+
+  // G's level when the lines' own is doubtful: the albedo's level and the
+  // largest level the data plausibly allow -- the lines' own, at most the one
+  // where G is max_indirect_share of the shadowed light, the doubt check's
+  // bound -- are estimates the data cannot tell apart (winter-low-sun: red k
+  // -21 % at the prior's level, +90 % at the lines'), and they bracket k, so
+  // half their difference is taken as one sigma: the fixed-level k's +-2 sigma
+  // reaches the other end. As a squared share of k (linear: ratio_uncertainty
+  // is k's sigma). Only the published uncertainty carries it: the sun test
+  // asks whether the shadows are a sun, which either level answers, and the
+  // filter's change gate must still see a cloud (with it, agc-gusty's cloud
+  // step was not followed).
+  std::array<double, 3> bracket_var(const Attempt& lines, const Attempt& fixed) const {
+    const auto cap = k_at_indirect_share(fixed.inliers, cfg.max_indirect_share);
+    std::array<double, 3> v{};
+    for (int c = 0; c < 3; ++c) {
+      double other = lines.uni.params.log_k[c];
+      if (cap[c] > 0) other = std::min(other, std::log(cap[c]));
+      v[c] = std::pow(0.5 * std::expm1(other - fixed.uni.params.log_k[c]), 2);
+    }
+    return v;
+  }
+
+  // Median k over the samples with G if G were the share h of every sample's
+  // shadowed light: G_s / S = V_s h / (1 - h), G_l / S in G's own lit/shadow
+  // proportion, and k = ((V_s + G_s/S) / r - V_l - G_l/S) / (n.s) from
+  // r = P_shadow / P_lit. NaN where no sample carries G.
+  static std::array<double, 3> k_at_indirect_share(const std::vector<const Sample*>& samples, double h) {
+    std::array<double, 3> out{NAN, NAN, NAN};
+    if (!(h > 0 && h < 1)) return out;
+    std::vector<double> v;
+    v.reserve(samples.size());
+    for (int c = 0; c < 3; ++c) {
+      v.clear();
+      for (const Sample* x : samples) {
+        if (!x->has_indirect || !(x->g_shadow[c] > 0)) continue;
+        const double gs = x->v_shadow * h / (1 - h), gl = gs * x->g_lit[c] / x->g_shadow[c];
+        const double r = std::exp(x->log_ratio[c]);
+        const double k = ((x->v_shadow + gs) / r - x->v_lit - gl) / x->cos_sun;
+        if (std::isfinite(k)) v.push_back(k);
+      }
+      if (v.empty()) continue;
+      const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+      std::nth_element(v.begin(), mid, v.end());
+      out[static_cast<std::size_t>(c)] = *mid;
+    }
     return out;
   }
 
@@ -780,6 +830,9 @@ struct IlluminationEstimator::Impl {
         SunPresence::Present)
       return sky_only("SkyOnly: " + why + pending, sun, s, ex, level, t, idx, SunPresence::Absent, true);
     st.confidence = confidence_of(chosen.support, chosen.inliers.size(), sigma_log_k);
+    if (chosen.fixed_level)  // G's level bracket: published, not tested (see bracket_var)
+      for (int c = 0; c < 3; ++c)
+        st.sigma_k[c] = st.k[c] * std::sqrt(sigma_log_k[c] * sigma_log_k[c] + choice.level_var[c]);
     st.votes = votes;
     st.inliers = inlier_count(chosen.inliers.size());
     st.reason = why;

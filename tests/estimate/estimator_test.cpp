@@ -410,6 +410,36 @@ TEST(Estimator, FixedLevelGIsNotBiasedByTheGroundsColour) {
   EXPECT_GT(ib.ratio_sun_over_sky[2] / L.k[2], 1.02) << ib.reason;
 }
 
+// A doubtful line level whose albedo prior is wrong (true albedo 0.45, prior
+// 0.25): G at the prior's level biases k (-40 %), the lines' own level much
+// less (-7..-10 %), and the published uncertainty of the fixed-level fit
+// reaches the lines' estimate (the bracket of G's level), where it was a
+// few per cent without it.
+TEST(Estimator, DoubtfulLineLevelIsInThePublishedUncertainty) {
+  const SyntheticLight L = white_balanced_light();
+  SyntheticOptions o;
+  o.indirect = true;
+  o.indirect_fraction = 0.4;
+  o.albedo_lo = o.albedo_hi = 0.45;
+  EstimatorConfig cfg;
+  cfg.max_implied_albedo = 0.3;  // the lines' level (albedo 0.45) is doubtful: G at a fixed level
+  IlluminationEstimator est(cfg);
+  const auto ill = est.update(at_seconds(0), 0, make_samples(L, o), sun_input(L), ExposureInput{});
+  ASSERT_NE(ill.reason.find("G at the level of albedo 0.25 (the prior)"), std::string::npos) << ill.reason;
+  EstimatorConfig trusted = cfg;  // the same frame with the lines' own level
+  trusted.max_implied_albedo = 1;
+  IlluminationEstimator lines(trusted);
+  const auto t = lines.update(at_seconds(0), 0, make_samples(L, o), sun_input(L), ExposureInput{});
+  ASSERT_EQ(t.reason.find("line level doubtful"), std::string::npos) << t.reason;
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_LT(ill.ratio_sun_over_sky[c] / L.k[c], 0.8) << c;  // the prior's level biases k
+    EXPECT_GT(t.ratio_sun_over_sky[c] / L.k[c], 0.85) << c;   // the lines' much less
+    EXPECT_LE(std::abs(ill.ratio_sun_over_sky[c] - t.ratio_sun_over_sky[c]), 2 * ill.ratio_uncertainty[c])
+        << c << ": " << ill.ratio_sun_over_sky[c] << " +- " << ill.ratio_uncertainty[c] << " vs "
+        << t.ratio_sun_over_sky[c];
+  }
+}
+
 TEST(Estimator, IndirectLightMustEarnItsPlace) {
   // The samples carry a gathered G, but the scene has no interreflection (as
   // `probeless synth` renders): the model with G fits worse, BIC drops it and
