@@ -147,11 +147,14 @@ struct IlluminationEstimator::Impl {
   }
 
   // SkyOnly: grey (white-balanced) sky whose level comes from the frame median.
+  // `decided`: the presence has been through presence_memory already.
   Illumination sky_only(std::string why, const SunInput& sun, const cv::Vec3d& s, const ExposureInput& ex,
-                        double level, TimePoint t, std::int64_t idx, SunPresence presence) {
+                        double level, TimePoint t, std::int64_t idx, SunPresence presence,
+                        bool decided = false) {
     EstimateState st;
     st.model = LightModel::SkyOnly;
-    st.presence = presence_memory.decide(presence, t, cfg.hold_max_s, why);
+    st.presence =
+        decided ? presence : presence_memory.decide(presence, t, cfg.hold_max_s, sun_confirm_s(), why);
     if (st.presence == SunPresence::Absent) ratio_filter.reset();  // a sun that comes back is new
     st.reason = why;
     st.evidence_t = t;
@@ -176,6 +179,11 @@ struct IlluminationEstimator::Impl {
     return make_illumination(st, sun, s, level, t, idx, cfg);
   }
 
+  // How long a sun must persist to overturn a decided "no sun": 2 forgetting
+  // times, after which e^-2 = 14 % of the window's weight is from before the
+  // first frame that saw it (the confirmation rests on mostly new evidence).
+  double sun_confirm_s() const { return 2 * cfg.forgetting_s; }
+  double sun_z = 1;                // the sun direction's up component, this frame
   RatioFilter ratio_filter;        // log k over frames
   SkyModelChoice sky_choice;       // uniform or gradient sky, with hysteresis
   ShadowEvidence evidence;         // this frame's
@@ -201,6 +209,7 @@ struct IlluminationEstimator::Impl {
     const double sn = cv::norm(s);
     const bool s_ok = std::isfinite(sn) && sn > 0.5 && sn < 1.5;
     if (s_ok) s /= sn;
+    sun_z = s_ok ? s[2] : 1.0;
     const double level = std::isfinite(ex.level) && ex.level > 0 ? ex.level : 1.0;
     if (!s_ok)
       return no_estimate("no estimate: the sun direction is not a unit vector", sun, {0, 0, 1}, t, idx);
@@ -341,9 +350,11 @@ struct IlluminationEstimator::Impl {
     return a;
   }
 
-  void refine_attempt(Attempt& a) {
+  // uncertainty = false: an intermediate fit whose sigma is never used.
+  void refine_attempt(Attempt& a, bool uncertainty = true) {
     const bool lines = a.lines;
     FitOptions fo = fit_options(a.inliers, a.peak, lines, a.fixed_level);
+    fo.uncertainty = uncertainty;
     if (cfg.robust_refinement) {
       // Warm start: the last solution when this vote's peak is where that solution was.
       ModelParams init = a.uni.params;
@@ -368,7 +379,17 @@ struct IlluminationEstimator::Impl {
   std::array<double, 3> prior_log_level(const std::vector<const Sample*>& samples, const ModelParams& p,
                                         double albedo) {
     stride_subsample(samples, std::max(cfg.refine_max_samples, 1000), fit_set);
-    const auto prior = albedo_prior_level(fit_set, p, LightModel::SunUniformSky, albedo);
+    auto prior = albedo_prior_level(fit_set, p, LightModel::SunUniformSky, albedo);
+    if (cfg.white_balance && std::isfinite(prior[0] + prior[1] + prior[2])) {
+      // The albedo is grey but the ground need not be: per channel it would
+      // carry the ground's colour into S (a red brick's S_red too high, so G's
+      // share of its shadowed red light too small). The camera is white-
+      // balanced (docs: "Level and white balance"), so the up-facing
+      // irradiance S (1 + s_z k) is grey: the albedo sets only its luminance.
+      std::array<double, 3> k{};
+      for (int c = 0; c < 3; ++c) k[c] = std::exp(p.log_k[c]);
+      prior = white_balanced(prior, k, sun_z);
+    }
     std::array<double, 3> out{};
     for (int c = 0; c < 3; ++c) out[c] = std::isfinite(prior[c]) && prior[c] > 0 ? std::log(prior[c]) : NAN;
     return out;
@@ -403,7 +424,7 @@ struct IlluminationEstimator::Impl {
       a.peak.log_s = a.uni.params.log_s = log_s;
       a.peak.log_k = a.uni.params.log_k;
       if (!cfg.robust_refinement) break;  // the peak's k at the prior's level
-      refine_attempt(a);
+      refine_attempt(a, round == kFixedLevelRounds - 1);
     }
     a.tol = spread_tolerance(a.uni.params);
     a.inliers = inliers_of(a.uni.params, LightModel::SunUniformSky, a.tol);
@@ -470,6 +491,7 @@ struct IlluminationEstimator::Impl {
     Attempt chosen;
     std::string note;                      // appended to the reason
     std::array<double, 3> indirect_var{};  // variance of log k from G (see docs)
+    std::array<double, 3> level_var{};     // k's squared relative sigma from G's doubtful level (bracket_var)
   };
   AttemptChoice choose_attempt(TimePoint t, bool have_lines, double eff) {
     AttemptChoice out;
@@ -494,6 +516,7 @@ struct IlluminationEstimator::Impl {
       // prior's level; only without any usable fit drop G.
       const double albedo = albedo_for(t);
       Attempt fixed = fixed_level_attempt(ratio, albedo);
+      if (fixed.ok && ln.ok) out.level_var = bracket_var(ln, fixed);
       if (fixed.ok) {
         std::ostringstream os;
         os.precision(3);
@@ -509,6 +532,54 @@ struct IlluminationEstimator::Impl {
       }
     }
     if (out.chosen.ok) indirect_must_earn_its_place(ratio, eff, out);
+    return out;
+  }
+
+  // G's level when the lines' own is doubtful: the albedo's level and the
+  // largest level the data plausibly allow -- the lines' own, at most the one
+  // where G is max_indirect_share of the shadowed light, the doubt check's
+  // bound -- are estimates the data cannot tell apart (winter-low-sun: red k
+  // -21 % at the prior's level, +90 % at the lines'), and they bracket k, so
+  // half their difference is taken as one sigma: the fixed-level k's +-2 sigma
+  // reaches the other end. As a squared share of k (linear: ratio_uncertainty
+  // is k's sigma). Only the published uncertainty carries it: the sun test
+  // asks whether the shadows are a sun, which either level answers, and the
+  // filter's change gate must still see a cloud (with it, agc-gusty's cloud
+  // step was not followed).
+  std::array<double, 3> bracket_var(const Attempt& lines, const Attempt& fixed) const {
+    const auto cap = k_at_indirect_share(fixed.inliers, cfg.max_indirect_share);
+    std::array<double, 3> v{};
+    for (int c = 0; c < 3; ++c) {
+      double other = lines.uni.params.log_k[c];
+      if (cap[c] > 0) other = std::min(other, std::log(cap[c]));
+      v[c] = std::pow(0.5 * std::expm1(other - fixed.uni.params.log_k[c]), 2);
+    }
+    return v;
+  }
+
+  // Median k over the samples with G if G were the share h of every sample's
+  // shadowed light: G_s / S = V_s h / (1 - h), G_l / S in G's own lit/shadow
+  // proportion, and k = ((V_s + G_s/S) / r - V_l - G_l/S) / (n.s) from
+  // r = P_shadow / P_lit. NaN where no sample carries G.
+  static std::array<double, 3> k_at_indirect_share(const std::vector<const Sample*>& samples, double h) {
+    std::array<double, 3> out{NAN, NAN, NAN};
+    if (!(h > 0 && h < 1)) return out;
+    std::vector<double> v;
+    v.reserve(samples.size());
+    for (int c = 0; c < 3; ++c) {
+      v.clear();
+      for (const Sample* x : samples) {
+        if (!x->has_indirect || !(x->g_shadow[c] > 0)) continue;
+        const double gs = x->v_shadow * h / (1 - h), gl = gs * x->g_lit[c] / x->g_shadow[c];
+        const double r = std::exp(x->log_ratio[c]);
+        const double k = ((x->v_shadow + gs) / r - x->v_lit - gl) / x->cos_sun;
+        if (std::isfinite(k)) v.push_back(k);
+      }
+      if (v.empty()) continue;
+      const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+      std::nth_element(v.begin(), mid, v.end());
+      out[static_cast<std::size_t>(c)] = *mid;
+    }
     return out;
   }
 
@@ -650,10 +721,15 @@ struct IlluminationEstimator::Impl {
 
   // Step 8: the level S per channel -- the lines' (free or fixed) or the
   // albedo prior's over the inliers; false when it is not positive and finite.
+  // A fixed-level fit publishes the albedo prior's level, not the level its G
+  // was held at: that albedo switches between the prior and the scene's (from
+  // trusted lines) as the lines come and go, and the light would step by
+  // their ratio (x0.66 for 0.25 -> 0.38) with no change of gain or light.
+  // The scene's albedo only sets how much of the shadowed light G claims.
   bool level_of(const Attempt& chosen, const SkyFit& sky, std::array<double, 3>& S, std::string& why) {
-    if (chosen.lines) {
+    if (chosen.lines && !chosen.fixed_level) {
       for (int c = 0; c < 3; ++c) S[c] = std::exp(sky.best.params.log_s[c]);
-      if (!chosen.fixed_level) why += "; level from the indirect-light lines";
+      why += "; level from the indirect-light lines";
     } else {
       stride_subsample(chosen.inliers, std::max(cfg.refine_max_samples, 1000),
                        fit_set);  // a median: a stride will do
@@ -738,17 +814,29 @@ struct IlluminationEstimator::Impl {
 
     // 9. Uncertainty, the sun test and confidence.
     for (int c = 0; c < 3; ++c) st.sigma_k[c] = st.k[c] * sigma_log_k[c];
-    if (const SunTest test = test_fitted_sun(st, cfg); test.presence != SunPresence::Present) {
+    // A sun decided present stays so through frames whose test is undecided:
+    // such a frame publishes its own fit (with its wide sigma), not an older one.
+    const SunTest test = test_fitted_sun(st, cfg);
+    if (test.presence == SunPresence::Unknown &&
+        presence_memory.holds(SunPresence::Present, t, cfg.hold_max_s))
+      why += "; " + test.why + ": a sun, as decided before";
+    else if (test.presence != SunPresence::Present) {
       if (test.presence == SunPresence::Unknown)
         if (auto held = held_sun(test.why, sun, s, level, t, idx)) return *held;
       return sky_only("SkyOnly: " + test.why + " (" + why + ")", sun, s, ex, level, t, idx, test.presence);
     }
+    std::string pending;
+    if (presence_memory.decide(SunPresence::Present, t, cfg.hold_max_s, sun_confirm_s(), pending) !=
+        SunPresence::Present)
+      return sky_only("SkyOnly: " + why + pending, sun, s, ex, level, t, idx, SunPresence::Absent, true);
     st.confidence = confidence_of(chosen.support, chosen.inliers.size(), sigma_log_k);
+    if (chosen.fixed_level)  // G's level bracket: published, not tested (see bracket_var)
+      for (int c = 0; c < 3; ++c)
+        st.sigma_k[c] = st.k[c] * std::sqrt(sigma_log_k[c] * sigma_log_k[c] + choice.level_var[c]);
     st.votes = votes;
     st.inliers = inlier_count(chosen.inliers.size());
     st.reason = why;
     st.evidence_t = t;
-    presence_memory.decide(SunPresence::Present, t, cfg.hold_max_s, st.reason);
     state = st;
     have_state = true;
     return make_illumination(st, sun, s, level, t, idx, cfg);
