@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -25,7 +26,25 @@ struct Candidate {
   float ratio_tolerance;  // how far from the mode its ratio may lie (noise included)
   float darkening;        // 1 - I_now / I_lit
   float shift_var;        // noise variance of one component of `shift` (measured + quantisation)
+  // Votes in the direction and ratio votes; false where the moving object
+  // above it in its column is too close in depth to the surface there for
+  // stereo to tell them apart (see contact_ambiguous): such a candidate is
+  // tested against the frame's votes but does not cast one.
+  bool votes = true;
 };
+
+// Where an object stands on a surface (a walker's legs and feet on the
+// ground), its lowest part is at about the depth of the surface behind it in
+// the image: the object's disparity is about that of its lowest pixel that
+// stereo did tell from the surface (the object pixel nearest above, in the
+// same column), and the surface's rises or falls away from the contact. Where
+// the two differ by less than the strong depth change, the one at which a
+// change is taken as certain, stereo cannot say which of them the pixel shows
+// (a coarse matcher blends a leg into the ground there), so the pixel's colour
+// change may be the object's own. `object_d` NaN: no object above.
+bool contact_ambiguous(float object_d, float surface_d, float strong_thr) {
+  return std::isfinite(object_d) && std::isfinite(surface_d) && std::abs(object_d - surface_d) < strong_thr;
+}
 
 std::string frame_label(std::int64_t index) { return "frame " + std::to_string(index) + ": "; }
 
@@ -127,6 +146,14 @@ struct ShadowDetector::Impl {
   // unusable (counts, candidate mask and classification follow).
   template <typename Predicate>
   void reject_unusable(ShadowFrameResult& out, Predicate unusable);
+  void note_object(std::size_t column, float disparity, const cv::Vec3f& rgb) {
+    object_above[column] = disparity;
+    if (!(rgb[0] > 0 && rgb[1] > 0 && rgb[2] > 0)) return;
+    const cv::Vec2f chroma(std::log(rgb[0] / rgb[1]), std::log(rgb[2] / rgb[1]));
+    // A running mean over about the last four object rows of the column.
+    cv::Vec2f& mean = object_chroma[column];
+    mean = std::isfinite(mean[0]) ? 0.75f * mean + 0.25f * chroma : chroma;
+  }
   void reject_near_moving(ShadowFrameResult& out);
   void reject_grey_regions(ShadowFrameResult& out);
   cv::Mat box_sums, box_integral;  // reject_grey_regions' work buffers
@@ -134,8 +161,14 @@ struct ShadowDetector::Impl {
   void object_mask(const cv::Mat& before, const cv::Mat& disparity, float weak_thr);
   cv::Mat weak_change, strong_change, labels;  // object_mask's work buffers
   cv::Mat object;                              // CV_8UC1, 255 = depth change of the moving object
-  cv::Mat moving_open;                         // CV_8UC1, the moving mask after an opening
-  cv::Mat moving_integral;                     // CV_32S (rows + 1) x (cols + 1), reused
+  cv::Mat surface;  // the disparity the current one is compared with (static scene's or reference's)
+  // Per column, the lowest object pixels seen so far in the row scan: their
+  // disparity and their current log-chromaticity (log R/G, log B/G), averaged
+  // down the column over the last few object rows (one pixel is noisy).
+  std::vector<float> object_above;
+  std::vector<cv::Vec2f> object_chroma;
+  cv::Mat moving_open;      // CV_8UC1, the moving mask after an opening
+  cv::Mat moving_integral;  // CV_32S (rows + 1) x (cols + 1), reused
   void verify(ShadowFrameResult& out, const cv::Vec3f& gain, const shadow::StoredFrame& ref,
               const LinearImage& image);
   void accept_by_ratio(ShadowFrameResult& out, const shadow::VoteResult& direction);
@@ -218,8 +251,8 @@ void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearI
   out.moving = cv::Mat::zeros(size, CV_8UC1);
   out.candidates = cv::Mat::zeros(size, CV_8UC1);
   out.classification = cv::Mat::zeros(size, CV_8UC1);
-  object_mask(static_disparity.empty() ? ref.disparity : static_disparity, disparity,
-              noise.disparity_threshold_px);
+  surface = static_disparity.empty() ? ref.disparity : static_disparity;
+  object_mask(surface, disparity, noise.disparity_threshold_px);
   quantisation.configure(image.response, image.full_scale);
   classify_pixels(ref, image, disparity, noise, out);
   reject_grey_regions(out);
@@ -290,7 +323,14 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
   const float ratio_k = static_cast<float>(config.ratio_noise_k);
   ShadowCounts& n = out.counts;
   using C = ShadowPixelClass;
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  const auto grey_k2 = static_cast<float>(config.grey_k_sigma * config.grey_k_sigma);
+  object_above.assign(static_cast<std::size_t>(image.rgb.cols), kNaN);
+  object_chroma.assign(static_cast<std::size_t>(image.rgb.cols), cv::Vec2f(kNaN, kNaN));
+  const float strong_thr =
+      std::max(noise.disparity_threshold_px, static_cast<float>(config.strong_disparity_change_px));
   for (int y = 0; y < image.rgb.rows; ++y) {
+    const float* ds = surface.ptr<float>(y);
     const auto* cn = image.rgb.ptr<cv::Vec3f>(y);
     const auto* cr = ref.rgb.ptr<cv::Vec3f>(y);
     const auto* fn = image.flags.ptr<std::uint8_t>(y);
@@ -304,6 +344,7 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
     for (int x = 0; x < image.rgb.cols; ++x) {
       const bool fin_n = std::isfinite(dn[x]), fin_r = std::isfinite(dr[x]);
       const bool depth_change = obj[x] != 0;
+      if (depth_change && fin_n) note_object(static_cast<std::size_t>(x), dn[x], cn[x]);
       if (depth_change) {
         moving[x] = 255;
         cls[x] = static_cast<std::uint8_t>(C::kMoving);
@@ -356,6 +397,16 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
       cls[x] =
           static_cast<std::uint8_t>(C::kOffDirection);  // until the grey test and the votes say otherwise
       Candidate c{x, y, s, {0, 0}, 0, 1.0f - i_now / i_lit, noise.chroma_var(i_now, i_lit) + var_q};
+      // At the contact, a pixel that looks more like the object above it than
+      // like its own surface before (chromaticity distance), by more than its
+      // noise can explain (grey_k_sigma sigmas of the squared distances' two
+      // components), may be the object: it does not vote.
+      const auto col = static_cast<std::size_t>(x);
+      if (contact_ambiguous(object_above[col], ds[x], strong_thr)) {
+        const cv::Vec2f chroma(std::log(now[0] / now[1]), std::log(now[2] / now[1]));
+        const cv::Vec2f to_object = chroma - object_chroma[col];
+        c.votes = !(s.dot(s) > to_object.dot(to_object) + 2.0f * grey_k2 * c.shift_var);
+      }
       if (ratio_tol > 0 && shadow::sun_sky_ratio_point(lit, now, c.ratio)) {
         // d log(y_c) = -d log(r_c) / (1 - r_c): a weak shadow's ratio is noisy.
         const float r_max = std::max({now[0] / lit[0], now[1] / lit[1], now[2] / lit[2]});
@@ -478,7 +529,8 @@ void ShadowDetector::Impl::reject_in_dense_moving(ShadowFrameResult& out) {
 void ShadowDetector::Impl::verify(ShadowFrameResult& out, const cv::Vec3f& gain,
                                   const shadow::StoredFrame& ref, const LinearImage& image) {
   votes.clear();
-  for (const Candidate& c : candidates) votes.push_back(c.shift);
+  for (const Candidate& c : candidates)
+    if (c.votes) votes.push_back(c.shift);
   shadow::VoteConfig vc{config.vote_bins, config.angle_tolerance_deg, config.min_votes};
   const shadow::VoteResult vote = shadow::vote_blue_shift(votes, vc, histogram);
   out.direction_found = vote.found;
@@ -511,7 +563,7 @@ void ShadowDetector::Impl::accept_by_ratio(ShadowFrameResult& out, const shadow:
   for (std::size_t i = 0; i < candidates.size(); ++i)
     if (direction.found && shadow::consistent_with(candidates[i].shift, direction.direction, cos_tol)) {
       along_direction[i] = 1;
-      if (candidates[i].ratio_tolerance > 0) votes.push_back(candidates[i].ratio);
+      if (candidates[i].ratio_tolerance > 0 && candidates[i].votes) votes.push_back(candidates[i].ratio);
     }
   const bool use_ratio = config.ratio_tolerance > 0;
   shadow::RatioVoteResult ratio;

@@ -543,6 +543,47 @@ TEST(ShadowDetector, RatioVoteRejectsABlueShiftedAlbedoChange) {
   EXPECT_EQ(cv::countNonZero(classes == static_cast<int>(ShadowPixelClass::kOffRatio)), shoes.area());
 }
 
+// A walker on the ground, seen by a coarse matcher: its body stands at the
+// depth of its contact row (disparity 13 = the ground's at row 100) and is a
+// strong depth change from row 70 up; its legs (rows 88-99) have taken the
+// ground's disparity, as a half-resolution matcher blends them. The legs are
+// darker and bluer than the ground, more of them than of the shadow beside
+// the walker: if they voted, their sun/sky ratio would win and the shadow
+// would be rejected. At the contact the object and the surface are less than
+// the strong change apart, and the legs look like the body above them: they
+// do not vote, and fail the shadow's ratio.
+TEST(ShadowDetector, ObjectPixelsAtItsContactDoNotWinTheVote) {
+  const cv::Size size(160, 120);
+  const cv::Rect body(100, 10, 30, 78), legs(100, 88, 30, 12), shadow(30, 88, 28, 12);
+  const cv::Vec3f trousers(0.012f, 0.015f, 0.030f), r(0.30f, 0.34f, 0.42f);
+  const auto none = [](int, int) { return false; };
+  const auto zero = [](int, int) { return 0.0f; };
+  const HandFrame ref = hand_frame(size, none, none, zero);
+  HandFrame now = hand_frame(size, none, none, zero);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      cv::Vec3f& c = now.image.rgb.at<cv::Vec3f>(y, x);
+      if (body.contains({x, y})) {
+        c = trousers;
+        now.disparity.at<float>(y, x) = 8.0f + 0.05f * 100.0f;
+      } else if (legs.contains({x, y})) {
+        c = trousers;  // the ground's disparity, kept by hand_frame
+      } else if (shadow.contains({x, y})) {
+        c = cv::Vec3f(c[0] * r[0], c[1] * r[1], c[2] * r[2]);
+      }
+    }
+  ShadowDetector d;
+  d.process(TimePoint{}, 0, ref.image, ref.disparity);
+  const auto out = d.process(TimePoint{} + std::chrono::milliseconds(500), 1, now.image, now.disparity);
+  EXPECT_GT(cv::countNonZero(out.candidates(legs)), legs.area() * 9 / 10);  // they pass the depth test
+  EXPECT_GT(cv::countNonZero(out.candidates(legs)), shadow.area());
+  EXPECT_EQ(cv::countNonZero(out.verified(legs)), 0);
+  EXPECT_GT(cv::countNonZero(out.verified(shadow)), shadow.area() * 8 / 10);
+  ASSERT_TRUE(out.ratio_found);
+  EXPECT_NEAR(out.sun_sky_ratio[1], std::log((1 / r[2] - 1) / (1 / r[1] - 1)), 0.02);
+  expect_counts_consistent(out.counts);
+}
+
 // A shadow with a 2 px rim where the sun is partly hidden (lit fraction f:
 // r_rim = r + f (1 - r)). With f = 0.7 the rim darkens by 0.3 of the full
 // shadow and is dropped as penumbra; with f = 0.3 (0.7 of it) it is kept.
