@@ -127,6 +127,14 @@ struct ShadowConfig {
   // through the per-pixel depth test (0 radius = off).
   int moving_density_radius_px = 0;
   double moving_density_max = 0.2;
+  // Diffuse-surface test (needs the right view): a candidate is
+  // non_lambertian when log(now/lit) of R+G+B differs between the left pixel
+  // and the right one at x - round(d) by more than view_k_sigma times the
+  // difference's noise (the measured relative noise of the four values plus
+  // their quantisation). The same right pixel is read in both frames, so the
+  // texture cancels; 5 sigma loses ~6e-7 of a diffuse surface's pixels to
+  // Gaussian noise. 0 = off. Saturated candidates are non_lambertian always.
+  double view_k_sigma = 5.0;
 };
 
 // Throws InputError when a field is out of range (names the field).
@@ -153,8 +161,15 @@ class ShadowDetector {
   // reference frame's: pixels that the object covered only in the reference
   // frame (and the stereo fattening of its outline there, ~10 px) show the
   // static surface now and are not lost as "moving".
+  //
+  // right (optional): the rectified right view at t, of the image's size,
+  // encoded as the left one was (CV_8UC3 / CV_16UC3 in image.response) or
+  // linear (CV_32FC3). When given for both frames, a candidate whose darkening
+  // differs between the views beyond noise (the right pixel at x - d) is not
+  // a diffuse surface and is rejected as non_lambertian (view_k_sigma).
   ShadowFrameResult process(TimePoint t, std::int64_t index, const LinearImage& image,
-                            const cv::Mat& disparity, const cv::Mat& static_disparity = {});
+                            const cv::Mat& disparity, const cv::Mat& static_disparity = {},
+                            const cv::Mat& right = {});
 
   // Forgets all buffered frames (call when the camera pose changes).
   void reset();
@@ -169,7 +184,8 @@ class ShadowDetector {
 // Writes <dir>/shadow_NNNNNN_{verified,moving,candidates,classes}.png (NNNNNN =
 // index): the three masks and a colour-coded classification (BGR on disk):
 // verified green, moving grey, grey-rejected cyan, off-direction red,
-// brightened yellow, unusable magenta, isolated blue, unchanged black.
+// brightened yellow, unusable magenta, isolated blue, unchanged black,
+// off-ratio orange, penumbra purple, no umbra brown, non-Lambertian pink.
 // Creates dir. Throws InputError when a file cannot be written.
 void write_debug_images(const ShadowFrameResult& result, const std::filesystem::path& dir,
                         std::int64_t index);

@@ -23,13 +23,13 @@ struct ShadowObservation {
 };
 
 // Pixel counts of one compared frame. Every candidate ends in exactly one of
-// verified, rejected_grey, rejected_off_direction, rejected_off_ratio,
-// rejected_brightened, rejected_penumbra, rejected_isolated, rejected_no_umbra,
-// so these eight sum to `candidates`.
+// verified, rejected_non_lambertian, rejected_grey, rejected_off_direction,
+// rejected_off_ratio, rejected_brightened, rejected_penumbra,
+// rejected_isolated, rejected_no_umbra, so these nine sum to `candidates`.
 struct ShadowCounts {
   std::int64_t changed = 0;                 // darkened beyond noise, any depth state
   std::int64_t moving = 0;                  // depth changed: the moving object
-  std::int64_t candidates = 0;              // darkened, depth unchanged, usable pixels
+  std::int64_t candidates = 0;              // darkened, depth unchanged, usable (or saturated) pixels
   std::int64_t verified = 0;                // candidates consistent with the blue shift
   std::int64_t rejected_grey = 0;           // darkened alike in all channels (e.g. wet)
   std::int64_t rejected_off_direction = 0;  // chromaticity shift off the sky's direction
@@ -39,24 +39,28 @@ struct ShadowCounts {
   std::int64_t rejected_unusable = 0;       // darkened, but saturated, too dark, invalid disparity
   std::int64_t rejected_isolated = 0;       // consistent, but removed by the mask cleaning
   std::int64_t rejected_no_umbra = 0;       // the frame's darkening is graded, not a sun's umbra
+  // Not a diffuse surface: saturated (a highlight or clipped), or darkened
+  // differently in the right view (a glossy surface's reflection).
+  std::int64_t rejected_non_lambertian = 0;
   std::int64_t brightened = 0;  // brightened beyond noise, depth unchanged (a shadow leaving); not candidates
 };
 
 // Per-pixel class of a compared frame (ShadowFrameResult::classification).
 enum class ShadowPixelClass : std::uint8_t {
   kUnchanged = 0,
-  kMoving = 1,        // depth changed
-  kUnusable = 2,      // darkened, but flags or disparity make it unusable
-  kBrightened = 3,    // brightened (not a candidate) or a channel ratio >= 1
-  kGrey = 4,          // candidate, chromaticity shift below noise
-  kOffDirection = 5,  // candidate, shift not along the winning blue direction
-  kIsolated = 6,      // consistent, removed by cleaning
-  kVerified = 7,      // verified dynamic shadow
-  kOffRatio = 8,      // candidate along the direction, sun/sky colour ratio off the mode
-  kPenumbra = 9,      // consistent, but darkened less than the full shadow around it
-  kNoUmbra = 10,      // consistent, but the frame's darkening is not a sun's umbra (overcast)
+  kMoving = 1,          // depth changed
+  kUnusable = 2,        // darkened, but flags or disparity make it unusable
+  kBrightened = 3,      // brightened (not a candidate) or a channel ratio >= 1
+  kGrey = 4,            // candidate, chromaticity shift below noise
+  kOffDirection = 5,    // candidate, shift not along the winning blue direction
+  kIsolated = 6,        // consistent, removed by cleaning
+  kVerified = 7,        // verified dynamic shadow
+  kOffRatio = 8,        // candidate along the direction, sun/sky colour ratio off the mode
+  kPenumbra = 9,        // consistent, but darkened less than the full shadow around it
+  kNoUmbra = 10,        // consistent, but the frame's darkening is not a sun's umbra (overcast)
+  kNonLambertian = 11,  // candidate, but saturated or darkened unlike in the right view
 };
-inline constexpr std::size_t kShadowPixelClassCount = 11;
+inline constexpr std::size_t kShadowPixelClassCount = 12;
 // The class's name as eval and the debug output write it ("off_ratio", ...).
 const char* to_string(ShadowPixelClass c);
 

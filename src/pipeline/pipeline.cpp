@@ -234,9 +234,9 @@ struct Pipeline::Impl {
     ms["sun"] = ms_since(t);
 
     t = Clock::now();
-    const ShadowFrameResult shadow =
-        shadows.process(f.t, f.index, linear, disp,
-                        depth_static.empty() ? cv::Mat() : disparity_from_depth(depth_static, rig.camera));
+    const ShadowFrameResult shadow = shadows.process(
+        f.t, f.index, linear, disp,
+        depth_static.empty() ? cv::Mat() : disparity_from_depth(depth_static, rig.camera), f.right);
     ms["shadow"] = ms_since(t);
 
     t = Clock::now();

@@ -22,6 +22,7 @@ constexpr std::array<std::array<std::uint8_t, 3>, kShadowPixelClassCount> kClass
     {0, 128, 255},    // off ratio: orange
     {128, 0, 128},    // penumbra: purple
     {0, 64, 128},     // no umbra (overcast): brown
+    {255, 128, 255},  // non-Lambertian (saturated, views disagree): pink
 }};
 
 void write_png(const std::filesystem::path& file, const cv::Mat& image) {

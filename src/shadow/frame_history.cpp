@@ -24,7 +24,7 @@ const StoredFrame* FrameHistory::nearest(TimePoint target, double tolerance_s) c
 }
 
 bool FrameHistory::store(TimePoint t, std::int64_t index, const cv::Mat& rgb, const cv::Mat& flags,
-                         const cv::Mat& disparity) {
+                         const cv::Mat& disparity, const cv::Mat& right) {
   if (!frames_.empty() && seconds_between(frames_.back().t, t) < min_interval_s_) return false;
   evict_older_than(
       t - std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(window_s_)));
@@ -42,6 +42,10 @@ bool FrameHistory::store(TimePoint t, std::int64_t index, const cv::Mat& rgb, co
   rgb.copyTo(slot.rgb);  // copyTo reuses the slot's buffer when the size matches
   flags.copyTo(slot.flags);
   disparity.copyTo(slot.disparity);
+  if (right.empty())
+    slot.right.release();
+  else
+    right.copyTo(slot.right);
   frames_.push_back(std::move(slot));
   // Keep at most one spare: bounded memory is capacity + 1 frames.
   while (spare_.size() > 1) spare_.pop_front();

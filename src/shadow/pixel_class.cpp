@@ -27,6 +27,8 @@ const char* to_string(ShadowPixelClass c) {
       return "penumbra";
     case ShadowPixelClass::kNoUmbra:
       return "no_umbra";
+    case ShadowPixelClass::kNonLambertian:
+      return "non_lambertian";
   }
   return "unknown";
 }

@@ -4,6 +4,7 @@
 #include "probeless/shadow.hpp"
 #include "quantisation_noise.hpp"
 #include "sun_sky_ratio_vote.hpp"
+#include "view_consistency.hpp"
 
 #include <opencv2/imgproc.hpp>
 
@@ -31,6 +32,7 @@ struct Candidate {
   // stereo to tell them apart (see contact_ambiguous): such a candidate is
   // tested against the frame's votes but does not cast one.
   bool votes = true;
+  bool views_disagree = false;  // darkened unlike in the right view (views_disagree_at)
 };
 
 // Where an object stands on a surface (a walker's legs and feet on the
@@ -117,6 +119,7 @@ void validate(const ShadowConfig& c) {
   require(std::isfinite(c.moving_density_max) && c.moving_density_max >= 0 && c.moving_density_max <= 1,
           "moving_density_max", "must be in [0, 1]");
   require(c.moving_margin_px >= 0 && c.moving_margin_px <= 32, "moving_margin_px", "must be in [0, 32]");
+  require(std::isfinite(c.view_k_sigma) && c.view_k_sigma >= 0, "view_k_sigma", "must be >= 0");
   require(c.moving_margin_below_px >= 0 && c.moving_margin_below_px <= 32, "moving_margin_below_px",
           "must be in [0, 32]");
 }
@@ -139,7 +142,7 @@ struct ShadowDetector::Impl {
   cv::Mat darkening, darkest_near;            // CV_32F, the penumbra test's maps
 
   void compare(const shadow::StoredFrame& ref, const LinearImage& image, const cv::Mat& disparity,
-               const cv::Mat& static_disparity, ShadowFrameResult& out);
+               const cv::Mat& static_disparity, const cv::Mat& right, ShadowFrameResult& out);
   void classify_pixels(const shadow::StoredFrame& ref, const LinearImage& image, const cv::Mat& disparity,
                        const shadow::NoiseEstimate& noise, ShadowFrameResult& out);
   // Candidates for which `unusable` holds leave the list and are marked
@@ -154,6 +157,20 @@ struct ShadowDetector::Impl {
     cv::Vec2f& mean = object_chroma[column];
     mean = std::isfinite(mean[0]) ? 0.75f * mean + 0.25f * chroma : chroma;
   }
+  // The diffuse-surface test (view_consistency.hpp) of a candidate at (x, y)
+  // with disparity d; false when either frame has no right view.
+  bool views_disagree_at(int x, int y, float d, const cv::Vec3f& now, const cv::Vec3f& lit,
+                         const shadow::NoiseEstimate& noise) const;
+  float row_max_now = 0, row_max_ref = 0;  // the largest disparity of the current row, per frame
+  const float* row_disp_now = nullptr;
+  const float* row_disp_ref = nullptr;
+  // Candidates whose views disagree, in a region of such: not a diffuse surface.
+  void reject_non_lambertian(ShadowFrameResult& out);
+  cv::Mat disagree;                    // CV_8UC1, 1 = a candidate whose views disagree
+  const cv::Mat* right_now = nullptr;  // this frame's right view, during compare()
+  const cv::Mat* right_ref = nullptr;  // the reference frame's
+  cv::Vec3f view_gain{1, 1, 1};
+  shadow::RightView right_view;
   void reject_near_moving(ShadowFrameResult& out);
   void reject_grey_regions(ShadowFrameResult& out);
   cv::Mat box_sums, box_integral;  // reject_grey_regions' work buffers
@@ -193,8 +210,14 @@ std::size_t ShadowDetector::buffered_frames() const { return impl_->history.size
 const ShadowConfig& ShadowDetector::config() const { return impl_->config; }
 
 ShadowFrameResult ShadowDetector::process(TimePoint t, std::int64_t index, const LinearImage& image,
-                                          const cv::Mat& disparity, const cv::Mat& static_disparity) {
+                                          const cv::Mat& disparity, const cv::Mat& static_disparity,
+                                          const cv::Mat& right) {
   check_inputs(index, image, disparity);
+  if (!right.empty()) {
+    if (right.size() != image.rgb.size())
+      throw InputError(kWhere, 0, frame_label(index) + "right image must have the left image's size");
+    impl_->right_view.configure(right, image.response);  // throws on a wrong type
+  }
   if (!static_disparity.empty() &&
       (static_disparity.type() != CV_32FC1 || static_disparity.size() != disparity.size()))
     throw InputError(
@@ -222,15 +245,20 @@ ShadowFrameResult ShadowDetector::process(TimePoint t, std::int64_t index, const
         << " s (" << d.history.size() << " buffered)";
     out.skip_reason = why.str();
   } else {
-    d.compare(*ref, image, disparity, static_disparity, out);
+    d.compare(*ref, image, disparity, static_disparity, right, out);
   }
-  d.history.store(t, index, image.rgb, image.flags, disparity);
+  d.history.store(t, index, image.rgb, image.flags, disparity, right);
   return out;
 }
 
 void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearImage& image,
                                    const cv::Mat& disparity, const cv::Mat& static_disparity,
-                                   ShadowFrameResult& out) {
+                                   const cv::Mat& right, ShadowFrameResult& out) {
+  // The right views take part only when both frames have one of one type.
+  const bool views =
+      config.view_k_sigma > 0 && !right.empty() && !ref.right.empty() && ref.right.type() == right.type();
+  right_now = views ? &right : nullptr;
+  right_ref = views ? &ref.right : nullptr;
   out.compared = true;
   out.reference_t = ref.t;
   out.reference_index = ref.index;
@@ -254,7 +282,13 @@ void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearI
   surface = static_disparity.empty() ? ref.disparity : static_disparity;
   object_mask(surface, disparity, noise.disparity_threshold_px);
   quantisation.configure(image.response, image.full_scale);
+  view_gain = noise.gain;
+  if (right_now != nullptr) {
+    disagree.create(size, CV_8UC1);
+    disagree.setTo(0);
+  }
   classify_pixels(ref, image, disparity, noise, out);
+  if (right_now != nullptr) reject_non_lambertian(out);
   reject_grey_regions(out);
   if (config.moving_margin_px > 0 || config.moving_margin_below_px > 0) reject_near_moving(out);
   if (config.moving_density_radius_px > 0) reject_in_dense_moving(out);
@@ -329,8 +363,19 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
   object_chroma.assign(static_cast<std::size_t>(image.rgb.cols), cv::Vec2f(kNaN, kNaN));
   const float strong_thr =
       std::max(noise.disparity_threshold_px, static_cast<float>(config.strong_disparity_change_px));
+  const auto finite_max = [](const float* row, int cols) {
+    float m = 0;
+    for (int x = 0; x < cols; ++x) m = row[x] > m ? row[x] : m;  // NaN compares false
+    return m;
+  };
   for (int y = 0; y < image.rgb.rows; ++y) {
     const float* ds = surface.ptr<float>(y);
+    if (right_now != nullptr) {
+      row_disp_now = disparity.ptr<float>(y);
+      row_disp_ref = ref.disparity.ptr<float>(y);
+      row_max_now = finite_max(row_disp_now, disparity.cols);
+      row_max_ref = finite_max(row_disp_ref, disparity.cols);
+    }
     const auto* cn = image.rgb.ptr<cv::Vec3f>(y);
     const auto* cr = ref.rgb.ptr<cv::Vec3f>(y);
     const auto* fn = image.flags.ptr<std::uint8_t>(y);
@@ -371,6 +416,16 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
       ++n.changed;
       if (depth_change) continue;
       const bool positive = now[0] > 0 && now[1] > 0 && now[2] > 0 && lit[0] > 0 && lit[1] > 0 && lit[2] > 0;
+      // A clipped channel (a highlight, or the sun's reflection) has no ratio
+      // a diffuse surface would give: a candidate, but not evidence.
+      const bool saturated = (f & kPixelSaturated) != 0 && fin_n && fin_r && positive;
+      if (saturated) {
+        ++n.candidates;
+        cand[x] = 255;
+        ++n.rejected_non_lambertian;
+        cls[x] = static_cast<std::uint8_t>(C::kNonLambertian);
+        continue;
+      }
       if (!usable || !positive) {
         ++n.rejected_unusable;
         cls[x] = static_cast<std::uint8_t>(C::kUnusable);
@@ -397,6 +452,10 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
       cls[x] =
           static_cast<std::uint8_t>(C::kOffDirection);  // until the grey test and the votes say otherwise
       Candidate c{x, y, s, {0, 0}, 0, 1.0f - i_now / i_lit, noise.chroma_var(i_now, i_lit) + var_q};
+      if (views_disagree_at(x, y, dn[x], now, lit, noise)) {
+        c.views_disagree = true;
+        disagree.at<std::uint8_t>(y, x) = 1;
+      }
       // At the contact, a pixel that looks more like the object above it than
       // like its own surface before (chromaticity distance), by more than its
       // noise can explain (grey_k_sigma sigmas of the squared distances' two
@@ -418,6 +477,96 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
       candidates.push_back(c);
     }
   }
+}
+
+namespace {
+
+// Whether the surface point at x of a row (disparity d0) is hidden in the right
+// view by something nearer: a pixel x' > x whose disparity is larger by
+// x' - x - 0.5 or more lands on the same right pixel (or beyond it, nearer). Stereo's
+// left-right check misses some of these at a moving object's outline.
+// Only x' up to x + (row_max - row[x]) + 1 can do that.
+bool hidden_in_right(const float* row, int cols, int x, float d0, float row_max) {
+  if (!std::isfinite(d0)) return true;
+  const int reach = std::min(cols - 1, x + static_cast<int>(row_max - d0) + 1);
+  for (int xp = x + 1; xp <= reach; ++xp)
+    if (row[xp] - d0 >= static_cast<float>(xp - x) - 0.5f) return true;  // NaN compares false
+  return false;
+}
+
+}  // namespace
+
+// The right pixel of the same surface point is at x - d (rectified views);
+// it is read in both frames at that place (the depth did not change), with
+// the left view's gain (the views share the exposure). Disparity is off by a
+// fraction of a pixel, and at a shadow's edge that is the other side of the
+// edge: the views disagree only when none of the right pixels x - d - 1,
+// x - d, x - d + 1 agrees. The difference of the two log ratios has the
+// variance of four R+G+B values: the measured relative two-frame noise at
+// both intensities covers one view's pair, so twice that, plus each value's
+// quantisation (sum_c (v_c / I)^2 var log v_c).
+bool ShadowDetector::Impl::views_disagree_at(int x, int y, float d, const cv::Vec3f& now,
+                                             const cv::Vec3f& lit, const shadow::NoiseEstimate& noise) const {
+  if (right_now == nullptr) return false;
+  // The surface point's disparity is the current one in both frames (its
+  // depth did not change; the reference's own there may be an object's
+  // stereo fattening).
+  if (hidden_in_right(row_disp_now, right_now->cols, x, d, row_max_now) ||
+      hidden_in_right(row_disp_ref, right_now->cols, x, d, row_max_ref))
+    return false;  // the right view saw something else there: no evidence
+  const auto sum = [](const cv::Vec3f& v) { return v[0] + v[1] + v[2]; };
+  const auto q_var = [&](const cv::Vec3f& v) {
+    const float total = sum(v);
+    float var = 0;
+    for (int c = 0; c < 3; ++c) var += (v[c] / total) * (v[c] / total) * quantisation.log_var(v[c]);
+    return var;
+  };
+  const float i_now = sum(now), i_lit = sum(lit);
+  const float left_var = noise.rel_var(i_now) + noise.rel_var(i_lit) + q_var(now) + q_var(lit);
+  const int centre = x - static_cast<int>(std::lround(d));
+  bool any = false;
+  for (int xr = centre - 1; xr <= centre + 1; ++xr) {
+    if (xr < 0 || xr >= right_now->cols) continue;
+    const cv::Vec3f rn = right_view.linear_at(*right_now, xr, y);
+    const cv::Vec3f rr = right_view.linear_at(*right_ref, xr, y);
+    const cv::Vec3f rl(view_gain[0] * rr[0], view_gain[1] * rr[1], view_gain[2] * rr[2]);
+    if (!(sum(rn) > 0 && sum(rl) > 0)) continue;
+    if (!shadow::views_disagree({i_now, i_lit, sum(rn), sum(rl)}, left_var + q_var(rn) + q_var(rl),
+                                static_cast<float>(config.view_k_sigma)))
+      return false;
+    any = true;
+  }
+  return any;
+}
+
+// A glossy surface's reflection disagrees between the views over a region;
+// a pixel on a shadow's edge, whose right pixel lies across the edge, or one
+// that the right camera saw hidden without stereo saying so, disagrees alone
+// or in a thin line. A disagreeing candidate is rejected as non_lambertian
+// when at least min_verified_neighbours of its 8 neighbours disagree too (the
+// rule the cleaning applies to verified pixels); the others stay candidates.
+void ShadowDetector::Impl::reject_non_lambertian(ShadowFrameResult& out) {
+  const int rows = disagree.rows, cols = disagree.cols;
+  const int need = std::max(config.min_verified_neighbours, 1);
+  std::size_t kept = 0;
+  for (const Candidate& c : candidates) {
+    int neighbours = 0;
+    if (c.views_disagree)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int yy = c.y + dy, xx = c.x + dx;
+          if ((dx || dy) && yy >= 0 && yy < rows && xx >= 0 && xx < cols)
+            neighbours += disagree.at<std::uint8_t>(yy, xx);
+        }
+    if (c.views_disagree && neighbours >= need) {
+      ++out.counts.rejected_non_lambertian;
+      out.classification.at<std::uint8_t>(c.y, c.x) =
+          static_cast<std::uint8_t>(ShadowPixelClass::kNonLambertian);
+    } else {
+      candidates[kept++] = c;
+    }
+  }
+  candidates.resize(kept);
 }
 
 // The grey test, on the evidence of a neighbourhood rather than of a pixel: at

@@ -36,7 +36,7 @@ ShadowMaskScores score(const SyntheticScene& scene, const std::vector<ShadowFram
 void expect_counts_consistent(const ShadowCounts& c) {
   EXPECT_EQ(c.candidates, c.verified + c.rejected_grey + c.rejected_off_direction + c.rejected_off_ratio +
                               c.rejected_brightened + c.rejected_penumbra + c.rejected_isolated +
-                              c.rejected_no_umbra);
+                              c.rejected_no_umbra + c.rejected_non_lambertian);
   EXPECT_LE(c.candidates + c.rejected_unusable, c.changed);
 }
 
@@ -582,6 +582,89 @@ TEST(ShadowDetector, ObjectPixelsAtItsContactDoNotWinTheVote) {
   ASSERT_TRUE(out.ratio_found);
   EXPECT_NEAR(out.sun_sky_ratio[1], std::log((1 / r[2] - 1) / (1 / r[1] - 1)), 0.02);
   expect_counts_consistent(out.counts);
+}
+
+// The right view of a hand-built frame: the left one seen from the right
+// camera, right(x - d) = left(x) with d the ground's disparity rounded, so a
+// diffuse world looks alike in both; `glossy` pixels of `left_lit` replace
+// the left's there (a reflection that darkened only as the left camera sees it).
+cv::Mat right_view_of(const HandFrame& left, const HandFrame& left_lit, const cv::Rect& glossy) {
+  cv::Mat right(left.image.rgb.size(), CV_32FC3, cv::Scalar::all(0.2));
+  for (int y = 0; y < right.rows; ++y)
+    for (int x = 0; x < right.cols; ++x) {
+      const int d = static_cast<int>(std::lround(left.disparity.at<float>(y, x)));
+      if (x - d < 0) continue;
+      const HandFrame& source = glossy.contains({x, y}) ? left_lit : left;
+      right.at<cv::Vec3f>(y, x - d) = source.image.rgb.at<cv::Vec3f>(y, x);
+    }
+  return right;
+}
+
+// A glossy patch darkens in the left view as a shadow would (the same ratio)
+// but not in the right one: it is not a diffuse surface, and is kept out of
+// the evidence as non_lambertian. A real shadow darkens alike in both views
+// and stays verified.
+TEST(ShadowDetector, GlossyPatchThatDiffersBetweenViewsIsNonLambertian) {
+  const cv::Size size(160, 120);
+  const cv::Rect shadow(10, 60, 40, 30), glossy(100, 60, 40, 30), none_rect;
+  const cv::Vec3f r(0.30f, 0.34f, 0.42f);
+  const auto frames = factor_frames(size, [&](int x, int y) {
+    return shadow.contains({x, y}) || glossy.contains({x, y}) ? r : cv::Vec3f(1, 1, 1);
+  });
+  const HandFrame& ref = frames.first;
+  const HandFrame& now = frames.second;
+  const cv::Mat right_ref = right_view_of(ref, ref, none_rect);
+  auto run_with = [&](const cv::Mat& right_now, const cv::Mat& right_then) {
+    ShadowDetector d;
+    d.process(TimePoint{}, 0, ref.image, ref.disparity, {}, right_then);
+    return d.process(TimePoint{} + std::chrono::milliseconds(500), 1, now.image, now.disparity, {},
+                     right_now);
+  };
+  const auto without = run_with({}, {});
+  const auto diffuse = run_with(right_view_of(now, ref, none_rect), right_ref);
+  const auto glossy_run = run_with(right_view_of(now, ref, glossy), right_ref);
+  EXPECT_GT(cv::countNonZero(without.verified(glossy)), glossy.area() * 9 / 10);
+  // Both views alike: the right view changes nothing.
+  EXPECT_EQ(cv::countNonZero(diffuse.verified != without.verified), 0);
+  EXPECT_EQ(diffuse.counts.rejected_non_lambertian, 0);
+  // The glossy patch leaves the evidence, the shadow stays.
+  EXPECT_EQ(cv::countNonZero(glossy_run.verified(glossy)), 0);
+  const cv::Mat classes = glossy_run.classification(glossy);
+  EXPECT_GT(cv::countNonZero(classes == static_cast<int>(ShadowPixelClass::kNonLambertian)),
+            glossy.area() * 9 / 10);
+  EXPECT_EQ(cv::countNonZero(glossy_run.verified(shadow)), cv::countNonZero(without.verified(shadow)));
+  EXPECT_GT(glossy_run.counts.rejected_non_lambertian, glossy.area() * 9 / 10);
+  expect_counts_consistent(glossy_run.counts);
+}
+
+// A candidate whose right pixel showed something nearer in either frame (the
+// object, hiding the surface from the right camera) is not judged by it.
+TEST(ShadowDetector, RightViewHiddenByANearerObjectIsNoEvidence) {
+  const cv::Size size(160, 120);
+  const cv::Rect shadow(10, 60, 40, 30), object(52, 55, 10, 40);
+  const cv::Vec3f r(0.30f, 0.34f, 0.42f);
+  auto frames = factor_frames(size, [&](int x, int y) {
+    return shadow.contains({x, y}) ? r : cv::Vec3f(1, 1, 1);
+  });
+  HandFrame& now = frames.second;
+  // The object stands just right of the shadow, 30 px of disparity: in the
+  // right view it covers the shadow's right part (x - 30 over x - d).
+  for (int y = object.y; y < object.br().y; ++y)
+    for (int x = object.x; x < object.br().x; ++x) {
+      now.image.rgb.at<cv::Vec3f>(y, x) = cv::Vec3f(0.9f, 0.9f, 0.9f);
+      now.disparity.at<float>(y, x) = 30.0f;
+    }
+  // Written left to right, the object (x - 30 = 22..31) overwrites the
+  // ground that maps there (x - 12 or so: x = 34..43).
+  const cv::Mat right_now = right_view_of(now, now, {});
+  ShadowDetector d;
+  d.process(TimePoint{}, 0, frames.first.image, frames.first.disparity, {},
+            right_view_of(frames.first, frames.first, {}));
+  const auto out =
+      d.process(TimePoint{} + std::chrono::milliseconds(500), 1, now.image, now.disparity, {}, right_now);
+  const cv::Rect hidden(35, 60, 8, 30);  // within the shadow, its right pixel is the object's
+  EXPECT_EQ(out.counts.rejected_non_lambertian, 0);
+  EXPECT_GT(cv::countNonZero(out.verified(shadow & hidden)), (shadow & hidden).area() * 8 / 10);
 }
 
 // A shadow with a 2 px rim where the sun is partly hidden (lit fraction f:
