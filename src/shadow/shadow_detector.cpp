@@ -590,19 +590,48 @@ void ShadowDetector::Impl::reject_grey_regions(ShadowFrameResult& out) {
   const double k2 = config.grey_k_sigma * config.grey_k_sigma;
   const double floor2 = config.min_chroma_shift * config.min_chroma_shift;
   const int rows = box.height, cols = box.width;
+  // Not grey at radius `radius`: enough candidates, and a mean shift beyond
+  // both its noise and the floor.
+  const auto box_sum = [&](int cx, int cy, int radius) {
+    const int bx0 = std::max(cx - radius, 0), bx1 = std::min(cx + radius + 1, cols);
+    const int by0 = std::max(cy - radius, 0), by1 = std::min(cy + radius + 1, rows);
+    return cv::Vec4d(box_integral.at<cv::Vec4d>(by1, bx1) - box_integral.at<cv::Vec4d>(by0, bx1) -
+                     box_integral.at<cv::Vec4d>(by1, bx0) + box_integral.at<cv::Vec4d>(by0, bx0));
+  };
+  // `near`: the mean shift of the candidate's own small box, which must lie
+  // nearer the wide region's mean than grey (zero shift): a region that mixes
+  // a shadow with a grey patch beside it has a mean shift, and the grey part
+  // of the mix must not pass by it.
+  const auto passes = [&](const cv::Vec4d& sum, const cv::Vec4d* near) {
+    const double n = sum[3];
+    if (n < config.min_region_candidates) return false;
+    const double mr = sum[0] / n, mb = sum[1] / n, mean_var = sum[2] / n;
+    const double m2 = mr * mr + mb * mb;
+    // |a - m|^2 < |a|^2  <=>  a . m > |m|^2 / 2 (a = the small box's mean)
+    if (near != nullptr && !(((*near)[0] * mr + (*near)[1] * mb) / (*near)[3] > 0.5 * m2)) return false;
+    return m2 >= std::max(k2 * mean_var / n, floor2);
+  };
+  // The wider box is for noise only: a small box that has its candidates
+  // and a mean shift beyond the floor, but not beyond its noise. One whose
+  // mean lies below the floor is grey whatever the noise.
+  const auto noise_limited = [&](const cv::Vec4d& sum) {
+    const double n = sum[3];
+    if (n < config.min_region_candidates) return false;
+    const double mr = sum[0] / n, mb = sum[1] / n;
+    return mr * mr + mb * mb >= floor2;
+  };
   std::size_t kept = 0;
   for (const Candidate& c : candidates) {
     const int cx = c.x - box.x, cy = c.y - box.y;
-    const int bx0 = std::max(cx - r, 0), bx1 = std::min(cx + r + 1, cols);
-    const int by0 = std::max(cy - r, 0), by1 = std::min(cy + r + 1, rows);
-    const cv::Vec4d sum = box_integral.at<cv::Vec4d>(by1, bx1) - box_integral.at<cv::Vec4d>(by0, bx1) -
-                          box_integral.at<cv::Vec4d>(by1, bx0) + box_integral.at<cv::Vec4d>(by0, bx0);
-    const double n = sum[3];
-    bool grey = n < config.min_region_candidates;
-    if (!grey) {
-      const double mr = sum[0] / n, mb = sum[1] / n, mean_var = sum[2] / n;
-      grey = !(mr * mr + mb * mb >= std::max(k2 * mean_var / n, floor2));
-    }
+    // A candidate at a shadow's edge or in a sparse part of it (noise
+    // rejected its neighbours) has few candidates in its box, and at 2-3 DN
+    // their mean is not precise enough; the box of twice the radius holds
+    // about four times as many, so half the noise on their mean. The floor
+    // holds at both radii, so a grey region stays grey at either; at the
+    // wider one the candidate's own box must look like the region.
+    const cv::Vec4d small = box_sum(cx, cy, r);
+    const bool grey =
+        !passes(small, nullptr) && !(noise_limited(small) && passes(box_sum(cx, cy, 2 * r), &small));
     if (grey) {
       ++out.counts.rejected_grey;
       out.classification.at<std::uint8_t>(c.y, c.x) = static_cast<std::uint8_t>(ShadowPixelClass::kGrey);

@@ -39,7 +39,7 @@ const SceneFloors kScenes[] = {
      .max_gradient_fraction = 0.2},
     {.name = "agc-gusty",
      .min_precision = 0.955,
-     .min_recall = 0.82,
+     .min_recall = 0.83,
      .max_k_err = 0.14,
      .min_coverage = 0.78,
      .max_gradient_fraction = 0.2},
@@ -64,7 +64,7 @@ const SceneFloors kScenes[] = {
      .min_recall = NAN,
      .max_k_err = NAN,
      .min_sun_present = 0.98,
-     .max_verified_fraction = 1e-4},
+     .max_verified_fraction = 1e-5},
 };
 
 // gtest prints a parameter's bytes unless told how: the scene's name.

@@ -667,6 +667,31 @@ TEST(ShadowDetector, RightViewHiddenByANearerObjectIsNoEvidence) {
   EXPECT_GT(cv::countNonZero(out.verified(shadow & hidden)), (shadow & hidden).area() * 8 / 10);
 }
 
+// A grey darkening (wet ground, x0.6 in every channel) right beside a
+// shadow: the grey test's wider box around a wet pixel at the boundary holds
+// shadow pixels, and their mean shift is a shadow's; the wet pixel's own small
+// box is grey, so it stays grey. (Its sun/sky ratio point, (0, 0), lies within
+// the ratio tolerance of this shadow's: only the grey test stops it.)
+TEST(ShadowDetector, GreyPatchBesideAShadowStaysGrey) {
+  const cv::Size size(160, 120);
+  const cv::Rect shadow(10, 60, 40, 30), wet(50, 60, 40, 30);
+  const cv::Vec3f r(0.30f, 0.34f, 0.42f);
+  const auto frames = factor_frames(size, [&](int x, int y) {
+    if (shadow.contains({x, y})) return r;
+    if (wet.contains({x, y})) return cv::Vec3f(0.6f, 0.6f, 0.6f);
+    return cv::Vec3f(1, 1, 1);
+  });
+  const auto out = compare_pair(frames, ShadowConfig{});
+  // Within the small box's radius (3 px) of the shadow the boxes mix; beyond
+  // it no wet pixel may pass (the wider box, 6 px, reaches further).
+  const cv::Rect beyond(wet.x + 4, wet.y, wet.width - 4, wet.height);
+  EXPECT_EQ(cv::countNonZero(out.verified(beyond)), 0);
+  EXPECT_EQ(cv::countNonZero(out.classification(beyond) == static_cast<int>(ShadowPixelClass::kGrey)),
+            beyond.area());
+  EXPECT_GT(cv::countNonZero(out.verified(shadow)), shadow.area() * 8 / 10);
+  expect_counts_consistent(out.counts);
+}
+
 // A shadow with a 2 px rim where the sun is partly hidden (lit fraction f:
 // r_rim = r + f (1 - r)). With f = 0.7 the rim darkens by 0.3 of the full
 // shadow and is dropped as penumbra; with f = 0.3 (0.7 of it) it is kept.
