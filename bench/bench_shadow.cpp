@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <cmath>
 #include <random>
 
 namespace {
@@ -63,5 +64,42 @@ void BM_ShadowDetect640x480(benchmark::State& state) {
   state.counters["verified"] = static_cast<double>(verified);
 }
 BENCHMARK(BM_ShadowDetect640x480)->Unit(benchmark::kMillisecond);
+
+// The left image seen from the right camera: right(x - round(d)) = left(x),
+// as a diffuse scene would look.
+cv::Mat right_view_of(const cv::Mat& left, const cv::Mat& disparity) {
+  cv::Mat right(left.size(), CV_32FC3, cv::Scalar::all(0.2));
+  for (int y = 0; y < left.rows; ++y)
+    for (int x = 0; x < left.cols; ++x) {
+      const int xr = x - static_cast<int>(std::lround(disparity.at<float>(y, x)));
+      if (xr >= 0) right.at<cv::Vec3f>(y, xr) = left.at<cv::Vec3f>(y, x);
+    }
+  return right;
+}
+
+// The same with the right views, as the pipeline passes them: the
+// diffuse-surface test runs on every candidate.
+void BM_ShadowDetect640x480Stereo(benchmark::State& state) {
+  const Pair p = make_pair();
+  cv::Mat disp_now = p.disparity.clone();
+  disp_now(cv::Rect(200, 100, 60, 200)).setTo(30.0f);
+  const cv::Mat right_ref = right_view_of(p.ref.rgb, p.disparity);
+  const cv::Mat right_now = right_view_of(p.now.rgb, disp_now);
+  ShadowDetector detector;
+  TimePoint t{};
+  std::int64_t verified = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    detector.reset();
+    detector.process(t, 0, p.ref, p.disparity, {}, right_ref);
+    state.ResumeTiming();
+    auto r = detector.process(t + std::chrono::milliseconds(500), 1, p.now, disp_now, {}, right_now);
+    verified = r.counts.verified;
+    benchmark::DoNotOptimize(verified);
+    t += std::chrono::seconds(2);
+  }
+  state.counters["verified"] = static_cast<double>(verified);
+}
+BENCHMARK(BM_ShadowDetect640x480Stereo)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -160,8 +160,8 @@ struct ShadowDetector::Impl {
   // The diffuse-surface test (view_consistency.hpp) of a candidate at (x, y)
   // with disparity d; false when either frame has no right view.
   bool views_disagree_at(int x, int y, float d, const cv::Vec3f& now, const cv::Vec3f& lit,
-                         const shadow::NoiseEstimate& noise) const;
-  float row_max_now = 0, row_max_ref = 0;  // the largest disparity of the current row, per frame
+                         const shadow::NoiseEstimate& noise);
+  float row_max_now = -1, row_max_ref = -1;  // the current row's largest disparity per frame; -1 unknown
   const float* row_disp_now = nullptr;
   const float* row_disp_ref = nullptr;
   // Candidates whose views disagree, in a region of such: not a diffuse surface.
@@ -363,18 +363,12 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
   object_chroma.assign(static_cast<std::size_t>(image.rgb.cols), cv::Vec2f(kNaN, kNaN));
   const float strong_thr =
       std::max(noise.disparity_threshold_px, static_cast<float>(config.strong_disparity_change_px));
-  const auto finite_max = [](const float* row, int cols) {
-    float m = 0;
-    for (int x = 0; x < cols; ++x) m = row[x] > m ? row[x] : m;  // NaN compares false
-    return m;
-  };
   for (int y = 0; y < image.rgb.rows; ++y) {
     const float* ds = surface.ptr<float>(y);
     if (right_now != nullptr) {
       row_disp_now = disparity.ptr<float>(y);
       row_disp_ref = ref.disparity.ptr<float>(y);
-      row_max_now = finite_max(row_disp_now, disparity.cols);
-      row_max_ref = finite_max(row_disp_ref, disparity.cols);
+      row_max_now = row_max_ref = -1;  // not known yet (views_disagree_at)
     }
     const auto* cn = image.rgb.ptr<cv::Vec3f>(y);
     const auto* cr = ref.rgb.ptr<cv::Vec3f>(y);
@@ -506,14 +500,8 @@ bool hidden_in_right(const float* row, int cols, int x, float d0, float row_max)
 // both intensities covers one view's pair, so twice that, plus each value's
 // quantisation (sum_c (v_c / I)^2 var log v_c).
 bool ShadowDetector::Impl::views_disagree_at(int x, int y, float d, const cv::Vec3f& now,
-                                             const cv::Vec3f& lit, const shadow::NoiseEstimate& noise) const {
+                                             const cv::Vec3f& lit, const shadow::NoiseEstimate& noise) {
   if (right_now == nullptr) return false;
-  // The surface point's disparity is the current one in both frames (its
-  // depth did not change; the reference's own there may be an object's
-  // stereo fattening).
-  if (hidden_in_right(row_disp_now, right_now->cols, x, d, row_max_now) ||
-      hidden_in_right(row_disp_ref, right_now->cols, x, d, row_max_ref))
-    return false;  // the right view saw something else there: no evidence
   const auto sum = [](const cv::Vec3f& v) { return v[0] + v[1] + v[2]; };
   const auto q_var = [&](const cv::Vec3f& v) {
     const float total = sum(v);
@@ -536,7 +524,24 @@ bool ShadowDetector::Impl::views_disagree_at(int x, int y, float d, const cv::Ve
       return false;
     any = true;
   }
-  return any;
+  if (!any) return false;
+  // Only for the few that disagree: whether the right view saw something
+  // else there (no evidence then). The surface point's disparity is the
+  // current one in both frames (its depth did not change; the reference's
+  // own there may be an object's stereo fattening). The rows' largest
+  // disparities, which bound the search, are found once per row.
+  const int cols = right_now->cols;
+  if (row_max_now < 0) {
+    const auto finite_max = [cols](const float* row) {
+      float m = 0;
+      for (int i = 0; i < cols; ++i) m = row[i] > m ? row[i] : m;  // NaN compares false
+      return m;
+    };
+    row_max_now = finite_max(row_disp_now);
+    row_max_ref = finite_max(row_disp_ref);
+  }
+  return !hidden_in_right(row_disp_now, cols, x, d, row_max_now) &&
+         !hidden_in_right(row_disp_ref, cols, x, d, row_max_ref);
 }
 
 // A glossy surface's reflection disagrees between the views over a region;
