@@ -4,11 +4,13 @@
 #include "probeless/shadow.hpp"
 #include "quantisation_noise.hpp"
 #include "sun_sky_ratio_vote.hpp"
+#include "view_consistency.hpp"
 
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -25,7 +27,26 @@ struct Candidate {
   float ratio_tolerance;  // how far from the mode its ratio may lie (noise included)
   float darkening;        // 1 - I_now / I_lit
   float shift_var;        // noise variance of one component of `shift` (measured + quantisation)
+  // Votes in the direction and ratio votes; false where the moving object
+  // above it in its column is too close in depth to the surface there for
+  // stereo to tell them apart (see contact_ambiguous): such a candidate is
+  // tested against the frame's votes but does not cast one.
+  bool votes = true;
+  bool views_disagree = false;  // darkened unlike in the right view (views_disagree_at)
 };
+
+// Where an object stands on a surface (a walker's legs and feet on the
+// ground), its lowest part is at about the depth of the surface behind it in
+// the image: the object's disparity is about that of its lowest pixel that
+// stereo did tell from the surface (the object pixel nearest above, in the
+// same column), and the surface's rises or falls away from the contact. Where
+// the two differ by less than the strong depth change, the one at which a
+// change is taken as certain, stereo cannot say which of them the pixel shows
+// (a coarse matcher blends a leg into the ground there), so the pixel's colour
+// change may be the object's own. `object_d` NaN: no object above.
+bool contact_ambiguous(float object_d, float surface_d, float strong_thr) {
+  return std::isfinite(object_d) && std::isfinite(surface_d) && std::abs(object_d - surface_d) < strong_thr;
+}
 
 std::string frame_label(std::int64_t index) { return "frame " + std::to_string(index) + ": "; }
 
@@ -98,6 +119,7 @@ void validate(const ShadowConfig& c) {
   require(std::isfinite(c.moving_density_max) && c.moving_density_max >= 0 && c.moving_density_max <= 1,
           "moving_density_max", "must be in [0, 1]");
   require(c.moving_margin_px >= 0 && c.moving_margin_px <= 32, "moving_margin_px", "must be in [0, 32]");
+  require(std::isfinite(c.view_k_sigma) && c.view_k_sigma >= 0, "view_k_sigma", "must be >= 0");
   require(c.moving_margin_below_px >= 0 && c.moving_margin_below_px <= 32, "moving_margin_below_px",
           "must be in [0, 32]");
 }
@@ -120,13 +142,35 @@ struct ShadowDetector::Impl {
   cv::Mat darkening, darkest_near;            // CV_32F, the penumbra test's maps
 
   void compare(const shadow::StoredFrame& ref, const LinearImage& image, const cv::Mat& disparity,
-               const cv::Mat& static_disparity, ShadowFrameResult& out);
+               const cv::Mat& static_disparity, const cv::Mat& right, ShadowFrameResult& out);
   void classify_pixels(const shadow::StoredFrame& ref, const LinearImage& image, const cv::Mat& disparity,
                        const shadow::NoiseEstimate& noise, ShadowFrameResult& out);
   // Candidates for which `unusable` holds leave the list and are marked
   // unusable (counts, candidate mask and classification follow).
   template <typename Predicate>
   void reject_unusable(ShadowFrameResult& out, Predicate unusable);
+  void note_object(std::size_t column, float disparity, const cv::Vec3f& rgb) {
+    object_above[column] = disparity;
+    if (!(rgb[0] > 0 && rgb[1] > 0 && rgb[2] > 0)) return;
+    const cv::Vec2f chroma(std::log(rgb[0] / rgb[1]), std::log(rgb[2] / rgb[1]));
+    // A running mean over about the last four object rows of the column.
+    cv::Vec2f& mean = object_chroma[column];
+    mean = std::isfinite(mean[0]) ? 0.75f * mean + 0.25f * chroma : chroma;
+  }
+  // The diffuse-surface test (view_consistency.hpp) of a candidate at (x, y)
+  // with disparity d; false when either frame has no right view.
+  bool views_disagree_at(int x, int y, float d, const cv::Vec3f& now, const cv::Vec3f& lit,
+                         const shadow::NoiseEstimate& noise);
+  float row_max_now = -1, row_max_ref = -1;  // the current row's largest disparity per frame; -1 unknown
+  const float* row_disp_now = nullptr;
+  const float* row_disp_ref = nullptr;
+  // Candidates whose views disagree, in a region of such: not a diffuse surface.
+  void reject_non_lambertian(ShadowFrameResult& out);
+  cv::Mat disagree;                    // CV_8UC1, 1 = a candidate whose views disagree
+  const cv::Mat* right_now = nullptr;  // this frame's right view, during compare()
+  const cv::Mat* right_ref = nullptr;  // the reference frame's
+  cv::Vec3f view_gain{1, 1, 1};
+  shadow::RightView right_view;
   void reject_near_moving(ShadowFrameResult& out);
   void reject_grey_regions(ShadowFrameResult& out);
   cv::Mat box_sums, box_integral;  // reject_grey_regions' work buffers
@@ -134,8 +178,14 @@ struct ShadowDetector::Impl {
   void object_mask(const cv::Mat& before, const cv::Mat& disparity, float weak_thr);
   cv::Mat weak_change, strong_change, labels;  // object_mask's work buffers
   cv::Mat object;                              // CV_8UC1, 255 = depth change of the moving object
-  cv::Mat moving_open;                         // CV_8UC1, the moving mask after an opening
-  cv::Mat moving_integral;                     // CV_32S (rows + 1) x (cols + 1), reused
+  cv::Mat surface;  // the disparity the current one is compared with (static scene's or reference's)
+  // Per column, the lowest object pixels seen so far in the row scan: their
+  // disparity and their current log-chromaticity (log R/G, log B/G), averaged
+  // down the column over the last few object rows (one pixel is noisy).
+  std::vector<float> object_above;
+  std::vector<cv::Vec2f> object_chroma;
+  cv::Mat moving_open;      // CV_8UC1, the moving mask after an opening
+  cv::Mat moving_integral;  // CV_32S (rows + 1) x (cols + 1), reused
   void verify(ShadowFrameResult& out, const cv::Vec3f& gain, const shadow::StoredFrame& ref,
               const LinearImage& image);
   void accept_by_ratio(ShadowFrameResult& out, const shadow::VoteResult& direction);
@@ -160,8 +210,14 @@ std::size_t ShadowDetector::buffered_frames() const { return impl_->history.size
 const ShadowConfig& ShadowDetector::config() const { return impl_->config; }
 
 ShadowFrameResult ShadowDetector::process(TimePoint t, std::int64_t index, const LinearImage& image,
-                                          const cv::Mat& disparity, const cv::Mat& static_disparity) {
+                                          const cv::Mat& disparity, const cv::Mat& static_disparity,
+                                          const cv::Mat& right) {
   check_inputs(index, image, disparity);
+  if (!right.empty()) {
+    if (right.size() != image.rgb.size())
+      throw InputError(kWhere, 0, frame_label(index) + "right image must have the left image's size");
+    impl_->right_view.configure(right, image.response);  // throws on a wrong type
+  }
   if (!static_disparity.empty() &&
       (static_disparity.type() != CV_32FC1 || static_disparity.size() != disparity.size()))
     throw InputError(
@@ -189,15 +245,20 @@ ShadowFrameResult ShadowDetector::process(TimePoint t, std::int64_t index, const
         << " s (" << d.history.size() << " buffered)";
     out.skip_reason = why.str();
   } else {
-    d.compare(*ref, image, disparity, static_disparity, out);
+    d.compare(*ref, image, disparity, static_disparity, right, out);
   }
-  d.history.store(t, index, image.rgb, image.flags, disparity);
+  d.history.store(t, index, image.rgb, image.flags, disparity, right);
   return out;
 }
 
 void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearImage& image,
                                    const cv::Mat& disparity, const cv::Mat& static_disparity,
-                                   ShadowFrameResult& out) {
+                                   const cv::Mat& right, ShadowFrameResult& out) {
+  // The right views take part only when both frames have one of one type.
+  const bool views =
+      config.view_k_sigma > 0 && !right.empty() && !ref.right.empty() && ref.right.type() == right.type();
+  right_now = views ? &right : nullptr;
+  right_ref = views ? &ref.right : nullptr;
   out.compared = true;
   out.reference_t = ref.t;
   out.reference_index = ref.index;
@@ -218,10 +279,16 @@ void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearI
   out.moving = cv::Mat::zeros(size, CV_8UC1);
   out.candidates = cv::Mat::zeros(size, CV_8UC1);
   out.classification = cv::Mat::zeros(size, CV_8UC1);
-  object_mask(static_disparity.empty() ? ref.disparity : static_disparity, disparity,
-              noise.disparity_threshold_px);
+  surface = static_disparity.empty() ? ref.disparity : static_disparity;
+  object_mask(surface, disparity, noise.disparity_threshold_px);
   quantisation.configure(image.response, image.full_scale);
+  view_gain = noise.gain;
+  if (right_now != nullptr) {
+    disagree.create(size, CV_8UC1);
+    disagree.setTo(0);
+  }
   classify_pixels(ref, image, disparity, noise, out);
+  if (right_now != nullptr) reject_non_lambertian(out);
   reject_grey_regions(out);
   if (config.moving_margin_px > 0 || config.moving_margin_below_px > 0) reject_near_moving(out);
   if (config.moving_density_radius_px > 0) reject_in_dense_moving(out);
@@ -290,7 +357,19 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
   const float ratio_k = static_cast<float>(config.ratio_noise_k);
   ShadowCounts& n = out.counts;
   using C = ShadowPixelClass;
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  const auto grey_k2 = static_cast<float>(config.grey_k_sigma * config.grey_k_sigma);
+  object_above.assign(static_cast<std::size_t>(image.rgb.cols), kNaN);
+  object_chroma.assign(static_cast<std::size_t>(image.rgb.cols), cv::Vec2f(kNaN, kNaN));
+  const float strong_thr =
+      std::max(noise.disparity_threshold_px, static_cast<float>(config.strong_disparity_change_px));
   for (int y = 0; y < image.rgb.rows; ++y) {
+    const float* ds = surface.ptr<float>(y);
+    if (right_now != nullptr) {
+      row_disp_now = disparity.ptr<float>(y);
+      row_disp_ref = ref.disparity.ptr<float>(y);
+      row_max_now = row_max_ref = -1;  // not known yet (views_disagree_at)
+    }
     const auto* cn = image.rgb.ptr<cv::Vec3f>(y);
     const auto* cr = ref.rgb.ptr<cv::Vec3f>(y);
     const auto* fn = image.flags.ptr<std::uint8_t>(y);
@@ -304,6 +383,7 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
     for (int x = 0; x < image.rgb.cols; ++x) {
       const bool fin_n = std::isfinite(dn[x]), fin_r = std::isfinite(dr[x]);
       const bool depth_change = obj[x] != 0;
+      if (depth_change && fin_n) note_object(static_cast<std::size_t>(x), dn[x], cn[x]);
       if (depth_change) {
         moving[x] = 255;
         cls[x] = static_cast<std::uint8_t>(C::kMoving);
@@ -330,6 +410,16 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
       ++n.changed;
       if (depth_change) continue;
       const bool positive = now[0] > 0 && now[1] > 0 && now[2] > 0 && lit[0] > 0 && lit[1] > 0 && lit[2] > 0;
+      // A clipped channel (a highlight, or the sun's reflection) has no ratio
+      // a diffuse surface would give: a candidate, but not evidence.
+      const bool saturated = (f & kPixelSaturated) != 0 && fin_n && fin_r && positive;
+      if (saturated) {
+        ++n.candidates;
+        cand[x] = 255;
+        ++n.rejected_non_lambertian;
+        cls[x] = static_cast<std::uint8_t>(C::kNonLambertian);
+        continue;
+      }
       if (!usable || !positive) {
         ++n.rejected_unusable;
         cls[x] = static_cast<std::uint8_t>(C::kUnusable);
@@ -356,6 +446,20 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
       cls[x] =
           static_cast<std::uint8_t>(C::kOffDirection);  // until the grey test and the votes say otherwise
       Candidate c{x, y, s, {0, 0}, 0, 1.0f - i_now / i_lit, noise.chroma_var(i_now, i_lit) + var_q};
+      if (views_disagree_at(x, y, dn[x], now, lit, noise)) {
+        c.views_disagree = true;
+        disagree.at<std::uint8_t>(y, x) = 1;
+      }
+      // At the contact, a pixel that looks more like the object above it than
+      // like its own surface before (chromaticity distance), by more than its
+      // noise can explain (grey_k_sigma sigmas of the squared distances' two
+      // components), may be the object: it does not vote.
+      const auto col = static_cast<std::size_t>(x);
+      if (contact_ambiguous(object_above[col], ds[x], strong_thr)) {
+        const cv::Vec2f chroma(std::log(now[0] / now[1]), std::log(now[2] / now[1]));
+        const cv::Vec2f to_object = chroma - object_chroma[col];
+        c.votes = !(s.dot(s) > to_object.dot(to_object) + 2.0f * grey_k2 * c.shift_var);
+      }
       if (ratio_tol > 0 && shadow::sun_sky_ratio_point(lit, now, c.ratio)) {
         // d log(y_c) = -d log(r_c) / (1 - r_c): a weak shadow's ratio is noisy.
         const float r_max = std::max({now[0] / lit[0], now[1] / lit[1], now[2] / lit[2]});
@@ -367,6 +471,107 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
       candidates.push_back(c);
     }
   }
+}
+
+namespace {
+
+// Whether the surface point at x of a row (disparity d0) is hidden in the right
+// view by something nearer: a pixel x' > x whose disparity is larger by
+// x' - x - 0.5 or more lands on the same right pixel (or beyond it, nearer). Stereo's
+// left-right check misses some of these at a moving object's outline.
+// Only x' up to x + (row_max - row[x]) + 1 can do that.
+bool hidden_in_right(const float* row, int cols, int x, float d0, float row_max) {
+  if (!std::isfinite(d0)) return true;
+  const int reach = std::min(cols - 1, x + static_cast<int>(row_max - d0) + 1);
+  for (int xp = x + 1; xp <= reach; ++xp)
+    if (row[xp] - d0 >= static_cast<float>(xp - x) - 0.5f) return true;  // NaN compares false
+  return false;
+}
+
+}  // namespace
+
+// The right pixel of the same surface point is at x - d (rectified views);
+// it is read in both frames at that place (the depth did not change), with
+// the left view's gain (the views share the exposure). Disparity is off by a
+// fraction of a pixel, and at a shadow's edge that is the other side of the
+// edge: the views disagree only when none of the right pixels x - d - 1,
+// x - d, x - d + 1 agrees. The difference of the two log ratios has the
+// variance of four R+G+B values: the measured relative two-frame noise at
+// both intensities covers one view's pair, so twice that, plus each value's
+// quantisation (sum_c (v_c / I)^2 var log v_c).
+bool ShadowDetector::Impl::views_disagree_at(int x, int y, float d, const cv::Vec3f& now,
+                                             const cv::Vec3f& lit, const shadow::NoiseEstimate& noise) {
+  if (right_now == nullptr) return false;
+  const auto sum = [](const cv::Vec3f& v) { return v[0] + v[1] + v[2]; };
+  const auto q_var = [&](const cv::Vec3f& v) {
+    const float total = sum(v);
+    float var = 0;
+    for (int c = 0; c < 3; ++c) var += (v[c] / total) * (v[c] / total) * quantisation.log_var(v[c]);
+    return var;
+  };
+  const float i_now = sum(now), i_lit = sum(lit);
+  const float left_var = noise.rel_var(i_now) + noise.rel_var(i_lit) + q_var(now) + q_var(lit);
+  const int centre = x - static_cast<int>(std::lround(d));
+  bool any = false;
+  for (int xr = centre - 1; xr <= centre + 1; ++xr) {
+    if (xr < 0 || xr >= right_now->cols) continue;
+    const cv::Vec3f rn = right_view.linear_at(*right_now, xr, y);
+    const cv::Vec3f rr = right_view.linear_at(*right_ref, xr, y);
+    const cv::Vec3f rl(view_gain[0] * rr[0], view_gain[1] * rr[1], view_gain[2] * rr[2]);
+    if (!(sum(rn) > 0 && sum(rl) > 0)) continue;
+    if (!shadow::views_disagree({i_now, i_lit, sum(rn), sum(rl)}, left_var + q_var(rn) + q_var(rl),
+                                static_cast<float>(config.view_k_sigma)))
+      return false;
+    any = true;
+  }
+  if (!any) return false;
+  // Only for the few that disagree: whether the right view saw something
+  // else there (no evidence then). The surface point's disparity is the
+  // current one in both frames (its depth did not change; the reference's
+  // own there may be an object's stereo fattening). The rows' largest
+  // disparities, which bound the search, are found once per row.
+  const int cols = right_now->cols;
+  if (row_max_now < 0) {
+    const auto finite_max = [cols](const float* row) {
+      float m = 0;
+      for (int i = 0; i < cols; ++i) m = row[i] > m ? row[i] : m;  // NaN compares false
+      return m;
+    };
+    row_max_now = finite_max(row_disp_now);
+    row_max_ref = finite_max(row_disp_ref);
+  }
+  return !hidden_in_right(row_disp_now, cols, x, d, row_max_now) &&
+         !hidden_in_right(row_disp_ref, cols, x, d, row_max_ref);
+}
+
+// A glossy surface's reflection disagrees between the views over a region;
+// a pixel on a shadow's edge, whose right pixel lies across the edge, or one
+// that the right camera saw hidden without stereo saying so, disagrees alone
+// or in a thin line. A disagreeing candidate is rejected as non_lambertian
+// when at least min_verified_neighbours of its 8 neighbours disagree too (the
+// rule the cleaning applies to verified pixels); the others stay candidates.
+void ShadowDetector::Impl::reject_non_lambertian(ShadowFrameResult& out) {
+  const int rows = disagree.rows, cols = disagree.cols;
+  const int need = std::max(config.min_verified_neighbours, 1);
+  std::size_t kept = 0;
+  for (const Candidate& c : candidates) {
+    int neighbours = 0;
+    if (c.views_disagree)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int yy = c.y + dy, xx = c.x + dx;
+          if ((dx || dy) && yy >= 0 && yy < rows && xx >= 0 && xx < cols)
+            neighbours += disagree.at<std::uint8_t>(yy, xx);
+        }
+    if (c.views_disagree && neighbours >= need) {
+      ++out.counts.rejected_non_lambertian;
+      out.classification.at<std::uint8_t>(c.y, c.x) =
+          static_cast<std::uint8_t>(ShadowPixelClass::kNonLambertian);
+    } else {
+      candidates[kept++] = c;
+    }
+  }
+  candidates.resize(kept);
 }
 
 // The grey test, on the evidence of a neighbourhood rather than of a pixel: at
@@ -390,19 +595,48 @@ void ShadowDetector::Impl::reject_grey_regions(ShadowFrameResult& out) {
   const double k2 = config.grey_k_sigma * config.grey_k_sigma;
   const double floor2 = config.min_chroma_shift * config.min_chroma_shift;
   const int rows = box.height, cols = box.width;
+  // Not grey at radius `radius`: enough candidates, and a mean shift beyond
+  // both its noise and the floor.
+  const auto box_sum = [&](int cx, int cy, int radius) {
+    const int bx0 = std::max(cx - radius, 0), bx1 = std::min(cx + radius + 1, cols);
+    const int by0 = std::max(cy - radius, 0), by1 = std::min(cy + radius + 1, rows);
+    return cv::Vec4d(box_integral.at<cv::Vec4d>(by1, bx1) - box_integral.at<cv::Vec4d>(by0, bx1) -
+                     box_integral.at<cv::Vec4d>(by1, bx0) + box_integral.at<cv::Vec4d>(by0, bx0));
+  };
+  // `near`: the mean shift of the candidate's own small box, which must lie
+  // nearer the wide region's mean than grey (zero shift): a region that mixes
+  // a shadow with a grey patch beside it has a mean shift, and the grey part
+  // of the mix must not pass by it.
+  const auto passes = [&](const cv::Vec4d& sum, const cv::Vec4d* near) {
+    const double n = sum[3];
+    if (n < config.min_region_candidates) return false;
+    const double mr = sum[0] / n, mb = sum[1] / n, mean_var = sum[2] / n;
+    const double m2 = mr * mr + mb * mb;
+    // |a - m|^2 < |a|^2  <=>  a . m > |m|^2 / 2 (a = the small box's mean)
+    if (near != nullptr && !(((*near)[0] * mr + (*near)[1] * mb) / (*near)[3] > 0.5 * m2)) return false;
+    return m2 >= std::max(k2 * mean_var / n, floor2);
+  };
+  // The wider box is for noise only: a small box that has its candidates
+  // and a mean shift beyond the floor, but not beyond its noise. One whose
+  // mean lies below the floor is grey whatever the noise.
+  const auto noise_limited = [&](const cv::Vec4d& sum) {
+    const double n = sum[3];
+    if (n < config.min_region_candidates) return false;
+    const double mr = sum[0] / n, mb = sum[1] / n;
+    return mr * mr + mb * mb >= floor2;
+  };
   std::size_t kept = 0;
   for (const Candidate& c : candidates) {
     const int cx = c.x - box.x, cy = c.y - box.y;
-    const int bx0 = std::max(cx - r, 0), bx1 = std::min(cx + r + 1, cols);
-    const int by0 = std::max(cy - r, 0), by1 = std::min(cy + r + 1, rows);
-    const cv::Vec4d sum = box_integral.at<cv::Vec4d>(by1, bx1) - box_integral.at<cv::Vec4d>(by0, bx1) -
-                          box_integral.at<cv::Vec4d>(by1, bx0) + box_integral.at<cv::Vec4d>(by0, bx0);
-    const double n = sum[3];
-    bool grey = n < config.min_region_candidates;
-    if (!grey) {
-      const double mr = sum[0] / n, mb = sum[1] / n, mean_var = sum[2] / n;
-      grey = !(mr * mr + mb * mb >= std::max(k2 * mean_var / n, floor2));
-    }
+    // A candidate at a shadow's edge or in a sparse part of it (noise
+    // rejected its neighbours) has few candidates in its box, and at 2-3 DN
+    // their mean is not precise enough; the box of twice the radius holds
+    // about four times as many, so half the noise on their mean. The floor
+    // holds at both radii, so a grey region stays grey at either; at the
+    // wider one the candidate's own box must look like the region.
+    const cv::Vec4d small = box_sum(cx, cy, r);
+    const bool grey =
+        !passes(small, nullptr) && !(noise_limited(small) && passes(box_sum(cx, cy, 2 * r), &small));
     if (grey) {
       ++out.counts.rejected_grey;
       out.classification.at<std::uint8_t>(c.y, c.x) = static_cast<std::uint8_t>(ShadowPixelClass::kGrey);
@@ -478,7 +712,8 @@ void ShadowDetector::Impl::reject_in_dense_moving(ShadowFrameResult& out) {
 void ShadowDetector::Impl::verify(ShadowFrameResult& out, const cv::Vec3f& gain,
                                   const shadow::StoredFrame& ref, const LinearImage& image) {
   votes.clear();
-  for (const Candidate& c : candidates) votes.push_back(c.shift);
+  for (const Candidate& c : candidates)
+    if (c.votes) votes.push_back(c.shift);
   shadow::VoteConfig vc{config.vote_bins, config.angle_tolerance_deg, config.min_votes};
   const shadow::VoteResult vote = shadow::vote_blue_shift(votes, vc, histogram);
   out.direction_found = vote.found;
@@ -511,7 +746,7 @@ void ShadowDetector::Impl::accept_by_ratio(ShadowFrameResult& out, const shadow:
   for (std::size_t i = 0; i < candidates.size(); ++i)
     if (direction.found && shadow::consistent_with(candidates[i].shift, direction.direction, cos_tol)) {
       along_direction[i] = 1;
-      if (candidates[i].ratio_tolerance > 0) votes.push_back(candidates[i].ratio);
+      if (candidates[i].ratio_tolerance > 0 && candidates[i].votes) votes.push_back(candidates[i].ratio);
     }
   const bool use_ratio = config.ratio_tolerance > 0;
   shadow::RatioVoteResult ratio;
