@@ -1,9 +1,9 @@
 # Frame sources (frame_source.hpp, source_registry.hpp): the DeviceSource base,
 # the registry, and one folder per back end.
 probeless_stage(drivers
-  SOURCES base/device_source.cpp base/device_clock.cpp registry/source_registry.cpp
+  SOURCES base/device_source.cpp base/device_clock.cpp base/angle_history.cpp registry/source_registry.cpp
           replay/pacing_clock.cpp replay/replay_source.cpp replay/replay_kind.cpp
-          encoder/quadrature_decoder.cpp encoder/encoder_angles.cpp
+          encoder/quadrature_decoder.cpp encoder/encoder_angles.cpp encoder/encoder_settings.cpp
           v4l2/v4l2_io.cpp v4l2/v4l2_source.cpp v4l2/v4l2_kind.cpp
   DEPENDS probeless_recording PkgConfig::TOMLPP Threads::Threads)
 # Sources are named by their back end: #include "replay/replay_source.hpp".
@@ -25,6 +25,7 @@ pkg_check_modules(GPIOD IMPORTED_TARGET GLOBAL libgpiod)
 if(GPIOD_FOUND)
   target_sources(probeless_drivers PRIVATE encoder/gpiod_edge_reader.cpp)
   target_link_libraries(probeless_drivers PUBLIC PkgConfig::GPIOD)
+  target_compile_definitions(probeless_drivers PRIVATE PROBELESS_WITH_GPIOD)
 else()
   message(STATUS "libgpiod not found: built without GPIO encoders")
 endif()

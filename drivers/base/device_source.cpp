@@ -96,6 +96,11 @@ std::optional<Frame> DeviceSource::deliver(Frame frame) {
   if (!frame.host_time)
     frame.host_time =
         std::chrono::time_point_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now());
+  if (angles_) {
+    const std::optional<AngleSample> a = angles_->at(frame.t);
+    frame.pan_deg = a ? a->pan_deg : std::nullopt;
+    frame.tilt_deg = a ? a->tilt_deg : std::nullopt;
+  }
   frame.after_gap = gap_;
   gap_ = false;
   ++frames_;

@@ -5,6 +5,7 @@
 
 #include "encoder/edge_reader.hpp"
 #include "encoder/quadrature_decoder.hpp"
+#include "probeless/angle_history.hpp"
 #include "probeless/frame_source.hpp"
 
 #include <atomic>
@@ -15,6 +16,10 @@
 
 namespace probeless::drivers {
 
+// A reader that reports at least every 50 ms leaves a frame's time at most
+// that far past its last reading; a reader that stopped gives no angles.
+constexpr std::chrono::nanoseconds kDefaultAngleHold = std::chrono::milliseconds(250);
+
 struct EncoderAxis {
   unsigned line_a = 0, line_b = 1;
   std::optional<unsigned> line_index;
@@ -24,11 +29,13 @@ struct EncoderAxis {
 class EncoderAngles : public AngleSource {
  public:
   // `reader` delivers the lines of both axes; an absent axis is not read.
+  // `hold`: how long after the last reading a frame still takes its angles.
   EncoderAngles(std::unique_ptr<EdgeReader> reader, std::optional<EncoderAxis> pan,
-                std::optional<EncoderAxis> tilt);
+                std::optional<EncoderAxis> tilt, std::chrono::nanoseconds hold = kDefaultAngleHold);
   ~EncoderAngles() override;
 
   std::optional<AngleSample> latest() const override;
+  std::optional<AngleSample> at(TimePoint t) const override;
   std::string describe() const override;
   std::uint64_t missed_edges() const;
 
@@ -39,11 +46,13 @@ class EncoderAngles : public AngleSource {
   };
   void run();
   void feed(Axis& axis, const LineEdge& edge);
+  AngleSample sample_at(TimePoint t) const;
 
   std::unique_ptr<EdgeReader> reader_;
   std::optional<Axis> pan_, tilt_;
-  mutable std::mutex mutex_;  // guards the decoders and read_at_
-  std::optional<std::int64_t> read_at_ns_;
+  std::chrono::nanoseconds hold_;
+  mutable std::mutex mutex_;  // guards the decoders and history_
+  AngleHistory history_;
   std::atomic<bool> stopping_{false};
   std::thread thread_;
 };

@@ -84,12 +84,14 @@ void QuadratureDecoder::on_index(const EdgeEvent& edge) {
   certain_ = true;
 }
 
-double QuadratureDecoder::degrees() const {
+double count_to_degrees(std::int64_t count, const QuadratureConfig& config) {
   const double turns =
-      static_cast<double>(config_.direction * count_) / static_cast<double>(config_.counts_per_rev);
-  const double deg = config_.offset_deg + 360.0 * turns;
+      static_cast<double>(config.direction * count) / static_cast<double>(config.counts_per_rev);
+  const double deg = config.offset_deg + 360.0 * turns;
   return deg - 360.0 * std::floor((deg + 180.0) / 360.0);
 }
+
+double QuadratureDecoder::degrees() const { return count_to_degrees(count_, config_); }
 
 CounterUnwrapper::CounterUnwrapper(int bits) {
   if (bits < 2 || bits > 63) throw std::invalid_argument("counter bits must be from 2 to 63");

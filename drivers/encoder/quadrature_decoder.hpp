@@ -43,6 +43,9 @@ struct QuadratureConfig {
   std::optional<std::int64_t> index_count;
 };
 
+// offset_deg + direction * count * 360 / counts_per_rev, wrapped to [-180, 180).
+double count_to_degrees(std::int64_t count, const QuadratureConfig& config);
+
 class QuadratureDecoder {
  public:
   explicit QuadratureDecoder(QuadratureConfig config, bool initial_a = false, bool initial_b = false);

@@ -1,5 +1,6 @@
 #include "probeless/source_registry.hpp"
 
+#include "encoder/encoder_settings.hpp"
 #include "probeless/error.hpp"
 #include "replay/replay_kind.hpp"
 #include "v4l2/v4l2_kind.hpp"
@@ -48,9 +49,21 @@ void check_source(const std::string& name, const toml::table& options, const std
   kind->check(options, file);
 }
 
+void check_encoders(const toml::table& encoders, const std::string& file) {
+  drivers::parse_encoder_settings(encoders, file);
+}
+
 std::unique_ptr<FrameSource> make_source(const SourceSpec& spec, const std::string& file, SourceLogFn log) {
   check_source(spec.kind, spec.options, file, 0);
-  return find_source_kind(spec.kind)->make(spec, file, std::move(log));
+  if (spec.encoders.empty()) return find_source_kind(spec.kind)->make(spec, file, std::move(log));
+  const drivers::EncoderSettings encoders = drivers::parse_encoder_settings(spec.encoders, file);
+  std::unique_ptr<FrameSource> source = find_source_kind(spec.kind)->make(spec, file, log);
+  auto* device = dynamic_cast<DeviceSource*>(source.get());
+  if (!device)
+    throw std::invalid_argument(file + ": [source.encoders]: the " + spec.kind +
+                                " source takes no encoders (a recording carries its frames' angles)");
+  device->attach_angles(drivers::open_encoders(encoders, std::move(log)));
+  return source;
 }
 
 std::string list_sources() {

@@ -19,6 +19,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
@@ -57,6 +58,24 @@ class FrameSource {
   virtual void stop() = 0;
 };
 
+// Pan and tilt of the camera head, from encoders.
+struct AngleSample {
+  TimePoint t;                    // when the angles were read, UTC
+  std::optional<double> pan_deg;  // absent when the axis has no encoder
+  std::optional<double> tilt_deg;
+};
+
+class AngleSource {
+ public:
+  virtual ~AngleSource() = default;
+  // The most recent reading, nullopt before the first one.
+  virtual std::optional<AngleSample> latest() const = 0;
+  // The angles at time t (UTC), interpolated between readings (see
+  // angle_history.hpp); nullopt when t is outside what the source has read.
+  virtual std::optional<AngleSample> at(TimePoint t) const = 0;
+  virtual std::string describe() const = 0;
+};
+
 // Thrown by a back end's hooks when the device is gone or not (yet) there:
 // the base closes it and reconnects. Any other exception is a configuration
 // error and ends the source.
@@ -82,6 +101,9 @@ class DeviceSource : public FrameSource {
   SourceState state() const final { return state_; }
   SourceStats stats() const final;
   void stop() final { stopped_ = true; }
+  // Frames then carry the pan/tilt `angles` gives at their time t (an axis it
+  // cannot give is absent). Call before the first next().
+  void attach_angles(std::shared_ptr<const AngleSource> angles) { angles_ = std::move(angles); }
 
  protected:
   // Opens, configures and starts the device. DeviceLost when it is absent.
@@ -115,6 +137,7 @@ class DeviceSource : public FrameSource {
   Rig rig_;
   ReconnectPolicy policy_;
   SourceLogFn log_;
+  std::shared_ptr<const AngleSource> angles_;
   std::string last_open_error_;
   std::atomic<SourceState> state_{SourceState::Reconnecting};
   std::atomic<bool> stopped_{false};
@@ -126,21 +149,6 @@ class DeviceSource : public FrameSource {
   Clock::time_point last_frame_at_{};
   std::int64_t next_index_ = 0;
   std::atomic<std::uint64_t> frames_{0}, drops_{0}, errors_{0}, reconnects_{0};
-};
-
-// Pan and tilt of the camera head, from encoders.
-struct AngleSample {
-  TimePoint t;                    // when the angles were read, UTC
-  std::optional<double> pan_deg;  // absent when the axis has no encoder
-  std::optional<double> tilt_deg;
-};
-
-class AngleSource {
- public:
-  virtual ~AngleSource() = default;
-  // The most recent reading, nullopt before the first one.
-  virtual std::optional<AngleSample> latest() const = 0;
-  virtual std::string describe() const = 0;
 };
 
 }  // namespace probeless

@@ -23,6 +23,7 @@ struct SourceSpec {
   bool max_rate = false;        // replay as fast as the pipeline goes (never drops)
   bool loop = false;            // replay: start over at the end
   toml::table options;          // [source.<kind>] (empty when absent)
+  toml::table encoders;         // [source.encoders]: pan/tilt for a live source's frames (empty when absent)
 };
 
 struct SourceKind {
@@ -47,10 +48,11 @@ const SourceKind* find_source_kind(const std::string& name);
 // for an unknown kind). Pass the table as parsed from the file: a copy of a
 // TOML table (such as SourceSpec::options) no longer knows its lines.
 void check_source(const std::string& kind, const toml::table& options, const std::string& file, int line);
-// Opens the configured source; throws with a message naming what is wrong:
-// std::invalid_argument when the configuration lacks what the kind needs or
-// holds a bad value (probelessd exits 78), anything else when the source
-// cannot be opened (exit 66).
+// Checks [source.encoders] (the table as parsed): InputError naming the line and key.
+void check_encoders(const toml::table& encoders, const std::string& file);
+// Opens the configured source (and its encoders, whose angles its frames then carry); throws with a message
+// naming what is wrong: std::invalid_argument when the configuration lacks what the kind needs or holds a bad
+// value (probelessd exits 78), anything else when the source cannot be opened (exit 66).
 std::unique_ptr<FrameSource> make_source(const SourceSpec& spec, const std::string& file, SourceLogFn log);
 // probelessd --list-sources: every back end and the devices it finds.
 std::string list_sources();

@@ -77,6 +77,10 @@ void parse_source(const toml::table* table, const std::string& file, SourceSecti
       if (node.is_table() && find_source_kind(std::string(key.str()))) t.read_table(std::string(key.str()));
   const toml::table* own = t.read_table(s.kind);
   if (own) s.options = *own;
+  if (const toml::table* encoders = t.read_table("encoders")) {
+    check_encoders(*encoders, file);  // the parsed table itself, for its lines
+    s.encoders = *encoders;
+  }
   t.read("path", s.path);
   t.read("rate", s.rate, 1e-3, 1e3);
   t.read("max_rate", s.max_rate);
@@ -204,6 +208,7 @@ std::string restart_only_changes(const ServiceConfig& a, const ServiceConfig& b)
   check(a.source.max_rate != b.source.max_rate, "[source] max_rate");
   check(a.source.loop != b.source.loop, "[source] loop");
   check(a.source.options != b.source.options, "[source.<kind>]");
+  check(a.source.encoders != b.source.encoders, "[source.encoders]");
   check(a.source.wait_for_clients != b.source.wait_for_clients, "[source] wait_for_clients");
   check(a.site.latitude != b.site.latitude || a.site.longitude != b.site.longitude ||
             a.site.height_m != b.site.height_m ||

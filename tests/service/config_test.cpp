@@ -121,6 +121,8 @@ TEST(ServiceConfig, ErrorsNameFileLineAndKey) {
       {"[source]\nlop = true\n", 2, "[source] lop: unknown key"},
       {"[source]\nkind = \"replay\"\n[source.replay]\nspeed = 2\n", 4, "[source.replay] speed: unknown key"},
       {"[source.gige]\nx = 1\n", 1, "[source] gige: unknown key"},
+      {"[source.encoders.pan]\nchip = \"gpiochip0\"\nline_a = 1\nline_b = 2\nlinea = 3\n", 5,
+       "[source.encoders.pan] linea: unknown key"},
       {"[site]\nlatitude = 91.0\n", 2, "[site] latitude"},
       {"[site]\nlongitude = true\n", 2, "[site] longitude: expected a number"},
       {"[site]\nheight_m = \"high\"\n", 2, "[site] height_m: expected a number"},

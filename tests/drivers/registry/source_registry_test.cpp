@@ -71,5 +71,20 @@ TEST(SourceRegistry, MakesAReplaySourceBehindTheCommonInterface) {
   EXPECT_EQ(source->state(), SourceState::Finished);
 }
 
+TEST(SourceRegistry, EncodersGoWithLiveSourcesOnly) {
+  test::TempDir dir;
+  test::write_tiny_recording(dir.path(), 1);
+  SourceSpec s = spec_of("replay");
+  s.path = dir.path().string();
+  s.encoders = toml::parse("[pan]\nusb = \"1209:7050\"\n");
+  try {
+    make_source(s, "p.toml", {});
+    FAIL() << "made";
+  } catch (const std::invalid_argument& e) {  // a config error (exit 78)
+    EXPECT_NE(std::string(e.what()).find("the replay source takes no encoders"), std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace probeless
