@@ -4,6 +4,7 @@ probeless_stage(drivers
   SOURCES base/device_source.cpp base/device_clock.cpp base/angle_history.cpp registry/source_registry.cpp
           replay/pacing_clock.cpp replay/replay_source.cpp replay/replay_kind.cpp
           encoder/quadrature_decoder.cpp encoder/encoder_angles.cpp encoder/encoder_settings.cpp
+          encoder/usb_counter_report.cpp encoder/usb_encoder.cpp
           v4l2/v4l2_io.cpp v4l2/v4l2_source.cpp v4l2/v4l2_kind.cpp
   DEPENDS probeless_recording PkgConfig::TOMLPP Threads::Threads)
 # Sources are named by their back end: #include "replay/replay_source.hpp".
@@ -28,4 +29,15 @@ if(GPIOD_FOUND)
   target_compile_definitions(probeless_drivers PRIVATE PROBELESS_WITH_GPIOD)
 else()
   message(STATUS "libgpiod not found: built without GPIO encoders")
+endif()
+
+# USB counter devices for encoders (libusb-1.0): the transport; the protocol
+# and the device's state machine are built regardless.
+pkg_check_modules(LIBUSB IMPORTED_TARGET GLOBAL libusb-1.0)
+if(LIBUSB_FOUND)
+  target_sources(probeless_drivers PRIVATE encoder/libusb_transport.cpp)
+  target_link_libraries(probeless_drivers PUBLIC PkgConfig::LIBUSB)
+  target_compile_definitions(probeless_drivers PRIVATE PROBELESS_WITH_LIBUSB)
+else()
+  message(STATUS "libusb-1.0 not found: built without USB encoders")
 endif()
