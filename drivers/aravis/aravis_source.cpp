@@ -76,7 +76,13 @@ void AravisSource::stamp(Frame& frame, std::uint64_t frame_id, std::int64_t devi
   frame.device_timestamp_ns = device_ns;
   frame.host_time = host;
   frame.t = clock_.to_utc(device_ns, host);
-  frame.exposure = exposure_;
+  // The readings are up to a second old: only a value the config fixed (auto
+  // exposure or auto gain off) is known to be this frame's, and only such a
+  // value is passed on (the shadow stage takes exposure ratios from it).
+  frame.exposure.white_balance = exposure_.white_balance;
+  const AravisDeviceConfig& config = settings_.devices.front();
+  if (config.exposure_us) frame.exposure.exposure_us = exposure_.exposure_us;
+  if (config.gain_db) frame.exposure.gain_db = exposure_.gain_db;
 }
 
 std::optional<Frame> AravisSource::read_single(std::chrono::milliseconds timeout) {

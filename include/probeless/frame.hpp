@@ -5,6 +5,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 
@@ -16,6 +17,8 @@ namespace probeless {
 // - disparity is CV_32FC1 in pixels, NaN where there is no valid disparity.
 // What the camera says about how it took the frame, when it says it.
 struct ExposureInfo {
+  // Live sources give only values that hold for this very frame (a value read
+  // back from a camera in auto exposure may be older than the frame).
   std::optional<double> exposure_us;       // exposure time, microseconds
   std::optional<double> gain_db;           // analogue gain, dB
   std::optional<cv::Vec3d> white_balance;  // R, G, B multipliers applied by the camera
@@ -38,5 +41,16 @@ struct Frame {
   std::optional<double> pan_deg;  // encoder angles, if any
   std::optional<double> tilt_deg;
 };
+
+// The camera's relative exposure: what a linear pixel value is proportional
+// to for a fixed scene, exposure time x analogue gain (exposure_us *
+// 10^(gain_db / 20)). nullopt unless the frame carries both. The ratio of two
+// frames' values is the auto-exposure gain between them (shadow stage), and
+// the value itself is an ExposureInput::level (estimate.hpp) up to a constant.
+inline std::optional<double> relative_exposure(const ExposureInfo& e) {
+  if (!e.exposure_us || !(*e.exposure_us > 0) || !std::isfinite(*e.exposure_us)) return std::nullopt;
+  if (!e.gain_db || !std::isfinite(*e.gain_db)) return std::nullopt;
+  return *e.exposure_us * std::pow(10.0, *e.gain_db / 20.0);
+}
 
 }  // namespace probeless

@@ -22,6 +22,8 @@ struct FrameEntry {
   std::optional<std::string> disparity;
   std::optional<double> pan_deg;
   std::optional<double> tilt_deg;
+  std::optional<double> exposure_us;  // the camera's, when it said (live recordings)
+  std::optional<double> gain_db;
   int line = 0;  // line number in frames.jsonl (1-based)
 };
 

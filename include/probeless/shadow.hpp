@@ -31,6 +31,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 namespace probeless {
 
@@ -153,8 +154,13 @@ class ShadowDetector {
   // reference frame's: pixels that the object covered only in the reference
   // frame (and the stereo fattening of its outline there, ~10 px) show the
   // static surface now and are not lost as "moving".
+  //
+  // exposure (optional, > 0): the camera's relative exposure for this frame
+  // (relative_exposure(), frame.hpp). When this frame and the reference both
+  // have one, their ratio is the gain (all channels) instead of the estimate.
   ShadowFrameResult process(TimePoint t, std::int64_t index, const LinearImage& image,
-                            const cv::Mat& disparity, const cv::Mat& static_disparity = {});
+                            const cv::Mat& disparity, const cv::Mat& static_disparity = {},
+                            std::optional<double> exposure = std::nullopt);
 
   // Forgets all buffered frames (call when the camera pose changes).
   void reset();

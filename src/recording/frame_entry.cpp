@@ -49,6 +49,9 @@ FrameEntry parse_frame_entry(const std::string& line_text, const std::string& fi
     e.disparity = require_relative_path(obj, "disparity", ctx);
   e.pan_deg = optional_number(obj, "pan_deg", ctx);
   e.tilt_deg = optional_number(obj, "tilt_deg", ctx);
+  e.exposure_us = optional_number(obj, "exposure_us", ctx);
+  if (e.exposure_us && !(*e.exposure_us > 0)) ctx.fail("exposure_us: must be > 0");
+  e.gain_db = optional_number(obj, "gain_db", ctx);
   return e;
 }
 

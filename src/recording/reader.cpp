@@ -67,6 +67,8 @@ Frame RecordingReader::load(std::size_t i) const {
   f.index = e.index;
   f.t = e.t;
   f.pan_deg = e.pan_deg;
+  f.exposure.exposure_us = e.exposure_us;
+  f.exposure.gain_db = e.gain_db;
   f.tilt_deg = e.tilt_deg;
   const ImageOrigin left{(dir_ / e.left).string(), index_file + ":" + std::to_string(e.line)};
   const ImageOrigin right{(dir_ / e.right).string(), left.referenced_from};

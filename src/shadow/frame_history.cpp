@@ -24,7 +24,7 @@ const StoredFrame* FrameHistory::nearest(TimePoint target, double tolerance_s) c
 }
 
 bool FrameHistory::store(TimePoint t, std::int64_t index, const cv::Mat& rgb, const cv::Mat& flags,
-                         const cv::Mat& disparity) {
+                         const cv::Mat& disparity, std::optional<double> exposure) {
   if (!frames_.empty() && seconds_between(frames_.back().t, t) < min_interval_s_) return false;
   evict_older_than(
       t - std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(window_s_)));
@@ -39,6 +39,7 @@ bool FrameHistory::store(TimePoint t, std::int64_t index, const cv::Mat& rgb, co
   }
   slot.t = t;
   slot.index = index;
+  slot.exposure = exposure;
   rgb.copyTo(slot.rgb);  // copyTo reuses the slot's buffer when the size matches
   flags.copyTo(slot.flags);
   disparity.copyTo(slot.disparity);

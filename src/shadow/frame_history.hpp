@@ -17,6 +17,8 @@ struct StoredFrame {
   cv::Mat rgb;        // CV_32FC3 linear
   cv::Mat flags;      // CV_8UC1 PixelFlag bits
   cv::Mat disparity;  // CV_32F px, NaN = invalid
+  // The camera's relative exposure (ShadowDetector::process), if it said.
+  std::optional<double> exposure;
 };
 
 class FrameHistory {
@@ -31,7 +33,7 @@ class FrameHistory {
   // Copies the frame in (reusing evicted buffers, so steady state allocates nothing).
   // Returns false when it was not stored (too close to the newest one).
   bool store(TimePoint t, std::int64_t index, const cv::Mat& rgb, const cv::Mat& flags,
-             const cv::Mat& disparity);
+             const cv::Mat& disparity, std::optional<double> exposure = std::nullopt);
   void clear();
   std::size_t size() const { return frames_.size(); }
   std::optional<TimePoint> newest_t() const;

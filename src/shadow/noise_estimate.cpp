@@ -113,22 +113,27 @@ float lit_sum(const NoiseScratch::Sample& s, const cv::Vec3f& gain) {
 // The gain is a median of ratios; pixels that really changed (shadows, the
 // moving object's colour) are then excluded by their intensity residual and
 // the median recomputed over the rest.
+// Marks the samples whose intensity residual under `gain` is within 3 sigma.
+void mark_inliers(NoiseScratch& scratch, const cv::Vec3f& gain) {
+  auto& e = scratch.values2;
+  e.clear();
+  for (const auto& s : scratch.samples) e.push_back(sum3(s.now) / lit_sum(s, gain) - 1.0f);
+  std::vector<float>& tmp = scratch.values;
+  tmp = e;
+  const float centre = median_inplace(tmp);
+  for (float& x : tmp) x = std::abs(x - centre);
+  const float limit = 3.0f * kMadToSigma * median_inplace(tmp) + 1e-6f;
+  scratch.inlier.resize(scratch.samples.size());
+  for (std::size_t i = 0; i < scratch.samples.size(); ++i)
+    scratch.inlier[i] = std::abs(e[i] - centre) <= limit;
+}
+
 cv::Vec3f estimate_gain(NoiseScratch& scratch) {
-  auto& samples = scratch.samples;
-  auto& inlier = scratch.inlier;
-  inlier.assign(samples.size(), 1);
-  cv::Vec3f gain = median_gain(samples, inlier, scratch.values);
+  scratch.inlier.assign(scratch.samples.size(), 1);
+  cv::Vec3f gain = median_gain(scratch.samples, scratch.inlier, scratch.values);
   for (int iteration = 0; iteration < 2; ++iteration) {
-    auto& e = scratch.values2;
-    e.clear();
-    for (const auto& s : samples) e.push_back(sum3(s.now) / lit_sum(s, gain) - 1.0f);
-    std::vector<float>& tmp = scratch.values;
-    tmp = e;
-    const float centre = median_inplace(tmp);
-    for (float& x : tmp) x = std::abs(x - centre);
-    const float limit = 3.0f * kMadToSigma * median_inplace(tmp) + 1e-6f;
-    for (std::size_t i = 0; i < samples.size(); ++i) inlier[i] = std::abs(e[i] - centre) <= limit;
-    gain = median_gain(samples, inlier, scratch.values);
+    mark_inliers(scratch, gain);
+    gain = median_gain(scratch.samples, scratch.inlier, scratch.values);
   }
   return gain;
 }
@@ -236,13 +241,20 @@ void fit_chroma_noise(NoiseScratch& scratch, NoiseEstimate& out) {
 
 NoiseEstimate estimate_noise(const cv::Mat& rgb_now, const cv::Mat& flags_now, const cv::Mat& disp_now,
                              const cv::Mat& rgb_ref, const cv::Mat& flags_ref, const cv::Mat& disp_ref,
-                             const NoiseConfig& config, NoiseScratch& scratch) {
+                             const NoiseConfig& config, NoiseScratch& scratch,
+                             std::optional<float> known_gain) {
   NoiseEstimate out;
   out.disparity_threshold_px = disparity_threshold(disp_now, disp_ref, config, scratch.values);
   collect_samples(rgb_now, flags_now, disp_now, rgb_ref, flags_ref, disp_ref, config.subsample_step,
                   out.disparity_threshold_px, scratch.samples);
   out.gain_samples = static_cast<int>(scratch.samples.size());
-  if (out.gain_samples >= config.min_samples) {
+  if (known_gain && out.gain_samples >= config.min_samples) {
+    out.gain = cv::Vec3f(*known_gain, *known_gain, *known_gain);
+    mark_inliers(scratch, out.gain);
+  } else if (known_gain) {
+    out.gain = cv::Vec3f(*known_gain, *known_gain, *known_gain);
+    scratch.inlier.assign(scratch.samples.size(), 1);
+  } else if (out.gain_samples >= config.min_samples) {
     out.gain = estimate_gain(scratch);
   } else {
     scratch.inlier.assign(scratch.samples.size(), 1);

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 namespace probeless::shadow {
@@ -72,8 +73,11 @@ double half_normal_quantile(double q);
 // Median of v (reorders v). NaN when empty.
 float median_inplace(std::vector<float>& v);
 
+// known_gain: the camera's exposure ratio now/ref (metadata); when given it is
+// the gain of every channel and only the inliers are estimated.
 NoiseEstimate estimate_noise(const cv::Mat& rgb_now, const cv::Mat& flags_now, const cv::Mat& disp_now,
                              const cv::Mat& rgb_ref, const cv::Mat& flags_ref, const cv::Mat& disp_ref,
-                             const NoiseConfig& config, NoiseScratch& scratch);
+                             const NoiseConfig& config, NoiseScratch& scratch,
+                             std::optional<float> known_gain = std::nullopt);
 
 }  // namespace probeless::shadow

@@ -120,7 +120,7 @@ struct ShadowDetector::Impl {
   cv::Mat darkening, darkest_near;            // CV_32F, the penumbra test's maps
 
   void compare(const shadow::StoredFrame& ref, const LinearImage& image, const cv::Mat& disparity,
-               const cv::Mat& static_disparity, ShadowFrameResult& out);
+               const cv::Mat& static_disparity, ShadowFrameResult& out, std::optional<double> exposure);
   void classify_pixels(const shadow::StoredFrame& ref, const LinearImage& image, const cv::Mat& disparity,
                        const shadow::NoiseEstimate& noise, ShadowFrameResult& out);
   // Candidates for which `unusable` holds leave the list and are marked
@@ -160,7 +160,8 @@ std::size_t ShadowDetector::buffered_frames() const { return impl_->history.size
 const ShadowConfig& ShadowDetector::config() const { return impl_->config; }
 
 ShadowFrameResult ShadowDetector::process(TimePoint t, std::int64_t index, const LinearImage& image,
-                                          const cv::Mat& disparity, const cv::Mat& static_disparity) {
+                                          const cv::Mat& disparity, const cv::Mat& static_disparity,
+                                          std::optional<double> exposure) {
   check_inputs(index, image, disparity);
   if (!static_disparity.empty() &&
       (static_disparity.type() != CV_32FC1 || static_disparity.size() != disparity.size()))
@@ -189,15 +190,15 @@ ShadowFrameResult ShadowDetector::process(TimePoint t, std::int64_t index, const
         << " s (" << d.history.size() << " buffered)";
     out.skip_reason = why.str();
   } else {
-    d.compare(*ref, image, disparity, static_disparity, out);
+    d.compare(*ref, image, disparity, static_disparity, out, exposure);
   }
-  d.history.store(t, index, image.rgb, image.flags, disparity);
+  d.history.store(t, index, image.rgb, image.flags, disparity, exposure);
   return out;
 }
 
 void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearImage& image,
                                    const cv::Mat& disparity, const cv::Mat& static_disparity,
-                                   ShadowFrameResult& out) {
+                                   ShadowFrameResult& out, std::optional<double> exposure) {
   out.compared = true;
   out.reference_t = ref.t;
   out.reference_index = ref.index;
@@ -206,8 +207,10 @@ void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearI
   nc.disparity_k_sigma = config.disparity_k_sigma;
   nc.min_disparity_change_px = config.min_disparity_change_px;
   nc.disparity_noise_quantile = config.disparity_noise_quantile;
-  const shadow::NoiseEstimate noise = shadow::estimate_noise(image.rgb, image.flags, disparity, ref.rgb,
-                                                             ref.flags, ref.disparity, nc, scratch);
+  const std::optional<float> known_gain =
+      exposure && ref.exposure ? std::optional<float>(*exposure / *ref.exposure) : std::nullopt;
+  const shadow::NoiseEstimate noise = shadow::estimate_noise(
+      image.rgb, image.flags, disparity, ref.rgb, ref.flags, ref.disparity, nc, scratch, known_gain);
   out.gain = cv::Vec3d(noise.gain[0], noise.gain[1], noise.gain[2]);
   out.disparity_threshold_px = noise.disparity_threshold_px;
   out.chroma_noise = noise.chroma_sigma;

@@ -21,7 +21,8 @@ std::string error_of(const std::string& line) {
 TEST(ParseFrameEntry, ReadsEveryKey) {
   const FrameEntry e = parse_frame_entry(
       R"({"index": 3, "t": "2009-05-12T11:30:00.250Z", "left": "left/3.png", "right": "right/3.png",)"
-      R"( "disparity": "disparity/3.png", "pan_deg": 12.5, "tilt_deg": -3.0, "later_key": 1})",
+      R"( "disparity": "disparity/3.png", "pan_deg": 12.5, "tilt_deg": -3.0, "later_key": 1,)"
+      R"( "exposure_us": 8000, "gain_db": 2.5})",
       "frames.jsonl", 4);
   EXPECT_EQ(e.index, 3);
   EXPECT_EQ(e.line, 4);
@@ -30,6 +31,8 @@ TEST(ParseFrameEntry, ReadsEveryKey) {
   EXPECT_EQ(e.disparity, "disparity/3.png");
   EXPECT_EQ(e.pan_deg, 12.5);
   EXPECT_EQ(e.tilt_deg, -3.0);
+  EXPECT_EQ(e.exposure_us, 8000.0);
+  EXPECT_EQ(e.gain_db, 2.5);
 }
 
 TEST(ParseFrameEntry, OptionalKeysMayBeNullOrAbsent) {
@@ -39,6 +42,8 @@ TEST(ParseFrameEntry, OptionalKeysMayBeNullOrAbsent) {
   EXPECT_FALSE(e.disparity);
   EXPECT_FALSE(e.pan_deg);
   EXPECT_FALSE(e.tilt_deg);
+  EXPECT_FALSE(e.exposure_us);
+  EXPECT_FALSE(e.gain_db);
 }
 
 TEST(ParseFrameEntry, ErrorsNameFileLineAndKey) {
@@ -51,6 +56,8 @@ TEST(ParseFrameEntry, ErrorsNameFileLineAndKey) {
               HasSubstr("frames.jsonl:4: pan_deg: expected a number"));
   EXPECT_THAT(error_of(R"({"index": 1, "t": "2009-05-12T11:30:00Z", "tilt_deg": -1e999)" + ok_tail),
               HasSubstr("frames.jsonl:4: tilt_deg: number overflow"));
+  EXPECT_THAT(error_of(R"({"index": 1, "t": "2009-05-12T11:30:00Z", "exposure_us": 0)" + ok_tail),
+              HasSubstr("frames.jsonl:4: exposure_us: must be > 0"));
 }
 
 TEST(ParseFrameEntry, PathsMustStayInsideTheRecording) {

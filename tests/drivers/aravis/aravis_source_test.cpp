@@ -75,6 +75,7 @@ TEST(AravisSource, ServesTheFakeCamerasFramesSideBySideExactly) {
     last_t = f->t;
     ASSERT_TRUE(f->exposure.exposure_us);
     EXPECT_DOUBLE_EQ(*f->exposure.exposure_us, 5000);
+    EXPECT_FALSE(f->exposure.gain_db);  // not fixed by the config: the camera's reading may be stale
   }
   EXPECT_EQ(source.state(), SourceState::Streaming);
   EXPECT_EQ(source.stats().frames, 12u);
