@@ -14,8 +14,8 @@
 
 #include "aravis/aravis_device.hpp"
 #include "aravis/aravis_settings.hpp"
-#include "aravis/frame_pairer.hpp"
 #include "base/device_clock.hpp"
+#include "base/frame_pairer.hpp"
 #include "probeless/frame_source.hpp"
 
 #include <memory>

@@ -32,7 +32,8 @@ std::vector<std::string> video_devices() {
 
 SourceKind v4l2_source_kind() {
   return SourceKind{
-      "v4l2", "V4L2 (UVC) cameras with side by side views ([source.v4l2] device)",
+      "v4l2",
+      "V4L2 (UVC) cameras: one device with side by side views, or two ([source.v4l2] device or devices)",
       [](const toml::table& options, const std::string& file) {
         load_rig(parse_v4l2_settings(options, file).rig_file);
       },

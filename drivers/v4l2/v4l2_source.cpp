@@ -2,38 +2,17 @@
 
 #include "probeless/config_table.hpp"
 
-#include <fcntl.h>
-#include <linux/videodev2.h>
-#include <sys/mman.h>
+#include <opencv2/core.hpp>
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
-#include <cerrno>
-#include <cstring>
-#include <ctime>
+#include <stdexcept>
 
 namespace probeless::drivers {
 namespace {
 
-std::string fourcc_name(std::uint32_t f) {
-  std::string s(4, ' ');
-  for (int i = 0; i < 4; ++i) s[static_cast<std::size_t>(i)] = static_cast<char>((f >> (8 * i)) & 0xff);
-  return s;
-}
-
-// The device is gone (unplugged, driver reset) rather than refusing a request.
-bool device_gone(int error) { return error == ENODEV || error == EIO || error == ENXIO || error == ENOENT; }
-
-TimePoint utc_now() {
-  return std::chrono::time_point_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now());
-}
-
-std::int64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+// How long one device of a pair is asked before the other one's turn.
+constexpr std::chrono::milliseconds kPairPoll{2};
+// Frames of one device waiting for their mate before the oldest is discarded.
+constexpr std::size_t kMaxWaiting = 4;
 
 }  // namespace
 
@@ -42,7 +21,19 @@ V4l2Settings parse_v4l2_settings(const toml::table& table, const std::string& fi
   V4l2Settings s;
   t.read("rig", s.rig_file);
   if (s.rig_file.empty()) t.fail("rig", "required: the rig's recording.json (intrinsics, response, pose)");
-  t.read("device", s.device);
+  std::string device;
+  t.read("device", device);
+  std::vector<std::string> devices;
+  t.read("devices", devices);
+  if (!device.empty() && !devices.empty()) t.fail("devices", "give device (one) or devices (two), not both");
+  if (!device.empty()) s.devices = {device};
+  if (!devices.empty()) s.devices = devices;
+  if (s.devices.size() > 2 || (s.devices.size() == 2 && s.devices[0] == s.devices[1]))
+    t.fail("devices", "one device (side by side views) or two different ones (left, right)");
+  if (const auto tol = t.read_optional("pair_tolerance_us", 1, 1e6)) {
+    if (s.devices.size() != 2) t.fail("pair_tolerance_us", "only for two devices");
+    s.pair_tolerance_ns = static_cast<std::int64_t>(*tol * 1000);
+  }
   t.read("pixel_format", s.pixel_format);
   if (s.pixel_format != "YUYV" && s.pixel_format != "MJPEG")
     t.fail("pixel_format", "expected \"YUYV\" or \"MJPEG\", got \"" + s.pixel_format + "\"");
@@ -68,164 +59,126 @@ V4l2Settings parse_v4l2_settings(const toml::table& table, const std::string& fi
 V4l2Source::V4l2Source(V4l2Settings settings, Rig rig, SourceLogFn log, std::shared_ptr<V4l2Io> io)
     : DeviceSource(std::move(rig), settings.reconnect, std::move(log)),
       settings_(std::move(settings)),
-      io_(std::move(io)) {
-  width_ = settings_.width > 0 ? settings_.width : 2 * this->rig().camera.width;
-  height_ = settings_.height > 0 ? settings_.height : this->rig().camera.height;
-  fourcc_ = settings_.pixel_format == "MJPEG" ? V4L2_PIX_FMT_MJPEG : V4L2_PIX_FMT_YUYV;
+      pairer_(settings_.pair_tolerance_ns, kMaxWaiting) {
+  const bool pair = settings_.devices.size() == 2;
+  const int width = settings_.width > 0 ? settings_.width : (pair ? 1 : 2) * this->rig().camera.width;
+  const int height = settings_.height > 0 ? settings_.height : this->rig().camera.height;
+  for (const std::string& path : settings_.devices)
+    devices_.push_back(
+        std::make_unique<V4l2Device>(path, settings_.pixel_format, width, height, settings_.buffers, io));
 }
 
 V4l2Source::~V4l2Source() { close_if_open(); }
 
-int V4l2Source::xioctl(unsigned long request, void* arg, const char* what) {
-  const int r = io_->ioctl(fd_, request, arg);
-  if (r == -1) {
-    const int e = errno;
-    const std::string message = describe() + ": " + what + ": " + std::strerror(e);
-    if (device_gone(e)) throw DeviceLost(message);
-    throw std::runtime_error(message);
-  }
-  return r;
+std::string V4l2Source::describe() const {
+  return "v4l2 " + settings_.devices.front() + (devices_.size() == 2 ? " + " + settings_.devices[1] : "");
 }
 
 void V4l2Source::open_device() {
-  fd_ = io_->open(settings_.device.c_str(), O_RDWR | O_NONBLOCK);
-  if (fd_ < 0) throw DeviceLost(settings_.device + ": " + std::strerror(errno));
-  try {
-    v4l2_capability cap{};
-    xioctl(VIDIOC_QUERYCAP, &cap, "VIDIOC_QUERYCAP");
-    const std::uint32_t caps = (cap.capabilities & V4L2_CAP_DEVICE_CAPS) ? cap.device_caps : cap.capabilities;
-    if (!(caps & V4L2_CAP_VIDEO_CAPTURE) || !(caps & V4L2_CAP_STREAMING))
-      throw std::runtime_error(describe() + ": not a streaming video capture device");
-    negotiate_format();
-    map_buffers();
-    int type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-    xioctl(VIDIOC_STREAMON, &type, "VIDIOC_STREAMON");
-  } catch (...) {
-    close_device();
-    throw;
+  for (std::size_t i = 0; i < devices_.size(); ++i) {
+    try {
+      devices_[i]->open();
+    } catch (...) {
+      for (std::size_t j = 0; j < i; ++j) devices_[j]->close();
+      throw;
+    }
   }
-  last_sequence_.reset();
+  pairer_.clear();
   clock_.reset();
 }
 
-// Asks for the configured format and size; the driver answers with what it
-// will do, which must be exactly that.
-void V4l2Source::negotiate_format() {
-  v4l2_format fmt{};
-  fmt.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-  fmt.fmt.pix.width = static_cast<std::uint32_t>(width_);
-  fmt.fmt.pix.height = static_cast<std::uint32_t>(height_);
-  fmt.fmt.pix.pixelformat = fourcc_;
-  fmt.fmt.pix.field = V4L2_FIELD_NONE;
-  xioctl(VIDIOC_S_FMT, &fmt, "VIDIOC_S_FMT");
-  if (fmt.fmt.pix.pixelformat == fourcc_ && fmt.fmt.pix.width == static_cast<std::uint32_t>(width_) &&
-      fmt.fmt.pix.height == static_cast<std::uint32_t>(height_))
-    return;
-  std::string offered;
-  v4l2_fmtdesc desc{};
-  desc.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-  for (desc.index = 0; io_->ioctl(fd_, VIDIOC_ENUM_FMT, &desc) == 0; ++desc.index)
-    offered += (offered.empty() ? "" : ", ") + fourcc_name(desc.pixelformat);
-  throw std::runtime_error(describe() + ": asked for " + settings_.pixel_format + " " +
-                           std::to_string(width_) + "x" + std::to_string(height_) + ", the driver offers " +
-                           fourcc_name(fmt.fmt.pix.pixelformat) + " " + std::to_string(fmt.fmt.pix.width) +
-                           "x" + std::to_string(fmt.fmt.pix.height) + " (formats: " + offered + ")");
-}
-
-void V4l2Source::map_buffers() {
-  v4l2_requestbuffers req{};
-  req.count = static_cast<std::uint32_t>(settings_.buffers);
-  req.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-  req.memory = V4L2_MEMORY_MMAP;
-  xioctl(VIDIOC_REQBUFS, &req, "VIDIOC_REQBUFS");
-  if (req.count < 2) throw std::runtime_error(describe() + ": the driver gives fewer than 2 buffers");
-  for (std::uint32_t i = 0; i < req.count; ++i) {
-    v4l2_buffer b{};
-    b.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-    b.memory = V4L2_MEMORY_MMAP;
-    b.index = i;
-    xioctl(VIDIOC_QUERYBUF, &b, "VIDIOC_QUERYBUF");
-    void* p = io_->mmap(b.length, fd_, static_cast<off_t>(b.m.offset));
-    if (p == MAP_FAILED) throw DeviceLost(describe() + ": mmap: " + std::strerror(errno));
-    buffers_.push_back({p, b.length});
-    xioctl(VIDIOC_QBUF, &b, "VIDIOC_QBUF");
-  }
-}
-
 void V4l2Source::close_device() noexcept {
-  if (fd_ < 0) return;
-  int type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-  io_->ioctl(fd_, VIDIOC_STREAMOFF, &type);
-  for (const Mapped& m : buffers_) io_->munmap(m.data, m.length);
-  buffers_.clear();
-  io_->close(fd_);
-  fd_ = -1;
+  for (auto& d : devices_) d->close();
+}
+
+// One read of one device, its drops and errors counted.
+std::optional<V4l2Capture> V4l2Source::take(V4l2Device& device, std::chrono::milliseconds timeout) {
+  V4l2Read r = device.read(timeout);
+  if (!r.buffer) return std::nullopt;
+  device_alive();
+  if (r.drops) count_drops(r.drops);
+  if (!r.error.empty()) {
+    count_errors();
+    log(SourceLogLevel::Error, r.error);
+  }
+  return std::move(r.capture);
 }
 
 std::optional<Frame> V4l2Source::read_device(std::chrono::milliseconds timeout) {
-  const int ready = io_->poll(fd_, static_cast<int>(timeout.count()));
-  if (ready < 0) throw DeviceLost(describe() + ": " + std::strerror(errno));
-  if (ready == 0) return std::nullopt;
-  v4l2_buffer b{};
-  b.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-  b.memory = V4L2_MEMORY_MMAP;
-  if (io_->ioctl(fd_, VIDIOC_DQBUF, &b) == -1) {
-    if (errno == EAGAIN) return std::nullopt;
-    xioctl(VIDIOC_DQBUF, &b, "VIDIOC_DQBUF");  // throws with the reason
+  if (devices_.size() == 2) return read_pair(timeout);
+  const std::optional<V4l2Capture> c = take(*devices_.front(), timeout);
+  if (!c) return std::nullopt;
+  try {
+    return side_by_side(*c);
+  } catch (const std::invalid_argument& e) {
+    return unusable(e.what());
   }
-  const TimePoint host = utc_now();
-  device_alive();
-  if (last_sequence_ && b.sequence > *last_sequence_ + 1) count_drops(b.sequence - *last_sequence_ - 1);
-  last_sequence_ = b.sequence;
-  std::optional<Frame> frame;
-  if (b.flags & V4L2_BUF_FLAG_ERROR) {
-    count_drops();
-  } else {
-    try {
-      frame = decode(buffers_.at(b.index), b.bytesused);
-    } catch (const std::exception& e) {
-      count_errors();
-      log(SourceLogLevel::Error, describe() + ": frame " + std::to_string(b.sequence) + ": " + e.what());
-    }
-  }
-  xioctl(VIDIOC_QBUF, &b, "VIDIOC_QBUF");
-  if (!frame) return std::nullopt;
-  // Buffer times are CLOCK_MONOTONIC: as device time, mapped to UTC through
-  // the host's receive time (DeviceClock), so they stay monotonic across NTP steps.
-  const std::int64_t stamp = static_cast<std::int64_t>(b.timestamp.tv_sec) * 1'000'000'000 +
-                             static_cast<std::int64_t>(b.timestamp.tv_usec) * 1000;
-  const bool monotonic = (b.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC;
-  const std::int64_t device_ns = monotonic && stamp > 0 ? stamp : monotonic_ns();
-  frame->device_timestamp_ns = device_ns;
-  frame->device_frame_id = b.sequence;
-  frame->host_time = host;
-  frame->t = clock_.to_utc(device_ns, host);
-  return frame;
 }
 
-Frame V4l2Source::decode(const Mapped& buffer, std::size_t bytes) const {
-  cv::Mat rgb;
-  if (fourcc_ == V4L2_PIX_FMT_YUYV) {
-    const std::size_t needed = static_cast<std::size_t>(width_) * height_ * 2;
-    if (bytes < needed || buffer.length < needed)
-      throw std::invalid_argument("YUYV frame of " + std::to_string(bytes) + " bytes, " +
-                                  std::to_string(needed) + " needed");
-    const cv::Mat yuyv(height_, width_, CV_8UC2, buffer.data);
-    cv::cvtColor(yuyv, rgb, cv::COLOR_YUV2RGB_YUYV);
-  } else {
-    const cv::Mat jpeg(1, static_cast<int>(std::min(bytes, buffer.length)), CV_8UC1, buffer.data);
-    const cv::Mat bgr = cv::imdecode(jpeg, cv::IMREAD_COLOR);
-    if (bgr.empty()) throw std::invalid_argument("MJPEG frame does not decode");
-    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
-  }
+// A frame of the wrong size for the rig: an error, counted and logged.
+std::optional<Frame> V4l2Source::unusable(const std::string& why) {
+  count_errors();
+  log(SourceLogLevel::Error, describe() + ": " + why);
+  return std::nullopt;
+}
+
+// Both devices in turn until a pair completes or the time is up.
+std::optional<Frame> V4l2Source::read_pair(std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  do {
+    for (int side = 0; side < 2; ++side) {
+      std::optional<V4l2Capture> c = take(*devices_[static_cast<std::size_t>(side)], kPairPoll);
+      if (!c) continue;
+      const std::int64_t t = c->device_ns;
+      auto pair = pairer_.push(static_cast<Side>(side), t, std::move(*c));
+      if (pairer_.unpaired() > unpaired_counted_) {
+        count_drops(pairer_.unpaired() - unpaired_counted_);
+        unpaired_counted_ = pairer_.unpaired();
+      }
+      if (pair) {
+        try {
+          return paired(pair->first, pair->second);
+        } catch (const std::invalid_argument& e) {
+          return unusable(e.what());
+        }
+      }
+    }
+  } while (std::chrono::steady_clock::now() < deadline);
+  return std::nullopt;
+}
+
+void V4l2Source::stamp(Frame& frame, const V4l2Capture& c) {
+  frame.device_timestamp_ns = c.device_ns;
+  frame.device_frame_id = c.sequence;
+  frame.host_time = c.host;
+  frame.t = clock_.to_utc(c.device_ns, c.host);
+}
+
+Frame V4l2Source::side_by_side(const V4l2Capture& c) {
   const int w = rig().camera.width, h = rig().camera.height;
-  if (rgb.cols != 2 * w || rgb.rows != h)
-    throw std::runtime_error(describe() + ": " + std::to_string(rgb.cols) + "x" + std::to_string(rgb.rows) +
-                             " frames, side by side views of the rig need " + std::to_string(2 * w) + "x" +
-                             std::to_string(h));
+  if (c.rgb.cols != 2 * w || c.rgb.rows != h)
+    throw std::invalid_argument(std::to_string(c.rgb.cols) + "x" + std::to_string(c.rgb.rows) +
+                                " frames, side by side views of the rig need " + std::to_string(2 * w) + "x" +
+                                std::to_string(h));
   Frame f;
-  f.left = rgb(cv::Rect(0, 0, w, h)).clone();
-  f.right = rgb(cv::Rect(w, 0, w, h)).clone();
+  f.left = c.rgb(cv::Rect(0, 0, w, h)).clone();
+  f.right = c.rgb(cv::Rect(w, 0, w, h)).clone();
+  stamp(f, c);
+  return f;
+}
+
+// The left device's time stamps the frame (the two are within the tolerance).
+Frame V4l2Source::paired(const V4l2Capture& left, const V4l2Capture& right) {
+  const cv::Size rig_size(rig().camera.width, rig().camera.height);
+  for (const V4l2Capture* c : {&left, &right})
+    if (c->rgb.size() != rig_size)
+      throw std::invalid_argument(std::to_string(c->rgb.cols) + "x" + std::to_string(c->rgb.rows) +
+                                  " frames, the rig's views are " + std::to_string(rig_size.width) + "x" +
+                                  std::to_string(rig_size.height));
+  Frame f;
+  f.left = left.rgb;
+  f.right = right.rgb;
+  stamp(f, left);
   return f;
 }
 

@@ -1,15 +1,19 @@
-// UVC and other V4L2 cameras whose frames hold both views side by side:
-// mmap streaming, YUYV or MJPEG (decoded with OpenCV), buffer timestamps
-// (CLOCK_MONOTONIC) mapped to UTC by DeviceClock, drops counted from the
-// driver's frame sequence numbers.
+// UVC and other V4L2 cameras: one device whose frames hold both views side by
+// side, or two devices (left, right) whose frames are paired by buffer
+// timestamp. mmap streaming, YUYV or MJPEG (decoded with OpenCV), buffer
+// timestamps (CLOCK_MONOTONIC) mapped to UTC by DeviceClock, drops counted
+// from the drivers' frame sequence numbers (and unpaired frames of a pair).
 #pragma once
 
 #include "base/device_clock.hpp"
+#include "base/frame_pairer.hpp"
 #include "probeless/frame_source.hpp"
+#include "v4l2/v4l2_device.hpp"
 #include "v4l2/v4l2_io.hpp"
 
 #include <toml++/toml.h>
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -17,10 +21,13 @@ namespace probeless::drivers {
 
 struct V4l2Settings {
   std::string rig_file;  // recording.json (recording-v1) describing the rig
-  std::string device = "/dev/video0";
+  // One device (side by side views) or two (left, right).
+  std::vector<std::string> devices{"/dev/video0"};
   std::string pixel_format = "YUYV";  // YUYV | MJPEG
-  int width = 0, height = 0;          // the whole image (both views); 0 = twice the rig's width, its height
+  // Each device's image; 0 = the rig's size (twice its width for one device).
+  int width = 0, height = 0;
   int buffers = 4;
+  std::int64_t pair_tolerance_ns = 5'000'000;  // two devices: frames further apart never pair
   ReconnectPolicy reconnect;
 };
 
@@ -31,7 +38,7 @@ class V4l2Source : public DeviceSource {
  public:
   V4l2Source(V4l2Settings settings, Rig rig, SourceLogFn log, std::shared_ptr<V4l2Io> io = system_v4l2_io());
   ~V4l2Source() override;
-  std::string describe() const override { return "v4l2 " + settings_.device; }
+  std::string describe() const override;
 
  protected:
   void open_device() override;
@@ -39,22 +46,17 @@ class V4l2Source : public DeviceSource {
   void close_device() noexcept override;
 
  private:
-  struct Mapped {
-    void* data = nullptr;
-    std::size_t length = 0;
-  };
-  void negotiate_format();
-  void map_buffers();
-  int xioctl(unsigned long request, void* arg, const char* what);
-  Frame decode(const Mapped& buffer, std::size_t bytes) const;
+  std::optional<V4l2Capture> take(V4l2Device& device, std::chrono::milliseconds timeout);
+  std::optional<Frame> read_pair(std::chrono::milliseconds timeout);
+  Frame side_by_side(const V4l2Capture& capture);
+  Frame paired(const V4l2Capture& left, const V4l2Capture& right);
+  void stamp(Frame& frame, const V4l2Capture& capture);
+  std::optional<Frame> unusable(const std::string& why);
 
   V4l2Settings settings_;
-  std::shared_ptr<V4l2Io> io_;
-  int fd_ = -1;
-  std::uint32_t fourcc_ = 0;
-  int width_ = 0, height_ = 0;
-  std::vector<Mapped> buffers_;
-  std::optional<std::uint32_t> last_sequence_;
+  std::vector<std::unique_ptr<V4l2Device>> devices_;
+  FramePairer<V4l2Capture> pairer_;
+  std::uint64_t unpaired_counted_ = 0;
   DeviceClock clock_;
 };
 

@@ -14,7 +14,9 @@
 #include <chrono>
 #include <cstring>
 #include <deque>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -25,9 +27,11 @@ class FakeV4l2 : public drivers::V4l2Io {
   FakeV4l2(std::string path, std::vector<std::uint32_t> formats, int width, int height)
       : path_(std::move(path)), formats_(std::move(formats)), width_(width), height_(height) {}
 
-  void push_frame(std::vector<std::uint8_t> bytes, std::uint32_t sequence) {
+  // stamp_ns: the buffer's CLOCK_MONOTONIC time; none = when it is dequeued.
+  void push_frame(std::vector<std::uint8_t> bytes, std::uint32_t sequence,
+                  std::optional<std::int64_t> stamp_ns = std::nullopt) {
     std::lock_guard lock(mutex_);
-    frames_.push_back({std::move(bytes), sequence});
+    frames_.push_back({std::move(bytes), sequence, stamp_ns});
   }
   void unplug() {
     std::lock_guard lock(mutex_);
@@ -134,6 +138,7 @@ class FakeV4l2 : public drivers::V4l2Io {
   struct Pending {
     std::vector<std::uint8_t> bytes;
     std::uint32_t sequence;
+    std::optional<std::int64_t> stamp_ns;
   };
   static int fail(int e) {
     errno = e;
@@ -154,6 +159,7 @@ class FakeV4l2 : public drivers::V4l2Io {
     buf.queued = false;
     timespec now{};
     clock_gettime(CLOCK_MONOTONIC, &now);
+    if (p.stamp_ns) now = {static_cast<time_t>(*p.stamp_ns / 1'000'000'000), *p.stamp_ns % 1'000'000'000};
     b->index = static_cast<std::uint32_t>(i);
     b->bytesused = static_cast<std::uint32_t>(p.bytes.size());
     b->sequence = p.sequence;
@@ -171,6 +177,29 @@ class FakeV4l2 : public drivers::V4l2Io {
   std::deque<Pending> frames_;
   bool plugged_ = true;
   int opens_ = 0;
+};
+
+// Two fake devices behind one V4l2Io, told apart by path and descriptor.
+class FakeV4l2Pair : public drivers::V4l2Io {
+ public:
+  FakeV4l2Pair(std::shared_ptr<FakeV4l2> left, std::shared_ptr<FakeV4l2> right) : devices_{left, right} {}
+
+  int open(const char* path, int flags) override {
+    for (int i = 0; i < 2; ++i)
+      if (devices_[i]->open(path, flags) >= 0) return kFirstFd + i;
+    errno = ENOENT;
+    return -1;
+  }
+  int close(int fd) override { return of(fd).close(fd); }
+  int ioctl(int fd, unsigned long request, void* arg) override { return of(fd).ioctl(fd, request, arg); }
+  void* mmap(std::size_t length, int fd, off_t offset) override { return of(fd).mmap(length, fd, offset); }
+  int munmap(void*, std::size_t) override { return 0; }
+  int poll(int fd, int timeout_ms) override { return of(fd).poll(fd, timeout_ms); }
+
+ private:
+  static constexpr int kFirstFd = 100;
+  FakeV4l2& of(int fd) { return *devices_[fd == kFirstFd ? 0 : 1]; }
+  std::shared_ptr<FakeV4l2> devices_[2];
 };
 
 }  // namespace probeless::test

@@ -7,6 +7,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <thread>
+
 namespace probeless::drivers {
 namespace {
 
@@ -26,7 +28,7 @@ Rig small_rig() {
 
 V4l2Settings settings(const std::string& format) {
   V4l2Settings s;
-  s.device = "/dev/video7";
+  s.devices = {"/dev/video7"};
   s.pixel_format = format;
   s.reconnect = ReconnectPolicy{std::chrono::milliseconds(5), std::chrono::milliseconds(20),
                                 std::chrono::milliseconds(200)};
@@ -144,7 +146,7 @@ TEST(V4l2Settings, KeysAndErrors) {
       parse_v4l2_settings(toml::parse("rig = \"/r.json\"\ndevice = \"/dev/video2\"\npixel_format = "
                                       "\"MJPEG\"\nwidth = 1280\nheight = 480\n"),
                           "p.toml");
-  EXPECT_EQ(s.device, "/dev/video2");
+  EXPECT_EQ(s.devices, std::vector<std::string>{"/dev/video2"});
   EXPECT_EQ(s.pixel_format, "MJPEG");
   EXPECT_EQ(s.width, 1280);
   try {
@@ -156,6 +158,113 @@ TEST(V4l2Settings, KeysAndErrors) {
         std::string::npos)
         << e.what();
   }
+}
+
+// One view (kW x kH), grey with luma y.
+std::vector<std::uint8_t> yuyv_view(std::uint8_t y) {
+  std::vector<std::uint8_t> b;
+  for (int i = 0; i < kW * kH / 2; ++i) b.insert(b.end(), {y, 128, y, 128});
+  return b;
+}
+
+std::int64_t monotonic_now_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+TEST(V4l2Source, TwoDevicesArePairedByBufferTimeAndUnpairedFramesCounted) {
+  const std::vector<std::uint32_t> yuyv_only{V4L2_PIX_FMT_YUYV};
+  auto left = std::make_shared<test::FakeV4l2>("/dev/video0", yuyv_only, kW, kH);
+  auto right = std::make_shared<test::FakeV4l2>("/dev/video2", yuyv_only, kW, kH);
+  // 25 Hz from 1 s ago; the right camera is 0.3 ms late and never delivered
+  // its frame 4 (the driver's sequence jumps 3 -> 5). Each frame's luma
+  // names it: 20 + 10 i.
+  const std::int64_t t0 = (monotonic_now_ns() - 1'000'000'000) / 1000 * 1000;  // buffer times are in us
+  for (std::uint32_t i = 0; i < 8; ++i) {
+    const std::int64_t t = t0 + i * 40'000'000;
+    const auto luma = static_cast<std::uint8_t>(20 + 10 * i);
+    left->push_frame(yuyv_view(luma), i, t);
+    if (i != 4) right->push_frame(yuyv_view(luma), i, t + 300'000);
+  }
+  V4l2Settings s = settings("YUYV");
+  s.devices = {"/dev/video0", "/dev/video2"};
+  s.pair_tolerance_ns = 5'000'000;
+  V4l2Source source(s, small_rig(), {}, std::make_shared<test::FakeV4l2Pair>(left, right));
+  EXPECT_EQ(source.describe(), "v4l2 /dev/video0 + /dev/video2");
+  std::vector<std::uint64_t> ids;
+  std::optional<TimePoint> last;
+  for (int n = 0; n < 7; ++n) {
+    const std::optional<Frame> f = source.next();
+    ASSERT_TRUE(f) << n;
+    ASSERT_EQ(f->left.size(), cv::Size(kW, kH));
+    ASSERT_EQ(f->right.size(), cv::Size(kW, kH));
+    const std::uint64_t id = *f->device_frame_id;
+    ids.push_back(id);
+    // Left and right of one pair are the same trigger's frames.
+    EXPECT_NEAR(f->left.at<cv::Vec3b>(1, 1)[1], rgb_of_luma(20 + 10 * static_cast<int>(id)), 1.5) << id;
+    EXPECT_NEAR(f->right.at<cv::Vec3b>(1, 1)[1], rgb_of_luma(20 + 10 * static_cast<int>(id)), 1.5) << id;
+    EXPECT_EQ(*f->device_timestamp_ns, t0 + static_cast<std::int64_t>(id) * 40'000'000);
+    if (last) {
+      EXPECT_GT(f->t, *last);
+    }
+    last = f->t;
+  }
+  EXPECT_EQ(ids, (std::vector<std::uint64_t>{0, 1, 2, 3, 5, 6, 7}));
+  // The right driver's sequence gap, and the left frame 4 that found no mate.
+  EXPECT_EQ(source.stats().drops, 2u);
+  EXPECT_EQ(source.stats().frames, 7u);
+}
+
+TEST(V4l2Source, APairWhoseRightDeviceIsUnpluggedIsReopened) {
+  const std::vector<std::uint32_t> yuyv_only{V4L2_PIX_FMT_YUYV};
+  auto left = std::make_shared<test::FakeV4l2>("/dev/video0", yuyv_only, kW, kH);
+  auto right = std::make_shared<test::FakeV4l2>("/dev/video2", yuyv_only, kW, kH);
+  const std::int64_t t0 = monotonic_now_ns();
+  left->push_frame(yuyv_view(50), 0, t0);
+  right->push_frame(yuyv_view(50), 0, t0);
+  V4l2Settings s = settings("YUYV");
+  s.devices = {"/dev/video0", "/dev/video2"};
+  V4l2Source source(s, small_rig(), {}, std::make_shared<test::FakeV4l2Pair>(left, right));
+  ASSERT_TRUE(source.next());
+  right->unplug();
+  std::thread replug([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(60));
+    right->replug();
+    left->push_frame(yuyv_view(60), 0, t0 + 40'000'000);  // both drivers restart their sequence
+    right->push_frame(yuyv_view(60), 0, t0 + 40'000'000);
+  });
+  const std::optional<Frame> f = source.next();
+  replug.join();
+  ASSERT_TRUE(f);
+  EXPECT_TRUE(f->after_gap);
+  EXPECT_EQ(source.stats().reconnects, 1u);
+  EXPECT_GE(right->opens(), 2);
+}
+
+TEST(V4l2Settings, TwoDevicesAndTheirErrors) {
+  const V4l2Settings s = parse_v4l2_settings(
+      toml::parse(
+          "rig = \"/r.json\"\ndevices = [\"/dev/video0\", \"/dev/video2\"]\npair_tolerance_us = 2000\n"),
+      "p.toml");
+  EXPECT_EQ(s.devices, (std::vector<std::string>{"/dev/video0", "/dev/video2"}));
+  EXPECT_EQ(s.pair_tolerance_ns, 2'000'000);
+  auto error_of = [](const std::string& text) -> std::string {
+    try {
+      parse_v4l2_settings(toml::parse(text), "p.toml");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "(parsed)";
+  };
+  EXPECT_NE(error_of("rig = \"r\"\ndevice = \"/dev/video0\"\ndevices = [\"/dev/video1\"]\n").find("not both"),
+            std::string::npos);
+  EXPECT_NE(error_of("rig = \"r\"\ndevices = [\"/dev/video0\", \"/dev/video0\"]\n").find("two different"),
+            std::string::npos);
+  EXPECT_NE(error_of("rig = \"r\"\ndevices = [\"a\", \"b\", \"c\"]\n").find("two different"),
+            std::string::npos);
+  EXPECT_NE(error_of("rig = \"r\"\npair_tolerance_us = 100\n").find("only for two devices"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-#include "aravis/frame_pairer.hpp"
+#include "base/frame_pairer.hpp"
 
 #include <gtest/gtest.h>
 

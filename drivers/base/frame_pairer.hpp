@@ -1,5 +1,5 @@
 // Pairs the frames of two synchronised (hardware-triggered) cameras by device
-// timestamp.
+// timestamp (Aravis pairs, two V4L2 devices).
 //
 // A left and a right frame pair when their timestamps differ by at most the
 // tolerance, which must be less than half the frame interval, so that at most
