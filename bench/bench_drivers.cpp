@@ -71,3 +71,64 @@ BENCHMARK(BM_FakeCameraToEstimate)->Arg(25)->Arg(200)->Unit(benchmark::kMillisec
 
 }  // namespace
 #endif
+
+// Record mode's writer alone: courtyard frames (640x480, both views) written
+// as a crash-safe recording (synced) or not, at PNG levels 0, 1 and 3, on 1
+// to 3 image threads, into a directory under /tmp (the build machine's disk).
+#include "probeless/recording.hpp"
+
+#include "../tests/test_support.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+namespace {
+
+using namespace probeless;
+
+void BM_RecordingWriter(benchmark::State& state) {
+  const RecordingReader reader(test::courtyard_demo());
+  std::vector<Frame> frames;
+  for (std::size_t i = 0; i < std::min<std::size_t>(reader.size(), 8); ++i) frames.push_back(reader.load(i));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("probeless-bench-writer-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  RecordingWriteOptions options;
+  options.png_level = static_cast<int>(state.range(0));
+  options.synced = state.range(1) != 0;
+  options.threads = static_cast<int>(state.range(2));
+  std::size_t n = 0;
+  const auto start = std::chrono::steady_clock::now();
+  {
+    RecordingWriter writer(dir, reader.rig(), options);
+    for (auto _ : state) {
+      Frame f = frames[n % frames.size()];
+      f.t = frames.front().t + std::chrono::milliseconds(40 * static_cast<std::int64_t>(n));
+      f.index = static_cast<std::int64_t>(n++);
+      writer.write(f);
+    }
+    writer.flush();  // the frames still queued count too
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  state.counters["fps"] = static_cast<double>(n) / seconds;
+  std::uintmax_t bytes = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) bytes += e.file_size();
+  state.counters["MB_per_frame"] =
+      static_cast<double>(bytes) / 1e6 / static_cast<double>(std::max<std::size_t>(n, 1));
+  std::filesystem::remove_all(dir);
+}
+// Arguments: PNG level, synced, encoding threads.
+BENCHMARK(BM_RecordingWriter)
+    ->Args({0, 1, 1})
+    ->Args({1, 1, 1})
+    ->Args({3, 1, 1})
+    ->Args({1, 0, 1})
+    ->Args({0, 1, 2})
+    ->Args({1, 1, 2})
+    ->Args({1, 1, 3})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace

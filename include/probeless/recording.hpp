@@ -6,7 +6,9 @@
 #include "probeless/frame.hpp"
 #include "probeless/rig.hpp"
 
+#include <deque>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -70,7 +72,16 @@ struct RecordingWriteOptions {
   // same way. Costs a few disk syncs per frame.
   bool synced = false;
   int png_level = 3;  // PNG compression, 0 (fastest, largest) to 9
+  // Synced recordings: threads that encode, write and sync the images (each
+  // image a task), so a frame's syncs overlap the next frames' encoding.
+  // Above 1, write() returns once the frame is queued: frames whose images
+  // are all synced are listed in order, several lines in one write and sync
+  // (and one sync of each image directory), and at most 2 x threads + 2
+  // frames wait. flush() (and the destructor) lists every queued frame.
+  int threads = 1;
 };
+
+class TaskPool;
 
 // Writes a recording directory, frame by frame. Images are written as PNG.
 class RecordingWriter {
@@ -80,18 +91,34 @@ class RecordingWriter {
   // Appends a frame: writes its images and a line of frames.jsonl (flushed).
   // t must be strictly after the previous frame's. Disparity (CV_32F px, NaN =
   // invalid) is written only when the rig has a DisparityEncoding.
+  // With threads > 1 an error of an earlier queued frame may surface here (or
+  // in flush()): each exception is one frame not listed.
   void write(const Frame& frame);
-  std::size_t frames_written() const { return count_; }
+  // Lists every queued frame (threads > 1); throws the first error, if any.
+  void flush();
+  // Frames listed in frames.jsonl.
+  std::size_t frames_written() const { return listed_; }
+
+  ~RecordingWriter();
+  RecordingWriter(const RecordingWriter&) = delete;
+  RecordingWriter& operator=(const RecordingWriter&) = delete;
 
  private:
+  struct Queued;
   void write_image(const std::filesystem::path& path, const cv::Mat& image) const;
   void append_line(const std::string& line) const;
+  void sync_image_dirs(bool disparity) const;
+  void queue(const Frame& frame, const std::string& name, std::string line, bool disparity);
+  void list_done(bool all);
 
   std::filesystem::path dir_;
   Rig rig_;
   RecordingWriteOptions options_;
-  std::size_t count_ = 0;
+  std::size_t count_ = 0;   // frames accepted (their images' numbers)
+  std::size_t listed_ = 0;  // of which listed
   std::optional<TimePoint> last_t_;
+  std::unique_ptr<TaskPool> pool_;  // threads > 1
+  std::unique_ptr<std::deque<Queued>> queued_;
 };
 
 }  // namespace probeless

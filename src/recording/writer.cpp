@@ -2,6 +2,8 @@
 // leaves a valid recording of every frame written so far.
 #include "probeless/recording.hpp"
 
+#include "recording/task_pool.hpp"
+
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -71,8 +73,24 @@ cv::Mat encode_disparity(const cv::Mat& disparity, const DisparityEncoding& enco
   return raw;
 }
 
+// A frame whose images are being written on the pool, and its line.
+struct RecordingWriter::Queued {
+  std::vector<std::future<void>> images;
+  std::string line;
+  bool disparity = false;
+  bool done() const {
+    for (const auto& f : images)
+      if (f.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return false;
+    return true;
+  }
+};
+
 RecordingWriter::RecordingWriter(fs::path dir, const Rig& rig, RecordingWriteOptions options)
     : dir_(std::move(dir)), rig_(rig), options_(options) {
+  if (options_.synced && options_.threads > 1) {
+    pool_ = std::make_unique<TaskPool>(options_.threads);
+    queued_ = std::make_unique<std::deque<Queued>>();
+  }
   std::error_code ec;
   for (const char* sub : {"left", "right", "disparity"}) {
     if (std::string(sub) == "disparity" && !rig_.disparity) continue;
@@ -91,6 +109,14 @@ RecordingWriter::RecordingWriter(fs::path dir, const Rig& rig, RecordingWriteOpt
     if (!out) throw InputError((dir_ / "recording.json").string(), 0, "cannot write");
   }
   std::ofstream(dir_ / "frames.jsonl", std::ios::trunc);
+}
+
+RecordingWriter::~RecordingWriter() {
+  try {
+    flush();
+  } catch (...) {  // a frame that failed is not listed; the rest are
+  }
+  pool_.reset();  // joins the threads before the queue goes
 }
 
 void RecordingWriter::write_image(const fs::path& path, const cv::Mat& image) const {
@@ -113,7 +139,7 @@ void RecordingWriter::append_line(const std::string& line) const {
     std::ofstream out(index, std::ios::app);
     out << line;
     out.flush();
-    if (!out) throw InputError(index.string(), static_cast<int>(count_ + 1), "cannot append");
+    if (!out) throw InputError(index.string(), static_cast<int>(listed_ + 1), "cannot append");
     return;
   }
   const int fd = ::open(index.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
@@ -123,8 +149,30 @@ void RecordingWriter::append_line(const std::string& line) const {
   const int synced = n == static_cast<ssize_t>(line.size()) ? ::fdatasync(fd) : -1;
   ::close(fd);
   if (synced != 0)
-    throw InputError(index.string(), static_cast<int>(count_ + 1),
+    throw InputError(index.string(), static_cast<int>(listed_ + 1),
                      std::string("cannot append: ") + std::strerror(errno ? errno : EIO));
+}
+
+void RecordingWriter::sync_image_dirs(bool disparity) const {
+  sync_path(dir_ / "left");
+  sync_path(dir_ / "right");
+  if (disparity) sync_path(dir_ / "disparity");
+}
+
+// frames.jsonl's line of a frame whose images are (or will be) `name`.
+static nlohmann::json frame_line(const Frame& frame, const std::string& name, bool disparity) {
+  nlohmann::json line = {{"index", frame.index},
+                         {"t", format_iso8601_utc(frame.t, 9)},
+                         {"left", "left/" + name},
+                         {"right", "right/" + name}};
+  if (disparity) line["disparity"] = "disparity/" + name;
+  if (frame.pan_deg) line["pan_deg"] = *frame.pan_deg;
+  if (frame.tilt_deg) line["tilt_deg"] = *frame.tilt_deg;
+  // Optional per-frame fields from live cameras (readers ignore unknown keys).
+  if (frame.device_timestamp_ns) line["device_timestamp_ns"] = *frame.device_timestamp_ns;
+  if (frame.exposure.exposure_us) line["exposure_us"] = *frame.exposure.exposure_us;
+  if (frame.exposure.gain_db) line["gain_db"] = *frame.exposure.gain_db;
+  return line;
 }
 
 void RecordingWriter::write(const Frame& frame) {
@@ -135,35 +183,80 @@ void RecordingWriter::write(const Frame& frame) {
       frame.right.size() != frame.left.size())
     throw InputError(index_file, static_cast<int>(count_ + 1), "image size differs from the rig's");
   const std::string name = frame_name(count_);
+  const bool disparity = !frame.disparity.empty() && rig_.disparity.has_value();
+  const std::string line = frame_line(frame, name, disparity).dump() + "\n";
+  if (pool_) {
+    last_t_ = frame.t;
+    ++count_;
+    queue(frame, name, line, disparity);
+    return;
+  }
   cv::Mat bgr;
   cv::cvtColor(frame.left, bgr, cv::COLOR_RGB2BGR);
   write_image(dir_ / "left" / name, bgr);
   cv::cvtColor(frame.right, bgr, cv::COLOR_RGB2BGR);
   write_image(dir_ / "right" / name, bgr);
-
-  nlohmann::json line = {{"index", frame.index},
-                         {"t", format_iso8601_utc(frame.t, 9)},
-                         {"left", "left/" + name},
-                         {"right", "right/" + name}};
-  if (!frame.disparity.empty() && rig_.disparity) {
-    write_image(dir_ / "disparity" / name, encode_disparity(frame.disparity, *rig_.disparity));
-    line["disparity"] = "disparity/" + name;
-  }
-  if (frame.pan_deg) line["pan_deg"] = *frame.pan_deg;
-  if (frame.tilt_deg) line["tilt_deg"] = *frame.tilt_deg;
-  // Optional per-frame fields from live cameras (readers ignore unknown keys).
-  if (frame.device_timestamp_ns) line["device_timestamp_ns"] = *frame.device_timestamp_ns;
-  if (frame.exposure.exposure_us) line["exposure_us"] = *frame.exposure.exposure_us;
-  if (frame.exposure.gain_db) line["gain_db"] = *frame.exposure.gain_db;
-  if (options_.synced) {
-    // The images' renames reach the disk before the line that lists them.
-    sync_path(dir_ / "left");
-    sync_path(dir_ / "right");
-    if (line.contains("disparity")) sync_path(dir_ / "disparity");
-  }
-  append_line(line.dump() + "\n");
+  if (disparity) write_image(dir_ / "disparity" / name, encode_disparity(frame.disparity, *rig_.disparity));
+  // The images' renames reach the disk before the line that lists them.
+  if (options_.synced) sync_image_dirs(disparity);
+  append_line(line);
   last_t_ = frame.t;
   ++count_;
+  ++listed_;
+}
+
+// Each image is a task of its own; the frame waits in order for its line.
+void RecordingWriter::queue(const Frame& frame, const std::string& name, std::string line, bool disparity) {
+  Queued q;
+  q.line = std::move(line);
+  q.disparity = disparity;
+  for (const auto& [view, image] : {std::pair{"left", frame.left}, std::pair{"right", frame.right}})
+    q.images.push_back(pool_->submit([this, path = dir_ / view / name, image] {
+      cv::Mat bgr;
+      cv::cvtColor(image, bgr, cv::COLOR_RGB2BGR);
+      write_image(path, bgr);
+    }));
+  if (q.disparity)
+    q.images.push_back(pool_->submit([this, path = dir_ / "disparity" / name, d = frame.disparity] {
+      write_image(path, encode_disparity(d, *rig_.disparity));
+    }));
+  queued_->push_back(std::move(q));
+  list_done(false);
+}
+
+void RecordingWriter::flush() {
+  if (queued_) list_done(true);
+}
+
+// Lists the leading queued frames whose images are synced (all of them, or
+// while too many wait, waiting for them): one sync of each image directory,
+// then their lines in one write. A frame whose image failed is left out and
+// its error thrown once the frames before it are listed.
+void RecordingWriter::list_done(bool all) {
+  const std::size_t max_waiting = 2 * static_cast<std::size_t>(options_.threads) + 2;
+  std::string lines;
+  std::size_t n = 0;
+  bool disparity = false;
+  std::exception_ptr failed;
+  while (!queued_->empty() && (all || queued_->size() > max_waiting || queued_->front().done())) {
+    Queued& q = queued_->front();
+    try {
+      for (auto& f : q.images) f.get();
+      lines += q.line;
+      disparity |= q.disparity;
+      ++n;
+    } catch (...) {
+      failed = std::current_exception();
+    }
+    queued_->pop_front();
+    if (failed) break;
+  }
+  if (n > 0) {
+    sync_image_dirs(disparity);
+    append_line(lines);
+    listed_ += n;
+  }
+  if (failed) std::rethrow_exception(failed);
 }
 
 }  // namespace probeless

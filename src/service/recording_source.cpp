@@ -46,10 +46,25 @@ void RecordingSource::report(const std::string& error) {
   if (log_) log_(SourceLogLevel::Error, "record " + dir_.string() + ": " + error);
 }
 
+// Lists the frames the writer still has queued (threads > 1) when no frame
+// came for a while: a stopped or quiet source's frames are listed too. (At a
+// camera's rate the writer lists frames as their images are synced.)
+void RecordingSource::list_queued() {
+  if (!writer_) return;
+  try {
+    writer_->flush();
+  } catch (const std::exception& e) {
+    ++not_recorded_;
+    report(e.what());
+  }
+  recorded_ = writer_->frames_written();
+}
+
 void RecordingSource::write_loop() {
   for (;;) {
     std::optional<Frame> frame = queue_.pop_for(std::chrono::milliseconds(100));
     if (!frame) {
+      list_queued();
       if (queue_.closed_and_empty()) return;
       continue;
     }
@@ -62,7 +77,7 @@ void RecordingSource::write_loop() {
     try {
       if (!writer_) writer_ = std::make_unique<RecordingWriter>(dir_, inner_->rig(), options_);
       writer_->write(*frame);
-      ++recorded_;
+      recorded_ = writer_->frames_written();
       if (!last_error_.empty() && log_)
         log_(SourceLogLevel::Info, "record " + dir_.string() + ": writing again");
       last_error_.clear();

@@ -117,10 +117,11 @@ Frame numbered_frame(std::int64_t k) {
   return f;
 }
 
-// A child process that records numbered frames until it is killed.
-[[noreturn]] void record_forever(const std::filesystem::path& dir) {
+// A child process that records numbered frames until it is killed, its
+// images written on `threads` threads.
+[[noreturn]] void record_forever(const std::filesystem::path& dir, int threads) {
   try {
-    RecordingWriter w(dir, small_rig(false), RecordingWriteOptions{true, 1});
+    RecordingWriter w(dir, small_rig(false), RecordingWriteOptions{true, 1, threads});
     for (std::int64_t k = 0;; ++k) w.write(numbered_frame(k));
   } catch (...) {
     _exit(3);
@@ -138,7 +139,7 @@ TEST(RecordingWriter, SyncedRecordingSurvivesKillNineAnywhere) {
     const auto dir = tmp.path() / "rec";
     const pid_t child = fork();
     ASSERT_GE(child, 0);
-    if (child == 0) record_forever(dir);
+    if (child == 0) record_forever(dir, run % 2 == 0 ? 1 : 3);  // half the runs batch their lines
     std::this_thread::sleep_for(std::chrono::microseconds(delay_us(rng)));
     kill(child, SIGKILL);
     int status = 0;
@@ -160,6 +161,46 @@ TEST(RecordingWriter, SyncedRecordingSurvivesKillNineAnywhere) {
   // Most kills land mid-recording, after some frames.
   EXPECT_GT(total_listed, 50u);
   std::cout << total_listed << " listed frames checked in 50 kills\n";
+}
+
+TEST(RecordingWriter, WithThreadsEveryFrameIsListedInOrderByFlush) {
+  TempDir tmp;
+  {
+    RecordingWriter w(tmp.path(), small_rig(false), RecordingWriteOptions{true, 1, 3});
+    for (std::int64_t k = 0; k < 40; ++k) w.write(numbered_frame(k));
+    EXPECT_LE(w.frames_written(), 40u);
+    w.flush();
+    EXPECT_EQ(w.frames_written(), 40u);
+    w.write(numbered_frame(40));
+  }  // the destructor lists the last one
+  const RecordingReader reader(tmp.path());
+  ASSERT_EQ(reader.size(), 41u);
+  for (std::size_t i = 0; i < reader.size(); ++i) {
+    const Frame f = reader.load(i);
+    EXPECT_EQ(f.index, static_cast<std::int64_t>(i));
+    EXPECT_EQ(cv::norm(f.left, numbered_frame(static_cast<std::int64_t>(i)).left, cv::NORM_INF), 0) << i;
+    EXPECT_EQ(*f.exposure.exposure_us, 1000.0 + static_cast<double>(i));
+  }
+}
+
+TEST(RecordingWriter, WithThreadsAFailingImageLeavesOnlyItsFrameOut) {
+  TempDir tmp;
+  RecordingWriter w(tmp.path(), small_rig(false), RecordingWriteOptions{true, 1, 2});
+  w.write(numbered_frame(0));
+  w.flush();
+  // The right view's next image name is taken by a directory: its rename fails.
+  std::filesystem::create_directories(tmp.path() / "right" / "000001.png" / "x");
+  w.write(numbered_frame(1));
+  EXPECT_THROW(
+      {
+        w.write(numbered_frame(2));
+        w.flush();
+      },
+      InputError);
+  w.flush();  // frame 2 was queued behind the failure and is listed now
+  const RecordingReader reader(tmp.path());
+  ASSERT_EQ(reader.size(), 2u);
+  EXPECT_EQ(reader.entries()[1].index, 2);
 }
 
 TEST(RecordingWriter, AnUnwritableDirectoryIsAClearError) {
