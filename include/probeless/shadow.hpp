@@ -31,6 +31,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 namespace probeless {
 
@@ -167,9 +168,13 @@ class ShadowDetector {
   // linear (CV_32FC3). When given for both frames, a candidate whose darkening
   // differs between the views beyond noise (the right pixel at x - d) is not
   // a diffuse surface and is rejected as non_lambertian (view_k_sigma).
+  //
+  // exposure (optional, > 0): the camera's relative exposure for this frame
+  // (relative_exposure(), frame.hpp). When this frame and the reference both
+  // have one, their ratio is the gain (all channels) instead of the estimate.
   ShadowFrameResult process(TimePoint t, std::int64_t index, const LinearImage& image,
                             const cv::Mat& disparity, const cv::Mat& static_disparity = {},
-                            const cv::Mat& right = {});
+                            const cv::Mat& right = {}, std::optional<double> exposure = std::nullopt);
 
   // Forgets all buffered frames (call when the camera pose changes).
   void reset();
