@@ -16,19 +16,50 @@ namespace probeless {
 struct BenchRow {
   std::string preset;
   std::string recording;
-  std::size_t frames = 0;
-  double ms_per_frame_median = 0;  // pipeline end to end (Pipeline::process), median over frames
-  double fps = 0;                  // 1000 / ms_per_frame_median
-  double bare_disparity_ms = 0;    // the preset's disparity computation alone, median (NaN: camera-supplied)
-  double ratio_to_bare_disparity = 0;
+  std::size_t frames = 0;  // reports timed (every pass)
+  int threads = 1;         // frames in flight (PipelineConfig::threads)
+  // Frames per wall-clock second over the timed passes (frames overlapped),
+  // median over passes, and its inverse.
+  double throughput_fps = 0;
+  double ms_per_frame = 0;
+  // From a frame handed to the pipeline to its report, over every frame of the
+  // timed passes (frames preloaded: the pipeline is never starved).
+  double latency_p50_ms = 0, latency_p99_ms = 0;
+  double cpu_ms_per_frame = 0;   // median of the frames' summed stage times
+  double bare_disparity_ms = 0;  // the preset's disparity alone, median (NaN: camera-supplied)
+  // throughput / bare-disparity throughput (1000 / bare_disparity_ms), each
+  // pass against a bare pass right after it, median over passes.
+  double throughput_ratio = 0;
   double peak_rss_mb = 0;
-  std::map<std::string, double> stage_ms;  // median per stage
+  std::map<std::string, double> stage_ms;  // median CPU ms per stage and frame
   nlohmann::json accuracy;                 // the eval keys (null without truth)
 };
 
-// Runs one preset over one recording (in a child process). `repeat` passes over
-// the recording are timed, so short recordings give enough samples.
-BenchRow bench_preset(const std::filesystem::path& recording, const std::string& preset, int repeat = 1);
+// Runs one preset over one recording (in a child process): an eval pass for
+// the accuracy when the recording has truth, then `repeat` timed passes over
+// the preloaded frames, each followed by a bare-disparity pass.
+BenchRow bench_preset(const std::filesystem::path& recording, const std::string& preset, int repeat = 1,
+                      int threads = 0);
+
+// One preset over all recordings benched: medians of the rows' figures (the
+// worst for latency and memory), and the accuracy plotted, the mean RGB ratio
+// error (NaN when no recording has truth).
+struct BenchSummary {
+  std::string preset;
+  std::size_t recordings = 0;
+  double throughput_fps = 0, min_throughput_fps = 0;
+  double throughput_ratio = 0;
+  double latency_p50_ms = 0, latency_p99_ms = 0;  // median, worst
+  double cpu_ms_per_frame = 0, bare_disparity_ms = 0;
+  double peak_rss_mb = 0;                  // worst
+  std::map<std::string, double> stage_ms;  // median over recordings
+  double ratio_error = 0;                  // mean over recordings with truth
+};
+std::vector<BenchSummary> summarise(const std::vector<BenchRow>& rows);
+// The mean RGB ratio error of a row (the plot's accuracy); NaN without truth.
+double ratio_error_of(const BenchRow& row);
+// The summaries as a Markdown table, one column per preset.
+std::string bench_markdown(const std::vector<BenchSummary>& summaries);
 
 // How cost grows: the preset at several resolutions (resampled frames).
 struct ScalingPoint {
@@ -54,8 +85,9 @@ std::vector<ShadowLoadPoint> bench_shadow_load(const std::filesystem::path& reco
                                                const std::vector<double>& fractions);
 
 std::string bench_csv(const std::vector<BenchRow>& rows);
-// Accuracy (mean ratio error over RGB, or 0 without truth) against ms/frame, one
-// point per row, the Pareto front drawn through the non-dominated ones.
+// Accuracy (mean ratio error over RGB) against throughput: one small point per
+// row, one large point per preset (its summary over the recordings), and the
+// Pareto front through the presets no other beats on both.
 void write_bench_plot(const std::vector<BenchRow>& rows, const std::filesystem::path& png);
 
 }  // namespace probeless

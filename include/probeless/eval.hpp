@@ -3,6 +3,7 @@
 
 #include "probeless/pipeline.hpp"
 #include "probeless/pipeline_config.hpp"
+#include "probeless/pipeline_runner.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -19,8 +20,8 @@ struct EvalOptions {
   // score, not to compute); V_sky on the last frame (the cache's static scene).
   int geometry_every = 1;
   std::function<void(std::size_t done, std::size_t total)> progress;
-  // Called with every frame's report (e.g. to collect per-stage timings).
-  std::function<void(const FrameReport&)> on_report;
+  // Called with every frame's report and latency (e.g. to collect per-stage timings).
+  std::function<void(const RunReport&)> on_report;
 };
 
 // Runs the pipeline over every frame of `dir` and returns one JSON object with

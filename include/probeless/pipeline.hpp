@@ -1,5 +1,6 @@
 // One frame through every stage: linearise, geometry, sun, shadow, estimate.
-// The daemon, `probeless replay`, `eval` and `bench` all run this same code.
+// The daemon, `probeless replay`, `eval` and `bench` all run this same code,
+// through run_frames() (pipeline_runner.hpp), which overlaps frames.
 #pragma once
 
 #include "probeless/frame.hpp"
@@ -8,15 +9,18 @@
 #include "probeless/rig.hpp"
 #include "probeless/shadow_types.hpp"
 
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <string>
 
 namespace probeless {
 
-// Wall-clock milliseconds spent in each stage for the last frame; keys are
-// stage names ("linearise", "disparity", "geometry", "vsky", "sun", "shadow",
-// "samples", "estimate", "total").
+// Wall-clock milliseconds spent in each stage of one frame; keys are stage
+// names: those of Pipeline::prepare ("linearise", "disparity", "geometry",
+// "sun", "exposure", "gather"), those of Pipeline::finish ("vsky", "range",
+// "shadow", "samples", "estimate"), and "total", the frame's prepare plus finish (its
+// CPU time on one core; frames overlap, so throughput is not 1000 / total).
 using StageTimings = std::map<std::string, double>;
 
 // What the pipeline keeps of a frame for renderers (PipelineConfig::keep_scene):
@@ -41,6 +45,7 @@ struct FrameReport {
 };
 
 struct PipelineConfig;  // pipeline_config.hpp
+struct PreparedFrame;   // the frame-local results of Pipeline::prepare
 
 class Pipeline {
  public:
@@ -54,6 +59,24 @@ class Pipeline {
   // last estimate marked stale, and a warning saying what was wrong.
   FrameReport process(const Frame& frame);
 
+  // process() in two steps. prepare() does the work that needs only the frame
+  // (linearise, disparity, depth, normals, sun, gather maps): it is
+  // thread-safe, and runs for later frames while finish() runs for an earlier
+  // one. finish() does the rest, which carries state from frame to frame
+  // (static depth, search range, V_sky cache, shadow differencing, samples,
+  // estimate): call it once per prepared frame, one at a time, in the order
+  // of `sequence`. A frame prepared before a reconfigure() keeps the knobs it
+  // was prepared with.
+  //
+  // `sequence` counts the frames handed to this pipeline before this one
+  // (from frames_finished() when none is in flight). The frame searches the
+  // disparity range the scene needed after frame sequence - 2 finished:
+  // prepare() waits for that finish, which has always happened with up to two
+  // frames in flight.
+  std::shared_ptr<PreparedFrame> prepare(const Frame& frame, std::uint64_t sequence) const;
+  FrameReport finish(PreparedFrame& prepared);
+  std::uint64_t frames_finished() const;
+
   // Applies a new configuration (SIGHUP): every knob can change live. Returns
   // what had to be reset for it ("" when nothing), e.g. the shadow history when
   // the lag changed. Throws std::invalid_argument for an invalid config (the old
@@ -61,6 +84,8 @@ class Pipeline {
   std::string reconfigure(const PipelineConfig& config);
 
   const Rig& rig() const;
+  // PipelineConfig::threads: how many frames run_frames() keeps in flight.
+  int threads() const;
 
   // The last processed frame's intermediate results (for eval, debug images and
   // benchmarks). vsky is the cached static-scene sky view factor.

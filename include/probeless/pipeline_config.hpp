@@ -21,6 +21,12 @@ namespace probeless {
 struct PipelineConfig {
   std::string preset = "balanced";
 
+  // [pipeline] threads: frames in flight on this many cores. The frame-local
+  // work of the next frames (linearise, disparity, depth, normals) runs while
+  // the current frame finishes; 1 runs each frame to its end before the next.
+  // Results are the same for every value.
+  int threads = 2;
+
   // [pipeline.response] camera response thresholds, fractions of full scale.
   double saturation_level = 250.0 / 255.0;
   double dark_level = 8.0 / 255.0;
@@ -29,10 +35,13 @@ struct PipelineConfig {
   std::string disparity_source = "auto";       // auto (camera if supplied, else compute) | camera | compute
   std::string disparity_method = "sgbm_3way";  // bm | sgbm | sgbm_hh | sgbm_3way
   int num_disparities = 96;                    // search range in full-resolution pixels
-  int block_size = 5;                          // matching window (odd)
-  bool lr_check = true;                        // left-right consistency check
-  bool wls_filter = false;                     // ximgproc DisparityWLSFilter densification
-  double processing_scale = 1.0;               // disparity/geometry resolution factor (0.25 .. 1)
+  // Search only the range the static scene needs (its nearest surface plus a
+  // margin; widened again for anything nearer), never more than num_disparities.
+  bool adaptive_range = true;
+  int block_size = 5;             // matching window (odd)
+  bool lr_check = true;           // left-right consistency check
+  bool wls_filter = false;        // ximgproc DisparityWLSFilter densification
+  double processing_scale = 1.0;  // disparity/geometry resolution factor (0.25 .. 1)
 
   // [pipeline.normals]
   double normal_gravity_snap_deg = 15;  // level ground / plumb walls prior (0 = off)

@@ -1,7 +1,10 @@
 // The daemon's engine: a frame source, a processing function and a socket
 // server on three threads joined by bounded queues:
 //
-//   capture thread  --frame_queue-->  processing thread  --report_queue-->  publish thread -> Server
+//   capture thread  --frame_queue-->  processing  --report_queue-->  publish thread -> Server
+//
+// where processing keeps ServiceOptions::threads frames in flight
+// (run_jobs, pipeline_runner.hpp).
 //
 // A full queue drops its oldest item (counted: STATUS dropped.capture /
 // dropped.publish), so a slow stage costs frames, never memory. In lossless
@@ -25,12 +28,19 @@
 namespace probeless {
 
 using ProcessFn = std::function<FrameReport(const Frame&)>;
+// A frame's processing in two steps: the call does the work that needs only
+// the frame and returns the rest. With ServiceOptions::threads > 1 the first
+// step runs for the next frames while an earlier frame's rest runs; the rests
+// run one at a time, in frame order (Pipeline::prepare / finish). `sequence`
+// counts the frames handed over before this one; the call must not throw.
+using StagedProcessFn = std::function<std::function<FrameReport()>(const Frame&, std::uint64_t sequence)>;
 
 struct ServiceOptions {
   publish::ServerOptions server;
   std::size_t frame_queue = 4;
   std::size_t report_queue = 16;
   bool lossless = false;                   // block instead of dropping
+  int threads = 1;                         // frames in flight in the processing step (StagedProcessFn)
   std::size_t wait_for_clients = 0;        // start capturing once this many clients watch
   std::function<void()> interrupt_source;  // wakes a blocked FrameSource::next() (stop)
   // Called by the processing thread at least every 100 ms while it is healthy (the watchdog).
@@ -44,6 +54,7 @@ struct ServiceOptions {
 class Service {
  public:
   Service(std::unique_ptr<FrameSource> source, ProcessFn process, ServiceOptions options);
+  Service(std::unique_ptr<FrameSource> source, StagedProcessFn process, ServiceOptions options);
   ~Service();
   Service(const Service&) = delete;
   Service& operator=(const Service&) = delete;
@@ -57,7 +68,8 @@ class Service {
   bool wait_finished(std::chrono::milliseconds timeout);
   bool finished() const;
 
-  // Runs `task` on the processing thread between two frames (e.g. reconfiguring the pipeline).
+  // Runs `task` in the processing step between two frames' ordered steps
+  // (e.g. reconfiguring the pipeline), never while one runs.
   void run_between_frames(std::function<void()> task);
   void set_limits(const publish::ServerLimits& limits);
 

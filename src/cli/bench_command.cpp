@@ -1,4 +1,5 @@
-// probeless bench DIR... [--presets LIST] [--csv FILE] [--plot FILE.png] [--scaling]
+// probeless bench DIR... [--presets LIST] [--threads N] [--csv FILE] [--plot FILE.png] [--markdown]
+//                        [--scaling]
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
 #include "probeless/bench.hpp"
@@ -19,6 +20,8 @@ struct BenchArgs {
   std::string csv;
   std::string plot;
   int repeat = 2;
+  int threads = 0;  // 0: the presets' (PipelineConfig::threads)
+  bool markdown = false;
   bool scaling = false;
   bool json = false;
 };
@@ -31,12 +34,16 @@ std::string fmt(double v, const char* f = "%.2f") {
 }
 
 void print_row(const BenchRow& r) {
-  std::printf("\n%s on %s (%zu frames)\n", r.preset.c_str(), r.recording.c_str(), r.frames);
-  std::printf(
-      "  end to end   %8s ms/frame  %6s fps   bare disparity %s ms  (pipeline/bare %s)  peak RSS %s MB\n",
-      fmt(r.ms_per_frame_median).c_str(), fmt(r.fps, "%.1f").c_str(), fmt(r.bare_disparity_ms).c_str(),
-      fmt(r.ratio_to_bare_disparity).c_str(), fmt(r.peak_rss_mb, "%.0f").c_str());
-  std::printf("  stages (ms):");
+  std::printf("\n%s on %s (%zu frames, %d threads)\n", r.preset.c_str(), r.recording.c_str(), r.frames,
+              r.threads);
+  std::printf("  throughput %6s fps (%s ms/frame)  latency p50 %s / p99 %s ms  peak RSS %s MB\n",
+              fmt(r.throughput_fps, "%.1f").c_str(), fmt(r.ms_per_frame).c_str(),
+              fmt(r.latency_p50_ms).c_str(), fmt(r.latency_p99_ms).c_str(),
+              fmt(r.peak_rss_mb, "%.0f").c_str());
+  std::printf("  bare disparity %s ms (%s fps)  throughput / bare %s  CPU %s ms/frame\n",
+              fmt(r.bare_disparity_ms).c_str(), fmt(1000.0 / r.bare_disparity_ms, "%.1f").c_str(),
+              fmt(r.throughput_ratio).c_str(), fmt(r.cpu_ms_per_frame).c_str());
+  std::printf("  stages CPU (ms):");
   for (const auto& [k, v] : r.stage_ms)
     if (k != "total") std::printf(" %s %s", k.c_str(), fmt(v).c_str());
   std::printf("\n");
@@ -49,17 +56,47 @@ void print_row(const BenchRow& r) {
   }
 }
 
+void print_summary(const BenchSummary& s) {
+  std::printf(
+      "\n%s over %zu recordings: throughput %s fps (slowest %s), throughput / bare %s, latency p50 %s / "
+      "p99 %s ms (worst), CPU %s ms/frame, peak RSS %s MB, k error %s %%\n",
+      s.preset.c_str(), s.recordings, fmt(s.throughput_fps, "%.1f").c_str(),
+      fmt(s.min_throughput_fps, "%.1f").c_str(), fmt(s.throughput_ratio).c_str(),
+      fmt(s.latency_p50_ms).c_str(), fmt(s.latency_p99_ms).c_str(), fmt(s.cpu_ms_per_frame).c_str(),
+      fmt(s.peak_rss_mb, "%.0f").c_str(), fmt(s.ratio_error * 100, "%.1f").c_str());
+}
+
+nlohmann::json row_json(const BenchRow& r) {
+  return {{"preset", r.preset},
+          {"recording", r.recording},
+          {"threads", r.threads},
+          {"frames", r.frames},
+          {"throughput_fps", r.throughput_fps},
+          {"ms_per_frame", r.ms_per_frame},
+          {"latency_p50_ms", r.latency_p50_ms},
+          {"latency_p99_ms", r.latency_p99_ms},
+          {"cpu_ms_per_frame", r.cpu_ms_per_frame},
+          {"bare_disparity_ms", r.bare_disparity_ms},
+          {"throughput_ratio", r.throughput_ratio},
+          {"peak_rss_mb", r.peak_rss_mb},
+          {"stage_ms", r.stage_ms},
+          {"accuracy", r.accuracy}};
+}
+
 int run(const BenchArgs& args) {
   std::vector<BenchRow> rows;
   ProgressBar progress("bench", args.dirs.size() * args.presets.size());
   std::size_t done = 0;
   for (const auto& dir : args.dirs)
     for (const auto& preset : args.presets) {
-      rows.push_back(bench_preset(dir, preset, args.repeat));
+      rows.push_back(bench_preset(dir, preset, args.repeat, args.threads));
       progress.update(++done);
     }
   progress.finish();
   for (const auto& r : rows) print_row(r);
+  const std::vector<BenchSummary> summaries = summarise(rows);
+  for (const auto& s : summaries) print_summary(s);
+  if (args.markdown) std::printf("\n%s", bench_markdown(summaries).c_str());
 
   nlohmann::json scaling = nlohmann::json::array();
   if (args.scaling) {
@@ -68,7 +105,7 @@ int run(const BenchArgs& args) {
       std::printf("\nresolution scaling, %s:", preset.c_str());
       nlohmann::json pj = nlohmann::json::array();
       for (const auto& p : points) {
-        std::printf("  %dx%d %s ms (bare disparity %s ms)", p.width, p.height,
+        std::printf("  %dx%d %s ms/frame (bare disparity %s ms)", p.width, p.height,
                     fmt(p.ms_per_frame_median).c_str(), fmt(p.bare_disparity_ms).c_str());
         pj.push_back({{"width", p.width}, {"height", p.height}, {"ms", p.ms_per_frame_median}});
       }
@@ -102,16 +139,7 @@ int run(const BenchArgs& args) {
   }
   if (args.json) {
     nlohmann::json out = nlohmann::json::array();
-    for (const auto& r : rows)
-      out.push_back({{"preset", r.preset},
-                     {"recording", r.recording},
-                     {"ms_per_frame_median", r.ms_per_frame_median},
-                     {"fps", r.fps},
-                     {"bare_disparity_ms", r.bare_disparity_ms},
-                     {"ratio_to_bare_disparity", r.ratio_to_bare_disparity},
-                     {"peak_rss_mb", r.peak_rss_mb},
-                     {"stage_ms", r.stage_ms},
-                     {"accuracy", r.accuracy}});
+    for (const auto& r : rows) out.push_back(row_json(r));
     std::cout << nlohmann::json{{"rows", out}, {"scaling", scaling}}.dump() << "\n";
   }
   return 0;
@@ -126,8 +154,13 @@ const Registration reg{
           ->delimiter(',')
           ->check(CLI::IsMember(preset_names()));
       cmd->add_option("--csv", args->csv, "write one CSV row per preset and recording");
-      cmd->add_option("--plot", args->plot, "write accuracy vs speed as PNG");
-      cmd->add_option("--repeat", args->repeat, "passes over each recording")->check(CLI::Range(1, 100));
+      cmd->add_option("--plot", args->plot, "write the presets' speed/accuracy Pareto front as PNG");
+      cmd->add_option("--threads", args->threads, "frames in flight (default: the presets', 2)")
+          ->check(CLI::Range(1, 64));
+      cmd->add_flag("--markdown", args->markdown,
+                    "print the summary over all recordings as a Markdown table");
+      cmd->add_option("--repeat", args->repeat, "timed passes over each recording (after the accuracy pass)")
+          ->check(CLI::Range(1, 100));
       cmd->add_flag("--scaling", args->scaling,
                     "also measure 320x240/640x480/1280x960 and 1/10/50 % shadow on the first recording");
       cmd->add_flag("--json", args->json, "print all results as one JSON line at the end");

@@ -9,6 +9,9 @@ void PipelineOptions::add_to(CLI::App& cmd) {
       ->check(CLI::IsMember(preset_names()));
   cmd.add_option("--config", config_file, "a probelessd TOML config whose [pipeline] tables to use")
       ->check(CLI::ExistingFile);
+  cmd.add_option("--threads", threads,
+                 "frames in flight on this many cores (1 = one frame at a time; the results are the same)")
+      ->check(CLI::Range(1, 64));
 }
 
 PipelineConfig PipelineOptions::resolve() const {
@@ -21,6 +24,7 @@ PipelineConfig PipelineOptions::resolve() const {
     }
   }
   if (!preset.empty()) c = preset_config(preset);
+  if (threads > 0) c.threads = threads;
   return c;
 }
 

@@ -1,5 +1,6 @@
 // Options shared by the commands that run the pipeline (replay, eval, bench):
-// --preset NAME and --config FILE (the [pipeline] tables of a probelessd config).
+// --preset NAME, --config FILE (the [pipeline] tables of a probelessd config)
+// and --threads N.
 #pragma once
 
 #include "probeless/pipeline_config.hpp"
@@ -13,10 +14,11 @@ namespace probeless::cli {
 struct PipelineOptions {
   std::string preset;
   std::string config_file;
+  int threads = 0;  // --threads; 0 keeps the config's
 
   void add_to(CLI::App& cmd);
   // The config: the file's [pipeline] tables when given, then --preset (which
-  // replaces the file's preset and its knobs). Throws InputError for a bad file.
+  // replaces the file's preset and its knobs), then --threads. Throws InputError for a bad file.
   PipelineConfig resolve() const;
 };
 

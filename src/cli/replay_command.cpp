@@ -5,9 +5,11 @@
 #include "cli/progress.hpp"
 #include "probeless/exit_codes.hpp"
 #include "probeless/pipeline.hpp"
+#include "probeless/pipeline_runner.hpp"
 #include "probeless/publish.hpp"
 #include "probeless/recording.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -42,30 +44,33 @@ int run(const ReplayArgs& args) {
   const auto frame = publish::parse_vector_frame(args.frame).value_or(publish::VectorFrame::Enu);
   ProgressBar progress("replay", reader.size());
   std::size_t processed = 0;
-  for (std::size_t i = 0; i < reader.size(); ++i) {
-    Frame f;
-    try {
-      f = reader.load(i);
-    } catch (const InputError& e) {
-      std::cerr << "probeless replay: " << e.what() << " (frame skipped)\n";
-      continue;
+  std::atomic<std::size_t> next{0};  // read by the sink's progress bar while frames load
+  auto read_next = [&]() -> std::optional<Frame> {
+    while (next < reader.size()) {
+      const std::size_t i = next++;
+      try {
+        return reader.load(i);
+      } catch (const InputError& e) {
+        std::cerr << "probeless replay: " << e.what() << " (frame skipped)\n";
+      }
     }
+    return std::nullopt;
+  };
+  run_frames(pipeline, read_next, [&](RunReport run) {
     ++processed;
-    const auto start = std::chrono::steady_clock::now();
     publish::PublishedReport pub;
-    pub.report = pipeline.process(f);
+    pub.report = std::move(run.report);
     pub.host_time = std::chrono::time_point_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now());
-    pub.processing_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    pub.latency_ms = pub.processing_ms;
-    if (!args.debug_dir.empty()) write_frame_debug(pipeline, f.index, args.debug_dir);
+    pub.processing_ms = pub.report.timings_ms.count("total") ? pub.report.timings_ms.at("total") : 0.0;
+    pub.latency_ms = run.latency_ms;
+    if (!args.debug_dir.empty()) write_frame_debug(pipeline, run.frame.index, args.debug_dir);
     if (!pub.report.warning.empty()) std::cerr << "probeless replay: " << pub.report.warning << "\n";
     if (args.json)
       std::cout << publish::to_line(publish::illum_message(pub, frame)) << std::flush;
     else
       print_text(pub.report);
-    progress.update(i + 1);
-  }
+    progress.update(next);
+  });
   if (processed == 0) {
     std::cerr << "probeless replay: no usable frame in " << args.dir << " (" << reader.size()
               << " could not be read)\n";

@@ -1,8 +1,6 @@
-// CSV and the accuracy-vs-speed plot of `probeless bench`.
+// CSV, the Markdown summary and the speed/accuracy plot of `probeless bench`.
+#include "eval/stats.hpp"
 #include "probeless/bench.hpp"
-
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -18,13 +16,21 @@ const char* kAccuracyKeys[] = {
     "shadow_precision",     "shadow_recall",     "wet_false_positive_rate", "sun_present_accuracy",
     "ratio_rel_err_rgb",    "sky_color_err_deg", "sun_color_err_deg",       "level_tracking_rel_err",
     "sun_direction_err_deg"};
-const char* kStages[] = {"linearise", "disparity", "geometry", "vsky",
-                         "sun",       "shadow",    "samples",  "estimate"};
+// The stages in pipeline order: the frame-local ones, then the stateful ones.
+const char* kStages[] = {"linearise", "disparity", "geometry", "sun",     "exposure",
+                         "gather",    "vsky",      "shadow",   "samples", "estimate"};
 
 std::string num(double v) {
   if (!std::isfinite(v)) return "";
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string fixed(double v, const char* f) {
+  if (!std::isfinite(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
   return buf;
 }
 
@@ -38,91 +44,138 @@ std::string cell(const nlohmann::json& j) {
   return "";
 }
 
-// The accuracy a plot shows: mean ratio error over RGB (lower is better).
-double plotted_error(const BenchRow& r) {
-  if (!r.accuracy.is_object() || !r.accuracy.contains("ratio_rel_err_rgb")) return NAN;
-  const auto& e = r.accuracy["ratio_rel_err_rgb"];
-  if (!e.is_array()) return NAN;
+double max_of_finite(const std::vector<double>& v) {
+  double m = NAN;
+  for (double x : v)
+    if (std::isfinite(x) && !(x <= m)) m = x;
+  return m;
+}
+
+double min_of_finite(const std::vector<double>& v) {
+  double m = NAN;
+  for (double x : v)
+    if (std::isfinite(x) && !(x >= m)) m = x;
+  return m;
+}
+
+double mean_of_finite(const std::vector<double>& v) {
   double s = 0;
-  for (const auto& c : e) s += c.get<double>();
-  return s / 3.0;
+  int n = 0;
+  for (double x : v)
+    if (std::isfinite(x)) s += x, ++n;
+  return n > 0 ? s / n : NAN;
+}
+
+BenchSummary summary_of(const std::string& preset, const std::vector<const BenchRow*>& rows) {
+  std::vector<double> fps, ratio, p50, p99, cpu, bare, rss, err;
+  std::map<std::string, std::vector<double>> stages;
+  for (const BenchRow* r : rows) {
+    fps.push_back(r->throughput_fps);
+    ratio.push_back(r->throughput_ratio);
+    p50.push_back(r->latency_p50_ms);
+    p99.push_back(r->latency_p99_ms);
+    cpu.push_back(r->cpu_ms_per_frame);
+    bare.push_back(r->bare_disparity_ms);
+    rss.push_back(r->peak_rss_mb);
+    err.push_back(ratio_error_of(*r));
+    for (const auto& [k, v] : r->stage_ms) stages[k].push_back(v);
+  }
+  BenchSummary s;
+  s.preset = preset;
+  s.recordings = rows.size();
+  s.throughput_fps = median_of_finite(fps);
+  s.min_throughput_fps = min_of_finite(fps);
+  s.throughput_ratio = median_of_finite(ratio);
+  s.latency_p50_ms = median_of_finite(p50);
+  s.latency_p99_ms = max_of_finite(p99);
+  s.cpu_ms_per_frame = median_of_finite(cpu);
+  s.bare_disparity_ms = median_of_finite(bare);
+  s.peak_rss_mb = max_of_finite(rss);
+  for (const auto& [k, v] : stages) s.stage_ms[k] = median_of_finite(v);
+  s.ratio_error = mean_of_finite(err);
+  return s;
 }
 
 }  // namespace
 
+double ratio_error_of(const BenchRow& r) {
+  if (!r.accuracy.is_object() || !r.accuracy.contains("ratio_rel_err_rgb")) return NAN;
+  const auto& e = r.accuracy["ratio_rel_err_rgb"];
+  if (!e.is_array() || e.empty()) return NAN;
+  double s = 0;
+  for (const auto& c : e) {
+    if (!c.is_number()) return NAN;
+    s += c.get<double>();
+  }
+  return s / static_cast<double>(e.size());
+}
+
+std::vector<BenchSummary> summarise(const std::vector<BenchRow>& rows) {
+  std::vector<std::string> presets;
+  for (const auto& r : rows)
+    if (std::find(presets.begin(), presets.end(), r.preset) == presets.end()) presets.push_back(r.preset);
+  std::vector<BenchSummary> out;
+  for (const auto& p : presets) {
+    std::vector<const BenchRow*> of;
+    for (const auto& r : rows)
+      if (r.preset == p) of.push_back(&r);
+    out.push_back(summary_of(p, of));
+  }
+  return out;
+}
+
+std::string bench_markdown(const std::vector<BenchSummary>& summaries) {
+  std::ostringstream out;
+  out << "|";
+  for (const auto& s : summaries) out << " | " << s.preset;
+  out << " |\n|---";
+  for (std::size_t i = 0; i < summaries.size(); ++i) out << "|---";
+  out << "|\n";
+  auto row = [&](const std::string& label, auto&& text) {
+    out << "| " << label;
+    for (const auto& s : summaries) out << " | " << text(s);
+    out << " |\n";
+  };
+  row("throughput fps (slowest recording)", [](const BenchSummary& s) {
+    return fixed(s.throughput_fps, "%.1f") + " (" + fixed(s.min_throughput_fps, "%.1f") + ")";
+  });
+  row("throughput / bare-disparity throughput",
+      [](const BenchSummary& s) { return fixed(s.throughput_ratio, "%.2f"); });
+  row("bare disparity ms", [](const BenchSummary& s) { return fixed(s.bare_disparity_ms, "%.1f"); });
+  row("latency p50 / p99 (worst) ms", [](const BenchSummary& s) {
+    return fixed(s.latency_p50_ms, "%.1f") + " / " + fixed(s.latency_p99_ms, "%.1f");
+  });
+  row("CPU ms per frame", [](const BenchSummary& s) { return fixed(s.cpu_ms_per_frame, "%.1f"); });
+  row("stages CPU ms: disparity, geometry, gather, vsky, shadow, samples, estimate",
+      [](const BenchSummary& s) {
+        std::string t;
+        for (const char* k : {"disparity", "geometry", "gather", "vsky", "shadow", "samples", "estimate"})
+          t += (t.empty() ? "" : ", ") + fixed(s.stage_ms.count(k) ? s.stage_ms.at(k) : NAN, "%.1f");
+        return t;
+      });
+  row("peak RSS (worst)", [](const BenchSummary& s) { return fixed(s.peak_rss_mb, "%.0f") + " MB"; });
+  row("k error, mean RGB", [](const BenchSummary& s) { return fixed(s.ratio_error * 100, "%.1f") + " %"; });
+  return out.str();
+}
+
 std::string bench_csv(const std::vector<BenchRow>& rows) {
   std::ostringstream out;
-  out << "preset,recording,ms_per_frame_median,fps,bare_disparity_ms,ratio_to_bare_disparity,peak_rss_mb,"
-         "frames";
+  out << "preset,recording,threads,frames,throughput_fps,ms_per_frame,latency_p50_ms,latency_p99_ms,"
+         "cpu_ms_per_frame,bare_disparity_ms,throughput_ratio,peak_rss_mb";
   for (const char* s : kStages) out << ",stage_" << s << "_ms";
   for (const char* k : kAccuracyKeys) out << "," << k;
   out << "\n";
   for (const auto& r : rows) {
-    out << r.preset << "," << r.recording << "," << num(r.ms_per_frame_median) << "," << num(r.fps) << ","
-        << num(r.bare_disparity_ms) << "," << num(r.ratio_to_bare_disparity) << "," << num(r.peak_rss_mb)
-        << "," << r.frames;
+    out << r.preset << "," << r.recording << "," << r.threads << "," << r.frames << ","
+        << num(r.throughput_fps) << "," << num(r.ms_per_frame) << "," << num(r.latency_p50_ms) << ","
+        << num(r.latency_p99_ms) << "," << num(r.cpu_ms_per_frame) << "," << num(r.bare_disparity_ms) << ","
+        << num(r.throughput_ratio) << "," << num(r.peak_rss_mb);
     for (const char* s : kStages) out << "," << (r.stage_ms.count(s) ? num(r.stage_ms.at(s)) : "");
     for (const char* k : kAccuracyKeys)
       out << "," << (r.accuracy.is_object() && r.accuracy.contains(k) ? cell(r.accuracy[k]) : "");
     out << "\n";
   }
   return out.str();
-}
-
-void write_bench_plot(const std::vector<BenchRow>& rows, const std::filesystem::path& png) {
-  const int W = 800, H = 560, left = 90, right = 30, top = 50, bottom = 70;
-  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
-  double max_ms = 1, max_err = 0.01;
-  for (const auto& r : rows) {
-    if (std::isfinite(r.ms_per_frame_median)) max_ms = std::max(max_ms, r.ms_per_frame_median);
-    if (std::isfinite(plotted_error(r))) max_err = std::max(max_err, plotted_error(r));
-  }
-  max_ms *= 1.15;
-  max_err *= 1.2;
-  auto px = [&](double ms, double err) {
-    return cv::Point(left + static_cast<int>(ms / max_ms * (W - left - right)),
-                     H - bottom - static_cast<int>(err / max_err * (H - top - bottom)));
-  };
-  const cv::Scalar axis(40, 40, 40), grid(225, 225, 225);
-  for (int i = 0; i <= 5; ++i) {
-    const double ms = max_ms * i / 5, err = max_err * i / 5;
-    cv::line(img, px(ms, 0), px(ms, max_err), grid);
-    cv::line(img, px(0, err), px(max_ms, err), grid);
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.0f", ms);
-    cv::putText(img, buf, px(ms, 0) + cv::Point(-10, 22), cv::FONT_HERSHEY_SIMPLEX, 0.45, axis);
-    std::snprintf(buf, sizeof buf, "%.1f%%", err * 100);
-    cv::putText(img, buf, px(0, err) + cv::Point(-70, 5), cv::FONT_HERSHEY_SIMPLEX, 0.45, axis);
-  }
-  cv::line(img, px(0, 0), px(max_ms, 0), axis, 2);
-  cv::line(img, px(0, 0), px(0, max_err), axis, 2);
-  cv::putText(img, "ms per frame (median, end to end)", cv::Point(W / 2 - 150, H - 20),
-              cv::FONT_HERSHEY_SIMPLEX, 0.6, axis);
-  cv::putText(img, "probeless bench: ratio error (mean RGB) vs speed", cv::Point(left, 30),
-              cv::FONT_HERSHEY_SIMPLEX, 0.65, axis);
-
-  // Pareto front: points not beaten on both speed and error, in order of speed.
-  std::vector<const BenchRow*> pts;
-  for (const auto& r : rows)
-    if (std::isfinite(r.ms_per_frame_median) && std::isfinite(plotted_error(r))) pts.push_back(&r);
-  std::sort(pts.begin(), pts.end(), [](const BenchRow* a, const BenchRow* b) {
-    return a->ms_per_frame_median < b->ms_per_frame_median;
-  });
-  std::vector<cv::Point> front;
-  double best = INFINITY;
-  for (const BenchRow* r : pts)
-    if (plotted_error(*r) < best) {
-      best = plotted_error(*r);
-      front.push_back(px(r->ms_per_frame_median, best));
-    }
-  if (front.size() >= 2) cv::polylines(img, front, false, cv::Scalar(60, 160, 60), 2, cv::LINE_AA);
-  for (const BenchRow* r : pts) {
-    const cv::Point p = px(r->ms_per_frame_median, plotted_error(*r));
-    cv::circle(img, p, 6, cv::Scalar(200, 80, 30), cv::FILLED, cv::LINE_AA);
-    cv::putText(img, r->preset + " / " + r->recording, p + cv::Point(9, -6), cv::FONT_HERSHEY_SIMPLEX, 0.45,
-                axis, 1, cv::LINE_AA);
-  }
-  if (!cv::imwrite(png.string(), img)) throw std::runtime_error("cannot write " + png.string());
 }
 
 }  // namespace probeless

@@ -4,6 +4,7 @@
 #include "probeless/bench.hpp"
 #include "probeless/eval.hpp"
 #include "probeless/pipeline.hpp"
+#include "probeless/pipeline_runner.hpp"
 #include "probeless/recording.hpp"
 #include "probeless/stage_configs.hpp"
 #include "probeless/truth.hpp"
@@ -74,48 +75,90 @@ std::pair<Rig, std::vector<Frame>> resampled(const Rig& rig, const std::vector<F
 
 }  // namespace
 
-BenchRow bench_preset(const fs::path& recording, const std::string& preset, int repeat) {
-  const ChildResult child = run_in_child([&] {
-    const RecordingReader reader(recording);
-    const PipelineConfig config = preset_config(preset);
-    std::map<std::string, std::vector<double>> stages;
-    nlohmann::json accuracy = nullptr;
-    std::size_t frames = 0;
-    auto collect = [&](const FrameReport& r) {
-      for (const auto& [k, v] : r.timings_ms) stages[k].push_back(v);
-      ++frames;
-    };
-    int passes = std::max(1, repeat);
-    if (has_truth(recording)) {
-      EvalOptions opt;
-      opt.pipeline = config;
-      opt.on_report = collect;
-      accuracy = evaluate_recording(recording, opt);
-      --passes;
-    }
-    const std::vector<Frame> all = load_all(reader);
-    for (int p = 0; p < passes; ++p) {
-      Pipeline pipeline(reader.rig(), config);
-      for (const Frame& f : all) collect(pipeline.process(f));
-    }
-    nlohmann::json stage_json = nlohmann::json::object();
-    for (const auto& [k, v] : stages) stage_json[k] = number_or_null(median_of_finite(v));
-    return nlohmann::json{{"frames", frames},
-                          {"stages", stage_json},
-                          {"bare", number_or_null(bare_disparity_ms(all, config))},
-                          {"accuracy", accuracy}};
-  });
+namespace {
+
+double ms_between(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+// What the timed passes of one preset over one recording collect.
+struct PassTimes {
+  std::map<std::string, std::vector<double>> stages;  // CPU ms per stage, every frame
+  std::vector<double> latency_ms;                     // every frame
+  std::vector<double> wall_ms_per_frame, ratio;       // one per pass
+};
+
+// One pass over the preloaded frames with a fresh pipeline; returns the wall
+// milliseconds per frame.
+double timed_pass(const Rig& rig, const PipelineConfig& config, const std::vector<Frame>& frames,
+                  PassTimes& times) {
+  Pipeline pipeline(rig, config);
+  std::size_t next = 0;
+  const auto start = Clock::now();
+  run_frames(
+      pipeline,
+      [&]() -> std::optional<Frame> {
+        return next < frames.size() ? std::optional(frames[next++]) : std::nullopt;
+      },
+      [&](RunReport run) {
+        for (const auto& [k, v] : run.report.timings_ms) times.stages[k].push_back(v);
+        times.latency_ms.push_back(run.latency_ms);
+      });
+  return ms_between(start, Clock::now()) / static_cast<double>(std::max<std::size_t>(1, frames.size()));
+}
+
+nlohmann::json measure_preset(const fs::path& recording, const PipelineConfig& config, int repeat) {
+  const RecordingReader reader(recording);
+  nlohmann::json accuracy = nullptr;
+  if (has_truth(recording)) {
+    EvalOptions opt;
+    opt.pipeline = config;
+    accuracy = evaluate_recording(recording, opt);
+  }
+  const std::vector<Frame> all = load_all(reader);
+  PassTimes times;
+  std::vector<double> bare;
+  for (int p = 0; p < std::max(1, repeat); ++p) {
+    const double wall = timed_pass(reader.rig(), config, all, times);
+    // The bare disparity right after, so the machine's load is the same for both.
+    bare.push_back(bare_disparity_ms(all, config));
+    times.wall_ms_per_frame.push_back(wall);
+    times.ratio.push_back(bare.back() / wall);
+  }
+  nlohmann::json stage_json = nlohmann::json::object();
+  for (const auto& [k, v] : times.stages) stage_json[k] = number_or_null(median_of_finite(v));
+  return nlohmann::json{{"frames", times.latency_ms.size()},
+                        {"stages", stage_json},
+                        {"wall_ms", number_or_null(median_of_finite(times.wall_ms_per_frame))},
+                        {"p50", number_or_null(quantile_of_finite(times.latency_ms, 0.5))},
+                        {"p99", number_or_null(quantile_of_finite(times.latency_ms, 0.99))},
+                        {"bare", number_or_null(median_of_finite(bare))},
+                        {"ratio", number_or_null(median_of_finite(times.ratio))},
+                        {"accuracy", accuracy}};
+}
+
+}  // namespace
+
+BenchRow bench_preset(const fs::path& recording, const std::string& preset, int repeat, int threads) {
+  PipelineConfig config = preset_config(preset);
+  if (threads > 0) config.threads = threads;
+  const ChildResult child = run_in_child([&] { return measure_preset(recording, config, repeat); });
+  const nlohmann::json& v = child.value;
   BenchRow row;
   row.preset = preset;
   row.recording = recording.filename().string();
-  row.frames = child.value["frames"].get<std::size_t>();
-  for (const auto& [k, v] : child.value["stages"].items()) row.stage_ms[k] = number_or_nan(v);
-  row.ms_per_frame_median = row.stage_ms.count("total") ? row.stage_ms["total"] : NAN;
-  row.fps = row.ms_per_frame_median > 0 ? 1000.0 / row.ms_per_frame_median : NAN;
-  row.bare_disparity_ms = number_or_nan(child.value["bare"]);
-  row.ratio_to_bare_disparity = row.ms_per_frame_median / row.bare_disparity_ms;
+  row.threads = config.threads;
+  row.frames = v["frames"].get<std::size_t>();
+  for (const auto& [k, ms] : v["stages"].items()) row.stage_ms[k] = number_or_nan(ms);
+  row.ms_per_frame = number_or_nan(v["wall_ms"]);
+  row.throughput_fps = row.ms_per_frame > 0 ? 1000.0 / row.ms_per_frame : NAN;
+  row.latency_p50_ms = number_or_nan(v["p50"]);
+  row.latency_p99_ms = number_or_nan(v["p99"]);
+  row.cpu_ms_per_frame = row.stage_ms.count("total") ? row.stage_ms["total"] : NAN;
+  row.bare_disparity_ms = number_or_nan(v["bare"]);
+  row.throughput_ratio = number_or_nan(v["ratio"]);
   row.peak_rss_mb = child.peak_rss_mb;
-  row.accuracy = child.value["accuracy"];
+  row.accuracy = v["accuracy"];
   return row;
 }
 
@@ -130,12 +173,12 @@ std::vector<ScalingPoint> bench_resolution_scaling(const fs::path& recording, co
       // The disparity search range grows with the image.
       config.num_disparities =
           std::clamp(static_cast<int>(std::lround(config.num_disparities * scale / 16.0)) * 16, 16, 512);
-      Pipeline pipeline(rig, config);
-      std::vector<double> ms;
-      for (const Frame& f : frames) ms.push_back(pipeline.process(f).timings_ms["total"]);
+      PassTimes times;
+      std::vector<double> wall;
+      for (int pass = 0; pass < 2; ++pass) wall.push_back(timed_pass(rig, config, frames, times));
       return nlohmann::json{{"w", rig.camera.width},
                             {"h", rig.camera.height},
-                            {"ms", number_or_null(median_of_finite(ms))},
+                            {"ms", number_or_null(median_of_finite(wall))},
                             {"bare", number_or_null(bare_disparity_ms(frames, config))}};
     });
     points.push_back({child.value["w"].get<int>(), child.value["h"].get<int>(),

@@ -5,6 +5,7 @@
 #include "probeless/estimate.hpp"
 #include "probeless/geometry.hpp"
 #include "probeless/pipeline.hpp"
+#include "probeless/pipeline_runner.hpp"
 #include "probeless/recording.hpp"
 #include "probeless/shadow.hpp"
 #include "probeless/truth.hpp"
@@ -81,20 +82,24 @@ Collected run_and_collect(const RecordingReader& reader, const Truth& truth, con
   const Rig& rig = reader.rig();
   Pipeline pipeline(rig, options.pipeline);
   Collected c;
-  for (std::size_t i = 0; i < reader.size(); ++i) {
-    const Frame frame = reader.load(i);
-    const auto start = std::chrono::steady_clock::now();
-    const FrameReport report = pipeline.process(frame);
-    c.frame_ms.push_back(
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-    c.estimates.push_back(report.illumination);
-    if (options.on_report) options.on_report(report);
+  std::size_t next = 0;
+  auto read_next = [&]() -> std::optional<Frame> {
+    if (next >= reader.size()) return std::nullopt;
+    return reader.load(next++);
+  };
+  // Frames are read in order and none is skipped, so the i-th report is frame i's.
+  std::size_t i = 0;
+  run_frames(pipeline, read_next, [&](RunReport run) {
+    c.frame_ms.push_back(run.report.timings_ms.count("total") ? run.report.timings_ms.at("total") : NAN);
+    c.estimates.push_back(run.report.illumination);
+    if (options.on_report) options.on_report(run);
     c.truths.push_back(truth_light_of(truth, i));
     if (options.geometry_every > 0 && i % static_cast<std::size_t>(options.geometry_every) == 0)
       score_geometry(truth, rig, pipeline.last_geometry(), i, c);
     score_shadows(truth, pipeline.last_shadows(), i, c);
-    if (options.progress) options.progress(i + 1, reader.size());
-  }
+    ++i;
+    if (options.progress) options.progress(i, reader.size());
+  });
   const cv::Mat vsky_truth = truth_vsky(truth);
   if (!vsky_truth.empty() && !pipeline.last_geometry().vsky.empty())
     c.vsky_err = vsky_mae(pipeline.last_geometry().vsky, vsky_truth);

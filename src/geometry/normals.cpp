@@ -320,10 +320,20 @@ struct Workspace {
   std::vector<int> col_cell, col_side;
 };
 
-}  // namespace
+// What every step of one estimate_normals call shares.
+struct NormalJob {
+  const CameraIntrinsics& camera;
+  const NormalConfig& config;
+  cv::Matx33f R;  // world from camera
+  int cell = 1;   // cell size, pixels
+  bool snap = false;
+  float cos_snap = 1, sin_snap = 0;
+  Workspace& ws;
 
-cv::Mat estimate_normals(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose,
-                         const NormalConfig& config) {
+  cv::Vec3f snapped(const cv::Vec3f& n) const { return snap ? snap_to_gravity(n, cos_snap, sin_snap) : n; }
+};
+
+void check_inputs(const cv::Mat& depth, const CameraIntrinsics& camera, const NormalConfig& config) {
   if (depth.empty() || depth.type() != CV_32FC1)
     throw InputError("estimate_normals", 0, "depth must be a non-empty CV_32FC1 map");
   if (!(camera.fx > 0) || !(camera.fy > 0) || !std::isfinite(camera.cx) || !std::isfinite(camera.cy))
@@ -334,122 +344,145 @@ cv::Mat estimate_normals(const cv::Mat& depth, const CameraIntrinsics& camera, c
                          " and " + std::to_string(config.max_radius));
   if (config.cell_px < 1)
     throw InputError("estimate_normals", 0, "cell_px must be >= 1, got " + std::to_string(config.cell_px));
+}
 
-  const double k = camera.fx * (camera.baseline_m > 0 ? camera.baseline_m : 0.1);
-  // Scratch buffers reused between calls (the maps are large and per-frame).
-  thread_local Workspace ws;
-  inverse_depth(depth, k, ws.w);
-  const cv::Mat& w = ws.w;
-  // Cells no larger than a quarter of the largest window, so it spans >= 9 cells.
-  const int cell = std::clamp(config.max_radius / 4, 1, config.cell_px);
-  const int r_max = std::max(1, config.max_radius / cell), r_min = std::max(1, config.min_radius / cell);
-  CellIntegral& ci = ws.cells;
-  cell_integral(w, cell, camera.cx, camera.cy, ci);
-  const cv::Matx33f R(pose.R_world_from_camera);
-  const double fx = camera.fx, fy = camera.fy;
-
-  choose_cell_planes(ci, r_max, r_min, config.max_residual_px, config.min_support, ws.choice);
-  const bool snap = config.gravity_snap_deg > 0;
-  const float cos_snap = static_cast<float>(std::cos(config.gravity_snap_deg * CV_PI / 180.0));
-  const float sin_snap = static_cast<float>(std::sin(config.gravity_snap_deg * CV_PI / 180.0));
-  const std::vector<PlaneFit>& fits = ws.choice.chosen;
-  std::vector<Plane>& planes = ws.planes;
+// The chosen fit of every cell as a plane in w and its (snapped) world normal.
+void cell_planes(NormalJob& job) {
+  const std::vector<PlaneFit>& fits = job.ws.choice.chosen;
+  std::vector<Plane>& planes = job.ws.planes;
   planes.assign(fits.size(), Plane{});
   for (std::size_t i = 0; i < fits.size(); ++i)
     if (fits[i].ok) {
       planes[i].a = static_cast<float>(fits[i].a);
       planes[i].b = static_cast<float>(fits[i].b);
       planes[i].g = static_cast<float>(fits[i].g);
-      planes[i].normal_world = world_normal(fits[i].a, fits[i].b, fits[i].g, fx, fy, R);
-      if (snap) planes[i].normal_world = snap_to_gravity(planes[i].normal_world, cos_snap, sin_snap);
+      planes[i].normal_world =
+          job.snapped(world_normal(fits[i].a, fits[i].b, fits[i].g, job.camera.fx, job.camera.fy, job.R));
     }
-  // A cell is uniform when its eight neighbours carry nearly the same plane
-  // (normals within 2 deg, which stereo noise gives between neighbouring
-  // windows, and w within a quarter of max_step_px over the cell): its pixels
-  // need no choice. Creases and steps are not uniform.
-  std::vector<uchar>& uniform = ws.uniform;
-  uniform.assign(planes.size(), 0);
-  const float tol_w = 0.25f * config.max_step_px;
+}
+
+// Whether the cell's eight neighbours carry nearly its plane: normals within
+// kUniformCos and w within tol_w at the cell's four corners.
+bool same_plane_around(const NormalJob& job, int gx, int gy, float tol_w) {
+  const CellIntegral& ci = job.ws.cells;
+  const Plane& p = job.ws.planes[static_cast<std::size_t>(gy) * ci.cols + gx];
+  if (!p.ok()) return false;
+  const float u0 = static_cast<float>(gx * job.cell - job.camera.cx),
+              v0 = static_cast<float>(gy * job.cell - job.camera.cy);
+  const float u1 = u0 + static_cast<float>(job.cell - 1), v1 = v0 + static_cast<float>(job.cell - 1);
+  for (int ny = std::max(0, gy - 1); ny <= std::min(ci.rows - 1, gy + 1); ++ny)
+    for (int nx = std::max(0, gx - 1); nx <= std::min(ci.cols - 1, gx + 1); ++nx) {
+      const Plane& q = job.ws.planes[static_cast<std::size_t>(ny) * ci.cols + nx];
+      const float da = q.a - p.a, db = q.b - p.b, dg = q.g - p.g;
+      const bool same =
+          q.ok() && q.normal_world.dot(p.normal_world) > kUniformCos &&
+          std::abs(da * u0 + db * v0 + dg) <= tol_w && std::abs(da * u1 + db * v0 + dg) <= tol_w &&
+          std::abs(da * u0 + db * v1 + dg) <= tol_w && std::abs(da * u1 + db * v1 + dg) <= tol_w;
+      if (!same) return false;
+    }
+  return true;
+}
+
+// A cell is uniform when its eight neighbours carry nearly the same plane
+// (normals within 2 deg, which stereo noise gives between neighbouring
+// windows, and w within a quarter of max_step_px over the cell): its pixels
+// need no choice. Creases and steps are not uniform.
+void mark_uniform_cells(NormalJob& job) {
+  const CellIntegral& ci = job.ws.cells;
+  job.ws.uniform.assign(job.ws.planes.size(), 0);
+  const float tol_w = 0.25f * job.config.max_step_px;
   cv::parallel_for_(cv::Range(0, ci.rows), [&](const cv::Range& range) {
     for (int gy = range.start; gy < range.end; ++gy)
-      for (int gx = 0; gx < ci.cols; ++gx) {
-        const Plane& p = planes[static_cast<std::size_t>(gy) * ci.cols + gx];
-        if (!p.ok()) continue;
-        const float u0 = static_cast<float>(gx * cell - camera.cx),
-                    v0 = static_cast<float>(gy * cell - camera.cy);
-        const float u1 = u0 + static_cast<float>(cell - 1), v1 = v0 + static_cast<float>(cell - 1);
-        bool same = true;
-        for (int ny = std::max(0, gy - 1); same && ny <= std::min(ci.rows - 1, gy + 1); ++ny)
-          for (int nx = std::max(0, gx - 1); same && nx <= std::min(ci.cols - 1, gx + 1); ++nx) {
-            const Plane& q = planes[static_cast<std::size_t>(ny) * ci.cols + nx];
-            const float da = q.a - p.a, db = q.b - p.b, dg = q.g - p.g;
-            same = q.ok() && q.normal_world.dot(p.normal_world) > kUniformCos &&
-                   std::abs(da * u0 + db * v0 + dg) <= tol_w && std::abs(da * u1 + db * v0 + dg) <= tol_w &&
-                   std::abs(da * u0 + db * v1 + dg) <= tol_w && std::abs(da * u1 + db * v1 + dg) <= tol_w;
-          }
-        uniform[static_cast<std::size_t>(gy) * ci.cols + gx] = same;
-      }
+      for (int gx = 0; gx < ci.cols; ++gx)
+        job.ws.uniform[static_cast<std::size_t>(gy) * ci.cols + gx] = same_plane_around(job, gx, gy, tol_w);
   });
+}
 
-  cv::Mat normals(depth.size(), CV_32FC3);  // every pixel is written below
-  const float cxf = static_cast<float>(camera.cx), cyf = static_cast<float>(camera.cy);
-  // Per column: its cell, the neighbouring cell on its side, u.
-  std::vector<int>& col_cell = ws.col_cell;
-  std::vector<int>& col_side = ws.col_side;
-  col_cell.resize(static_cast<std::size_t>(depth.cols));
-  col_side.resize(static_cast<std::size_t>(depth.cols));
-  for (int x = 0; x < depth.cols; ++x) {
-    const int gx = x / cell;
-    col_cell[static_cast<std::size_t>(x)] = gx;
-    col_side[static_cast<std::size_t>(x)] =
-        std::clamp(2 * (x - gx * cell) + 1 < cell ? gx - 1 : gx + 1, 0, ci.cols - 1);
+// Per column: its cell, and the neighbouring cell on its side of the cell centre.
+void column_cells(NormalJob& job, int cols) {
+  const int grid_cols = job.ws.cells.cols;
+  job.ws.col_cell.resize(static_cast<std::size_t>(cols));
+  job.ws.col_side.resize(static_cast<std::size_t>(cols));
+  for (int x = 0; x < cols; ++x) {
+    const int gx = x / job.cell;
+    job.ws.col_cell[static_cast<std::size_t>(x)] = gx;
+    job.ws.col_side[static_cast<std::size_t>(x)] =
+        std::clamp(2 * (x - gx * job.cell) + 1 < job.cell ? gx - 1 : gx + 1, 0, grid_cols - 1);
   }
-  cv::parallel_for_(cv::Range(0, depth.rows), [&](const cv::Range& rows) {
-    for (int y = rows.start; y < rows.end; ++y) {
-      const float* wr = w.ptr<float>(y);
-      cv::Vec3f* out = normals.ptr<cv::Vec3f>(y);
-      const int gy = y / cell;
-      // The two cell rows nearest to this pixel row: its own and the one on its side.
-      const int gy2 = std::clamp(2 * (y - gy * cell) + 1 < cell ? gy - 1 : gy + 1, 0, ci.rows - 1);
-      const float v = static_cast<float>(y) - cyf;
-      const Plane* own_row = &planes[static_cast<std::size_t>(gy) * ci.cols];
-      const Plane* side_row = &planes[static_cast<std::size_t>(gy2) * ci.cols];
-      const uchar* uniform_row = &uniform[static_cast<std::size_t>(gy) * ci.cols];
-      for (int x = 0; x < depth.cols; ++x) {
-        const float wx = wr[x];
-        if (!std::isfinite(wx)) {
-          out[x] = cv::Vec3f(NAN, NAN, NAN);
-          continue;
-        }
-        const int gx = col_cell[static_cast<std::size_t>(x)];
-        if (uniform_row[gx]) {
-          out[x] = own_row[gx].normal_world;
-          continue;
-        }
-        const int gx2 = col_side[static_cast<std::size_t>(x)];
-        const float u = static_cast<float>(x) - cxf;
-        const Plane* best = nullptr;
-        float best_err = config.max_step_px;
-        auto consider = [&](const Plane* p) {
-          const float err = std::abs(p->a * u + p->b * v + p->g - wx);  // NaN for a cell without a plane
-          if (err <= best_err) {
-            best_err = err;
-            best = p;
-          }
-        };
-        consider(own_row + gx);
-        consider(own_row + gx2);
-        consider(side_row + gx);
-        consider(side_row + gx2);
-        if (best) {
-          out[x] = best->normal_world;
-        } else {
-          out[x] = local_fit(w, x, y, std::max(2, config.min_radius), config.max_step_px, config.min_support,
-                             camera.cx, camera.cy, fx, fy, R);
-          if (snap) out[x] = snap_to_gravity(out[x], cos_snap, sin_snap);
-        }
+}
+
+// One row's normals: a uniform cell's plane, else the plane among the 2x2
+// nearest cells' that predicts the pixel's own w best, else a local fit.
+void row_normals(const NormalJob& job, int y, cv::Vec3f* out) {
+  const Workspace& ws = job.ws;
+  const CellIntegral& ci = ws.cells;
+  const float* wr = ws.w.ptr<float>(y);
+  const int gy = y / job.cell;
+  // The two cell rows nearest to this pixel row: its own and the one on its side.
+  const int gy2 = std::clamp(2 * (y - gy * job.cell) + 1 < job.cell ? gy - 1 : gy + 1, 0, ci.rows - 1);
+  const float v = static_cast<float>(y) - static_cast<float>(job.camera.cy);
+  const Plane* own_row = &ws.planes[static_cast<std::size_t>(gy) * ci.cols];
+  const Plane* side_row = &ws.planes[static_cast<std::size_t>(gy2) * ci.cols];
+  const uchar* uniform_row = &ws.uniform[static_cast<std::size_t>(gy) * ci.cols];
+  const float cxf = static_cast<float>(job.camera.cx);
+  for (int x = 0; x < ws.w.cols; ++x) {
+    const float wx = wr[x];
+    if (!std::isfinite(wx)) {
+      out[x] = cv::Vec3f(NAN, NAN, NAN);
+      continue;
+    }
+    const int gx = ws.col_cell[static_cast<std::size_t>(x)];
+    if (uniform_row[gx]) {
+      out[x] = own_row[gx].normal_world;
+      continue;
+    }
+    const int gx2 = ws.col_side[static_cast<std::size_t>(x)];
+    const float u = static_cast<float>(x) - cxf;
+    const Plane* best = nullptr;
+    float best_err = job.config.max_step_px;
+    for (const Plane* p : {own_row + gx, own_row + gx2, side_row + gx, side_row + gx2}) {
+      const float err = std::abs(p->a * u + p->b * v + p->g - wx);  // NaN for a cell without a plane
+      if (err <= best_err) {
+        best_err = err;
+        best = p;
       }
     }
+    if (best) {
+      out[x] = best->normal_world;
+    } else {
+      out[x] = job.snapped(local_fit(ws.w, x, y, std::max(2, job.config.min_radius), job.config.max_step_px,
+                                     job.config.min_support, job.camera.cx, job.camera.cy, job.camera.fx,
+                                     job.camera.fy, job.R));
+    }
+  }
+}
+
+}  // namespace
+
+cv::Mat estimate_normals(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose,
+                         const NormalConfig& config) {
+  check_inputs(depth, camera, config);
+  // Scratch buffers reused between calls on one thread (the maps are large and
+  // per-frame); frames prepared on other threads have their own.
+  thread_local Workspace ws;
+  NormalJob job{camera, config, cv::Matx33f(pose.R_world_from_camera), 1, config.gravity_snap_deg > 0, 1,
+                0,      ws};
+  job.cos_snap = static_cast<float>(std::cos(config.gravity_snap_deg * CV_PI / 180.0));
+  job.sin_snap = static_cast<float>(std::sin(config.gravity_snap_deg * CV_PI / 180.0));
+  const double k = camera.fx * (camera.baseline_m > 0 ? camera.baseline_m : 0.1);
+  inverse_depth(depth, k, ws.w);
+  // Cells no larger than a quarter of the largest window, so it spans >= 9 cells.
+  job.cell = std::clamp(config.max_radius / 4, 1, config.cell_px);
+  const int r_max = std::max(1, config.max_radius / job.cell),
+            r_min = std::max(1, config.min_radius / job.cell);
+  cell_integral(ws.w, job.cell, camera.cx, camera.cy, ws.cells);
+  choose_cell_planes(ws.cells, r_max, r_min, config.max_residual_px, config.min_support, ws.choice);
+  cell_planes(job);
+  mark_uniform_cells(job);
+  column_cells(job, depth.cols);
+  cv::Mat normals(depth.size(), CV_32FC3);  // every pixel is written
+  cv::parallel_for_(cv::Range(0, depth.rows), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) row_normals(job, y, normals.ptr<cv::Vec3f>(y));
   });
   return normals;
 }

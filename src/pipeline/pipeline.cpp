@@ -1,11 +1,28 @@
-// Pipeline: one frame through every stage, in order, with per-stage timings.
+// Pipeline: one frame through every stage, with per-stage timings. The work
+// splits where the state begins:
 //
-//   linearise -> disparity -> depth/points/normals -> static V_sky (cached)
-//   -> sun -> shadow differencing -> samples (hemisphere gather) -> estimate
+//   prepare (needs only the frame, thread-safe):
+//     linearise -> disparity -> depth, normals -> sun -> exposure -> gather maps
+//   finish (carries state from frame to frame, in frame order):
+//     static depth -> search range -> static V_sky (cached) -> shadow differencing
+//     -> samples -> estimate
+//
+// so the next frames can be prepared while the current one finishes
+// (pipeline_runner.hpp), and Pipeline::process is prepare then finish.
+//
+// The one thing prepare takes from the state is the disparity search range
+// (search_range.hpp), and it takes it with a lag of two frames: frame n
+// searches the range the static scene needed after frame n - 2 finished. With
+// two frames in flight that range is always known when frame n starts, so the
+// lag costs no waiting, and the reports are the same however many frames are
+// in flight.
 #include "probeless/pipeline.hpp"
 
+#include "pipeline/frame_measures.hpp"
 #include "pipeline/gather_maps.hpp"
 #include "pipeline/sample_builder.hpp"
+#include "pipeline/search_range.hpp"
+#include "pipeline/stage_timer.hpp"
 #include "pipeline/static_depth.hpp"
 #include "probeless/pipeline_config.hpp"
 #include "probeless/pose.hpp"
@@ -15,6 +32,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
 #include <optional>
 
 namespace probeless {
@@ -27,86 +47,29 @@ double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-// Checks what the stages downstream rely on; returns "" when the frame is usable.
-std::string check_frame(const Frame& f, const Rig& rig) {
-  const cv::Size expected(rig.camera.width, rig.camera.height);
-  if (f.left.empty() || f.right.empty())
-    return "frame " + std::to_string(f.index) + ": missing left or right image";
-  if (f.left.size() != expected || f.right.size() != expected)
-    return "frame " + std::to_string(f.index) + ": image size differs from the rig's " +
-           std::to_string(expected.width) + "x" + std::to_string(expected.height);
-  if (f.left.type() != f.right.type() || f.left.channels() != 3 ||
-      (f.left.depth() != CV_8U && f.left.depth() != CV_16U && f.left.depth() != CV_32F))
-    return "frame " + std::to_string(f.index) + ": expected two RGB images of one 8-, 16-bit or float type";
-  if (!f.disparity.empty() && (f.disparity.size() != expected || f.disparity.type() != CV_32FC1))
-    return "frame " + std::to_string(f.index) + ": disparity must be CV_32F of the image size";
-  if ((f.pan_deg && !std::isfinite(*f.pan_deg)) || (f.tilt_deg && !std::isfinite(*f.tilt_deg)))
-    return "frame " + std::to_string(f.index) + ": pan/tilt angle is not finite";
-  return "";
-}
-
-// Median luminance of usable linear pixels (subsampled): the exposure level the
-// published irradiance follows, and the frame's median colour.
-ExposureInput exposure_of(const LinearImage& img) {
-  std::vector<float> lum;
-  std::vector<cv::Vec3f> rgb;
-  const int step = 4;
-  for (int y = 0; y < img.rgb.rows; y += step) {
-    const auto* p = img.rgb.ptr<cv::Vec3f>(y);
-    const auto* f = img.flags.ptr<std::uint8_t>(y);
-    for (int x = 0; x < img.rgb.cols; x += step) {
-      if (f[x] != 0) continue;
-      lum.push_back(0.2126f * p[x][0] + 0.7152f * p[x][1] + 0.0722f * p[x][2]);
-      rgb.push_back(p[x]);
-    }
-  }
-  ExposureInput e;
-  if (lum.empty()) return e;
-  const std::size_t mid = lum.size() / 2;
-  std::nth_element(lum.begin(), lum.begin() + static_cast<long>(mid), lum.end());
-  e.level = lum[mid];
-  cv::Vec3d med;
-  for (int c = 0; c < 3; ++c) {
-    std::vector<float> ch(rgb.size());
-    for (std::size_t i = 0; i < rgb.size(); ++i) ch[i] = rgb[i][c];
-    std::nth_element(ch.begin(), ch.begin() + static_cast<long>(mid), ch.end());
-    med[c] = ch[mid];
-  }
-  e.frame_median = med;
-  return e;
-}
-
-// Mean linear colour of the usable pixels whose world normal is within 30 deg
-// of up (subsampled): the visible ground, whose upwelling light the SH carry
-// below the horizon. NaN when no such pixel is in view.
-cv::Vec3d ground_mean_of(const LinearImage& img, const cv::Mat& normals_world) {
-  const double min_up = std::cos(30.0 * CV_PI / 180.0);
-  cv::Vec3d sum(0, 0, 0);
-  long n = 0;
-  const int step = 4;
-  for (int y = 0; y < img.rgb.rows && y < normals_world.rows; y += step) {
-    const auto* p = img.rgb.ptr<cv::Vec3f>(y);
-    const auto* f = img.flags.ptr<std::uint8_t>(y);
-    const auto* nw = normals_world.ptr<cv::Vec3f>(y);
-    for (int x = 0; x < img.rgb.cols && x < normals_world.cols; x += step) {
-      if (f[x] != 0 || !(nw[x][2] >= min_up)) continue;  // NaN normals fail the test
-      sum += cv::Vec3d(p[x][0], p[x][1], p[x][2]);
-      ++n;
-    }
-  }
-  if (n == 0) return {NAN, NAN, NAN};
-  return sum / static_cast<double>(n);
-}
-
 bool same_angles(const std::optional<double>& a, const std::optional<double>& b) {
   if (a.has_value() != b.has_value()) return false;
   return !a || std::abs(*a - *b) < 1e-6;
 }
 
-}  // namespace
-
-struct Pipeline::Impl {
-  Rig rig;
+// The knobs as each stage takes them, derived once per configuration. A frame
+// being prepared keeps the settings it started with while reconfigure()
+// installs new ones.
+struct PipelineSettings {
+  explicit PipelineSettings(const PipelineConfig& c)
+      : config(c),
+        response(response_config(c)),
+        disparity(disparity_config(c)),
+        normals(normal_config(c)),
+        samples{c.max_votes, c.indirect_light, gather_config(c)},
+        solar(solar_options(c)) {
+    pan_tilt.pan_offset_deg = c.pan_offset_deg;
+    pan_tilt.tilt_offset_deg = c.tilt_offset_deg;
+    pan_tilt.pan_axis_tilt_east_deg = c.pan_axis_tilt_east_deg;
+    pan_tilt.pan_axis_tilt_north_deg = c.pan_axis_tilt_north_deg;
+    pan_tilt.tilt_axis_yaw_deg = c.tilt_axis_yaw_deg;
+    pan_tilt.tilt_axis_roll_deg = c.tilt_axis_roll_deg;
+  }
   PipelineConfig config;
   ResponseConfig response;
   DisparityConfig disparity;
@@ -114,6 +77,106 @@ struct Pipeline::Impl {
   SampleBuilderConfig samples;
   SolarOptions solar;
   PanTiltCalibration pan_tilt;
+};
+
+// A moving object is in view when its depth change covers at least this
+// fraction of the frame (0.05 %: 150 px at 640x480, a walker's head at 30 m);
+// stereo noise alone is filtered out by the detector's hysteresis.
+constexpr double kMovingObjectFraction = 5e-4;
+
+ShadowEvidence evidence_of(const ShadowFrameResult& shadow) {
+  ShadowEvidence e;
+  e.compared = shadow.compared;
+  const double pixels = static_cast<double>(shadow.moving.total());
+  e.moving_object = shadow.compared && pixels > 0 &&
+                    static_cast<double>(shadow.counts.moving) >= kMovingObjectFraction * pixels;
+  return e;
+}
+
+SunInput sun_input_of(const SolarPosition& sun, const Pose& pose) {
+  SunInput in;
+  in.direction_enu = sun.direction_enu;
+  in.above_horizon = sun.above_horizon;
+  in.azimuth_deg = sun.azimuth_deg;
+  in.elevation_deg = sun.elevation_deg;
+  in.R_world_from_camera = pose.R_world_from_camera;
+  return in;
+}
+
+}  // namespace
+
+// Everything of a frame that needs only the frame itself.
+struct PreparedFrame {
+  Frame frame;
+  std::string problem;   // non-empty: the frame yields a stale report saying this
+  bool checked = false;  // the frame passed check_frame (its pose counts even if a stage failed)
+  std::shared_ptr<const PipelineSettings> settings;
+  Pose pose;
+  LinearImage linear;
+  cv::Mat disparity, depth, normals_world;
+  SolarPosition sun;
+  ExposureInput exposure;
+  GatherMaps gather;
+  int search_px = 0;  // the disparity search range used (full-resolution px)
+  StageTimings timings_ms;
+  double prepare_ms = 0;  // wall time of prepare(), part of the frame's "total"
+};
+
+namespace {
+
+// The frame's disparity: the camera's when supplied and allowed, else computed
+// over search_px.
+cv::Mat disparity_of(const Frame& f, const PipelineSettings& s, int search_px) {
+  const bool supplied = !f.disparity.empty();
+  if (s.config.disparity_source == "camera") {
+    if (!supplied)
+      throw std::runtime_error("disparity.source = \"camera\" but the frame carries no disparity");
+    return f.disparity;
+  }
+  if (s.config.disparity_source == "auto" && supplied) return f.disparity;
+  DisparityConfig d = s.disparity;
+  d.num_disparities = std::min(d.num_disparities, search_px);
+  return compute_disparity(f.left, f.right, d);
+}
+
+void prepare_stages(PreparedFrame& p, const Rig& rig) {
+  const Frame& f = p.frame;
+  const PipelineSettings& s = *p.settings;
+  auto& ms = p.timings_ms;
+  p.pose = pose_at(rig.pose, f.pan_deg, f.tilt_deg, s.pan_tilt, s.config.north_offset_deg);
+  {
+    StageTimer timer(ms, "linearise");
+    p.linear = linearise(f.left, rig.camera.response, s.response);
+  }
+  {
+    StageTimer timer(ms, "disparity");
+    p.disparity = disparity_of(f, s, p.search_px);
+  }
+  {
+    StageTimer timer(ms, "geometry");
+    p.depth = depth_from_disparity(p.disparity, rig.camera);
+    p.normals_world = estimate_normals(p.depth, rig.camera, p.pose, s.normals);
+  }
+  {
+    StageTimer timer(ms, "sun");
+    p.sun = solar_position(rig.site, f.t, s.solar);
+  }
+  {
+    StageTimer timer(ms, "exposure");
+    p.exposure = exposure_of(p.linear);
+    p.exposure.ground_mean = ground_mean_of(p.linear, p.normals_world);
+  }
+  {
+    StageTimer timer(ms, "gather");
+    p.gather = make_gather_maps(f.index, f.t, s.config.gather_scale, rig.camera, p.pose, p.depth,
+                                p.normals_world, p.linear.rgb);
+  }
+}
+
+}  // namespace
+
+struct Pipeline::Impl {
+  Rig rig;
   StaticGeometryCache vsky_cache;
   StaticDepthModel static_depth;
   ShadowDetector shadows;
@@ -122,10 +185,13 @@ struct Pipeline::Impl {
   std::optional<double> last_pan, last_tilt;
   bool have_frame = false;
   Illumination last;
+  FrameGeometry geometry;
+  ShadowFrameResult last_shadow;
+  SearchRange search;
 
   Impl(const Rig& r, const PipelineConfig& c)
       : rig(r),
-        config(c),
+        search(c.num_disparities),
         vsky_cache(r.camera, normal_config(c), vsky_config(c)),
         shadows(shadow_config(c)),
         estimator(estimator_config(c)),
@@ -135,30 +201,36 @@ struct Pipeline::Impl {
 
   void apply(const PipelineConfig& c) {
     validate(c);
-    config = c;
-    response = response_config(c);
-    disparity = disparity_config(c);
-    normals = normal_config(c);
-    samples = {c.max_votes, c.indirect_light, gather_config(c)};
-    solar = solar_options(c);
-    pan_tilt.pan_offset_deg = c.pan_offset_deg;
-    pan_tilt.tilt_offset_deg = c.tilt_offset_deg;
-    pan_tilt.pan_axis_tilt_east_deg = c.pan_axis_tilt_east_deg;
-    pan_tilt.pan_axis_tilt_north_deg = c.pan_axis_tilt_north_deg;
-    pan_tilt.tilt_axis_yaw_deg = c.tilt_axis_yaw_deg;
-    pan_tilt.tilt_axis_roll_deg = c.tilt_axis_roll_deg;
+    auto next = std::make_shared<const PipelineSettings>(c);
+    std::lock_guard lock(settings_mutex);
+    settings_ = std::move(next);
   }
 
-  // The frame's disparity: the camera's when supplied and allowed, else computed.
-  cv::Mat disparity_of(const Frame& f) const {
-    const bool supplied = !f.disparity.empty();
-    if (config.disparity_source == "camera") {
-      if (!supplied)
-        throw std::runtime_error("disparity.source = \"camera\" but the frame carries no disparity");
-      return f.disparity;
+  std::shared_ptr<const PipelineSettings> settings() const {
+    std::lock_guard lock(settings_mutex);
+    return settings_;
+  }
+  const PipelineConfig& config() const { return settings_->config; }  // the finishing thread's view
+
+  std::shared_ptr<PreparedFrame> prepare(const Frame& f, std::uint64_t sequence) const {
+    const auto start = Clock::now();
+    auto p = std::make_shared<PreparedFrame>();
+    p->frame = f;
+    p->settings = settings();
+    const int max_px = p->settings->disparity.num_disparities;
+    p->search_px = p->settings->config.adaptive_range ? search_range_for(f, sequence, max_px) : max_px;
+    p->problem = check_frame(f, rig);
+    if (p->problem.empty()) {
+      p->checked = true;
+      try {
+        prepare_stages(*p, rig);
+      } catch (const std::exception& e) {
+        // A stage refused this frame's content: the daemon goes on with the next.
+        p->problem = "frame " + std::to_string(f.index) + ": " + e.what();
+      }
     }
-    if (config.disparity_source == "auto" && supplied) return f.disparity;
-    return compute_disparity(f.left, f.right, disparity);
+    p->prepare_ms = ms_since(start);
+    return p;
   }
 
   FrameReport stale_report(const Frame& f, std::string warning) {
@@ -172,145 +244,188 @@ struct Pipeline::Impl {
     return r;
   }
 
-  // A moving object is in view when its depth change covers at least this
-  // fraction of the frame (0.05 %: 150 px at 640x480, a walker's head at 30 m);
-  // stereo noise alone is filtered out by the detector's hysteresis.
-  static constexpr double kMovingObjectFraction = 5e-4;
-  static ShadowEvidence evidence_of(const ShadowFrameResult& shadow) {
-    ShadowEvidence e;
-    e.compared = shadow.compared;
-    const double pixels = static_cast<double>(shadow.moving.total());
-    e.moving_object = shadow.compared && pixels > 0 &&
-                      static_cast<double>(shadow.counts.moving) >= kMovingObjectFraction * pixels;
-    return e;
-  }
-
-  FrameReport process(const Frame& f) {
-    if (std::string problem = check_frame(f, rig); !problem.empty()) return stale_report(f, problem);
-    FrameReport report;
-    auto& ms = report.timings_ms;
-    const auto t_total = Clock::now();
-
-    // Pose: a pan/tilt move invalidates every comparison across it, and so
-    // does a gap in the stream (a reconnected camera may have moved or changed).
-    const Pose pose = pose_at(rig.pose, f.pan_deg, f.tilt_deg, pan_tilt, config.north_offset_deg);
+  // A pan/tilt move invalidates every comparison across it, and so does a gap
+  // in the stream (a reconnected camera may have moved or changed).
+  void follow_pose(const Frame& f) {
     if (have_frame &&
         (f.after_gap || !same_angles(f.pan_deg, last_pan) || !same_angles(f.tilt_deg, last_tilt))) {
       shadows.reset();
       history.clear();
       static_depth.reset();
+      search.reset(settings_->disparity.num_disparities);
     }
     last_pan = f.pan_deg;
     last_tilt = f.tilt_deg;
+  }
 
-    auto t = Clock::now();
-    const LinearImage linear = linearise(f.left, rig.camera.response, response);
-    ms["linearise"] = ms_since(t);
+  // The search range after the frames before `sequence - 1` finished (waits
+  // for them), or the whole range when this frame is not at that frame's pose.
+  int search_range_for(const Frame& f, std::uint64_t sequence, int max_px) const {
+    const std::uint64_t after = sequence >= 1 ? sequence - 1 : 0;
+    std::unique_lock lock(range_mutex);
+    range_cv.wait(lock, [&] { return finished >= after; });
+    for (const RangeAfter& r : ranges)
+      if (r.finished == after) {
+        const bool same_pose =
+            r.has_frame && !f.after_gap && same_angles(f.pan_deg, r.pan) && same_angles(f.tilt_deg, r.tilt);
+        return same_pose ? std::min(r.range_px, max_px) : max_px;
+      }
+    return max_px;  // not kept (a sequence far behind): search everything
+  }
 
-    t = Clock::now();
-    cv::Mat disp = disparity_of(f);
-    ms["disparity"] = ms_since(t);
-
-    t = Clock::now();
-    const cv::Mat depth = depth_from_disparity(disp, rig.camera);
-    const cv::Mat normals_world = estimate_normals(depth, rig.camera, pose, normals);
-    ms["geometry"] = ms_since(t);
-
-    t = Clock::now();
-    // The static scene's depth (without the people walking through it): the
-    // cached V_sky is computed on it, and shadow detection tells the moving
-    // object by it.
-    const cv::Mat& depth_static = static_depth.update(depth, f.t);
-    if (config.vsky_update == "every_frame") {
-      vsky_cache = StaticGeometryCache(rig.camera, normals, vsky_config(config));
-      vsky_cache.update(depth, pose);
-    } else {
-      vsky_cache.update(depth_static, pose);
+  // After every finish, whatever its outcome: the range the next frames need.
+  void publish_range() {
+    {
+      std::lock_guard lock(range_mutex);
+      ++finished;
+      ranges.push_back({finished, search.range_px(), have_frame, last_pan, last_tilt});
+      while (ranges.size() > kRangesKept) ranges.pop_front();
     }
-    ms["vsky"] = ms_since(t);
+    range_cv.notify_all();
+  }
 
-    t = Clock::now();
-    const SolarPosition sun = solar_position(rig.site, f.t, solar);
-    ms["sun"] = ms_since(t);
+  std::uint64_t frames_finished() const {
+    std::lock_guard lock(range_mutex);
+    return finished;
+  }
 
-    t = Clock::now();
-    const ShadowFrameResult shadow =
-        shadows.process(f.t, f.index, linear, disp,
-                        depth_static.empty() ? cv::Mat() : disparity_from_depth(depth_static, rig.camera));
-    ms["shadow"] = ms_since(t);
+  // The static scene's depth (without the people walking through it): the
+  // cached V_sky is computed on it, and shadow detection tells the moving
+  // object by it.
+  const cv::Mat& update_static_scene(const PreparedFrame& p, StageTimings& ms) {
+    StageTimer timer(ms, "vsky");
+    const cv::Mat& depth_static = static_depth.update(p.depth, p.frame.t);
+    if (config().vsky_update == "every_frame") {
+      vsky_cache = StaticGeometryCache(rig.camera, settings_->normals, vsky_config(config()));
+      vsky_cache.update(p.depth, p.pose);
+    } else {
+      vsky_cache.update(depth_static, p.pose);
+    }
+    return depth_static;
+  }
 
-    t = Clock::now();
-    GatherMaps now = make_gather_maps(f.index, f.t, config.gather_scale, rig.camera, pose, depth,
-                                      normals_world, linear.rgb);
+  // The disparity range the next frames search, from the static scene and
+  // this frame (only for disparity this pipeline computes).
+  void follow_search_range(const PreparedFrame& p, const cv::Mat& disparity_static, StageTimings& ms) {
+    StageTimer timer(ms, "range");
+    const std::string& source = config().disparity_source;
+    if (source == "camera" || (source == "auto" && !p.frame.disparity.empty())) return;
+    search.update(p.disparity, p.search_px, disparity_static);
+  }
+
+  ShadowFrameResult detect_shadows(const PreparedFrame& p, const cv::Mat& disparity_static,
+                                   StageTimings& ms) {
+    StageTimer timer(ms, "shadow");
+    return shadows.process(p.frame.t, p.frame.index, p.linear, p.disparity, disparity_static);
+  }
+
+  // Samples at the verified shadow pixels, gathered in this frame's geometry
+  // and in that of the lit reference frame.
+  std::vector<ShadowSample> sample(PreparedFrame& p, const ShadowFrameResult& shadow, StageTimings& ms) {
+    StageTimer timer(ms, "samples");
     std::vector<ShadowSample> batch;
     if (shadow.compared && !shadow.observations.empty()) {
       const GatherMaps* lit =
-          history.find(shadow.reference_index, shadow.reference_t, config.shadow_lag_tolerance_s);
-      batch = build_samples(shadow, normals_world, now, lit, samples);
+          history.find(shadow.reference_index, shadow.reference_t, config().shadow_lag_tolerance_s);
+      batch = build_samples(shadow, p.normals_world, p.gather, lit, settings_->samples);
     }
-    history.push(std::move(now));
-    ms["samples"] = ms_since(t);
+    history.push(std::move(p.gather));
+    return batch;
+  }
 
-    t = Clock::now();
-    SunInput sun_in;
-    sun_in.direction_enu = sun.direction_enu;
-    sun_in.above_horizon = sun.above_horizon;
-    sun_in.azimuth_deg = sun.azimuth_deg;
-    sun_in.elevation_deg = sun.elevation_deg;
-    sun_in.R_world_from_camera = pose.R_world_from_camera;
-    ExposureInput exposure = exposure_of(linear);
-    exposure.ground_mean = ground_mean_of(linear, normals_world);
-    report.illumination = estimator.update(f.t, f.index, batch, sun_in, exposure, evidence_of(shadow));
-    ms["estimate"] = ms_since(t);
-    ms["total"] = ms_since(t_total);
-
-    if (config.keep_scene && vsky_cache.valid()) report.scene = snapshot_of(f, linear, pose);
+  FrameReport finish(PreparedFrame& p) {
+    const auto start = Clock::now();
+    if (p.checked) follow_pose(p.frame);
+    if (!p.problem.empty()) return stale_report(p.frame, p.problem);
+    FrameReport report;
+    report.timings_ms = p.timings_ms;
+    auto& ms = report.timings_ms;
+    const cv::Mat& depth_static = update_static_scene(p, ms);
+    const cv::Mat disparity_static =
+        depth_static.empty() ? cv::Mat() : disparity_from_depth(depth_static, rig.camera);
+    follow_search_range(p, disparity_static, ms);
+    ShadowFrameResult shadow = detect_shadows(p, disparity_static, ms);
+    const std::vector<ShadowSample> batch = sample(p, shadow, ms);
+    {
+      StageTimer timer(ms, "estimate");
+      report.illumination = estimator.update(p.frame.t, p.frame.index, batch, sun_input_of(p.sun, p.pose),
+                                             p.exposure, evidence_of(shadow));
+    }
+    if (config().keep_scene && vsky_cache.valid()) report.scene = snapshot_of(p);
     last = report.illumination;
     have_frame = true;
-    geometry.disparity = disp;
-    geometry.depth = depth;
-    geometry.normals_world = normals_world;
+    geometry.disparity = p.disparity;
+    geometry.depth = p.depth;
+    geometry.normals_world = p.normals_world;
     geometry.vsky = vsky_cache.vsky();
-    last_shadow = shadow;
+    geometry.disparity_search_px = p.search_px;
+    last_shadow = std::move(shadow);
+    ms["total"] = p.prepare_ms + ms_since(start);
     return report;
   }
 
   // Copies of the static maps: the cache updates its own in place.
-  std::shared_ptr<const SceneSnapshot> snapshot_of(const Frame& f, const LinearImage& linear,
-                                                   const Pose& pose) {
+  std::shared_ptr<const SceneSnapshot> snapshot_of(const PreparedFrame& p) {
     auto snap = std::make_shared<SceneSnapshot>();
-    snap->frame_index = f.index;
-    snap->left_encoded = f.left;
-    snap->linear_rgb = linear.rgb;
+    snap->frame_index = p.frame.index;
+    snap->left_encoded = p.frame.left;
+    snap->linear_rgb = p.linear.rgb;
     snap->depth = vsky_cache.depth().clone();
     snap->normals_world = vsky_cache.normals_world().clone();
     snap->vsky = vsky_cache.vsky().clone();
     snap->camera = rig.camera;
-    snap->pose = pose;
+    snap->pose = p.pose;
     return snap;
   }
 
-  FrameGeometry geometry;
-  ShadowFrameResult last_shadow;
+ private:
+  mutable std::mutex settings_mutex;
+  std::shared_ptr<const PipelineSettings> settings_;
+
+  // The search range after each of the last finishes, for the frames being prepared.
+  struct RangeAfter {
+    std::uint64_t finished = 0;  // frames finished when it was published
+    int range_px = 0;
+    bool has_frame = false;  // a frame had been processed (else: search everything)
+    std::optional<double> pan, tilt;
+  };
+  static constexpr std::size_t kRangesKept = 256;
+  mutable std::mutex range_mutex;
+  mutable std::condition_variable range_cv;
+  std::uint64_t finished = 0;  // guarded by range_mutex
+  std::deque<RangeAfter> ranges{RangeAfter{}};
 };
 
 Pipeline::Pipeline(const Rig& rig, const PipelineConfig& config)
     : impl_(std::make_unique<Impl>(rig, config)) {}
 Pipeline::~Pipeline() = default;
 
-FrameReport Pipeline::process(const Frame& frame) {
+std::shared_ptr<PreparedFrame> Pipeline::prepare(const Frame& frame, std::uint64_t sequence) const {
+  return impl_->prepare(frame, sequence);
+}
+
+FrameReport Pipeline::finish(PreparedFrame& prepared) {
+  FrameReport report;
   try {
-    return impl_->process(frame);
+    report = impl_->finish(prepared);
   } catch (const std::exception& e) {
     // A stage refused this frame's content: the daemon goes on with the next.
-    return impl_->stale_report(frame, "frame " + std::to_string(frame.index) + ": " + e.what());
+    report = impl_->stale_report(prepared.frame,
+                                 "frame " + std::to_string(prepared.frame.index) + ": " + e.what());
   }
+  impl_->publish_range();
+  return report;
 }
+
+FrameReport Pipeline::process(const Frame& frame) { return finish(*prepare(frame, frames_finished())); }
+
+std::uint64_t Pipeline::frames_finished() const { return impl_->frames_finished(); }
 
 std::string Pipeline::reconfigure(const PipelineConfig& config) {
   validate(config);
-  const PipelineConfig old = impl_->config;
+  const PipelineConfig old = impl_->config();
   impl_->apply(config);
+  impl_->search.reset(disparity_config(config).num_disparities);
   std::string reset;
   if (old.shadow_lag_s != config.shadow_lag_s ||
       old.shadow_lag_tolerance_s != config.shadow_lag_tolerance_s) {
@@ -336,6 +451,7 @@ std::string Pipeline::reconfigure(const PipelineConfig& config) {
 }
 
 const Rig& Pipeline::rig() const { return impl_->rig; }
+int Pipeline::threads() const { return impl_->settings()->config.threads; }
 const FrameGeometry& Pipeline::last_geometry() const { return impl_->geometry; }
 const ShadowFrameResult& Pipeline::last_shadows() const { return impl_->last_shadow; }
 

@@ -68,6 +68,7 @@ void validate(const PipelineConfig& c) {
   one_of("vsky.update", c.vsky_update, {"on_change", "every_frame"});
   range("response.saturation_level", c.saturation_level, 0.5, 1.0);
   range("response.dark_level", c.dark_level, 0.0, 0.5);
+  range("threads", c.threads, 1, 64);
   range("disparity.num_disparities", c.num_disparities, 16, 512);
   range("disparity.block_size", c.block_size, 1, 51);
   if (c.block_size % 2 == 0) throw std::invalid_argument("disparity.block_size: must be odd");
@@ -108,6 +109,8 @@ PipelineConfig parse_pipeline_config(const toml::table& root, const std::string&
     top.fail("preset", e.what());
   }
 
+  top.read("threads", c.threads);
+
   auto section = [&](const char* name, auto&& body) {
     if (const toml::table* t = top.subtable(name)) {
       TomlFields f(*t, file, std::string("pipeline.") + name);
@@ -123,6 +126,7 @@ PipelineConfig parse_pipeline_config(const toml::table& root, const std::string&
     f.read("source", c.disparity_source);
     f.read("method", c.disparity_method);
     f.read("num_disparities", c.num_disparities);
+    f.read("adaptive_range", c.adaptive_range);
     f.read("block_size", c.block_size);
     f.read("lr_check", c.lr_check);
     f.read("wls_filter", c.wls_filter);

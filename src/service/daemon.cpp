@@ -244,7 +244,8 @@ int serve(const Overrides& overrides, ServiceConfig config, bool estimate) {
     spdlog::error("{}", e.what());
     return e.code();
   }
-  const ServiceOptions options = service_options(config, overrides, source);
+  ServiceOptions options = service_options(config, overrides, source);
+  options.threads = processor.threads;
   const std::string description = source.source->describe();
   Service service(std::move(source.source), processor.process, options);
   try {

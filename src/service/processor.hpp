@@ -14,9 +14,10 @@
 namespace probeless::service {
 
 struct Processor {
-  ProcessFn process;
-  // Applies the pipeline knobs of a reloaded config; call it on the processing
-  // thread. Returns the keys that need a restart ("" = all applied).
+  StagedProcessFn process;
+  int threads = 1;  // frames in flight ([pipeline] threads)
+  // Applies the pipeline knobs of a reloaded config; call it in the processing
+  // step (Service::run_between_frames). Returns the keys that need a restart ("" = all applied).
   std::function<std::string(const ServiceConfig&)> reconfigure;
   std::string description;
 };

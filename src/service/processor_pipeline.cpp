@@ -49,13 +49,19 @@ Processor make_processor(const Rig& rig, const ServiceConfig& config, bool estim
   Processor p;
   if (!estimate) {
     p.description = "pass-through (--no-estimate)";
-    p.process = [](const Frame& f) { return passthrough_report(f, "estimation disabled (--no-estimate)"); };
+    p.process = [](const Frame& f, std::uint64_t) -> std::function<FrameReport()> {
+      return [f] { return passthrough_report(f, "estimation disabled (--no-estimate)"); };
+    };
     p.reconfigure = [](const ServiceConfig&) { return std::string(); };
     return p;
   }
   auto pipeline = std::make_shared<Pipeline>(apply_site(rig, config), pipeline_config(config));
   p.description = "pipeline (preset " + pipeline_config(config).preset + ")";
-  p.process = [pipeline](const Frame& f) { return pipeline->process(f); };
+  p.threads = pipeline->threads();
+  p.process = [pipeline](const Frame& f, std::uint64_t sequence) -> std::function<FrameReport()> {
+    std::shared_ptr<PreparedFrame> prepared = pipeline->prepare(f, sequence);
+    return [pipeline, prepared] { return pipeline->finish(*prepared); };
+  };
   p.reconfigure = [pipeline](const ServiceConfig& c) { return pipeline->reconfigure(pipeline_config(c)); };
   return p;
 }

@@ -1,6 +1,7 @@
 #include "probeless/service.hpp"
 
 #include "probeless/bounded_queue.hpp"
+#include "probeless/pipeline_runner.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -21,6 +22,14 @@ struct CapturedFrame {
   Clock::time_point received;
 };
 
+// A frame on its way through the processing step.
+struct ProcessingJob {
+  CapturedFrame item;
+  std::uint64_t sequence = 0;
+  std::function<FrameReport()> finish;  // empty when the first step failed
+  double prepare_ms = 0;
+};
+
 double ms_between(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
@@ -28,7 +37,7 @@ double ms_between(Clock::time_point a, Clock::time_point b) {
 }  // namespace
 
 struct Service::Impl {
-  Impl(std::unique_ptr<FrameSource> s, ProcessFn p, ServiceOptions o)
+  Impl(std::unique_ptr<FrameSource> s, StagedProcessFn p, ServiceOptions o)
       : source(std::move(s)),
         process(std::move(p)),
         options(std::move(o)),
@@ -40,7 +49,7 @@ struct Service::Impl {
   }
 
   std::unique_ptr<FrameSource> source;
-  ProcessFn process;
+  StagedProcessFn process;
   ServiceOptions options;
   const std::string description;
   const Clock::time_point started_at = Clock::now();
@@ -60,9 +69,16 @@ struct Service::Impl {
   double latency_ema_ms = 0;
   std::uint64_t captured = 0, processed = 0, published = 0, dropped_capture = 0, dropped_publish = 0;
   std::vector<std::function<void()>> tasks;
+  // Held while a frame finishes and while tasks run: a reconfiguration never
+  // runs in the middle of a frame's stateful step.
+  std::mutex finishing;
+  std::uint64_t sequence = 0;  // frames taken for processing (read by one thread at a time)
 
   void capture_loop();
   void processing_loop();
+  std::optional<ProcessingJob> next_job();
+  void prepare_job(ProcessingJob& job);
+  void finish_job(ProcessingJob& job);
   void publish_loop();
   void run_tasks();
   publish::StatusInfo status() const;
@@ -107,46 +123,76 @@ void Service::Impl::run_tasks() {
     std::lock_guard lock(mutex);
     todo.swap(tasks);
   }
+  if (todo.empty()) return;
+  std::lock_guard lock(finishing);
   for (auto& t : todo) t();
 }
 
-void Service::Impl::processing_loop() {
+// Waits for the next captured frame, running queued tasks and the watchdog's
+// heartbeat at least every 100 ms meanwhile; nullopt once the capture ended.
+std::optional<ProcessingJob> Service::Impl::next_job() {
   while (!stopping) {
     run_tasks();
     if (options.heartbeat) options.heartbeat();
     std::optional<CapturedFrame> item = frames.pop_for(std::chrono::milliseconds(100));
-    if (!item) {
-      if (frames.closed_and_empty()) break;
-      continue;
-    }
-    const Clock::time_point t0 = Clock::now();
-    publish::PublishedReport out;
-    try {
-      out.report = process(item->frame);
-    } catch (const std::exception& e) {
-      // The pipeline promises not to throw on bad frames; if it does, keep serving.
-      spdlog::error("frame {}: processing failed: {}", item->frame.index, e.what());
-      continue;
-    }
-    if (!out.report.warning.empty()) spdlog::warn("frame {}: {}", item->frame.index, out.report.warning);
-    const Clock::time_point t1 = Clock::now();
-    out.host_time = std::chrono::time_point_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now());
-    out.latency_ms = ms_between(item->received, t1);
-    out.processing_ms = ms_between(t0, t1);
-    {
-      std::lock_guard lock(mutex);
-      ++processed;
-      recent.push_back(t1);
-      while (recent.size() > 32) recent.pop_front();
-      latency_ema_ms = processed == 1 ? out.latency_ms : 0.9 * latency_ema_ms + 0.1 * out.latency_ms;
-    }
-    if (options.lossless) {
-      reports.push_wait(std::move(out));
-    } else if (reports.push_or_drop_oldest(std::move(out)) ==
-               publish::BoundedQueue<publish::PublishedReport>::Push::DroppedOldest) {
-      std::lock_guard lock(mutex);
-      ++dropped_publish;
-    }
+    if (item) return ProcessingJob{std::move(*item), sequence++, nullptr, 0};
+    if (frames.closed_and_empty()) break;
+  }
+  return std::nullopt;
+}
+
+void Service::Impl::prepare_job(ProcessingJob& job) {
+  const Clock::time_point t0 = Clock::now();
+  try {
+    job.finish = process(job.item.frame, job.sequence);
+  } catch (const std::exception& e) {
+    // The pipeline promises not to throw on bad frames; if it does, keep serving.
+    spdlog::error("frame {}: processing failed: {}", job.item.frame.index, e.what());
+  }
+  job.prepare_ms = ms_between(t0, Clock::now());
+}
+
+void Service::Impl::finish_job(ProcessingJob& job) {
+  if (!job.finish) return;
+  run_tasks();
+  const Clock::time_point t0 = Clock::now();
+  publish::PublishedReport out;
+  try {
+    std::lock_guard lock(finishing);
+    out.report = job.finish();
+  } catch (const std::exception& e) {
+    spdlog::error("frame {}: processing failed: {}", job.item.frame.index, e.what());
+    return;
+  }
+  job.finish = nullptr;
+  if (!out.report.warning.empty()) spdlog::warn("frame {}: {}", job.item.frame.index, out.report.warning);
+  const Clock::time_point t1 = Clock::now();
+  out.host_time = std::chrono::time_point_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now());
+  out.latency_ms = ms_between(job.item.received, t1);
+  out.processing_ms = job.prepare_ms + ms_between(t0, t1);
+  {
+    std::lock_guard lock(mutex);
+    ++processed;
+    recent.push_back(t1);
+    while (recent.size() > 32) recent.pop_front();
+    latency_ema_ms = processed == 1 ? out.latency_ms : 0.9 * latency_ema_ms + 0.1 * out.latency_ms;
+  }
+  if (options.lossless) {
+    reports.push_wait(std::move(out));
+  } else if (reports.push_or_drop_oldest(std::move(out)) ==
+             publish::BoundedQueue<publish::PublishedReport>::Push::DroppedOldest) {
+    std::lock_guard lock(mutex);
+    ++dropped_publish;
+  }
+}
+
+void Service::Impl::processing_loop() {
+  try {
+    run_jobs<ProcessingJob>(
+        options.threads, [this] { return next_job(); }, [this](ProcessingJob& job) { prepare_job(job); },
+        [this](ProcessingJob& job) { finish_job(job); });
+  } catch (const std::exception& e) {
+    spdlog::error("processing stopped: {}", e.what());
   }
   reports.close();
 }
@@ -195,8 +241,17 @@ publish::StatusInfo Service::Impl::status() const {
   return s;
 }
 
-Service::Service(std::unique_ptr<FrameSource> source, ProcessFn process, ServiceOptions options)
+Service::Service(std::unique_ptr<FrameSource> source, StagedProcessFn process, ServiceOptions options)
     : impl_(std::make_unique<Impl>(std::move(source), std::move(process), std::move(options))) {}
+
+// A single-step process function: all of its work happens in the ordered step.
+Service::Service(std::unique_ptr<FrameSource> source, ProcessFn process, ServiceOptions options)
+    : Service(std::move(source),
+              StagedProcessFn([process = std::make_shared<ProcessFn>(std::move(process))](
+                                  const Frame& f, std::uint64_t) -> std::function<FrameReport()> {
+                return [process, f] { return (*process)(f); };
+              }),
+              std::move(options)) {}
 
 Service::~Service() { stop(); }
 

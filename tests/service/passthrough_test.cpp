@@ -21,8 +21,8 @@ TEST(Processor, NoEstimateIsAPassthrough) {
   const Processor p = make_processor(Rig{}, config, false);
   Frame f;
   f.index = 3;
-  EXPECT_EQ(p.process(f).illumination.frame_index, 3);
-  EXPECT_FALSE(p.process(f).illumination.valid);
+  EXPECT_EQ(p.process(f, 0)().illumination.frame_index, 3);
+  EXPECT_FALSE(p.process(f, 0)().illumination.valid);
   EXPECT_EQ(p.reconfigure(config), "");
 }
 

@@ -1,0 +1,75 @@
+// Frame checks and the exposure and ground measurements of a linearised frame.
+#include "pipeline/frame_measures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace probeless {
+
+std::string check_frame(const Frame& f, const Rig& rig) {
+  const cv::Size expected(rig.camera.width, rig.camera.height);
+  if (f.left.empty() || f.right.empty())
+    return "frame " + std::to_string(f.index) + ": missing left or right image";
+  if (f.left.size() != expected || f.right.size() != expected)
+    return "frame " + std::to_string(f.index) + ": image size differs from the rig's " +
+           std::to_string(expected.width) + "x" + std::to_string(expected.height);
+  if (f.left.type() != f.right.type() || f.left.channels() != 3 ||
+      (f.left.depth() != CV_8U && f.left.depth() != CV_16U && f.left.depth() != CV_32F))
+    return "frame " + std::to_string(f.index) + ": expected two RGB images of one 8-, 16-bit or float type";
+  if (!f.disparity.empty() && (f.disparity.size() != expected || f.disparity.type() != CV_32FC1))
+    return "frame " + std::to_string(f.index) + ": disparity must be CV_32F of the image size";
+  if ((f.pan_deg && !std::isfinite(*f.pan_deg)) || (f.tilt_deg && !std::isfinite(*f.tilt_deg)))
+    return "frame " + std::to_string(f.index) + ": pan/tilt angle is not finite";
+  return "";
+}
+
+ExposureInput exposure_of(const LinearImage& img) {
+  std::vector<float> lum;
+  std::vector<cv::Vec3f> rgb;
+  const int step = 4;
+  for (int y = 0; y < img.rgb.rows; y += step) {
+    const auto* p = img.rgb.ptr<cv::Vec3f>(y);
+    const auto* f = img.flags.ptr<std::uint8_t>(y);
+    for (int x = 0; x < img.rgb.cols; x += step) {
+      if (f[x] != 0) continue;
+      lum.push_back(0.2126f * p[x][0] + 0.7152f * p[x][1] + 0.0722f * p[x][2]);
+      rgb.push_back(p[x]);
+    }
+  }
+  ExposureInput e;
+  if (lum.empty()) return e;
+  const std::size_t mid = lum.size() / 2;
+  std::nth_element(lum.begin(), lum.begin() + static_cast<long>(mid), lum.end());
+  e.level = lum[mid];
+  cv::Vec3d med;
+  for (int c = 0; c < 3; ++c) {
+    std::vector<float> ch(rgb.size());
+    for (std::size_t i = 0; i < rgb.size(); ++i) ch[i] = rgb[i][c];
+    std::nth_element(ch.begin(), ch.begin() + static_cast<long>(mid), ch.end());
+    med[c] = ch[mid];
+  }
+  e.frame_median = med;
+  return e;
+}
+
+cv::Vec3d ground_mean_of(const LinearImage& img, const cv::Mat& normals_world) {
+  const double min_up = std::cos(30.0 * CV_PI / 180.0);
+  cv::Vec3d sum(0, 0, 0);
+  long n = 0;
+  const int step = 4;
+  for (int y = 0; y < img.rgb.rows && y < normals_world.rows; y += step) {
+    const auto* p = img.rgb.ptr<cv::Vec3f>(y);
+    const auto* f = img.flags.ptr<std::uint8_t>(y);
+    const auto* nw = normals_world.ptr<cv::Vec3f>(y);
+    for (int x = 0; x < img.rgb.cols && x < normals_world.cols; x += step) {
+      if (f[x] != 0 || !(nw[x][2] >= min_up)) continue;  // NaN normals fail the test
+      sum += cv::Vec3d(p[x][0], p[x][1], p[x][2]);
+      ++n;
+    }
+  }
+  if (n == 0) return {NAN, NAN, NAN};
+  return sum / static_cast<double>(n);
+}
+
+}  // namespace probeless

@@ -1,0 +1,80 @@
+// The summary over recordings, its Markdown table and the CSV of `probeless bench`.
+#include "probeless/bench.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+using namespace probeless;
+
+namespace {
+
+BenchRow row(const std::string& preset, const std::string& recording, double fps, double p99, double err) {
+  BenchRow r;
+  r.preset = preset;
+  r.recording = recording;
+  r.frames = 12;
+  r.threads = 2;
+  r.throughput_fps = fps;
+  r.ms_per_frame = 1000 / fps;
+  r.latency_p50_ms = 0.5 * p99;
+  r.latency_p99_ms = p99;
+  r.cpu_ms_per_frame = 1500 / fps;
+  r.bare_disparity_ms = 10;
+  r.throughput_ratio = 10 / r.ms_per_frame;
+  r.peak_rss_mb = 100 + fps;
+  r.stage_ms = {{"disparity", 9}, {"shadow", 3}, {"total", 1500 / fps}};
+  if (std::isfinite(err)) r.accuracy = {{"ratio_rel_err_rgb", {err, err, err}}};
+  return r;
+}
+
+}  // namespace
+
+TEST(BenchSummary, MediansOverRecordingsAndTheWorstLatencyAndMemory) {
+  const std::vector<BenchRow> rows = {row("fast", "a", 60, 30, 0.08), row("fast", "b", 40, 50, 0.10),
+                                      row("fast", "c", 50, 40, NAN), row("accurate", "a", 10, 200, 0.05)};
+  const auto s = summarise(rows);
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s[0].preset, "fast");  // in the order the rows first name them
+  EXPECT_EQ(s[0].recordings, 3u);
+  EXPECT_DOUBLE_EQ(s[0].throughput_fps, 50);
+  EXPECT_DOUBLE_EQ(s[0].min_throughput_fps, 40);
+  EXPECT_DOUBLE_EQ(s[0].latency_p99_ms, 50);
+  EXPECT_DOUBLE_EQ(s[0].peak_rss_mb, 160);
+  EXPECT_NEAR(s[0].ratio_error, 0.09, 1e-12);  // the recording without truth does not count
+  EXPECT_DOUBLE_EQ(s[0].stage_ms.at("disparity"), 9);
+  EXPECT_EQ(s[1].preset, "accurate");
+  EXPECT_NEAR(s[1].throughput_ratio, 0.1, 1e-12);  // 10 ms bare against 100 ms per frame
+}
+
+TEST(BenchSummary, RatioErrorNeedsTruth) {
+  EXPECT_TRUE(std::isnan(ratio_error_of(row("fast", "a", 60, 30, NAN))));
+  EXPECT_NEAR(ratio_error_of(row("fast", "a", 60, 30, 0.2)), 0.2, 1e-12);
+}
+
+TEST(BenchMarkdown, OneColumnPerPresetWithItsFigures) {
+  const auto md =
+      bench_markdown(summarise({row("fast", "a", 61.04, 30, 0.08), row("accurate", "a", 10, 200, 0.05)}));
+  std::istringstream lines(md);
+  std::string header, rule, first;
+  std::getline(lines, header);
+  std::getline(lines, rule);
+  std::getline(lines, first);
+  EXPECT_EQ(header, "| | fast | accurate |");
+  EXPECT_EQ(rule, "|---|---|---|");
+  EXPECT_NE(first.find("61.0 (61.0)"), std::string::npos) << first;
+  EXPECT_NE(md.find("| k error, mean RGB | 8.0 % | 5.0 % |"), std::string::npos) << md;
+}
+
+TEST(BenchCsv, AHeaderAndOneLinePerRow) {
+  const std::string csv = bench_csv({row("fast", "a", 60, 30, 0.08), row("balanced", "b", 25, 80, NAN)});
+  std::istringstream lines(csv);
+  std::string header, line;
+  std::getline(lines, header);
+  EXPECT_EQ(header.rfind("preset,recording,threads,frames,throughput_fps,", 0), 0u) << header;
+  int n = 0;
+  while (std::getline(lines, line)) ++n;
+  EXPECT_EQ(n, 2);
+  EXPECT_NE(csv.find("\nfast,a,2,12,60,"), std::string::npos) << csv;
+}
