@@ -146,7 +146,8 @@ BenchRow bench_preset(const fs::path& recording, const std::string& preset, int 
   const nlohmann::json& v = child.value;
   BenchRow row;
   row.preset = preset;
-  row.recording = recording.filename().string();
+  // "DIR/" names the recording by its last non-empty component.
+  row.recording = (recording.has_filename() ? recording : recording.parent_path()).filename().string();
   row.threads = config.threads;
   row.frames = v["frames"].get<std::size_t>();
   for (const auto& [k, ms] : v["stages"].items()) row.stage_ms[k] = number_or_nan(ms);

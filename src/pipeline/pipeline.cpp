@@ -191,11 +191,11 @@ struct Pipeline::Impl {
 
   Impl(const Rig& r, const PipelineConfig& c)
       : rig(r),
-        search(c.num_disparities),
         vsky_cache(r.camera, normal_config(c), vsky_config(c)),
         shadows(shadow_config(c)),
         estimator(estimator_config(c)),
-        history(8, (c.shadow_lag_s + c.shadow_lag_tolerance_s) / 8.0) {
+        history(8, (c.shadow_lag_s + c.shadow_lag_tolerance_s) / 8.0),
+        search(c.num_disparities) {
     apply(c);
   }
 
