@@ -37,7 +37,9 @@ struct PipelineConfig {
   int num_disparities = 96;                    // search range in full-resolution pixels
   // Search only the range the static scene needs (its nearest surface plus a
   // margin; widened again for anything nearer), never more than num_disparities.
-  bool adaptive_range = true;
+  // Off by default: on the public scenes it moves the k errors by their
+  // per-frame swing and the 2-sigma coverage below its floor (docs/presets.md).
+  bool adaptive_range = false;
   int block_size = 5;             // matching window (odd)
   bool lr_check = true;           // left-right consistency check
   bool wls_filter = false;        // ximgproc DisparityWLSFilter densification

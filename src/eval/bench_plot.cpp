@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 namespace probeless {
 
@@ -66,7 +67,10 @@ void draw_axes(cv::Mat& img, const Axes& a) {
   for (double x = 0; x <= a.max_x + 1e-9; x += a.step_x) {
     cv::line(img, a.at(x, 0), a.at(x, a.max_y), kGrid);
     std::snprintf(buf, sizeof buf, "%g", x);
-    if (x > 0) text(img, buf, a.at(x, 0) + cv::Point(3, -6));
+    // Right of its line, except the last, which would leave the canvas.
+    const bool last = x + a.step_x > a.max_x + 1e-9;
+    if (x > 0)
+      text(img, buf, a.at(x, 0) + cv::Point(last ? -8 - 9 * static_cast<int>(std::strlen(buf)) : 3, -6));
   }
   for (double y = 0; y <= a.max_y + 1e-9; y += a.step_y) {
     cv::line(img, a.at(0, y), a.at(a.max_x, y), kGrid);

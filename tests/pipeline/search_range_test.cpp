@@ -161,9 +161,20 @@ double median_in(const cv::Mat& disparity, const cv::Rect& r) {
 
 }  // namespace
 
+TEST(PipelineSearchRange, AFixedRangeIsTheDefault) {
+  PipelineConfig config = preset_config("balanced");
+  config.disparity_source = "compute";
+  Pipeline pipeline(stereo_rig(), config);
+  for (int i = 0; i < 4; ++i) {
+    pipeline.process(stereo_frame(i, 12, 0));
+    EXPECT_EQ(pipeline.last_geometry().disparity_search_px, 96) << "frame " << i;
+  }
+}
+
 TEST(PipelineSearchRange, NarrowsToTheSceneAndWidensForANearerObject) {
   PipelineConfig config = preset_config("balanced");
   config.disparity_source = "compute";
+  config.adaptive_range = true;
   Pipeline pipeline(stereo_rig(), config);
   std::vector<int> searched;
   for (int i = 0; i < 5; ++i) {
