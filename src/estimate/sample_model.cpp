@@ -65,24 +65,12 @@ Reject prepare_sample(const ShadowSample& in, const cv::Vec3d& sun_enu, double e
 }
 
 const char* to_string(Reject r) {
-  switch (r) {
-    case Reject::None:
-      return "usable";
-    case Reject::NonFinite:
-      return "non-finite";
-    case Reject::BadNormal:
-      return "bad normal";
-    case Reject::Grazing:
-      return "grazing sun";
-    case Reject::LowSky:
-      return "low sky view";
-    case Reject::Dark:
-      return "black";
-    case Reject::Saturated:
-      return "saturated";
-    case Reject::RatioOutOfRange:
-      return "ratio out of range";
-  }
+  // A switch over the list: -Wswitch flags a value without its case.
+#define PROBELESS_REJECT_CASE(id, name) \
+  case Reject::id:                      \
+    return name;
+  switch (r) { PROBELESS_REJECT_REASONS(PROBELESS_REJECT_CASE) }
+#undef PROBELESS_REJECT_CASE
   return "unknown";
 }
 

@@ -41,11 +41,25 @@ struct Sample {
   std::int32_t cell = 0;
 };
 
-// Why a sample was screened out (counted per frame). kRejectKinds follows
-// the enum (its last value); to_string names every value (a switch without a
-// default, so the compiler flags a value without a name).
-enum class Reject { None, NonFinite, BadNormal, Grazing, LowSky, Dark, Saturated, RatioOutOfRange };
-inline constexpr std::size_t kRejectKinds = static_cast<std::size_t>(Reject::RatioOutOfRange) + 1;
+// Why a sample was screened out (counted per frame), with its name in the
+// counts' description. One list: the enum, kRejectKinds and to_string all come
+// from it, so a reason cannot be added without its name or its count slot.
+#define PROBELESS_REJECT_REASONS(X) \
+  X(None, "usable")                 \
+  X(NonFinite, "non-finite")        \
+  X(BadNormal, "bad normal")        \
+  X(Grazing, "grazing sun")         \
+  X(LowSky, "low sky view")         \
+  X(Dark, "black")                  \
+  X(Saturated, "saturated")         \
+  X(RatioOutOfRange, "ratio out of range")
+
+#define PROBELESS_REJECT_ENUM(id, name) id,
+enum class Reject { PROBELESS_REJECT_REASONS(PROBELESS_REJECT_ENUM) };
+#undef PROBELESS_REJECT_ENUM
+#define PROBELESS_REJECT_ONE(id, name) +1
+inline constexpr std::size_t kRejectKinds = 0 PROBELESS_REJECT_REASONS(PROBELESS_REJECT_ONE);
+#undef PROBELESS_REJECT_ONE
 const char* to_string(Reject r);
 
 // One frame's screening: samples seen, used, and rejected per reason.

@@ -19,6 +19,20 @@ TEST(ScreenCounts, EveryReasonHasItsOwnName) {
   EXPECT_EQ(names.size(), kRejectKinds);
 }
 
+TEST(ScreenCounts, EachReasonCountsInItsOwnSlot) {
+  // The list gives the enum and the names together: the last reason is the
+  // last slot, and a count of one reason describes that reason alone.
+  EXPECT_EQ(static_cast<std::size_t>(Reject::RatioOutOfRange) + 1, kRejectKinds);
+  for (std::size_t i = 1; i < kRejectKinds; ++i) {
+    ScreenCounts n;
+    n.total = 1;
+    n.count(static_cast<Reject>(i));
+    EXPECT_EQ(n.of(static_cast<Reject>(i)), 1);
+    EXPECT_EQ(n.describe(),
+              std::string("1 samples, none usable (") + to_string(static_cast<Reject>(i)) + " 1)");
+  }
+}
+
 TEST(ScreenCounts, DescribeListsTheCountedReasonsInOrder) {
   ScreenCounts n;
   n.total = 7;
