@@ -5,6 +5,7 @@
 #include "output.hpp"
 #include "ratio_filter.hpp"
 #include "refine.hpp"
+#include "screening.hpp"
 #include "sky_model_choice.hpp"
 #include "sun_presence.hpp"
 
@@ -220,7 +221,7 @@ struct IlluminationEstimator::Impl {
     }
 
     // 1. Screen this frame's samples (a stride of at most max_votes of them).
-    const ScreenCounts counts = screen(in, s, level);
+    const ScreenCounts counts = screen_samples(in, s, level, cfg, usable);
 
     // 2. Forget old evidence; add this frame's votes.
     window.advance(t);
@@ -233,28 +234,6 @@ struct IlluminationEstimator::Impl {
       return no_sun("SkyOnly: no consistent shadow evidence (" + why + ")", sun, s, ex, level, t, idx);
     }
     return estimate(t, idx, sun, s, ex, level);
-  }
-
-  // Step 1: screens a stride of at most max_votes of the frame's samples into
-  // `usable`; every sample is counted, by the reason it was rejected.
-  ScreenCounts screen(const std::vector<ShadowSample>& in, const cv::Vec3d& s, double level) {
-    ScreenCounts counts;
-    usable.clear();
-    const std::size_t n_in = in.size();
-    const double step =
-        n_in > static_cast<std::size_t>(cfg.max_votes) ? static_cast<double>(n_in) / cfg.max_votes : 1.0;
-    double next = 0;
-    for (std::size_t i = 0; i < n_in; ++i) {
-      ++counts.total;
-      if (static_cast<double>(i) < next) continue;
-      next += step;
-      Sample p;
-      const Reject r = prepare_sample(in[i], s, level, cfg, p);
-      if (r == Reject::None) usable.push_back(p);
-      counts.count(r);
-    }
-    counts.used = static_cast<std::int64_t>(usable.size());
-    return counts;
   }
 
   // The last sun estimate, stale, while it is at most hold_max_s old; else nothing.
