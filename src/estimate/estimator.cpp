@@ -2,6 +2,7 @@
 // selection and level (the steps are documented in docs/estimator.md).
 #include "evidence.hpp"
 #include "level.hpp"
+#include "level_history.hpp"
 #include "output.hpp"
 #include "ratio_filter.hpp"
 #include "refine.hpp"
@@ -10,7 +11,6 @@
 #include "sun_presence.hpp"
 
 #include <algorithm>
-#include <deque>
 #include <numbers>
 #include <numeric>
 #include <optional>
@@ -85,35 +85,8 @@ struct IlluminationEstimator::Impl {
   double scene_albedo = 0;
   TimePoint scene_albedo_t;
 
-  // The level (luminance of the up-facing irradiance S (1 + s_z k), relative
-  // to the exposure) of the recent sun estimates: the published level is their
-  // median over window_s, so a frame whose lines fix the level badly does not
-  // make the renderer's light flicker; a real change (a cloud, a gain step,
-  // which the relative units already remove) shows within half the window.
-  std::deque<std::pair<TimePoint, double>> level_history;
-  std::vector<double> level_buf;
-  void smooth_level(TimePoint t, double sun_z, const std::array<double, 3>& k, std::array<double, 3>& S,
-                    std::ostringstream& why) {
-    std::array<double, 3> up{};
-    for (int c = 0; c < 3; ++c) up[c] = S[c] * (1 + std::max(0.0, sun_z) * k[c]);
-    const double y = luminance(up);
-    if (!(y > 0) || !std::isfinite(y)) return;
-    while (!level_history.empty() && (!(level_history.back().first < t) ||
-                                      seconds_between(level_history.front().first, t) > cfg.window_s))
-      if (!(level_history.back().first < t))
-        level_history.pop_back();  // time went backwards: start again
-      else
-        level_history.pop_front();
-    level_history.emplace_back(t, y);
-    level_buf.clear();
-    for (const auto& e : level_history) level_buf.push_back(e.second);
-    const auto mid = level_buf.begin() + static_cast<std::ptrdiff_t>(level_buf.size() / 2);
-    std::nth_element(level_buf.begin(), mid, level_buf.end());
-    const double scale = *mid / y;
-    for (double& v : S) v *= scale;
-    if (level_history.size() > 1)
-      why << "; level: median of the last " << level_history.size() << " estimates";
-  }
+  // The published level: a median over the recent sun estimates.
+  LevelHistory level_history;
 
   // The albedo that sets the level of G at a fixed level: the geometric mean
   // of the prior and the scene's, as the last trusted line fit measured it (at
@@ -786,9 +759,9 @@ struct IlluminationEstimator::Impl {
     if (!level_ok)
       return sky_only("SkyOnly: no usable level from the lit pixels", sun, s, ex, level, t, idx,
                       SunPresence::Unknown);
-    std::ostringstream level_note;
-    smooth_level(t, s[2], st.k, S, level_note);
-    why += level_note.str();
+    const std::size_t level_estimates = level_history.smooth(t, cfg.window_s, s[2], st.k, S);
+    if (level_estimates > 1)
+      why += "; level: median of the last " + std::to_string(level_estimates) + " estimates";
     st.sky_rel = cfg.white_balance ? white_balanced(S, st.k, s[2]) : S;
 
     // 9. Uncertainty, the sun test and confidence.
