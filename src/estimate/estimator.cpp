@@ -1,5 +1,6 @@
 // IlluminationEstimator: screening, temporal evidence, vote, refinement, model
 // selection and level (the steps are documented in docs/estimator.md).
+#include "confidence.hpp"
 #include "evidence.hpp"
 #include "level.hpp"
 #include "level_history.hpp"
@@ -695,13 +696,6 @@ struct IlluminationEstimator::Impl {
     return true;
   }
 
-  // Step 9: confidence in [0, 1]: support x enough inliers x precision.
-  double confidence_of(double support, std::size_t inliers, const std::array<double, 3>& sigma_log_k) const {
-    const double rel = (sigma_log_k[0] + sigma_log_k[1] + sigma_log_k[2]) / 3;
-    const double enough = std::min(1.0, static_cast<double>(inliers) / (4.0 * cfg.min_inliers));
-    return support * enough * std::exp(-rel / 0.05);
-  }
-
   Illumination estimate(TimePoint t, std::int64_t idx, const SunInput& sun, const cv::Vec3d& s,
                         const ExposureInput& ex, double level) {
     // 3. The window's evidence; the ratio vote always, the line vote when G is carried.
@@ -781,7 +775,7 @@ struct IlluminationEstimator::Impl {
     if (presence_memory.decide(SunPresence::Present, t, cfg.hold_max_s, sun_confirm_s(), pending) !=
         SunPresence::Present)
       return sky_only("SkyOnly: " + why + pending, sun, s, ex, level, t, idx, SunPresence::Absent, true);
-    st.confidence = confidence_of(chosen.support, chosen.inliers.size(), sigma_log_k);
+    st.confidence = estimate_confidence(chosen.support, chosen.inliers.size(), cfg.min_inliers, sigma_log_k);
     if (chosen.fixed_level)  // G's level bracket: published, not tested (see bracket_var)
       for (int c = 0; c < 3; ++c)
         st.sigma_k[c] = st.k[c] * std::sqrt(sigma_log_k[c] * sigma_log_k[c] + choice.level_var[c]);
