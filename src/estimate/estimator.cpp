@@ -1,15 +1,17 @@
 // IlluminationEstimator: screening, temporal evidence, vote, refinement, model
 // selection and level (the steps are documented in docs/estimator.md).
+#include "confidence.hpp"
 #include "evidence.hpp"
 #include "level.hpp"
+#include "level_history.hpp"
 #include "output.hpp"
 #include "ratio_filter.hpp"
 #include "refine.hpp"
+#include "screening.hpp"
 #include "sky_model_choice.hpp"
 #include "sun_presence.hpp"
 
 #include <algorithm>
-#include <deque>
 #include <numbers>
 #include <numeric>
 #include <optional>
@@ -84,35 +86,8 @@ struct IlluminationEstimator::Impl {
   double scene_albedo = 0;
   TimePoint scene_albedo_t;
 
-  // The level (luminance of the up-facing irradiance S (1 + s_z k), relative
-  // to the exposure) of the recent sun estimates: the published level is their
-  // median over window_s, so a frame whose lines fix the level badly does not
-  // make the renderer's light flicker; a real change (a cloud, a gain step,
-  // which the relative units already remove) shows within half the window.
-  std::deque<std::pair<TimePoint, double>> level_history;
-  std::vector<double> level_buf;
-  void smooth_level(TimePoint t, double sun_z, const std::array<double, 3>& k, std::array<double, 3>& S,
-                    std::ostringstream& why) {
-    std::array<double, 3> up{};
-    for (int c = 0; c < 3; ++c) up[c] = S[c] * (1 + std::max(0.0, sun_z) * k[c]);
-    const double y = luminance(up);
-    if (!(y > 0) || !std::isfinite(y)) return;
-    while (!level_history.empty() && (!(level_history.back().first < t) ||
-                                      seconds_between(level_history.front().first, t) > cfg.window_s))
-      if (!(level_history.back().first < t))
-        level_history.pop_back();  // time went backwards: start again
-      else
-        level_history.pop_front();
-    level_history.emplace_back(t, y);
-    level_buf.clear();
-    for (const auto& e : level_history) level_buf.push_back(e.second);
-    const auto mid = level_buf.begin() + static_cast<std::ptrdiff_t>(level_buf.size() / 2);
-    std::nth_element(level_buf.begin(), mid, level_buf.end());
-    const double scale = *mid / y;
-    for (double& v : S) v *= scale;
-    if (level_history.size() > 1)
-      why << "; level: median of the last " << level_history.size() << " estimates";
-  }
+  // The published level: a median over the recent sun estimates.
+  LevelHistory level_history;
 
   // The albedo that sets the level of G at a fixed level: the geometric mean
   // of the prior and the scene's, as the last trusted line fit measured it (at
@@ -220,7 +195,7 @@ struct IlluminationEstimator::Impl {
     }
 
     // 1. Screen this frame's samples (a stride of at most max_votes of them).
-    const ScreenCounts counts = screen(in, s, level);
+    const ScreenCounts counts = screen_samples(in, s, level, cfg, usable);
 
     // 2. Forget old evidence; add this frame's votes.
     window.advance(t);
@@ -233,28 +208,6 @@ struct IlluminationEstimator::Impl {
       return no_sun("SkyOnly: no consistent shadow evidence (" + why + ")", sun, s, ex, level, t, idx);
     }
     return estimate(t, idx, sun, s, ex, level);
-  }
-
-  // Step 1: screens a stride of at most max_votes of the frame's samples into
-  // `usable`; every sample is counted, by the reason it was rejected.
-  ScreenCounts screen(const std::vector<ShadowSample>& in, const cv::Vec3d& s, double level) {
-    ScreenCounts counts;
-    usable.clear();
-    const std::size_t n_in = in.size();
-    const double step =
-        n_in > static_cast<std::size_t>(cfg.max_votes) ? static_cast<double>(n_in) / cfg.max_votes : 1.0;
-    double next = 0;
-    for (std::size_t i = 0; i < n_in; ++i) {
-      ++counts.total;
-      if (static_cast<double>(i) < next) continue;
-      next += step;
-      Sample p;
-      const Reject r = prepare_sample(in[i], s, level, cfg, p);
-      if (r == Reject::None) usable.push_back(p);
-      counts.count(r);
-    }
-    counts.used = static_cast<std::int64_t>(usable.size());
-    return counts;
   }
 
   // The last sun estimate, stale, while it is at most hold_max_s old; else nothing.
@@ -743,13 +696,6 @@ struct IlluminationEstimator::Impl {
     return true;
   }
 
-  // Step 9: confidence in [0, 1]: support x enough inliers x precision.
-  double confidence_of(double support, std::size_t inliers, const std::array<double, 3>& sigma_log_k) const {
-    const double rel = (sigma_log_k[0] + sigma_log_k[1] + sigma_log_k[2]) / 3;
-    const double enough = std::min(1.0, static_cast<double>(inliers) / (4.0 * cfg.min_inliers));
-    return support * enough * std::exp(-rel / 0.05);
-  }
-
   Illumination estimate(TimePoint t, std::int64_t idx, const SunInput& sun, const cv::Vec3d& s,
                         const ExposureInput& ex, double level) {
     // 3. The window's evidence; the ratio vote always, the line vote when G is carried.
@@ -807,9 +753,9 @@ struct IlluminationEstimator::Impl {
     if (!level_ok)
       return sky_only("SkyOnly: no usable level from the lit pixels", sun, s, ex, level, t, idx,
                       SunPresence::Unknown);
-    std::ostringstream level_note;
-    smooth_level(t, s[2], st.k, S, level_note);
-    why += level_note.str();
+    const std::size_t level_estimates = level_history.smooth(t, cfg.window_s, s[2], st.k, S);
+    if (level_estimates > 1)
+      why += "; level: median of the last " + std::to_string(level_estimates) + " estimates";
     st.sky_rel = cfg.white_balance ? white_balanced(S, st.k, s[2]) : S;
 
     // 9. Uncertainty, the sun test and confidence.
@@ -829,7 +775,7 @@ struct IlluminationEstimator::Impl {
     if (presence_memory.decide(SunPresence::Present, t, cfg.hold_max_s, sun_confirm_s(), pending) !=
         SunPresence::Present)
       return sky_only("SkyOnly: " + why + pending, sun, s, ex, level, t, idx, SunPresence::Absent, true);
-    st.confidence = confidence_of(chosen.support, chosen.inliers.size(), sigma_log_k);
+    st.confidence = estimate_confidence(chosen.support, chosen.inliers.size(), cfg.min_inliers, sigma_log_k);
     if (chosen.fixed_level)  // G's level bracket: published, not tested (see bracket_var)
       for (int c = 0; c < 3; ++c)
         st.sigma_k[c] = st.k[c] * std::sqrt(sigma_log_k[c] * sigma_log_k[c] + choice.level_var[c]);
