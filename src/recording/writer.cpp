@@ -211,9 +211,11 @@ void RecordingWriter::queue(const Frame& frame, const std::string& name, std::st
   q.line = std::move(line);
   q.disparity = disparity;
   for (const auto& [view, image] : {std::pair{"left", frame.left}, std::pair{"right", frame.right}})
-    q.images.push_back(pool_->submit([this, path = dir_ / view / name, image] {
+    // An init-capture: a structured binding cannot be captured by name in
+    // every compiler this builds with (clang 14).
+    q.images.push_back(pool_->submit([this, path = dir_ / view / name, rgb = image] {
       cv::Mat bgr;
-      cv::cvtColor(image, bgr, cv::COLOR_RGB2BGR);
+      cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
       write_image(path, bgr);
     }));
   if (q.disparity)
