@@ -6,6 +6,7 @@
 #include "probeless/estimate.hpp"
 #include "probeless/geometry.hpp"
 #include "probeless/pipeline_config.hpp"
+#include "probeless/pose.hpp"
 #include "probeless/response.hpp"
 #include "probeless/shadow.hpp"
 #include "probeless/sun.hpp"
@@ -20,5 +21,6 @@ VskyConfig gather_config(const PipelineConfig& c);
 ShadowConfig shadow_config(const PipelineConfig& c);
 EstimatorConfig estimator_config(const PipelineConfig& c);
 SolarOptions solar_options(const PipelineConfig& c);
+PanTiltCalibration pan_tilt_calibration(const PipelineConfig& c);
 
 }  // namespace probeless

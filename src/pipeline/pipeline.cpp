@@ -62,14 +62,8 @@ struct PipelineSettings {
         disparity(disparity_config(c)),
         normals(normal_config(c)),
         samples{c.max_votes, c.indirect_light, gather_config(c)},
-        solar(solar_options(c)) {
-    pan_tilt.pan_offset_deg = c.pan_offset_deg;
-    pan_tilt.tilt_offset_deg = c.tilt_offset_deg;
-    pan_tilt.pan_axis_tilt_east_deg = c.pan_axis_tilt_east_deg;
-    pan_tilt.pan_axis_tilt_north_deg = c.pan_axis_tilt_north_deg;
-    pan_tilt.tilt_axis_yaw_deg = c.tilt_axis_yaw_deg;
-    pan_tilt.tilt_axis_roll_deg = c.tilt_axis_roll_deg;
-  }
+        solar(solar_options(c)),
+        pan_tilt(pan_tilt_calibration(c)) {}
   PipelineConfig config;
   ResponseConfig response;
   DisparityConfig disparity;

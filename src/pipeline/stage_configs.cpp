@@ -82,4 +82,15 @@ SolarOptions solar_options(const PipelineConfig& c) {
   return s;
 }
 
+PanTiltCalibration pan_tilt_calibration(const PipelineConfig& c) {
+  PanTiltCalibration p;
+  p.pan_offset_deg = c.pan_offset_deg;
+  p.tilt_offset_deg = c.tilt_offset_deg;
+  p.pan_axis_tilt_east_deg = c.pan_axis_tilt_east_deg;
+  p.pan_axis_tilt_north_deg = c.pan_axis_tilt_north_deg;
+  p.tilt_axis_yaw_deg = c.tilt_axis_yaw_deg;
+  p.tilt_axis_roll_deg = c.tilt_axis_roll_deg;
+  return p;
+}
+
 }  // namespace probeless
