@@ -3,10 +3,7 @@
 #pragma once
 
 #include "encoder/edge_reader.hpp"
-
-#include <condition_variable>
-#include <deque>
-#include <mutex>
+#include "scripted_events.hpp"
 
 namespace probeless::drivers::test {
 
@@ -15,35 +12,16 @@ class ScriptedEdges : public EdgeReader {
  public:
   explicit ScriptedEdges(std::map<unsigned, bool> levels) : levels_(std::move(levels)) {}
   std::map<unsigned, bool> initial_levels() const override { return levels_; }
-  std::vector<LineEdge> wait(std::chrono::milliseconds timeout) override {
-    std::unique_lock lock(mutex_);
-    cv_.wait_for(lock, timeout, [&] { return !pending_.empty(); });
-    std::vector<LineEdge> out(pending_.begin(), pending_.end());
-    pending_.clear();
-    ++waits_;
-    waited_.notify_all();
-    return out;
-  }
+  std::vector<LineEdge> wait(std::chrono::milliseconds timeout) override { return edges_.wait(timeout); }
   std::string describe() const override { return "script"; }
 
-  void push(std::vector<LineEdge> edges) {
-    std::lock_guard lock(mutex_);
-    pending_.insert(pending_.end(), edges.begin(), edges.end());
-    cv_.notify_all();
-  }
+  void push(std::vector<LineEdge> edges) { edges_.push(std::move(edges)); }
   // Returns once the reader has taken everything pushed and read again.
-  void drain() {
-    std::unique_lock lock(mutex_);
-    const int target = waits_ + 2;
-    waited_.wait(lock, [&] { return waits_ >= target && pending_.empty(); });
-  }
+  void drain() { edges_.drain(); }
 
  private:
   std::map<unsigned, bool> levels_;
-  std::mutex mutex_;
-  std::condition_variable cv_, waited_;
-  std::deque<LineEdge> pending_;
-  int waits_ = 0;
+  ScriptedEvents<LineEdge> edges_;
 };
 
 // Edges for `steps` forward counts on lines a, b starting from (0, 0).

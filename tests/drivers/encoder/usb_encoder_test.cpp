@@ -1,9 +1,7 @@
 #include "encoder/usb_encoder.hpp"
+#include "drivers/encoder/scripted_events.hpp"
 
 #include <gtest/gtest.h>
-
-#include <condition_variable>
-#include <deque>
 
 namespace probeless::drivers {
 namespace {
@@ -14,34 +12,15 @@ using Kind = UsbEvent::Kind;
 // The bus as a test scripts it: events handed to the reader in order.
 class FakeUsbTransport : public UsbTransport {
  public:
-  std::vector<UsbEvent> wait(milliseconds timeout) override {
-    std::unique_lock lock(mutex_);
-    cv_.wait_for(lock, timeout, [&] { return !pending_.empty(); });
-    std::vector<UsbEvent> out(pending_.begin(), pending_.end());
-    pending_.clear();
-    ++waits_;
-    waited_.notify_all();
-    return out;
-  }
+  std::vector<UsbEvent> wait(milliseconds timeout) override { return events_.wait(timeout); }
   std::string describe() const override { return "1209:7050 (fake)"; }
 
-  void push(UsbEvent e) {
-    std::lock_guard lock(mutex_);
-    pending_.push_back(std::move(e));
-    cv_.notify_all();
-  }
+  void push(UsbEvent e) { events_.push({std::move(e)}); }
   // Returns once the reader has handled everything pushed.
-  void drain() {
-    std::unique_lock lock(mutex_);
-    const int target = waits_ + 2;
-    waited_.wait(lock, [&] { return waits_ >= target && pending_.empty(); });
-  }
+  void drain() { events_.drain(); }
 
  private:
-  std::mutex mutex_;
-  std::condition_variable cv_, waited_;
-  std::deque<UsbEvent> pending_;
-  int waits_ = 0;
+  test::ScriptedEvents<UsbEvent> events_;
 };
 
 const TimePoint t0 = TimePoint(std::chrono::seconds(1'800'000'000));
