@@ -41,30 +41,6 @@ Pair make_pair() {
   return p;
 }
 
-// One compared frame: the detector holds the reference 0.5 s earlier; the
-// timed call estimates noise and gain, classifies every pixel, votes, cleans and
-// buffers the new frame (a copy of its images).
-void BM_ShadowDetect640x480(benchmark::State& state) {
-  const Pair p = make_pair();
-  cv::Mat disp_now = p.disparity.clone();
-  disp_now(cv::Rect(200, 100, 60, 200)).setTo(30.0f);
-  ShadowDetector detector;
-  TimePoint t{};
-  std::int64_t verified = 0;
-  for (auto _ : state) {
-    state.PauseTiming();
-    detector.reset();
-    detector.process(t, 0, p.ref, p.disparity);
-    state.ResumeTiming();
-    auto r = detector.process(t + std::chrono::milliseconds(500), 1, p.now, disp_now);
-    verified = r.counts.verified;
-    benchmark::DoNotOptimize(verified);
-    t += std::chrono::seconds(2);
-  }
-  state.counters["verified"] = static_cast<double>(verified);
-}
-BENCHMARK(BM_ShadowDetect640x480)->Unit(benchmark::kMillisecond);
-
 // The left image seen from the right camera: right(x - round(d)) = left(x),
 // as a diffuse scene would look.
 cv::Mat right_view_of(const cv::Mat& left, const cv::Mat& disparity) {
@@ -77,14 +53,17 @@ cv::Mat right_view_of(const cv::Mat& left, const cv::Mat& disparity) {
   return right;
 }
 
-// The same with the right views, as the pipeline passes them: the
-// diffuse-surface test runs on every candidate.
-void BM_ShadowDetect640x480Stereo(benchmark::State& state) {
+// One compared frame: the detector holds the reference 0.5 s earlier; the
+// timed call estimates noise and gain, classifies every pixel, votes, cleans and
+// buffers the new frame (a copy of its images). With `stereo`, the right views
+// are passed as the pipeline passes them, and the diffuse-surface test runs
+// on every candidate.
+void time_compared_frame(benchmark::State& state, bool stereo) {
   const Pair p = make_pair();
   cv::Mat disp_now = p.disparity.clone();
   disp_now(cv::Rect(200, 100, 60, 200)).setTo(30.0f);
-  const cv::Mat right_ref = right_view_of(p.ref.rgb, p.disparity);
-  const cv::Mat right_now = right_view_of(p.now.rgb, disp_now);
+  const cv::Mat right_ref = stereo ? right_view_of(p.ref.rgb, p.disparity) : cv::Mat();
+  const cv::Mat right_now = stereo ? right_view_of(p.now.rgb, disp_now) : cv::Mat();
   ShadowDetector detector;
   TimePoint t{};
   std::int64_t verified = 0;
@@ -100,6 +79,11 @@ void BM_ShadowDetect640x480Stereo(benchmark::State& state) {
   }
   state.counters["verified"] = static_cast<double>(verified);
 }
+
+void BM_ShadowDetect640x480(benchmark::State& state) { time_compared_frame(state, false); }
+BENCHMARK(BM_ShadowDetect640x480)->Unit(benchmark::kMillisecond);
+
+void BM_ShadowDetect640x480Stereo(benchmark::State& state) { time_compared_frame(state, true); }
 BENCHMARK(BM_ShadowDetect640x480Stereo)->Unit(benchmark::kMillisecond);
 
 }  // namespace
