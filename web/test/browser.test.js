@@ -98,8 +98,11 @@ async function measure(browser, recording) {
     const page = await browser.newPage({ viewport: { width: 800, height: 600 } });
     const consoleLines = [];
     page.on('console', (m) => consoleLines.push(m.text()));
-    // A sun estimate worth drawing (docs/protocol.md, confidence thresholds).
-    await page.goto(`http://127.0.0.1:${d.port}/?freeze=1&need=sun&min_confidence=0.3`);
+    // The first estimate with a sun: the checks below compare the picture with
+    // the estimate it was drawn from, whatever its confidence. (A confidence
+    // floor would make the test wait for one particular frame of the looped
+    // recording, which a late page can miss on every loop.)
+    await page.goto(`http://127.0.0.1:${d.port}/?freeze=1&need=sun`);
     await page.waitForFunction(() => window.probeless && (window.probeless.ready || window.probeless.error), null, { timeout: 240000 });
     const err = await page.evaluate(() => window.probeless.error);
     assert.equal(err, null, `page error: ${err}\n${consoleLines.join('\n')}`);
