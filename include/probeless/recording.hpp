@@ -81,6 +81,12 @@ struct RecordingWriteOptions {
   int threads = 1;
 };
 
+// What record mode writes with (probelessd --record and probeless record, one
+// path): crash-safe, PNG level 0 (no compression: the encoding is then mostly
+// the copy and checksums, ~1.8 MB a 640x480 frame) on two image threads,
+// whose syncs overlap (bench: BM_RecordingWriter).
+inline constexpr RecordingWriteOptions kRecordModeOptions{true, 0, 2};
+
 class TaskPool;
 
 // Writes a recording directory, frame by frame. Images are written as PNG.

@@ -267,7 +267,7 @@ int serve(const Overrides& overrides, ServiceConfig config, bool estimate) {
     source = open_source(config, log_source_message);
     if (!overrides.record.empty())
       source.source = std::make_unique<RecordingSource>(std::move(source.source), overrides.record,
-                                                        kLiveRecordingOptions, log_source_message);
+                                                        kRecordModeOptions, log_source_message);
     processor = make_processor(source.source->rig(), config, estimate);
   } catch (const StartupError& e) {
     spdlog::error("{}", e.what());

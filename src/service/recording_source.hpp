@@ -16,11 +16,6 @@
 
 namespace probeless::service {
 
-// What record mode writes with: crash-safe, PNG level 0 (no compression: the
-// encoding is then mostly the copy and checksums, ~1.8 MB a 640x480 frame)
-// on two image threads, whose syncs overlap (bench: BM_RecordingWriter).
-inline constexpr RecordingWriteOptions kLiveRecordingOptions{true, 0, 2};
-
 class RecordingSource : public FrameSource {
  public:
   // `queue`: frames waiting for the disk before the oldest is dropped.

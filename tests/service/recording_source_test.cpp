@@ -26,7 +26,7 @@ TEST(RecordingSource, RecordsEveryFrameItPassesOn) {
   test::write_tiny_recording(tmp.path() / "in", 6);
   std::vector<Frame> passed;
   {
-    RecordingSource source(tiny_replay(tmp.path() / "in"), tmp.path() / "out", kLiveRecordingOptions, {});
+    RecordingSource source(tiny_replay(tmp.path() / "in"), tmp.path() / "out", kRecordModeOptions, {});
     while (auto f = source.next()) passed.push_back(*f);
     source.flush();
     EXPECT_EQ(source.recorded(), 6u);
@@ -50,7 +50,7 @@ TEST(RecordingSource, ReplayingARecordingReproducesTheLiveEstimates) {
   test::TempDir tmp;
   std::vector<std::string> live, replayed;
   {
-    RecordingSource source(tiny_replay(demo), tmp.path() / "rec", kLiveRecordingOptions, {});
+    RecordingSource source(tiny_replay(demo), tmp.path() / "rec", kRecordModeOptions, {});
     Pipeline pipeline(source.rig(), preset_config("fast"));
     while (auto f = source.next())
       live.push_back(
@@ -72,7 +72,7 @@ TEST(RecordingSource, AnUnwritableDirectoryCostsRecordingNotFrames) {
   test::write_tiny_recording(tmp.path() / "in", 5);
   std::ofstream(tmp.path() / "file") << "x";  // a directory cannot be made under a file
   std::vector<std::string> errors;
-  RecordingSource source(tiny_replay(tmp.path() / "in"), tmp.path() / "file" / "out", kLiveRecordingOptions,
+  RecordingSource source(tiny_replay(tmp.path() / "in"), tmp.path() / "file" / "out", kRecordModeOptions,
                          [&](SourceLogLevel level, const std::string& m) {
                            if (level == SourceLogLevel::Error) errors.push_back(m);
                          });
