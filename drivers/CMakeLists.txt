@@ -4,7 +4,7 @@ probeless_stage(drivers
   SOURCES base/device_source.cpp base/device_clock.cpp base/angle_history.cpp registry/source_registry.cpp
           replay/pacing_clock.cpp replay/replay_source.cpp replay/replay_kind.cpp
           encoder/quadrature_decoder.cpp encoder/encoder_angles.cpp encoder/encoder_settings.cpp
-          encoder/usb_counter_report.cpp encoder/usb_encoder.cpp
+          encoder/usb_counter_report.cpp encoder/usb_encoder.cpp encoder/encoder_listing.cpp
           v4l2/v4l2_io.cpp v4l2/v4l2_device.cpp v4l2/v4l2_source.cpp v4l2/v4l2_kind.cpp
   DEPENDS probeless_recording PkgConfig::TOMLPP Threads::Threads)
 # Sources are named by their back end: #include "replay/replay_source.hpp".

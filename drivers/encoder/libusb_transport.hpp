@@ -30,7 +30,7 @@ class LibusbTransport : public UsbTransport {
   // scan finds a device, and only a failing transfer shows it has gone).
   bool hotplug() const { return hotplug_; }
   // The devices on the bus with the vendor and product ids, "bus B device D".
-  std::vector<std::string> matching_devices() const;
+  std::vector<std::string> matching_devices() const override;
 
  private:
   static int LIBUSB_CALL on_hotplug(libusb_context*, libusb_device* device, libusb_hotplug_event event,

@@ -31,6 +31,9 @@ class UsbTransport {
   // What happened, in order; empty after `timeout` without anything.
   virtual std::vector<UsbEvent> wait(std::chrono::milliseconds timeout) = 0;
   virtual std::string describe() const = 0;
+  // The devices on the bus with the transport's ids now, one line each
+  // ("bus B device D"), whether open or not: what --list-sources shows.
+  virtual std::vector<std::string> matching_devices() const = 0;
 };
 
 }  // namespace probeless::drivers

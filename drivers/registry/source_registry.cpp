@@ -1,5 +1,6 @@
 #include "probeless/source_registry.hpp"
 
+#include "encoder/encoder_listing.hpp"
 #include "encoder/encoder_settings.hpp"
 #include "probeless/error.hpp"
 #include "replay/replay_kind.hpp"
@@ -19,6 +20,12 @@ std::vector<SourceKind> make_kinds() {
   kinds.push_back(drivers::aravis_source_kind());
 #endif
   return kinds;
+}
+
+std::string no_encoders(const std::string& kind) {
+  return "[source.encoders]: the " + kind +
+         " source takes no encoders (a recording carries its frames' angles); remove the table, or set "
+         "[source] kind to a camera";
 }
 
 }  // namespace
@@ -49,24 +56,35 @@ void check_source(const std::string& name, const toml::table& options, const std
   kind->check(options, file);
 }
 
-void check_encoders(const toml::table& encoders, const std::string& file) {
+void check_encoders(const std::string& kind, const toml::table& encoders, const std::string& file) {
+  const SourceKind* k = find_source_kind(kind);
+  if (k && !k->takes_encoders) {
+    // A table made only by [source.encoders.pan] has no line of its own: its first axis's.
+    auto line = encoders.source().begin.line;
+    for (const auto& [key, node] : encoders)
+      if (line == 0) line = node.source().begin.line;
+    throw InputError(file, static_cast<int>(line), no_encoders(kind));
+  }
   drivers::parse_encoder_settings(encoders, file);
 }
 
 std::unique_ptr<FrameSource> make_source(const SourceSpec& spec, const std::string& file, SourceLogFn log) {
   check_source(spec.kind, spec.options, file, 0);
-  if (spec.encoders.empty()) return find_source_kind(spec.kind)->make(spec, file, std::move(log));
+  const SourceKind& kind = *find_source_kind(spec.kind);
+  if (spec.encoders.empty()) return kind.make(spec, file, std::move(log));
+  // Before the source opens: the kind (a command-line --replay) may have replaced the file's.
+  if (!kind.takes_encoders) throw std::invalid_argument(file + ": " + no_encoders(spec.kind));
   const drivers::EncoderSettings encoders = drivers::parse_encoder_settings(spec.encoders, file);
-  std::unique_ptr<FrameSource> source = find_source_kind(spec.kind)->make(spec, file, log);
+  std::unique_ptr<FrameSource> source = kind.make(spec, file, log);
   auto* device = dynamic_cast<DeviceSource*>(source.get());
   if (!device)
     throw std::invalid_argument(file + ": [source.encoders]: the " + spec.kind +
-                                " source takes no encoders (a recording carries its frames' angles)");
+                                " source cannot take the encoders' angles");
   device->attach_angles(drivers::open_encoders(encoders, std::move(log)));
   return source;
 }
 
-std::string list_sources() {
+std::string list_sources(const toml::table& encoders, const std::string& file) {
   std::ostringstream out;
   for (const SourceKind& k : built_in_source_kinds()) {
     out << k.name << ": " << k.summary << "\n";
@@ -74,6 +92,7 @@ std::string list_sources() {
     if (devices.empty()) out << "  (no devices found)\n";
     for (const std::string& d : devices) out << "  " << d << "\n";
   }
+  out << drivers::list_encoders(encoders, file);
   return out.str();
 }
 

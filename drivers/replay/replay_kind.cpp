@@ -28,8 +28,12 @@ std::unique_ptr<FrameSource> make_replay(const SourceSpec& spec, const std::stri
 }  // namespace
 
 SourceKind replay_source_kind() {
-  return SourceKind{"replay", "a recording (recording-v1) from [source] path, paced as recorded",
-                    check_replay, make_replay, [] { return std::vector<std::string>{}; }};
+  return SourceKind{"replay",
+                    "a recording (recording-v1) from [source] path, paced as recorded",
+                    check_replay,
+                    make_replay,
+                    [] { return std::vector<std::string>{}; },
+                    /*takes_encoders=*/false};
 }
 
 }  // namespace probeless::drivers

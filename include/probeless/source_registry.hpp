@@ -36,6 +36,9 @@ struct SourceKind {
       make;
   // The devices this back end finds now, one line each ("" when it has none to find).
   std::function<std::vector<std::string>()> devices;
+  // Whether [source.encoders] applies: a live camera's frames take their
+  // angles from encoders; a recording's frames carry the angles they had.
+  bool takes_encoders = true;
 };
 
 const std::vector<SourceKind>& built_in_source_kinds();
@@ -48,13 +51,17 @@ const SourceKind* find_source_kind(const std::string& name);
 // for an unknown kind). Pass the table as parsed from the file: a copy of a
 // TOML table (such as SourceSpec::options) no longer knows its lines.
 void check_source(const std::string& kind, const toml::table& options, const std::string& file, int line);
-// Checks [source.encoders] (the table as parsed): InputError naming the line and key.
-void check_encoders(const toml::table& encoders, const std::string& file);
+// Checks [source.encoders] (the table as parsed) for the source `kind`:
+// InputError naming the line and key, or the table and the source when that
+// kind takes no encoders. An unknown kind is left to check_source.
+void check_encoders(const std::string& kind, const toml::table& encoders, const std::string& file);
 // Opens the configured source (and its encoders, whose angles its frames then carry); throws with a message
 // naming what is wrong: std::invalid_argument when the configuration lacks what the kind needs or holds a bad
 // value (probelessd exits 78), anything else when the source cannot be opened (exit 66).
 std::unique_ptr<FrameSource> make_source(const SourceSpec& spec, const std::string& file, SourceLogFn log);
-// probelessd --list-sources: every back end and the devices it finds.
-std::string list_sources();
+// probelessd --list-sources: every back end and the devices it finds, then
+// the encoder back ends: the GPIO chips, and where the USB counter devices
+// that `encoders` ([source.encoders], empty without a config) names are.
+std::string list_sources(const toml::table& encoders = {}, const std::string& file = "");
 
 }  // namespace probeless

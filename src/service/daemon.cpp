@@ -34,6 +34,8 @@ struct Overrides {
 // Command-line options win over the file, on start and on every reload.
 void apply(const Overrides& o, ServiceConfig& c) {
   if (!o.replay.empty()) {
+    // The file's [source.<kind>] table is its camera's, not the replay's.
+    if (c.source.kind != "replay") c.source.options = toml::table{};
     c.source.kind = "replay";
     c.source.path = o.replay;
   }
@@ -73,6 +75,20 @@ ServiceConfig load_checked(const std::string& file, const Overrides& overrides) 
   }
   check_settings(config);
   return config;
+}
+
+// --list-sources [--config FILE]: the file's [source.encoders] says which USB
+// counter devices to look for.
+int print_sources(const std::string& file) {
+  try {
+    ServiceConfig config;
+    if (!file.empty()) config = load_service_config(file);
+    std::cout << list_sources(config.source.encoders, config.file);
+    return kExitOk;
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << "\n";
+    return kExitConfig;
+  }
 }
 
 int check_config(const std::string& file, const Overrides& overrides) {
@@ -322,7 +338,9 @@ int run_probelessd(int argc, char** argv) {
                "publish frames without running the estimator (transport tests)");
   app.add_option("--record", o.record, "also write the frames to a recording directory (crash-safe)");
   bool list = false;
-  app.add_flag("--list-sources", list, "list the built-in source back ends and the devices they find");
+  app.add_flag("--list-sources", list,
+               "list the built-in source and encoder back ends and the devices they find (with --config: "
+               "where its USB encoders are)");
   app.footer(
       "Exit codes: 0 replay finished or stopped by a signal; 64 usage; 66 no usable source; 73 cannot create "
       "the socket; 74 the source failed while running; 78 invalid configuration; 1 anything else.");
@@ -334,10 +352,7 @@ int run_probelessd(int argc, char** argv) {
   }
   if (rate_opt->count()) o.rate = rate;
   if (wait_opt->count()) o.wait_clients = wait_clients;
-  if (list) {
-    std::cout << list_sources();
-    return 0;
-  }
+  if (list) return print_sources(config_file);
   install_journal_logger(spdlog::level::info);
   if (!check_file.empty()) return check_config(check_file, o);
 

@@ -78,7 +78,7 @@ void parse_source(const toml::table* table, const std::string& file, SourceSecti
   const toml::table* own = t.read_table(s.kind);
   if (own) s.options = *own;
   if (const toml::table* encoders = t.read_table("encoders")) {
-    check_encoders(*encoders, file);  // the parsed table itself, for its lines
+    check_encoders(s.kind, *encoders, file);  // the parsed table itself, for its lines
     s.encoders = *encoders;
   }
   t.read("path", s.path);

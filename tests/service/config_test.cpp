@@ -124,8 +124,14 @@ TEST(ServiceConfig, ErrorsNameFileLineAndKey) {
       {"[source]\nlop = true\n", 2, "[source] lop: unknown key"},
       {"[source]\nkind = \"replay\"\n[source.replay]\nspeed = 2\n", 4, "[source.replay] speed: unknown key"},
       {"[source.gige]\nx = 1\n", 1, "[source] gige: unknown key"},
-      {"[source.encoders.pan]\nchip = \"gpiochip0\"\nline_a = 1\nline_b = 2\nlinea = 3\n", 5,
-       "[source.encoders.pan] linea: unknown key"},
+      {"[source]\nkind = \"v4l2\"\n[source.encoders.pan]\nchip = \"gpiochip0\"\nline_a = 1\nline_b = 2\n"
+       "linea = 3\n",
+       7, "[source.encoders.pan] linea: unknown key"},
+      // A replay's frames carry their recorded angles: encoders cannot apply.
+      {"[source]\npath = \"rec\"\n\n[source.encoders]\nhold_ms = 250\n", 4,
+       "[source.encoders]: the replay source takes no encoders"},
+      {"[source.encoders.pan]\nusb = \"1209:7050\"\n", 1,
+       "[source.encoders]: the replay source takes no encoders"},
       {"[site]\nlatitude = 91.0\n", 2, "[site] latitude"},
       {"[site]\nlongitude = true\n", 2, "[site] longitude: expected a number"},
       {"[site]\nheight_m = \"high\"\n", 2, "[site] height_m: expected a number"},

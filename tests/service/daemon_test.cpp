@@ -229,6 +229,26 @@ TEST_F(DaemonTest, CheckConfigRefusesWhatStartUpWouldRefuse) {
   EXPECT_EQ(check("gone.toml", "[source]\npath = \"/nonexistent-rec\"\n").first, kExitNoInput);
 }
 
+// Encoders cannot apply to a replay (its frames carry their recorded angles):
+// refused by the check, whether the file or --replay makes the source a replay.
+TEST_F(DaemonTest, CheckConfigRefusesEncodersOnAReplay) {
+  const std::string pan = "[source.encoders.pan]\nchip = \"gpiochip0\"\nline_a = 1\nline_b = 2\n";
+  const std::string file = write_config("enc.toml", "[source]\npath = \"" + rec().string() + "\"\n" + pan);
+  DaemonProcess d({"--check-config", file}, tmp.path() / "enc.log");
+  EXPECT_EQ(d.wait_exit(10000ms), kExitConfig);
+  EXPECT_NE(d.log().find(file + ":3: [source.encoders]: the replay source takes no encoders"),
+            std::string::npos)
+      << d.log();
+  const std::string camera = write_config(
+      "cam.toml", "[source]\nkind = \"v4l2\"\n[source.v4l2]\ndevice = \"/dev/video0\"\nrig = \"" +
+                      (rec() / "recording.json").string() + "\"\n" + pan);
+  DaemonProcess replayed({"--check-config", camera, "--replay", rec().string()}, tmp.path() / "cam.log");
+  EXPECT_EQ(replayed.wait_exit(10000ms), kExitConfig);
+  EXPECT_NE(replayed.log().find(camera + ": [source.encoders]: the replay source takes no encoders"),
+            std::string::npos)
+      << replayed.log();
+}
+
 TEST_F(DaemonTest, VersionPrintsTheReleaseAndProtocol) {
   DaemonProcess d({"--version"}, tmp.path() / "v.log");
   EXPECT_EQ(d.wait_exit(10000ms), kExitOk);

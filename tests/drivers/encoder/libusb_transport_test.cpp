@@ -2,6 +2,7 @@
 // a container, no USB bus at all): what can be shown without one.
 #include "encoder/libusb_transport.hpp"
 
+#include "encoder/encoder_listing.hpp"
 #include "encoder/encoder_settings.hpp"
 #include "encoder/usb_encoder.hpp"
 
@@ -24,6 +25,14 @@ TEST(LibusbTransport, StartsWithoutTheDeviceAndReportsNothing) {
   EXPECT_TRUE(events.empty());
   // The wait is libusb's event handling with that timeout, not a busy return.
   EXPECT_GE(std::chrono::steady_clock::now() - start, std::chrono::milliseconds(90));
+}
+
+// --list-sources with a config: the configured device looked for on this bus.
+TEST(LibusbTransport, TheSourceListSaysAConfiguredDeviceIsNotFound) {
+  const toml::table encoders = toml::parse("[pan]\nusb = \"ffff:fffe\"\n");
+  const std::string text = list_encoders(encoders, "p.toml");
+  EXPECT_NE(text.find("encoders usb: USB counter devices (libusb"), std::string::npos) << text;
+  EXPECT_NE(text.find("  ffff:fffe (pan): not found\n"), std::string::npos) << text;
 }
 
 TEST(LibusbTransport, UsesHotplugCallbacksWhereLibusbHasThem) {

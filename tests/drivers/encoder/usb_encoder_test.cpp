@@ -1,5 +1,5 @@
 #include "encoder/usb_encoder.hpp"
-#include "drivers/encoder/scripted_events.hpp"
+#include "drivers/encoder/fake_usb_transport.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,20 +8,7 @@ namespace {
 
 using std::chrono::milliseconds;
 using Kind = UsbEvent::Kind;
-
-// The bus as a test scripts it: events handed to the reader in order.
-class FakeUsbTransport : public UsbTransport {
- public:
-  std::vector<UsbEvent> wait(milliseconds timeout) override { return events_.wait(timeout); }
-  std::string describe() const override { return "1209:7050 (fake)"; }
-
-  void push(UsbEvent e) { events_.push({std::move(e)}); }
-  // Returns once the reader has handled everything pushed.
-  void drain() { events_.drain(); }
-
- private:
-  test::ScriptedEvents<UsbEvent> events_;
-};
+using test::FakeUsbTransport;
 
 const TimePoint t0 = TimePoint(std::chrono::seconds(1'800'000'000));
 

@@ -19,6 +19,8 @@ TEST(SourceRegistry, ReplayIsBuiltInAndListed) {
   ASSERT_NE(find_source_kind("replay"), nullptr);
   EXPECT_EQ(built_in_source_names().rfind("replay", 0), 0u);
   EXPECT_NE(list_sources().find("replay: a recording"), std::string::npos);
+  EXPECT_NE(list_sources().find("encoders usb: "), std::string::npos);
+  EXPECT_NE(list_sources().find("encoders gpio: "), std::string::npos);
 }
 
 TEST(SourceRegistry, AnUnknownKindNamesTheBuiltInOnes) {
