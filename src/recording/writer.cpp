@@ -2,11 +2,10 @@
 // leaves a valid recording of every frame written so far.
 #include "probeless/recording.hpp"
 
+#include "recording/png_file.hpp"
 #include "recording/task_pool.hpp"
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -119,16 +118,15 @@ RecordingWriter::~RecordingWriter() {
   pool_.reset();  // joins the threads before the queue goes
 }
 
+// `image`: RGB views or 16-bit disparity, as PNG stores them.
 void RecordingWriter::write_image(const fs::path& path, const cv::Mat& image) const {
-  const std::vector<int> params = {cv::IMWRITE_PNG_COMPRESSION, options_.png_level};
-  errno = 0;
   if (!options_.synced) {
-    if (!cv::imwrite(path.string(), image, params)) fail(path, "cannot write image");
+    write_png_file(path, image, options_.png_level, false);
     return;
   }
-  const fs::path tmp = path.string() + ".tmp.png";  // the extension tells imwrite the format
-  if (!cv::imwrite(tmp.string(), image, params)) fail(tmp, "cannot write image");
-  sync_path(tmp);
+  const fs::path tmp = path.string() + ".tmp";
+  write_png_file(tmp, image, options_.png_level, true);
+  errno = 0;
   if (std::rename(tmp.c_str(), path.c_str()) != 0) fail(path, "cannot rename into place");
 }
 
@@ -191,11 +189,8 @@ void RecordingWriter::write(const Frame& frame) {
     queue(frame, name, line, disparity);
     return;
   }
-  cv::Mat bgr;
-  cv::cvtColor(frame.left, bgr, cv::COLOR_RGB2BGR);
-  write_image(dir_ / "left" / name, bgr);
-  cv::cvtColor(frame.right, bgr, cv::COLOR_RGB2BGR);
-  write_image(dir_ / "right" / name, bgr);
+  write_image(dir_ / "left" / name, frame.left);
+  write_image(dir_ / "right" / name, frame.right);
   if (disparity) write_image(dir_ / "disparity" / name, encode_disparity(frame.disparity, *rig_.disparity));
   // The images' renames reach the disk before the line that lists them.
   if (options_.synced) sync_image_dirs(disparity);
@@ -213,11 +208,8 @@ void RecordingWriter::queue(const Frame& frame, const std::string& name, std::st
   for (const auto& [view, image] : {std::pair{"left", frame.left}, std::pair{"right", frame.right}})
     // An init-capture: a structured binding cannot be captured by name in
     // every compiler this builds with (clang 14).
-    q.images.push_back(pool_->submit([this, path = dir_ / view / name, rgb = image] {
-      cv::Mat bgr;
-      cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-      write_image(path, bgr);
-    }));
+    q.images.push_back(
+        pool_->submit([this, path = dir_ / view / name, rgb = image] { write_image(path, rgb); }));
   if (q.disparity)
     q.images.push_back(pool_->submit([this, path = dir_ / "disparity" / name, d = frame.disparity] {
       write_image(path, encode_disparity(d, *rig_.disparity));

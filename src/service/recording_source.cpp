@@ -11,6 +11,11 @@ RecordingSource::RecordingSource(std::unique_ptr<FrameSource> inner, std::filesy
 RecordingSource::~RecordingSource() {
   queue_.close();  // the writer drains what is queued, then stops
   thread_.join();
+  if (log_)
+    log_(not_recorded_ ? SourceLogLevel::Warning : SourceLogLevel::Info,
+         "record " + dir_.string() + ": " + std::to_string(recorded_) + " frames recorded, " +
+             std::to_string(not_recorded_) + " not recorded (" + std::to_string(overflowed_) +
+             " left out because the disk did not keep up)");
 }
 
 std::string RecordingSource::describe() const {
@@ -46,6 +51,20 @@ void RecordingSource::report(const std::string& error) {
   if (log_) log_(SourceLogLevel::Error, "record " + dir_.string() + ": " + error);
 }
 
+// Says how many frames the queue left out: at the first, then at most every
+// 10 s while more are (a disk that cannot keep up drops frames all along).
+void RecordingSource::report_overflow() {
+  const std::uint64_t n = overflowed_;
+  const auto now = std::chrono::steady_clock::now();
+  if (n == overflow_logged_ || (overflow_logged_ > 0 && now - overflow_logged_at_ < std::chrono::seconds(10)))
+    return;
+  if (log_)
+    log_(SourceLogLevel::Warning, "record " + dir_.string() + ": the disk does not keep up: " +
+                                      std::to_string(n) + " frames left out so far (STATUS source_errors)");
+  overflow_logged_ = n;
+  overflow_logged_at_ = now;
+}
+
 // Lists the frames the writer still has queued (threads > 1) when no frame
 // came for a while: a stopped or quiet source's frames are listed too. (At a
 // camera's rate the writer lists frames as their images are synced.)
@@ -68,12 +87,7 @@ void RecordingSource::write_loop() {
       if (queue_.closed_and_empty()) return;
       continue;
     }
-    if (overflowed_.exchange(0) > 0 && !overflow_logged_ && log_) {
-      log_(SourceLogLevel::Warning,
-           "record " + dir_.string() +
-               ": the disk does not keep up; frames are left out (STATUS source_errors)");
-      overflow_logged_ = true;
-    }
+    report_overflow();
     try {
       if (!writer_) writer_ = std::make_unique<RecordingWriter>(dir_, inner_->rig(), options_);
       writer_->write(*frame);

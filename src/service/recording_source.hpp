@@ -1,8 +1,9 @@
 // Record mode (probelessd --record DIR): a source whose frames are also written
 // to a recording (recording-v1, crash-safe) on a thread of their own. The
 // frames go on to the pipeline unchanged and at once: a slow, full or
-// unwritable disk costs recorded frames (logged, and counted in STATUS
-// source_errors), never live ones.
+// unwritable disk costs recorded frames (logged with their count, at most
+// every 10 s while it goes on and in a summary at the end, and counted in
+// STATUS source_errors), never live ones.
 #pragma once
 
 #include "probeless/bounded_queue.hpp"
@@ -10,6 +11,7 @@
 #include "probeless/recording.hpp"
 
 #include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <memory>
 #include <thread>
@@ -40,6 +42,7 @@ class RecordingSource : public FrameSource {
   void write_loop();
   void list_queued();
   void report(const std::string& error);
+  void report_overflow();
 
   std::unique_ptr<FrameSource> inner_;
   std::filesystem::path dir_;
@@ -48,8 +51,9 @@ class RecordingSource : public FrameSource {
   publish::BoundedQueue<Frame> queue_;
   std::unique_ptr<RecordingWriter> writer_;
   std::string last_error_;                    // the writer thread's
-  std::atomic<std::uint64_t> overflowed_{0};  // frames dropped from the queue, not yet logged
-  bool overflow_logged_ = false;
+  std::atomic<std::uint64_t> overflowed_{0};  // frames dropped from the queue, in all
+  std::uint64_t overflow_logged_ = 0;         // of which the log has told (the writer thread's)
+  std::chrono::steady_clock::time_point overflow_logged_at_{};
   std::atomic<std::uint64_t> taken_{0}, recorded_{0}, not_recorded_{0};
   std::thread thread_;
 };

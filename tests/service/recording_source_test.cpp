@@ -25,13 +25,19 @@ TEST(RecordingSource, RecordsEveryFrameItPassesOn) {
   test::TempDir tmp;
   test::write_tiny_recording(tmp.path() / "in", 6);
   std::vector<Frame> passed;
+  std::vector<std::string> messages;
   {
-    RecordingSource source(tiny_replay(tmp.path() / "in"), tmp.path() / "out", kRecordModeOptions, {});
+    RecordingSource source(tiny_replay(tmp.path() / "in"), tmp.path() / "out", kRecordModeOptions,
+                           [&](SourceLogLevel, const std::string& m) { messages.push_back(m); });
     while (auto f = source.next()) passed.push_back(*f);
     source.flush();
     EXPECT_EQ(source.recorded(), 6u);
     EXPECT_EQ(source.stats().errors, 0u);
   }
+  ASSERT_EQ(messages.size(), 1u);
+  EXPECT_EQ(messages[0],
+            "record " + (tmp.path() / "out").string() +
+                ": 6 frames recorded, 0 not recorded (0 left out because the disk did not keep up)");
   const RecordingReader out(tmp.path() / "out");
   ASSERT_EQ(out.size(), passed.size());
   for (std::size_t i = 0; i < out.size(); ++i) {
@@ -84,6 +90,43 @@ TEST(RecordingSource, AnUnwritableDirectoryCostsRecordingNotFrames) {
   EXPECT_EQ(source.stats().errors, 5u);  // STATUS source_errors
   ASSERT_EQ(errors.size(), 1u);          // the same error is logged once
   EXPECT_NE(errors[0].find("cannot create the directory"), std::string::npos) << errors[0];
+}
+
+// A queue of one frame and a writer that syncs every frame, fed as fast as a
+// replay reads: the frames the queue leaves out are counted, said in the log
+// with their count, and add up with the recorded ones to every frame passed on.
+TEST(RecordingSource, FramesTheDiskCannotTakeAreCountedAndLogged) {
+  test::TempDir tmp;
+  test::write_tiny_recording(tmp.path() / "in", 200, 10);
+  std::vector<std::string> warnings;
+  std::uint64_t recorded = 0, not_recorded = 0;
+  int frames = 0;
+  {
+    RecordingSource source(
+        tiny_replay(tmp.path() / "in"), tmp.path() / "out", RecordingWriteOptions{true, 0, 1},
+        [&](SourceLogLevel level, const std::string& m) {
+          if (level == SourceLogLevel::Warning) warnings.push_back(m);
+        },
+        1);
+    while (source.next()) ++frames;
+    source.flush();
+    recorded = source.recorded();
+    not_recorded = source.not_recorded();
+    EXPECT_EQ(source.stats().errors, not_recorded);  // STATUS source_errors
+  }
+  EXPECT_EQ(frames, 200);
+  EXPECT_EQ(recorded + not_recorded, 200u);
+  EXPECT_EQ(RecordingReader(tmp.path() / "out").size(), recorded);
+  if (not_recorded == 0) GTEST_SKIP() << "the disk kept up with every frame this time";
+  ASSERT_GE(warnings.size(), 2u);
+  EXPECT_NE(warnings.front().find(": the disk does not keep up: "), std::string::npos) << warnings.front();
+  EXPECT_NE(warnings.front().find(" frames left out so far (STATUS source_errors)"), std::string::npos);
+  EXPECT_NE(
+      warnings.back().find(": " + std::to_string(recorded) + " frames recorded, " +
+                           std::to_string(not_recorded) + " not recorded (" + std::to_string(not_recorded) +
+                           " left out because the disk did not keep up)"),
+      std::string::npos)
+      << warnings.back();
 }
 
 }  // namespace
