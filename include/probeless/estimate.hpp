@@ -111,8 +111,18 @@ struct EstimatorConfig {
   // The relative 1-sigma of the interreflection correction: the gathered G
   // sees only the surfaces in view, and its level relative to the sky rests
   // on an albedo; k's published uncertainty includes this share of how far G
-  // moved log k.
-  double indirect_rel_sigma = 0.5;
+  // moved log k. Measured on the public scenes: where G is used, k's error is
+  // at most a fifth of G's correction (bright-horizon 5-7 % for a correction
+  // of 20-46 %, wet-glossy-square 2-8 % for 20-50 %).
+  double indirect_rel_sigma = 0.2;
+  // The relative 1-sigma of the stereo V_sky's error shared by all samples:
+  // k is proportional to V (k = V (1 - r) / (r n.s)), so a V error common to
+  // the shadowed pixels moves k as much, in every frame alike, and the ratios
+  // cannot reveal it (the cluster-robust sigma sees only what varies between
+  // cells). vsky_mae is 0.07-0.16 on the public scenes; courtyard-demo's V
+  // excess puts k +10 % high. Added to the published sigma of log k, not
+  // averaged by the temporal filter.
+  double vsky_rel_sigma = 0.08;
   double albedo_prior = 0.25;      // prior albedo of the lit surfaces (level = median lit / albedo)
   double level_prior_sigma = 3.0;  // with G: sigma of log S around the albedo-prior level
   double sky_only_vsky = 0.8;      // SkyOnly level from the frame median: typical V_sky
@@ -219,6 +229,20 @@ double ratio_p90_rel_err(const std::vector<Illumination>& est, const std::vector
 // uncertainty). NaN when there are no such frames.
 double ratio_uncertainty_coverage(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth,
                                   double n_sigma = 2.0);
+// Sharpness of the uncertainty: the median over the same frames and their
+// channels of |k_est - k_true| / ratio_uncertainty. A calibrated Gaussian
+// 1-sigma gives 0.67; far below it, the uncertainty is wider than the error
+// (coverage met by inflation); far above, narrower. NaN for no frames.
+double ratio_error_over_sigma_median(const std::vector<Illumination>& est,
+                                     const std::vector<TruthLight>& truth);
+// Spearman rank correlation over the same frames between the published
+// confidence and the worst channel's |k_est - k_true| / k_true: negative when
+// a higher confidence goes with a smaller error. NaN for fewer than 3 frames
+// or when either is constant.
+double confidence_error_correlation(const std::vector<Illumination>& est,
+                                    const std::vector<TruthLight>& truth);
+// The lowest published confidence over the same frames (NaN for none).
+double sun_confidence_min(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth);
 // Median angle (degrees) between the estimated and true sky (sun) RGB, both
 // white-balanced by E_sky_up + max(0, s_z) E_sun_perp of their own illumination.
 double sky_color_err_deg(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth);

@@ -5,11 +5,27 @@
 
 namespace probeless::estimate_detail {
 
-double estimate_confidence(double support, std::size_t inliers, int min_inliers,
-                           const std::array<double, 3>& sigma_log_k) {
-  const double rel = (sigma_log_k[0] + sigma_log_k[1] + sigma_log_k[2]) / 3;
-  const double enough = std::min(1.0, static_cast<double>(inliers) / (4.0 * min_inliers));
-  return support * enough * std::exp(-rel / 0.05);
+double relative_sigma(const std::array<double, 3>& k, const std::array<double, 3>& sigma_k) {
+  double sum = 0;
+  for (int c = 0; c < 3; ++c) {
+    const double rel = sigma_k[c] / k[c];
+    if (!(k[c] > 0) || !std::isfinite(rel) || rel < 0) return INFINITY;
+    sum += rel;
+  }
+  return sum / 3;
+}
+
+double estimate_confidence(double support, std::size_t inliers, int min_inliers, double relative_sigma) {
+  const double enough =
+      std::min(1.0, static_cast<double>(inliers) / (4.0 * static_cast<double>(std::max(1, min_inliers))));
+  const double precision =
+      std::isfinite(relative_sigma) ? std::exp(-std::max(0.0, relative_sigma) / kConfidenceSigmaScale) : 0.0;
+  return std::clamp(support, 0.0, 1.0) * enough * precision;
+}
+
+double sky_only_confidence(SunPresence presence, bool level_measured) {
+  const double base = presence == SunPresence::Unknown ? kUnknownSunConfidence : kDecidedNoSunConfidence;
+  return level_measured ? base : 0.5 * base;
 }
 
 }  // namespace probeless::estimate_detail

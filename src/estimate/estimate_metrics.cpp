@@ -133,6 +133,75 @@ double ratio_uncertainty_coverage(const std::vector<Illumination>& est, const st
   return n == 0 ? NAN : static_cast<double>(inside) / static_cast<double>(n);
 }
 
+double ratio_error_over_sigma_median(const std::vector<Illumination>& est,
+                                     const std::vector<TruthLight>& truth) {
+  std::vector<double> z;
+  for_sun_frames(est, truth, [&](const Illumination& e, const Rgb& k) {
+    for (int c = 0; c < 3; ++c) {
+      const double sigma = e.ratio_uncertainty[c];
+      const double err = std::abs(e.ratio_sun_over_sky[c] - k[c]);
+      z.push_back(sigma > 0 && std::isfinite(err) ? err / sigma : INFINITY);
+    }
+  });
+  return median(z);
+}
+
+namespace {
+
+// Ranks 1..n, ties sharing their mean rank.
+std::vector<double> ranks(const std::vector<double>& v) {
+  std::vector<std::size_t> order(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return v[a] < v[b]; });
+  std::vector<double> r(v.size());
+  for (std::size_t i = 0; i < order.size();) {
+    std::size_t j = i;
+    while (j + 1 < order.size() && v[order[j + 1]] == v[order[i]]) ++j;
+    const double mean_rank = 0.5 * static_cast<double>(i + j) + 1;
+    for (std::size_t m = i; m <= j; ++m) r[order[m]] = mean_rank;
+    i = j + 1;
+  }
+  return r;
+}
+
+double pearson(const std::vector<double>& a, const std::vector<double>& b) {
+  const auto n = static_cast<double>(a.size());
+  double ma = 0, mb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) ma += a[i] / n, mb += b[i] / n;
+  double sab = 0, saa = 0, sbb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    sab += (a[i] - ma) * (b[i] - mb);
+    saa += (a[i] - ma) * (a[i] - ma);
+    sbb += (b[i] - mb) * (b[i] - mb);
+  }
+  // Ranks are multiples of 0.5: a constant series has (rounding aside) none.
+  const double tiny = 1e-9 * n;
+  return saa > tiny && sbb > tiny ? sab / std::sqrt(saa * sbb) : NAN;
+}
+
+}  // namespace
+
+double confidence_error_correlation(const std::vector<Illumination>& est,
+                                    const std::vector<TruthLight>& truth) {
+  std::vector<double> confidence, error;
+  for_sun_frames(est, truth, [&](const Illumination& e, const Rgb& k) {
+    double worst = 0;
+    for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(e.ratio_sun_over_sky[c] - k[c]) / k[c]);
+    if (!std::isfinite(worst) || !std::isfinite(e.confidence)) return;
+    confidence.push_back(e.confidence);
+    error.push_back(worst);
+  });
+  if (confidence.size() < 3) return NAN;
+  return pearson(ranks(confidence), ranks(error));
+}
+
+double sun_confidence_min(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth) {
+  double lowest = INFINITY;
+  for_sun_frames(est, truth,
+                 [&](const Illumination& e, const Rgb&) { lowest = std::min(lowest, e.confidence); });
+  return std::isfinite(lowest) ? lowest : NAN;
+}
+
 double sky_color_err_deg(const std::vector<Illumination>& est, const std::vector<TruthLight>& truth) {
   return median_color(est, truth, [](const Rgb& sky, const Rgb&) { return sky; });
 }

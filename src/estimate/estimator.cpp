@@ -148,7 +148,7 @@ struct IlluminationEstimator::Impl {
     } else {
       return no_estimate(why + "; no exposure level to set the sky's level", sun, s, t, idx);
     }
-    st.confidence = median_y > 0 ? 0.5 : 0.25;
+    st.confidence = sky_only_confidence(st.presence, median_y > 0);
     state = st;
     have_state = true;
     return make_illumination(st, sun, s, level, t, idx, cfg);
@@ -668,7 +668,10 @@ struct IlluminationEstimator::Impl {
       if (f.change) why += "; k changed: the filter follows the frame";
     }
     // Systematic terms are the same in every frame: not averaged by the filter.
-    for (int c = 0; c < 3; ++c) sigma[c] = std::sqrt(sigma[c] * sigma[c] + systematic_var[c]);
+    // V_sky's shared error is no change of the light either, but it does not
+    // vary between frames, so the change gate need not allow for it.
+    const double v2 = cfg.vsky_rel_sigma * cfg.vsky_rel_sigma;
+    for (int c = 0; c < 3; ++c) sigma[c] = std::sqrt(sigma[c] * sigma[c] + systematic_var[c] + v2);
     return sigma;
   }
 
@@ -775,10 +778,11 @@ struct IlluminationEstimator::Impl {
     if (presence_memory.decide(SunPresence::Present, t, cfg.hold_max_s, sun_confirm_s(), pending) !=
         SunPresence::Present)
       return sky_only("SkyOnly: " + why + pending, sun, s, ex, level, t, idx, SunPresence::Absent, true);
-    st.confidence = estimate_confidence(chosen.support, chosen.inliers.size(), cfg.min_inliers, sigma_log_k);
     if (chosen.fixed_level)  // G's level bracket: published, not tested (see bracket_var)
       for (int c = 0; c < 3; ++c)
         st.sigma_k[c] = st.k[c] * std::sqrt(sigma_log_k[c] * sigma_log_k[c] + choice.level_var[c]);
+    st.confidence = estimate_confidence(chosen.support, chosen.inliers.size(), cfg.min_inliers,
+                                        relative_sigma(st.k, st.sigma_k));
     st.votes = votes;
     st.inliers = inlier_count(chosen.inliers.size());
     st.reason = why;

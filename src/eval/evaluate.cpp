@@ -159,6 +159,9 @@ nlohmann::json light_keys(const Truth& truth, const Collected& c) {
   out["ratio_rel_err_rgb"] = rgb_or_null(ratio_rel_err_rgb(est, tru));
   out["ratio_p90_rel_err"] = number_or_null(ratio_p90_rel_err(est, tru));
   out["ratio_coverage_2sigma"] = number_or_null(ratio_uncertainty_coverage(est, tru, 2.0));
+  out["ratio_error_over_sigma_median"] = number_or_null(ratio_error_over_sigma_median(est, tru));
+  out["confidence_error_correlation"] = number_or_null(confidence_error_correlation(est, tru));
+  out["sun_confidence_min"] = number_or_null(sun_confidence_min(est, tru));
   out["gradient_sky_fraction"] = number_or_null(gradient_sky_fraction(est));
   out["sky_color_err_deg"] = number_or_null(sky_color_err_deg(est, tru));
   out["sun_color_err_deg"] = number_or_null(sun_color_err_deg(est, tru));

@@ -22,8 +22,9 @@ bool is_descriptive(const std::string& key) {
 
 // The worst of a column: its minimum for these, its maximum for the rest.
 bool higher_is_better(const std::string& key) {
-  static const std::set<std::string> kHigher = {"shadow_precision", "shadow_recall", "disparity_density",
-                                                "sun_present_accuracy", "ratio_coverage_2sigma"};
+  static const std::set<std::string> kHigher = {"shadow_precision",      "shadow_recall",
+                                                "disparity_density",     "sun_present_accuracy",
+                                                "ratio_coverage_2sigma", "sun_confidence_min"};
   return kHigher.count(key) > 0;
 }
 

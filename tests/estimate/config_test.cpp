@@ -42,6 +42,8 @@ TEST(EstimatorConfig, NamesTheBadKnob) {
   expect_rejected([](EstimatorConfig& c) { c.filter_change_sigmas = INFINITY; }, "filter_change_sigmas");
   expect_rejected([](EstimatorConfig& c) { c.indirect_rel_sigma = -0.1; }, "indirect_rel_sigma");
   expect_rejected([](EstimatorConfig& c) { c.indirect_rel_sigma = NAN; }, "indirect_rel_sigma");
+  expect_rejected([](EstimatorConfig& c) { c.vsky_rel_sigma = -0.1; }, "vsky_rel_sigma");
+  expect_rejected([](EstimatorConfig& c) { c.vsky_rel_sigma = INFINITY; }, "vsky_rel_sigma");
   expect_rejected([](EstimatorConfig& c) { c.model_switch_frames = 0; }, "model_switch_frames");
   expect_rejected([](EstimatorConfig& c) { c.bic_margin = -1; }, "bic_margin");
   expect_rejected([](EstimatorConfig& c) { c.min_sun_ratio = NAN; }, "min_sun_ratio");

@@ -91,11 +91,34 @@ TEST(Estimator, UncertaintyGrowsWithNoise) {
   SyntheticOptions quiet, noisy;
   quiet.noise = 0.005;
   noisy.noise = 0.04;
-  IlluminationEstimator a, b;
+  // The measured part: without V_sky's shared error, which no noise changes.
+  EstimatorConfig measured;
+  measured.vsky_rel_sigma = 0;
+  IlluminationEstimator a(measured), b(measured);
   const auto qa = a.update(at_seconds(0), 0, make_samples(L, quiet), sun_input(L), exposure());
   const auto qb = b.update(at_seconds(0), 0, make_samples(L, noisy), sun_input(L), exposure());
   for (int c = 0; c < 3; ++c) EXPECT_GT(qb.ratio_uncertainty[c], 2 * qa.ratio_uncertainty[c]);
   EXPECT_GT(qa.confidence, qb.confidence);
+}
+
+TEST(Estimator, PublishedUncertaintyCarriesTheSharedVskyError) {
+  // Noise-free samples: the fit alone is exact, but a V_sky error common to
+  // every sample would move k as much, so k's relative sigma is at least
+  // vsky_rel_sigma; without it the published sigma is the fit's own.
+  SyntheticLight L;
+  SyntheticOptions quiet;
+  quiet.noise = 0.002;
+  EstimatorConfig with_v, without_v;
+  without_v.vsky_rel_sigma = 0;
+  IlluminationEstimator a(with_v), b(without_v);
+  const auto ia = a.update(at_seconds(0), 0, make_samples(L, quiet), sun_input(L), exposure());
+  const auto ib = b.update(at_seconds(0), 0, make_samples(L, quiet), sun_input(L), exposure());
+  ASSERT_TRUE(ia.sun_present && ib.sun_present) << ia.reason;
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_GE(ia.ratio_uncertainty[c] / ia.ratio_sun_over_sky[c], with_v.vsky_rel_sigma - 1e-9) << c;
+    EXPECT_LT(ib.ratio_uncertainty[c] / ib.ratio_sun_over_sky[c], 0.5 * with_v.vsky_rel_sigma) << c;
+  }
+  EXPECT_GT(ib.confidence, ia.confidence);
 }
 
 TEST(Estimator, UniformDataSelectsUniformModel) {

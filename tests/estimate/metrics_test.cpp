@@ -134,4 +134,38 @@ TEST(Metrics, CoverageCountsFramesWithTheTruthInsideTwoSigmaOnEveryChannel) {
   EXPECT_TRUE(std::isnan(ratio_uncertainty_coverage(e, t)));
 }
 
+TEST(Metrics, ErrorOverSigmaIsTheMedianOverFramesAndChannels) {
+  std::vector<TruthLight> t{truth(), truth(), truth()};
+  std::vector<Illumination> e;
+  for (const TruthLight& x : t) e.push_back(estimate_like(x, 1.10, 1));  // k 10 % high
+  // sigma 20 % of k_est in every channel: |err| / sigma = 0.1 k_true / (0.2 * 1.1 k_true).
+  for (auto& x : e)
+    for (int c = 0; c < 3; ++c) x.ratio_uncertainty[c] = 0.2 * x.ratio_sun_over_sky[c];
+  EXPECT_NEAR(ratio_error_over_sigma_median(e, t), 0.1 / 0.22, 1e-9);
+  // Two of nine channel-frames far too confident do not move the median...
+  e[0].ratio_uncertainty[0] = e[1].ratio_uncertainty[0] = 1e-3;
+  EXPECT_NEAR(ratio_error_over_sigma_median(e, t), 0.1 / 0.22, 1e-9);
+  // ...five do: the median is now one of them.
+  e[0].ratio_uncertainty[1] = e[1].ratio_uncertainty[1] = e[2].ratio_uncertainty[0] = 1e-3;
+  EXPECT_GT(ratio_error_over_sigma_median(e, t), 10.0);
+  for (auto& x : e) x.sun_present = false;
+  EXPECT_TRUE(std::isnan(ratio_error_over_sigma_median(e, t)));
+}
+
+TEST(Metrics, ConfidenceErrorCorrelationIsNegativeWhenConfidenceTracksError) {
+  std::vector<TruthLight> t;
+  std::vector<Illumination> e;
+  for (int i = 1; i <= 6; ++i) {
+    t.push_back(truth());
+    e.push_back(estimate_like(t.back(), 1 + 0.02 * i, 1));  // error grows with i
+    e.back().confidence = 1.0 - 0.1 * i;                    // confidence falls with it
+  }
+  EXPECT_NEAR(confidence_error_correlation(e, t), -1.0, 1e-12);
+  for (std::size_t i = 0; i < e.size(); ++i) e[i].confidence = 0.1 * static_cast<double>(i);
+  EXPECT_NEAR(confidence_error_correlation(e, t), 1.0, 1e-12);
+  EXPECT_NEAR(sun_confidence_min(e, t), 0.0, 1e-12);
+  for (auto& x : e) x.confidence = 0.5;  // constant: no correlation to speak of
+  EXPECT_TRUE(std::isnan(confidence_error_correlation(e, t)));
+}
+
 }  // namespace probeless
