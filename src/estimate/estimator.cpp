@@ -469,7 +469,7 @@ struct IlluminationEstimator::Impl {
       // prior's level; only without any usable fit drop G.
       const double albedo = albedo_for(t);
       Attempt fixed = fixed_level_attempt(ratio, albedo);
-      if (fixed.ok && ln.ok) out.level_var = bracket_var(ln, fixed);
+      if (fixed.ok && ln.ok) out.level_var = bracket_var(ln, fixed, eff);
       if (fixed.ok) {
         std::ostringstream os;
         os.precision(3);
@@ -491,21 +491,30 @@ struct IlluminationEstimator::Impl {
   // G's level when the lines' own is doubtful: the albedo's level and the
   // largest level the data plausibly allow -- the lines' own, at most the one
   // where G is max_indirect_share of the shadowed light, the doubt check's
-  // bound -- are estimates the data cannot tell apart (winter-low-sun: red k
-  // -21 % at the prior's level, +90 % at the lines'), and they bracket k, so
-  // half their difference is taken as one sigma: the fixed-level k's +-2 sigma
-  // reaches the other end. As a squared share of k (linear: ratio_uncertainty
-  // is k's sigma). Only the published uncertainty carries it: the sun test
-  // asks whether the shadows are a sun, which either level answers, and the
-  // filter's change gate must still see a cloud (with it, agc-gusty's cloud
-  // step was not followed).
-  std::array<double, 3> bracket_var(const Attempt& lines, const Attempt& fixed) const {
+  // bound -- bracket k (winter-low-sun: red k -21 % at the prior's level, +90 %
+  // at the lines'). Which of the two the evidence supports is weighed as
+  // between the other models, by BIC (the lines' free level costs 3
+  // parameters): with w the lines' weight, the second moment of the two-level
+  // mixture about the published fixed-level k is w d^2, d = k_other / k_fixed
+  // - 1. Lines that fit no better than the fixed level leave a narrow sigma;
+  // lines that fit clearly better (a wrong albedo prior) put the published
+  // +-2 sigma beyond the other end. Was (d / 2)^2 whatever the evidence: the
+  // error at 0.05-0.3 sigma on agc-gusty and wet-glossy-square. As a squared
+  // share of k (linear: ratio_uncertainty is k's sigma). Only the published
+  // uncertainty carries it: the sun test asks whether the shadows are a sun,
+  // which either level answers, and the filter's change gate must still see a
+  // cloud (with it, agc-gusty's cloud step was not followed).
+  std::array<double, 3> bracket_var(const Attempt& lines, const Attempt& fixed, double eff) const {
     const auto cap = k_at_indirect_share(fixed.inliers, cfg.max_indirect_share);
+    const double tol = std::max(lines.tol, fixed.tol);
+    const double bic_lines = robust_bic(candidates, lines.uni.params, LightModel::SunUniformSky, 6, tol, eff);
+    const double bic_fixed = robust_bic(candidates, fixed.uni.params, LightModel::SunUniformSky, 3, tol, eff);
+    const double w = bic_weight(bic_lines, bic_fixed);
     std::array<double, 3> v{};
     for (int c = 0; c < 3; ++c) {
       double other = lines.uni.params.log_k[c];
       if (cap[c] > 0) other = std::min(other, std::log(cap[c]));
-      v[c] = std::pow(0.5 * std::expm1(other - fixed.uni.params.log_k[c]), 2);
+      v[c] = w * std::pow(std::expm1(other - fixed.uni.params.log_k[c]), 2);
     }
     return v;
   }
