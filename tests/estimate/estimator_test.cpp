@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <limits>
 #include <random>
 
@@ -84,6 +86,70 @@ TEST(Estimator, GroundRadianceIsTheVisibleGroundsColour) {
   const double s_up = b.sun_direction_enu[2];
   for (int c = 0; c < 3; ++c)
     EXPECT_NEAR(b.ground_radiance[c], 0.3 * (b.sky_irradiance[c] + s_up * b.sun_irradiance[c]) / CV_PI, 1e-9);
+}
+
+// Twelve frames at 0.25 s of one light, fresh samples each: the confidence
+// settles and stays (no factor decays with time), and the sky-only frame
+// before any evidence ranks below every sun estimate.
+TEST(Estimator, ConfidenceHoldsOnASteadySceneAndUnknownRanksBelowASun) {
+  SyntheticLight L;
+  IlluminationEstimator est;
+  const auto before = est.update(at_seconds(0), 0, {}, sun_input(L), exposure());
+  ASSERT_EQ(before.sun_presence, SunPresence::Unknown) << before.reason;
+  std::vector<double> confidence;
+  for (int f = 1; f <= 12; ++f) {
+    SyntheticOptions o;
+    o.seed = 500 + static_cast<unsigned>(f);
+    o.noise = 0.02;
+    const auto ill = est.update(at_seconds(0.25 * f), f, make_samples(L, o), sun_input(L), exposure());
+    ASSERT_TRUE(ill.sun_present) << f << ": " << ill.reason;
+    confidence.push_back(ill.confidence);
+    EXPECT_GT(ill.confidence, before.confidence) << f;
+  }
+  const double settled = confidence[3];
+  for (std::size_t f = 4; f < confidence.size(); ++f) EXPECT_GE(confidence[f], 0.9 * settled) << f;
+}
+
+// Known truth over randomised lights, eight frames each (balanced defaults,
+// without V_sky's shared error, which these exact-V samples do not have): the
+// truth within the published +-2 sigma in >= 90 % of the channel-frames, and
+// the sigma not inflated (median |error| / sigma >= 0.2; 0.67 if Gaussian).
+TEST(Estimator, PublishedUncertaintyIsCalibratedOnSyntheticScenes) {
+  std::mt19937 rng(2024);
+  std::uniform_real_distribution<double> K(0.7, 6.0), U(0, 1);
+  EstimatorConfig cfg;
+  cfg.vsky_rel_sigma = 0;
+  int inside = 0, total = 0;
+  std::vector<double> z;
+  for (int trial = 0; trial < 10; ++trial) {
+    SyntheticLight L;
+    L.k = {K(rng), K(rng), K(rng)};
+    const double el = 0.3 + 1.0 * U(rng);
+    L.sun = {std::cos(el) * 0.6, std::cos(el) * -0.8, std::sin(el)};
+    IlluminationEstimator est(cfg);
+    for (int f = 0; f < 8; ++f) {
+      SyntheticOptions o;
+      o.seed = 7000 + static_cast<unsigned>(100 * trial + f);
+      o.noise = 0.03;
+      o.count = 400;
+      const auto ill = est.update(at_seconds(0.25 * f), f, make_samples(L, o), sun_input(L), exposure());
+      if (!ill.sun_present) continue;
+      for (int c = 0; c < 3; ++c) {
+        const double e = std::abs(ill.ratio_sun_over_sky[c] - L.k[c]);
+        inside += e <= 2 * ill.ratio_uncertainty[c] ? 1 : 0;
+        ++total;
+        z.push_back(e / ill.ratio_uncertainty[c]);
+      }
+    }
+  }
+  ASSERT_GT(total, 150);
+  std::sort(z.begin(), z.end());
+  const double median_z = z[z.size() / 2];
+  std::printf("synthetic: coverage %.3f, median |error|/sigma %.3f over %d channel-frames\n",
+              static_cast<double>(inside) / total, median_z, total);
+  EXPECT_GE(static_cast<double>(inside) / total, 0.9);
+  EXPECT_GE(median_z, 0.2);
+  EXPECT_LE(median_z, 1.2);
 }
 
 TEST(Estimator, UncertaintyGrowsWithNoise) {
