@@ -82,17 +82,28 @@ TEST(SampleTerms, FloatAndDoublePathsAgreeAtTheExtremes) {
   EXPECT_FALSE(channel_terms<float>(bad, 0, 0.0f, 0.0f, 3.0f).ok);
 }
 
+// 300 samples of the default light at 5 % noise, and a start 0.2 below its
+// log k in every channel: the setup of the refinement tests below.
+struct NoisyFit {
+  test::SyntheticLight L;
+  std::vector<Sample> samples;
+  std::vector<const Sample*> ptr;
+  ModelParams init;
+  NoisyFit() {
+    test::SyntheticOptions o;
+    o.noise = 0.05;
+    o.count = 300;
+    samples = prepared(L, o);
+    for (auto& x : samples) ptr.push_back(&x);
+    for (int c = 0; c < 3; ++c) init.log_k[c] = std::log(L.k[c]) - 0.2;
+  }
+};
+
 // Without the uncertainty the fit is the same; only the sigmas are left NaN.
 TEST(Refine, WithoutUncertaintyTheParametersAreTheSame) {
-  test::SyntheticLight L;
-  test::SyntheticOptions o;
-  o.noise = 0.05;
-  o.count = 300;
-  auto s = prepared(L, o);
-  std::vector<const Sample*> ptr;
-  for (auto& x : s) ptr.push_back(&x);
-  ModelParams init;
-  for (int c = 0; c < 3; ++c) init.log_k[c] = std::log(L.k[c]) - 0.2;
+  NoisyFit fit;
+  const auto& ptr = fit.ptr;
+  const ModelParams& init = fit.init;
   FitOptions fo;
   const FitResult full = refine_fit(ptr, init, fo);
   fo.uncertainty = false;
@@ -106,15 +117,10 @@ TEST(Refine, WithoutUncertaintyTheParametersAreTheSame) {
 }
 
 TEST(Refine, MatchesBruteForceMinimumPerChannel) {
-  test::SyntheticLight L;
-  test::SyntheticOptions o;
-  o.noise = 0.05;
-  o.count = 300;
-  auto s = prepared(L, o);
-  std::vector<const Sample*> ptr;
-  for (auto& x : s) ptr.push_back(&x);
-  ModelParams init;
-  for (int c = 0; c < 3; ++c) init.log_k[c] = std::log(L.k[c]) - 0.2;
+  NoisyFit fit;
+  const auto& L = fit.L;
+  const auto& ptr = fit.ptr;
+  const ModelParams& init = fit.init;
   FitOptions fo;
   fo.loss_scale = 0.05;
   const FitResult r = refine_fit(ptr, init, fo);
