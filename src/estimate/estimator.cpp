@@ -3,6 +3,7 @@
 #include "confidence.hpp"
 #include "evidence.hpp"
 #include "level.hpp"
+#include "level_bracket.hpp"
 #include "level_history.hpp"
 #include "output.hpp"
 #include "ratio_filter.hpp"
@@ -488,61 +489,19 @@ struct IlluminationEstimator::Impl {
     return out;
   }
 
-  // G's level when the lines' own is doubtful: the albedo's level and the
-  // largest level the data plausibly allow -- the lines' own, at most the one
-  // where G is max_indirect_share of the shadowed light, the doubt check's
-  // bound -- bracket k (winter-low-sun: red k -21 % at the prior's level, +90 %
-  // at the lines'). Which of the two the evidence supports is weighed as
-  // between the other models, by BIC (the lines' free level costs 3
-  // parameters): with w the lines' weight, the second moment of the two-level
-  // mixture about the published fixed-level k is w d^2, d = k_other / k_fixed
-  // - 1. Lines that fit no better than the fixed level leave a narrow sigma;
-  // lines that fit clearly better (a wrong albedo prior) put the published
-  // +-2 sigma beyond the other end. Was (d / 2)^2 whatever the evidence: the
-  // error at 0.05-0.3 sigma on agc-gusty and wet-glossy-square. As a squared
-  // share of k (linear: ratio_uncertainty is k's sigma). Only the published
-  // uncertainty carries it: the sun test asks whether the shadows are a sun,
-  // which either level answers, and the filter's change gate must still see a
-  // cloud (with it, agc-gusty's cloud step was not followed).
+  // G's level bracket when the lines' own level is doubtful (level_bracket.hpp):
+  // the lines' BIC weight against the fixed level on the window's candidates
+  // (their free level costs 3 parameters). Only the published uncertainty
+  // carries it: the sun test asks whether the shadows are a sun, which either
+  // level answers, and the filter's change gate must still see a cloud (with
+  // it, agc-gusty's cloud step was not followed).
   std::array<double, 3> bracket_var(const Attempt& lines, const Attempt& fixed, double eff) const {
-    const auto cap = k_at_indirect_share(fixed.inliers, cfg.max_indirect_share);
     const double tol = std::max(lines.tol, fixed.tol);
     const double bic_lines = robust_bic(candidates, lines.uni.params, LightModel::SunUniformSky, 6, tol, eff);
     const double bic_fixed = robust_bic(candidates, fixed.uni.params, LightModel::SunUniformSky, 3, tol, eff);
-    const double w = bic_weight(bic_lines, bic_fixed);
-    std::array<double, 3> v{};
-    for (int c = 0; c < 3; ++c) {
-      double other = lines.uni.params.log_k[c];
-      if (cap[c] > 0) other = std::min(other, std::log(cap[c]));
-      v[c] = w * std::pow(std::expm1(other - fixed.uni.params.log_k[c]), 2);
-    }
-    return v;
-  }
-
-  // Median k over the samples with G if G were the share h of every sample's
-  // shadowed light: G_s / S = V_s h / (1 - h), G_l / S in G's own lit/shadow
-  // proportion, and k = ((V_s + G_s/S) / r - V_l - G_l/S) / (n.s) from
-  // r = P_shadow / P_lit. NaN where no sample carries G.
-  static std::array<double, 3> k_at_indirect_share(const std::vector<const Sample*>& samples, double h) {
-    std::array<double, 3> out{NAN, NAN, NAN};
-    if (!(h > 0 && h < 1)) return out;
-    std::vector<double> v;
-    v.reserve(samples.size());
-    for (int c = 0; c < 3; ++c) {
-      v.clear();
-      for (const Sample* x : samples) {
-        if (!x->has_indirect || !(x->g_shadow[c] > 0)) continue;
-        const double gs = x->v_shadow * h / (1 - h), gl = gs * x->g_lit[c] / x->g_shadow[c];
-        const double r = std::exp(x->log_ratio[c]);
-        const double k = ((x->v_shadow + gs) / r - x->v_lit - gl) / x->cos_sun;
-        if (std::isfinite(k)) v.push_back(k);
-      }
-      if (v.empty()) continue;
-      const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-      std::nth_element(v.begin(), mid, v.end());
-      out[static_cast<std::size_t>(c)] = *mid;
-    }
-    return out;
+    const auto cap = k_at_indirect_share(fixed.inliers, cfg.max_indirect_share);
+    return level_bracket_var(lines.uni.params.log_k, fixed.uni.params.log_k, cap,
+                             bic_weight(bic_lines, bic_fixed));
   }
 
   // G must earn its place: the model with G (and its level) is kept only when

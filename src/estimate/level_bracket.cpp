@@ -1,0 +1,44 @@
+// G's level bracket (see level_bracket.hpp).
+#include "level_bracket.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace probeless::estimate_detail {
+
+std::array<double, 3> k_at_indirect_share(const std::vector<const Sample*>& samples, double h) {
+  std::array<double, 3> out{NAN, NAN, NAN};
+  if (!(h > 0 && h < 1)) return out;
+  std::vector<double> v;
+  v.reserve(samples.size());
+  for (int c = 0; c < 3; ++c) {
+    v.clear();
+    for (const Sample* x : samples) {
+      if (!x->has_indirect || !(x->g_shadow[c] > 0)) continue;
+      const double gs = x->v_shadow * h / (1 - h), gl = gs * x->g_lit[c] / x->g_shadow[c];
+      const double r = std::exp(x->log_ratio[c]);
+      const double k = ((x->v_shadow + gs) / r - x->v_lit - gl) / x->cos_sun;
+      if (std::isfinite(k)) v.push_back(k);
+    }
+    if (v.empty()) continue;
+    const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+    std::nth_element(v.begin(), mid, v.end());
+    out[static_cast<std::size_t>(c)] = *mid;
+  }
+  return out;
+}
+
+std::array<double, 3> level_bracket_var(const std::array<double, 3>& lines_log_k,
+                                        const std::array<double, 3>& fixed_log_k,
+                                        const std::array<double, 3>& cap_k, double w_lines) {
+  const double w = std::clamp(w_lines, 0.0, 1.0);
+  std::array<double, 3> v{};
+  for (std::size_t c = 0; c < 3; ++c) {
+    double other = lines_log_k[c];
+    if (cap_k[c] > 0) other = std::min(other, std::log(cap_k[c]));
+    v[c] = w * std::pow(std::expm1(other - fixed_log_k[c]), 2);
+  }
+  return v;
+}
+
+}  // namespace probeless::estimate_detail
