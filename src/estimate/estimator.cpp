@@ -3,6 +3,7 @@
 #include "confidence.hpp"
 #include "evidence.hpp"
 #include "level.hpp"
+#include "level_bracket.hpp"
 #include "level_history.hpp"
 #include "output.hpp"
 #include "ratio_filter.hpp"
@@ -148,7 +149,7 @@ struct IlluminationEstimator::Impl {
     } else {
       return no_estimate(why + "; no exposure level to set the sky's level", sun, s, t, idx);
     }
-    st.confidence = median_y > 0 ? 0.5 : 0.25;
+    st.confidence = sky_only_confidence(st.presence, median_y > 0);
     state = st;
     have_state = true;
     return make_illumination(st, sun, s, level, t, idx, cfg);
@@ -469,7 +470,7 @@ struct IlluminationEstimator::Impl {
       // prior's level; only without any usable fit drop G.
       const double albedo = albedo_for(t);
       Attempt fixed = fixed_level_attempt(ratio, albedo);
-      if (fixed.ok && ln.ok) out.level_var = bracket_var(ln, fixed);
+      if (fixed.ok && ln.ok) out.level_var = bracket_var(ln, fixed, eff);
       if (fixed.ok) {
         std::ostringstream os;
         os.precision(3);
@@ -488,52 +489,19 @@ struct IlluminationEstimator::Impl {
     return out;
   }
 
-  // G's level when the lines' own is doubtful: the albedo's level and the
-  // largest level the data plausibly allow -- the lines' own, at most the one
-  // where G is max_indirect_share of the shadowed light, the doubt check's
-  // bound -- are estimates the data cannot tell apart (winter-low-sun: red k
-  // -21 % at the prior's level, +90 % at the lines'), and they bracket k, so
-  // half their difference is taken as one sigma: the fixed-level k's +-2 sigma
-  // reaches the other end. As a squared share of k (linear: ratio_uncertainty
-  // is k's sigma). Only the published uncertainty carries it: the sun test
-  // asks whether the shadows are a sun, which either level answers, and the
-  // filter's change gate must still see a cloud (with it, agc-gusty's cloud
-  // step was not followed).
-  std::array<double, 3> bracket_var(const Attempt& lines, const Attempt& fixed) const {
+  // G's level bracket when the lines' own level is doubtful (level_bracket.hpp):
+  // the lines' BIC weight against the fixed level on the window's candidates
+  // (their free level costs 3 parameters). Only the published uncertainty
+  // carries it: the sun test asks whether the shadows are a sun, which either
+  // level answers, and the filter's change gate must still see a cloud (with
+  // it, agc-gusty's cloud step was not followed).
+  std::array<double, 3> bracket_var(const Attempt& lines, const Attempt& fixed, double eff) const {
+    const double tol = std::max(lines.tol, fixed.tol);
+    const double bic_lines = robust_bic(candidates, lines.uni.params, LightModel::SunUniformSky, 6, tol, eff);
+    const double bic_fixed = robust_bic(candidates, fixed.uni.params, LightModel::SunUniformSky, 3, tol, eff);
     const auto cap = k_at_indirect_share(fixed.inliers, cfg.max_indirect_share);
-    std::array<double, 3> v{};
-    for (int c = 0; c < 3; ++c) {
-      double other = lines.uni.params.log_k[c];
-      if (cap[c] > 0) other = std::min(other, std::log(cap[c]));
-      v[c] = std::pow(0.5 * std::expm1(other - fixed.uni.params.log_k[c]), 2);
-    }
-    return v;
-  }
-
-  // Median k over the samples with G if G were the share h of every sample's
-  // shadowed light: G_s / S = V_s h / (1 - h), G_l / S in G's own lit/shadow
-  // proportion, and k = ((V_s + G_s/S) / r - V_l - G_l/S) / (n.s) from
-  // r = P_shadow / P_lit. NaN where no sample carries G.
-  static std::array<double, 3> k_at_indirect_share(const std::vector<const Sample*>& samples, double h) {
-    std::array<double, 3> out{NAN, NAN, NAN};
-    if (!(h > 0 && h < 1)) return out;
-    std::vector<double> v;
-    v.reserve(samples.size());
-    for (int c = 0; c < 3; ++c) {
-      v.clear();
-      for (const Sample* x : samples) {
-        if (!x->has_indirect || !(x->g_shadow[c] > 0)) continue;
-        const double gs = x->v_shadow * h / (1 - h), gl = gs * x->g_lit[c] / x->g_shadow[c];
-        const double r = std::exp(x->log_ratio[c]);
-        const double k = ((x->v_shadow + gs) / r - x->v_lit - gl) / x->cos_sun;
-        if (std::isfinite(k)) v.push_back(k);
-      }
-      if (v.empty()) continue;
-      const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-      std::nth_element(v.begin(), mid, v.end());
-      out[static_cast<std::size_t>(c)] = *mid;
-    }
-    return out;
+    return level_bracket_var(lines.uni.params.log_k, fixed.uni.params.log_k, cap,
+                             bic_weight(bic_lines, bic_fixed));
   }
 
   // G must earn its place: the model with G (and its level) is kept only when
@@ -668,7 +636,10 @@ struct IlluminationEstimator::Impl {
       if (f.change) why += "; k changed: the filter follows the frame";
     }
     // Systematic terms are the same in every frame: not averaged by the filter.
-    for (int c = 0; c < 3; ++c) sigma[c] = std::sqrt(sigma[c] * sigma[c] + systematic_var[c]);
+    // V_sky's shared error is no change of the light either, but it does not
+    // vary between frames, so the change gate need not allow for it.
+    const double v2 = cfg.vsky_rel_sigma * cfg.vsky_rel_sigma;
+    for (int c = 0; c < 3; ++c) sigma[c] = std::sqrt(sigma[c] * sigma[c] + systematic_var[c] + v2);
     return sigma;
   }
 
@@ -775,10 +746,11 @@ struct IlluminationEstimator::Impl {
     if (presence_memory.decide(SunPresence::Present, t, cfg.hold_max_s, sun_confirm_s(), pending) !=
         SunPresence::Present)
       return sky_only("SkyOnly: " + why + pending, sun, s, ex, level, t, idx, SunPresence::Absent, true);
-    st.confidence = estimate_confidence(chosen.support, chosen.inliers.size(), cfg.min_inliers, sigma_log_k);
     if (chosen.fixed_level)  // G's level bracket: published, not tested (see bracket_var)
       for (int c = 0; c < 3; ++c)
         st.sigma_k[c] = st.k[c] * std::sqrt(sigma_log_k[c] * sigma_log_k[c] + choice.level_var[c]);
+    st.confidence = estimate_confidence(chosen.support, chosen.inliers.size(), cfg.min_inliers,
+                                        relative_sigma(st.k, st.sigma_k));
     st.votes = votes;
     st.inliers = inlier_count(chosen.inliers.size());
     st.reason = why;
