@@ -154,7 +154,10 @@ class ShadowDetector {
   // px with NaN = invalid, same size) with the buffered frame nearest t - lag,
   // then buffers it. A time not after the last buffered frame, or a size change,
   // empties the buffer first (reported in skip_reason). Throws InputError on
-  // wrong types or sizes of the inputs themselves.
+  // wrong types or sizes of the inputs themselves. The buffered frame shares
+  // the images (image, disparity, right) with the caller instead of copying
+  // them: do not write into them after the call (each frame needs buffers of
+  // its own, as linearise() and the stereo matcher give it).
   //
   // static_disparity (optional, CV_32FC1 of the same size, NaN = unknown): the
   // static scene's disparity from a background model. When given, the moving

@@ -28,45 +28,19 @@ bool FrameHistory::store(TimePoint t, std::int64_t index, const cv::Mat& rgb, co
   if (!frames_.empty() && seconds_between(frames_.back().t, t) < min_interval_s_) return false;
   evict_older_than(
       t - std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(window_s_)));
-  while (frames_.size() >= capacity_) {
-    spare_.push_back(std::move(frames_.front()));
-    frames_.pop_front();
-  }
-  StoredFrame slot;
-  if (!spare_.empty()) {
-    slot = std::move(spare_.back());
-    spare_.pop_back();
-  }
-  slot.t = t;
-  slot.index = index;
-  slot.exposure = exposure;
-  rgb.copyTo(slot.rgb);  // copyTo reuses the slot's buffer when the size matches
-  flags.copyTo(slot.flags);
-  disparity.copyTo(slot.disparity);
-  if (right.empty())
-    slot.right.release();
-  else
-    right.copyTo(slot.right);
-  frames_.push_back(std::move(slot));
-  // Keep at most one spare: bounded memory is capacity + 1 frames.
-  while (spare_.size() > 1) spare_.pop_front();
+  while (frames_.size() >= capacity_) frames_.pop_front();
+  // The caller's images are shared, not copied (cv::Mat counts references):
+  // a frame is 5-9 MB and copying it was the stage's largest cost after the
+  // pixel pass. The caller hands them over (ShadowDetector::process).
+  frames_.push_back(StoredFrame{t, index, rgb, flags, disparity, right, exposure});
   return true;
 }
 
 void FrameHistory::evict_older_than(TimePoint limit) {
-  while (!frames_.empty() && frames_.front().t < limit) {
-    spare_.push_back(std::move(frames_.front()));
-    frames_.pop_front();
-  }
+  while (!frames_.empty() && frames_.front().t < limit) frames_.pop_front();
 }
 
-void FrameHistory::clear() {
-  while (!frames_.empty()) {
-    spare_.push_back(std::move(frames_.front()));
-    frames_.pop_front();
-  }
-  while (spare_.size() > 1) spare_.pop_front();
-}
+void FrameHistory::clear() { frames_.clear(); }
 
 std::optional<TimePoint> FrameHistory::newest_t() const {
   if (frames_.empty()) return std::nullopt;

@@ -31,8 +31,10 @@ class FrameHistory {
 
   // The stored frame whose time is nearest target, if within tolerance_s.
   const StoredFrame* nearest(TimePoint target, double tolerance_s) const;
-  // Copies the frame in (reusing evicted buffers, so steady state allocates nothing).
-  // Returns false when it was not stored (too close to the newest one).
+  // Keeps the frame: its images are shared with the caller, not copied, so
+  // the caller must not write into them afterwards (give each frame its own
+  // buffers, as linearise() and the stereo matcher do). Returns false when it
+  // was not stored (too close to the newest one).
   bool store(TimePoint t, std::int64_t index, const cv::Mat& rgb, const cv::Mat& flags,
              const cv::Mat& disparity, const cv::Mat& right = {},
              std::optional<double> exposure = std::nullopt);
@@ -47,7 +49,6 @@ class FrameHistory {
   std::size_t capacity_;
   double min_interval_s_;
   std::deque<StoredFrame> frames_;
-  std::deque<StoredFrame> spare_;  // evicted frames whose buffers are reused
 };
 
 }  // namespace probeless::shadow

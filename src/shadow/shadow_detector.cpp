@@ -1,4 +1,5 @@
 #include "blue_shift_vote.hpp"
+#include "depth_change.hpp"
 #include "frame_history.hpp"
 #include "noise_estimate.hpp"
 #include "probeless/shadow.hpp"
@@ -177,8 +178,8 @@ struct ShadowDetector::Impl {
   cv::Mat box_sums, box_integral;  // reject_grey_regions' work buffers
   void reject_in_dense_moving(ShadowFrameResult& out);
   void object_mask(const cv::Mat& before, const cv::Mat& disparity, float weak_thr);
-  cv::Mat weak_change, strong_change, labels;  // object_mask's work buffers
-  cv::Mat object;                              // CV_8UC1, 255 = depth change of the moving object
+  shadow::DepthChangeScratch depth_scratch;  // object_mask's work buffers
+  cv::Mat object;                            // CV_8UC1, 255 = depth change of the moving object
   cv::Mat surface;  // the disparity the current one is compared with (static scene's or reference's)
   // Per column, the lowest object pixels seen so far in the row scan: their
   // disparity and their current log-chromaticity (log R/G, log B/G), averaged
@@ -299,54 +300,12 @@ void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearI
   verify(out, noise.gain, ref, image);
 }
 
-// Depth change with hysteresis (as Canny thresholds edges): a pixel whose
-// disparity changed beyond the noise threshold (weak) belongs to the moving
-// object only when its connected region of weak changes holds a strong change
-// (beyond strong_disparity_change_px, or valid <-> invalid). A walker's feet
-// change little (they stand on the ground) but connect to its body, which
-// changes a lot; a shadow edge passing over a surface shifts the stereo
-// matches by a fraction of a pixel in small unconnected patches.
-// `before` is the disparity the current one is compared with: the static
-// scene's when known, else the reference frame's.
+// The moving object: depth change with hysteresis (depth_change.hpp) against
+// `before`, the static scene's disparity when known, else the reference frame's.
 void ShadowDetector::Impl::object_mask(const cv::Mat& before, const cv::Mat& disparity, float weak_thr) {
-  const cv::Size size = disparity.size();
-  weak_change.create(size, CV_8UC1);
-  strong_change.create(size, CV_8UC1);
-  const float strong_thr = std::max(weak_thr, static_cast<float>(config.strong_disparity_change_px));
-  for (int y = 0; y < size.height; ++y) {
-    const float* dn = disparity.ptr<float>(y);
-    const float* dr = before.ptr<float>(y);
-    auto* w = weak_change.ptr<std::uint8_t>(y);
-    auto* s = strong_change.ptr<std::uint8_t>(y);
-    for (int x = 0; x < size.width; ++x) {
-      const bool fin_n = std::isfinite(dn[x]), fin_r = std::isfinite(dr[x]);
-      // Valid <-> invalid is a depth change too (the object in front of the
-      // sky), but only a weak one: stereo drops and regains matches all over.
-      const bool flip = fin_n != fin_r;
-      const float d = fin_n && fin_r ? std::abs(dn[x] - dr[x]) : 0.0f;
-      w[x] = flip || d > weak_thr ? 255 : 0;
-      s[x] = d > strong_thr ? 255 : 0;
-    }
-  }
-  if (!(config.strong_disparity_change_px > 0)) {
-    object = weak_change;  // no hysteresis: every weak change is the object
-    return;
-  }
-  const int n = cv::connectedComponents(weak_change, labels, 8, CV_32S);
-  std::vector<std::uint8_t> has_strong(static_cast<std::size_t>(n), 0);
-  for (int y = 0; y < size.height; ++y) {
-    const int* l = labels.ptr<int>(y);
-    const auto* s = strong_change.ptr<std::uint8_t>(y);
-    for (int x = 0; x < size.width; ++x)
-      if (s[x]) has_strong[static_cast<std::size_t>(l[x])] = 1;
-  }
-  object.create(size, CV_8UC1);
-  for (int y = 0; y < size.height; ++y) {
-    const int* l = labels.ptr<int>(y);
-    auto* o = object.ptr<std::uint8_t>(y);
-    for (int x = 0; x < size.width; ++x)
-      o[x] = l[x] > 0 && has_strong[static_cast<std::size_t>(l[x])] ? 255 : 0;
-  }
+  const float strong = static_cast<float>(config.strong_disparity_change_px);
+  const shadow::DepthChangeThresholds t{weak_thr, std::max(weak_thr, strong), strong > 0};
+  shadow::depth_change_object(before, disparity, t, depth_scratch, object);
 }
 
 // The single pass over all pixels: depth change, colour change, usability and,

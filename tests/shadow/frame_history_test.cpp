@@ -22,12 +22,19 @@ TEST(FrameHistory, NearestWithinTolerance) {
   EXPECT_EQ(h.nearest(at_ms(250), 0.049), nullptr);
 }
 
-TEST(FrameHistory, StoresCopiesNotViews) {
+TEST(FrameHistory, SharesTheImagesItIsGiven) {
   FrameHistory h(1.0, 4, 0.0);
   cv::Mat rgb(2, 2, CV_32FC3, cv::Scalar::all(0.25));
-  h.store(at_ms(0), 0, rgb, cv::Mat::zeros(2, 2, CV_8UC1), cv::Mat(2, 2, CV_32F, cv::Scalar(1.0f)));
-  rgb.setTo(cv::Scalar::all(0.75));
-  EXPECT_FLOAT_EQ(h.nearest(at_ms(0), 0.0)->rgb.at<cv::Vec3f>(0, 0)[0], 0.25f);
+  const cv::Mat flags = cv::Mat::zeros(2, 2, CV_8UC1), disparity(2, 2, CV_32F, cv::Scalar(1.0f));
+  h.store(at_ms(0), 0, rgb, flags, disparity);
+  const StoredFrame* f = h.nearest(at_ms(0), 0.0);
+  ASSERT_NE(f, nullptr);
+  EXPECT_EQ(f->rgb.data, rgb.data);
+  EXPECT_EQ(f->flags.data, flags.data);
+  EXPECT_EQ(f->disparity.data, disparity.data);
+  // The stored frame holds its own reference: it outlives the caller's.
+  rgb.release();
+  EXPECT_FLOAT_EQ(f->rgb.at<cv::Vec3f>(0, 0)[0], 0.25f);
 }
 
 TEST(FrameHistory, EvictsByWindowAndCapacity) {

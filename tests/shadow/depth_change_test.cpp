@@ -1,0 +1,84 @@
+#include "shadow/depth_change.hpp"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include <limits>
+#include <random>
+
+namespace probeless::shadow {
+namespace {
+
+// The definition the flood must meet: label the 8-connected regions of weak
+// pixels, keep those holding a seed.
+cv::Mat regions_with_seeds(const cv::Mat& weak, const std::vector<int>& seeds) {
+  cv::Mat labels;
+  const int n = cv::connectedComponents(weak, labels, 8, CV_32S);
+  std::vector<bool> seeded(static_cast<std::size_t>(n), false);
+  for (const int i : seeds)
+    seeded[static_cast<std::size_t>(labels.at<int>(i / weak.cols, i % weak.cols))] = true;
+  cv::Mat out = cv::Mat::zeros(weak.size(), CV_8UC1);
+  for (int y = 0; y < weak.rows; ++y)
+    for (int x = 0; x < weak.cols; ++x) {
+      const int l = labels.at<int>(y, x);
+      if (l > 0 && seeded[static_cast<std::size_t>(l)]) out.at<std::uint8_t>(y, x) = 255;
+    }
+  return out;
+}
+
+TEST(GrowFromSeeds, KeepsOnlyTheRegionsHoldingASeed) {
+  // Three weak regions: a seeded body with a foot joined by a diagonal step,
+  // and a patch apart from it with no seed.
+  cv::Mat weak = cv::Mat::zeros(12, 12, CV_8UC1);
+  weak(cv::Rect(1, 1, 3, 5)).setTo(255);  // body
+  weak.at<std::uint8_t>(6, 4) = 255;      // diagonal to the body's corner (3, 5)
+  weak(cv::Rect(5, 7, 2, 2)).setTo(255);  // foot, diagonal to (4, 6)
+  weak(cv::Rect(9, 1, 2, 2)).setTo(255);  // unconnected patch
+  std::vector<int> seeds{2 * 12 + 2};
+  cv::Mat object = cv::Mat::zeros(weak.size(), CV_8UC1);
+  grow_from_seeds(weak, seeds, object);
+  EXPECT_EQ(cv::countNonZero(object), 15 + 1 + 4);
+  EXPECT_EQ(object.at<std::uint8_t>(8, 6), 255);  // the foot's far corner
+  EXPECT_EQ(object.at<std::uint8_t>(1, 9), 0);    // the patch
+  EXPECT_TRUE(seeds.empty());
+}
+
+TEST(GrowFromSeeds, EqualsLabellingOnRandomMasks) {
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 20; ++trial) {
+    cv::Mat weak(37, 53, CV_8UC1);
+    std::bernoulli_distribution on(0.3 + 0.02 * trial);  // below and above percolation
+    for (auto it = weak.begin<std::uint8_t>(); it != weak.end<std::uint8_t>(); ++it) *it = on(rng) ? 255 : 0;
+    std::vector<int> seeds;
+    std::uniform_int_distribution<int> pick(0, weak.rows * weak.cols - 1);
+    for (int k = 0; k < 6; ++k)
+      if (const int i = pick(rng); weak.data[i]) seeds.push_back(i);
+    const cv::Mat expected = regions_with_seeds(weak, seeds);
+    cv::Mat object = cv::Mat::zeros(weak.size(), CV_8UC1);
+    grow_from_seeds(weak, seeds, object);
+    EXPECT_EQ(cv::countNonZero(object != expected), 0) << "trial " << trial;
+  }
+}
+
+TEST(DepthChangeObject, StrongChangeSeedsItsWeakRegionOnly) {
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  cv::Mat before(20, 30, CV_32F, cv::Scalar(10.0f));
+  cv::Mat now = before.clone();
+  now(cv::Rect(2, 2, 6, 10)).setTo(13.0f);  // a body: strong change
+  now(cv::Rect(4, 12, 3, 4)).setTo(10.3f);  // its feet below it: weak, touching
+  now(cv::Rect(20, 5, 4, 4)).setTo(10.3f);  // a shadow edge's shift: weak, apart
+  now.at<float>(15, 25) = kNaN;             // a lost match: weak, apart
+  DepthChangeScratch scratch;
+  cv::Mat object;
+  depth_change_object(before, now, {0.2f, 1.5f, true}, scratch, object);
+  EXPECT_EQ(cv::countNonZero(object), 60 + 12);
+  EXPECT_EQ(object.at<std::uint8_t>(15, 5), 255);
+  EXPECT_EQ(object.at<std::uint8_t>(6, 21), 0);
+  EXPECT_EQ(object.at<std::uint8_t>(15, 25), 0);
+  // Without hysteresis every weak change is the object.
+  depth_change_object(before, now, {0.2f, 1.5f, false}, scratch, object);
+  EXPECT_EQ(cv::countNonZero(object), 60 + 12 + 16 + 1);
+}
+
+}  // namespace
+}  // namespace probeless::shadow
