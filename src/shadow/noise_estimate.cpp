@@ -1,7 +1,9 @@
 #include "noise_estimate.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 
@@ -27,11 +29,61 @@ double half_normal_quantile(double q) {
   return 0.5 * (lo + hi);
 }
 
+namespace {
+
+// A float's bits as an unsigned key with the same order (negative values
+// reversed below the positive ones).
+std::uint32_t order_key(float x) {
+  const auto bits = std::bit_cast<std::uint32_t>(x);
+  return (bits & 0x80000000u) != 0 ? ~bits : bits | 0x80000000u;
+}
+
+}  // namespace
+
+float kth_smallest(std::vector<float>& v, std::size_t k) {
+  if (k >= v.size()) return std::numeric_limits<float>::quiet_NaN();
+  // A histogram over the keys' range finds the bin holding the k-th value
+  // (passes without a branch to mispredict); only that bin's values are then
+  // selected among.
+  // nth_element alone mispredicts about every other comparison, and the noise
+  // model takes some twenty medians of ~5000 values per frame.
+  constexpr int kBins = 1024;
+  std::uint32_t lo = 0xffffffffu, hi = 0;
+  bool has_nan = false;
+  for (const float x : v) {
+    const std::uint32_t key = order_key(x);
+    lo = std::min(lo, key), hi = std::max(hi, key);
+    has_nan = has_nan || x != x;
+  }
+  if (has_nan || lo == hi) {  // NaN has no order; all equal: any element is it
+    const auto kth = v.begin() + static_cast<std::ptrdiff_t>(k);
+    if (has_nan) std::nth_element(v.begin(), kth, v.end());
+    return *kth;
+  }
+  int shift = 0;
+  while (((hi - lo) >> shift) >= kBins) ++shift;
+  std::array<std::uint32_t, kBins> count{};
+  for (const float x : v) ++count[(order_key(x) - lo) >> shift];
+  std::size_t below = 0;
+  std::uint32_t bin = 0;
+  while (below + count[bin] <= k) below += count[bin++];
+  // The bin's values to the front, by swaps without a branch (Lomuto's
+  // partition): the k-th smallest is the (k - below)-th smallest of them.
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const float x = v[i];
+    v[i] = v[m];
+    v[m] = x;
+    m += ((order_key(x) - lo) >> shift) == bin ? 1 : 0;
+  }
+  const auto at = v.begin() + static_cast<std::ptrdiff_t>(k - below);
+  std::nth_element(v.begin(), at, v.begin() + static_cast<std::ptrdiff_t>(m));
+  return *at;
+}
+
 float median_inplace(std::vector<float>& v) {
   if (v.empty()) return std::numeric_limits<float>::quiet_NaN();
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
+  return kth_smallest(v, v.size() / 2);
 }
 
 namespace {
@@ -61,10 +113,10 @@ float disparity_threshold(const cv::Mat& disp_now, const cv::Mat& disp_ref, cons
   // object as long as it covers less than 1 - quantile of the samples.
   float sigma = 0.0f;
   if (!values.empty()) {
-    const auto at = values.begin() + static_cast<std::ptrdiff_t>(config.disparity_noise_quantile *
-                                                                 static_cast<double>(values.size() - 1));
-    std::nth_element(values.begin(), at, values.end());
-    sigma = static_cast<float>(*at / half_normal_quantile(config.disparity_noise_quantile));
+    const auto at =
+        static_cast<std::size_t>(config.disparity_noise_quantile * static_cast<double>(values.size() - 1));
+    sigma =
+        static_cast<float>(kth_smallest(values, at) / half_normal_quantile(config.disparity_noise_quantile));
   }
   return std::max(static_cast<float>(config.disparity_k_sigma) * sigma,
                   static_cast<float>(config.min_disparity_change_px));

@@ -70,7 +70,12 @@ struct NoiseScratch {
 // 0.6745 at q = 0.5, 1.645 at q = 0.9.
 double half_normal_quantile(double q);
 
-// Median of v (reorders v). NaN when empty.
+// The k-th smallest value of v (k from 0; the value std::nth_element puts at
+// k), found through a histogram of the values' order (reorders v). NaN when k
+// is out of range.
+float kth_smallest(std::vector<float>& v, std::size_t k);
+
+// Median of v (reorders v): its (size / 2)-th smallest value. NaN when empty.
 float median_inplace(std::vector<float>& v);
 
 // known_gain: the camera's exposure ratio now/ref (metadata); when given it is

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <limits>
 #include <random>
 
 namespace probeless::shadow {
@@ -38,6 +40,32 @@ Pair make_pair(cv::Vec3f gain, float rel_noise, float disp_noise, unsigned seed 
 NoiseEstimate estimate(const Pair& p, NoiseConfig config = {}) {
   NoiseScratch scratch;
   return estimate_noise(p.now, p.flags, p.disp_now, p.ref, p.flags, p.disp_ref, config, scratch);
+}
+
+// The histogram selection must give the very value nth_element gives: the
+// noise model's medians, and so every detection, stay what they were.
+TEST(KthSmallest, EqualsNthElement) {
+  std::mt19937 rng(5);
+  std::normal_distribution<float> wide(0.0f, 3.0f);
+  std::uniform_int_distribution<int> level(-3, 40);  // quantised, many ties
+  for (int trial = 0; trial < 60; ++trial) {
+    const std::size_t n = 1 + static_cast<std::size_t>(trial * 97 % 5000);
+    std::vector<float> v(n);
+    for (float& x : v)
+      x = trial % 3 == 0 ? wide(rng) : trial % 3 == 1 ? level(rng) / 16.0f : 1.0f + 1e-4f * wide(rng);
+    for (const std::size_t k : {std::size_t{0}, n / 2, n - 1, n * 9 / 10}) {
+      std::vector<float> expected = v, got = v;
+      std::nth_element(expected.begin(), expected.begin() + static_cast<std::ptrdiff_t>(k), expected.end());
+      EXPECT_EQ(kth_smallest(got, k), expected[k]) << "trial " << trial << " k " << k;
+      std::sort(got.begin(), got.end());  // reordered, not changed
+      std::sort(expected.begin(), expected.end());
+      EXPECT_EQ(got, expected);
+    }
+  }
+  std::vector<float> v{2.0f, 1.0f};
+  EXPECT_TRUE(std::isnan(kth_smallest(v, 2)));
+  std::vector<float> same(7, 0.5f);
+  EXPECT_EQ(median_inplace(same), 0.5f);
 }
 
 TEST(NoiseEstimate, RecoversPerChannelGainDespiteShadows) {
