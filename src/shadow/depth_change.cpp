@@ -1,10 +1,18 @@
 #include "depth_change.hpp"
 
-#include <algorithm>
 #include <cmath>
-#include <cstdint>
 
 namespace probeless::shadow {
+
+void mark_depth_change_row(const float* now, const float* before, int cols, const DepthChangeThresholds& t,
+                           std::uint8_t* w, int row_start, std::vector<int>& seeds) {
+  for (int x = 0; x < cols; ++x) {
+    const bool fin_n = std::isfinite(now[x]), fin_r = std::isfinite(before[x]);
+    const float d = fin_n && fin_r ? std::abs(now[x] - before[x]) : 0.0f;
+    w[x] = fin_n != fin_r || d > t.weak ? 255 : 0;
+    if (d > t.strong) seeds.push_back(row_start + x);
+  }
+}
 
 void grow_from_seeds(const cv::Mat& weak, std::vector<int>& seeds, cv::Mat& object) {
   CV_Assert(weak.type() == CV_8UC1 && weak.isContinuous() && object.type() == CV_8UC1 &&
@@ -29,31 +37,6 @@ void grow_from_seeds(const cv::Mat& weak, std::vector<int>& seeds, cv::Mat& obje
         }
       }
   }
-}
-
-void depth_change_object(const cv::Mat& before, const cv::Mat& now, const DepthChangeThresholds& t,
-                         DepthChangeScratch& scratch, cv::Mat& object) {
-  const cv::Size size = now.size();
-  cv::Mat& weak = t.hysteresis ? scratch.weak : object;  // without hysteresis, weak is the object
-  weak.create(size, CV_8UC1);
-  std::vector<int>& seeds = scratch.stack;
-  seeds.clear();
-  const float strong = std::max(t.weak, t.strong);  // every seed is a weak change too
-  for (int y = 0; y < size.height; ++y) {
-    const float* dn = now.ptr<float>(y);
-    const float* dr = before.ptr<float>(y);
-    auto* w = weak.ptr<std::uint8_t>(y);
-    for (int x = 0; x < size.width; ++x) {
-      const bool fin_n = std::isfinite(dn[x]), fin_r = std::isfinite(dr[x]);
-      const float d = fin_n && fin_r ? std::abs(dn[x] - dr[x]) : 0.0f;
-      w[x] = fin_n != fin_r || d > t.weak ? 255 : 0;
-      if (d > strong) seeds.push_back(y * size.width + x);
-    }
-  }
-  if (!t.hysteresis) return;
-  object.create(size, CV_8UC1);
-  object.setTo(0);
-  grow_from_seeds(weak, seeds, object);
 }
 
 }  // namespace probeless::shadow

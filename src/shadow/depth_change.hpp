@@ -8,28 +8,25 @@
 
 #include <opencv2/core.hpp>
 
+#include <cstdint>
 #include <vector>
 
 namespace probeless::shadow {
 
 struct DepthChangeThresholds {
   float weak = 0;          // px; |d_now - d_before| beyond this is a weak change
-  float strong = 0;        // px; beyond this a strong one (seeds the object)
+  float strong = 0;        // px, >= weak; beyond this a strong one (seeds the object)
   bool hysteresis = true;  // false: every weak change is the object
 };
 
-// Reusable buffers so that steady state does not allocate.
-struct DepthChangeScratch {
-  cv::Mat weak;            // CV_8UC1, 255 = weak change
-  std::vector<int> stack;  // pixel indices waiting to spread the object
-};
-
-// Writes `object` (CV_8UC1 of the disparities' size, 255 = the moving object).
-// `before`: the disparity the current one is compared with. A pixel valid in
-// one and NaN in the other is a weak change (stereo drops and regains matches
-// all over, so it seeds nothing).
-void depth_change_object(const cv::Mat& before, const cv::Mat& now, const DepthChangeThresholds& t,
-                         DepthChangeScratch& scratch, cv::Mat& object);
+// One row of the depth test: w[x] = 255 where the disparity changed beyond
+// t.weak from `before` (or is valid in one and NaN in the other: stereo drops
+// and regains matches all over, so that seeds nothing), else 0; the indices
+// (row_start + x) of changes beyond t.strong (>= t.weak, so weak changes too)
+// join `seeds`. The detector's single pass over the pixels calls it per row,
+// beside the colour test (colour_change.hpp).
+void mark_depth_change_row(const float* now, const float* before, int cols, const DepthChangeThresholds& t,
+                           std::uint8_t* w, int row_start, std::vector<int>& seeds);
 
 // Hysteresis on masks: `object` (CV_8UC1, zeroed by the caller) receives 255 at
 // every nonzero pixel of `weak` (continuous CV_8UC1) 8-connected through

@@ -1,4 +1,5 @@
 #include "blue_shift_vote.hpp"
+#include "colour_change.hpp"
 #include "depth_change.hpp"
 #include "frame_history.hpp"
 #include "noise_estimate.hpp"
@@ -11,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <sstream>
@@ -177,8 +179,20 @@ struct ShadowDetector::Impl {
   void reject_grey_regions(ShadowFrameResult& out);
   cv::Mat box_sums, box_integral;  // reject_grey_regions' work buffers
   void reject_in_dense_moving(ShadowFrameResult& out);
-  void object_mask(const cv::Mat& before, const cv::Mat& disparity, float weak_thr);
-  shadow::DepthChangeScratch depth_scratch;  // object_mask's work buffers
+  // The single pass over the pixels (depth and colour change), then the
+  // classes of the changed ones.
+  void mark_changes(const shadow::StoredFrame& ref, const LinearImage& image, const cv::Mat& disparity,
+                    const shadow::NoiseEstimate& noise);
+  void classify_darkened(int x, int y, std::uint8_t f, bool usable, const shadow::StoredFrame& ref,
+                         const LinearImage& image, const shadow::NoiseEstimate& noise,
+                         ShadowFrameResult& out);
+  Candidate make_candidate(int x, int y, const cv::Vec3f& now, const cv::Vec3f& lit, const cv::Vec3f& ref_px,
+                           float dn, const shadow::NoiseEstimate& noise);
+  cv::Mat weak_change;                       // CV_8UC1, 255 = a weak depth change
+  cv::Mat colour_change;                     // CV_8UC1, shadow::ColourChange per pixel
+  std::vector<float> row_scratch;            // colour_change_row's
+  std::vector<int> seeds;                    // the strong depth changes, then the flood's stack
+  const cv::Mat* image_disparity = nullptr;  // this frame's, during compare()
   cv::Mat object;                            // CV_8UC1, 255 = depth change of the moving object
   cv::Mat surface;  // the disparity the current one is compared with (static scene's or reference's)
   // Per column, the lowest object pixels seen so far in the row scan: their
@@ -285,7 +299,8 @@ void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearI
   out.candidates = cv::Mat::zeros(size, CV_8UC1);
   out.classification = cv::Mat::zeros(size, CV_8UC1);
   surface = static_disparity.empty() ? ref.disparity : static_disparity;
-  object_mask(surface, disparity, noise.disparity_threshold_px);
+  image_disparity = &disparity;
+  mark_changes(ref, image, disparity, noise);
   quantisation.configure(image.response, image.full_scale);
   view_gain = noise.gain;
   if (right_now != nullptr) {
@@ -300,140 +315,188 @@ void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearI
   verify(out, noise.gain, ref, image);
 }
 
-// The moving object: depth change with hysteresis (depth_change.hpp) against
-// `before`, the static scene's disparity when known, else the reference frame's.
-void ShadowDetector::Impl::object_mask(const cv::Mat& before, const cv::Mat& disparity, float weak_thr) {
+// The pass over every pixel, one row at a time so that each input is read
+// from memory once: the depth change (depth_change.hpp) against `surface`,
+// and the colour change I_now - I_lit against k sigma(I_lit), as a code per
+// pixel. Most pixels have neither; classify_pixels() visits only the others.
+void ShadowDetector::Impl::mark_changes(const shadow::StoredFrame& ref, const LinearImage& image,
+                                        const cv::Mat& disparity, const shadow::NoiseEstimate& noise) {
+  const cv::Size size = image.rgb.size();
+  const float weak_thr = noise.disparity_threshold_px;
   const float strong = static_cast<float>(config.strong_disparity_change_px);
   const shadow::DepthChangeThresholds t{weak_thr, std::max(weak_thr, strong), strong > 0};
-  shadow::depth_change_object(before, disparity, t, depth_scratch, object);
+  weak_change.create(size, CV_8UC1);
+  colour_change.create(size, CV_8UC1);
+  seeds.clear();
+  const float k = static_cast<float>(config.intensity_k_sigma);
+  for (int y = 0; y < size.height; ++y) {
+    shadow::mark_depth_change_row(disparity.ptr<float>(y), surface.ptr<float>(y), size.width, t,
+                                  weak_change.ptr<std::uint8_t>(y), y * size.width, seeds);
+    shadow::colour_change_row(image.rgb.ptr<cv::Vec3f>(y), ref.rgb.ptr<cv::Vec3f>(y),
+                              image.flags.ptr<std::uint8_t>(y), ref.flags.ptr<std::uint8_t>(y), size.width,
+                              noise.gain, k, noise, colour_change.ptr<std::uint8_t>(y), row_scratch);
+  }
+  // Hysteresis: the weak changes connected to a strong one are the object.
+  if (!t.hysteresis) {
+    object = weak_change;
+    return;
+  }
+  object.create(size, CV_8UC1);
+  object.setTo(0);
+  shadow::grow_from_seeds(weak_change, seeds, object);
 }
 
-// The single pass over all pixels: depth change, colour change, usability and,
-// for candidates, the chromaticity shift.
+namespace {
+
+// The first x >= x in [x, cols) where a or b is nonzero, else cols; eight at
+// a time, since most of a row has no change of either kind.
+int next_marked(const std::uint8_t* a, const std::uint8_t* b, int x, int cols) {
+  for (; x + 8 <= cols; x += 8) {
+    std::uint64_t wa, wb;
+    std::memcpy(&wa, a + x, 8);
+    std::memcpy(&wb, b + x, 8);
+    if ((wa | wb) != 0) break;
+  }
+  while (x < cols && (a[x] | b[x]) == 0) ++x;
+  return x;
+}
+
+}  // namespace
+
+// Classes and counts of the pixels that mark_changes() marked, in row order
+// (the moving object's pixels above a candidate, per column, are needed for
+// it: contact_ambiguous).
 void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const LinearImage& image,
                                            const cv::Mat& disparity, const shadow::NoiseEstimate& noise,
                                            ShadowFrameResult& out) {
   candidates.clear();
-  const float k = static_cast<float>(config.intensity_k_sigma);
-  const cv::Vec3f g = noise.gain;
-  const float ratio_tol = static_cast<float>(config.ratio_tolerance);
-  const float ratio_k = static_cast<float>(config.ratio_noise_k);
   ShadowCounts& n = out.counts;
   using C = ShadowPixelClass;
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-  const auto grey_k2 = static_cast<float>(config.grey_k_sigma * config.grey_k_sigma);
   object_above.assign(static_cast<std::size_t>(image.rgb.cols), kNaN);
   object_chroma.assign(static_cast<std::size_t>(image.rgb.cols), cv::Vec2f(kNaN, kNaN));
-  const float strong_thr =
-      std::max(noise.disparity_threshold_px, static_cast<float>(config.strong_disparity_change_px));
+  const int cols = image.rgb.cols;
   for (int y = 0; y < image.rgb.rows; ++y) {
-    const float* ds = surface.ptr<float>(y);
     if (right_now != nullptr) {
       row_disp_now = disparity.ptr<float>(y);
       row_disp_ref = ref.disparity.ptr<float>(y);
       row_max_now = row_max_ref = -1;  // not known yet (views_disagree_at)
     }
-    const auto* cn = image.rgb.ptr<cv::Vec3f>(y);
-    const auto* cr = ref.rgb.ptr<cv::Vec3f>(y);
+    const auto* code = colour_change.ptr<std::uint8_t>(y);
+    const auto* obj = object.ptr<std::uint8_t>(y);
     const auto* fn = image.flags.ptr<std::uint8_t>(y);
     const auto* fr = ref.flags.ptr<std::uint8_t>(y);
     const float* dn = disparity.ptr<float>(y);
     const float* dr = ref.disparity.ptr<float>(y);
-    const auto* obj = object.ptr<std::uint8_t>(y);
-    auto* moving = out.moving.ptr<std::uint8_t>(y);
-    auto* cand = out.candidates.ptr<std::uint8_t>(y);
     auto* cls = out.classification.ptr<std::uint8_t>(y);
-    for (int x = 0; x < image.rgb.cols; ++x) {
+    for (int x = next_marked(code, obj, 0, cols); x < cols; x = next_marked(code, obj, x + 1, cols)) {
       const bool fin_n = std::isfinite(dn[x]), fin_r = std::isfinite(dr[x]);
       const bool depth_change = obj[x] != 0;
-      if (depth_change && fin_n) note_object(static_cast<std::size_t>(x), dn[x], cn[x]);
       if (depth_change) {
-        moving[x] = 255;
+        if (fin_n) note_object(static_cast<std::size_t>(x), dn[x], image.rgb.at<cv::Vec3f>(y, x));
+        out.moving.at<std::uint8_t>(y, x) = 255;
         cls[x] = static_cast<std::uint8_t>(C::kMoving);
         ++n.moving;
       }
       const std::uint8_t f = fn[x] | fr[x];
-      if (f & kPixelNonFinite) continue;  // no colour to compare
-      const cv::Vec3f& now = cn[x];
-      const cv::Vec3f lit(g[0] * cr[x][0], g[1] * cr[x][1], g[2] * cr[x][2]);
-      const float i_now = now[0] + now[1] + now[2];
-      const float i_lit = lit[0] + lit[1] + lit[2];
-      const float delta = i_now - i_lit;
-      if (!std::isfinite(delta)) continue;
-      const float threshold = k * noise.sigma(i_lit);
       const bool usable = f == 0 && fin_n && fin_r;
-      if (delta > threshold) {
-        if (!depth_change && usable) {
-          ++n.brightened;
-          cls[x] = static_cast<std::uint8_t>(C::kBrightened);
-        }
-        continue;
-      }
-      if (!(delta < -threshold)) continue;
-      ++n.changed;
-      if (depth_change) continue;
-      const bool positive = now[0] > 0 && now[1] > 0 && now[2] > 0 && lit[0] > 0 && lit[1] > 0 && lit[2] > 0;
-      // A clipped channel (a highlight, or the sun's reflection) has no ratio
-      // a diffuse surface would give: a candidate, but not evidence.
-      const bool saturated = (f & kPixelSaturated) != 0 && fin_n && fin_r && positive;
-      if (saturated) {
-        ++n.candidates;
-        cand[x] = 255;
-        ++n.rejected_non_lambertian;
-        cls[x] = static_cast<std::uint8_t>(C::kNonLambertian);
-        continue;
-      }
-      if (!usable || !positive) {
-        ++n.rejected_unusable;
-        cls[x] = static_cast<std::uint8_t>(C::kUnusable);
-        continue;
-      }
-      ++n.candidates;
-      cand[x] = 255;
-      if (now[0] >= lit[0] || now[1] >= lit[1] || now[2] >= lit[2]) {  // some r_c >= 1
-        ++n.rejected_brightened;
+      if (code[x] == shadow::kBrighter && !depth_change && usable) {
+        ++n.brightened;
         cls[x] = static_cast<std::uint8_t>(C::kBrightened);
-        continue;
       }
-      const float log_rg = std::log((now[1] * lit[0]) / (now[0] * lit[1]));  // -dlog(R/G)
-      const float log_bg = std::log((now[2] * lit[1]) / (now[1] * lit[2]));  // dlog(B/G)
-      const cv::Vec2f s(-log_rg, log_bg);
-      // Per component: the noise measured on static pixels plus the rounding
-      // of the four channel values each component is made of (independent
-      // between the frames where the value changed; the static pixels, mostly
-      // the same level in both frames, do not show it).
-      const auto q = [&](const cv::Vec3f& v, int ch) { return quantisation.log_var(v[ch]); };
-      const cv::Vec3f& ref_px = cr[x];
-      const float var_q =
-          0.5f * (q(now, 0) + q(now, 2) + q(ref_px, 0) + q(ref_px, 2)) + q(now, 1) + q(ref_px, 1);
-      cls[x] =
-          static_cast<std::uint8_t>(C::kOffDirection);  // until the grey test and the votes say otherwise
-      Candidate c{x, y, s, {0, 0}, 0, 1.0f - i_now / i_lit, noise.chroma_var(i_now, i_lit) + var_q};
-      if (views_disagree_at(x, y, dn[x], now, lit, noise)) {
-        c.views_disagree = true;
-        disagree.at<std::uint8_t>(y, x) = 1;
-      }
-      // At the contact, a pixel that looks more like the object above it than
-      // like its own surface before (chromaticity distance), by more than its
-      // noise can explain (grey_k_sigma sigmas of the squared distances' two
-      // components), may be the object: it does not vote.
-      const auto col = static_cast<std::size_t>(x);
-      if (contact_ambiguous(object_above[col], ds[x], strong_thr)) {
-        const cv::Vec2f chroma(std::log(now[0] / now[1]), std::log(now[2] / now[1]));
-        const cv::Vec2f to_object = chroma - object_chroma[col];
-        c.votes = !(s.dot(s) > to_object.dot(to_object) + 2.0f * grey_k2 * c.shift_var);
-      }
-      if (ratio_tol > 0 && shadow::sun_sky_ratio_point(lit, now, c.ratio)) {
-        // d log(y_c) = -d log(r_c) / (1 - r_c): a weak shadow's ratio is noisy.
-        const float r_max = std::max({now[0] / lit[0], now[1] / lit[1], now[2] / lit[2]});
-        // Capped at 1 (a factor e either way): a ratio that uncertain says
-        // nothing, and r_max -> 1 must not make the test accept anything.
-        c.ratio_tolerance = std::clamp(ratio_k * std::sqrt(noise.chroma_var(i_now, i_lit)) / (1.0f - r_max),
-                                       ratio_tol, std::max(ratio_tol, 1.0f));
-      }
-      candidates.push_back(c);
+      if (code[x] != shadow::kDarker) continue;
+      ++n.changed;
+      if (!depth_change) classify_darkened(x, y, f, usable, ref, image, noise, out);
     }
   }
+}
+
+// A darkened pixel without depth change: a candidate unless unusable; for a
+// candidate, its chromaticity shift, noise and votes.
+void ShadowDetector::Impl::classify_darkened(int x, int y, std::uint8_t f, bool usable,
+                                             const shadow::StoredFrame& ref, const LinearImage& image,
+                                             const shadow::NoiseEstimate& noise, ShadowFrameResult& out) {
+  ShadowCounts& n = out.counts;
+  using C = ShadowPixelClass;
+  std::uint8_t& cls = out.classification.at<std::uint8_t>(y, x);
+  const cv::Vec3f& now = image.rgb.at<cv::Vec3f>(y, x);
+  const cv::Vec3f& ref_px = ref.rgb.at<cv::Vec3f>(y, x);
+  const cv::Vec3f g = noise.gain;
+  const cv::Vec3f lit(g[0] * ref_px[0], g[1] * ref_px[1], g[2] * ref_px[2]);
+  const float dn = image_disparity->at<float>(y, x);
+  const bool fin_n = std::isfinite(dn), fin_r = std::isfinite(ref.disparity.at<float>(y, x));
+  const bool positive = now[0] > 0 && now[1] > 0 && now[2] > 0 && lit[0] > 0 && lit[1] > 0 && lit[2] > 0;
+  // A clipped channel (a highlight, or the sun's reflection) has no ratio
+  // a diffuse surface would give: a candidate, but not evidence.
+  const bool saturated = (f & kPixelSaturated) != 0 && fin_n && fin_r && positive;
+  if (saturated) {
+    ++n.candidates;
+    out.candidates.at<std::uint8_t>(y, x) = 255;
+    ++n.rejected_non_lambertian;
+    cls = static_cast<std::uint8_t>(C::kNonLambertian);
+    return;
+  }
+  if (!usable || !positive) {
+    ++n.rejected_unusable;
+    cls = static_cast<std::uint8_t>(C::kUnusable);
+    return;
+  }
+  ++n.candidates;
+  out.candidates.at<std::uint8_t>(y, x) = 255;
+  if (now[0] >= lit[0] || now[1] >= lit[1] || now[2] >= lit[2]) {  // some r_c >= 1
+    ++n.rejected_brightened;
+    cls = static_cast<std::uint8_t>(C::kBrightened);
+    return;
+  }
+  cls = static_cast<std::uint8_t>(C::kOffDirection);  // until the grey test and the votes say otherwise
+  candidates.push_back(make_candidate(x, y, now, lit, ref_px, dn, noise));
+}
+
+// The candidate's shift s = (dlog(R/G), dlog(B/G)) from lit to now, its
+// noise, whether its views disagree, whether it votes and its ratio point.
+Candidate ShadowDetector::Impl::make_candidate(int x, int y, const cv::Vec3f& now, const cv::Vec3f& lit,
+                                               const cv::Vec3f& ref_px, float dn,
+                                               const shadow::NoiseEstimate& noise) {
+  const float i_now = now[0] + now[1] + now[2];
+  const float i_lit = lit[0] + lit[1] + lit[2];
+  const float log_rg = std::log((now[1] * lit[0]) / (now[0] * lit[1]));  // -dlog(R/G)
+  const float log_bg = std::log((now[2] * lit[1]) / (now[1] * lit[2]));  // dlog(B/G)
+  const cv::Vec2f s(-log_rg, log_bg);
+  // Per component: the noise measured on static pixels plus the rounding
+  // of the four channel values each component is made of (independent
+  // between the frames where the value changed; the static pixels, mostly
+  // the same level in both frames, do not show it).
+  const auto q = [&](const cv::Vec3f& v, int ch) { return quantisation.log_var(v[ch]); };
+  const float var_q = 0.5f * (q(now, 0) + q(now, 2) + q(ref_px, 0) + q(ref_px, 2)) + q(now, 1) + q(ref_px, 1);
+  Candidate c{x, y, s, {0, 0}, 0, 1.0f - i_now / i_lit, noise.chroma_var(i_now, i_lit) + var_q};
+  if (views_disagree_at(x, y, dn, now, lit, noise)) {
+    c.views_disagree = true;
+    disagree.at<std::uint8_t>(y, x) = 1;
+  }
+  // At the contact, a pixel that looks more like the object above it than
+  // like its own surface before (chromaticity distance), by more than its
+  // noise can explain (grey_k_sigma sigmas of the squared distances' two
+  // components), may be the object: it does not vote.
+  const auto col = static_cast<std::size_t>(x);
+  const float strong_thr =
+      std::max(noise.disparity_threshold_px, static_cast<float>(config.strong_disparity_change_px));
+  if (contact_ambiguous(object_above[col], surface.at<float>(y, x), strong_thr)) {
+    const auto grey_k2 = static_cast<float>(config.grey_k_sigma * config.grey_k_sigma);
+    const cv::Vec2f chroma(std::log(now[0] / now[1]), std::log(now[2] / now[1]));
+    const cv::Vec2f to_object = chroma - object_chroma[col];
+    c.votes = !(s.dot(s) > to_object.dot(to_object) + 2.0f * grey_k2 * c.shift_var);
+  }
+  const float ratio_tol = static_cast<float>(config.ratio_tolerance);
+  if (ratio_tol > 0 && shadow::sun_sky_ratio_point(lit, now, c.ratio)) {
+    // d log(y_c) = -d log(r_c) / (1 - r_c): a weak shadow's ratio is noisy.
+    const float r_max = std::max({now[0] / lit[0], now[1] / lit[1], now[2] / lit[2]});
+    // Capped at 1 (a factor e either way): a ratio that uncertain says
+    // nothing, and r_max -> 1 must not make the test accept anything.
+    const float ratio_k = static_cast<float>(config.ratio_noise_k);
+    c.ratio_tolerance = std::clamp(ratio_k * std::sqrt(noise.chroma_var(i_now, i_lit)) / (1.0f - r_max),
+                                   ratio_tol, std::max(ratio_tol, 1.0f));
+  }
+  return c;
 }
 
 namespace {

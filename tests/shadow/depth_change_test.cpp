@@ -60,7 +60,8 @@ TEST(GrowFromSeeds, EqualsLabellingOnRandomMasks) {
   }
 }
 
-TEST(DepthChangeObject, StrongChangeSeedsItsWeakRegionOnly) {
+// The detector's row test, then the flood over its marks.
+TEST(MarkDepthChangeRow, StrongChangesSeedTheirWeakRegionOnly) {
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
   cv::Mat before(20, 30, CV_32F, cv::Scalar(10.0f));
   cv::Mat now = before.clone();
@@ -68,16 +69,21 @@ TEST(DepthChangeObject, StrongChangeSeedsItsWeakRegionOnly) {
   now(cv::Rect(4, 12, 3, 4)).setTo(10.3f);  // its feet below it: weak, touching
   now(cv::Rect(20, 5, 4, 4)).setTo(10.3f);  // a shadow edge's shift: weak, apart
   now.at<float>(15, 25) = kNaN;             // a lost match: weak, apart
-  DepthChangeScratch scratch;
-  cv::Mat object;
-  depth_change_object(before, now, {0.2f, 1.5f, true}, scratch, object);
+  before.at<float>(0, 0) = kNaN;            // one regained: weak, apart
+  const DepthChangeThresholds t{0.2f, 1.5f, true};
+  cv::Mat weak(now.size(), CV_8UC1);
+  std::vector<int> seeds;
+  for (int y = 0; y < now.rows; ++y)
+    mark_depth_change_row(now.ptr<float>(y), before.ptr<float>(y), now.cols, t, weak.ptr<std::uint8_t>(y),
+                          y * now.cols, seeds);
+  EXPECT_EQ(cv::countNonZero(weak), 60 + 12 + 16 + 2);
+  EXPECT_EQ(seeds.size(), 60u);
+  cv::Mat object = cv::Mat::zeros(weak.size(), CV_8UC1);
+  grow_from_seeds(weak, seeds, object);
   EXPECT_EQ(cv::countNonZero(object), 60 + 12);
   EXPECT_EQ(object.at<std::uint8_t>(15, 5), 255);
   EXPECT_EQ(object.at<std::uint8_t>(6, 21), 0);
   EXPECT_EQ(object.at<std::uint8_t>(15, 25), 0);
-  // Without hysteresis every weak change is the object.
-  depth_change_object(before, now, {0.2f, 1.5f, false}, scratch, object);
-  EXPECT_EQ(cv::countNonZero(object), 60 + 12 + 16 + 1);
 }
 
 }  // namespace
