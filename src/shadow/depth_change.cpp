@@ -1,12 +1,37 @@
 #include "depth_change.hpp"
 
+#include <opencv2/core/hal/intrin.hpp>
+
 #include <cmath>
+#include <limits>
 
 namespace probeless::shadow {
 
+namespace {
+
+// Pixels [x, x + 4) of mark_depth_change_row at once: the same comparisons
+// (a value is finite when |v| <= FLT_MAX, which NaN and infinity fail).
+void mark_depth_change_x4(const float* now, const float* before, int x, const DepthChangeThresholds& t,
+                          std::uint8_t* w, int row_start, std::vector<int>& seeds) {
+  const cv::v_float32x4 n = cv::v_load(now + x), b = cv::v_load(before + x);
+  const cv::v_float32x4 finite_max = cv::v_setall_f32(std::numeric_limits<float>::max());
+  const cv::v_float32x4 fin_n = cv::v_abs(n) <= finite_max, fin_b = cv::v_abs(b) <= finite_max;
+  const cv::v_float32x4 d = cv::v_select(fin_n & fin_b, cv::v_abs(n - b), cv::v_setzero_f32());
+  const int weak = cv::v_signmask((fin_n ^ fin_b) | (d > cv::v_setall_f32(t.weak)));
+  const int strong = cv::v_signmask(d > cv::v_setall_f32(t.strong));
+  for (int j = 0; j < 4; ++j) w[x + j] = (weak >> j) & 1 ? 255 : 0;
+  if (strong != 0)
+    for (int j = 0; j < 4; ++j)
+      if ((strong >> j) & 1) seeds.push_back(row_start + x + j);
+}
+
+}  // namespace
+
 void mark_depth_change_row(const float* now, const float* before, int cols, const DepthChangeThresholds& t,
                            std::uint8_t* w, int row_start, std::vector<int>& seeds) {
-  for (int x = 0; x < cols; ++x) {
+  int x = 0;
+  for (; x + 4 <= cols; x += 4) mark_depth_change_x4(now, before, x, t, w, row_start, seeds);
+  for (; x < cols; ++x) {
     const bool fin_n = std::isfinite(now[x]), fin_r = std::isfinite(before[x]);
     const float d = fin_n && fin_r ? std::abs(now[x] - before[x]) : 0.0f;
     w[x] = fin_n != fin_r || d > t.weak ? 255 : 0;

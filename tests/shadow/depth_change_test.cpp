@@ -86,5 +86,47 @@ TEST(MarkDepthChangeRow, StrongChangesSeedTheirWeakRegionOnly) {
   EXPECT_EQ(object.at<std::uint8_t>(15, 25), 0);
 }
 
+// Four pixels at a time, the row test must give what it states per pixel.
+TEST(MarkDepthChangeRow, EqualsThePerPixelTest) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> disparity(5.0f, 40.0f), step(-2.0f, 2.0f);
+  std::uniform_int_distribution<int> odd(0, 20);
+  const DepthChangeThresholds t{0.3f, 1.5f, true};
+  for (const int cols : {1, 4, 6, 641}) {
+    std::vector<float> now(cols), before(cols);
+    for (int x = 0; x < cols; ++x) {
+      before[x] = disparity(rng);
+      now[x] = before[x] + step(rng);
+      switch (odd(rng)) {
+        case 0:
+          now[x] = std::numeric_limits<float>::quiet_NaN();
+          break;
+        case 1:
+          before[x] = std::numeric_limits<float>::quiet_NaN();
+          break;
+        case 2:
+          now[x] = before[x] = std::numeric_limits<float>::quiet_NaN();
+          break;
+        case 3:
+          now[x] = std::numeric_limits<float>::infinity();
+          break;
+        default:
+          break;
+      }
+    }
+    std::vector<std::uint8_t> w(cols, 7);
+    std::vector<int> seeds;
+    mark_depth_change_row(now.data(), before.data(), cols, t, w.data(), 1000, seeds);
+    std::vector<int> expected_seeds;
+    for (int x = 0; x < cols; ++x) {
+      const bool fin_n = std::isfinite(now[x]), fin_b = std::isfinite(before[x]);
+      const float d = fin_n && fin_b ? std::abs(now[x] - before[x]) : 0.0f;
+      EXPECT_EQ(w[x], fin_n != fin_b || d > t.weak ? 255 : 0) << cols << " x " << x;
+      if (d > t.strong) expected_seeds.push_back(1000 + x);
+    }
+    EXPECT_EQ(seeds, expected_seeds);
+  }
+}
+
 }  // namespace
 }  // namespace probeless::shadow
