@@ -40,44 +40,60 @@ std::uint32_t order_key(float x) {
 
 }  // namespace
 
-float kth_smallest(std::vector<float>& v, std::size_t k) {
-  if (k >= v.size()) return std::numeric_limits<float>::quiet_NaN();
-  // A histogram over the keys' range finds the bin holding the k-th value
-  // (passes without a branch to mispredict); only that bin's values are then
-  // selected among.
-  // nth_element alone mispredicts about every other comparison, and the noise
-  // model takes some twenty medians of ~5000 values per frame.
+namespace {
+
+// One level of kth_smallest over v[0, n): the bin of a 1024-bin histogram of
+// the keys' range that holds the k-th value is moved to the front, by swaps
+// without a branch (Lomuto's partition); k becomes its rank within the bin,
+// the bin's size is returned. Returns n unchanged when all keys are equal.
+std::size_t narrow_to_bin(std::vector<float>& v, std::size_t n, std::size_t& k) {
   constexpr int kBins = 1024;
   std::uint32_t lo = 0xffffffffu, hi = 0;
-  bool has_nan = false;
-  for (const float x : v) {
-    const std::uint32_t key = order_key(x);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t key = order_key(v[i]);
     lo = std::min(lo, key), hi = std::max(hi, key);
-    has_nan = has_nan || x != x;
   }
-  if (has_nan || lo == hi) {  // NaN has no order; all equal: any element is it
-    const auto kth = v.begin() + static_cast<std::ptrdiff_t>(k);
-    if (has_nan) std::nth_element(v.begin(), kth, v.end());
-    return *kth;
-  }
+  if (lo == hi) return n;
   int shift = 0;
   while (((hi - lo) >> shift) >= kBins) ++shift;
   std::array<std::uint32_t, kBins> count{};
-  for (const float x : v) ++count[(order_key(x) - lo) >> shift];
+  for (std::size_t i = 0; i < n; ++i) ++count[(order_key(v[i]) - lo) >> shift];
   std::size_t below = 0;
   std::uint32_t bin = 0;
   while (below + count[bin] <= k) below += count[bin++];
-  // The bin's values to the front, by swaps without a branch (Lomuto's
-  // partition): the k-th smallest is the (k - below)-th smallest of them.
   std::size_t m = 0;
-  for (std::size_t i = 0; i < v.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     const float x = v[i];
     v[i] = v[m];
     v[m] = x;
     m += ((order_key(x) - lo) >> shift) == bin ? 1 : 0;
   }
-  const auto at = v.begin() + static_cast<std::ptrdiff_t>(k - below);
-  std::nth_element(v.begin(), at, v.begin() + static_cast<std::ptrdiff_t>(m));
+  k -= below;
+  return m;
+}
+
+}  // namespace
+
+float kth_smallest(std::vector<float>& v, std::size_t k) {
+  if (k >= v.size()) return std::numeric_limits<float>::quiet_NaN();
+  // Histograms over the keys' range narrow the search to the bin holding the
+  // k-th value (passes without a branch to mispredict), a bin of a bin when a
+  // few outliers stretch the range and most values share one bin; only the
+  // last bin's values are selected among. nth_element alone mispredicts about
+  // every other comparison, and the noise model takes some twenty medians of
+  // ~5000 values per frame.
+  if (std::any_of(v.begin(), v.end(), [](float x) { return x != x; })) {  // NaN has no order
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+    return v[k];
+  }
+  std::size_t n = v.size();
+  while (n > 64) {
+    const std::size_t m = narrow_to_bin(v, n, k);
+    if (m == n) break;  // all equal (or one bin only: keys differ by less than a bin)
+    n = m;
+  }
+  const auto at = v.begin() + static_cast<std::ptrdiff_t>(k);
+  std::nth_element(v.begin(), at, v.begin() + static_cast<std::ptrdiff_t>(n));
   return *at;
 }
 

@@ -53,6 +53,7 @@ TEST(KthSmallest, EqualsNthElement) {
     std::vector<float> v(n);
     for (float& x : v)
       x = trial % 3 == 0 ? wide(rng) : trial % 3 == 1 ? level(rng) / 16.0f : 1.0f + 1e-4f * wide(rng);
+    if (trial % 4 == 3) v[0] = -1e6f, v[n / 2] = 1e6f;  // outliers stretch the range: a bin of a bin
     for (const std::size_t k : {std::size_t{0}, n / 2, n - 1, n * 9 / 10}) {
       std::vector<float> expected = v, got = v;
       std::nth_element(expected.begin(), expected.begin() + static_cast<std::ptrdiff_t>(k), expected.end());
