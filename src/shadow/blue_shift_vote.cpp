@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 namespace probeless::shadow {
 
@@ -16,8 +17,12 @@ VoteResult vote_blue_shift(const std::vector<cv::Vec2f>& shifts, const VoteConfi
     int b = static_cast<int>(std::floor((a + std::numbers::pi) / two_pi * bins));
     return b < 0 ? 0 : (b >= bins ? bins - 1 : b);
   };
-  for (const cv::Vec2f& s : shifts)
-    ++histogram[static_cast<std::size_t>(bin_of_angle(std::atan2(s[1], s[0])))];
+  // Each shift's bin, kept for the refinement below (one atan2 per shift).
+  std::vector<int> bin_of_shift(shifts.size());
+  for (std::size_t i = 0; i < shifts.size(); ++i) {
+    bin_of_shift[i] = bin_of_angle(std::atan2(shifts[i][1], shifts[i][0]));
+    ++histogram[static_cast<std::size_t>(bin_of_shift[i])];
+  }
 
   // Slide a window of +-half_width bins; only centres with angle in (0, pi),
   // i.e. dlog(B/G) > 0, may win.
@@ -49,8 +54,8 @@ VoteResult vote_blue_shift(const std::vector<cv::Vec2f>& shifts, const VoteConfi
   // Refine: mean unit vector of the votes counted in the winning window, then
   // once more over the votes within tolerance of that mean.
   const float cos_tol = static_cast<float>(std::cos(config.tolerance_deg * std::numbers::pi / 180.0));
-  auto in_window = [&](const cv::Vec2f& s) {
-    const int b = bin_of_angle(std::atan2(s[1], s[0]));
+  auto in_window = [&](std::size_t i) {
+    const int b = bin_of_shift[i];
     const int d = ((b - best) % bins + bins) % bins;
     return d <= half_width || bins - d <= half_width;
   };
@@ -59,11 +64,12 @@ VoteResult vote_blue_shift(const std::vector<cv::Vec2f>& shifts, const VoteConfi
   for (int pass = 0; pass < 2; ++pass) {
     double mx = 0, my = 0;
     int count = 0;
-    for (const cv::Vec2f& s : shifts) {
+    for (std::size_t i = 0; i < shifts.size(); ++i) {
+      const cv::Vec2f& s = shifts[i];
       const float norm = std::sqrt(s[0] * s[0] + s[1] * s[1]);
       if (!(norm > 0)) continue;
       const bool take =
-          pass == 0 ? in_window(s) : s[0] * direction[0] + s[1] * direction[1] >= cos_tol * norm;
+          pass == 0 ? in_window(i) : s[0] * direction[0] + s[1] * direction[1] >= cos_tol * norm;
       if (!take) continue;
       mx += s[0] / norm;
       my += s[1] / norm;

@@ -207,6 +207,7 @@ struct ShadowDetector::Impl {
   void accept_by_ratio(ShadowFrameResult& out, const shadow::VoteResult& direction);
   void reject_penumbra(ShadowFrameResult& out);
   void reject_isolated(ShadowFrameResult& out);
+  cv::Mat verified_before;  // reject_isolated's copy of the verified mask
   void reject_without_umbra(ShadowFrameResult& out);
   std::vector<float> darkening_buf;
   template <typename Predicate>
@@ -832,14 +833,19 @@ void ShadowDetector::Impl::reject_penumbra(ShadowFrameResult& out) {
 // A verified pixel with fewer than min_verified_neighbours verified
 // 8-neighbours is noise on an edge, not a shadow.
 void ShadowDetector::Impl::reject_isolated(ShadowFrameResult& out) {
-  const cv::Mat before = out.verified.clone();
-  const int rows = before.rows, cols = before.cols;
+  if (candidates.empty()) return;
+  // The mask before any is dropped, over the candidates' box only (a
+  // neighbour outside it is not verified).
+  const cv::Rect box = candidate_bounds(candidates, 0, out.verified.size());
+  out.verified(box).copyTo(verified_before);
+  const int rows = box.height, cols = box.width;
   drop_verified(out, ShadowPixelClass::kIsolated, out.counts.rejected_isolated, [&](const Candidate& c) {
     int neighbours = 0;
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
-        const int yy = c.y + dy, xx = c.x + dx;
-        if ((dx || dy) && yy >= 0 && yy < rows && xx >= 0 && xx < cols && before.at<std::uint8_t>(yy, xx))
+        const int yy = c.y - box.y + dy, xx = c.x - box.x + dx;
+        if ((dx || dy) && yy >= 0 && yy < rows && xx >= 0 && xx < cols &&
+            verified_before.at<std::uint8_t>(yy, xx))
           ++neighbours;
       }
     return neighbours < config.min_verified_neighbours;
