@@ -1,5 +1,5 @@
 // Shadow detection on a 640x480 frame pair: the whole process() call (noise
-// estimation on the subsample, the single pixel pass, the vote, cleaning).
+// estimation on the subsample, the pass over the pixels, the vote, cleaning).
 #include "probeless/shadow.hpp"
 
 #include <benchmark/benchmark.h>
@@ -55,7 +55,7 @@ cv::Mat right_view_of(const cv::Mat& left, const cv::Mat& disparity) {
 
 // One compared frame: the detector holds the reference 0.5 s earlier; the
 // timed call estimates noise and gain, classifies every pixel, votes, cleans and
-// buffers the new frame (a copy of its images). With `stereo`, the right views
+// buffers the new frame (its images shared, not copied). With `stereo`, the right views
 // are passed as the pipeline passes them, and the diffuse-surface test runs
 // on every candidate.
 void time_compared_frame(benchmark::State& state, bool stereo) {
