@@ -1,0 +1,67 @@
+#include "depth_change.hpp"
+
+#include <opencv2/core/hal/intrin.hpp>
+
+#include <cmath>
+#include <limits>
+
+namespace probeless::shadow {
+
+namespace {
+
+// Pixels [x, x + 4) of mark_depth_change_row at once: the same comparisons
+// (a value is finite when |v| <= FLT_MAX, which NaN and infinity fail).
+void mark_depth_change_x4(const float* now, const float* before, int x, const DepthChangeThresholds& t,
+                          std::uint8_t* w, int row_start, std::vector<int>& seeds) {
+  const cv::v_float32x4 n = cv::v_load(now + x), b = cv::v_load(before + x);
+  const cv::v_float32x4 finite_max = cv::v_setall_f32(std::numeric_limits<float>::max());
+  const cv::v_float32x4 fin_n = cv::v_abs(n) <= finite_max, fin_b = cv::v_abs(b) <= finite_max;
+  const cv::v_float32x4 d = cv::v_select(fin_n & fin_b, cv::v_abs(n - b), cv::v_setzero_f32());
+  const int weak = cv::v_signmask((fin_n ^ fin_b) | (d > cv::v_setall_f32(t.weak)));
+  const int strong = cv::v_signmask(d > cv::v_setall_f32(t.strong));
+  for (int j = 0; j < 4; ++j) w[x + j] = (weak >> j) & 1 ? 255 : 0;
+  if (strong != 0)
+    for (int j = 0; j < 4; ++j)
+      if ((strong >> j) & 1) seeds.push_back(row_start + x + j);
+}
+
+}  // namespace
+
+void mark_depth_change_row(const float* now, const float* before, int cols, const DepthChangeThresholds& t,
+                           std::uint8_t* w, int row_start, std::vector<int>& seeds) {
+  int x = 0;
+  for (; x + 4 <= cols; x += 4) mark_depth_change_x4(now, before, x, t, w, row_start, seeds);
+  for (; x < cols; ++x) {
+    const bool fin_n = std::isfinite(now[x]), fin_r = std::isfinite(before[x]);
+    const float d = fin_n && fin_r ? std::abs(now[x] - before[x]) : 0.0f;
+    w[x] = fin_n != fin_r || d > t.weak ? 255 : 0;
+    if (d > t.strong) seeds.push_back(row_start + x);
+  }
+}
+
+void grow_from_seeds(const cv::Mat& weak, std::vector<int>& seeds, cv::Mat& object) {
+  CV_Assert(weak.type() == CV_8UC1 && weak.isContinuous() && object.type() == CV_8UC1 &&
+            object.isContinuous() && object.size() == weak.size());
+  const int cols = weak.cols, rows = weak.rows;
+  const std::uint8_t* w = weak.ptr<std::uint8_t>(0);
+  std::uint8_t* o = object.ptr<std::uint8_t>(0);
+  for (const int i : seeds) o[i] = 255;
+  // Depth-first: each pixel enters the stack once, when it joins the object.
+  while (!seeds.empty()) {
+    const int i = seeds.back();
+    seeds.pop_back();
+    const int y = i / cols, x = i - y * cols;
+    const int y0 = y > 0 ? y - 1 : y, y1 = y + 1 < rows ? y + 1 : y;
+    const int x0 = x > 0 ? x - 1 : x, x1 = x + 1 < cols ? x + 1 : x;
+    for (int yy = y0; yy <= y1; ++yy)
+      for (int xx = x0; xx <= x1; ++xx) {
+        const int j = yy * cols + xx;
+        if (w[j] && !o[j]) {
+          o[j] = 255;
+          seeds.push_back(j);
+        }
+      }
+  }
+}
+
+}  // namespace probeless::shadow
