@@ -8,6 +8,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -188,32 +189,65 @@ struct CacheConfig {
   double max_rotation_deg = 0.05;  // pose change that invalidates the cache
   double max_translation_m = 0.005;
   float depth_tolerance_rel = 0.03f;   // a pixel "changed" when |dz| > tol * z (or valid <-> NaN)
-  double max_changed_fraction = 0.01;  // recompute when more pixels changed than this
+  double min_changed_fraction = 0.01;  // fewer changed pixels than this: keep the cache as it is
+  double max_changed_fraction = 0.25;  // more changed pixels than this: recompute all at once
 };
 
-// Dense V_sky (and normals) of the static scene, recomputed only when the pose
-// or the static depth changes beyond CacheConfig's tolerances.
+// What the last StaticGeometryCache::update did.
+struct CacheUpdate {
+  bool full = false;                  // everything computed from scratch
+  std::size_t changed_pixels = 0;     // pixels whose depth was taken (beyond the tolerance)
+  std::size_t normals_changed = 0;    // normals taken (moved by more than 1e-4)
+  std::size_t nodes_marched = 0;      // V_sky grid nodes marched (all of them when full)
+  std::size_t pixels_recomputed = 0;  // V_sky pixels blended or marched again
+};
+
+namespace hemisphere {
+class SkyViewField;
+}
+
+// Dense V_sky (and normals) of the static scene. When more than
+// min_changed_fraction of the pixels differ from the cached depth beyond
+// depth_tolerance_rel (or gained or lost their value), the cached depth takes
+// the new values at those pixels only; the normals are then fitted again (a
+// plane fit reaches max_radius px, and the accepted residual follows the
+// median over the whole map, normals.cpp) and taken where they moved by more
+// than 1e-4; V_sky is computed again only where it depends on a changed depth
+// or normal (src/geometry/sky_view_field.hpp). The result is exactly
+// sky_view_factor() of the cached depth and normals. A pose change beyond the
+// tolerances, or a change of more than max_changed_fraction of the pixels,
+// recomputes everything.
 class StaticGeometryCache {
  public:
   StaticGeometryCache(CameraIntrinsics camera, NormalConfig normals = {}, VskyConfig vsky = {},
                       CacheConfig cache = {});
-  // Returns true when V_sky was recomputed.
+  StaticGeometryCache(StaticGeometryCache&&) noexcept;
+  StaticGeometryCache& operator=(StaticGeometryCache&&) noexcept;
+  ~StaticGeometryCache();
+  // Returns true when anything was recomputed (see last_update()).
   bool update(const cv::Mat& static_depth, const Pose& pose);
   bool valid() const { return !vsky_.empty(); }
   const cv::Mat& vsky() const { return vsky_; }
   const cv::Mat& normals_world() const { return normals_; }
   const cv::Mat& depth() const { return depth_; }
-  int recomputations() const { return recomputations_; }
+  const Pose& pose() const { return pose_; }
+  int recomputations() const { return recomputations_; }  // from scratch
+  int partial_updates() const { return partial_updates_; }
+  const CacheUpdate& last_update() const { return last_; }
 
  private:
-  bool needs_update(const cv::Mat& depth, const Pose& pose) const;
+  bool pose_changed(const Pose& pose) const;
+  cv::Mat changed_pixels(const cv::Mat& depth) const;
+  void recompute(const cv::Mat& depth, const Pose& pose);
   CameraIntrinsics camera_;
   NormalConfig normal_config_;
   VskyConfig vsky_config_;
   CacheConfig cache_config_;
   cv::Mat depth_, normals_, vsky_;
   Pose pose_;
-  int recomputations_ = 0;
+  std::unique_ptr<hemisphere::SkyViewField> field_;
+  int recomputations_ = 0, partial_updates_ = 0;
+  CacheUpdate last_;
 };
 
 // ----------------------------------------------------------- one whole frame

@@ -48,7 +48,23 @@ Marcher::Marcher(const cv::Mat& depth, const CameraIntrinsics& camera, const Pos
   local_dirs_ = cosine_directions(std::max(1, cfg_.directions));
 }
 
-RayEnd Marcher::march(const cv::Vec3f& o, const cv::Vec3f& d) const {
+TileGrid::TileGrid(cv::Size map) {
+  auto count = [&](int shift) {
+    return ((map.width + (1 << shift) - 1) >> shift) * ((map.height + (1 << shift) - 1) >> shift);
+  };
+  while (count(shift_) > kMaxTiles) ++shift_;
+  cols_ = (map.width + (1 << shift_) - 1) >> shift_;
+  words_ = (count(shift_) + 63) / 64;
+}
+
+bool overlap(const std::uint64_t* a, const std::uint64_t* b, int words) {
+  for (int i = 0; i < words; ++i)
+    if (a[i] & b[i]) return true;
+  return false;
+}
+
+RayEnd Marcher::march(const cv::Vec3f& o, const cv::Vec3f& d, const TileGrid* tiles,
+                      std::uint64_t* read) const {
   const int W = depth_.cols, H = depth_.rows;
   const float umax = static_cast<float>(W) - 0.5f, vmax = static_cast<float>(H) - 0.5f;
   float prev_behind = -1.0f, prev_D = NAN, prev_z = o[2];
@@ -60,6 +76,7 @@ RayEnd Marcher::march(const cv::Vec3f& o, const cv::Vec3f& d) const {
     if (!(uf >= -0.5f && vf >= -0.5f && uf < umax && vf < vmax)) return {};
     const int u = static_cast<int>(uf + 0.5f), v = static_cast<int>(vf + 0.5f);
     const float D = depth_.ptr<float>(v)[u];
+    if (read) tiles->set(read, u, v);
     if (std::isfinite(D)) {
       // Depth noise: a step less than the margin behind the surface is on it
       // (grazing rays over noisy ground must not hit the ground they start on).
@@ -81,8 +98,8 @@ RayEnd Marcher::march(const cv::Vec3f& o, const cv::Vec3f& d) const {
   return {};
 }
 
-HemisphereSample Marcher::sample(int x, int y, const cv::Vec3f& nw, const cv::Mat& rgb,
-                                 const cv::Vec3f& fill) const {
+HemisphereSample Marcher::sample(int x, int y, const cv::Vec3f& nw, const cv::Mat& rgb, const cv::Vec3f& fill,
+                                 const TileGrid* tiles, std::uint64_t* read) const {
   HemisphereSample out;
   const float z = depth_.ptr<float>(y)[x];
   if (!(std::isfinite(z) && z > 0) || !std::isfinite(nw[0]) || !std::isfinite(nw[1]) || !std::isfinite(nw[2]))
@@ -104,7 +121,7 @@ HemisphereSample Marcher::sample(int x, int y, const cv::Vec3f& nw, const cv::Ma
   const bool colour = !rgb.empty();
   for (const cv::Vec3f& l : local_dirs_) {
     const float dz = l[0] * t1[2] + l[1] * t2[2] + l[2] * n[2];  // world up component
-    const RayEnd end = march(o, l[0] * c1 + l[1] * c2 + l[2] * cn);
+    const RayEnd end = march(o, l[0] * c1 + l[1] * c2 + l[2] * cn, tiles, read);
     cv::Vec3f c = fill;
     if (end.hit && colour) {
       const cv::Vec3f p = rgb.ptr<cv::Vec3f>(end.y)[end.x];

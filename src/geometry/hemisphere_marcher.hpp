@@ -6,6 +6,7 @@
 
 #include "probeless/geometry.hpp"
 
+#include <cstdint>
 #include <vector>
 
 namespace probeless::hemisphere {
@@ -18,6 +19,29 @@ std::vector<cv::Vec3f> cosine_directions(int n);
 // Orthonormal tangents t1, t2 of a unit normal n (Duff et al. 2017, branchless).
 void tangent_frame(const cv::Vec3f& n, cv::Vec3f& t1, cv::Vec3f& t2);
 
+// The depth map cut into square tiles, for recording which parts of it a
+// march read: one bit per tile, `words` 64-bit words per record.
+class TileGrid {
+ public:
+  TileGrid() = default;
+  // Tiles of a power-of-two size, the smallest (>= 8 px) that cuts the map
+  // into at most kMaxTiles.
+  explicit TileGrid(cv::Size map);
+  static constexpr int kMaxTiles = 1280;
+  int words() const { return words_; }
+  int tile_px() const { return 1 << shift_; }
+  void set(std::uint64_t* record, int u, int v) const {
+    const int i = (v >> shift_) * cols_ + (u >> shift_);
+    record[i >> 6] |= std::uint64_t{1} << (i & 63);
+  }
+
+ private:
+  int shift_ = 3, cols_ = 0, words_ = 0;
+};
+
+// Whether two records of `words` words share a tile.
+bool overlap(const std::uint64_t* a, const std::uint64_t* b, int words);
+
 // Where a ray ended: leaving the view (or the march) is Open; Hit gives the pixel.
 struct RayEnd {
   bool hit = false;
@@ -28,14 +52,19 @@ class Marcher {
  public:
   Marcher(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose, const VskyConfig& config);
 
-  // Marches from camera point o along unit camera direction d.
-  RayEnd march(const cv::Vec3f& o, const cv::Vec3f& d) const;
+  // Marches from camera point o along unit camera direction d. With a tile
+  // grid and a record, sets the tile of every depth pixel the march read.
+  RayEnd march(const cv::Vec3f& o, const cv::Vec3f& d, const TileGrid* tiles = nullptr,
+               std::uint64_t* read = nullptr) const;
 
   // All directions at pixel (x, y) of the depth map, whose world normal is
   // normal_world. rgb may be empty (V and M only); fill is the colour of
-  // below-horizon directions that leave the view.
+  // below-horizon directions that leave the view. The sample is a function of
+  // the depth and normal at (x, y) and of the depth at the pixels its marches
+  // read (recorded in `read` by tile when given).
   HemisphereSample sample(int x, int y, const cv::Vec3f& normal_world, const cv::Mat& rgb,
-                          const cv::Vec3f& fill) const;
+                          const cv::Vec3f& fill, const TileGrid* tiles = nullptr,
+                          std::uint64_t* read = nullptr) const;
 
  private:
   const cv::Mat& depth_;

@@ -4,10 +4,23 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace probeless {
 namespace {
 
-TEST(StaticGeometryCache, RecomputesOnlyWhenPoseOrDepthChange) {
+bool same(float p, float q) { return p == q || (std::isnan(p) && std::isnan(q)); }
+
+int differing(const cv::Mat& a, const cv::Mat& b) {
+  int n = 0;
+  for (int y = 0; y < a.rows; ++y)
+    for (int x = 0; x < a.cols; ++x)
+      for (int c = 0; c < a.channels(); ++c)
+        n += !same(a.ptr<float>(y)[x * a.channels() + c], b.ptr<float>(y)[x * b.channels() + c]);
+  return n;
+}
+
+TEST(StaticGeometryCache, RecomputesWhereTheDepthChangedAndWholeWhenThePoseDoes) {
   const auto cam = test::test_camera(160, 120, 80);
   const Pose pose = test::looking_north(1.6, 25);
   test::Scene scene;
@@ -21,17 +34,29 @@ TEST(StaticGeometryCache, RecomputesOnlyWhenPoseOrDepthChange) {
   EXPECT_FALSE(cache.valid());
   EXPECT_TRUE(cache.update(depth, pose));
   ASSERT_TRUE(cache.valid());
+  EXPECT_TRUE(cache.last_update().full);
   EXPECT_EQ(cache.vsky().size(), depth.size());
-  // Same depth with small noise and one small changed spot: no recomputation.
+  // Noise within the tolerance changes nothing, nor does a spot of fewer
+  // than 1 % of the pixels.
+  EXPECT_FALSE(cache.update(depth * 1.001, pose));
   cv::Mat noisy = depth.clone();
   noisy(cv::Rect(10, 100, 5, 5)).setTo(1.0f);  // 25 of 19200 pixels
   noisy *= 1.001;
   EXPECT_FALSE(cache.update(noisy, pose));
+  // 1.25 % changed: only those pixels are taken, and V_sky is brought up to date around them.
+  noisy(cv::Rect(10, 100, 20, 12)).setTo(1.0f);
+  EXPECT_TRUE(cache.update(noisy, pose));
+  EXPECT_FALSE(cache.last_update().full);
+  EXPECT_EQ(cache.last_update().changed_pixels, 240u);
+  EXPECT_EQ(cache.depth().at<float>(100, 10), noisy.at<float>(100, 10));
+  EXPECT_EQ(cache.depth().at<float>(50, 80), depth.at<float>(50, 80));  // within tolerance: kept
   EXPECT_EQ(cache.recomputations(), 1);
-  // A large change of the static depth.
+  EXPECT_EQ(cache.partial_updates(), 1);
+  // A change of more than a quarter of the static depth: everything anew.
   cv::Mat moved = depth.clone();
-  moved(cv::Rect(0, 60, 160, 30)).setTo(1.0f);
+  moved(cv::Rect(0, 50, 160, 40)).setTo(1.0f);
   EXPECT_TRUE(cache.update(moved, pose));
+  EXPECT_TRUE(cache.last_update().full);
   // A pose change (camera panned by 1 degree).
   Pose panned = pose;
   const double a = CV_PI / 180;
@@ -42,6 +67,57 @@ TEST(StaticGeometryCache, RecomputesOnlyWhenPoseOrDepthChange) {
   EXPECT_FALSE(cache.update(moved, panned));
   EXPECT_EQ(cache.recomputations(), 3);
   EXPECT_THROW(cache.update(cv::Mat(), pose), InputError);
+}
+
+// A box placed in the scene, then taken away again: after each partial
+// update the cache holds what a computation from scratch on its depth gives,
+// and the maps it handed out before are left as they were.
+TEST(StaticGeometryCache, APartialUpdateEqualsARecomputationFromScratch) {
+  const auto cam = test::test_camera(160, 120, 80);
+  const Pose pose = test::looking_north(1.6, 25);
+  test::Scene scene;
+  scene.wall = true;
+  scene.wall_y = 6;
+  scene.wall_h = 2;
+  const cv::Mat depth = test::render_depth(scene, cam, pose);
+  VskyConfig vc;
+  vc.directions = 16;
+  vc.steps = 12;
+  NormalConfig nc;
+  nc.max_radius = 16;  // a change moves the normals within about this distance
+  CacheConfig every_change;
+  every_change.min_changed_fraction = 0;
+  StaticGeometryCache cache(cam, nc, vc, every_change);
+  cache.update(depth, pose);
+  const cv::Mat vsky_before = cache.vsky(), kept = vsky_before.clone();
+  cv::Mat placed = depth.clone();
+  placed(cv::Rect(70, 70, 14, 12)).setTo(3.2f);
+  for (const cv::Mat& next : {placed, depth}) {
+    ASSERT_TRUE(cache.update(next, pose));
+    if (next.data == placed.data) {
+      EXPECT_GT(differing(cache.vsky(), vsky_before), 0);
+      EXPECT_EQ(differing(vsky_before, kept), 0);
+    }
+    EXPECT_FALSE(cache.last_update().full);
+    EXPECT_EQ(cache.last_update().changed_pixels, 14u * 12u);
+    EXPECT_GT(cache.last_update().normals_changed, 0u);
+    EXPECT_LT(cache.last_update().nodes_marched, 41u * 31u / 2);
+    EXPECT_LT(cache.last_update().pixels_recomputed, 160u * 120u / 2);
+    EXPECT_EQ(differing(cache.depth(), next), 0);
+    // The normals are taken where they moved by more than 1e-4 (a fit over
+    // a changed map moves every normal in its last bits), and V_sky is
+    // exactly that of the cached depth and normals.
+    const cv::Mat fitted = estimate_normals(next, cam, pose, nc);
+    cv::Mat diff;
+    cv::absdiff(cache.normals_world(), fitted, diff);
+    EXPECT_LE(cv::norm(diff.reshape(1), cv::NORM_INF, fitted.reshape(1) == fitted.reshape(1)), 1e-4);
+    EXPECT_EQ(differing(cache.vsky(), sky_view_factor(next, cache.normals_world(), cam, pose, vc)), 0);
+    // And within float tolerance of V_sky from scratch.
+    const cv::Mat scratch = sky_view_factor(next, fitted, cam, pose, vc);
+    cv::absdiff(cache.vsky(), scratch, diff);
+    EXPECT_LE(cv::norm(diff, cv::NORM_INF, scratch == scratch), 1e-5);
+  }
+  EXPECT_EQ(cache.recomputations(), 1);
 }
 
 TEST(StaticGeometryCache, VskyMatchesTheDenseComputation) {

@@ -1,0 +1,91 @@
+// Internal: the dense V_sky of sky_view_factor, kept together with what each
+// of its values was computed from, so that after a change of the depth or the
+// normals at some pixels only the values that depend on them are computed
+// again, and the result is the one a computation from scratch would give.
+//
+// What a value depends on (sky_view_factor.cpp computes it this way):
+// - A grid node (every dense_stride-th pixel) is marched: its V_sky is a
+//   function of its own depth and normal and of the depth at every pixel one
+//   of its rays read before it ended (a hit, leaving the view, or the last
+//   step). Rays run up to max_distance_m, so a node can depend on pixels
+//   anywhere in the image, and on no others than those it read.
+// - Any other pixel is a blend of the four grid nodes around it, weighted by
+//   their likeness to the pixel (depth and normal): a function of its own depth
+//   and normal and of the four nodes' values, depths and normals; where no node
+//   is alike it is marched itself (a fallback), like a node.
+// The pixels a march read are recorded by tile (TileGrid), a superset of the
+// exact set: an update marches again every node and fallback whose record
+// meets a tile where the depth changed, and blends again every pixel around a
+// node that changed.
+#pragma once
+
+#include "hemisphere_marcher.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace probeless::hemisphere {
+
+struct FieldUpdate {
+  std::size_t nodes = 0;      // grid nodes marched again
+  std::size_t pixels = 0;     // pixels whose value was computed again
+  std::size_t fallbacks = 0;  // of those, pixels marched directly
+};
+
+class SkyViewField {
+ public:
+  // With `track`, what each march read is kept for update(); without, update()
+  // is not available (sky_view_factor's one-off computation).
+  SkyViewField(const CameraIntrinsics& camera, const Pose& pose, const VskyConfig& config, bool track);
+
+  // Every value from scratch.
+  FieldUpdate compute(const cv::Mat& depth, const cv::Mat& normals_world);
+
+  // The maps of the last compute() or update(), changed exactly at the
+  // non-zero pixels of depth_changed and normal_changed (CV_8U masks): the
+  // values that depend on those pixels are computed again, so vsky() is then
+  // compute(depth, normals_world)'s. Needs `track`.
+  FieldUpdate update(const cv::Mat& depth, const cv::Mat& normals_world, const cv::Mat& depth_changed,
+                     const cv::Mat& normal_changed);
+
+  const cv::Mat& vsky() const { return vsky_; }
+
+ private:
+  struct RowFallbacks {  // the marched pixels of one row and their records
+    std::vector<int> xs;
+    std::vector<std::uint64_t> reads;
+  };
+  struct Maps {  // one call's inputs and the marcher over them
+    const cv::Mat& depth;
+    const cv::Mat& normals;
+    Marcher marcher;
+  };
+
+  void size_to(cv::Size map);
+  int node_x(int gx) const { return std::min(gx * stride_, size_.width - 1); }
+  int node_y(int gy) const { return std::min(gy * stride_, size_.height - 1); }
+  std::uint64_t* node_reads(int gx, int gy);
+  float march(const Maps& maps, int x, int y, std::uint64_t* reads) const;
+  float blend(const Maps& maps, int x, int y, bool& marched) const;
+  void march_nodes(const Maps& maps, const std::vector<int>& nodes);
+  void redo_row(const Maps& maps, int y, const uchar* redo, FieldUpdate& counts);
+  void redo_rows(const Maps& maps, const cv::Mat& redo, FieldUpdate& counts);
+  cv::Mat pixels_to_redo(const cv::Mat& depth_changed, const cv::Mat& normal_changed,
+                         const std::vector<int>& changed_nodes,
+                         const std::vector<std::uint64_t>& changed_tiles) const;
+
+  CameraIntrinsics camera_;
+  Pose pose_;
+  VskyConfig config_;
+  bool track_;
+  int stride_;
+  cv::Size size_;
+  int gw_ = 0, gh_ = 0;  // grid nodes per row and column
+  TileGrid tiles_;
+  cv::Mat grid_;                           // CV_32F gh x gw node values
+  std::vector<std::uint64_t> node_reads_;  // gw * gh records
+  std::vector<RowFallbacks> fallbacks_;    // one per row
+  cv::Mat vsky_;
+};
+
+}  // namespace probeless::hemisphere
