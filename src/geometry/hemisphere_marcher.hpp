@@ -27,7 +27,9 @@ class TileGrid {
   // Tiles of a power-of-two size, the smallest (>= 8 px) that cuts the map
   // into at most kMaxTiles.
   explicit TileGrid(cv::Size map);
-  static constexpr int kMaxTiles = 1280;
+  // 320: 40 bytes a record; 32 px tiles at 640x480. Finer tiles spare no
+  // march on the public recordings (their changes lie where most rays pass).
+  static constexpr int kMaxTiles = 320;
   int words() const { return words_; }
   int tile_px() const { return 1 << shift_; }
   void set(std::uint64_t* record, int u, int v) const {

@@ -70,13 +70,13 @@ TEST(TileGrid, CutsTheMapIntoAtMostTheAllowedTiles) {
   EXPECT_EQ(small.tile_px(), 8);  // 20 x 15 tiles
   EXPECT_EQ(small.words(), (20 * 15 + 63) / 64);
   const hemisphere::TileGrid vga(cv::Size(640, 480));
-  EXPECT_EQ(vga.tile_px(), 16);  // 40 x 30 = 1200 tiles; 8 px would give 4800
+  EXPECT_EQ(vga.tile_px(), 32);  // 20 x 15 = 300 tiles; 16 px would give 1200
   std::vector<std::uint64_t> a(static_cast<std::size_t>(vga.words())), b(a.size());
   vga.set(a.data(), 639, 479);
-  vga.set(b.data(), 624, 464);  // the same last tile
+  vga.set(b.data(), 608, 448);  // the same last tile
   EXPECT_TRUE(hemisphere::overlap(a.data(), b.data(), vga.words()));
   std::fill(b.begin(), b.end(), 0);
-  vga.set(b.data(), 623, 479);  // the tile to its left
+  vga.set(b.data(), 607, 479);  // the tile to its left
   EXPECT_FALSE(hemisphere::overlap(a.data(), b.data(), vga.words()));
 }
 
