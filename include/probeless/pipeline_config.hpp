@@ -69,6 +69,10 @@ struct PipelineConfig {
   bool gradient_sky = true;        // allow the elevation-gradient sky model
   int gather_directions = 32;      // hemisphere directions for per-sample V_sky / indirect
   double gather_scale = 0.5;       // resolution of the maps that per-sample gathering marches
+  // Relative 1-sigma of the V_sky error every pixel shares (a stereo depth
+  // bias, the hemisphere's sampling): it moves k one to one and no ratio of
+  // the frame reveals it, so it enters k's published sigma as a floor.
+  double vsky_rel_sigma = 0.08;
 
   // [pipeline.sun]
   bool refraction = true;

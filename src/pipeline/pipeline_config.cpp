@@ -29,6 +29,10 @@ PipelineConfig preset_config(const std::string& name) {
     // the line vote and k is 27 % off on courtyard-demo (9 % with it), for no
     // measurable time.
     c.gather_directions = 16;
+    // Its half-resolution, 24-direction V_sky is ~1.37x balanced's error
+    // against truth (vsky_mae, median and worst over the public scenes:
+    // 0.125 vs 0.092, 0.220 vs 0.160), so the error every pixel shares is too.
+    c.vsky_rel_sigma = 0.11;
     return c;
   }
   if (name == "accurate") {
@@ -89,6 +93,7 @@ void validate(const PipelineConfig& c) {
   range("estimate.temporal_window_s", c.temporal_window_s, 0.0, 3600);
   range("estimate.gather_directions", c.gather_directions, 4, 1024);
   range("estimate.gather_scale", c.gather_scale, 0.1, 1.0);
+  range("estimate.vsky_rel_sigma", c.vsky_rel_sigma, 0.0, 1.0);
   range("sun.pressure_hpa", c.pressure_hpa, 0, 1200);
   range("sun.temperature_c", c.temperature_c, -90, 60);
 }
@@ -155,6 +160,7 @@ PipelineConfig parse_pipeline_config(const toml::table& root, const std::string&
     f.read("gradient_sky", c.gradient_sky);
     f.read("gather_directions", c.gather_directions);
     f.read("gather_scale", c.gather_scale);
+    f.read("vsky_rel_sigma", c.vsky_rel_sigma);
   });
   section("sun", [&](TomlFields& f) {
     f.read("refraction", c.refraction);

@@ -70,6 +70,7 @@ EstimatorConfig estimator_config(const PipelineConfig& c) {
   e.window_s = c.temporal_window_s;
   e.use_indirect = c.indirect_light;
   e.allow_gradient_sky = c.gradient_sky;
+  e.vsky_rel_sigma = c.vsky_rel_sigma;
   return e;
 }
 

@@ -1,4 +1,5 @@
 #include "probeless/pipeline_config.hpp"
+#include "probeless/stage_configs.hpp"
 #include "probeless/error.hpp"
 
 #include <gmock/gmock.h>
@@ -34,6 +35,9 @@ TEST(PipelineConfig, PresetsDifferAndValidate) {
   EXPECT_LT(fast.processing_scale, accurate.processing_scale);
   EXPECT_LT(fast.vsky_directions, accurate.vsky_directions);
   EXPECT_LT(fast.max_votes, accurate.max_votes);
+  // The coarser V_sky's shared error is wider, and reaches the estimator.
+  EXPECT_GT(fast.vsky_rel_sigma, accurate.vsky_rel_sigma);
+  EXPECT_DOUBLE_EQ(estimator_config(fast).vsky_rel_sigma, fast.vsky_rel_sigma);
   EXPECT_THROW(preset_config("turbo"), std::invalid_argument);
 }
 
@@ -45,13 +49,14 @@ TEST(PipelineConfig, MissingTableGivesBalanced) {
 TEST(PipelineConfig, KnobsOverrideThePreset) {
   const PipelineConfig c = parse(
       "[pipeline]\npreset = \"fast\"\n[pipeline.disparity]\nmethod = \"sgbm\"\nprocessing_scale = 0.25\n"
-      "[pipeline.estimate]\nrobust_refinement = false\n[pipeline.sun]\ndelta_t_s = 69.2\n"
+      "[pipeline.estimate]\nrobust_refinement = false\nvsky_rel_sigma = 0.2\n[pipeline.sun]\ndelta_t_s = 69.2\n"
       "[pipeline.normals]\ngravity_snap_deg = 0.0\n");
   EXPECT_EQ(c.preset, "fast");
   EXPECT_EQ(c.disparity_method, "sgbm");
   EXPECT_DOUBLE_EQ(c.processing_scale, 0.25);
   EXPECT_FALSE(c.robust_refinement);
   EXPECT_DOUBLE_EQ(c.normal_gravity_snap_deg, 0.0);
+  EXPECT_DOUBLE_EQ(c.vsky_rel_sigma, 0.2);
   EXPECT_EQ(c.vsky_directions, preset_config("fast").vsky_directions);  // untouched knob keeps the preset's
   ASSERT_TRUE(c.delta_t_s);
   EXPECT_DOUBLE_EQ(*c.delta_t_s, 69.2);
@@ -73,4 +78,5 @@ TEST(PipelineConfig, ErrorsNameFileLineAndKey) {
   EXPECT_THAT(error_of("[pipeline.normals]\ngravity_snap_deg = 60.0\n"), HasSubstr("gravity_snap_deg"));
   EXPECT_THAT(error_of("pipeline = 3\n"), HasSubstr("pipeline: expected a table"));
   EXPECT_THAT(error_of("[pipeline.estimate]\nrobust_refinement = 1\n"), HasSubstr("expected true or false"));
+  EXPECT_THAT(error_of("[pipeline.estimate]\nvsky_rel_sigma = -0.1\n"), HasSubstr("estimate.vsky_rel_sigma"));
 }
