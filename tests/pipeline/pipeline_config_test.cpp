@@ -1,6 +1,6 @@
 #include "probeless/pipeline_config.hpp"
-#include "probeless/stage_configs.hpp"
 #include "probeless/error.hpp"
+#include "probeless/stage_configs.hpp"
 
 #include <gmock/gmock.h>
 
@@ -49,7 +49,8 @@ TEST(PipelineConfig, MissingTableGivesBalanced) {
 TEST(PipelineConfig, KnobsOverrideThePreset) {
   const PipelineConfig c = parse(
       "[pipeline]\npreset = \"fast\"\n[pipeline.disparity]\nmethod = \"sgbm\"\nprocessing_scale = 0.25\n"
-      "[pipeline.estimate]\nrobust_refinement = false\nvsky_rel_sigma = 0.2\n[pipeline.sun]\ndelta_t_s = 69.2\n"
+      "[pipeline.estimate]\nrobust_refinement = false\nvsky_rel_sigma = 0.2\n[pipeline.sun]\ndelta_t_s = "
+      "69.2\n"
       "[pipeline.normals]\ngravity_snap_deg = 0.0\n");
   EXPECT_EQ(c.preset, "fast");
   EXPECT_EQ(c.disparity_method, "sgbm");
