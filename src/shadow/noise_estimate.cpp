@@ -38,10 +38,6 @@ std::uint32_t order_key(float x) {
   return (bits & 0x80000000u) != 0 ? ~bits : bits | 0x80000000u;
 }
 
-}  // namespace
-
-namespace {
-
 // One level of kth_smallest over v[0, n): the bin of a 1024-bin histogram of
 // the keys' range that holds the k-th value is moved to the front, by swaps
 // without a branch (Lomuto's partition); k becomes its rank within the bin,

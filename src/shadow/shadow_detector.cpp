@@ -183,17 +183,16 @@ struct ShadowDetector::Impl {
   // classes of the changed ones.
   void mark_changes(const shadow::StoredFrame& ref, const LinearImage& image, const cv::Mat& disparity,
                     const shadow::NoiseEstimate& noise);
-  void classify_darkened(int x, int y, std::uint8_t f, bool usable, const shadow::StoredFrame& ref,
-                         const LinearImage& image, const shadow::NoiseEstimate& noise,
-                         ShadowFrameResult& out);
+  void classify_darkened(int x, int y, std::uint8_t f, float dn, bool depth_known,
+                         const shadow::StoredFrame& ref, const LinearImage& image,
+                         const shadow::NoiseEstimate& noise, ShadowFrameResult& out);
   Candidate make_candidate(int x, int y, const cv::Vec3f& now, const cv::Vec3f& lit, const cv::Vec3f& ref_px,
                            float dn, const shadow::NoiseEstimate& noise);
-  cv::Mat weak_change;                       // CV_8UC1, 255 = a weak depth change
-  cv::Mat colour_change;                     // CV_8UC1, shadow::ColourChange per pixel
-  std::vector<float> row_scratch;            // colour_change_row's
-  std::vector<int> seeds;                    // the strong depth changes, then the flood's stack
-  const cv::Mat* image_disparity = nullptr;  // this frame's, during compare()
-  cv::Mat object;                            // CV_8UC1, 255 = depth change of the moving object
+  cv::Mat weak_change;             // CV_8UC1, 255 = a weak depth change
+  cv::Mat colour_change;           // CV_8UC1, shadow::ColourChange per pixel
+  std::vector<float> row_scratch;  // colour_change_row's
+  std::vector<int> seeds;          // the strong depth changes, then the flood's stack
+  cv::Mat object;                  // CV_8UC1, 255 = depth change of the moving object
   cv::Mat surface;  // the disparity the current one is compared with (static scene's or reference's)
   // Per column, the lowest object pixels seen so far in the row scan: their
   // disparity and their current log-chromaticity (log R/G, log B/G), averaged
@@ -300,7 +299,6 @@ void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearI
   out.candidates = cv::Mat::zeros(size, CV_8UC1);
   out.classification = cv::Mat::zeros(size, CV_8UC1);
   surface = static_disparity.empty() ? ref.disparity : static_disparity;
-  image_disparity = &disparity;
   mark_changes(ref, image, disparity, noise);
   quantisation.configure(image.response, image.full_scale);
   view_gain = noise.gain;
@@ -407,14 +405,15 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
       }
       if (code[x] != shadow::kDarker) continue;
       ++n.changed;
-      if (!depth_change) classify_darkened(x, y, f, usable, ref, image, noise, out);
+      if (!depth_change) classify_darkened(x, y, f, dn[x], fin_n && fin_r, ref, image, noise, out);
     }
   }
 }
 
 // A darkened pixel without depth change: a candidate unless unusable; for a
-// candidate, its chromaticity shift, noise and votes.
-void ShadowDetector::Impl::classify_darkened(int x, int y, std::uint8_t f, bool usable,
+// candidate, its chromaticity shift, noise and votes. f: both frames' flags;
+// dn: this frame's disparity; depth_known: both frames' disparities finite.
+void ShadowDetector::Impl::classify_darkened(int x, int y, std::uint8_t f, float dn, bool depth_known,
                                              const shadow::StoredFrame& ref, const LinearImage& image,
                                              const shadow::NoiseEstimate& noise, ShadowFrameResult& out) {
   ShadowCounts& n = out.counts;
@@ -424,12 +423,11 @@ void ShadowDetector::Impl::classify_darkened(int x, int y, std::uint8_t f, bool 
   const cv::Vec3f& ref_px = ref.rgb.at<cv::Vec3f>(y, x);
   const cv::Vec3f g = noise.gain;
   const cv::Vec3f lit(g[0] * ref_px[0], g[1] * ref_px[1], g[2] * ref_px[2]);
-  const float dn = image_disparity->at<float>(y, x);
-  const bool fin_n = std::isfinite(dn), fin_r = std::isfinite(ref.disparity.at<float>(y, x));
+  const bool usable = f == 0 && depth_known;
   const bool positive = now[0] > 0 && now[1] > 0 && now[2] > 0 && lit[0] > 0 && lit[1] > 0 && lit[2] > 0;
   // A clipped channel (a highlight, or the sun's reflection) has no ratio
   // a diffuse surface would give: a candidate, but not evidence.
-  const bool saturated = (f & kPixelSaturated) != 0 && fin_n && fin_r && positive;
+  const bool saturated = (f & kPixelSaturated) != 0 && depth_known && positive;
   if (saturated) {
     ++n.candidates;
     out.candidates.at<std::uint8_t>(y, x) = 255;
