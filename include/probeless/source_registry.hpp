@@ -24,6 +24,15 @@ struct SourceSpec {
   bool loop = false;            // replay: start over at the end
   toml::table options;          // [source.<kind>] (empty when absent)
   toml::table encoders;         // [source.encoders]: pan/tilt for a live source's frames (empty when absent)
+
+  // A replay of `recording` instead of the configured source (--replay): a
+  // camera's own [source.<kind>] table goes with it; [source.encoders] stays,
+  // for the check to refuse (a recording's frames carry their angles).
+  void replay_instead(const std::string& recording) {
+    if (kind != "replay") options = toml::table{};
+    kind = "replay";
+    path = recording;
+  }
 };
 
 struct SourceKind {

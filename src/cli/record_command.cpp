@@ -26,9 +26,7 @@ int run(const RecordArgs& args) {
   ServiceConfig config;
   if (!args.config.empty()) config = load_service_config(args.config);
   if (!args.replay.empty()) {
-    if (config.source.kind != "replay") config.source.options = toml::table{};  // the camera's table
-    config.source.kind = "replay";
-    config.source.path = args.replay;
+    config.source.replay_instead(args.replay);
     config.source.max_rate = true;
   }
   std::unique_ptr<FrameSource> source = make_source(

@@ -33,12 +33,7 @@ struct Overrides {
 
 // Command-line options win over the file, on start and on every reload.
 void apply(const Overrides& o, ServiceConfig& c) {
-  if (!o.replay.empty()) {
-    // The file's [source.<kind>] table is its camera's, not the replay's.
-    if (c.source.kind != "replay") c.source.options = toml::table{};
-    c.source.kind = "replay";
-    c.source.path = o.replay;
-  }
+  if (!o.replay.empty()) c.source.replay_instead(o.replay);
   if (o.rate) c.source.rate = *o.rate;
   if (o.max_rate) c.source.max_rate = true;
   if (o.loop) c.source.loop = true;
