@@ -2,8 +2,11 @@
 """Soak test of probelessd (a bench job, not CI): replays a recording in a loop
 at max rate to N watching clients for a while and samples the daemon's memory
 (VmRSS), open descriptors and the published latency, then reports the RSS
-slope (least squares, MB/h), the descriptor counts and latency p50/p99 over the
-first and the last tenth of the run.
+slope (least squares, MB/h, with its standard error), the descriptor counts,
+and latency and processing time p50/p99 over the first and the last tenth of
+the run, with every sample. At max rate the source fills the frame queue, so
+the latency (receive to publish) is mostly the wait in that queue and scales
+with the machine's load; the processing time is the pipeline's own.
 
   bench/soak.py --probelessd build/src/service/probelessd --recording DIR \
       --minutes 30 --watchers 50 [--json out.json]
@@ -27,7 +30,7 @@ def watcher(path, stop, latencies, lock):
                 msg = json.loads(line)
                 if msg.get("latency_ms") is not None:
                     with lock:
-                        latencies.append((time.monotonic(), msg["latency_ms"]))
+                        latencies.append((time.monotonic(), msg["latency_ms"], msg.get("processing_ms")))
     s.close()
 
 
@@ -44,6 +47,18 @@ def percentile(values, q):
         return float("nan")
     values = sorted(values)
     return values[min(len(values) - 1, int(q * len(values)))]
+
+
+def fit_slope(xs, ys):
+    """Least-squares slope of ys over xs and its standard error (residual
+    variance over the spread of xs), so a slope can be told from noise."""
+    n = len(xs)
+    mx, my = statistics.fmean(xs), statistics.fmean(ys)
+    sxx = max(1e-12, sum((x - mx) ** 2 for x in xs))
+    slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx
+    resid = sum((y - my - slope * (x - mx)) ** 2 for x, y in zip(xs, ys))
+    se = (resid / max(1, n - 2) / sxx) ** 0.5
+    return slope, se
 
 
 def main():
@@ -81,12 +96,12 @@ def main():
     code = daemon.wait(timeout=10)
     # The RSS slope after the first tenth (allocator and caches warm up).
     warm = [s for s in samples if s[0] >= 0.1 * a.minutes * 60] or samples
-    xs, ys = [s[0] / 3600.0 for s in warm], [s[1] for s in warm]
-    mx, my = statistics.fmean(xs), statistics.fmean(ys)
-    slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / max(1e-12, sum((x - mx) ** 2 for x in xs))
+    slope, slope_se = fit_slope([s[0] / 3600.0 for s in warm], [s[1] for s in warm])
     span = a.minutes * 60
-    first = [l for t, l in latencies if t - t0 < 0.1 * span]
-    last = [l for t, l in latencies if t - t0 > 0.9 * span]
+    first = [l for t, l, _ in latencies if t - t0 < 0.1 * span]
+    last = [l for t, l, _ in latencies if t - t0 > 0.9 * span]
+    first_proc = [p for t, _, p in latencies if t - t0 < 0.1 * span and p is not None]
+    last_proc = [p for t, _, p in latencies if t - t0 > 0.9 * span and p is not None]
     report = {
         "minutes": a.minutes, "watchers": a.watchers, "reports_received": len(latencies),
         "rss_mb_start": samples[0][1], "rss_mb_end": samples[-1][1], "rss_slope_mb_per_h": slope,
@@ -94,6 +109,10 @@ def main():
         "fds_max": max(s[2] for s in samples),
         "latency_ms_first_tenth": {"p50": percentile(first, 0.5), "p99": percentile(first, 0.99)},
         "latency_ms_last_tenth": {"p50": percentile(last, 0.5), "p99": percentile(last, 0.99)},
+        "processing_ms_first_tenth": {"p50": percentile(first_proc, 0.5), "p99": percentile(first_proc, 0.99)},
+        "processing_ms_last_tenth": {"p50": percentile(last_proc, 0.5), "p99": percentile(last_proc, 0.99)},
+        "loadavg_1min_end": os.getloadavg()[0],
+        "samples_s_rss_mb_fds": samples,
         "exit_code_after_sigterm": code,
     }
     print(json.dumps(report, indent=2))
