@@ -1,0 +1,107 @@
+// Sun or no sun, uniform or gradient sky (see sky_fit.hpp).
+#include "sky_fit.hpp"
+
+#include "attempt_choice.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace probeless::estimate_detail {
+namespace {
+
+// The gradient fit and its BIC; bic infinite when it did not converge.
+struct GradientFit {
+  FitResult fit;
+  double bic = INFINITY;
+};
+
+// Fitted from the uniform solution (g from the last fit when it had the same
+// kind of vote): the gradient adds one parameter to the uniform model.
+GradientFit fit_gradient(const FrameContext& ctx, const Attempt& chosen, int level_params) {
+  const FitResult& uni = chosen.uni;
+  FitOptions fo = fit_options(ctx, chosen.inliers, uni.params, chosen.lines, chosen.fixed_level);
+  fo.model = LightModel::SunGradientSky;  // fit_set: the inliers, strided by fit_options
+  ModelParams init = uni.params;
+  if (ctx.previous.have && ctx.previous.params.indirect == chosen.lines)
+    init.g = std::clamp(ctx.previous.params.g, -3.0, 1.5);
+  if (chosen.fixed_level) init.log_s = uni.params.log_s;
+  GradientFit out;
+  out.fit = refine_fit(ctx.buffers.fit_set, init, fo);
+  if (out.fit.ok)
+    out.bic = robust_bic(ctx.candidates, out.fit.params, LightModel::SunGradientSky, 4 + level_params,
+                         chosen.tol, ctx.eff);
+  return out;
+}
+
+}  // namespace
+
+double moment_spread(const std::vector<const Sample*>& s) {
+  double sum = 0, sum2 = 0, n = 0;
+  for (const Sample* p : s)
+    if (p->has_moment)
+      for (double x : {p->m_shadow / p->v_shadow, p->m_lit / p->v_lit}) sum += x, sum2 += x * x, n += 1;
+  if (n < 8) return 0;
+  const double mean = sum / n;
+  return std::sqrt(std::max(0.0, sum2 / n - mean * mean));
+}
+
+// No sun when its BIC is not worse than the sun's; the gradient is fitted
+// when the sky moments vary, and published only once sky_choice agrees.
+SkyFit choose_sky(const FrameContext& ctx, const Attempt& chosen, SkyModelChoice& choice) {
+  const EstimatorConfig& cfg = ctx.cfg;
+  SkyFit out;
+  const FitResult& uni = chosen.uni;
+  const double tol = chosen.tol;
+  const int level_params = chosen.lines && !chosen.fixed_level ? 3 : 0;
+  const double bic_sky = robust_bic(ctx.candidates, uni.params, LightModel::SkyOnly, 0, tol, ctx.eff);
+  const double bic_uni =
+      robust_bic(ctx.candidates, uni.params, LightModel::SunUniformSky, 3 + level_params, tol, ctx.eff);
+  std::ostringstream why;
+  why.precision(4);
+  if (bic_sky <= bic_uni) {
+    out.sun = false;
+    out.why =
+        "SkyOnly: BIC prefers no sun (" + std::to_string(bic_sky) + " <= " + std::to_string(bic_uni) + ")";
+    return out;
+  }
+  out.best = uni;
+  why << "SunUniformSky: BIC " << bic_uni << " < SkyOnly " << bic_sky;
+  double bic_difference = NAN;  // BIC_uniform - BIC_gradient; NaN: gradient not fitted
+  GradientFit grad;
+  const double spread = moment_spread(chosen.inliers);
+  const bool may_fit = cfg.allow_gradient_sky && cfg.robust_refinement;
+  if (may_fit && spread < cfg.min_moment_spread) {
+    why << "; gradient not fitted (sky-moment spread " << spread << " < " << cfg.min_moment_spread << ")";
+  } else if (may_fit) {
+    grad = fit_gradient(ctx, chosen, level_params);
+    if (grad.fit.ok && std::isfinite(grad.bic)) {
+      bic_difference = bic_uni - grad.bic;
+      // The two sky models as a mixture weighted by their BIC evidence: its
+      // spread w (1 - w) (log k_grad - log k_uni)^2 is the part of k's
+      // uncertainty that the choice between them carries.
+      const double w = bic_weight(grad.bic, bic_uni);
+      for (int c = 0; c < 3; ++c) {
+        const double d = grad.fit.params.log_k[c] - uni.params.log_k[c];
+        out.model_var[c] = w * (1 - w) * d * d;
+      }
+    }
+  }
+  // The published sky changes only on evidence that persists over frames.
+  const LightModel sky = choice.decide(bic_difference, cfg.bic_margin, cfg.model_switch_frames);
+  if (sky == LightModel::SunGradientSky && std::isfinite(bic_difference)) {
+    out.model = LightModel::SunGradientSky;
+    out.best = grad.fit;
+    why.str("");
+    why << "SunGradientSky: BIC " << grad.bic << " vs SunUniformSky " << bic_uni << " < SkyOnly " << bic_sky
+        << " (g = " << grad.fit.params.g << ")";
+  } else if (std::isfinite(bic_difference)) {
+    why << "; gradient model "
+        << (bic_difference > cfg.bic_margin ? "not yet supported over " : "not supported, ")
+        << cfg.model_switch_frames << " frames (BIC " << grad.bic << ")";
+  }
+  out.why = why.str();
+  return out;
+}
+
+}  // namespace probeless::estimate_detail

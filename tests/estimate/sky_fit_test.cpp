@@ -1,0 +1,106 @@
+// Sun or no sun, uniform or gradient sky, on synthetic skies of known shape.
+#include "estimate/sky_fit.hpp"
+#include "frame_fixture.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace probeless::estimate_detail {
+namespace {
+
+using test::FrameFixture;
+using test::SyntheticLight;
+using test::SyntheticOptions;
+
+TEST(SkyFit, MomentSpreadIsTheStdOfMOverV) {
+  std::vector<Sample> s(4);
+  std::vector<const Sample*> v;
+  for (int i = 0; i < 4; ++i) {
+    s[i].has_moment = true;
+    s[i].v_lit = s[i].v_shadow = 0.5;
+    s[i].m_lit = s[i].m_shadow = i % 2 ? 0.3 : 0.2;  // M / V = 0.6 or 0.4
+    v.push_back(&s[i]);
+  }
+  EXPECT_NEAR(moment_spread(v), 0.1, 1e-12);  // 8 values: 4 of 0.6, 4 of 0.4
+  v.pop_back();
+  EXPECT_EQ(moment_spread(v), 0.0);  // 6 values: too few to say
+}
+
+Attempt refined_ratio(const FrameContext& ctx) {
+  Attempt a = vote_attempt(ctx, false);
+  EXPECT_TRUE(a.ok) << a.why;
+  return a;
+}
+
+TEST(SkyFit, AUniformSkyStaysUniform) {
+  const SyntheticLight light;
+  FrameFixture f(light, SyntheticOptions{});
+  const FrameContext ctx = f.context();
+  const Attempt a = refined_ratio(ctx);
+  SkyModelChoice choice;
+  for (int frame = 0; frame < 3; ++frame) {
+    const SkyFit s = choose_sky(ctx, a, choice);
+    ASSERT_TRUE(s.sun) << s.why;
+    EXPECT_EQ(s.model, LightModel::SunUniformSky) << s.why;
+  }
+}
+
+TEST(SkyFit, AGradientSkyIsChosenAfterTheSwitchFrames) {
+  SyntheticLight light;
+  light.gradient = 1.2;
+  SyntheticOptions o;
+  o.moment_lo = 0.3;
+  o.moment_hi = 0.9;
+  FrameFixture f(light, o);
+  const FrameContext ctx = f.context();
+  const Attempt a = refined_ratio(ctx);
+  SkyModelChoice choice;
+  const SkyFit first = choose_sky(ctx, a, choice);
+  EXPECT_EQ(first.model, LightModel::SunUniformSky);  // one frame is not enough
+  EXPECT_NE(first.why.find("not yet supported"), std::string::npos) << first.why;
+  const SkyFit second = choose_sky(ctx, a, choice);
+  ASSERT_EQ(second.model, LightModel::SunGradientSky) << second.why;
+  EXPECT_NEAR(second.best.params.g, light.gradient, 0.15);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(std::exp(second.best.params.log_k[c]) / light.k[c], 1, 0.03) << c;
+}
+
+TEST(SkyFit, ConstantMomentsSkipTheGradient) {
+  SyntheticOptions o;
+  o.moment_lo = o.moment_hi = 0.5;
+  FrameFixture f(SyntheticLight{}, o);
+  const FrameContext ctx = f.context();
+  SkyModelChoice choice;
+  const SkyFit s = choose_sky(ctx, refined_ratio(ctx), choice);
+  EXPECT_EQ(s.model, LightModel::SunUniformSky);
+  EXPECT_NE(s.why.find("gradient not fitted"), std::string::npos) << s.why;
+  for (double v : s.model_var) EXPECT_EQ(v, 0.0);
+}
+
+TEST(SkyFit, NoSunWhenTheSunExplainsNothingBeyondNoise) {
+  // k = 0.0005: the "shadow" is within the 1 % noise of the lit pixel, so the
+  // sky-only model fits as well and its three fewer parameters win.
+  SyntheticLight light;
+  light.k = {0.0005, 0.0005, 0.0005};
+  FrameFixture f(light, SyntheticOptions{});
+  ASSERT_GT(f.candidates.size(), 100u);
+  const FrameContext ctx = f.context();
+  Attempt a;
+  a.ok = true;
+  a.tol = f.cfg.max_inlier_log_tol;
+  a.inliers = f.candidates;
+  a.uni.params.indirect = false;
+  for (int c = 0; c < 3; ++c) a.uni.params.log_k[c] = std::log(light.k[c]);
+  SkyModelChoice choice;
+  const SkyFit s = choose_sky(ctx, a, choice);
+  EXPECT_FALSE(s.sun) << s.why;
+  EXPECT_NE(s.why.find("BIC prefers no sun"), std::string::npos);
+  // The same samples with a clear sun: the sun model wins.
+  SyntheticLight sunny;
+  FrameFixture g(sunny, SyntheticOptions{});
+  const FrameContext sunny_ctx = g.context();
+  EXPECT_TRUE(choose_sky(sunny_ctx, vote_attempt(sunny_ctx, false), choice).sun);
+}
+
+}  // namespace
+}  // namespace probeless::estimate_detail
