@@ -15,9 +15,17 @@ double relative_sigma(const std::array<double, 3>& k, const std::array<double, 3
   return sum / 3;
 }
 
-double estimate_confidence(double support, std::size_t inliers, int min_inliers, double relative_sigma) {
+std::size_t distinct_cells(const std::vector<const Sample*>& samples) {
+  std::vector<std::int32_t> cells;
+  cells.reserve(samples.size());
+  for (const Sample* s : samples) cells.push_back(s->cell);
+  std::sort(cells.begin(), cells.end());
+  return static_cast<std::size_t>(std::unique(cells.begin(), cells.end()) - cells.begin());
+}
+
+double estimate_confidence(double support, std::size_t independent, int min_inliers, double relative_sigma) {
   const double enough =
-      std::min(1.0, static_cast<double>(inliers) / (4.0 * static_cast<double>(std::max(1, min_inliers))));
+      std::min(1.0, static_cast<double>(independent) / (4.0 * static_cast<double>(std::max(1, min_inliers))));
   const double precision =
       std::isfinite(relative_sigma) ? std::exp(-std::max(0.0, relative_sigma) / kConfidenceSigmaScale) : 0.0;
   return std::clamp(support, 0.0, 1.0) * enough * precision;

@@ -2,10 +2,13 @@
 // sky-only estimates (docs/protocol.md, "Confidence").
 #pragma once
 
+#include "sample_model.hpp"
+
 #include "probeless/illumination.hpp"
 
 #include <array>
 #include <cstddef>
+#include <vector>
 
 namespace probeless::estimate_detail {
 
@@ -15,12 +18,20 @@ namespace probeless::estimate_detail {
 double relative_sigma(const std::array<double, 3>& k, const std::array<double, 3>& sigma_k);
 
 // A sun estimate: support (weighted inliers / weighted candidates) x enough
-// inliers (full from 4 x min_inliers) x precision exp(-relative_sigma /
-// kConfidenceSigmaScale): monotone in each, and steady while the evidence
-// is (no factor decays with time). kConfidenceSigmaScale = 0.25: k known to
-// 10 % gives 0.67, to 25 % 1/e, to 50 % 0.14.
+// independent measurements (full from 4 x min_inliers) x precision
+// exp(-relative_sigma / kConfidenceSigmaScale): monotone in each, and steady
+// while the evidence is (no factor decays with time). The measurements are
+// the distinct image cells among the inliers (distinct_cells), not the
+// pixels: the pixels of one cell share their V_sky and normal errors, so 400
+// inliers from a dozen cells are a dozen measurements of a shared bias (the
+// BICs and the fit's sigma count cells for the same reason).
+// kConfidenceSigmaScale = 0.25: k known to 10 % gives 0.67, to 25 % 1/e, to 50 % 0.14.
 inline constexpr double kConfidenceSigmaScale = 0.25;
-double estimate_confidence(double support, std::size_t inliers, int min_inliers, double relative_sigma);
+double estimate_confidence(double support, std::size_t independent, int min_inliers, double relative_sigma);
+
+// Distinct image cells (Sample::cell) among the samples: the independent
+// measurements they are worth.
+std::size_t distinct_cells(const std::vector<const Sample*>& samples);
 
 // A sky-only estimate, on the same scale: a "no sun" decided by the evidence
 // (kDecidedNoSunConfidence) ranks with a sun known to ~17 %; "unknown" (no

@@ -258,7 +258,7 @@ struct IlluminationEstimator::Impl {
     if (chosen.fixed_level)  // G's level bracket: published, not tested (see bracket_var)
       for (int c = 0; c < 3; ++c)
         st.sigma_k[c] = st.k[c] * std::sqrt(sigma_log_k[c] * sigma_log_k[c] + choice.level_var[c]);
-    st.confidence = estimate_confidence(chosen.support, chosen.inliers.size(), cfg.min_inliers,
+    st.confidence = estimate_confidence(chosen.support, distinct_cells(chosen.inliers), cfg.min_inliers,
                                         relative_sigma(st.k, st.sigma_k));
     st.reason = why;
     st.evidence_t = t;

@@ -19,6 +19,15 @@ TEST(Confidence, FewInliersScaleItDown) {
   EXPECT_DOUBLE_EQ(estimate_confidence(1.0, 1000, 50, 0.0), 1.0);  // capped
 }
 
+TEST(Confidence, DistinctCellsCountEachCellOnce) {
+  std::vector<Sample> s(6);
+  const int cells[] = {7, 3, 7, 7, 12, 3};
+  std::vector<const Sample*> v;
+  for (int i = 0; i < 6; ++i) s[i].cell = cells[i], v.push_back(&s[i]);
+  EXPECT_EQ(distinct_cells(v), 3u);
+  EXPECT_EQ(distinct_cells({}), 0u);
+}
+
 TEST(Confidence, RelativeSigmaAtTheScaleGivesOneOverE) {
   EXPECT_NEAR(estimate_confidence(1.0, 400, 100, kConfidenceSigmaScale), std::exp(-1.0), 1e-12);
 }

@@ -187,6 +187,25 @@ TEST(Estimator, PublishedUncertaintyCarriesTheSharedVskyError) {
   EXPECT_GT(ib.confidence, ia.confidence);
 }
 
+TEST(Estimator, PixelsOfFewCellsAreFewMeasurements) {
+  // The same samples, spread over the image or packed into 6 cells of
+  // correlation_px: the packed ones share their errors and are 6 measurements
+  // (of the 60 that count as enough), so their confidence is lower.
+  SyntheticLight L;
+  SyntheticOptions o;
+  auto spread = make_samples(L, o);
+  auto packed = spread;
+  for (std::size_t i = 0; i < packed.size(); ++i) {
+    packed[i].x = 16 * static_cast<int>(i % 6) + 3;
+    packed[i].y = 5;
+  }
+  IlluminationEstimator a, b;
+  const auto ia = a.update(at_seconds(0), 0, spread, sun_input(L), exposure());
+  const auto ib = b.update(at_seconds(0), 0, packed, sun_input(L), exposure());
+  ASSERT_TRUE(ia.sun_present && ib.sun_present) << ib.reason;
+  EXPECT_LT(ib.confidence, 0.2 * ia.confidence);
+}
+
 TEST(Estimator, UniformDataSelectsUniformModel) {
   SyntheticLight L;
   SyntheticOptions o;
