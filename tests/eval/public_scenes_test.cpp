@@ -22,18 +22,23 @@ struct SceneFloors {
   double min_sun_present = 0.98;  // from the first frame with a 0.5 s predecessor
   double max_verified_fraction = 0.02;
   double max_wet_false_positive = 0.005;
-  double min_coverage = NAN;           // ratio_coverage_2sigma; NaN: not asserted
-  double max_gradient_fraction = NAN;  // gradient_sky_fraction on a uniform sky; NaN: not asserted
-  double max_level_tracking = NAN;     // level_tracking_rel_err (auto-gain); NaN: not asserted
+  double min_coverage = NAN;                // ratio_coverage_2sigma; NaN: not asserted
+  double max_gradient_fraction = NAN;       // gradient_sky_fraction on a uniform sky; NaN: not asserted
+  double max_level_tracking = NAN;          // level_tracking_rel_err (auto-gain); NaN: not asserted
+  double max_confidence_correlation = NAN;  // confidence_error_correlation; NaN: not asserted
 };
 
 // Every sun scene: the uncertainty is neither inflated nor overconfident
 // (ratio_error_over_sigma_median, 0.22-1.01 with this revision; a calibrated
 // 1-sigma gives 0.67), and no sun estimate is published with a confidence
-// below the floor reached (0.22).
+// below the floor reached (0.056-0.126: a sun's first frames, whose inliers
+// lie in a few image cells, count as few measurements), and the confidence
+// does not rise with the error on the scenes where it no longer does
+// (confidence_error_correlation <= 0; winter-low-sun's error grows with its
+// evidence, +0.38, see docs/estimator.md "Confidence").
 constexpr double kMinErrorOverSigma = 0.15;
 constexpr double kMaxErrorOverSigma = 1.2;
-constexpr double kMinSunConfidence = 0.2;
+constexpr double kMinSunConfidence = 0.05;
 
 // Reached with this revision (docs/estimator.md's table): precision and recall
 // 0.02 below, k error ceilings ~0.03 above, coverage ~0.05 below, so
@@ -45,14 +50,16 @@ const SceneFloors kScenes[] = {
      .min_recall = 0.90,
      .max_k_err = 0.16,
      .min_coverage = 0.9,  // 11 of 12 frames (the target)
-     .max_gradient_fraction = 0.2},
+     .max_gradient_fraction = 0.2,
+     .max_confidence_correlation = 0.0},
     {.name = "agc-gusty",
      .min_precision = 0.955,
      .min_recall = 0.83,
      .max_k_err = 0.14,
      .min_coverage = 0.9,  // 11 of 12: frame 9 pairs its shadows with lit pixels from before the cloud
      .max_gradient_fraction = 0.2,
-     .max_level_tracking = 0.03},
+     .max_level_tracking = 0.03,
+     .max_confidence_correlation = 0.0},
     {.name = "winter-low-sun",
      .min_precision = 0.975,
      .min_recall = 0.89,
@@ -64,12 +71,14 @@ const SceneFloors kScenes[] = {
      .min_recall = 0.86,
      .max_k_err = 0.14,
      .min_coverage = 0.95,
-     .max_gradient_fraction = 0.2},
+     .max_gradient_fraction = 0.2,
+     .max_confidence_correlation = 0.0},
     {.name = "bright-horizon",
      .min_precision = 0.975,
      .min_recall = 0.92,
      .max_k_err = 0.09,
-     .min_coverage = 0.95},
+     .min_coverage = 0.95,
+     .max_confidence_correlation = 0.0},
     {.name = "overcast-plaza",
      .min_precision = NAN,
      .min_recall = NAN,
@@ -122,6 +131,9 @@ TEST_P(PublicScene, MeetsItsFloors) {
   }
   if (std::isfinite(f.max_gradient_fraction)) {
     EXPECT_LE(number(r, "gradient_sky_fraction"), f.max_gradient_fraction);
+  }
+  if (std::isfinite(f.max_confidence_correlation)) {
+    EXPECT_LE(number(r, "confidence_error_correlation"), f.max_confidence_correlation);
   }
   if (std::isfinite(f.max_level_tracking)) {
     EXPECT_LE(number(r, "level_tracking_rel_err"), f.max_level_tracking);
