@@ -153,13 +153,28 @@ struct ShadowDetector::Impl {
   // unusable (counts, candidate mask and classification follow).
   template <typename Predicate>
   void reject_unusable(ShadowFrameResult& out, Predicate unusable);
-  void note_object(std::size_t column, float disparity, const cv::Vec3f& rgb) {
+  // An object pixel of the row scan at (column, y): the column's lowest
+  // object disparity so far, and a row whose colour joins the column's mean
+  // only if a candidate below ever asks for it (object_chroma_at): most
+  // object pixels have none below them that is contact-ambiguous, and the
+  // mean's two logarithms per pixel were a tenth of the stage.
+  void note_object(std::size_t column, int y, float disparity) {
     object_above[column] = disparity;
-    if (!(rgb[0] > 0 && rgb[1] > 0 && rgb[2] > 0)) return;
-    const cv::Vec2f chroma(std::log(rgb[0] / rgb[1]), std::log(rgb[2] / rgb[1]));
-    // A running mean over about the last four object rows of the column.
+    object_pending[column].push_back(y);
+  }
+  // The column's object chromaticity as a running mean over about its last
+  // four object rows (one pixel is noisy), the pending rows folded in in row
+  // order: the same value as folding each one as the scan passed it.
+  const cv::Vec2f& object_chroma_at(std::size_t column, const cv::Mat& rgb) {
     cv::Vec2f& mean = object_chroma[column];
-    mean = std::isfinite(mean[0]) ? 0.75f * mean + 0.25f * chroma : chroma;
+    for (const int y : object_pending[column]) {
+      const cv::Vec3f& v = rgb.at<cv::Vec3f>(y, static_cast<int>(column));
+      if (!(v[0] > 0 && v[1] > 0 && v[2] > 0)) continue;
+      const cv::Vec2f chroma(std::log(v[0] / v[1]), std::log(v[2] / v[1]));
+      mean = std::isfinite(mean[0]) ? 0.75f * mean + 0.25f * chroma : chroma;
+    }
+    object_pending[column].clear();
+    return mean;
   }
   // The diffuse-surface test (view_consistency.hpp) of a candidate at (x, y)
   // with disparity d; false when either frame has no right view.
@@ -171,6 +186,7 @@ struct ShadowDetector::Impl {
   // Candidates whose views disagree, in a region of such: not a diffuse surface.
   void reject_non_lambertian(ShadowFrameResult& out);
   cv::Mat disagree;                    // CV_8UC1, 1 = a candidate whose views disagree
+  const cv::Mat* now_rgb = nullptr;    // this frame's linear image, during compare()
   const cv::Mat* right_now = nullptr;  // this frame's right view, during compare()
   const cv::Mat* right_ref = nullptr;  // the reference frame's
   cv::Vec3f view_gain{1, 1, 1};
@@ -188,19 +204,19 @@ struct ShadowDetector::Impl {
                          const shadow::NoiseEstimate& noise, ShadowFrameResult& out);
   Candidate make_candidate(int x, int y, const cv::Vec3f& now, const cv::Vec3f& lit, const cv::Vec3f& ref_px,
                            float dn, const shadow::NoiseEstimate& noise);
-  cv::Mat weak_change;             // CV_8UC1, 255 = a weak depth change
-  cv::Mat colour_change;           // CV_8UC1, shadow::ColourChange per pixel
-  std::vector<float> row_scratch;  // colour_change_row's
-  std::vector<int> seeds;          // the strong depth changes, then the flood's stack
-  cv::Mat object;                  // CV_8UC1, 255 = depth change of the moving object
-  cv::Mat surface;  // the disparity the current one is compared with (static scene's or reference's)
+  cv::Mat weak_change;     // CV_8UC1, 255 = a weak depth change
+  cv::Mat colour_change;   // CV_8UC1, shadow::ColourChange per pixel
+  std::vector<int> seeds;  // the strong depth changes, then the flood's stack
+  cv::Mat object;          // CV_8UC1, 255 = depth change of the moving object
+  cv::Mat surface;         // the disparity the current one is compared with (static scene's or reference's)
   // Per column, the lowest object pixels seen so far in the row scan: their
   // disparity and their current log-chromaticity (log R/G, log B/G), averaged
   // down the column over the last few object rows (one pixel is noisy).
   std::vector<float> object_above;
   std::vector<cv::Vec2f> object_chroma;
-  cv::Mat moving_open;      // CV_8UC1, the moving mask after an opening
-  cv::Mat moving_integral;  // CV_32S (rows + 1) x (cols + 1), reused
+  std::vector<std::vector<int>> object_pending;  // per column, rows not yet in object_chroma
+  cv::Mat moving_open;                           // CV_8UC1, the moving mask after an opening
+  cv::Mat moving_integral;                       // CV_32S (rows + 1) x (cols + 1), reused
   void verify(ShadowFrameResult& out, const cv::Vec3f& gain, const shadow::StoredFrame& ref,
               const LinearImage& image);
   void accept_by_ratio(ShadowFrameResult& out, const shadow::VoteResult& direction);
@@ -274,6 +290,7 @@ void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearI
   // The right views take part only when both frames have one of one type.
   const bool views =
       config.view_k_sigma > 0 && !right.empty() && !ref.right.empty() && ref.right.type() == right.type();
+  now_rgb = &image.rgb;
   right_now = views ? &right : nullptr;
   right_ref = views ? &ref.right : nullptr;
   out.compared = true;
@@ -333,7 +350,7 @@ void ShadowDetector::Impl::mark_changes(const shadow::StoredFrame& ref, const Li
                                   weak_change.ptr<std::uint8_t>(y), y * size.width, seeds);
     shadow::colour_change_row(image.rgb.ptr<cv::Vec3f>(y), ref.rgb.ptr<cv::Vec3f>(y),
                               image.flags.ptr<std::uint8_t>(y), ref.flags.ptr<std::uint8_t>(y), size.width,
-                              noise.gain, k, noise, colour_change.ptr<std::uint8_t>(y), row_scratch);
+                              noise.gain, k, noise, colour_change.ptr<std::uint8_t>(y));
   }
   // Hysteresis: the weak changes connected to a strong one are the object.
   if (!t.hysteresis) {
@@ -374,6 +391,8 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
   object_above.assign(static_cast<std::size_t>(image.rgb.cols), kNaN);
   object_chroma.assign(static_cast<std::size_t>(image.rgb.cols), cv::Vec2f(kNaN, kNaN));
+  object_pending.resize(static_cast<std::size_t>(image.rgb.cols));
+  for (std::vector<int>& rows : object_pending) rows.clear();
   const int cols = image.rgb.cols;
   for (int y = 0; y < image.rgb.rows; ++y) {
     if (right_now != nullptr) {
@@ -392,7 +411,7 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
       const bool fin_n = std::isfinite(dn[x]), fin_r = std::isfinite(dr[x]);
       const bool depth_change = obj[x] != 0;
       if (depth_change) {
-        if (fin_n) note_object(static_cast<std::size_t>(x), dn[x], image.rgb.at<cv::Vec3f>(y, x));
+        if (fin_n) note_object(static_cast<std::size_t>(x), y, dn[x]);
         out.moving.at<std::uint8_t>(y, x) = 255;
         cls[x] = static_cast<std::uint8_t>(C::kMoving);
         ++n.moving;
@@ -482,7 +501,7 @@ Candidate ShadowDetector::Impl::make_candidate(int x, int y, const cv::Vec3f& no
   if (contact_ambiguous(object_above[col], surface.at<float>(y, x), strong_thr)) {
     const auto grey_k2 = static_cast<float>(config.grey_k_sigma * config.grey_k_sigma);
     const cv::Vec2f chroma(std::log(now[0] / now[1]), std::log(now[2] / now[1]));
-    const cv::Vec2f to_object = chroma - object_chroma[col];
+    const cv::Vec2f to_object = chroma - object_chroma_at(col, *now_rgb);
     c.votes = !(s.dot(s) > to_object.dot(to_object) + 2.0f * grey_k2 * c.shift_var);
   }
   const float ratio_tol = static_cast<float>(config.ratio_tolerance);

@@ -30,7 +30,7 @@ TEST(ColourChangeRow, EqualsThePerPixelTestToTheBit) {
   std::uniform_int_distribution<int> odd(0, 40);
   const cv::Vec3f gain(1.03f, 0.98f, 1.01f);
   const float k = 5.0f;
-  for (const int cols : {1, 3, 4, 7, 640, 643}) {
+  for (const int cols : {1, 3, 4, 7, 16, 33, 640, 643}) {
     std::vector<cv::Vec3f> now(cols), ref(cols);
     std::vector<std::uint8_t> fn(cols, 0), fr(cols, 0), code(cols, 255);
     for (int x = 0; x < cols; ++x) {
@@ -58,15 +58,15 @@ TEST(ColourChangeRow, EqualsThePerPixelTestToTheBit) {
           break;
       }
     }
-    std::vector<float> scratch;
-    colour_change_row(now.data(), ref.data(), fn.data(), fr.data(), cols, gain, k, noise, code.data(),
-                      scratch);
+    colour_change_row(now.data(), ref.data(), fn.data(), fr.data(), cols, gain, k, noise, code.data());
     int changed = 0;
     for (int x = 0; x < cols; ++x) {
       EXPECT_EQ(code[x], expected_code(now[x], ref[x], fn[x] | fr[x], gain, k, noise)) << cols << " x " << x;
       changed += code[x] != kUnchanged;
     }
-    if (cols >= 640) EXPECT_GT(changed, cols / 4);  // both outcomes are exercised
+    if (cols >= 640) {
+      EXPECT_GT(changed, cols / 4);  // both outcomes are exercised
+    }
   }
 }
 

@@ -86,13 +86,14 @@ TEST(MarkDepthChangeRow, StrongChangesSeedTheirWeakRegionOnly) {
   EXPECT_EQ(object.at<std::uint8_t>(15, 25), 0);
 }
 
-// Four pixels at a time, the row test must give what it states per pixel.
+// Sixteen pixels at a time (the tail one by one), the row test must give
+// what it states per pixel.
 TEST(MarkDepthChangeRow, EqualsThePerPixelTest) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> disparity(5.0f, 40.0f), step(-2.0f, 2.0f);
   std::uniform_int_distribution<int> odd(0, 20);
   const DepthChangeThresholds t{0.3f, 1.5f, true};
-  for (const int cols : {1, 4, 6, 641}) {
+  for (const int cols : {1, 4, 6, 16, 17, 35, 641}) {
     std::vector<float> now(cols), before(cols);
     for (int x = 0; x < cols; ++x) {
       before[x] = disparity(rng);
