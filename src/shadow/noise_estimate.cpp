@@ -52,21 +52,13 @@ std::size_t narrow_to_bin(std::vector<float>& v, std::size_t n, std::size_t& k) 
   if (lo == hi) return n;
   int shift = 0;
   while (((hi - lo) >> shift) >= kBins) ++shift;
-  // Four interleaved histograms, summed after: the values cluster (ratios
-  // near 1, residuals near 0), and consecutive increments of one counter
-  // wait on each other's store.
-  std::array<std::array<std::uint32_t, kBins>, 4> partial{};
-  std::size_t i = 0;
-  for (; i + 4 <= n; i += 4)
-    for (std::size_t j = 0; j < 4; ++j) ++partial[j][(order_key(v[i + j]) - lo) >> shift];
-  for (; i < n; ++i) ++partial[0][(order_key(v[i]) - lo) >> shift];
-  std::array<std::uint32_t, kBins> count;
-  for (int b = 0; b < kBins; ++b) count[b] = partial[0][b] + partial[1][b] + partial[2][b] + partial[3][b];
+  std::array<std::uint32_t, kBins> count{};
+  for (std::size_t i = 0; i < n; ++i) ++count[(order_key(v[i]) - lo) >> shift];
   std::size_t below = 0;
   std::uint32_t bin = 0;
   while (below + count[bin] <= k) below += count[bin++];
   std::size_t m = 0;
-  for (i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     const float x = v[i];
     v[i] = v[m];
     v[m] = x;

@@ -195,20 +195,20 @@ struct ShadowDetector::Impl {
   void reject_grey_regions(ShadowFrameResult& out);
   cv::Mat box_sums, box_integral;  // reject_grey_regions' work buffers
   void reject_in_dense_moving(ShadowFrameResult& out);
-  // The single pass over the pixels (depth and colour change), then the
-  // classes of the changed ones.
-  void mark_changes(const shadow::StoredFrame& ref, const LinearImage& image, const cv::Mat& disparity,
-                    const shadow::NoiseEstimate& noise);
+  // The pass over the disparities (depth change and the moving object),
+  // then the pass over the colours that classifies the changed pixels row by
+  // row (classify_pixels).
+  void mark_depth_changes(const cv::Mat& disparity, const shadow::NoiseEstimate& noise);
   void classify_darkened(int x, int y, std::uint8_t f, float dn, bool depth_known,
                          const shadow::StoredFrame& ref, const LinearImage& image,
                          const shadow::NoiseEstimate& noise, ShadowFrameResult& out);
   Candidate make_candidate(int x, int y, const cv::Vec3f& now, const cv::Vec3f& lit, const cv::Vec3f& ref_px,
                            float dn, const shadow::NoiseEstimate& noise);
-  cv::Mat weak_change;     // CV_8UC1, 255 = a weak depth change
-  cv::Mat colour_change;   // CV_8UC1, shadow::ColourChange per pixel
-  std::vector<int> seeds;  // the strong depth changes, then the flood's stack
-  cv::Mat object;          // CV_8UC1, 255 = depth change of the moving object
-  cv::Mat surface;         // the disparity the current one is compared with (static scene's or reference's)
+  cv::Mat weak_change;                 // CV_8UC1, 255 = a weak depth change
+  std::vector<std::uint8_t> row_code;  // the current row's shadow::ColourChange per pixel
+  std::vector<int> seeds;              // the strong depth changes, then the flood's stack
+  cv::Mat object;                      // CV_8UC1, 255 = depth change of the moving object
+  cv::Mat surface;  // the disparity the current one is compared with (static scene's or reference's)
   // Per column, the lowest object pixels seen so far in the row scan: their
   // disparity and their current log-chromaticity (log R/G, log B/G), averaged
   // down the column over the last few object rows (one pixel is noisy).
@@ -316,7 +316,7 @@ void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearI
   out.candidates = cv::Mat::zeros(size, CV_8UC1);
   out.classification = cv::Mat::zeros(size, CV_8UC1);
   surface = static_disparity.empty() ? ref.disparity : static_disparity;
-  mark_changes(ref, image, disparity, noise);
+  mark_depth_changes(disparity, noise);
   quantisation.configure(image.response, image.full_scale);
   view_gain = noise.gain;
   if (right_now != nullptr) {
@@ -331,27 +331,19 @@ void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearI
   verify(out, noise.gain, ref, image);
 }
 
-// The pass over every pixel, one row at a time so that each input is read
-// from memory once: the depth change (depth_change.hpp) against `surface`,
-// and the colour change I_now - I_lit against k sigma(I_lit), as a code per
-// pixel. Most pixels have neither; classify_pixels() visits only the others.
-void ShadowDetector::Impl::mark_changes(const shadow::StoredFrame& ref, const LinearImage& image,
-                                        const cv::Mat& disparity, const shadow::NoiseEstimate& noise) {
-  const cv::Size size = image.rgb.size();
+// The pass over the disparities: the depth change (depth_change.hpp) of
+// every pixel against `surface`, then the moving object by hysteresis. It
+// comes first so that the colour pass can classify each row as it reads it.
+void ShadowDetector::Impl::mark_depth_changes(const cv::Mat& disparity, const shadow::NoiseEstimate& noise) {
+  const cv::Size size = disparity.size();
   const float weak_thr = noise.disparity_threshold_px;
   const float strong = static_cast<float>(config.strong_disparity_change_px);
   const shadow::DepthChangeThresholds t{weak_thr, std::max(weak_thr, strong), strong > 0};
   weak_change.create(size, CV_8UC1);
-  colour_change.create(size, CV_8UC1);
   seeds.clear();
-  const float k = static_cast<float>(config.intensity_k_sigma);
-  for (int y = 0; y < size.height; ++y) {
+  for (int y = 0; y < size.height; ++y)
     shadow::mark_depth_change_row(disparity.ptr<float>(y), surface.ptr<float>(y), size.width, t,
                                   weak_change.ptr<std::uint8_t>(y), y * size.width, seeds);
-    shadow::colour_change_row(image.rgb.ptr<cv::Vec3f>(y), ref.rgb.ptr<cv::Vec3f>(y),
-                              image.flags.ptr<std::uint8_t>(y), ref.flags.ptr<std::uint8_t>(y), size.width,
-                              noise.gain, k, noise, colour_change.ptr<std::uint8_t>(y));
-  }
   // Hysteresis: the weak changes connected to a strong one are the object.
   if (!t.hysteresis) {
     object = weak_change;
@@ -379,9 +371,12 @@ int next_marked(const std::uint8_t* a, const std::uint8_t* b, int x, int cols) {
 
 }  // namespace
 
-// Classes and counts of the pixels that mark_changes() marked, in row order
-// (the moving object's pixels above a candidate, per column, are needed for
-// it: contact_ambiguous).
+// The pass over the colours, fused with the classes: per row, the colour
+// change I_now - I_lit against k sigma(I_lit) (colour_change.hpp) as a code
+// per pixel, then the classes and counts of the pixels with a code or a depth
+// change, while the row's pixels are still in cache. Most pixels have
+// neither. In row order: the moving object's pixels above a candidate, per
+// column, are needed for it (contact_ambiguous).
 void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const LinearImage& image,
                                            const cv::Mat& disparity, const shadow::NoiseEstimate& noise,
                                            ShadowFrameResult& out) {
@@ -394,16 +389,20 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
   object_pending.resize(static_cast<std::size_t>(image.rgb.cols));
   for (std::vector<int>& rows : object_pending) rows.clear();
   const int cols = image.rgb.cols;
+  const float k = static_cast<float>(config.intensity_k_sigma);
+  row_code.resize(static_cast<std::size_t>(cols));
   for (int y = 0; y < image.rgb.rows; ++y) {
     if (right_now != nullptr) {
       row_disp_now = disparity.ptr<float>(y);
       row_disp_ref = ref.disparity.ptr<float>(y);
       row_max_now = row_max_ref = -1;  // not known yet (views_disagree_at)
     }
-    const auto* code = colour_change.ptr<std::uint8_t>(y);
     const auto* obj = object.ptr<std::uint8_t>(y);
     const auto* fn = image.flags.ptr<std::uint8_t>(y);
     const auto* fr = ref.flags.ptr<std::uint8_t>(y);
+    shadow::colour_change_row(image.rgb.ptr<cv::Vec3f>(y), ref.rgb.ptr<cv::Vec3f>(y), fn, fr, cols,
+                              noise.gain, k, noise, row_code.data());
+    const std::uint8_t* code = row_code.data();
     const float* dn = disparity.ptr<float>(y);
     const float* dr = ref.disparity.ptr<float>(y);
     auto* cls = out.classification.ptr<std::uint8_t>(y);
