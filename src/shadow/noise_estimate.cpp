@@ -41,7 +41,8 @@ std::uint32_t order_key(float x) {
 // One level of kth_smallest over v[0, n): the bin of a 1024-bin histogram of
 // the keys' range that holds the k-th value is moved to the front, by swaps
 // without a branch (Lomuto's partition); k becomes its rank within the bin,
-// the bin's size is returned. Returns n unchanged when all keys are equal.
+// the bin's size is returned. Returns n unchanged when all keys are equal or
+// when one is a NaN's (NaN has no order: the caller selects among all).
 std::size_t narrow_to_bin(std::vector<float>& v, std::size_t n, std::size_t& k) {
   constexpr int kBins = 1024;
   std::uint32_t lo = 0xffffffffu, hi = 0;
@@ -49,6 +50,11 @@ std::size_t narrow_to_bin(std::vector<float>& v, std::size_t n, std::size_t& k) 
     const std::uint32_t key = order_key(v[i]);
     lo = std::min(lo, key), hi = std::max(hi, key);
   }
+  // A NaN's key lies beyond infinity's of its sign; the range pass finds it
+  // at no cost of its own.
+  const std::uint32_t plus_inf = order_key(std::numeric_limits<float>::infinity());
+  const std::uint32_t minus_inf = order_key(-std::numeric_limits<float>::infinity());
+  if (hi > plus_inf || lo < minus_inf) return n;
   if (lo == hi) return n;
   int shift = 0;
   while (((hi - lo) >> shift) >= kBins) ++shift;
@@ -78,14 +84,12 @@ float kth_smallest(std::vector<float>& v, std::size_t k) {
   // last bin's values are selected among. nth_element alone mispredicts about
   // every other comparison, and the noise model takes some twenty medians of
   // ~5000 values per frame.
-  if (std::any_of(v.begin(), v.end(), [](float x) { return x != x; })) {  // NaN has no order
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-    return v[k];
-  }
+  // With a NaN among them (no order), or 64 values or fewer, nth_element
+  // selects among all of them.
   std::size_t n = v.size();
   while (n > 64) {
     const std::size_t m = narrow_to_bin(v, n, k);
-    if (m == n) break;  // all equal (or one bin only: keys differ by less than a bin)
+    if (m == n) break;  // all equal, a NaN, or one bin only (keys differ by less than a bin)
     n = m;
   }
   const auto at = v.begin() + static_cast<std::ptrdiff_t>(k);

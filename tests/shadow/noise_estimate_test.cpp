@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 
@@ -65,8 +67,38 @@ TEST(KthSmallest, EqualsNthElement) {
   }
   std::vector<float> v{2.0f, 1.0f};
   EXPECT_TRUE(std::isnan(kth_smallest(v, 2)));
+}
+
+// Infinities have an order and are narrowed like any value; a NaN of either
+// sign (no order) leaves the selection to nth_element over all values, as
+// the caller would get from nth_element itself.
+TEST(KthSmallest, InfinitiesAndNaNAsNthElement) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  std::mt19937 rng(9);
+  std::normal_distribution<float> value(1.0f, 0.1f);
+  for (const float odd : {kInf, -kInf, kNaN, -kNaN}) {
+    std::vector<float> v(3001);
+    for (float& x : v) x = value(rng);
+    v[17] = odd, v[1500] = odd;
+    for (const std::size_t k : {std::size_t{0}, std::size_t{1500}, std::size_t{3000}}) {
+      std::vector<float> expected = v, got = v;
+      std::nth_element(expected.begin(), expected.begin() + static_cast<std::ptrdiff_t>(k), expected.end());
+      const float g = kth_smallest(got, k);
+      EXPECT_TRUE(g == expected[k] || (std::isnan(g) && std::isnan(expected[k]))) << odd << " k " << k;
+      if (std::isnan(odd)) {  // nth_element's own reordering, to the byte
+        EXPECT_EQ(std::memcmp(got.data(), expected.data(), got.size() * sizeof(float)), 0)
+            << odd << " k " << k;
+      }
+    }
+  }
+}
+
+TEST(KthSmallest, AllEqual) {
   std::vector<float> same(7, 0.5f);
   EXPECT_EQ(median_inplace(same), 0.5f);
+  std::vector<float> many(500, 0.25f);
+  EXPECT_EQ(median_inplace(many), 0.25f);
 }
 
 TEST(NoiseEstimate, RecoversPerChannelGainDespiteShadows) {
