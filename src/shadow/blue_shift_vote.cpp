@@ -55,8 +55,10 @@ VoteResult vote_blue_shift(const std::vector<cv::Vec2f>& shifts, const VoteConfi
   // once more over the votes within tolerance of that mean.
   const float cos_tol = static_cast<float>(std::cos(config.tolerance_deg * std::numbers::pi / 180.0));
   auto in_window = [&](std::size_t i) {
+    // Both bins lie in [0, bins): one wrap gives the circular distance
+    // without the two divisions of a modulo (this runs once per shift).
     const int b = bin_of_shift[i];
-    const int d = ((b - best) % bins + bins) % bins;
+    const int d = b >= best ? b - best : b - best + bins;
     return d <= half_width || bins - d <= half_width;
   };
   cv::Vec2f direction(0, 0);
