@@ -153,13 +153,28 @@ struct ShadowDetector::Impl {
   // unusable (counts, candidate mask and classification follow).
   template <typename Predicate>
   void reject_unusable(ShadowFrameResult& out, Predicate unusable);
-  void note_object(std::size_t column, float disparity, const cv::Vec3f& rgb) {
+  // An object pixel of the row scan at (column, y): the column's lowest
+  // object disparity so far, and a row whose colour joins the column's mean
+  // only if a candidate below ever asks for it (object_chroma_at): most
+  // object pixels have none below them that is contact-ambiguous, and the
+  // mean's two logarithms per pixel were a tenth of the stage.
+  void note_object(std::size_t column, int y, float disparity) {
     object_above[column] = disparity;
-    if (!(rgb[0] > 0 && rgb[1] > 0 && rgb[2] > 0)) return;
-    const cv::Vec2f chroma(std::log(rgb[0] / rgb[1]), std::log(rgb[2] / rgb[1]));
-    // A running mean over about the last four object rows of the column.
+    object_pending[column].push_back(y);
+  }
+  // The column's object chromaticity as a running mean over about its last
+  // four object rows (one pixel is noisy), the pending rows folded in in row
+  // order: the same value as folding each one as the scan passed it.
+  const cv::Vec2f& object_chroma_at(std::size_t column, const cv::Mat& rgb) {
     cv::Vec2f& mean = object_chroma[column];
-    mean = std::isfinite(mean[0]) ? 0.75f * mean + 0.25f * chroma : chroma;
+    for (const int y : object_pending[column]) {
+      const cv::Vec3f& v = rgb.at<cv::Vec3f>(y, static_cast<int>(column));
+      if (!(v[0] > 0 && v[1] > 0 && v[2] > 0)) continue;
+      const cv::Vec2f chroma(std::log(v[0] / v[1]), std::log(v[2] / v[1]));
+      mean = std::isfinite(mean[0]) ? 0.75f * mean + 0.25f * chroma : chroma;
+    }
+    object_pending[column].clear();
+    return mean;
   }
   // The diffuse-surface test (view_consistency.hpp) of a candidate at (x, y)
   // with disparity d; false when either frame has no right view.
@@ -171,6 +186,7 @@ struct ShadowDetector::Impl {
   // Candidates whose views disagree, in a region of such: not a diffuse surface.
   void reject_non_lambertian(ShadowFrameResult& out);
   cv::Mat disagree;                    // CV_8UC1, 1 = a candidate whose views disagree
+  const cv::Mat* now_rgb = nullptr;    // this frame's linear image, during compare()
   const cv::Mat* right_now = nullptr;  // this frame's right view, during compare()
   const cv::Mat* right_ref = nullptr;  // the reference frame's
   cv::Vec3f view_gain{1, 1, 1};
@@ -179,28 +195,28 @@ struct ShadowDetector::Impl {
   void reject_grey_regions(ShadowFrameResult& out);
   cv::Mat box_sums, box_integral;  // reject_grey_regions' work buffers
   void reject_in_dense_moving(ShadowFrameResult& out);
-  // The single pass over the pixels (depth and colour change), then the
-  // classes of the changed ones.
-  void mark_changes(const shadow::StoredFrame& ref, const LinearImage& image, const cv::Mat& disparity,
-                    const shadow::NoiseEstimate& noise);
+  // The pass over the disparities (depth change and the moving object),
+  // then the pass over the colours that classifies the changed pixels row by
+  // row (classify_pixels).
+  void mark_depth_changes(const cv::Mat& disparity, const shadow::NoiseEstimate& noise);
   void classify_darkened(int x, int y, std::uint8_t f, float dn, bool depth_known,
                          const shadow::StoredFrame& ref, const LinearImage& image,
                          const shadow::NoiseEstimate& noise, ShadowFrameResult& out);
   Candidate make_candidate(int x, int y, const cv::Vec3f& now, const cv::Vec3f& lit, const cv::Vec3f& ref_px,
                            float dn, const shadow::NoiseEstimate& noise);
-  cv::Mat weak_change;             // CV_8UC1, 255 = a weak depth change
-  cv::Mat colour_change;           // CV_8UC1, shadow::ColourChange per pixel
-  std::vector<float> row_scratch;  // colour_change_row's
-  std::vector<int> seeds;          // the strong depth changes, then the flood's stack
-  cv::Mat object;                  // CV_8UC1, 255 = depth change of the moving object
+  cv::Mat weak_change;                 // CV_8UC1, 255 = a weak depth change
+  std::vector<std::uint8_t> row_code;  // the current row's shadow::ColourChange per pixel
+  std::vector<int> seeds;              // the strong depth changes, then the flood's stack
+  cv::Mat object;                      // CV_8UC1, 255 = depth change of the moving object
   cv::Mat surface;  // the disparity the current one is compared with (static scene's or reference's)
   // Per column, the lowest object pixels seen so far in the row scan: their
   // disparity and their current log-chromaticity (log R/G, log B/G), averaged
   // down the column over the last few object rows (one pixel is noisy).
   std::vector<float> object_above;
   std::vector<cv::Vec2f> object_chroma;
-  cv::Mat moving_open;      // CV_8UC1, the moving mask after an opening
-  cv::Mat moving_integral;  // CV_32S (rows + 1) x (cols + 1), reused
+  std::vector<std::vector<int>> object_pending;  // per column, rows not yet in object_chroma
+  cv::Mat moving_open;                           // CV_8UC1, the moving mask after an opening
+  cv::Mat moving_integral;                       // CV_32S (rows + 1) x (cols + 1), reused
   void verify(ShadowFrameResult& out, const cv::Vec3f& gain, const shadow::StoredFrame& ref,
               const LinearImage& image);
   void accept_by_ratio(ShadowFrameResult& out, const shadow::VoteResult& direction);
@@ -274,6 +290,7 @@ void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearI
   // The right views take part only when both frames have one of one type.
   const bool views =
       config.view_k_sigma > 0 && !right.empty() && !ref.right.empty() && ref.right.type() == right.type();
+  now_rgb = &image.rgb;
   right_now = views ? &right : nullptr;
   right_ref = views ? &ref.right : nullptr;
   out.compared = true;
@@ -299,7 +316,7 @@ void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearI
   out.candidates = cv::Mat::zeros(size, CV_8UC1);
   out.classification = cv::Mat::zeros(size, CV_8UC1);
   surface = static_disparity.empty() ? ref.disparity : static_disparity;
-  mark_changes(ref, image, disparity, noise);
+  mark_depth_changes(disparity, noise);
   quantisation.configure(image.response, image.full_scale);
   view_gain = noise.gain;
   if (right_now != nullptr) {
@@ -314,27 +331,19 @@ void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearI
   verify(out, noise.gain, ref, image);
 }
 
-// The pass over every pixel, one row at a time so that each input is read
-// from memory once: the depth change (depth_change.hpp) against `surface`,
-// and the colour change I_now - I_lit against k sigma(I_lit), as a code per
-// pixel. Most pixels have neither; classify_pixels() visits only the others.
-void ShadowDetector::Impl::mark_changes(const shadow::StoredFrame& ref, const LinearImage& image,
-                                        const cv::Mat& disparity, const shadow::NoiseEstimate& noise) {
-  const cv::Size size = image.rgb.size();
+// The pass over the disparities: the depth change (depth_change.hpp) of
+// every pixel against `surface`, then the moving object by hysteresis. It
+// comes first so that the colour pass can classify each row as it reads it.
+void ShadowDetector::Impl::mark_depth_changes(const cv::Mat& disparity, const shadow::NoiseEstimate& noise) {
+  const cv::Size size = disparity.size();
   const float weak_thr = noise.disparity_threshold_px;
   const float strong = static_cast<float>(config.strong_disparity_change_px);
   const shadow::DepthChangeThresholds t{weak_thr, std::max(weak_thr, strong), strong > 0};
   weak_change.create(size, CV_8UC1);
-  colour_change.create(size, CV_8UC1);
   seeds.clear();
-  const float k = static_cast<float>(config.intensity_k_sigma);
-  for (int y = 0; y < size.height; ++y) {
+  for (int y = 0; y < size.height; ++y)
     shadow::mark_depth_change_row(disparity.ptr<float>(y), surface.ptr<float>(y), size.width, t,
                                   weak_change.ptr<std::uint8_t>(y), y * size.width, seeds);
-    shadow::colour_change_row(image.rgb.ptr<cv::Vec3f>(y), ref.rgb.ptr<cv::Vec3f>(y),
-                              image.flags.ptr<std::uint8_t>(y), ref.flags.ptr<std::uint8_t>(y), size.width,
-                              noise.gain, k, noise, colour_change.ptr<std::uint8_t>(y), row_scratch);
-  }
   // Hysteresis: the weak changes connected to a strong one are the object.
   if (!t.hysteresis) {
     object = weak_change;
@@ -362,9 +371,12 @@ int next_marked(const std::uint8_t* a, const std::uint8_t* b, int x, int cols) {
 
 }  // namespace
 
-// Classes and counts of the pixels that mark_changes() marked, in row order
-// (the moving object's pixels above a candidate, per column, are needed for
-// it: contact_ambiguous).
+// The pass over the colours, fused with the classes: per row, the colour
+// change I_now - I_lit against k sigma(I_lit) (colour_change.hpp) as a code
+// per pixel, then the classes and counts of the pixels with a code or a depth
+// change, while the row's pixels are still in cache. Most pixels have
+// neither. In row order: the moving object's pixels above a candidate, per
+// column, are needed for it (contact_ambiguous).
 void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const LinearImage& image,
                                            const cv::Mat& disparity, const shadow::NoiseEstimate& noise,
                                            ShadowFrameResult& out) {
@@ -374,17 +386,23 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
   object_above.assign(static_cast<std::size_t>(image.rgb.cols), kNaN);
   object_chroma.assign(static_cast<std::size_t>(image.rgb.cols), cv::Vec2f(kNaN, kNaN));
+  object_pending.resize(static_cast<std::size_t>(image.rgb.cols));
+  for (std::vector<int>& rows : object_pending) rows.clear();
   const int cols = image.rgb.cols;
+  const float k = static_cast<float>(config.intensity_k_sigma);
+  row_code.resize(static_cast<std::size_t>(cols));
   for (int y = 0; y < image.rgb.rows; ++y) {
     if (right_now != nullptr) {
       row_disp_now = disparity.ptr<float>(y);
       row_disp_ref = ref.disparity.ptr<float>(y);
       row_max_now = row_max_ref = -1;  // not known yet (views_disagree_at)
     }
-    const auto* code = colour_change.ptr<std::uint8_t>(y);
     const auto* obj = object.ptr<std::uint8_t>(y);
     const auto* fn = image.flags.ptr<std::uint8_t>(y);
     const auto* fr = ref.flags.ptr<std::uint8_t>(y);
+    shadow::colour_change_row(image.rgb.ptr<cv::Vec3f>(y), ref.rgb.ptr<cv::Vec3f>(y), fn, fr, cols,
+                              noise.gain, k, noise, row_code.data());
+    const std::uint8_t* code = row_code.data();
     const float* dn = disparity.ptr<float>(y);
     const float* dr = ref.disparity.ptr<float>(y);
     auto* cls = out.classification.ptr<std::uint8_t>(y);
@@ -392,7 +410,7 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
       const bool fin_n = std::isfinite(dn[x]), fin_r = std::isfinite(dr[x]);
       const bool depth_change = obj[x] != 0;
       if (depth_change) {
-        if (fin_n) note_object(static_cast<std::size_t>(x), dn[x], image.rgb.at<cv::Vec3f>(y, x));
+        if (fin_n) note_object(static_cast<std::size_t>(x), y, dn[x]);
         out.moving.at<std::uint8_t>(y, x) = 255;
         cls[x] = static_cast<std::uint8_t>(C::kMoving);
         ++n.moving;
@@ -482,7 +500,7 @@ Candidate ShadowDetector::Impl::make_candidate(int x, int y, const cv::Vec3f& no
   if (contact_ambiguous(object_above[col], surface.at<float>(y, x), strong_thr)) {
     const auto grey_k2 = static_cast<float>(config.grey_k_sigma * config.grey_k_sigma);
     const cv::Vec2f chroma(std::log(now[0] / now[1]), std::log(now[2] / now[1]));
-    const cv::Vec2f to_object = chroma - object_chroma[col];
+    const cv::Vec2f to_object = chroma - object_chroma_at(col, *now_rgb);
     c.votes = !(s.dot(s) > to_object.dot(to_object) + 2.0f * grey_k2 * c.shift_var);
   }
   const float ratio_tol = static_cast<float>(config.ratio_tolerance);
