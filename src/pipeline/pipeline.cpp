@@ -4,8 +4,10 @@
 //   prepare (needs only the frame, thread-safe):
 //     linearise -> disparity -> depth, normals -> sun -> exposure -> gather maps
 //   finish (carries state from frame to frame, in frame order):
-//     static depth -> search range -> static V_sky (cached) -> shadow differencing
-//     -> samples -> estimate
+//     static depth -> search range -> shadow differencing -> samples -> estimate
+//   and beside finish, on a thread of its own: the static scene's normals and
+//   V_sky (static_scene_updates.hpp), which a frame reports from the update
+//   started kStaticSceneLag frames before it (the first frame waits for its own)
 //
 // so the next frames can be prepared while the current one finishes
 // (pipeline_runner.hpp), and Pipeline::process is prepare then finish.
@@ -24,6 +26,7 @@
 #include "pipeline/search_range.hpp"
 #include "pipeline/stage_timer.hpp"
 #include "pipeline/static_depth.hpp"
+#include "pipeline/static_scene_updates.hpp"
 #include "probeless/pipeline_config.hpp"
 #include "probeless/pose.hpp"
 #include "probeless/stage_configs.hpp"
@@ -77,6 +80,12 @@ struct PipelineSettings {
 // fraction of the frame (0.05 %: 150 px at 640x480, a walker's head at 30 m);
 // stereo noise alone is filtered out by the detector's hysteresis.
 constexpr double kMovingObjectFraction = 5e-4;
+
+// Frames between the start of a static scene update and the frame that joins
+// it (static_scene_updates.hpp): two frames' finishing steps and one frame's
+// preparation run while it does, so a burst of changed static depth (a parked
+// car, a revealed background) is spread over them instead of holding up one.
+constexpr int kStaticSceneLag = 2;
 
 ShadowEvidence evidence_of(const ShadowFrameResult& shadow) {
   ShadowEvidence e;
@@ -171,7 +180,7 @@ void prepare_stages(PreparedFrame& p, const Rig& rig) {
 
 struct Pipeline::Impl {
   Rig rig;
-  StaticGeometryCache vsky_cache;
+  StaticSceneUpdates static_scene;
   StaticDepthModel static_depth;
   ShadowDetector shadows;
   IlluminationEstimator estimator;
@@ -185,7 +194,7 @@ struct Pipeline::Impl {
 
   Impl(const Rig& r, const PipelineConfig& c)
       : rig(r),
-        vsky_cache(r.camera, normal_config(c), vsky_config(c)),
+        static_scene(StaticGeometryCache(r.camera, normal_config(c), vsky_config(c)), kStaticSceneLag),
         shadows(shadow_config(c)),
         estimator(estimator_config(c)),
         history(8, (c.shadow_lag_s + c.shadow_lag_tolerance_s) / 8.0),
@@ -246,6 +255,7 @@ struct Pipeline::Impl {
       shadows.reset();
       history.clear();
       static_depth.reset();
+      static_scene.reset();  // the next frame computes the new view's maps at once
       search.reset(settings_->disparity.num_disparities);
     }
     last_pan = f.pan_deg;
@@ -284,16 +294,18 @@ struct Pipeline::Impl {
   }
 
   // The static scene's depth (without the people walking through it): the
-  // cached V_sky is computed on it, and shadow detection tells the moving
-  // object by it.
+  // static V_sky is computed on it, and shadow detection tells the moving
+  // object by it. "vsky" times what this frame's thread spends on the static
+  // maps: starting or joining an update, or all of it for the first frame and
+  // with vsky_update = "every_frame" (this frame's own depth, from scratch).
   const cv::Mat& update_static_scene(const PreparedFrame& p, StageTimings& ms) {
     StageTimer timer(ms, "vsky");
     const cv::Mat& depth_static = static_depth.update(p.depth, p.frame.t);
     if (config().vsky_update == "every_frame") {
-      vsky_cache = StaticGeometryCache(rig.camera, settings_->normals, vsky_config(config()));
-      vsky_cache.update(p.depth, p.pose);
+      static_scene.reset(StaticGeometryCache(rig.camera, settings_->normals, vsky_config(config())));
+      static_scene.frame(p.depth, p.pose);
     } else {
-      vsky_cache.update(depth_static, p.pose);
+      static_scene.frame(depth_static, p.pose);
     }
     return depth_static;
   }
@@ -348,28 +360,29 @@ struct Pipeline::Impl {
       report.illumination = estimator.update(p.frame.t, p.frame.index, batch, sun_input_of(p.sun, p.pose),
                                              p.exposure, evidence_of(shadow));
     }
-    if (config().keep_scene && vsky_cache.valid()) report.scene = snapshot_of(p);
+    if (config().keep_scene && static_scene.maps().valid()) report.scene = snapshot_of(p);
     last = report.illumination;
     have_frame = true;
     geometry.disparity = p.disparity;
     geometry.depth = p.depth;
     geometry.normals_world = p.normals_world;
-    geometry.vsky = vsky_cache.vsky();
+    geometry.vsky = static_scene.maps().vsky;
     geometry.disparity_search_px = p.search_px;
     last_shadow = std::move(shadow);
     ms["total"] = p.prepare_ms + ms_since(start);
     return report;
   }
 
-  // Copies of the static maps: the cache updates its own in place.
+  // The static maps are shared, not copied: no update edits them once made.
   std::shared_ptr<const SceneSnapshot> snapshot_of(const PreparedFrame& p) {
     auto snap = std::make_shared<SceneSnapshot>();
     snap->frame_index = p.frame.index;
     snap->left_encoded = p.frame.left;
     snap->linear_rgb = p.linear.rgb;
-    snap->depth = vsky_cache.depth().clone();
-    snap->normals_world = vsky_cache.normals_world().clone();
-    snap->vsky = vsky_cache.vsky().clone();
+    const StaticSceneMaps& maps = static_scene.maps();
+    snap->depth = maps.depth;
+    snap->normals_world = maps.normals_world;
+    snap->vsky = maps.vsky;
     snap->camera = rig.camera;
     snap->pose = p.pose;
     return snap;
@@ -434,7 +447,8 @@ std::string Pipeline::reconfigure(const PipelineConfig& config) {
       old.vsky_max_distance_m != config.vsky_max_distance_m ||
       old.normal_max_radius != config.normal_max_radius ||
       old.normal_gravity_snap_deg != config.normal_gravity_snap_deg) {
-    impl_->vsky_cache = StaticGeometryCache(impl_->rig.camera, normal_config(config), vsky_config(config));
+    impl_->static_scene.reset(
+        StaticGeometryCache(impl_->rig.camera, normal_config(config), vsky_config(config)));
     reset += "sky view factor cache recomputed; ";
   }
   // A new estimator config clears the evidence window and the held estimate

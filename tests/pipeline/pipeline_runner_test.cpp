@@ -14,8 +14,10 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <functional>
 #include <mutex>
 #include <stdexcept>
+#include <string_view>
 #include <thread>
 
 using namespace probeless;
@@ -122,6 +124,16 @@ std::string replay_line(FrameReport report) {
   return publish::to_line(publish::illum_message(pub, publish::VectorFrame::Enu)) + pub.report.warning;
 }
 
+// The static V_sky the pipeline reports after a frame, as its bytes: it is
+// updated beside the frames, and must not depend on how fast that ran.
+std::string static_vsky_of(const Pipeline& pipeline) {
+  const cv::Mat& v = pipeline.last_geometry().vsky;
+  if (v.empty()) return " no V_sky";
+  const cv::Mat c = v.isContinuous() ? v : v.clone();
+  return " V_sky " + std::to_string(std::hash<std::string_view>{}(
+                         std::string_view(reinterpret_cast<const char*>(c.data), c.total() * c.elemSize())));
+}
+
 std::vector<std::string> run_with(const Rig& rig, PipelineConfig config, const std::vector<Frame>& frames,
                                   int threads) {
   config.threads = threads;
@@ -139,7 +151,7 @@ std::vector<std::string> run_with(const Rig& rig, PipelineConfig config, const s
           EXPECT_TRUE(run.report.timings_ms.count("total"));
         }
         EXPECT_GE(run.latency_ms, 0.0);
-        lines.push_back(replay_line(run.report));
+        lines.push_back(replay_line(run.report) + static_vsky_of(pipeline));
       });
   return lines;
 }
@@ -148,7 +160,10 @@ std::vector<std::string> one_at_a_time(const Rig& rig, const PipelineConfig& con
                                        const std::vector<Frame>& frames) {
   Pipeline pipeline(rig, config);
   std::vector<std::string> lines;
-  for (const Frame& f : frames) lines.push_back(replay_line(pipeline.process(f)));
+  for (const Frame& f : frames) {
+    const std::string report = replay_line(pipeline.process(f));
+    lines.push_back(report + static_vsky_of(pipeline));
+  }
   return lines;
 }
 

@@ -1,0 +1,110 @@
+#include "pipeline/static_scene_updates.hpp"
+
+#include <stdexcept>
+#include <utility>
+
+namespace probeless {
+
+StaticSceneUpdates::StaticSceneUpdates(StaticGeometryCache cache, int lag)
+    : cache_(std::move(cache)), lag_(lag) {
+  if (lag < 1) throw std::invalid_argument("StaticSceneUpdates: lag must be at least one frame");
+}
+
+StaticSceneUpdates::~StaticSceneUpdates() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+StaticSceneMaps StaticSceneUpdates::run_update(const cv::Mat& depth, const Pose& pose) {
+  cache_.update(depth, pose);
+  // Shallow copies: the cache replaces its maps on the next update instead of
+  // editing them.
+  return StaticSceneMaps{cache_.depth(), cache_.normals_world(), cache_.vsky()};
+}
+
+const StaticSceneMaps& StaticSceneUpdates::frame(const cv::Mat& static_depth, const Pose& pose) {
+  const std::uint64_t t = frames_++;
+  if (!maps_.valid() && !in_flight_) {
+    maps_ = run_update(static_depth, pose);  // the first frame: nothing to report yet
+    return maps_;
+  }
+  if (in_flight_ && t >= started_at_ + static_cast<std::uint64_t>(lag_)) join();
+  if (!in_flight_) {
+    started_at_ = t;
+    start(static_depth.clone(), pose);
+  }
+  return maps_;
+}
+
+void StaticSceneUpdates::start(cv::Mat depth, const Pose& pose) {
+  if (!thread_.joinable()) thread_ = std::thread([this] { worker(); });
+  {
+    std::lock_guard lock(mutex_);
+    job_depth_ = std::move(depth);
+    job_pose_ = pose;
+    has_job_ = true;
+    done_ = false;
+  }
+  in_flight_ = true;
+  cv_.notify_all();
+}
+
+void StaticSceneUpdates::join() {
+  if (!in_flight_) return;
+  std::unique_lock lock(mutex_);
+  cv_.wait(lock, [&] { return done_; });
+  in_flight_ = false;
+  done_ = false;
+  if (error_) {
+    std::exception_ptr e = std::exchange(error_, nullptr);
+    std::rethrow_exception(e);
+  }
+  maps_ = std::move(result_);
+  result_ = {};
+}
+
+void StaticSceneUpdates::worker() {
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    cv_.wait(lock, [&] { return has_job_ || stop_; });
+    if (stop_) return;
+    has_job_ = false;
+    cv::Mat depth = std::move(job_depth_);
+    const Pose pose = job_pose_;
+    lock.unlock();
+    StaticSceneMaps maps;
+    std::exception_ptr error;
+    try {
+      maps = run_update(depth, pose);
+    } catch (...) {
+      error = std::current_exception();
+    }
+    depth.release();
+    lock.lock();
+    result_ = std::move(maps);
+    error_ = error;
+    done_ = true;
+    cv_.notify_all();
+  }
+}
+
+void StaticSceneUpdates::reset() {
+  try {
+    join();
+  } catch (const std::exception&) {
+    // The maps are being dropped: an update that failed has nothing to give.
+  }
+  maps_ = {};
+  frames_ = 0;
+}
+
+void StaticSceneUpdates::reset(StaticGeometryCache cache) {
+  reset();
+  cache_ = std::move(cache);
+}
+
+}  // namespace probeless

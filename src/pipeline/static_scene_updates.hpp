@@ -1,0 +1,85 @@
+// Internal: the static scene's normals and V_sky (StaticGeometryCache) brought
+// up to date on a thread of their own, off the frames' critical path.
+//
+// Which maps a frame reports is fixed by the frame sequence alone, never by
+// how fast the update ran, so every run of the same frames reports the same
+// maps (sequential or overlapped, loaded machine or idle):
+// - The first frame (and the first after reset()) has no maps: its update runs
+//   at once and the frame waits for it.
+// - Otherwise, when no update is in flight, frame t starts one with its own
+//   static depth and pose, and frame t + lag joins it (waiting for it if it is
+//   not done yet) and reports its maps; frames t .. t + lag - 1 report the
+//   maps of the update joined before. At most one update is in flight, so
+//   updates start every `lag` frames and the maps a frame reports are those of
+//   the static depth between lag and 2 lag - 1 frames earlier.
+// The static depth of the frames in between is not lost: the static depth
+// model accumulates it, and the next update compares against what the cache
+// last saw.
+#pragma once
+
+#include "probeless/geometry.hpp"
+#include "probeless/pose.hpp"
+
+#include <opencv2/core.hpp>
+
+#include <condition_variable>
+#include <cstdint>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+namespace probeless {
+
+// The maps one update left: shared, never edited afterwards (the cache makes
+// new ones for each update), so a reader may keep them while the next update
+// runs.
+struct StaticSceneMaps {
+  cv::Mat depth, normals_world, vsky;
+  bool valid() const { return !vsky.empty(); }
+};
+
+class StaticSceneUpdates {
+ public:
+  // `lag` >= 1 frames between an update's start and the frame that joins it.
+  StaticSceneUpdates(StaticGeometryCache cache, int lag);
+  ~StaticSceneUpdates();
+  StaticSceneUpdates(const StaticSceneUpdates&) = delete;
+  StaticSceneUpdates& operator=(const StaticSceneUpdates&) = delete;
+
+  // One frame's turn (frames in order): `static_depth` is copied, so the
+  // caller may change it afterwards. Returns the maps this frame reports.
+  const StaticSceneMaps& frame(const cv::Mat& static_depth, const Pose& pose);
+
+  // Waits for an update in flight and forgets the maps: the next frame starts
+  // afresh (a new pose, new knobs). With `cache`, the cache is replaced too.
+  void reset();
+  void reset(StaticGeometryCache cache);
+
+  const StaticSceneMaps& maps() const { return maps_; }
+  int lag() const { return lag_; }
+
+ private:
+  void start(cv::Mat depth, const Pose& pose);
+  void join();  // waits for the update in flight and takes its maps
+  void worker();
+  StaticSceneMaps run_update(const cv::Mat& depth, const Pose& pose);
+
+  StaticGeometryCache cache_;  // touched only by the update in flight, or with none in flight
+  int lag_;
+  StaticSceneMaps maps_;      // what frames report
+  std::uint64_t frames_ = 0;  // frames since the last reset
+  std::uint64_t started_at_ = 0;
+  bool in_flight_ = false;  // an update was started and not joined (the frames' thread's view)
+
+  // The hand-over to the worker thread.
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool has_job_ = false, done_ = false, stop_ = false;
+  cv::Mat job_depth_;
+  Pose job_pose_;
+  StaticSceneMaps result_;
+  std::exception_ptr error_;
+  std::thread thread_;
+};
+
+}  // namespace probeless
