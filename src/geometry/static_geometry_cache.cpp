@@ -37,17 +37,18 @@ bool same_normal(const cv::Vec3f& a, const cv::Vec3f& b) {
                  std::abs(a[2] - b[2]) <= kNormalTolerance);
 }
 
-// Takes the normals of `fitted` where they differ from `kept` beyond the
-// tolerance; returns 1 there.
-cv::Mat take_changed_normals(const cv::Mat& fitted, cv::Mat& kept) {
+// Makes `fitted` the new normals: the old ones of `kept` where the fit moved
+// them by no more than the tolerance, the fit where it did; returns 1 there.
+// (Written into the fitted map, a new one, so no copy of the kept map is made.)
+cv::Mat keep_unchanged_normals(cv::Mat& fitted, const cv::Mat& kept) {
   cv::Mat changed(fitted.size(), CV_8U);
   for (int y = 0; y < fitted.rows; ++y) {
-    const cv::Vec3f* f = fitted.ptr<cv::Vec3f>(y);
-    cv::Vec3f* k = kept.ptr<cv::Vec3f>(y);
+    cv::Vec3f* f = fitted.ptr<cv::Vec3f>(y);
+    const cv::Vec3f* k = kept.ptr<cv::Vec3f>(y);
     uchar* out = changed.ptr<uchar>(y);
     for (int x = 0; x < fitted.cols; ++x) {
       out[x] = !same_normal(f[x], k[x]);
-      if (out[x]) k[x] = f[x];
+      if (!out[x]) f[x] = k[x];
     }
   }
   return changed;
@@ -108,9 +109,9 @@ bool StaticGeometryCache::update(const cv::Mat& static_depth, const Pose& pose) 
   // New maps, not edits of the old ones: the maps handed out stay as they were.
   depth_ = depth_.clone();
   static_depth.copyTo(depth_, changed);
-  normals_ = normals_.clone();
-  const cv::Mat normals_changed =
-      take_changed_normals(estimate_normals(depth_, camera_, pose_, normal_config_), normals_);
+  cv::Mat fitted = estimate_normals(depth_, camera_, pose_, normal_config_);
+  const cv::Mat normals_changed = keep_unchanged_normals(fitted, normals_);
+  normals_ = std::move(fitted);
   const hemisphere::FieldUpdate done = field_->update(depth_, normals_, changed, normals_changed);
   vsky_ = field_->vsky().clone();
   ++partial_updates_;

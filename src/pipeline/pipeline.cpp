@@ -33,6 +33,10 @@
 
 #include <opencv2/imgproc.hpp>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -104,6 +108,22 @@ SunInput sun_input_of(const SolarPosition& sun, const Pose& pose) {
   in.elevation_deg = sun.elevation_deg;
   in.R_world_from_camera = pose.R_world_from_camera;
   return in;
+}
+
+// Frames in flight allocate and free maps of 0.3-4 MB on several threads
+// (the frames' own, the static scene's, OpenCV's workers). glibc raises its
+// mmap threshold to the size of every large block freed, after which such
+// maps come from per-thread arenas that keep the freed memory: +20-30 MB of
+// peak RSS over a replay. A fixed threshold returns each map to the system
+// when it is freed, and two arenas bound what the small allocations keep.
+void bound_heap_growth() {
+#if defined(__GLIBC__)
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+    mallopt(M_ARENA_MAX, 2);
+  });
+#endif
 }
 
 }  // namespace
@@ -199,6 +219,7 @@ struct Pipeline::Impl {
         estimator(estimator_config(c)),
         history(8, (c.shadow_lag_s + c.shadow_lag_tolerance_s) / 8.0),
         search(c.num_disparities) {
+    bound_heap_growth();
     apply(c);
   }
 
