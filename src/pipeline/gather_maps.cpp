@@ -45,7 +45,9 @@ GatherMaps make_gather_maps(std::int64_t index, TimePoint t, double scale, const
 void GatherHistory::push(GatherMaps maps) {
   if (!entries_.empty() && seconds_between(entries_.back().t, maps.t) < spacing_s_) return;
   entries_.push_back(std::move(maps));
-  while (entries_.size() > capacity_) entries_.pop_front();
+  const TimePoint newest = entries_.back().t;
+  while (entries_.size() > capacity_ || seconds_between(entries_.front().t, newest) > max_age_s_)
+    entries_.pop_front();
 }
 
 const GatherMaps* GatherHistory::find(std::int64_t index, TimePoint t, double tolerance_s) const {

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <limits>
 
 namespace probeless {
 
@@ -33,11 +34,14 @@ GatherMaps make_gather_maps(std::int64_t index, TimePoint t, double scale, const
                             const cv::Mat& linear_rgb);
 
 // A bounded history of GatherMaps. Entries are kept at least min_spacing_s
-// apart, so a high frame rate does not push the lag's reference out.
+// apart, so a high frame rate does not push the lag's reference out, and no
+// longer than max_age_s behind the newest (an entry no later find can return
+// holds 2 MB of maps for nothing).
 class GatherHistory {
  public:
-  GatherHistory(std::size_t capacity, double min_spacing_s)
-      : capacity_(capacity), spacing_s_(min_spacing_s) {}
+  GatherHistory(std::size_t capacity, double min_spacing_s,
+                double max_age_s = std::numeric_limits<double>::infinity())
+      : capacity_(capacity), spacing_s_(min_spacing_s), max_age_s_(max_age_s) {}
   void push(GatherMaps maps);
   // The entry with this frame index, else the one nearest in time within tolerance_s; nullptr if none.
   const GatherMaps* find(std::int64_t index, TimePoint t, double tolerance_s) const;
@@ -47,6 +51,7 @@ class GatherHistory {
  private:
   std::size_t capacity_;
   double spacing_s_;
+  double max_age_s_;
   std::deque<GatherMaps> entries_;
 };
 

@@ -110,6 +110,15 @@ SunInput sun_input_of(const SolarPosition& sun, const Pose& pose) {
   return in;
 }
 
+// The lit frames' gather maps. A frame's shadow reference lies within
+// lag_tolerance_s of lag_s before it, and the history returns an entry within
+// lag_tolerance_s of the reference: an entry more than lag_s + 2
+// lag_tolerance_s older than the newest is never returned again.
+GatherHistory gather_history(const PipelineConfig& c) {
+  return GatherHistory(8, (c.shadow_lag_s + c.shadow_lag_tolerance_s) / 8.0,
+                       c.shadow_lag_s + 2 * c.shadow_lag_tolerance_s);
+}
+
 // Frames in flight allocate and free maps of 0.3-4 MB on several threads
 // (the frames' own, the static scene's, OpenCV's workers). glibc raises its
 // mmap threshold to the size of every large block freed, after which such
@@ -217,7 +226,7 @@ struct Pipeline::Impl {
         static_scene(StaticGeometryCache(r.camera, normal_config(c), vsky_config(c)), kStaticSceneLag),
         shadows(shadow_config(c)),
         estimator(estimator_config(c)),
-        history(8, (c.shadow_lag_s + c.shadow_lag_tolerance_s) / 8.0),
+        history(gather_history(c)),
         search(c.num_disparities) {
     bound_heap_growth();
     apply(c);
@@ -461,7 +470,7 @@ std::string Pipeline::reconfigure(const PipelineConfig& config) {
   if (old.shadow_lag_s != config.shadow_lag_s ||
       old.shadow_lag_tolerance_s != config.shadow_lag_tolerance_s) {
     impl_->shadows = ShadowDetector(shadow_config(config));
-    impl_->history = GatherHistory(8, (config.shadow_lag_s + config.shadow_lag_tolerance_s) / 8.0);
+    impl_->history = gather_history(config);
     reset += "shadow history reset; ";
   }
   if (old.vsky_directions != config.vsky_directions || old.vsky_steps != config.vsky_steps ||

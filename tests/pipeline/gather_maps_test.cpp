@@ -54,3 +54,14 @@ TEST(GatherHistory, FindsByIndexThenByTimeAndStaysBounded) {
   h.push(maps(10, 2.30, 1.0));  // closer than the spacing to the last: not stored
   EXPECT_EQ(h.find(10, TimePoint{}, 0.0), nullptr);
 }
+
+TEST(GatherHistory, DropsEntriesOlderThanTheMaximumAgeBehindTheNewest) {
+  GatherHistory h(8, 0.1, 0.76);
+  for (int i = 0; i < 6; ++i) h.push(maps(i, i * 0.25, 1.0));  // t = 0 .. 1.25 s
+  // Kept: t = 0.5 .. 1.25 s (at most 0.75 s behind the newest); dropped: 0 and
+  // 0.25 s, which the capacity alone would keep.
+  EXPECT_EQ(h.size(), 4u);
+  EXPECT_EQ(h.find(1, TimePoint{}, 0.0), nullptr);
+  ASSERT_NE(h.find(2, TimePoint{}, 0.0), nullptr);
+  EXPECT_EQ(h.find(2, TimePoint{}, 0.0)->index, 2);
+}
