@@ -4,8 +4,10 @@
 //   prepare (needs only the frame, thread-safe):
 //     linearise -> disparity -> depth, normals -> sun -> exposure -> gather maps
 //   finish (carries state from frame to frame, in frame order):
-//     static depth -> search range -> static V_sky (cached) -> shadow differencing
-//     -> samples -> estimate
+//     static depth -> search range -> shadow differencing -> samples -> estimate
+//   and beside finish, on a thread of its own: the static scene's normals and
+//   V_sky (static_scene_updates.hpp), which a frame reports from the update
+//   started kStaticSceneLag frames before it (the first frame waits for its own)
 //
 // so the next frames can be prepared while the current one finishes
 // (pipeline_runner.hpp), and Pipeline::process is prepare then finish.
@@ -24,11 +26,16 @@
 #include "pipeline/search_range.hpp"
 #include "pipeline/stage_timer.hpp"
 #include "pipeline/static_depth.hpp"
+#include "pipeline/static_scene_updates.hpp"
 #include "probeless/pipeline_config.hpp"
 #include "probeless/pose.hpp"
 #include "probeless/stage_configs.hpp"
 
 #include <opencv2/imgproc.hpp>
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <chrono>
 #include <cmath>
@@ -78,6 +85,12 @@ struct PipelineSettings {
 // stereo noise alone is filtered out by the detector's hysteresis.
 constexpr double kMovingObjectFraction = 5e-4;
 
+// Frames between the start of a static scene update and the frame that joins
+// it (static_scene_updates.hpp): two frames' finishing steps and one frame's
+// preparation run while it does, so a burst of changed static depth (a parked
+// car, a revealed background) is spread over them instead of holding up one.
+constexpr int kStaticSceneLag = 2;
+
 ShadowEvidence evidence_of(const ShadowFrameResult& shadow) {
   ShadowEvidence e;
   e.compared = shadow.compared;
@@ -95,6 +108,31 @@ SunInput sun_input_of(const SolarPosition& sun, const Pose& pose) {
   in.elevation_deg = sun.elevation_deg;
   in.R_world_from_camera = pose.R_world_from_camera;
   return in;
+}
+
+// The lit frames' gather maps. A frame's shadow reference lies within
+// lag_tolerance_s of lag_s before it, and the history returns an entry within
+// lag_tolerance_s of the reference: an entry more than lag_s + 2
+// lag_tolerance_s older than the newest is never returned again.
+GatherHistory gather_history(const PipelineConfig& c) {
+  return GatherHistory(8, (c.shadow_lag_s + c.shadow_lag_tolerance_s) / 8.0,
+                       c.shadow_lag_s + 2 * c.shadow_lag_tolerance_s);
+}
+
+// Frames in flight allocate and free maps of 0.3-4 MB on several threads
+// (the frames' own, the static scene's, OpenCV's workers). glibc raises its
+// mmap threshold to the size of every large block freed, after which such
+// maps come from per-thread arenas that keep the freed memory: +20-30 MB of
+// peak RSS over a replay. A fixed threshold returns each map to the system
+// when it is freed, and two arenas bound what the small allocations keep.
+void bound_heap_growth() {
+#if defined(__GLIBC__)
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+    mallopt(M_ARENA_MAX, 2);
+  });
+#endif
 }
 
 }  // namespace
@@ -171,7 +209,7 @@ void prepare_stages(PreparedFrame& p, const Rig& rig) {
 
 struct Pipeline::Impl {
   Rig rig;
-  StaticGeometryCache vsky_cache;
+  StaticSceneUpdates static_scene;
   StaticDepthModel static_depth;
   ShadowDetector shadows;
   IlluminationEstimator estimator;
@@ -185,11 +223,12 @@ struct Pipeline::Impl {
 
   Impl(const Rig& r, const PipelineConfig& c)
       : rig(r),
-        vsky_cache(r.camera, normal_config(c), vsky_config(c)),
+        static_scene(StaticGeometryCache(r.camera, normal_config(c), vsky_config(c)), kStaticSceneLag),
         shadows(shadow_config(c)),
         estimator(estimator_config(c)),
-        history(8, (c.shadow_lag_s + c.shadow_lag_tolerance_s) / 8.0),
+        history(gather_history(c)),
         search(c.num_disparities) {
+    bound_heap_growth();
     apply(c);
   }
 
@@ -246,6 +285,7 @@ struct Pipeline::Impl {
       shadows.reset();
       history.clear();
       static_depth.reset();
+      static_scene.reset();  // the next frame computes the new view's maps at once
       search.reset(settings_->disparity.num_disparities);
     }
     last_pan = f.pan_deg;
@@ -284,16 +324,18 @@ struct Pipeline::Impl {
   }
 
   // The static scene's depth (without the people walking through it): the
-  // cached V_sky is computed on it, and shadow detection tells the moving
-  // object by it.
+  // static V_sky is computed on it, and shadow detection tells the moving
+  // object by it. "vsky" times what this frame's thread spends on the static
+  // maps: starting or joining an update, or all of it for the first frame and
+  // with vsky_update = "every_frame" (this frame's own depth, from scratch).
   const cv::Mat& update_static_scene(const PreparedFrame& p, StageTimings& ms) {
     StageTimer timer(ms, "vsky");
     const cv::Mat& depth_static = static_depth.update(p.depth, p.frame.t);
     if (config().vsky_update == "every_frame") {
-      vsky_cache = StaticGeometryCache(rig.camera, settings_->normals, vsky_config(config()));
-      vsky_cache.update(p.depth, p.pose);
+      static_scene.reset(StaticGeometryCache(rig.camera, settings_->normals, vsky_config(config())));
+      static_scene.frame(p.depth, p.pose);
     } else {
-      vsky_cache.update(depth_static, p.pose);
+      static_scene.frame(depth_static, p.pose);
     }
     return depth_static;
   }
@@ -348,28 +390,29 @@ struct Pipeline::Impl {
       report.illumination = estimator.update(p.frame.t, p.frame.index, batch, sun_input_of(p.sun, p.pose),
                                              p.exposure, evidence_of(shadow));
     }
-    if (config().keep_scene && vsky_cache.valid()) report.scene = snapshot_of(p);
+    if (config().keep_scene && static_scene.maps().valid()) report.scene = snapshot_of(p);
     last = report.illumination;
     have_frame = true;
     geometry.disparity = p.disparity;
     geometry.depth = p.depth;
     geometry.normals_world = p.normals_world;
-    geometry.vsky = vsky_cache.vsky();
+    geometry.vsky = static_scene.maps().vsky;
     geometry.disparity_search_px = p.search_px;
     last_shadow = std::move(shadow);
     ms["total"] = p.prepare_ms + ms_since(start);
     return report;
   }
 
-  // Copies of the static maps: the cache updates its own in place.
+  // The static maps are shared, not copied: no update edits them once made.
   std::shared_ptr<const SceneSnapshot> snapshot_of(const PreparedFrame& p) {
     auto snap = std::make_shared<SceneSnapshot>();
     snap->frame_index = p.frame.index;
     snap->left_encoded = p.frame.left;
     snap->linear_rgb = p.linear.rgb;
-    snap->depth = vsky_cache.depth().clone();
-    snap->normals_world = vsky_cache.normals_world().clone();
-    snap->vsky = vsky_cache.vsky().clone();
+    const StaticSceneMaps& maps = static_scene.maps();
+    snap->depth = maps.depth;
+    snap->normals_world = maps.normals_world;
+    snap->vsky = maps.vsky;
     snap->camera = rig.camera;
     snap->pose = p.pose;
     return snap;
@@ -427,14 +470,15 @@ std::string Pipeline::reconfigure(const PipelineConfig& config) {
   if (old.shadow_lag_s != config.shadow_lag_s ||
       old.shadow_lag_tolerance_s != config.shadow_lag_tolerance_s) {
     impl_->shadows = ShadowDetector(shadow_config(config));
-    impl_->history = GatherHistory(8, (config.shadow_lag_s + config.shadow_lag_tolerance_s) / 8.0);
+    impl_->history = gather_history(config);
     reset += "shadow history reset; ";
   }
   if (old.vsky_directions != config.vsky_directions || old.vsky_steps != config.vsky_steps ||
       old.vsky_max_distance_m != config.vsky_max_distance_m ||
       old.normal_max_radius != config.normal_max_radius ||
       old.normal_gravity_snap_deg != config.normal_gravity_snap_deg) {
-    impl_->vsky_cache = StaticGeometryCache(impl_->rig.camera, normal_config(config), vsky_config(config));
+    impl_->static_scene.reset(
+        StaticGeometryCache(impl_->rig.camera, normal_config(config), vsky_config(config)));
     reset += "sky view factor cache recomputed; ";
   }
   // A new estimator config clears the evidence window and the held estimate
