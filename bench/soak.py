@@ -97,6 +97,9 @@ def main():
     # The RSS slope after the first tenth (allocator and caches warm up).
     warm = [s for s in samples if s[0] >= 0.1 * a.minutes * 60] or samples
     slope, slope_se = fit_slope([s[0] / 3600.0 for s in warm], [s[1] for s in warm])
+    # A leak grows in both halves; warm-up ends well within the first.
+    late = [s for s in samples if s[0] >= 0.5 * a.minutes * 60] or samples
+    slope_late, slope_late_se = fit_slope([s[0] / 3600.0 for s in late], [s[1] for s in late])
     span = a.minutes * 60
     first = [l for t, l, _ in latencies if t - t0 < 0.1 * span]
     last = [l for t, l, _ in latencies if t - t0 > 0.9 * span]
@@ -104,7 +107,9 @@ def main():
     last_proc = [p for t, _, p in latencies if t - t0 > 0.9 * span and p is not None]
     report = {
         "minutes": a.minutes, "watchers": a.watchers, "reports_received": len(latencies),
-        "rss_mb_start": samples[0][1], "rss_mb_end": samples[-1][1], "rss_slope_mb_per_h": slope,
+        "rss_mb_start": samples[0][1], "rss_mb_end": samples[-1][1], "rss_mb_max": max(s[1] for s in samples),
+        "rss_slope_mb_per_h": slope, "rss_slope_stderr_mb_per_h": slope_se,
+        "rss_slope_second_half_mb_per_h": slope_late, "rss_slope_second_half_stderr_mb_per_h": slope_late_se,
         "fds_start": samples[0][2], "fds_end": samples[-1][2], "fds_min": min(s[2] for s in samples),
         "fds_max": max(s[2] for s in samples),
         "latency_ms_first_tenth": {"p50": percentile(first, 0.5), "p99": percentile(first, 0.99)},
