@@ -25,13 +25,13 @@ struct BenchRow {
   // From a frame handed to the pipeline to its report, over every frame of the
   // timed passes (frames preloaded: the pipeline is never starved).
   double latency_p50_ms = 0, latency_p99_ms = 0;
-  double cpu_ms_per_frame = 0;   // median of the frames' summed stage times
+  double cpu_ms_per_frame = 0;   // process CPU ms (all threads) per frame, median over passes
   double bare_disparity_ms = 0;  // the preset's disparity alone, median (NaN: camera-supplied)
   // throughput / bare-disparity throughput (1000 / bare_disparity_ms), each
   // pass against a bare pass right after it, median over passes.
   double throughput_ratio = 0;
   double peak_rss_mb = 0;
-  std::map<std::string, double> stage_ms;  // median CPU ms per stage and frame
+  std::map<std::string, double> stage_ms;  // median wall ms per stage and frame
   nlohmann::json accuracy;                 // the eval keys (null without truth)
 };
 

@@ -43,7 +43,7 @@ void print_row(const BenchRow& r) {
   std::printf("  bare disparity %s ms (%s fps)  throughput / bare %s  CPU %s ms/frame\n",
               fmt(r.bare_disparity_ms).c_str(), fmt(1000.0 / r.bare_disparity_ms, "%.1f").c_str(),
               fmt(r.throughput_ratio).c_str(), fmt(r.cpu_ms_per_frame).c_str());
-  std::printf("  stages CPU (ms):");
+  std::printf("  stages wall (ms):");
   for (const auto& [k, v] : r.stage_ms)
     if (k != "total") std::printf(" %s %s", k.c_str(), fmt(v).c_str());
   std::printf("\n");

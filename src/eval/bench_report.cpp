@@ -145,8 +145,9 @@ std::string bench_markdown(const std::vector<BenchSummary>& summaries) {
   row("latency p50 / p99 (worst) ms", [](const BenchSummary& s) {
     return fixed(s.latency_p50_ms, "%.1f") + " / " + fixed(s.latency_p99_ms, "%.1f");
   });
-  row("CPU ms per frame", [](const BenchSummary& s) { return fixed(s.cpu_ms_per_frame, "%.1f"); });
-  row("stages CPU ms: disparity, geometry, gather, vsky, shadow, samples, estimate",
+  row("CPU ms per frame (all threads)",
+      [](const BenchSummary& s) { return fixed(s.cpu_ms_per_frame, "%.1f"); });
+  row("stages wall ms: disparity, geometry, gather, vsky, shadow, samples, estimate",
       [](const BenchSummary& s) {
         std::string t;
         for (const char* k : {"disparity", "geometry", "gather", "vsky", "shadow", "samples", "estimate"})

@@ -16,6 +16,8 @@
 #include <cmath>
 #include <random>
 
+#include <sys/resource.h>
+
 namespace probeless {
 
 namespace fs = std::filesystem;
@@ -81,19 +83,30 @@ double ms_between(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
+// CPU milliseconds (user + system) of every thread of this process so far: the
+// frames' own threads, the static scene's and OpenCV's workers alike.
+double process_cpu_ms() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  const auto ms = [](const timeval& t) { return t.tv_sec * 1e3 + t.tv_usec / 1e3; };
+  return ms(u.ru_utime) + ms(u.ru_stime);
+}
+
 // What the timed passes of one preset over one recording collect.
 struct PassTimes {
-  std::map<std::string, std::vector<double>> stages;  // CPU ms per stage, every frame
-  std::vector<double> latency_ms;                     // every frame
-  std::vector<double> wall_ms_per_frame, ratio;       // one per pass
+  std::map<std::string, std::vector<double>> stages;        // wall ms per stage, every frame
+  std::vector<double> latency_ms;                           // every frame
+  std::vector<double> wall_ms_per_frame, cpu_ms_per_frame;  // one per pass
+  std::vector<double> ratio;                                // one per pass
 };
 
 // One pass over the preloaded frames with a fresh pipeline; returns the wall
-// milliseconds per frame.
+// milliseconds per frame and adds the pass's process CPU ms per frame.
 double timed_pass(const Rig& rig, const PipelineConfig& config, const std::vector<Frame>& frames,
                   PassTimes& times) {
   Pipeline pipeline(rig, config);
   std::size_t next = 0;
+  const double cpu_start = process_cpu_ms();
   const auto start = Clock::now();
   run_frames(
       pipeline,
@@ -104,7 +117,9 @@ double timed_pass(const Rig& rig, const PipelineConfig& config, const std::vecto
         for (const auto& [k, v] : run.report.timings_ms) times.stages[k].push_back(v);
         times.latency_ms.push_back(run.latency_ms);
       });
-  return ms_between(start, Clock::now()) / static_cast<double>(std::max<std::size_t>(1, frames.size()));
+  const double n = static_cast<double>(std::max<std::size_t>(1, frames.size()));
+  times.cpu_ms_per_frame.push_back((process_cpu_ms() - cpu_start) / n);
+  return ms_between(start, Clock::now()) / n;
 }
 
 nlohmann::json measure_preset(const fs::path& recording, const PipelineConfig& config, int repeat) {
@@ -130,6 +145,7 @@ nlohmann::json measure_preset(const fs::path& recording, const PipelineConfig& c
   return nlohmann::json{{"frames", times.latency_ms.size()},
                         {"stages", stage_json},
                         {"wall_ms", number_or_null(median_of_finite(times.wall_ms_per_frame))},
+                        {"cpu_ms", number_or_null(median_of_finite(times.cpu_ms_per_frame))},
                         {"p50", number_or_null(quantile_of_finite(times.latency_ms, 0.5))},
                         {"p99", number_or_null(quantile_of_finite(times.latency_ms, 0.99))},
                         {"bare", number_or_null(median_of_finite(bare))},
@@ -155,7 +171,7 @@ BenchRow bench_preset(const fs::path& recording, const std::string& preset, int 
   row.throughput_fps = row.ms_per_frame > 0 ? 1000.0 / row.ms_per_frame : NAN;
   row.latency_p50_ms = number_or_nan(v["p50"]);
   row.latency_p99_ms = number_or_nan(v["p99"]);
-  row.cpu_ms_per_frame = row.stage_ms.count("total") ? row.stage_ms["total"] : NAN;
+  row.cpu_ms_per_frame = number_or_nan(v["cpu_ms"]);
   row.bare_disparity_ms = number_or_nan(v["bare"]);
   row.throughput_ratio = number_or_nan(v["ratio"]);
   row.peak_rss_mb = child.peak_rss_mb;
