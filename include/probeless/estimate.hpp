@@ -152,6 +152,12 @@ struct ExposureInput {
   // luminance of the frame's usable linear pixels, or the relative exposure
   // from camera metadata. NaN or <= 0: unknown, taken as 1 (fixed exposure).
   double level = NAN;
+  // The camera's relative exposure from its metadata (relative_exposure() of
+  // the frame's exposure time and gain; include/probeless/frame.hpp), when the
+  // frame carries both. Set and positive, it is the level in place of `level`:
+  // an image's own median moves with the light as well as with the camera's
+  // gain, the camera's values only with the gain.
+  std::optional<double> camera_exposure;
   // Median linear RGB of the frame's usable pixels: the level of a SkyOnly
   // estimate when there are no shadow samples. NaN = unknown.
   cv::Vec3d frame_median{NAN, NAN, NAN};

@@ -186,7 +186,7 @@ struct IlluminationEstimator::Impl {
     const bool s_ok = std::isfinite(sn) && sn > 0.5 && sn < 1.5;
     if (s_ok) s /= sn;
     sun_z = s_ok ? s[2] : 1.0;
-    const double level = std::isfinite(ex.level) && ex.level > 0 ? ex.level : 1.0;
+    const double level = exposure_level(ex);  // the camera's metadata when it has some
     if (!s_ok)
       return no_estimate("no estimate: the sun direction is not a unit vector", sun, {0, 0, 1}, t, idx);
     if (!sun.above_horizon || s[2] <= 0) {

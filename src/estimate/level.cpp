@@ -2,9 +2,16 @@
 #include "level.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numbers>
 
 namespace probeless::estimate_detail {
+
+double exposure_level(const ExposureInput& exposure) {
+  const auto usable = [](double v) { return std::isfinite(v) && v > 0; };
+  if (exposure.camera_exposure && usable(*exposure.camera_exposure)) return *exposure.camera_exposure;
+  return usable(exposure.level) ? exposure.level : 1.0;
+}
 
 std::array<double, 3> albedo_prior_level(const std::vector<const Sample*>& inliers, const ModelParams& p,
                                          LightModel model, double albedo_prior) {

@@ -21,6 +21,14 @@ inline double luminance(const std::array<double, 3>& v) {
   return 0.2126 * v[0] + 0.7152 * v[1] + 0.0722 * v[2];
 }
 
+// The exposure level the frame's values are divided by (and the published
+// level multiplied by): the camera's relative exposure when its metadata gives
+// one, else the image's own level, else 1 (a fixed exposure). Values of frames
+// at different gains then combine in the same units either way; with the
+// metadata a change of the light (a cloud) stays in S instead of being taken
+// for the camera's gain by the image's median.
+double exposure_level(const ExposureInput& exposure);
+
 // Median albedo-prior level S per channel (relative to the exposure level).
 std::array<double, 3> albedo_prior_level(const std::vector<const Sample*>& inliers, const ModelParams& p,
                                          LightModel model, double albedo_prior);

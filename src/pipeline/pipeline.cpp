@@ -159,6 +159,7 @@ void prepare_stages(PreparedFrame& p, const Rig& rig) {
     StageTimer timer(ms, "exposure");
     p.exposure = exposure_of(p.linear);
     p.exposure.ground_mean = ground_mean_of(p.linear, p.normals_world);
+    p.exposure.camera_exposure = relative_exposure(f.exposure);
   }
   {
     StageTimer timer(ms, "gather");

@@ -84,5 +84,23 @@ TEST(Level, WhiteBalanceMakesTheUpFacingIrradianceGreyAtTheSameLuminance) {
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(night[c], luminance(S), 1e-12) << c;
 }
 
+TEST(Level, TheCamerasExposureIsTheLevelWhenItHasOneElseTheImagesElseOne) {
+  ExposureInput ex;
+  EXPECT_EQ(exposure_level(ex), 1.0);  // nothing known: a fixed exposure
+  ex.level = 0.21;
+  EXPECT_EQ(exposure_level(ex), 0.21);
+  ex.camera_exposure = 6250.0;  // 5000 us at 1.94 dB
+  EXPECT_EQ(exposure_level(ex), 6250.0);
+  ex.level = NAN;
+  EXPECT_EQ(exposure_level(ex), 6250.0);
+  for (double unusable : {0.0, -1.0, double(NAN), double(INFINITY)}) {
+    ex.camera_exposure = unusable;
+    ex.level = 0.21;
+    EXPECT_EQ(exposure_level(ex), 0.21) << unusable;
+    ex.level = -3;
+    EXPECT_EQ(exposure_level(ex), 1.0) << unusable;
+  }
+}
+
 }  // namespace
 }  // namespace probeless::estimate_detail
