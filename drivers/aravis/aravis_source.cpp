@@ -115,7 +115,8 @@ Frame AravisSource::split(const AravisDevice::Buffer& buffer) const {
     }
     return f;
   }
-  const cv::Mat both = to_rgb(buffer.part(0));
+  // The halves are copied out of the buffer: an RGB8 image needs no copy of its own first.
+  const cv::Mat both = rgb_view(buffer.part(0));
   if (both.cols != 2 * w || both.rows != h)
     throw std::runtime_error(describe() + ": the camera sends " + std::to_string(both.cols) + "x" +
                              std::to_string(both.rows) + " images; side by side views of the rig's " +

@@ -28,6 +28,9 @@ class AravisSource : public DeviceSource {
   AravisSource(AravisSettings settings, Rig rig, SourceLogFn log);
   ~AravisSource() override;
   std::string describe() const override;
+  // The GigE Vision stream packet size the first camera negotiated (bytes);
+  // 0 while no camera is open or for other transports.
+  std::size_t packet_size() const { return devices_.empty() ? 0 : devices_.front()->packet_size(); }
 
  protected:
   void open_device() override;

@@ -110,20 +110,25 @@ std::string pixel_format_name(std::uint32_t format) {
   }
 }
 
-cv::Mat to_rgb(const RawImage& image) {
+namespace {
+
+cv::Mat converted(const RawImage& image, bool copy) {
   Layout layout{};
   if (!layout_of(image.pixel_format, layout))
     throw std::invalid_argument("pixel format " + pixel_format_name(image.pixel_format) +
                                 " is not supported (Mono8/10/12/16, Bayer*8, RGB8, BGR8, YUV422)");
   const cv::Mat raw = wrap(image, layout.type);
+  if (layout.code < 0) return copy ? raw.clone() : raw;
   cv::Mat rgb;
-  if (layout.code < 0)
-    rgb = raw.clone();
-  else
-    cv::cvtColor(raw, rgb, layout.code);
+  cv::cvtColor(raw, rgb, layout.code);
   if (layout.left_shift > 0) rgb *= (1 << layout.left_shift);
   return rgb;
 }
+
+}  // namespace
+
+cv::Mat to_rgb(const RawImage& image) { return converted(image, true); }
+cv::Mat rgb_view(const RawImage& image) { return converted(image, false); }
 
 cv::Mat to_disparity(const RawImage& image, double scale, int invalid) {
   if (image.pixel_format != pfnc::kMono16 && image.pixel_format != pfnc::kCoord3D_C16)

@@ -41,6 +41,9 @@ struct RawImage {
 // images become grey RGB. Throws std::invalid_argument naming the format when
 // it is not supported, or when the data is shorter than width x height needs.
 cv::Mat to_rgb(const RawImage& image);
+// The same, but RGB8 data is not copied: the result is then a view of
+// image.data, valid only while the buffer is (for a caller that copies out of it).
+cv::Mat rgb_view(const RawImage& image);
 
 // A camera's 16-bit disparity (Mono16 or Coord3D_C16) as CV_32F pixels:
 // value / scale, NaN where value == invalid.

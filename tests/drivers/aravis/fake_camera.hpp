@@ -26,10 +26,12 @@ class FakeCameraFeed {
   // For AravisDeviceConfig::on_open: installs the fill pattern on the opened camera.
   std::function<void(_ArvCamera*)> installer() {
     return [this](_ArvCamera* camera) {
-      ArvFakeCamera* fake = arv_fake_device_get_fake_camera(ARV_FAKE_DEVICE(arv_camera_get_device(camera)));
-      arv_fake_camera_set_fill_pattern(fake, &FakeCameraFeed::fill, this);
+      install(arv_fake_device_get_fake_camera(ARV_FAKE_DEVICE(arv_camera_get_device(camera))));
     };
   }
+  // Serves the images from `fake`, e.g. the camera behind an in-process
+  // ArvGvFakeCamera (arv_gv_fake_camera_get_fake_camera).
+  void install(ArvFakeCamera* fake) { arv_fake_camera_set_fill_pattern(fake, &FakeCameraFeed::fill, this); }
 
   // The image index served in frame `id`.
   std::size_t index_of(std::uint64_t id) const { return static_cast<std::size_t>(id % images_.size()); }

@@ -46,6 +46,18 @@ TEST(PixelFormat, RgbBgrAndMonoKeepTheirValuesInRgbOrder) {
   EXPECT_EQ(to_rgb(raw(px, 3, 2, pfnc::kMono8)).at<cv::Vec3b>(1, 2), cv::Vec3b(60, 60, 60));
 }
 
+TEST(PixelFormat, TheViewOfRgbDataIsTheBufferAndOtherFormatsAreConverted) {
+  const std::vector<std::uint8_t> px = {10, 20, 30, 40, 50, 60};
+  const cv::Mat view = rgb_view(raw(px, 2, 1, pfnc::kRGB8));
+  EXPECT_EQ(view.data, px.data());  // no copy: the caller copies the views out
+  EXPECT_EQ(view.at<cv::Vec3b>(0, 1), cv::Vec3b(40, 50, 60));
+  EXPECT_NE(to_rgb(raw(px, 2, 1, pfnc::kRGB8)).data, px.data());
+  const cv::Mat bgr = rgb_view(raw(px, 2, 1, pfnc::kBGR8));
+  EXPECT_NE(bgr.data, px.data());
+  EXPECT_EQ(bgr.at<cv::Vec3b>(0, 1), cv::Vec3b(60, 50, 40));
+  EXPECT_THROW(rgb_view(raw(px, 3, 1, pfnc::kRGB8)), std::invalid_argument);  // 9 bytes needed
+}
+
 TEST(PixelFormat, TwelveBitMonoFillsTheSixteenBitRange) {
   const std::vector<std::uint16_t> px = {4095, 1};
   const RawImage image{px.data(), px.size() * 2, 2, 1, pfnc::kMono12};
