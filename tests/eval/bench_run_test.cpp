@@ -1,0 +1,52 @@
+// bench_preset on a small synthetic recording: the figures a bench row reports
+// are measured, finite and consistent with each other (no timing thresholds:
+// speed itself is measured only by the bench).
+#include "probeless/bench.hpp"
+#include "probeless/synth.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+namespace probeless {
+namespace {
+
+SynthConfig small_scene() {
+  SynthConfig c;
+  c.width = 160;
+  c.height = 120;
+  c.frames = 6;
+  c.sky_samples = 16;
+  c.occluder_sky_samples = 8;
+  return c;
+}
+
+TEST(BenchRun, ARowReportsMeasuredTimesCpuAndMemory) {
+  test::TempDir dir;
+  write_synthetic_recording(dir.path(), small_scene());
+  const BenchRow row = bench_preset(dir.path(), "fast", 2, 2);
+  EXPECT_EQ(row.preset, "fast");
+  EXPECT_EQ(row.threads, 2);
+  EXPECT_EQ(row.frames, 12u);  // every frame of both passes
+  EXPECT_GT(row.ms_per_frame, 0);
+  EXPECT_NEAR(row.throughput_fps * row.ms_per_frame, 1000.0, 1e-6);
+  // CPU of the whole process over the timed passes (getrusage), not a sum of
+  // stage wall times: positive, and at most what every core could have spent
+  // (2 frames in flight plus the static scene's thread and OpenCV's workers
+  // cannot exceed the machine's cores times the wall time).
+  ASSERT_TRUE(std::isfinite(row.cpu_ms_per_frame));
+  EXPECT_GT(row.cpu_ms_per_frame, 0);
+  const double cores = std::max(1u, std::thread::hardware_concurrency());
+  EXPECT_LE(row.cpu_ms_per_frame, row.ms_per_frame * cores * 1.05 + 1.0);
+  EXPECT_TRUE(std::isfinite(row.bare_disparity_ms));
+  EXPECT_GT(row.peak_rss_mb, 1);
+  ASSERT_TRUE(row.stage_ms.count("disparity"));
+  EXPECT_GT(row.stage_ms.at("disparity"), 0);
+  EXPECT_TRUE(row.accuracy.is_object());  // synthetic recordings carry truth
+}
+
+}  // namespace
+}  // namespace probeless
