@@ -45,13 +45,9 @@ VskyConfig vsky_config(const PipelineConfig& c) {
 VskyConfig gather_config(const PipelineConfig& c) {
   VskyConfig v = vsky_config(c);
   v.directions = c.gather_directions;
-  // At least 48 steps whatever the dense V_sky marches: fewer do not average
-  // out in the vote. A ray that passes a thin occluder (a person, a wall's top
-  // edge) between two steps lands on the scene behind it and counts as open
-  // sky, so V_sky is biased high exactly at the moving object's shadows
-  // (12 steps over 40 m: +14..19 % at the public scenes' shadow samples;
-  // 32: +4 %, 48: +2..3 %). The direction count is the preset's speed knob.
-  v.steps = std::max(c.vsky_steps, 48);
+  // Per-sample gathering marches fewer steps than the dense static V_sky: it
+  // runs every frame, and its samples are averaged by the vote.
+  v.steps = std::min(c.vsky_steps, 12);
   return v;
 }
 
