@@ -5,7 +5,10 @@
 namespace probeless::cli {
 
 void PipelineOptions::add_to(CLI::App& cmd) {
-  cmd.add_option("--preset", preset, "speed/accuracy preset: fast, balanced, accurate")
+  cmd.add_option(
+         "--preset", preset,
+         "speed/accuracy preset: fast, balanced, accurate (with --config it replaces the file's preset; "
+         "the knobs the file sets still apply)")
       ->check(CLI::IsMember(preset_names()));
   cmd.add_option("--config", config_file, "a probelessd TOML config whose [pipeline] tables to use")
       ->check(CLI::ExistingFile);
@@ -14,16 +17,32 @@ void PipelineOptions::add_to(CLI::App& cmd) {
       ->check(CLI::Range(1, 64));
 }
 
+namespace {
+
+// The file's tables with [pipeline] preset set to `name`: a knob set on its
+// own in the file wins over the preset, whichever way the preset was chosen
+// (docs/presets.md). A [pipeline] that is no table is left for the parser to
+// refuse with its line.
+void replace_preset(toml::table& root, const std::string& name) {
+  if (toml::table* pipeline = root["pipeline"].as_table())
+    pipeline->insert_or_assign("preset", name);
+  else if (!root.contains("pipeline"))
+    root.insert("pipeline", toml::table{{"preset", name}});
+}
+
+}  // namespace
+
 PipelineConfig PipelineOptions::resolve() const {
-  PipelineConfig c = preset_config("balanced");
+  PipelineConfig c = preset_config(preset.empty() ? "balanced" : preset);
   if (!config_file.empty()) {
     try {
-      c = parse_pipeline_config(toml::parse_file(config_file), config_file);
+      toml::table root = toml::parse_file(config_file);
+      if (!preset.empty()) replace_preset(root, preset);
+      c = parse_pipeline_config(root, config_file);
     } catch (const toml::parse_error& e) {
       throw InputError(config_file, static_cast<int>(e.source().begin.line), std::string(e.description()));
     }
   }
-  if (!preset.empty()) c = preset_config(preset);
   if (threads > 0) c.threads = threads;
   return c;
 }

@@ -17,8 +17,10 @@ struct PipelineOptions {
   int threads = 0;  // --threads; 0 keeps the config's
 
   void add_to(CLI::App& cmd);
-  // The config: the file's [pipeline] tables when given, then --preset (which
-  // replaces the file's preset and its knobs), then --threads. Throws InputError for a bad file.
+  // The config: --preset (balanced when not given), replacing the file's
+  // [pipeline] preset when a file is given; then the knobs the file sets on
+  // their own, which win over either preset; then --threads. Throws
+  // InputError for a bad file.
   PipelineConfig resolve() const;
 };
 

@@ -3,3 +3,7 @@ probeless_test(cli_tests SOURCES replay_command_test.cpp record_command_test.cpp
                DEPENDS probeless_recording)
 add_dependencies(cli_tests probeless)
 target_compile_definitions(cli_tests PRIVATE PROBELESS_TEST_VERSION="${PROJECT_VERSION}")
+
+# The options shared by the pipeline commands, compiled in: they are no library of their own.
+probeless_test(cli_options_tests SOURCES pipeline_options_test.cpp ${PROJECT_SOURCE_DIR}/src/cli/pipeline_options.cpp
+               DEPENDS probeless_core CLI11::CLI11)
