@@ -10,6 +10,14 @@ find_package(CLI11 REQUIRED)
 find_package(GeographicLib REQUIRED)
 pkg_check_modules(ERFA REQUIRED IMPORTED_TARGET erfa)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+if(PROBELESS_BUILD_FUZZ)
+  # The fuzz build compiles toml++ in (its header-only mode) so that the config
+  # parser is instrumented too: the pkg-config flags would select the
+  # distribution's uninstrumented shared library (TOML_HEADER_ONLY=0).
+  set_target_properties(PkgConfig::TOMLPP PROPERTIES INTERFACE_COMPILE_OPTIONS "" INTERFACE_LINK_LIBRARIES ""
+                                                     INTERFACE_LINK_OPTIONS "")
+  target_compile_definitions(PkgConfig::TOMLPP INTERFACE TOML_HEADER_ONLY=1)
+endif()
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 pkg_check_modules(FLANN REQUIRED IMPORTED_TARGET flann)
 if(PROBELESS_BUILD_TESTS)

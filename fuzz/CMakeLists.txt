@@ -32,7 +32,8 @@ add_library(probeless_fuzz_config STATIC
             ${PROJECT_SOURCE_DIR}/src/pipeline/pipeline_config.cpp ${PROJECT_SOURCE_DIR}/src/pipeline/toml_fields.cpp)
 target_include_directories(probeless_fuzz_config PUBLIC ${PROJECT_SOURCE_DIR}/include
                            PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/src/service)
-target_compile_definitions(probeless_fuzz_config PUBLIC TOML_HEADER_ONLY=1 ASIO_STANDALONE)
+# toml++ is header-only in the fuzz build (cmake/ProbelessDependencies.cmake).
+target_compile_definitions(probeless_fuzz_config PUBLIC ASIO_STANDALONE)
 target_link_libraries(probeless_fuzz_config PUBLIC probeless_drivers probeless_client probeless_geographiclib
                       nlohmann_json::nlohmann_json spdlog::spdlog opencv_core)
 
