@@ -44,6 +44,12 @@ struct FrameReport {
   std::shared_ptr<const SceneSnapshot> scene;  // with PipelineConfig::keep_scene, else null
 };
 
+// Sets the process's glibc allocator for frames in flight (a fixed mmap
+// threshold, two arenas) so freed frame maps go back to the system; a policy
+// of the whole process, so the programs call it once at start, not the
+// library. A no-op elsewhere than glibc.
+void bound_heap_growth();
+
 struct PipelineConfig;  // pipeline_config.hpp
 struct PreparedFrame;   // the frame-local results of Pipeline::prepare
 

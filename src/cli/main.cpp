@@ -1,10 +1,12 @@
 // probeless: the command-line tools (replay, eval, synth, sun, bench, ...).
 #include "cli/commands.hpp"
 #include "probeless/exit_codes.hpp"
+#include "probeless/pipeline.hpp"
 
 #include <algorithm>
 
 int main(int argc, char** argv) {
+  probeless::bound_heap_growth();
   CLI::App app{"probeless: outdoor illumination from a stereo camera, without a light probe"};
   app.set_version_flag("--version", std::string("probeless ") + PROBELESS_VERSION);
   app.require_subcommand(1);

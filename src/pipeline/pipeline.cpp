@@ -119,6 +119,8 @@ GatherHistory gather_history(const PipelineConfig& c) {
                        c.shadow_lag_s + 2 * c.shadow_lag_tolerance_s);
 }
 
+}  // namespace
+
 // Frames in flight allocate and free maps of 0.3-4 MB on several threads
 // (the frames' own, the static scene's, OpenCV's workers). glibc raises its
 // mmap threshold to the size of every large block freed, after which such
@@ -134,8 +136,6 @@ void bound_heap_growth() {
   });
 #endif
 }
-
-}  // namespace
 
 // Everything of a frame that needs only the frame itself.
 struct PreparedFrame {
@@ -229,7 +229,6 @@ struct Pipeline::Impl {
         estimator(estimator_config(c)),
         history(gather_history(c)),
         search(c.num_disparities) {
-    bound_heap_growth();
     apply(c);
   }
 
