@@ -7,3 +7,9 @@ if(bench_sources)
   # For the benchmarks that replay the shared recordings beside the repository.
   target_compile_definitions(probeless_microbench PRIVATE PROBELESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# k_decompose: the k error of a recording with truth, one estimated quantity
+# at a time replaced by the truth (a diagnostic, docs/estimator.md).
+add_executable(k_decompose k_decompose.cpp)
+target_link_libraries(k_decompose PRIVATE probeless_core)
+target_include_directories(k_decompose PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -1,0 +1,334 @@
+// k_decompose: where the sun/sky ratio k's error of a recording comes from.
+//
+// Runs the pipeline over a recording with truth and, beside it, feeds its own
+// estimators with shadow samples in which one estimated quantity at a time is
+// replaced by the truth: the geometry the samples are gathered in (stereo or
+// truth depth and normals), the shadow pixels (the shadow stage's or the truth
+// dynamic_shadow mask), the per-sample V_sky and sky moment (gathered, or a
+// dense reference march on truth depth), the gather's march steps and the
+// indirect term (on / off). Prints, per variant, the signed error of the median
+// k per channel and the mean relative bias of the samples' V_sky (shadowed and
+// lit) against the reference march at the same pixels.
+//
+//   k_decompose DIR [--preset P] [--steps 12,48] [--reference-dirs 256]
+//
+// A diagnostic: the pipeline's published figures come from `probeless eval`.
+#include "pipeline/frame_measures.hpp"
+#include "pipeline/gather_maps.hpp"
+#include "pipeline/sample_builder.hpp"
+#include "probeless/estimate.hpp"
+#include "probeless/geometry.hpp"
+#include "probeless/pipeline.hpp"
+#include "probeless/pipeline_config.hpp"
+#include "probeless/recording.hpp"
+#include "probeless/response.hpp"
+#include "probeless/stage_configs.hpp"
+#include "probeless/sun.hpp"
+#include "probeless/truth.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace probeless {
+namespace {
+
+// StereoTruthWalker: stereo depth, but the truth's within a few pixels of the moving object.
+// StereoTruthShadow: the same on the moving object's shadow.
+enum class Geometry { Stereo, Truth, StereoTruthWalker, StereoTruthShadow };
+enum class Pixels { Pipeline, Truth };
+
+struct Variant {
+  std::string name;
+  Geometry geometry = Geometry::Stereo;
+  Geometry normals = Geometry::Stereo;
+  Pixels pixels = Pixels::Pipeline;
+  int steps = 12;
+  bool indirect = true;
+  bool reference_vsky = false;  // V_sky and M of every sample from the reference march
+};
+
+// What the tool keeps of a frame: its linear image and both geometries, full
+// resolution and as the gather maps the pipeline would march.
+struct FrameData {
+  TimePoint t;
+  LinearImage image;  // the left image, linear, with its flags
+  cv::Mat linear, depth_stereo, normals_stereo, depth_truth, normals_truth;
+  cv::Mat depth_walker;    // stereo depth with the truth's around the moving object
+  cv::Mat depth_shadow;    // stereo depth with the truth's on the moving object's shadow
+  GatherMaps maps[4][2];  // [depth source][normal source]
+  double exposure_factor = 1;
+};
+
+struct VariantState {
+  Variant v;
+  std::unique_ptr<IlluminationEstimator> estimator;
+  std::array<std::vector<double>, 3> k_rel;  // k / k_true per sun frame
+  double vs_bias_sum = 0, vl_bias_sum = 0;   // sum of V / V_ref - 1 over frames
+  int vbias_frames = 0;
+  long long samples = 0;
+};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+std::vector<Variant> variants(const std::vector<int>& steps) {
+  std::vector<Variant> out;
+  for (const int s : steps) {
+    const std::string st = " " + std::to_string(s) + " steps";
+    for (const bool g : {true, false}) {
+      const std::string gs = g ? "" : ", G off";
+      out.push_back({"stereo" + st + gs, Geometry::Stereo, Geometry::Stereo, Pixels::Pipeline, s, g, false});
+      out.push_back({"stereo, ref V" + st + gs, Geometry::Stereo, Geometry::Stereo, Pixels::Pipeline, s, g,
+                     true});
+      out.push_back({"stereo, truth at walker" + st + gs, Geometry::StereoTruthWalker, Geometry::Stereo,
+                     Pixels::Pipeline, s, g, false});
+      out.push_back({"stereo, truth at shadow" + st + gs, Geometry::StereoTruthShadow, Geometry::Stereo,
+                     Pixels::Pipeline, s, g, false});
+      out.push_back({"truth depth" + st + gs, Geometry::Truth, Geometry::Stereo, Pixels::Pipeline, s, g, false});
+      out.push_back({"truth depth+n" + st + gs, Geometry::Truth, Geometry::Truth, Pixels::Pipeline, s, g, false});
+      out.push_back({"truth depth+n+mask" + st + gs, Geometry::Truth, Geometry::Truth, Pixels::Truth, s, g,
+                     false});
+      out.push_back({"truth all, ref V" + st + gs, Geometry::Truth, Geometry::Truth, Pixels::Truth, s, g, true});
+    }
+  }
+  return out;
+}
+
+// The truth's shadow observations of frame i against frame i - lag, the lit
+// pixel brought to frame i's exposure (as the shadow stage's gain does).
+ShadowFrameResult truth_observations(const Truth& truth, const FrameData& now, const FrameData& lit,
+                                     std::size_t i, int lag) {
+  ShadowFrameResult r;
+  r.compared = true;
+  r.index = static_cast<std::int64_t>(i);
+  r.reference_index = static_cast<std::int64_t>(i) - lag;
+  const cv::Mat mask = truth_mask(truth, "dynamic_shadow", i);
+  const cv::Mat occl = truth_mask(truth, "occluder", i - static_cast<std::size_t>(lag));
+  const float gain = static_cast<float>(now.exposure_factor / lit.exposure_factor);
+  for (int y = 0; y < mask.rows; ++y)
+    for (int x = 0; x < mask.cols; ++x) {
+      if (!mask.at<std::uint8_t>(y, x) || (!occl.empty() && occl.at<std::uint8_t>(y, x))) continue;
+      ShadowObservation o;
+      o.x = x, o.y = y;
+      o.lit = lit.linear.at<cv::Vec3f>(y, x) * gain;
+      o.shadow = now.linear.at<cv::Vec3f>(y, x);
+      r.observations.push_back(o);
+    }
+  return r;
+}
+
+// The reference march's V_sky and M at a pixel, shadowed and lit frame.
+struct Reference {
+  HemisphereSample shadowed, lit;
+};
+using ReferenceCache = std::map<std::pair<int, int>, Reference>;
+
+// V_sky and M of the samples from a dense march on truth depth and normals
+// (computed once per pixel and frame, shared by the variants).
+void reference_vsky(std::vector<ShadowSample>& samples, const FrameData& now, const FrameData& lit,
+                    const Rig& rig, const VskyConfig& ref, ReferenceCache& cache, bool replace, double& vs_bias,
+                    double& vl_bias) {
+  std::vector<cv::Point> px;
+  for (const auto& s : samples)
+    if (!cache.count({s.x, s.y})) px.emplace_back(s.x, s.y);
+  const auto hs = gather_hemisphere(px, now.depth_truth, now.normals_truth, now.linear, rig.camera, rig.pose, ref);
+  const auto hl = gather_hemisphere(px, lit.depth_truth, lit.normals_truth, lit.linear, rig.camera, rig.pose, ref);
+  for (std::size_t j = 0; j < px.size(); ++j) cache[{px[j].x, px[j].y}] = {hs[j], hl[j]};
+  double ss = 0, sr = 0, ls = 0, lr = 0;
+  for (auto& s : samples) {
+    const Reference& r = cache.at({s.x, s.y});
+    if (!std::isfinite(r.shadowed.vsky) || !std::isfinite(r.lit.vsky)) continue;
+    ss += s.vsky_shadowed, sr += r.shadowed.vsky;
+    ls += s.vsky_lit, lr += r.lit.vsky;
+    if (!replace) continue;
+    s.vsky_shadowed = r.shadowed.vsky, s.vsky_lit = r.lit.vsky;
+    s.sky_moment_shadowed = r.shadowed.sky_moment, s.sky_moment_lit = r.lit.sky_moment;
+  }
+  vs_bias = sr > 0 ? ss / sr - 1 : NAN;
+  vl_bias = lr > 0 ? ls / lr - 1 : NAN;
+}
+
+struct Args {
+  std::string dir, preset = "balanced";
+  std::vector<int> steps{12, 48};
+  int reference_dirs = 256;
+  float margin = -1;  // the gather's noise_margin_rel, when >= 0
+  bool only_stereo = false;
+};
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string s = argv[i];
+    if (s == "--preset" && i + 1 < argc)
+      a.preset = argv[++i];
+    else if (s == "--steps" && i + 1 < argc) {
+      a.steps.clear();
+      std::stringstream ss(argv[++i]);
+      for (std::string t; std::getline(ss, t, ',');) a.steps.push_back(std::stoi(t));
+    } else if (s == "--margin" && i + 1 < argc)
+      a.margin = std::stof(argv[++i]);
+    else if (s == "--only-stereo")
+      a.only_stereo = true;
+    else if (s == "--reference-dirs" && i + 1 < argc)
+      a.reference_dirs = std::stoi(argv[++i]);
+    else
+      a.dir = s;
+  }
+  if (a.dir.empty()) {
+    std::fprintf(stderr, "usage: k_decompose DIR [--preset P] [--steps 12,48] [--reference-dirs N]\n");
+    std::exit(2);
+  }
+  return a;
+}
+
+FrameData frame_data(const Frame& f, const Pipeline& pipeline, const Truth& truth, const Rig& rig,
+                     const PipelineConfig& cfg, std::size_t i) {
+  FrameData d;
+  d.t = f.t;
+  d.image = linearise(f.left, rig.camera.response, response_config(cfg));
+  d.linear = d.image.rgb;
+  d.depth_stereo = pipeline.last_geometry().depth.clone();
+  d.normals_stereo = pipeline.last_geometry().normals_world.clone();
+  d.depth_truth = truth_depth_m(truth, i);
+  d.normals_truth = truth_normals(truth, i);
+  d.exposure_factor = truth.exposure(i);
+  d.depth_walker = d.depth_stereo.clone();
+  const cv::Mat occl = truth_mask(truth, "occluder", i);
+  if (!occl.empty()) {
+    cv::Mat near;
+    cv::dilate(occl, near, cv::Mat(), cv::Point(-1, -1), 24);
+    d.depth_truth.copyTo(d.depth_walker, near);
+  }
+  d.depth_shadow = d.depth_stereo.clone();
+  const cv::Mat dyn = truth_mask(truth, "dynamic_shadow", i);
+  if (!dyn.empty()) {
+    cv::Mat near;
+    cv::dilate(dyn, near, cv::Mat(), cv::Point(-1, -1), 4);
+    d.depth_truth.copyTo(d.depth_shadow, near);
+  }
+  const cv::Mat* depth[4] = {&d.depth_stereo, &d.depth_truth, &d.depth_walker, &d.depth_shadow};
+  const cv::Mat* normals[2] = {&d.normals_stereo, &d.normals_truth};
+  for (int a = 0; a < 4; ++a)
+    for (int b = 0; b < 2; ++b)
+      d.maps[a][b] = make_gather_maps(static_cast<std::int64_t>(i), f.t, cfg.gather_scale, rig.camera, rig.pose,
+                                      *depth[a], *normals[b], d.linear);
+  return d;
+}
+
+void step_variant(VariantState& vs, const Args& args, const PipelineConfig& cfg, const Rig& rig,
+                  const Truth& truth, const std::map<std::size_t, FrameData>& frames, std::size_t i,
+                  const ShadowFrameResult& pipeline_shadows, const ShadowEvidence& evidence,
+                  ReferenceCache (&caches)[2]) {
+  const Variant& v = vs.v;
+  const int lag = truth.diff_lag_frames;
+  const FrameData& now = frames.at(i);
+  ShadowFrameResult truth_shadows;
+  const ShadowFrameResult* shadows = &pipeline_shadows;
+  std::size_t lit_index = pipeline_shadows.compared ? static_cast<std::size_t>(pipeline_shadows.reference_index) : i;
+  if (v.pixels == Pixels::Truth) {
+    if (i < static_cast<std::size_t>(lag)) return;
+    lit_index = i - static_cast<std::size_t>(lag);
+    truth_shadows = truth_observations(truth, now, frames.at(lit_index), i, lag);
+    shadows = &truth_shadows;
+  }
+  std::vector<ShadowSample> samples;
+  const int g = static_cast<int>(v.geometry), n = v.normals == Geometry::Truth;
+  const cv::Mat& normals = n ? now.normals_truth : now.normals_stereo;
+  if (shadows->compared && frames.count(lit_index)) {
+    SampleBuilderConfig sc{cfg.max_votes, v.indirect, gather_config(cfg)};
+    sc.gather.steps = v.steps;
+    if (args.margin >= 0) sc.gather.noise_margin_rel = args.margin;
+    samples = build_samples(*shadows, normals, now.maps[g][n], &frames.at(lit_index).maps[g][n], sc);
+    VskyConfig ref = vsky_config(cfg);
+    ref.directions = args.reference_dirs;
+    ref.steps = 96;
+    double bs = NAN, bl = NAN;
+    if (!samples.empty()) {
+      reference_vsky(samples, now, frames.at(lit_index), rig, ref, caches[v.pixels == Pixels::Truth],
+                     v.reference_vsky, bs, bl);
+      if (std::isfinite(bs) && std::isfinite(bl)) vs.vs_bias_sum += bs, vs.vl_bias_sum += bl, ++vs.vbias_frames;
+    }
+  }
+  vs.samples += static_cast<long long>(samples.size());
+  const SolarPosition sun = solar_position(rig.site, now.t, solar_options(cfg));
+  SunInput in;
+  in.direction_enu = sun.direction_enu;
+  in.above_horizon = sun.above_horizon;
+  in.azimuth_deg = sun.azimuth_deg;
+  in.elevation_deg = sun.elevation_deg;
+  in.R_world_from_camera = rig.pose.R_world_from_camera;
+  ExposureInput exposure = exposure_of(now.image);
+  exposure.ground_mean = ground_mean_of(now.image, now.normals_stereo);
+  const Illumination ill = vs.estimator->update(now.t, static_cast<std::int64_t>(i), samples, in, exposure, evidence);
+  if (!ill.sun_present || i < static_cast<std::size_t>(lag)) return;
+  const TruthFrameLight light = truth.light(i);
+  for (int c = 0; c < 3; ++c) vs.k_rel[c].push_back(ill.ratio_sun_over_sky[c] / light.ratio_sun_over_sky[c]);
+}
+
+int run(int argc, char** argv) {
+  const Args args = parse(argc, argv);
+  RecordingReader reader(args.dir);
+  const Truth truth = read_truth(args.dir);
+  const Rig& rig = reader.rig();
+  PipelineConfig cfg = preset_config(args.preset);
+  Pipeline pipeline(rig, cfg);
+  std::vector<VariantState> states;
+  for (const Variant& v : variants(args.steps)) {
+    if (args.only_stereo && v.name.find("stereo") != 0 && v.name.find("truth depth ") != 0) continue;
+    VariantState s;
+    s.v = v;
+    EstimatorConfig ec = estimator_config(cfg);
+    ec.use_indirect = v.indirect;
+    s.estimator = std::make_unique<IlluminationEstimator>(ec);
+    states.push_back(std::move(s));
+  }
+  std::map<std::size_t, FrameData> frames;
+  for (std::size_t i = 0; i < reader.size(); ++i) {
+    const Frame f = reader.load(i);
+    pipeline.process(f);
+    frames[i] = frame_data(f, pipeline, truth, rig, cfg, i);
+    while (!frames.empty() && frames.begin()->first + 8 < i) frames.erase(frames.begin());
+    const ShadowFrameResult& sh = pipeline.last_shadows();
+    ShadowEvidence ev;
+    ev.compared = sh.compared;
+    ev.moving_object = sh.compared && sh.counts.moving > 0;
+    ReferenceCache caches[2];
+    for (auto& s : states) step_variant(s, args, cfg, rig, truth, frames, i, sh, ev, caches);
+    std::fprintf(stderr, "frame %zu done\n", i);
+  }
+  std::printf("%s (%s): signed error of the median k (R/G/B %%), samples' V_sky bias vs reference (shadow/lit %%)\n",
+              args.dir.c_str(), args.preset.c_str());
+  for (const auto& s : states) {
+    std::printf("  %-36s k %+6.1f %+6.1f %+6.1f   V %+5.1f / %+5.1f   (%lld samples)\n", s.v.name.c_str(),
+                100 * (median(s.k_rel[0]) - 1), 100 * (median(s.k_rel[1]) - 1), 100 * (median(s.k_rel[2]) - 1),
+                s.vbias_frames ? 100 * s.vs_bias_sum / s.vbias_frames : NAN,
+                s.vbias_frames ? 100 * s.vl_bias_sum / s.vbias_frames : NAN, s.samples);
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace probeless
+
+int main(int argc, char** argv) {
+  try {
+    return probeless::run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "k_decompose: %s\n", e.what());
+    return 1;
+  }
+}
