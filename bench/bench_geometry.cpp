@@ -120,6 +120,7 @@ BENCHMARK(BM_GatherHemisphere)
     ->Args({32, 12, 0})
     ->Args({32, 12, 1})
     ->Args({32, 24, 1})
+    ->Args({32, 48, 1})
     ->Args({16, 12, 1})
     ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond);

@@ -10,7 +10,10 @@
 // k per channel and the mean relative bias of the samples' V_sky (shadowed and
 // lit) against the reference march at the same pixels.
 //
-//   k_decompose DIR [--preset P] [--steps 12,48] [--reference-dirs 256]
+//   k_decompose DIR [--preset P] [--steps 12,48] [--reference-dirs 256] [--margin REL] [--only-stereo]
+//
+// --margin sets the gather's noise_margin_rel; --only-stereo keeps the variants
+// with stereo depth and "truth depth" (the fast subset).
 //
 // A diagnostic: the pipeline's published figures come from `probeless eval`.
 #include "pipeline/frame_measures.hpp"
@@ -189,7 +192,7 @@ Args parse(int argc, char** argv) {
       a.dir = s;
   }
   if (a.dir.empty()) {
-    std::fprintf(stderr, "usage: k_decompose DIR [--preset P] [--steps 12,48] [--reference-dirs N]\n");
+    std::fprintf(stderr, "usage: k_decompose DIR [--preset P] [--steps 12,48] [--reference-dirs N] [--margin REL] [--only-stereo]\n");
     std::exit(2);
   }
   return a;
