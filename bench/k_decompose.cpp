@@ -66,8 +66,8 @@ struct FrameData {
   TimePoint t;
   LinearImage image;  // the left image, linear, with its flags
   cv::Mat linear, depth_stereo, normals_stereo, depth_truth, normals_truth;
-  cv::Mat depth_walker;    // stereo depth with the truth's around the moving object
-  cv::Mat depth_shadow;    // stereo depth with the truth's on the moving object's shadow
+  cv::Mat depth_walker;   // stereo depth with the truth's around the moving object
+  cv::Mat depth_shadow;   // stereo depth with the truth's on the moving object's shadow
   GatherMaps maps[4][2];  // [depth source][normal source]
   double exposure_factor = 1;
 };
@@ -94,17 +94,20 @@ std::vector<Variant> variants(const std::vector<int>& steps) {
     for (const bool g : {true, false}) {
       const std::string gs = g ? "" : ", G off";
       out.push_back({"stereo" + st + gs, Geometry::Stereo, Geometry::Stereo, Pixels::Pipeline, s, g, false});
-      out.push_back({"stereo, ref V" + st + gs, Geometry::Stereo, Geometry::Stereo, Pixels::Pipeline, s, g,
-                     true});
+      out.push_back(
+          {"stereo, ref V" + st + gs, Geometry::Stereo, Geometry::Stereo, Pixels::Pipeline, s, g, true});
       out.push_back({"stereo, truth at walker" + st + gs, Geometry::StereoTruthWalker, Geometry::Stereo,
                      Pixels::Pipeline, s, g, false});
       out.push_back({"stereo, truth at shadow" + st + gs, Geometry::StereoTruthShadow, Geometry::Stereo,
                      Pixels::Pipeline, s, g, false});
-      out.push_back({"truth depth" + st + gs, Geometry::Truth, Geometry::Stereo, Pixels::Pipeline, s, g, false});
-      out.push_back({"truth depth+n" + st + gs, Geometry::Truth, Geometry::Truth, Pixels::Pipeline, s, g, false});
-      out.push_back({"truth depth+n+mask" + st + gs, Geometry::Truth, Geometry::Truth, Pixels::Truth, s, g,
-                     false});
-      out.push_back({"truth all, ref V" + st + gs, Geometry::Truth, Geometry::Truth, Pixels::Truth, s, g, true});
+      out.push_back(
+          {"truth depth" + st + gs, Geometry::Truth, Geometry::Stereo, Pixels::Pipeline, s, g, false});
+      out.push_back(
+          {"truth depth+n" + st + gs, Geometry::Truth, Geometry::Truth, Pixels::Pipeline, s, g, false});
+      out.push_back(
+          {"truth depth+n+mask" + st + gs, Geometry::Truth, Geometry::Truth, Pixels::Truth, s, g, false});
+      out.push_back(
+          {"truth all, ref V" + st + gs, Geometry::Truth, Geometry::Truth, Pixels::Truth, s, g, true});
     }
   }
   return out;
@@ -142,13 +145,15 @@ using ReferenceCache = std::map<std::pair<int, int>, Reference>;
 // V_sky and M of the samples from a dense march on truth depth and normals
 // (computed once per pixel and frame, shared by the variants).
 void reference_vsky(std::vector<ShadowSample>& samples, const FrameData& now, const FrameData& lit,
-                    const Rig& rig, const VskyConfig& ref, ReferenceCache& cache, bool replace, double& vs_bias,
-                    double& vl_bias) {
+                    const Rig& rig, const VskyConfig& ref, ReferenceCache& cache, bool replace,
+                    double& vs_bias, double& vl_bias) {
   std::vector<cv::Point> px;
   for (const auto& s : samples)
     if (!cache.count({s.x, s.y})) px.emplace_back(s.x, s.y);
-  const auto hs = gather_hemisphere(px, now.depth_truth, now.normals_truth, now.linear, rig.camera, rig.pose, ref);
-  const auto hl = gather_hemisphere(px, lit.depth_truth, lit.normals_truth, lit.linear, rig.camera, rig.pose, ref);
+  const auto hs =
+      gather_hemisphere(px, now.depth_truth, now.normals_truth, now.linear, rig.camera, rig.pose, ref);
+  const auto hl =
+      gather_hemisphere(px, lit.depth_truth, lit.normals_truth, lit.linear, rig.camera, rig.pose, ref);
   for (std::size_t j = 0; j < px.size(); ++j) cache[{px[j].x, px[j].y}] = {hs[j], hl[j]};
   double ss = 0, sr = 0, ls = 0, lr = 0;
   for (auto& s : samples) {
@@ -192,7 +197,9 @@ Args parse(int argc, char** argv) {
       a.dir = s;
   }
   if (a.dir.empty()) {
-    std::fprintf(stderr, "usage: k_decompose DIR [--preset P] [--steps 12,48] [--reference-dirs N] [--margin REL] [--only-stereo]\n");
+    std::fprintf(stderr,
+                 "usage: k_decompose DIR [--preset P] [--steps 12,48] [--reference-dirs N] [--margin REL] "
+                 "[--only-stereo]\n");
     std::exit(2);
   }
   return a;
@@ -227,8 +234,8 @@ FrameData frame_data(const Frame& f, const Pipeline& pipeline, const Truth& trut
   const cv::Mat* normals[2] = {&d.normals_stereo, &d.normals_truth};
   for (int a = 0; a < 4; ++a)
     for (int b = 0; b < 2; ++b)
-      d.maps[a][b] = make_gather_maps(static_cast<std::int64_t>(i), f.t, cfg.gather_scale, rig.camera, rig.pose,
-                                      *depth[a], *normals[b], d.linear);
+      d.maps[a][b] = make_gather_maps(static_cast<std::int64_t>(i), f.t, cfg.gather_scale, rig.camera,
+                                      rig.pose, *depth[a], *normals[b], d.linear);
   return d;
 }
 
@@ -241,7 +248,8 @@ void step_variant(VariantState& vs, const Args& args, const PipelineConfig& cfg,
   const FrameData& now = frames.at(i);
   ShadowFrameResult truth_shadows;
   const ShadowFrameResult* shadows = &pipeline_shadows;
-  std::size_t lit_index = pipeline_shadows.compared ? static_cast<std::size_t>(pipeline_shadows.reference_index) : i;
+  std::size_t lit_index =
+      pipeline_shadows.compared ? static_cast<std::size_t>(pipeline_shadows.reference_index) : i;
   if (v.pixels == Pixels::Truth) {
     if (i < static_cast<std::size_t>(lag)) return;
     lit_index = i - static_cast<std::size_t>(lag);
@@ -263,7 +271,8 @@ void step_variant(VariantState& vs, const Args& args, const PipelineConfig& cfg,
     if (!samples.empty()) {
       reference_vsky(samples, now, frames.at(lit_index), rig, ref, caches[v.pixels == Pixels::Truth],
                      v.reference_vsky, bs, bl);
-      if (std::isfinite(bs) && std::isfinite(bl)) vs.vs_bias_sum += bs, vs.vl_bias_sum += bl, ++vs.vbias_frames;
+      if (std::isfinite(bs) && std::isfinite(bl))
+        vs.vs_bias_sum += bs, vs.vl_bias_sum += bl, ++vs.vbias_frames;
     }
   }
   vs.samples += static_cast<long long>(samples.size());
@@ -276,7 +285,8 @@ void step_variant(VariantState& vs, const Args& args, const PipelineConfig& cfg,
   in.R_world_from_camera = rig.pose.R_world_from_camera;
   ExposureInput exposure = exposure_of(now.image);
   exposure.ground_mean = ground_mean_of(now.image, now.normals_stereo);
-  const Illumination ill = vs.estimator->update(now.t, static_cast<std::int64_t>(i), samples, in, exposure, evidence);
+  const Illumination ill =
+      vs.estimator->update(now.t, static_cast<std::int64_t>(i), samples, in, exposure, evidence);
   if (!ill.sun_present || i < static_cast<std::size_t>(lag)) return;
   const TruthFrameLight light = truth.light(i);
   for (int c = 0; c < 3; ++c) vs.k_rel[c].push_back(ill.ratio_sun_over_sky[c] / light.ratio_sun_over_sky[c]);
@@ -313,12 +323,13 @@ int run(int argc, char** argv) {
     for (auto& s : states) step_variant(s, args, cfg, rig, truth, frames, i, sh, ev, caches);
     std::fprintf(stderr, "frame %zu done\n", i);
   }
-  std::printf("%s (%s): signed error of the median k (R/G/B %%), samples' V_sky bias vs reference (shadow/lit %%)\n",
-              args.dir.c_str(), args.preset.c_str());
+  std::printf(
+      "%s (%s): signed error of the median k (R/G/B %%), samples' V_sky bias vs reference (shadow/lit %%)\n",
+      args.dir.c_str(), args.preset.c_str());
   for (const auto& s : states) {
     std::printf("  %-36s k %+6.1f %+6.1f %+6.1f   V %+5.1f / %+5.1f   (%lld samples)\n", s.v.name.c_str(),
-                100 * (median(s.k_rel[0]) - 1), 100 * (median(s.k_rel[1]) - 1), 100 * (median(s.k_rel[2]) - 1),
-                s.vbias_frames ? 100 * s.vs_bias_sum / s.vbias_frames : NAN,
+                100 * (median(s.k_rel[0]) - 1), 100 * (median(s.k_rel[1]) - 1),
+                100 * (median(s.k_rel[2]) - 1), s.vbias_frames ? 100 * s.vs_bias_sum / s.vbias_frames : NAN,
                 s.vbias_frames ? 100 * s.vl_bias_sum / s.vbias_frames : NAN, s.samples);
   }
   return 0;
