@@ -55,6 +55,11 @@ struct PipelineConfig {
   double vsky_max_distance_m = 40.0;  // march length
   std::string vsky_update =
       "on_change";  // on_change (cache, recompute when pose/depth changes) | every_frame
+  // on_change: an update of the static maps starts at most once in this many
+  // seconds of frame time (the static depth settles over seconds: 30 s for
+  // something new standing in view), so their cost is bounded per second, not
+  // per frame
+  double vsky_min_interval_s = 2.0;
 
   // [pipeline.shadow]
   double shadow_lag_s = 0.5;             // differencing lag

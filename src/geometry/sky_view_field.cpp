@@ -51,7 +51,7 @@ void SkyViewField::size_to(cv::Size map) {
   gw_ = (map.width - 1 + stride_ - 1) / stride_ + 1;
   gh_ = (map.height - 1 + stride_ - 1) / stride_ + 1;
   grid_.create(gh_, gw_, CV_32F);
-  vsky_.create(map, CV_32F);
+  vsky_ = cv::Mat(map, CV_32F);  // a new map: the one handed out before stays as it was
   fallbacks_.assign(static_cast<std::size_t>(map.height), RowFallbacks{});
   if (track_) {
     tiles_ = TileGrid(map);
@@ -212,6 +212,9 @@ FieldUpdate SkyViewField::update(const cv::Mat& depth, const cv::Mat& normals_wo
       depth_changed.type() != CV_8UC1 || normal_changed.type() != CV_8UC1)
     throw InputError("SkyViewField::update", 0, "maps and masks must be of the computed field's size");
   const Maps maps{depth, normals_world, Marcher(depth, camera_, pose_, config_)};
+  // A new map, not an edit of the old one: a reader of vsky() keeps the values
+  // it was handed while this update runs.
+  vsky_ = vsky_.clone();
   const int words = tiles_.words();
   std::vector<std::uint64_t> changed_tiles(static_cast<std::size_t>(words), 0);
   for (int y = 0; y < size_.height; ++y) {

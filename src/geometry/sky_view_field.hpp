@@ -48,6 +48,8 @@ class SkyViewField {
   FieldUpdate update(const cv::Mat& depth, const cv::Mat& normals_world, const cv::Mat& depth_changed,
                      const cv::Mat& normal_changed);
 
+  // A map that compute() and update() replace instead of editing: a reader
+  // may keep it (shallow) while the next update runs.
   const cv::Mat& vsky() const { return vsky_; }
 
  private:

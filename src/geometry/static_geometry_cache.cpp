@@ -84,7 +84,7 @@ void StaticGeometryCache::recompute(const cv::Mat& depth, const Pose& pose) {
   normals_ = estimate_normals(depth_, camera_, pose_, normal_config_);
   field_ = std::make_unique<hemisphere::SkyViewField>(camera_, pose_, vsky_config_, true);
   const hemisphere::FieldUpdate done = field_->compute(depth_, normals_);
-  vsky_ = field_->vsky().clone();
+  vsky_ = field_->vsky();  // shared: the field replaces its map on update
   ++recomputations_;
   last_ = CacheUpdate{true, depth.total(), depth.total(), done.nodes, done.pixels};
 }
@@ -113,7 +113,7 @@ bool StaticGeometryCache::update(const cv::Mat& static_depth, const Pose& pose) 
   const cv::Mat normals_changed = keep_unchanged_normals(fitted, normals_);
   normals_ = std::move(fitted);
   const hemisphere::FieldUpdate done = field_->update(depth_, normals_, changed, normals_changed);
-  vsky_ = field_->vsky().clone();
+  vsky_ = field_->vsky();  // shared: the field replaces its map on update
   ++partial_updates_;
   last_ = CacheUpdate{false, count, static_cast<std::size_t>(cv::countNonZero(normals_changed)), done.nodes,
                       done.pixels};

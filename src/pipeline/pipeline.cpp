@@ -224,7 +224,8 @@ struct Pipeline::Impl {
 
   Impl(const Rig& r, const PipelineConfig& c)
       : rig(r),
-        static_scene(StaticGeometryCache(r.camera, normal_config(c), vsky_config(c)), kStaticSceneLag),
+        static_scene(StaticGeometryCache(r.camera, normal_config(c), vsky_config(c)), kStaticSceneLag,
+                     c.vsky_min_interval_s),
         shadows(shadow_config(c)),
         estimator(estimator_config(c)),
         history(gather_history(c)),
@@ -333,9 +334,9 @@ struct Pipeline::Impl {
     const cv::Mat& depth_static = static_depth.update(p.depth, p.frame.t);
     if (config().vsky_update == "every_frame") {
       static_scene.reset(StaticGeometryCache(rig.camera, settings_->normals, vsky_config(config())));
-      static_scene.frame(p.depth, p.pose);
+      static_scene.frame(p.depth, p.pose, p.frame.t);
     } else {
-      static_scene.frame(depth_static, p.pose);
+      static_scene.frame(depth_static, p.pose, p.frame.t);
     }
     return depth_static;
   }
@@ -466,6 +467,7 @@ std::string Pipeline::reconfigure(const PipelineConfig& config) {
   const PipelineConfig old = impl_->config();
   impl_->apply(config);
   impl_->search.reset(disparity_config(config).num_disparities);
+  impl_->static_scene.set_min_interval_s(config.vsky_min_interval_s);
   std::string reset;
   if (old.shadow_lag_s != config.shadow_lag_s ||
       old.shadow_lag_tolerance_s != config.shadow_lag_tolerance_s) {

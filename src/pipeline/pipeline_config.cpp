@@ -86,6 +86,7 @@ void validate(const PipelineConfig& c) {
   range("vsky.directions", c.vsky_directions, 4, 1024);
   range("vsky.steps", c.vsky_steps, 2, 512);
   range("vsky.max_distance_m", c.vsky_max_distance_m, 0.1, 10000);
+  range("vsky.min_interval_s", c.vsky_min_interval_s, 0.0, 3600);
   range("shadow.lag_s", c.shadow_lag_s, 0.02, 60);
   range("shadow.lag_tolerance_s", c.shadow_lag_tolerance_s, 0.0, c.shadow_lag_s);
   range("estimate.max_votes", c.max_votes, 1, 1'000'000);
@@ -146,6 +147,7 @@ PipelineConfig parse_pipeline_config(const toml::table& root, const std::string&
     f.read("steps", c.vsky_steps);
     f.read("max_distance_m", c.vsky_max_distance_m);
     f.read("update", c.vsky_update);
+    f.read("min_interval_s", c.vsky_min_interval_s);
   });
   section("shadow", [&](TomlFields& f) {
     f.read("lag_s", c.shadow_lag_s);

@@ -1,13 +1,29 @@
 #include "pipeline/static_scene_updates.hpp"
 
+#include <cmath>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace probeless {
 
-StaticSceneUpdates::StaticSceneUpdates(StaticGeometryCache cache, int lag)
-    : cache_(std::move(cache)), lag_(lag) {
+StaticSceneUpdates::StaticSceneUpdates(StaticGeometryCache cache, int lag, double min_interval_s)
+    : cache_(std::move(cache)), lag_(lag), min_interval_s_(0) {
   if (lag < 1) throw std::invalid_argument("StaticSceneUpdates: lag must be at least one frame");
+  set_min_interval_s(min_interval_s);
+}
+
+void StaticSceneUpdates::set_min_interval_s(double seconds) {
+  if (!(seconds >= 0) || !std::isfinite(seconds))
+    throw std::invalid_argument("StaticSceneUpdates: the minimum interval must be finite and >= 0 s, got " +
+                                std::to_string(seconds));
+  min_interval_s_ = seconds;
+}
+
+// Time running backwards (a replayed stream restarted) counts as passed.
+bool StaticSceneUpdates::interval_passed(TimePoint t) const {
+  const double since = seconds_between(started_t_, t);
+  return since >= min_interval_s_ || since < 0;
 }
 
 StaticSceneUpdates::~StaticSceneUpdates() {
@@ -26,15 +42,17 @@ StaticSceneMaps StaticSceneUpdates::run_update(const cv::Mat& depth, const Pose&
   return StaticSceneMaps{cache_.depth(), cache_.normals_world(), cache_.vsky()};
 }
 
-const StaticSceneMaps& StaticSceneUpdates::frame(const cv::Mat& static_depth, const Pose& pose) {
-  const std::uint64_t t = frames_++;
+const StaticSceneMaps& StaticSceneUpdates::frame(const cv::Mat& static_depth, const Pose& pose, TimePoint t) {
+  const std::uint64_t n = frames_++;
   if (!maps_.valid() && !in_flight_) {
     maps_ = run_update(static_depth, pose);  // the first frame: nothing to report yet
+    started_t_ = t;
     return maps_;
   }
-  if (in_flight_ && t >= started_at_ + static_cast<std::uint64_t>(lag_)) join();
-  if (!in_flight_) {
-    started_at_ = t;
+  if (in_flight_ && n >= started_at_ + static_cast<std::uint64_t>(lag_)) join();
+  if (!in_flight_ && interval_passed(t)) {
+    started_at_ = n;
+    started_t_ = t;
     start(static_depth.clone(), pose);
   }
   return maps_;

@@ -12,6 +12,11 @@
 //   maps of the update joined before. At most one update is in flight, so
 //   updates start every `lag` frames and the maps a frame reports are those of
 //   the static depth between lag and 2 lag - 1 frames earlier.
+// - With a minimum interval, an update starts only when that much frame time
+//   has passed since the last one started (the frame times are the frames'
+//   own, so this too is the same in every run): the static scene changes over
+//   seconds, and each update marches nearly every V_sky node again however
+//   few pixels changed (docs/presets.md), so its cost is bounded per second.
 // The static depth of the frames in between is not lost: the static depth
 // model accumulates it, and the next update compares against what the cache
 // last saw.
@@ -19,6 +24,7 @@
 
 #include "probeless/geometry.hpp"
 #include "probeless/pose.hpp"
+#include "probeless/time.hpp"
 
 #include <opencv2/core.hpp>
 
@@ -40,15 +46,17 @@ struct StaticSceneMaps {
 
 class StaticSceneUpdates {
  public:
-  // `lag` >= 1 frames between an update's start and the frame that joins it.
-  StaticSceneUpdates(StaticGeometryCache cache, int lag);
+  // `lag` >= 1 frames between an update's start and the frame that joins it;
+  // updates start at least `min_interval_s` >= 0 seconds of frame time apart.
+  StaticSceneUpdates(StaticGeometryCache cache, int lag, double min_interval_s = 0);
   ~StaticSceneUpdates();
   StaticSceneUpdates(const StaticSceneUpdates&) = delete;
   StaticSceneUpdates& operator=(const StaticSceneUpdates&) = delete;
 
-  // One frame's turn (frames in order): `static_depth` is copied, so the
-  // caller may change it afterwards. Returns the maps this frame reports.
-  const StaticSceneMaps& frame(const cv::Mat& static_depth, const Pose& pose);
+  // One frame's turn (frames in order, `t` its time): `static_depth` is
+  // copied, so the caller may change it afterwards. Returns the maps this
+  // frame reports.
+  const StaticSceneMaps& frame(const cv::Mat& static_depth, const Pose& pose, TimePoint t = {});
 
   // Waits for an update in flight and forgets the maps: the next frame starts
   // afresh (a new pose, new knobs). With `cache`, the cache is replaced too.
@@ -57,8 +65,11 @@ class StaticSceneUpdates {
 
   const StaticSceneMaps& maps() const { return maps_; }
   int lag() const { return lag_; }
+  double min_interval_s() const { return min_interval_s_; }
+  void set_min_interval_s(double seconds);
 
  private:
+  bool interval_passed(TimePoint t) const;
   void start(cv::Mat depth, const Pose& pose);
   void join();  // waits for the update in flight and takes its maps
   void worker();
@@ -66,9 +77,11 @@ class StaticSceneUpdates {
 
   StaticGeometryCache cache_;  // touched only by the update in flight, or with none in flight
   int lag_;
+  double min_interval_s_;
   StaticSceneMaps maps_;      // what frames report
   std::uint64_t frames_ = 0;  // frames since the last reset
   std::uint64_t started_at_ = 0;
+  TimePoint started_t_{};   // frame time of the last update's start (or of the first frame's)
   bool in_flight_ = false;  // an update was started and not joined (the frames' thread's view)
 
   // The hand-over to the worker thread.

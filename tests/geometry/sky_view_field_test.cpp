@@ -92,7 +92,7 @@ TEST_F(Fixture, ComputeIsTheDenseSkyViewFactor) {
 TEST_F(Fixture, UpdateAfterALocalChangeEqualsAComputationFromScratch) {
   SkyViewField field(cam, pose, vc, true);
   field.compute(depth, normals);
-  const cv::Mat before = field.vsky().clone();
+  const cv::Mat handed_out = field.vsky(), before = handed_out.clone();
   cv::Mat placed = depth.clone();
   placed(cv::Rect(70, 70, 14, 12)).setTo(3.2f);  // a frontal face 3.2 m away, on ground ~4-5 m away
   cv::Mat placed_normals = normals.clone();
@@ -101,6 +101,7 @@ TEST_F(Fixture, UpdateAfterALocalChangeEqualsAComputationFromScratch) {
   const hemisphere::FieldUpdate done = field.update(placed, placed_normals, depth_changed, normal_changed);
   EXPECT_EQ(differing(field.vsky(), sky_view_factor(placed, placed_normals, cam, pose, vc)), 0);
   EXPECT_GT(differing(field.vsky(), before), 50);  // the box changed the view of the ground around it
+  EXPECT_EQ(differing(handed_out, before), 0);     // the update made a new map instead of editing it
   const std::size_t nodes = static_cast<std::size_t>(((160 - 1 + 3) / 4 + 1) * ((120 - 1 + 3) / 4 + 1));
   EXPECT_GT(done.nodes, 0u);
   EXPECT_LT(done.nodes, nodes / 2);

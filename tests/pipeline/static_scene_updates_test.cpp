@@ -142,9 +142,43 @@ TEST(StaticSceneUpdates, AnUpdateThatFailsReachesTheFrameThatJoinsIt) {
   EXPECT_NO_THROW(updates.frame(depths[1], s.pose));
 }
 
-TEST(StaticSceneUpdates, ALagBelowOneFrameIsRefused) {
+TimePoint at_seconds(double s) {
+  return TimePoint{} + std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(s));
+}
+
+TEST(StaticSceneUpdates, UpdatesStartNoOftenerThanTheMinimumInterval) {
+  const ViewOfAWall s;
+  const std::vector<cv::Mat> depths = growing_box(s, 11);
+  // Frames 0.25 s apart, updates at least 1 s apart: frame 0 at once, then
+  // updates start at frames 4 and 8 (not 1, 3, 5, ...) and are joined two
+  // frames later.
+  const std::vector<cv::Mat> ref = vsky_after(s, depths, {0, 4, 8});
+  const std::vector<int> expected_from = {0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2};
+  StaticSceneUpdates updates(s.cache(), 2, 1.0);
+  for (int t = 0; t < 11; ++t) {
+    const StaticSceneMaps& maps =
+        updates.frame(depths[static_cast<std::size_t>(t)], s.pose, at_seconds(0.25 * t));
+    EXPECT_TRUE(same_bytes(maps.vsky, ref[static_cast<std::size_t>(expected_from[t])])) << "frame " << t;
+  }
+  EXPECT_FALSE(same_bytes(ref[1], ref[2]));
+}
+
+TEST(StaticSceneUpdates, TimeRunningBackwardsStartsAnUpdate) {
+  const ViewOfAWall s;
+  const std::vector<cv::Mat> depths = growing_box(s, 4);
+  StaticSceneUpdates updates(s.cache(), 1, 10.0);
+  updates.frame(depths[0], s.pose, at_seconds(100));
+  updates.frame(depths[1], s.pose, at_seconds(101));  // within the interval: nothing starts
+  updates.frame(depths[2], s.pose, at_seconds(5));    // earlier than the last start: starts
+  const cv::Mat joined = updates.frame(depths[3], s.pose, at_seconds(5.25)).vsky;
+  EXPECT_TRUE(same_bytes(joined, vsky_after(s, depths, {0, 2}).back()));
+}
+
+TEST(StaticSceneUpdates, ALagBelowOneFrameOrANegativeIntervalIsRefused) {
   const ViewOfAWall s;
   EXPECT_THROW(StaticSceneUpdates(s.cache(), 0), std::invalid_argument);
+  EXPECT_THROW(StaticSceneUpdates(s.cache(), 2, -1.0), std::invalid_argument);
+  EXPECT_THROW(StaticSceneUpdates(s.cache(), 2, NAN), std::invalid_argument);
 }
 
 }  // namespace
