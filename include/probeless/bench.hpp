@@ -27,6 +27,9 @@ struct BenchRow {
   double latency_p50_ms = 0, latency_p99_ms = 0;
   double cpu_ms_per_frame = 0;   // process CPU ms (all threads) per frame, median over passes
   double bare_disparity_ms = 0;  // the preset's disparity alone, median (NaN: camera-supplied)
+  // Process CPU ms per frame of the bare-disparity passes, median over passes:
+  // cpu_ms_per_frame minus this is what the pipeline costs beyond its disparity.
+  double bare_disparity_cpu_ms = 0;
   // throughput / bare-disparity throughput (1000 / bare_disparity_ms), each
   // pass against a bare pass right after it, median over passes.
   double throughput_ratio = 0;
@@ -51,6 +54,7 @@ struct BenchSummary {
   double throughput_ratio = 0;
   double latency_p50_ms = 0, latency_p99_ms = 0;  // median, worst
   double cpu_ms_per_frame = 0, bare_disparity_ms = 0;
+  double cpu_beyond_disparity_ms = 0;      // median over recordings of cpu - bare disparity cpu
   double peak_rss_mb = 0;                  // worst
   std::map<std::string, double> stage_ms;  // median over recordings
   double ratio_error = 0;                  // mean over recordings with truth

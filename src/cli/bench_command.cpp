@@ -40,9 +40,12 @@ void print_row(const BenchRow& r) {
               fmt(r.throughput_fps, "%.1f").c_str(), fmt(r.ms_per_frame).c_str(),
               fmt(r.latency_p50_ms).c_str(), fmt(r.latency_p99_ms).c_str(),
               fmt(r.peak_rss_mb, "%.0f").c_str());
-  std::printf("  bare disparity %s ms (%s fps)  throughput / bare %s  CPU %s ms/frame\n",
-              fmt(r.bare_disparity_ms).c_str(), fmt(1000.0 / r.bare_disparity_ms, "%.1f").c_str(),
-              fmt(r.throughput_ratio).c_str(), fmt(r.cpu_ms_per_frame).c_str());
+  std::printf(
+      "  bare disparity %s ms (%s fps, CPU %s ms)  throughput / bare %s  CPU %s ms/frame (%s beyond "
+      "the bare disparity's)\n",
+      fmt(r.bare_disparity_ms).c_str(), fmt(1000.0 / r.bare_disparity_ms, "%.1f").c_str(),
+      fmt(r.bare_disparity_cpu_ms).c_str(), fmt(r.throughput_ratio).c_str(), fmt(r.cpu_ms_per_frame).c_str(),
+      fmt(r.cpu_ms_per_frame - r.bare_disparity_cpu_ms).c_str());
   std::printf("  stages wall (ms):");
   for (const auto& [k, v] : r.stage_ms)
     if (k != "total") std::printf(" %s %s", k.c_str(), fmt(v).c_str());
@@ -77,6 +80,7 @@ nlohmann::json row_json(const BenchRow& r) {
           {"latency_p99_ms", r.latency_p99_ms},
           {"cpu_ms_per_frame", r.cpu_ms_per_frame},
           {"bare_disparity_ms", r.bare_disparity_ms},
+          {"bare_disparity_cpu_ms", r.bare_disparity_cpu_ms},
           {"throughput_ratio", r.throughput_ratio},
           {"peak_rss_mb", r.peak_rss_mb},
           {"stage_ms", r.stage_ms},

@@ -67,7 +67,7 @@ double mean_of_finite(const std::vector<double>& v) {
 }
 
 BenchSummary summary_of(const std::string& preset, const std::vector<const BenchRow*>& rows) {
-  std::vector<double> fps, ratio, p50, p99, cpu, bare, rss, err;
+  std::vector<double> fps, ratio, p50, p99, cpu, bare, beyond, rss, err;
   std::map<std::string, std::vector<double>> stages;
   for (const BenchRow* r : rows) {
     fps.push_back(r->throughput_fps);
@@ -76,6 +76,7 @@ BenchSummary summary_of(const std::string& preset, const std::vector<const Bench
     p99.push_back(r->latency_p99_ms);
     cpu.push_back(r->cpu_ms_per_frame);
     bare.push_back(r->bare_disparity_ms);
+    beyond.push_back(r->cpu_ms_per_frame - r->bare_disparity_cpu_ms);
     rss.push_back(r->peak_rss_mb);
     err.push_back(ratio_error_of(*r));
     for (const auto& [k, v] : r->stage_ms) stages[k].push_back(v);
@@ -90,6 +91,7 @@ BenchSummary summary_of(const std::string& preset, const std::vector<const Bench
   s.latency_p99_ms = max_of_finite(p99);
   s.cpu_ms_per_frame = median_of_finite(cpu);
   s.bare_disparity_ms = median_of_finite(bare);
+  s.cpu_beyond_disparity_ms = median_of_finite(beyond);
   s.peak_rss_mb = max_of_finite(rss);
   for (const auto& [k, v] : stages) s.stage_ms[k] = median_of_finite(v);
   s.ratio_error = mean_of_finite(err);
@@ -147,6 +149,8 @@ std::string bench_markdown(const std::vector<BenchSummary>& summaries) {
   });
   row("CPU ms per frame (all threads)",
       [](const BenchSummary& s) { return fixed(s.cpu_ms_per_frame, "%.1f"); });
+  row("CPU ms per frame beyond the bare disparity's",
+      [](const BenchSummary& s) { return fixed(s.cpu_beyond_disparity_ms, "%.1f"); });
   row("stages wall ms: disparity, geometry, gather, vsky, shadow, samples, estimate",
       [](const BenchSummary& s) {
         std::string t;
@@ -162,7 +166,7 @@ std::string bench_markdown(const std::vector<BenchSummary>& summaries) {
 std::string bench_csv(const std::vector<BenchRow>& rows) {
   std::ostringstream out;
   out << "preset,recording,threads,frames,throughput_fps,ms_per_frame,latency_p50_ms,latency_p99_ms,"
-         "cpu_ms_per_frame,bare_disparity_ms,throughput_ratio,peak_rss_mb";
+         "cpu_ms_per_frame,bare_disparity_ms,bare_disparity_cpu_ms,throughput_ratio,peak_rss_mb";
   for (const char* s : kStages) out << ",stage_" << s << "_ms";
   for (const char* k : kAccuracyKeys) out << "," << k;
   out << "\n";
@@ -170,7 +174,7 @@ std::string bench_csv(const std::vector<BenchRow>& rows) {
     out << r.preset << "," << r.recording << "," << r.threads << "," << r.frames << ","
         << num(r.throughput_fps) << "," << num(r.ms_per_frame) << "," << num(r.latency_p50_ms) << ","
         << num(r.latency_p99_ms) << "," << num(r.cpu_ms_per_frame) << "," << num(r.bare_disparity_ms) << ","
-        << num(r.throughput_ratio) << "," << num(r.peak_rss_mb);
+        << num(r.bare_disparity_cpu_ms) << "," << num(r.throughput_ratio) << "," << num(r.peak_rss_mb);
     for (const char* s : kStages) out << "," << (r.stage_ms.count(s) ? num(r.stage_ms.at(s)) : "");
     for (const char* k : kAccuracyKeys)
       out << "," << (r.accuracy.is_object() && r.accuracy.contains(k) ? cell(r.accuracy[k]) : "");

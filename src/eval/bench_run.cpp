@@ -132,11 +132,14 @@ nlohmann::json measure_preset(const fs::path& recording, const PipelineConfig& c
   }
   const std::vector<Frame> all = load_all(reader);
   PassTimes times;
-  std::vector<double> bare;
+  std::vector<double> bare, bare_cpu;
   for (int p = 0; p < std::max(1, repeat); ++p) {
     const double wall = timed_pass(reader.rig(), config, all, times);
     // The bare disparity right after, so the machine's load is the same for both.
+    const double cpu_before_bare = process_cpu_ms();
     bare.push_back(bare_disparity_ms(all, config));
+    bare_cpu.push_back((process_cpu_ms() - cpu_before_bare) /
+                       static_cast<double>(std::max<std::size_t>(1, all.size())));
     times.wall_ms_per_frame.push_back(wall);
     times.ratio.push_back(bare.back() / wall);
   }
@@ -149,6 +152,7 @@ nlohmann::json measure_preset(const fs::path& recording, const PipelineConfig& c
                         {"p50", number_or_null(quantile_of_finite(times.latency_ms, 0.5))},
                         {"p99", number_or_null(quantile_of_finite(times.latency_ms, 0.99))},
                         {"bare", number_or_null(median_of_finite(bare))},
+                        {"bare_cpu", number_or_null(median_of_finite(bare_cpu))},
                         {"ratio", number_or_null(median_of_finite(times.ratio))},
                         {"accuracy", accuracy}};
 }
@@ -173,6 +177,7 @@ BenchRow bench_preset(const fs::path& recording, const std::string& preset, int 
   row.latency_p99_ms = number_or_nan(v["p99"]);
   row.cpu_ms_per_frame = number_or_nan(v["cpu_ms"]);
   row.bare_disparity_ms = number_or_nan(v["bare"]);
+  row.bare_disparity_cpu_ms = number_or_nan(v["bare_cpu"]);
   row.throughput_ratio = number_or_nan(v["ratio"]);
   row.peak_rss_mb = child.peak_rss_mb;
   row.accuracy = v["accuracy"];

@@ -22,6 +22,7 @@ BenchRow row(const std::string& preset, const std::string& recording, double fps
   r.latency_p99_ms = p99;
   r.cpu_ms_per_frame = 1500 / fps;
   r.bare_disparity_ms = 10;
+  r.bare_disparity_cpu_ms = 12;
   r.throughput_ratio = 10 / r.ms_per_frame;
   r.peak_rss_mb = 100 + fps;
   r.stage_ms = {{"disparity", 9}, {"shadow", 3}, {"total", 1500 / fps}};
@@ -44,6 +45,7 @@ TEST(BenchSummary, MediansOverRecordingsAndTheWorstLatencyAndMemory) {
   EXPECT_DOUBLE_EQ(s[0].peak_rss_mb, 160);
   EXPECT_NEAR(s[0].ratio_error, 0.09, 1e-12);  // the recording without truth does not count
   EXPECT_DOUBLE_EQ(s[0].stage_ms.at("disparity"), 9);
+  EXPECT_DOUBLE_EQ(s[0].cpu_beyond_disparity_ms, 1500.0 / 50 - 12);  // the median recording's
   EXPECT_EQ(s[1].preset, "accurate");
   EXPECT_NEAR(s[1].throughput_ratio, 0.1, 1e-12);  // 10 ms bare against 100 ms per frame
 }
@@ -65,6 +67,8 @@ TEST(BenchMarkdown, OneColumnPerPresetWithItsFigures) {
   EXPECT_EQ(rule, "|---|---|---|");
   EXPECT_NE(first.find("61.0 (61.0)"), std::string::npos) << first;
   EXPECT_NE(md.find("| k error, mean RGB | 8.0 % | 5.0 % |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| CPU ms per frame beyond the bare disparity's | 12.6 | 138.0 |"), std::string::npos)
+      << md;
 }
 
 TEST(BenchCsv, AHeaderAndOneLinePerRow) {

@@ -42,6 +42,8 @@ TEST(BenchRun, ARowReportsMeasuredTimesCpuAndMemory) {
   const double cores = std::max(1u, std::thread::hardware_concurrency());
   EXPECT_LE(row.cpu_ms_per_frame, row.ms_per_frame * cores * 1.05 + 1.0);
   EXPECT_TRUE(std::isfinite(row.bare_disparity_ms));
+  ASSERT_TRUE(std::isfinite(row.bare_disparity_cpu_ms));  // the bare passes' own process CPU
+  EXPECT_GT(row.bare_disparity_cpu_ms, 0);
   EXPECT_GT(row.peak_rss_mb, 1);
   ASSERT_TRUE(row.stage_ms.count("disparity"));
   EXPECT_GT(row.stage_ms.at("disparity"), 0);
