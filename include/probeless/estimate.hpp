@@ -73,6 +73,10 @@ struct EstimatorConfig {
   // std of the sky moment per V below this: the gradient's regressor does not
   // vary, g is not identifiable and is not fitted (otherwise the BIC decides).
   double min_moment_spread = 0.01;
+  // std over the shadow samples of the sky the moving occluder hides from
+  // them below this: the circumsolar excess h is not identifiable apart from k
+  // and is not fitted.
+  double min_hidden_sky_spread = 0.005;
   // The sky model changes when the other one's BIC (samples counted as image
   // cells) is better by more than bic_margin in model_switch_frames
   // consecutive frames (2: "positive" evidence on the BIC scale).

@@ -14,24 +14,27 @@ namespace {
 constexpr double kLogKLo = -9.210340371976184;  // log(1e-4): k stays in the defined region
 constexpr double kLogKHi = 9.210340371976184;
 constexpr double kGLo = -3.0, kGHi = 1.5;  // sky radiance stays >= 0
-constexpr int kMaxParams = 7;
+constexpr double kHLo = -1.0, kHHi = 4.0;  // -1: the hidden sky would carry no light
+constexpr int kMaxParams = 8;
 constexpr int kMinClusters = 5;  // fewer cells cannot measure their own scatter
 
 using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxParams, 1>;
 using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxParams, kMaxParams>;
 
-// Parameter layout: log k (3), then log S (3, with a free level), then g.
+// Parameter layout: log k (3), then log S (3, with a free level), then g, then h.
 struct Layout {
-  bool level = false, gradient = false;
-  int size() const { return 3 + (level ? 3 : 0) + (gradient ? 1 : 0); }
+  bool level = false, gradient = false, halo = false;
+  int size() const { return 3 + (level ? 3 : 0) + (gradient ? 1 : 0) + (halo ? 1 : 0); }
   int sigma(int c) const { return 3 + c; }
   int g() const { return level ? 6 : 3; }
+  int h() const { return g() + (gradient ? 1 : 0); }
   Vec pack(const ModelParams& p) const {
     Vec v(size());
     for (int c = 0; c < 3; ++c) v[c] = p.log_k[c];
     if (level)
       for (int c = 0; c < 3; ++c) v[sigma(c)] = p.log_s[c];
     if (gradient) v[g()] = p.g;
+    if (halo) v[h()] = p.h;
     return v;
   }
   ModelParams unpack(const Vec& v, ModelParams p) const {
@@ -39,11 +42,13 @@ struct Layout {
     if (level)
       for (int c = 0; c < 3; ++c) p.log_s[c] = v[sigma(c)];
     p.g = gradient ? v[g()] : 0.0;
+    p.h = halo ? v[h()] : 0.0;
     return p;
   }
   void clamp(Vec& v) const {
     for (int c = 0; c < 3; ++c) v[c] = std::clamp(v[c], kLogKLo, kLogKHi);
     if (gradient) v[g()] = std::clamp(v[g()], kGLo, kGHi);
+    if (halo) v[h()] = std::clamp(v[h()], kHLo, kHHi);
   }
 };
 
@@ -64,12 +69,12 @@ Normal evaluate(const std::vector<const Sample*>& samples, const ModelParams& p,
     n.grad = Vec::Zero(np);
   }
   const double b2 = o.loss_scale * o.loss_scale;
-  const double g = L.gradient ? p.g : 0.0;
+  const double g = L.gradient ? p.g : 0.0, h = L.halo ? p.h : 0.0;
   double k[3], S[3];
   for (int c = 0; c < 3; ++c) k[c] = std::exp(p.log_k[c]), S[c] = std::exp(p.log_s[c]);
   for (const Sample* s : samples)
     for (int c = 0; c < 3; ++c) {
-      const auto t = channel_terms_at<double>(*s, c, k[c], S[c], g, p.indirect);
+      const auto t = channel_terms_at<double>(*s, c, k[c], S[c], g, p.indirect, h);
       if (!t.ok) return n;  // a trial step left the defined region
       const double e2 = t.e * t.e;
       const double w_loss = o.robust ? 1.0 / (1.0 + e2 / b2) : 1.0;
@@ -81,6 +86,7 @@ Normal evaluate(const std::vector<const Sample*>& samples, const ModelParams& p,
       idx[m] = c, j[m++] = t.d_kappa;
       if (L.level && s->has_indirect && p.indirect) idx[m] = L.sigma(c), j[m++] = t.d_sigma;
       if (L.gradient) idx[m] = L.g(), j[m++] = t.d_g;
+      if (L.halo) idx[m] = L.h(), j[m++] = t.d_h;
       const double w = s->weight * w_loss;
       for (int a = 0; a < m; ++a) {
         n.grad[idx[a]] += w * j[a] * t.e;
@@ -127,7 +133,7 @@ ClusterScores cluster_scores(const std::vector<const Sample*>& samples, const Mo
   std::vector<const Sample*> sorted(samples);
   std::sort(sorted.begin(), sorted.end(), [](const Sample* a, const Sample* b) { return a->cell < b->cell; });
   const double b2 = o.loss_scale * o.loss_scale;
-  const double g = L.gradient ? p.g : 0.0;
+  const double g = L.gradient ? p.g : 0.0, h = L.halo ? p.h : 0.0;
   double k[3], S[3];
   for (int c = 0; c < 3; ++c) k[c] = std::exp(p.log_k[c]), S[c] = std::exp(p.log_s[c]);
   Vec score = Vec::Zero(np);
@@ -140,12 +146,13 @@ ClusterScores cluster_scores(const std::vector<const Sample*>& samples, const Mo
     const Sample& s = *sorted[i];
     if (i > 0 && s.cell != sorted[i - 1]->cell) close_cell();
     for (int c = 0; c < 3; ++c) {
-      const auto t = channel_terms_at<double>(s, c, k[c], S[c], g, p.indirect);
+      const auto t = channel_terms_at<double>(s, c, k[c], S[c], g, p.indirect, h);
       if (!t.ok) continue;
       const double w = s.weight * (o.robust ? 1.0 / (1.0 + t.e * t.e / b2) : 1.0);
       score[c] += w * t.d_kappa * t.e;
       if (L.level && s.has_indirect && p.indirect) score[L.sigma(c)] += w * t.d_sigma * t.e;
       if (L.gradient) score[L.g()] += w * t.d_g * t.e;
+      if (L.halo) score[L.h()] += w * t.d_h * t.e;
     }
   }
   if (!sorted.empty()) close_cell();
@@ -156,6 +163,7 @@ ClusterScores cluster_scores(const std::vector<const Sample*>& samples, const Mo
 
 Predictor::Predictor(const ModelParams& p, LightModel m) : model(m), indirect(p.indirect) {
   g = m == LightModel::SunGradientSky ? p.g : 0.0;
+  h = m == LightModel::SunGradientSky ? p.h : 0.0;
   for (int c = 0; c < 3; ++c) k[c] = std::exp(p.log_k[c]), S[c] = std::exp(p.log_s[c]);
 }
 
@@ -167,7 +175,7 @@ double Predictor::residual(const Sample& s, int c) const {
     const double el = s.v_lit + (with_g ? s.g_lit[c] : 0.0);
     return s.log_ratio[c] - std::log(es / el);
   }
-  const auto t = channel_terms_at<double>(s, c, k[c], S[c], g, indirect);
+  const auto t = channel_terms_at<double>(s, c, k[c], S[c], g, indirect, h);
   return t.ok ? t.e : NAN;
 }
 
@@ -221,9 +229,11 @@ FitResult refine_fit(const std::vector<const Sample*>& inliers, const ModelParam
   if (inliers.empty()) return out;
   Layout L;
   L.level = o.fit_level;
-  L.gradient = o.model == LightModel::SunGradientSky;
+  L.gradient = o.model == LightModel::SunGradientSky && o.fit_gradient;
+  L.halo = o.model == LightModel::SunGradientSky && o.fit_circumsolar;
   ModelParams p = init;
   if (!L.gradient) p.g = 0;
+  if (!L.halo) p.h = 0;
   {
     Vec v = L.pack(p);
     L.clamp(v);
@@ -291,6 +301,7 @@ FitResult refine_fit(const std::vector<const Sample*>& inliers, const ModelParam
     if (L.level) out.sigma_log_s[c] = std::sqrt(std::max(0.0, cov(L.sigma(c), L.sigma(c))));
   }
   if (L.gradient) out.sigma_g = std::sqrt(std::max(0.0, cov(L.g(), L.g())));
+  if (L.halo) out.sigma_h = std::sqrt(std::max(0.0, cov(L.h(), L.h())));
   return out;
 }
 

@@ -7,8 +7,10 @@
 // remaining outliers. Parameters: log k per channel (always), log S per channel
 // (only with indirect light, plus a Gaussian prior on log S around the
 // albedo-prior level of sigma `level_prior_sigma` so a data set whose lines do
-// not intersect well stays at the prior), and one sky gradient g for
-// SunGradientSky (bounded to [-3, 1.5] where the sky radiance stays >= 0).
+// not intersect well stays at the prior), and for SunGradientSky the sky
+// gradient g (bounded to [-3, 1.5] where the sky radiance stays >= 0) and/or
+// the circumsolar excess h of the sky hidden from the shadow (bounded to
+// [-1, 4]: at -1 the occluder would hide no light).
 //
 // Solver: Levenberg-Marquardt on at most 7 parameters with iteratively
 // re-weighted normal equations (Cauchy weight 1 / (1 + e^2 / scale^2) times the
@@ -35,11 +37,15 @@ struct ModelParams {
   std::array<double, 3> log_k{};
   std::array<double, 3> log_s{};  // relative level; only meaningful with indirect light
   double g = 0;
+  double h = 0;          // circumsolar excess of the hidden sky (sample_terms.hpp)
   bool indirect = true;  // false: G is ignored (the ratio model), the level cancels
 };
 
 struct FitOptions {
   LightModel model = LightModel::SunUniformSky;
+  // SunGradientSky's sky terms: the elevation gradient g and/or the
+  // circumsolar excess h (a term not fitted stays 0).
+  bool fit_gradient = true, fit_circumsolar = false;
   bool fit_level = false;  // free log S (needs indirect light)
   bool robust = true;
   double loss_scale = 0.05;
@@ -62,7 +68,7 @@ struct FitResult {
   std::array<double, 3> sigma_log_k_iid{NAN, NAN, NAN};
   int clusters = 0;  // distinct cells among the fitted samples
   std::array<double, 3> sigma_log_s{NAN, NAN, NAN};
-  double sigma_g = NAN;
+  double sigma_g = NAN, sigma_h = NAN;
 };
 
 FitResult refine_fit(const std::vector<const Sample*>& inliers, const ModelParams& init, const FitOptions& o);
@@ -76,7 +82,7 @@ struct Predictor {
   double worst(const Sample& s) const;
   LightModel model;
   std::array<double, 3> k{}, S{};
-  double g = 0;
+  double g = 0, h = 0;
   bool indirect = true;
 };
 

@@ -9,12 +9,17 @@
 // Without indirect light (G = 0) S cancels as well and r fixes k alone:
 //   k = (Veff_s - r Veff_l) / (r (n.s))      (= V (1 - r) / (r n.s) for V_s = V_l).
 // Sky models: Veff = V + g (M - (2/3) V) with the sample's elevation moment M
-// (g = 0: the uniform sky). Values are divided by the frame's exposure level,
-// so S is relative to the exposure and evidence of different frames combines.
+// (g = 0: the uniform sky), and for the shadowed pixel the sky the moving
+// occluder hides from it, H = V_l - V_s, weighted by a circumsolar excess h:
+// Veff_s - h H. The occluder stands between the pixel and the sun, so the sky
+// it hides is the sky around the sun, which on a clear day is brighter than
+// the average sky by (1 + h) (docs/estimator.md, "Model selection"). Values are divided by the frame's
+// exposure level, so S is relative to the exposure and evidence of different frames combines.
 #pragma once
 
 #include "probeless/estimate.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -81,6 +86,10 @@ template <typename T>
 T effective_vsky(double v, double m, const T& g) {
   return T(v) + g * T(m - (2.0 / 3.0) * v);
 }
+
+// Sky the moving occluder hides from the shadowed pixel (cosine-weighted view
+// factor, >= 0).
+inline double hidden_sky(const Sample& s) { return std::max(0.0, s.v_lit - s.v_shadow); }
 
 // k of one channel from the ratio alone (G ignored, uniform sky); NaN if <= 0.
 double ratio_k(const Sample& s, int c);

@@ -3,14 +3,17 @@
 // at the extremes of the input range).
 //
 // Channel c of one sample, S = exp(sigma) (1 without indirect light: S then
-// cancels), k = exp(kappa), sky gradient g, Veff = V + g (M - 2V/3):
-//   A = S Veff_s + G_s                      (shadowed irradiance, relative)
+// cancels), k = exp(kappa), sky gradient g, Veff = V + g (M - 2V/3), and the
+// circumsolar excess h of the sky the moving occluder hides from the shadow,
+// H = max(0, V_l - V_s) (sample_model.hpp):
+//   A = S (Veff_s - h H) + G_s              (shadowed irradiance, relative)
 //   B = S Veff_l + (n.s) k S + G_l          (lit irradiance, relative)
 //   e = log(P_shadow / P_sun) - (log A - log B)
 // and the derivatives of the residual e:
 //   de/dkappa = (n.s) k S / B
 //   de/dsigma = -S Veff_s / A + S (Veff_l + (n.s) k) / B     (0 without G)
 //   de/dg     = -S (M_s - 2V_s/3) / A + S (M_l - 2V_l/3) / B
+//   de/dh     = S H / A
 #pragma once
 
 #include "sample_model.hpp"
@@ -22,21 +25,24 @@ namespace probeless::estimate_detail {
 template <typename T>
 struct ChannelTerms {
   bool ok = false;  // false: non-positive irradiance, the model is undefined here
-  T e{}, d_kappa{}, d_sigma{}, d_g{};
+  T e{}, d_kappa{}, d_sigma{}, d_g{}, d_h{};
 };
 
 // Residual and derivatives of channel c at k, S (not logs: exp() is hoisted out
-// of the per-sample loops) and g; S is ignored for a sample without indirect
-// light, and G is ignored (the ratio model) when `indirect` is false.
+// of the per-sample loops), g and the circumsolar excess h; S is ignored for a
+// sample without indirect light, and G is ignored (the ratio model) when
+// `indirect` is false.
 template <typename T>
-ChannelTerms<T> channel_terms_at(const Sample& s, int c, T k, T S_level, T g, bool indirect = true) {
+ChannelTerms<T> channel_terms_at(const Sample& s, int c, T k, T S_level, T g, bool indirect = true,
+                                 T h = T(0)) {
   ChannelTerms<T> out;
   const bool with_g = indirect && s.has_indirect;
   const T S = with_g ? S_level : T(1);
   const T G_s = with_g ? T(s.g_shadow[c]) : T(0), G_l = with_g ? T(s.g_lit[c]) : T(0);
   const T ms = T(s.m_shadow) - T(2.0 / 3.0) * T(s.v_shadow);
   const T ml = T(s.m_lit) - T(2.0 / 3.0) * T(s.v_lit);
-  const T ves = T(s.v_shadow) + g * ms, vel = T(s.v_lit) + g * ml;
+  const T hidden = T(hidden_sky(s));
+  const T ves = T(s.v_shadow) + g * ms - h * hidden, vel = T(s.v_lit) + g * ml;
   const T sun = T(s.cos_sun) * k;
   const T A = S * ves + G_s;
   const T B = S * (vel + sun) + G_l;
@@ -49,13 +55,15 @@ ChannelTerms<T> channel_terms_at(const Sample& s, int c, T k, T S_level, T g, bo
   out.d_kappa = sun * S / B;
   out.d_sigma = with_g ? -S * ves / A + S * (vel + sun) / B : T(0);
   out.d_g = -S * ms / A + S * ml / B;
+  out.d_h = S * hidden / A;
   return out;
 }
 
 // The same at (log k, log S, g).
 template <typename T>
-ChannelTerms<T> channel_terms(const Sample& s, int c, T log_k, T log_s, T g, bool indirect = true) {
-  return channel_terms_at<T>(s, c, T(std::exp(log_k)), T(std::exp(log_s)), g, indirect);
+ChannelTerms<T> channel_terms(const Sample& s, int c, T log_k, T log_s, T g, bool indirect = true,
+                              T h = T(0)) {
+  return channel_terms_at<T>(s, c, T(std::exp(log_k)), T(std::exp(log_s)), g, indirect, h);
 }
 
 }  // namespace probeless::estimate_detail

@@ -10,28 +10,72 @@
 namespace probeless::estimate_detail {
 namespace {
 
-// The gradient fit and its BIC; bic infinite when it did not converge.
+// One non-uniform sky fit and its BIC; bic infinite when it did not converge.
 struct GradientFit {
   FitResult fit;
   double bic = INFINITY;
+  int terms = 0;  // sky parameters fitted (g and/or h)
 };
 
-// Fitted from the uniform solution (g from the last fit when it had the same
-// kind of vote): the gradient adds one parameter to the uniform model.
-GradientFit fit_gradient(const FrameContext& ctx, const Attempt& chosen, int level_params) {
+// Fitted from the uniform solution (g and h from the last fit when it had the
+// same kind of vote): each sky term adds one parameter to the uniform model.
+GradientFit fit_nonuniform(const FrameContext& ctx, const Attempt& chosen, int level_params, bool gradient,
+                           bool circumsolar) {
   const FitResult& uni = chosen.uni;
   FitOptions fo = fit_options(ctx, chosen.inliers, uni.params, chosen.lines, chosen.fixed_level);
   fo.model = LightModel::SunGradientSky;  // fit_set: the inliers, strided by fit_options
+  fo.fit_gradient = gradient;
+  fo.fit_circumsolar = circumsolar;
   ModelParams init = uni.params;
-  if (ctx.previous.have && ctx.previous.params.indirect == chosen.lines)
-    init.g = std::clamp(ctx.previous.params.g, -3.0, 1.5);
+  if (ctx.previous.have && ctx.previous.params.indirect == chosen.lines) {
+    if (gradient) init.g = std::clamp(ctx.previous.params.g, -3.0, 1.5);
+    if (circumsolar) init.h = std::clamp(ctx.previous.params.h, -1.0, 4.0);
+  }
   if (chosen.fixed_level) init.log_s = uni.params.log_s;
   GradientFit out;
+  out.terms = (gradient ? 1 : 0) + (circumsolar ? 1 : 0);
   out.fit = refine_fit(ctx.buffers.fit_set, init, fo);
   if (out.fit.ok)
-    out.bic = robust_bic(ctx.candidates, out.fit.params, LightModel::SunGradientSky, 4 + level_params,
-                         chosen.tol, ctx.eff);
+    out.bic = robust_bic(ctx.candidates, out.fit.params, LightModel::SunGradientSky,
+                         3 + out.terms + level_params, chosen.tol, ctx.eff);
   return out;
+}
+
+// A circumsolar sky is brighter around the sun than on average: h > 0 by
+// kCircumsolarSigmas of its uncertainty. A fitted h < 0 says the shadow lost
+// less light than the occlusion H predicts, which no sky does: the occluder
+// hides less sky than the gathered V_lit - V_shadow (h is -0.2..-0.8 on every
+// public scene and on a synthetic uniform sky with a black occluder), or it
+// sends light of its own. That is a property of the occlusion estimate, not
+// of the sky, and is not published as a sky model.
+constexpr double kCircumsolarSigmas = 2.0;
+
+bool is_brightening(const FitResult& f) {
+  return std::isfinite(f.sigma_h) && f.params.h - kCircumsolarSigmas * f.sigma_h > 0;
+}
+
+// The best by BIC of the non-uniform skies the data can identify: the
+// elevation gradient g (when the sky moments vary), the circumsolar excess h
+// (when the occluder hides sky from the shadows), or both.
+GradientFit best_nonuniform(const FrameContext& ctx, const Attempt& chosen, int level_params,
+                            bool gradient_identifiable, bool halo_identifiable, std::ostringstream& why) {
+  GradientFit best;
+  bool said = false;
+  const auto consider = [&](bool g, bool h) {
+    GradientFit f = fit_nonuniform(ctx, chosen, level_params, g, h);
+    if (!f.fit.ok) return;
+    if (h && !is_brightening(f.fit)) {
+      if (!said)
+        why << "; circumsolar h = " << f.fit.params.h << " +- " << f.fit.sigma_h << " is no brightening";
+      said = true;
+      return;
+    }
+    if (f.bic < best.bic) best = f;
+  };
+  if (gradient_identifiable) consider(true, false);
+  if (halo_identifiable) consider(false, true);
+  if (gradient_identifiable && halo_identifiable) consider(true, true);
+  return best;
 }
 
 }  // namespace
@@ -41,6 +85,17 @@ double moment_spread(const std::vector<const Sample*>& s) {
   for (const Sample* p : s)
     if (p->has_moment)
       for (double x : {p->m_shadow / p->v_shadow, p->m_lit / p->v_lit}) sum += x, sum2 += x * x, n += 1;
+  if (n < 8) return 0;
+  const double mean = sum / n;
+  return std::sqrt(std::max(0.0, sum2 / n - mean * mean));
+}
+
+double hidden_sky_spread(const std::vector<const Sample*>& s) {
+  double sum = 0, sum2 = 0, n = 0;
+  for (const Sample* p : s) {
+    const double x = hidden_sky(*p);
+    sum += x, sum2 += x * x, n += 1;
+  }
   if (n < 8) return 0;
   const double mean = sum / n;
   return std::sqrt(std::max(0.0, sum2 / n - mean * mean));
@@ -70,11 +125,16 @@ SkyFit choose_sky(const FrameContext& ctx, const Attempt& chosen, SkyModelChoice
   double bic_difference = NAN;  // BIC_uniform - BIC_gradient; NaN: gradient not fitted
   GradientFit grad;
   const double spread = moment_spread(chosen.inliers);
+  const double hidden = hidden_sky_spread(chosen.inliers);
   const bool may_fit = cfg.allow_gradient_sky && cfg.robust_refinement;
-  if (may_fit && spread < cfg.min_moment_spread) {
+  const bool g_ok = spread >= cfg.min_moment_spread, h_ok = hidden >= cfg.min_hidden_sky_spread;
+  if (may_fit && !g_ok)
     why << "; gradient not fitted (sky-moment spread " << spread << " < " << cfg.min_moment_spread << ")";
-  } else if (may_fit) {
-    grad = fit_gradient(ctx, chosen, level_params);
+  if (may_fit && !h_ok)
+    why << "; circumsolar term not fitted (hidden-sky spread " << hidden << " < " << cfg.min_hidden_sky_spread
+        << ")";
+  if (may_fit && (g_ok || h_ok)) {
+    grad = best_nonuniform(ctx, chosen, level_params, g_ok, h_ok, why);
     if (grad.fit.ok && std::isfinite(grad.bic)) {
       bic_difference = bic_uni - grad.bic;
       // The two sky models as a mixture weighted by their BIC evidence: its
@@ -94,11 +154,12 @@ SkyFit choose_sky(const FrameContext& ctx, const Attempt& chosen, SkyModelChoice
     out.best = grad.fit;
     why.str("");
     why << "SunGradientSky: BIC " << grad.bic << " vs SunUniformSky " << bic_uni << " < SkyOnly " << bic_sky
-        << " (g = " << grad.fit.params.g << ")";
+        << " (g = " << grad.fit.params.g << ", circumsolar h = " << grad.fit.params.h << ")";
   } else if (std::isfinite(bic_difference)) {
-    why << "; gradient model "
+    why << "; non-uniform sky "
         << (bic_difference > cfg.bic_margin ? "not yet supported over " : "not supported, ")
-        << cfg.model_switch_frames << " frames (BIC " << grad.bic << ")";
+        << cfg.model_switch_frames << " frames (BIC " << grad.bic << ", g = " << grad.fit.params.g
+        << ", h = " << grad.fit.params.h << ")";
   }
   out.why = why.str();
   return out;

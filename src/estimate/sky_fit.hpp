@@ -23,6 +23,9 @@ struct SkyFit {
 // Spread (std) of the gradient's regressor M / V over the samples that carry
 // a sky moment; 0 with fewer than 8 values (g is not identifiable).
 double moment_spread(const std::vector<const Sample*>& samples);
+// Spread (std) of the sky the moving occluder hides from the shadowed pixels,
+// the circumsolar term's regressor; 0 with fewer than 8 samples.
+double hidden_sky_spread(const std::vector<const Sample*>& samples);
 
 // The sky model of the chosen attempt; `choice` carries the hysteresis.
 SkyFit choose_sky(const FrameContext& ctx, const Attempt& chosen, SkyModelChoice& choice);

@@ -27,6 +27,21 @@ TEST(SkyFit, MomentSpreadIsTheStdOfMOverV) {
   EXPECT_EQ(moment_spread(v), 0.0);  // 6 values: too few to say
 }
 
+TEST(SkyFit, HiddenSkySpreadIsTheStdOfTheOccludedViewFactor) {
+  std::vector<Sample> s(8);
+  std::vector<const Sample*> v;
+  for (int i = 0; i < 8; ++i) {
+    s[i].v_lit = 0.9;
+    s[i].v_shadow = i % 2 ? 0.8 : 0.86;  // hides 0.1 or 0.04
+    v.push_back(&s[i]);
+  }
+  EXPECT_NEAR(hidden_sky_spread(v), 0.03, 1e-12);
+  s[0].v_shadow = 0.95;  // more sky in shadow than lit: nothing hidden (0), not -0.05
+  EXPECT_NEAR(hidden_sky(s[0]), 0.0, 1e-15);
+  v.pop_back();
+  EXPECT_EQ(hidden_sky_spread(v), 0.0);  // 7 samples: too few to say
+}
+
 Attempt refined_ratio(const FrameContext& ctx) {
   Attempt a = vote_attempt(ctx, false);
   EXPECT_TRUE(a.ok) << a.why;
@@ -65,6 +80,48 @@ TEST(SkyFit, AGradientSkyIsChosenAfterTheSwitchFrames) {
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(std::exp(second.best.params.log_k[c]) / light.k[c], 1, 0.03) << c;
 }
 
+// A clear sky's aureole: the occluder, between the shadow and the sun, hides
+// sky twice as bright as the mean. The ratio model reads the missing light as
+// sun (k high); the circumsolar term explains it and wins the BIC.
+TEST(SkyFit, ACircumsolarSkyIsChosenAndItsExcessFitted) {
+  SyntheticLight light;
+  light.circumsolar = 1.0;
+  SyntheticOptions o;
+  o.moment_lo = o.moment_hi = 0.5;  // no elevation gradient to identify
+  FrameFixture f(light, o);
+  const FrameContext ctx = f.context();
+  const Attempt a = refined_ratio(ctx);
+  SkyModelChoice choice;
+  const SkyFit first = choose_sky(ctx, a, choice);
+  EXPECT_EQ(first.model, LightModel::SunUniformSky);  // one frame is not enough
+  const SkyFit second = choose_sky(ctx, a, choice);
+  ASSERT_EQ(second.model, LightModel::SunGradientSky) << second.why;
+  EXPECT_NEAR(second.best.params.h, light.circumsolar, 0.15) << second.why;
+  EXPECT_EQ(second.best.params.g, 0.0);  // the gradient was not identifiable, so not fitted
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(std::exp(second.best.params.log_k[c]) / light.k[c], 1, 0.03) << c;
+  // The uniform fit on the same samples is biased high: the hidden bright sky counts as sun.
+  for (int c = 0; c < 3; ++c) EXPECT_GT(std::exp(a.uni.params.log_k[c]) / light.k[c], 1.02) << c;
+}
+
+// The same samples under a uniform sky: the circumsolar term is fitted (the
+// occluder hides sky) but buys nothing, and the uniform sky stays published.
+TEST(SkyFit, TheCircumsolarTermIsOffUnderAUniformSky) {
+  SyntheticOptions o;
+  o.moment_lo = o.moment_hi = 0.5;
+  for (unsigned seed : {1u, 2u, 3u, 4u, 5u}) {
+    o.seed = seed;
+    FrameFixture f(SyntheticLight{}, o);
+    const FrameContext ctx = f.context();
+    const Attempt a = refined_ratio(ctx);
+    SkyModelChoice choice;
+    for (int frame = 0; frame < 3; ++frame) {
+      const SkyFit s = choose_sky(ctx, a, choice);
+      EXPECT_EQ(s.model, LightModel::SunUniformSky) << seed << ": " << s.why;
+      EXPECT_NE(s.why.find("h = "), std::string::npos) << s.why;  // it was fitted
+    }
+  }
+}
+
 TEST(SkyFit, ConstantMomentsSkipTheGradient) {
   SyntheticOptions o;
   o.moment_lo = o.moment_hi = 0.5;
@@ -74,6 +131,19 @@ TEST(SkyFit, ConstantMomentsSkipTheGradient) {
   const SkyFit s = choose_sky(ctx, refined_ratio(ctx), choice);
   EXPECT_EQ(s.model, LightModel::SunUniformSky);
   EXPECT_NE(s.why.find("gradient not fitted"), std::string::npos) << s.why;
+  EXPECT_EQ(s.best.params.g, 0.0);
+}
+
+TEST(SkyFit, NoHiddenSkyAndConstantMomentsFitNoNonUniformSky) {
+  SyntheticOptions o;
+  o.moment_lo = o.moment_hi = 0.5;
+  o.hidden_fraction = 0;  // an occluder that hides no sky
+  FrameFixture f(SyntheticLight{}, o);
+  const FrameContext ctx = f.context();
+  SkyModelChoice choice;
+  const SkyFit s = choose_sky(ctx, refined_ratio(ctx), choice);
+  EXPECT_EQ(s.model, LightModel::SunUniformSky);
+  EXPECT_NE(s.why.find("circumsolar term not fitted"), std::string::npos) << s.why;
   for (double v : s.model_var) EXPECT_EQ(v, 0.0);
 }
 

@@ -48,6 +48,14 @@ TEST(SampleTerms, DerivativesMatchFiniteDifferences) {
   EXPECT_NEAR(t.d_kappa, (e(lk + h, ls, g) - e(lk - h, ls, g)) / (2 * h), 1e-6);
   EXPECT_NEAR(t.d_sigma, (e(lk, ls + h, g) - e(lk, ls - h, g)) / (2 * h), 1e-6);
   EXPECT_NEAR(t.d_g, (e(lk, ls, g + h) - e(lk, ls, g - h)) / (2 * h), 1e-6);
+  // The circumsolar excess of the hidden sky (V_l - V_s = 0.06 here), at h = 0.8.
+  const double halo = 0.8;
+  const auto th = channel_terms<double>(s, 1, lk, ls, g, true, halo);
+  ASSERT_TRUE(th.ok);
+  const auto eh = [&](double x) { return channel_terms<double>(s, 1, lk, ls, g, true, x).e; };
+  EXPECT_NEAR(th.d_h, (eh(halo + h) - eh(halo - h)) / (2 * h), 1e-6);
+  EXPECT_GT(th.d_h, 0.0);  // a brighter hidden sky darkens the predicted shadow
+  EXPECT_DOUBLE_EQ(t.d_h, channel_terms<double>(s, 1, lk, ls, g, true, 0.0).d_h);
   // Without G the level cancels.
   const auto no_g = channel_terms<double>(s, 1, lk, ls, g, false);
   EXPECT_DOUBLE_EQ(no_g.d_sigma, 0.0);

@@ -14,6 +14,9 @@ struct SyntheticLight {
   Rgb sky{0.6, 0.7, 0.8};  // S: camera units (white surface with irradiance E shows E / pi)
   Rgb k{2.8, 2.5, 2.1};    // U / S
   double gradient = 0;     // L(d) = L0 (1 + g (d_z - 2/3))
+  // The sky the occluder hides from a shadow (the sky around the sun) is
+  // (1 + circumsolar) x as bright as the sky's mean (a clear sky's aureole).
+  double circumsolar = 0;
   cv::Vec3d sun{0.6747, -0.4036, 0.6179};
 };
 
@@ -25,6 +28,7 @@ struct SyntheticOptions {
   bool phantom_indirect = false;    // true: G is reported but not in the pixels (a scene without it)
   double indirect_fraction = 0.15;  // G relative to the direct sky + sun on a lit neighbour
   bool moments = true;
+  double hidden_fraction = 0.1;             // the occluder hides up to this share of the lit pixel's sky
   double moment_lo = 0.4, moment_hi = 0.7;  // M / V range
   double exposure = 1.0;                    // scales every pixel (and G)
   double albedo_lo = 0.1, albedo_hi = 0.6;
@@ -50,14 +54,15 @@ inline std::vector<ShadowSample> make_samples(const SyntheticLight& L, const Syn
     if (cs < 0.15) continue;
     ShadowSample smp;
     const double v = 0.3 + 0.7 * U01(rng);
-    const double v_shadow = v * (0.9 + 0.1 * U01(rng));  // the occluder hides a little sky
+    const double v_shadow = v * (1 - o.hidden_fraction * (1 - U01(rng)));  // the occluder hides a little sky
     const double u = o.moment_lo + (o.moment_hi - o.moment_lo) * U01(rng);
     const double m = u * v, m_shadow = u * v_shadow;
     for (int c = 0; c < 3; ++c) {
       const double rho = (o.albedo_lo + (o.albedo_hi - o.albedo_lo) * U01(rng)) * o.albedo_tint[c];
       const double S = L.sky[c] * o.exposure, Usun = L.k[c] * S;
       const double veff_l = v + L.gradient * (m - 2.0 / 3.0 * v);
-      const double veff_s = v_shadow + L.gradient * (m_shadow - 2.0 / 3.0 * v_shadow);
+      const double veff_s =
+          v_shadow + L.gradient * (m_shadow - 2.0 / 3.0 * v_shadow) - L.circumsolar * (v - v_shadow);
       const double G = o.indirect || o.phantom_indirect ? o.indirect_fraction * (S + Usun * 0.5) : 0.0;
       const double g_l = G, g_s = G * 0.95;
       const double in_pixels = o.phantom_indirect ? 0.0 : 1.0;
