@@ -56,25 +56,27 @@ bool is_brightening(const FitResult& f) {
 
 // The best by BIC of the non-uniform skies the data can identify: the
 // elevation gradient g (when the sky moments vary), the circumsolar excess h
-// (when the occluder hides sky from the shadows), or both.
+// (when the occluder hides sky from the shadows), or both -- both only when h
+// alone is a brightening (each fit is a refinement over the inliers).
 GradientFit best_nonuniform(const FrameContext& ctx, const Attempt& chosen, int level_params,
                             bool gradient_identifiable, bool halo_identifiable, std::ostringstream& why) {
   GradientFit best;
   bool said = false;
   const auto consider = [&](bool g, bool h) {
     GradientFit f = fit_nonuniform(ctx, chosen, level_params, g, h);
-    if (!f.fit.ok) return;
+    if (!f.fit.ok) return false;
     if (h && !is_brightening(f.fit)) {
       if (!said)
         why << "; circumsolar h = " << f.fit.params.h << " +- " << f.fit.sigma_h << " is no brightening";
       said = true;
-      return;
+      return false;
     }
     if (f.bic < best.bic) best = f;
+    return true;
   };
   if (gradient_identifiable) consider(true, false);
-  if (halo_identifiable) consider(false, true);
-  if (gradient_identifiable && halo_identifiable) consider(true, true);
+  const bool halo = halo_identifiable && consider(false, true);
+  if (gradient_identifiable && halo) consider(true, true);
   return best;
 }
 
