@@ -10,15 +10,32 @@
 namespace probeless::estimate_detail {
 namespace {
 
-// One non-uniform sky fit and its BIC; bic infinite when it did not converge.
+// A circumsolar sky is brighter around the sun than on average: h > 0 by
+// kCircumsolarSigmas of its uncertainty. A fitted h < 0 says the shadow lost
+// less light than the occlusion H predicts, which no sky does: the occluder
+// hides less sky than the gathered V_lit - V_shadow (h is -0.1..-0.8 on every
+// public scene and on a synthetic uniform sky with a black occluder), or it
+// sends light of its own. That is a property of the occlusion estimate, not
+// of the sky, and is not published as a sky model.
+constexpr double kCircumsolarSigmas = 2.0;
+
+bool is_brightening(const FitResult& f) {
+  return std::isfinite(f.sigma_h) && f.params.h - kCircumsolarSigmas * f.sigma_h > 0;
+}
+
+// One non-uniform sky fit and its BIC; bic infinite when it did not converge
+// or (with h) is no brightening.
 struct GradientFit {
   FitResult fit;
   double bic = INFINITY;
-  int terms = 0;  // sky parameters fitted (g and/or h)
+  int terms = 0;           // sky parameters fitted (g and/or h)
+  bool darkening = false;  // h fitted, and not a brightening
 };
 
 // Fitted from the uniform solution (g and h from the last fit when it had the
 // same kind of vote): each sky term adds one parameter to the uniform model.
+// With h, the sign is judged first without the cluster-robust sigma (a pass
+// over the samples): an h <= 0 cannot be a brightening whatever its sigma.
 GradientFit fit_nonuniform(const FrameContext& ctx, const Attempt& chosen, int level_params, bool gradient,
                            bool circumsolar) {
   const FitResult& uni = chosen.uni;
@@ -34,24 +51,24 @@ GradientFit fit_nonuniform(const FrameContext& ctx, const Attempt& chosen, int l
   if (chosen.fixed_level) init.log_s = uni.params.log_s;
   GradientFit out;
   out.terms = (gradient ? 1 : 0) + (circumsolar ? 1 : 0);
+  if (circumsolar) {
+    fo.uncertainty = false;
+    out.fit = refine_fit(ctx.buffers.fit_set, init, fo);
+    if (!out.fit.ok) return out;
+    out.darkening = !(out.fit.params.h > 0);
+    if (out.darkening) return out;
+    fo.uncertainty = true;
+    init = out.fit.params;
+  }
   out.fit = refine_fit(ctx.buffers.fit_set, init, fo);
-  if (out.fit.ok)
-    out.bic = robust_bic(ctx.candidates, out.fit.params, LightModel::SunGradientSky,
-                         3 + out.terms + level_params, chosen.tol, ctx.eff);
+  if (!out.fit.ok) return out;
+  if (circumsolar && !is_brightening(out.fit)) {
+    out.darkening = true;
+    return out;
+  }
+  out.bic = robust_bic(ctx.candidates, out.fit.params, LightModel::SunGradientSky,
+                       3 + out.terms + level_params, chosen.tol, ctx.eff);
   return out;
-}
-
-// A circumsolar sky is brighter around the sun than on average: h > 0 by
-// kCircumsolarSigmas of its uncertainty. A fitted h < 0 says the shadow lost
-// less light than the occlusion H predicts, which no sky does: the occluder
-// hides less sky than the gathered V_lit - V_shadow (h is -0.2..-0.8 on every
-// public scene and on a synthetic uniform sky with a black occluder), or it
-// sends light of its own. That is a property of the occlusion estimate, not
-// of the sky, and is not published as a sky model.
-constexpr double kCircumsolarSigmas = 2.0;
-
-bool is_brightening(const FitResult& f) {
-  return std::isfinite(f.sigma_h) && f.params.h - kCircumsolarSigmas * f.sigma_h > 0;
 }
 
 // The best by BIC of the non-uniform skies the data can identify: the
@@ -65,9 +82,12 @@ GradientFit best_nonuniform(const FrameContext& ctx, const Attempt& chosen, int 
   const auto consider = [&](bool g, bool h) {
     GradientFit f = fit_nonuniform(ctx, chosen, level_params, g, h);
     if (!f.fit.ok) return false;
-    if (h && !is_brightening(f.fit)) {
-      if (!said)
-        why << "; circumsolar h = " << f.fit.params.h << " +- " << f.fit.sigma_h << " is no brightening";
+    if (f.darkening) {
+      if (!said) {
+        why << "; circumsolar h = " << f.fit.params.h;
+        if (std::isfinite(f.fit.sigma_h)) why << " +- " << f.fit.sigma_h;
+        why << " is no brightening";
+      }
       said = true;
       return false;
     }

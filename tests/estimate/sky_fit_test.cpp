@@ -122,6 +122,26 @@ TEST(SkyFit, TheCircumsolarTermIsOffUnderAUniformSky) {
   }
 }
 
+// The shadow loses less light than the occlusion says (h = -0.5: the occluder
+// hides half the sky its V_lit - V_shadow claims, as the public scenes fit):
+// the BIC would take h, but a sky darker around the sun is no sky, and the
+// uniform sky stays published.
+TEST(SkyFit, ANegativeCircumsolarExcessIsNoSky) {
+  SyntheticLight light;
+  light.circumsolar = -0.5;
+  SyntheticOptions o;
+  o.moment_lo = o.moment_hi = 0.5;
+  FrameFixture f(light, o);
+  const FrameContext ctx = f.context();
+  const Attempt a = refined_ratio(ctx);
+  SkyModelChoice choice;
+  for (int frame = 0; frame < 3; ++frame) {
+    const SkyFit s = choose_sky(ctx, a, choice);
+    EXPECT_EQ(s.model, LightModel::SunUniformSky) << s.why;
+    EXPECT_NE(s.why.find("is no brightening"), std::string::npos) << s.why;
+  }
+}
+
 TEST(SkyFit, ConstantMomentsSkipTheGradient) {
   SyntheticOptions o;
   o.moment_lo = o.moment_hi = 0.5;
