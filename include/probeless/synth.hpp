@@ -3,7 +3,8 @@
 // It writes a recording-v1 (recording.json, frames.jsonl, left/, right/,
 // optionally disparity/) plus truth-v1 (truth.json, truth/) of a small outdoor
 // scene: a textured ground plane, a brick wall, a box and a person-like capsule
-// walking along a line, lit by a point sun and a uniform sky above the horizon.
+// walking along a line, lit by a point sun and a sky above the horizon, uniform
+// or (sky_horizon, sky_circumsolar) brighter towards the horizon and the sun.
 //
 // Radiance model: a Lambertian point with albedo a, unit normal n and sun
 // direction s receives
@@ -53,6 +54,11 @@ struct SynthConfig {
   bool sun = true;                                    // false: overcast, sun_present false
   cv::Vec3d sun_irradiance_rgb{620.0, 582.8, 527.0};  // E_sun_perp per channel
   cv::Vec3d sky_radiance_rgb{69.7, 74.2, 80.5};       // L_sky per channel
+  // The sky's shape: L(d) = L_sky (1 + sky_horizon (1 - d_z))
+  //   (1 + sky_circumsolar max(0, d.s)^sky_circumsolar_power); 0, 0 = uniform.
+  double sky_horizon = 0;
+  double sky_circumsolar = 0;
+  double sky_circumsolar_power = 6;
 
   // Camera (left); the right camera is the left one moved by baseline_m along
   // its +x axis. fx = 0 means a 66 deg horizontal field of view.

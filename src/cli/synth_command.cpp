@@ -73,6 +73,15 @@ const probeless::cli::Registration reg{
                       "apparent sun elevation, deg (with --sun-azimuth)");
       cmd->add_option("--sun-irradiance", o->sun_irradiance, "E_sun_perp as R,G,B (default 620,582.8,527)");
       cmd->add_option("--sky-radiance", o->sky_radiance, "L_sky as R,G,B (default 69.7,74.2,80.5)");
+      cmd->add_option("--sky-horizon", c.sky_horizon,
+                      "sky brightening towards the horizon: L x (1 + A (1 - d_z))")
+          ->capture_default_str();
+      cmd->add_option("--sky-circumsolar", c.sky_circumsolar,
+                      "sky brightening around the sun: L x (1 + B max(0, d.s)^power)")
+          ->capture_default_str();
+      cmd->add_option("--sky-circumsolar-power", c.sky_circumsolar_power,
+                      "power of the circumsolar brightening (larger: narrower)")
+          ->capture_default_str();
       cmd->add_flag("--no-sun", o->no_sun, "overcast: no direct sun");
       cmd->add_option("--noise", c.noise_sigma_dn, "Gaussian noise sigma, 8-bit DN")->capture_default_str();
       cmd->add_option("--exposure-step", o->exposure_steps,

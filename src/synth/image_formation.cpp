@@ -18,7 +18,7 @@ std::vector<double> per_frame_factors(const std::vector<FrameFactor>& steps, int
   return f;
 }
 
-double exposure_K(const SynthConfig& config, bool sun_present) {
+double exposure_K(const SynthConfig& config, bool sun_present, double sky_horizontal) {
   if (config.exposure_K > 0) return config.exposure_K;
   const auto exposure = per_frame_factors(config.exposure_steps, config.frames);
   const auto sun = per_frame_factors(config.clouds, config.frames);
@@ -27,8 +27,8 @@ double exposure_K(const SynthConfig& config, bool sun_present) {
   double brightest = 0;
   for (int c = 0; c < 3; ++c) {
     const double e_sun = sun_present ? config.sun_irradiance_rgb[c] * max_sun : 0.0;
-    brightest =
-        std::max(brightest, (e_sun + std::numbers::pi * config.sky_radiance_rgb[c]) / std::numbers::pi);
+    brightest = std::max(brightest, (e_sun + std::numbers::pi * config.sky_radiance_rgb[c] * sky_horizontal) /
+                                        std::numbers::pi);
   }
   return brightest > 0 ? 0.9 / (brightest * max_exposure) : 1.0;
 }

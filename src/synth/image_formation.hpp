@@ -20,7 +20,7 @@ std::vector<double> per_frame_factors(const std::vector<FrameFactor>& steps, int
 // K from the config, or automatic: 0.9 / (max over channels of the radiance of
 // a white surface facing the sun under the open sky, (E_sun + pi*L_sky)/pi),
 // divided by the largest exposure factor times the largest sun factor.
-double exposure_K(const SynthConfig& config, bool sun_present);
+double exposure_K(const SynthConfig& config, bool sun_present, double sky_horizontal = 1.0);
 
 // Encodes CV_32FC3 RGB radiance into CV_8UC3 RGB. The noise stream is a pure
 // function of (seed, frame, view, row), so results do not depend on threading.

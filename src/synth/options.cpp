@@ -84,6 +84,13 @@ void validate_synth_config(const SynthConfig& c) {
             "sun elevation must be in -90..90");
   require(finite_non_negative(c.sun_irradiance_rgb), "sun irradiance must be finite and >= 0");
   require(finite_non_negative(c.sky_radiance_rgb), "sky radiance must be finite and >= 0");
+  require(std::isfinite(c.sky_horizon) && c.sky_horizon >= 0 && c.sky_horizon <= 100,
+          "sky horizon brightening must be in 0..100");
+  require(std::isfinite(c.sky_circumsolar) && c.sky_circumsolar >= 0 && c.sky_circumsolar <= 100,
+          "sky circumsolar brightening must be in 0..100");
+  require(std::isfinite(c.sky_circumsolar_power) && c.sky_circumsolar_power >= 1 &&
+              c.sky_circumsolar_power <= 1000,
+          "sky circumsolar power must be in 1..1000");
   require(c.sky_radiance_rgb[0] + c.sky_radiance_rgb[1] + c.sky_radiance_rgb[2] > 0,
           "sky radiance must not be 0");
   require(std::isfinite(c.fx) && c.fx >= 0, "fx must be >= 0 (0 = 66 deg field of view)");

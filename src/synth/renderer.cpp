@@ -39,9 +39,14 @@ bool sun_free(const Scene& scene, const PlacedWalker* walker, const cv::Vec3d& p
 }
 
 // The walker's share of the sky at p: directions above the horizon that hit
-// the walker and no static object. Culled by the walker's bounding cone.
-double sky_hidden_by_walker(const Scene& scene, const PlacedWalker& walker, const cv::Vec3d& p,
-                            const cv::Vec3d& n, const cv::Vec3d* dirs, int count) {
+// the walker and no static object, plain and weighted by the sky's shape.
+// Culled by the walker's bounding cone.
+struct HiddenSky {
+  double plain = 0, weighted = 0;
+};
+
+HiddenSky sky_hidden_by_walker(const Scene& scene, const PlacedWalker& walker, const cv::Vec3d& p,
+                               const cv::Vec3d& n, const cv::Vec3d* dirs, int count, const SkyShape& shape) {
   const cv::Vec3d o = p + n * kOffset;
   const cv::Vec3d to_c = walker.bounds.centre - o;
   const double dist2 = to_c.dot(to_c), r2 = walker.bounds.radius * walker.bounds.radius;
@@ -52,31 +57,37 @@ double sky_hidden_by_walker(const Scene& scene, const PlacedWalker& walker, cons
     const double dist = std::sqrt(dist2);
     axis = to_c * (1.0 / dist);
     const double sin_a = walker.bounds.radius / dist;
-    if (n.dot(axis) < -sin_a) return 0.0;  // the whole walker is behind the surface
-    if (axis[2] < -sin_a) return 0.0;      // ... or below the horizon
+    if (n.dot(axis) < -sin_a) return {};  // the whole walker is behind the surface
+    if (axis[2] < -sin_a) return {};      // ... or below the horizon
     cos_cone = std::sqrt(1.0 - sin_a * sin_a);
   }
   cv::Vec3d t, b;
   tangent_frame(n, t, b);
-  int hidden = 0;
+  HiddenSky hidden;
   for (int k = 0; k < count; ++k) {
     const cv::Vec3d& l = dirs[k];
     const cv::Vec3d d = t * l[0] + b * l[1] + n * l[2];
     if (d[2] <= 0) continue;
     if (!inside && d.dot(axis) < cos_cone) continue;
     const Ray r{o, d};
-    if (walker_blocks(walker, r) && !static_blocks(scene, r)) ++hidden;
+    if (walker_blocks(walker, r) && !static_blocks(scene, r)) {
+      hidden.plain += 1;
+      hidden.weighted += shape.factor(d);
+    }
   }
-  return static_cast<double>(hidden) / count;
+  hidden.plain /= count;
+  hidden.weighted /= count;
+  return hidden;
 }
 
-cv::Vec3f shade(const cv::Vec3f& albedo, const Lighting& light, const cv::Vec3d& n, bool lit, double vsky,
-                const cv::Vec3f& indirect = {0, 0, 0}) {
+// sky_factor: the sky view factor weighted by the sky's shape (sky_visibility).
+cv::Vec3f shade(const cv::Vec3f& albedo, const Lighting& light, const cv::Vec3d& n, bool lit,
+                double sky_factor, const cv::Vec3f& indirect = {0, 0, 0}) {
   const double cos_s = std::max(0.0, n.dot(light.sun_direction));
   cv::Vec3f L;
   for (int c = 0; c < 3; ++c) {
     const double E = light.E_sun_perp[c] * cos_s * (lit ? 1.0 : 0.0) +
-                     std::numbers::pi * light.L_sky[c] * vsky + indirect[c];
+                     std::numbers::pi * light.L_sky[c] * sky_factor + indirect[c];
     L[c] = static_cast<float>(albedo[c] * E / std::numbers::pi);
   }
   return L;
@@ -90,11 +101,12 @@ PlacedWalker place_walker(const Scene& scene, int frame, int frame_count) {
 }
 
 double sky_visibility(const Scene& scene, const PlacedWalker* walker, const cv::Vec3d& p, const cv::Vec3d& n,
-                      const cv::Vec3d* dirs, int count) {
+                      const cv::Vec3d* dirs, int count, const SkyShape* shape, double* weighted) {
   cv::Vec3d t, b;
   tangent_frame(n, t, b);
   const cv::Vec3d o = p + n * kOffset;
   int free = 0;
+  double sum = 0;
   for (int k = 0; k < count; ++k) {
     const cv::Vec3d& l = dirs[k];
     const cv::Vec3d d = t * l[0] + b * l[1] + n * l[2];
@@ -103,7 +115,9 @@ double sky_visibility(const Scene& scene, const PlacedWalker* walker, const cv::
     if (static_blocks(scene, r)) continue;
     if (walker && walker_blocks(*walker, r)) continue;
     ++free;
+    if (shape) sum += shape->factor(d);
   }
+  if (weighted) *weighted = shape ? sum / count : static_cast<double>(free) / count;
   return static_cast<double>(free) / count;
 }
 
@@ -128,7 +142,9 @@ cv::Vec3f indirect_irradiance(const Scene& scene, const cv::Vec3d& p, const cv::
     const cv::Vec3f a = albedo_at(h, r, fx, options);
     const double cos_s = std::max(0.0, h.normal.dot(light.sun_direction));
     const bool lit = sun_free(scene, nullptr, h.point, h.normal, light);
-    const double v_open = (1.0 + h.normal[2]) / 2.0;
+    // Open sky on the bounce point; a shaped sky at its horizontal mean (an
+    // approximation for the tilted surfaces, exact for the ground).
+    const double v_open = (1.0 + h.normal[2]) / 2.0 * light.sky_horizontal;
     for (int c = 0; c < 3; ++c) {
       const double E = (lit ? light.E_sun_perp[c] * cos_s : 0.0) + std::numbers::pi * light.L_sky[c] * v_open;
       sum[c] += a[c] * E / std::numbers::pi;
@@ -155,8 +171,11 @@ StaticView render_static(const Scene& scene, const ViewCamera& camera, int view,
         px.albedo = albedo_at(hit, ray, camera.fx, options);
         px.wet = wet_patch_at(scene, hit);
         px.lit = sun_free(scene, nullptr, hit.point, hit.normal, light);
+        double weighted = 0;
         px.vsky = static_cast<float>(sky_visibility(scene, nullptr, hit.point, hit.normal,
-                                                    patterns.pattern_for(x, y, view), patterns.samples()));
+                                                    patterns.pattern_for(x, y, view), patterns.samples(),
+                                                    &light.sky, &weighted));
+        px.sky_factor = static_cast<float>(weighted);
         if (options.indirect_samples > 0)
           px.indirect =
               indirect_irradiance(scene, hit.point, hit.normal, patterns.pattern_for(x, y, view),
@@ -201,13 +220,14 @@ FrameRender render_frame(const Scene& scene, const StaticView& base, const Light
         cv::Vec3d point, n;
         cv::Vec3f albedo;
         bool lit = false;
-        double v = 0;
+        double v = 0, sky = 0;  // plain view factor (truth), and weighted by the sky's shape (shading)
         if (sees_walker) {
           point = hit.point;
           n = hit.normal;
           albedo = albedo_at(hit, ray, cam.fx, options);
           lit = sun_free(scene, w, point, n, light);
-          v = sky_visibility(scene, w, point, n, patterns.pattern_for(x, y, base.view), patterns.samples());
+          v = sky_visibility(scene, w, point, n, patterns.pattern_for(x, y, base.view), patterns.samples(),
+                             &light.sky, &sky);
           occ[x] = 255;
         } else if (px.id != kIdSky) {
           point = px.point;
@@ -220,19 +240,25 @@ FrameRender render_frame(const Scene& scene, const StaticView& base, const Light
           lit = px.lit;
           if (w && lit) lit = !walker_blocks(*w, Ray{point + n * kOffset, light.sun_direction});
           v = px.vsky;
-          if (w)
-            v -= sky_hidden_by_walker(scene, *w, point, n, occluder_patterns.pattern_for(x, y, base.view),
-                                      occluder_patterns.samples());
+          sky = px.sky_factor;
+          if (w) {
+            const HiddenSky hidden =
+                sky_hidden_by_walker(scene, *w, point, n, occluder_patterns.pattern_for(x, y, base.view),
+                                     occluder_patterns.samples(), light.sky);
+            v -= hidden.plain;
+            sky -= hidden.weighted;
+          }
           v = std::max(0.0, v);
+          sky = std::max(0.0, sky);
         } else {
-          rad[x] = cv::Vec3f(light.L_sky);
+          rad[x] = cv::Vec3f(light.L_sky * (ray.d[2] > 0 ? light.sky.factor(cv::normalize(ray.d)) : 1.0));
           depth[x] = kNaN;
           normal[x] = {kNaN, kNaN, kNaN};
           shadow[x] = 0;
           vs[x] = kNaN;
           continue;
         }
-        rad[x] = shade(albedo, light, n, lit, v, sees_walker ? cv::Vec3f(0, 0, 0) : px.indirect);
+        rad[x] = shade(albedo, light, n, lit, sky, sees_walker ? cv::Vec3f(0, 0, 0) : px.indirect);
         depth[x] = static_cast<float>((point - cam.centre).dot(axis));
         normal[x] = cv::Vec3f(n);
         shadow[x] = lit ? 0 : 255;

@@ -13,6 +13,7 @@
 #include "synth/camera.hpp"
 #include "synth/scene.hpp"
 #include "synth/sky_sampling.hpp"
+#include "synth/sky_shape.hpp"
 #include "synth/sun_setup.hpp"
 
 #include <opencv2/core.hpp>
@@ -27,6 +28,8 @@ struct Lighting {
   cv::Vec3d sun_direction{0, 0, 1};
   cv::Vec3d E_sun_perp{0, 0, 0};  // 0 when the sun is absent
   cv::Vec3d L_sky{0, 0, 0};
+  SkyShape sky;               // L(d) = L_sky f(d); uniform by default
+  double sky_horizontal = 1;  // sky.horizontal_factor(), computed once
 };
 
 // Everything about one view that does not change while the walker moves.
@@ -34,8 +37,9 @@ struct StaticPixel {
   cv::Vec3d point;
   cv::Vec3d normal;
   cv::Vec3f albedo;
-  double t = 0;    // ray distance
-  float vsky = 0;  // cosine-weighted sky view factor
+  double t = 0;          // ray distance
+  float vsky = 0;        // cosine-weighted sky view factor (the sky's shape not included)
+  float sky_factor = 0;  // the same weighted by the sky's shape: E_sky = pi L_sky sky_factor
   int id = kIdSky;
   int wet = -1;      // index into Scene::wet, -1 = none
   bool lit = false;  // n.s > 0 and the sun ray is free of static objects
@@ -88,9 +92,11 @@ FrameRender render_frame(const Scene& scene, const StaticView& base, const Light
                          const HemispherePatterns& occluder_patterns, const RenderOptions& options);
 
 // Fraction of `count` local directions (frame n) above the horizon and free
-// of the static scene (and of the walker, when given).
+// of the static scene (and of the walker, when given); with `shape`, the sum
+// of its f(d) over the free directions / count goes to *weighted.
 double sky_visibility(const Scene& scene, const PlacedWalker* walker, const cv::Vec3d& p, const cv::Vec3d& n,
-                      const cv::Vec3d* dirs, int count);
+                      const cv::Vec3d* dirs, int count, const SkyShape* shape = nullptr,
+                      double* weighted = nullptr);
 
 PlacedWalker place_walker(const Scene& scene, int frame, int frame_count);
 

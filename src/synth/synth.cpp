@@ -48,7 +48,14 @@ void write_synthetic_recording(const std::filesystem::path& dir, const SynthConf
   truth.sun = sun;
   truth.rig = rig;
   truth.scene = scene;
-  truth.K = exposure_K(config, sun.present);
+  Lighting light;
+  light.sun_present = sun.present;
+  light.sun_direction = sun.direction_enu;
+  light.L_sky = config.sky_radiance_rgb;
+  light.sky = {config.sky_horizon, config.sky_circumsolar, config.sky_circumsolar_power, sun.direction_enu};
+  light.sky_horizontal = light.sky.horizontal_factor();
+  truth.sky_horizontal = light.sky_horizontal;
+  truth.K = exposure_K(config, sun.present, light.sky_horizontal);
   truth.diff_lag_frames = diff_lag_frames(config.interval_s);
   truth.exposure_factors = per_frame_factors(config.exposure_steps, n);
   truth.sun_factors = per_frame_factors(config.clouds, n);
@@ -59,11 +66,6 @@ void write_synthetic_recording(const std::filesystem::path& dir, const SynthConf
   truth.occluder_sky_samples = occluder_patterns.samples();
   const RenderOptions options{config.seed, config.white_surfaces,
                               config.interreflection ? config.indirect_samples : 0};
-
-  Lighting light;
-  light.sun_present = sun.present;
-  light.sun_direction = sun.direction_enu;
-  light.L_sky = config.sky_radiance_rgb;
 
   RecordingWriter writer(dir, rig);
   std::array<std::optional<StaticView>, 2> statics;

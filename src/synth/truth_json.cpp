@@ -38,7 +38,7 @@ const char* material_name(Material m) {
 json lights_at(const TruthSummary& t, double sun_factor) {
   const SynthConfig& c = *t.config;
   cv::Vec3d e_sun = t.sun.present ? c.sun_irradiance_rgb * sun_factor : cv::Vec3d(0, 0, 0);
-  const cv::Vec3d e_sky = c.sky_radiance_rgb * std::numbers::pi;
+  const cv::Vec3d e_sky = c.sky_radiance_rgb * (std::numbers::pi * t.sky_horizontal);
   cv::Vec3d ratio;
   for (int k = 0; k < 3; ++k) ratio[k] = e_sky[k] > 0 ? e_sun[k] / e_sky[k] : 0.0;
   return {{"E_sun_perp_rgb", vec(e_sun)}, {"ratio_sun_over_sky_rgb", vec(ratio)}};
@@ -53,7 +53,7 @@ int diff_lag_frames(double interval_s) {
 json truth_json(const TruthSummary& t) {
   const SynthConfig& c = *t.config;
   const json frame0 = lights_at(t, t.sun_factors.empty() ? 1.0 : t.sun_factors[0]);
-  const cv::Vec3d e_sky = c.sky_radiance_rgb * std::numbers::pi;
+  const cv::Vec3d e_sky = c.sky_radiance_rgb * (std::numbers::pi * t.sky_horizontal);
   const double sin_el = std::max(0.0, t.sun.direction_enu[2]);
   cv::Vec3d e_sun_horizontal;
   for (int k = 0; k < 3; ++k) e_sun_horizontal[k] = frame0["E_sun_perp_rgb"][k].get<double>() * sin_el;
@@ -76,6 +76,14 @@ json truth_json(const TruthSummary& t) {
   j["sun_note"] = "a point sun, fixed at the first frame's position for the whole recording";
   j["E_sun_perp_rgb"] = frame0["E_sun_perp_rgb"];
   j["L_sky_rgb"] = vec(c.sky_radiance_rgb);
+  j["sky_shape"] = {{"horizon", c.sky_horizon},
+                    {"circumsolar", c.sky_circumsolar},
+                    {"power", c.sky_circumsolar_power},
+                    {"horizontal_factor", t.sky_horizontal},
+                    {"model",
+                     "L(d) = L_sky * (1 + horizon*(1 - d_z)) * (1 + circumsolar*max(0, d.s)^power) above "
+                     "the horizon; E_sky_horizontal = pi * L_sky * horizontal_factor; truth/vsky.png stays "
+                     "the view factor of a uniform sky"}};
   j["E_sky_horizontal_rgb"] = vec(e_sky);
   j["ratio_sun_over_sky_rgb"] = frame0["ratio_sun_over_sky_rgb"];
   j["E_sun_horizontal_rgb"] = vec(e_sun_horizontal);

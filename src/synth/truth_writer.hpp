@@ -23,6 +23,7 @@ struct TruthSummary {
   Rig rig;
   Scene scene;
   double K = 1;
+  double sky_horizontal = 1;  // SkyShape::horizontal_factor(): E_sky_up = pi L_sky * this
   int sky_samples = 0;
   int occluder_sky_samples = 0;
   int diff_lag_frames = 1;

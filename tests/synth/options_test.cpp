@@ -43,4 +43,11 @@ TEST(SynthOptions, ValidatesConfig) {
   bad([](SynthConfig& c) { c.exposure_steps = {{2, 0.0}}; });
   bad([](SynthConfig& c) { c.pitch_down_deg = 95; });
   bad([](SynthConfig& c) { c.sun_elevation_deg = NAN; });
+  bad([](SynthConfig& c) { c.sky_horizon = -0.1; });
+  bad([](SynthConfig& c) { c.sky_circumsolar = NAN; });
+  bad([](SynthConfig& c) { c.sky_circumsolar_power = 0.5; });
+  SynthConfig shaped;
+  shaped.sky_horizon = 0.6;
+  shaped.sky_circumsolar = 1.8;
+  EXPECT_NO_THROW(validate_synth_config(shaped));
 }

@@ -118,6 +118,65 @@ TEST(Renderer, WalkerCastsShadowAndHidesSky) {
   EXPECT_GT(lower, 20);
 }
 
+TEST(Renderer, AShapedSkyWeighsTheVisibleDirections) {
+  SkyShape shape;
+  shape.horizon = 0.6;
+  shape.circumsolar = 1.8;
+  shape.sun = cv::normalize(cv::Vec3d(0.5, 0.2, 0.8));
+  const HemispherePatterns p(4096, 1, 7);
+  const Scene open;
+  double weighted = 0;
+  EXPECT_EQ(sky_visibility(open, nullptr, {0, 0, 0}, {0, 0, 1}, p.pattern_for(0, 0, 0), p.samples(), &shape,
+                           &weighted),
+            1.0);  // the plain view factor stays the uniform sky's
+  EXPECT_NEAR(weighted, shape.horizontal_factor(), 0.01);
+  // The uniform sky weighs every free direction by 1.
+  const Scene s = long_wall(2.0);
+  const SkyShape uniform;
+  const double v = sky_visibility(s, nullptr, {0, -1, 0}, {0, 0, 1}, p.pattern_for(0, 0, 0), p.samples(),
+                                  &uniform, &weighted);
+  EXPECT_EQ(weighted, v);
+}
+
+// The walker stands between its shadow and the sun, so under a circumsolar sky
+// the sky it hides from its shadow is brighter than the sky's mean.
+TEST(Renderer, TheWalkerHidesTheBrightSkyAroundTheSun) {
+  SynthConfig c;
+  c.width = 160;
+  c.height = 120;
+  c.with_wall = false;
+  c.with_box = false;
+  const Scene scene = build_scene(c);
+  const Rig rig = make_rig(c);
+  Lighting light;
+  light.sun_direction =
+      cv::Vec3d(0.6747, -0.4036, 0.6179) * (1.0 / cv::norm(cv::Vec3d(0.6747, -0.4036, 0.6179)));
+  light.E_sun_perp = {600, 580, 520};
+  light.L_sky = {70, 74, 80};
+  light.sky.circumsolar = 1.8;
+  light.sky.sun = light.sun_direction;
+  light.sky_horizontal = light.sky.horizontal_factor();
+  const HemispherePatterns patterns(256, 8, 1), occ(1024, 8, 2);
+  const RenderOptions options;
+  const StaticView sv =
+      render_static(scene, make_view(rig, rig.pose.R_world_from_camera, 0), 0, light, patterns, options);
+  const int frame = 2, n = 6;
+  const FrameRender f = render_frame(scene, sv, light, frame, n, patterns, occ, options);
+  const PlacedWalker w = place_walker(scene, frame, n);
+  const cv::Vec3d g = w.head.centre - light.sun_direction * (w.head.centre[2] / light.sun_direction[2]);
+  const cv::Vec2i px = project(sv.camera, g);
+  ASSERT_TRUE(px[0] >= 0 && px[0] < c.width && px[1] >= 0 && px[1] < c.height);
+  ASSERT_EQ(f.sun_shadow.at<std::uint8_t>(px[1], px[0]), 255);
+  const StaticPixel& sp = sv.pixels[static_cast<std::size_t>(px[1]) * c.width + px[0]];
+  const double shaded = f.radiance.at<cv::Vec3f>(px[1], px[0])[1] / (sp.albedo[1] * light.L_sky[1]);
+  const double hidden_plain = sp.vsky - f.vsky.at<float>(px[1], px[0]);
+  const double hidden_weighted = sp.sky_factor - shaded;  // the shaped sky's light the walker hides
+  ASSERT_GT(hidden_plain, 0.005);
+  EXPECT_GT(hidden_weighted / hidden_plain, 1.5 * light.sky_horizontal)
+      << "the hidden sky is the bright sky around the sun";
+  EXPECT_NEAR(sp.sky_factor, light.sky_horizontal * sp.vsky, 0.1);  // open ground: about the mean
+}
+
 TEST(Renderer, NoSunMeansEverySurfaceInSunShadow) {
   SynthConfig c;
   c.width = 40;

@@ -56,6 +56,16 @@ TEST(Truth, JsonCarriesTheLightsAndOptionalBlocks) {
   EXPECT_NEAR(j["ratio_sun_over_sky_rgb"][2].get<double>(),
               c.sun_irradiance_rgb[2] / (pi * c.sky_radiance_rgb[2]), 1e-9);
   EXPECT_NEAR(j["E_sun_horizontal_rgb"][1].get<double>(), 0.8 * c.sun_irradiance_rgb[1], 1e-9);
+  // A shaped sky: the horizontal sky irradiance and the ratio carry its factor.
+  TruthSummary shaped = t;
+  shaped.sky_horizontal = 1.6;
+  const auto js = truth_json(shaped);
+  EXPECT_NEAR(js["E_sky_horizontal_rgb"][0].get<double>(), 1.6 * pi * c.sky_radiance_rgb[0], 1e-9);
+  EXPECT_NEAR(js["ratio_sun_over_sky_rgb"][2].get<double>(),
+              c.sun_irradiance_rgb[2] / (1.6 * pi * c.sky_radiance_rgb[2]), 1e-9);
+  EXPECT_NEAR(js["per_frame"][0]["ratio_sun_over_sky_rgb"][2].get<double>(),
+              c.sun_irradiance_rgb[2] / (1.6 * pi * c.sky_radiance_rgb[2]), 1e-9);
+  EXPECT_EQ(js["sky_shape"]["horizontal_factor"].get<double>(), 1.6);
   ASSERT_EQ(j["per_frame"].size(), 4u);
   EXPECT_NEAR(j["per_frame"][3]["E_sun_perp_rgb"][0].get<double>(), 0.5 * c.sun_irradiance_rgb[0], 1e-9);
   ASSERT_EQ(j["camera_R_world_from_camera_per_frame"].size(), 4u);
