@@ -141,6 +141,7 @@ struct ShadowDetector::Impl {
   std::vector<cv::Vec2f> votes;
   std::vector<int> histogram;
   std::vector<float> vote_scratch;
+  std::vector<int> vote_integral;             // the ratio vote's summed-area table
   std::vector<std::uint8_t> along_direction;  // per candidate: passed the direction test
   cv::Mat darkening, darkest_near;            // CV_32F, the penumbra test's maps
 
@@ -391,6 +392,7 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
   const int cols = image.rgb.cols;
   const float k = static_cast<float>(config.intensity_k_sigma);
   row_code.resize(static_cast<std::size_t>(cols));
+  const shadow::UnchangedBound bound = shadow::unchanged_bound(noise, k);
   for (int y = 0; y < image.rgb.rows; ++y) {
     if (right_now != nullptr) {
       row_disp_now = disparity.ptr<float>(y);
@@ -401,7 +403,7 @@ void ShadowDetector::Impl::classify_pixels(const shadow::StoredFrame& ref, const
     const auto* fn = image.flags.ptr<std::uint8_t>(y);
     const auto* fr = ref.flags.ptr<std::uint8_t>(y);
     shadow::colour_change_row(image.rgb.ptr<cv::Vec3f>(y), ref.rgb.ptr<cv::Vec3f>(y), fn, fr, cols,
-                              noise.gain, k, noise, row_code.data());
+                              noise.gain, k, noise, bound, row_code.data());
     const std::uint8_t* code = row_code.data();
     const float* dn = disparity.ptr<float>(y);
     const float* dr = ref.disparity.ptr<float>(y);
@@ -797,7 +799,7 @@ void ShadowDetector::Impl::accept_by_ratio(ShadowFrameResult& out, const shadow:
     shadow::RatioVoteConfig rc;
     rc.min_votes = config.min_votes;
     rc.refine_half_width = std::max(config.ratio_tolerance, rc.refine_half_width);
-    ratio = shadow::vote_sun_sky_ratio(votes, rc, histogram, vote_scratch);
+    ratio = shadow::vote_sun_sky_ratio(votes, rc, histogram, vote_scratch, vote_integral);
     out.ratio_found = ratio.found;
     if (ratio.found) out.sun_sky_ratio = cv::Vec2d(ratio.mode[0], ratio.mode[1]);
   }
@@ -851,19 +853,18 @@ void ShadowDetector::Impl::reject_penumbra(ShadowFrameResult& out) {
 void ShadowDetector::Impl::reject_isolated(ShadowFrameResult& out) {
   if (candidates.empty()) return;
   // The mask before any is dropped, over the candidates' box only (a
-  // neighbour outside it is not verified).
+  // neighbour outside it is not verified), with a border of one unverified
+  // pixel: every candidate has its eight neighbours in it, so they are
+  // counted without a bounds test (this runs once per verified pixel).
   const cv::Rect box = candidate_bounds(candidates, 0, out.verified.size());
-  out.verified(box).copyTo(verified_before);
-  const int rows = box.height, cols = box.width;
+  verified_before.create(box.height + 2, box.width + 2, CV_8UC1);
+  verified_before.setTo(0);
+  out.verified(box).copyTo(verified_before(cv::Rect(1, 1, box.width, box.height)));
+  const auto step = static_cast<std::ptrdiff_t>(verified_before.step1());
   drop_verified(out, ShadowPixelClass::kIsolated, out.counts.rejected_isolated, [&](const Candidate& c) {
-    int neighbours = 0;
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int yy = c.y - box.y + dy, xx = c.x - box.x + dx;
-        if ((dx || dy) && yy >= 0 && yy < rows && xx >= 0 && xx < cols &&
-            verified_before.at<std::uint8_t>(yy, xx))
-          ++neighbours;
-      }
+    const std::uint8_t* p = verified_before.ptr<std::uint8_t>(c.y - box.y + 1) + (c.x - box.x + 1);
+    const int neighbours = (p[-step - 1] != 0) + (p[-step] != 0) + (p[-step + 1] != 0) + (p[-1] != 0) +
+                           (p[1] != 0) + (p[step - 1] != 0) + (p[step] != 0) + (p[step + 1] != 0);
     return neighbours < config.min_verified_neighbours;
   });
 }

@@ -18,8 +18,44 @@ bool sun_sky_ratio_point(const cv::Vec3f& lit, const cv::Vec3f& shadow, cv::Vec2
   return std::isfinite(point[0]) && std::isfinite(point[1]);
 }
 
+// The sums come from a summed-area table: four look-ups per window where
+// adding the window up cost (2w + 1)^2, 160 k additions per frame at the
+// default 80 x 80 bins, more than the rest of the vote. Integer sums: the
+// same windows win as with the additions.
+int densest_window(const std::vector<int>& histogram, int n, int w, std::vector<int>& integral,
+                   int& best_sum) {
+  const auto stride = static_cast<std::size_t>(n) + 1;
+  integral.assign(stride * stride, 0);
+  for (int y = 0; y < n; ++y) {
+    int row = 0;
+    for (int x = 0; x < n; ++x) {
+      row += histogram[static_cast<std::size_t>(y * n + x)];
+      integral[(static_cast<std::size_t>(y) + 1) * stride + static_cast<std::size_t>(x) + 1] =
+          integral[static_cast<std::size_t>(y) * stride + static_cast<std::size_t>(x) + 1] + row;
+    }
+  }
+  const auto at = [&](int y, int x) {
+    return integral[static_cast<std::size_t>(y) * stride + static_cast<std::size_t>(x)];
+  };
+  int best = -1;
+  best_sum = 0;
+  for (int by = 0; by < n; ++by) {
+    const int y0 = std::max(0, by - w), y1 = std::min(n, by + w + 1);
+    for (int bx = 0; bx < n; ++bx) {
+      const int x0 = std::max(0, bx - w), x1 = std::min(n, bx + w + 1);
+      const int sum = at(y1, x1) - at(y0, x1) - at(y1, x0) + at(y0, x0);
+      if (sum > best_sum) {
+        best_sum = sum;
+        best = by * n + bx;
+      }
+    }
+  }
+  return best;
+}
+
 RatioVoteResult vote_sun_sky_ratio(const std::vector<cv::Vec2f>& points, const RatioVoteConfig& config,
-                                   std::vector<int>& histogram, std::vector<float>& scratch) {
+                                   std::vector<int>& histogram, std::vector<float>& scratch,
+                                   std::vector<int>& integral) {
   RatioVoteResult out;
   const int n = std::max(1, static_cast<int>(std::ceil(2.0 * config.half_range / config.bin_width)));
   histogram.assign(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0);
@@ -35,21 +71,9 @@ RatioVoteResult vote_sun_sky_ratio(const std::vector<cv::Vec2f>& points, const R
     int bx, by;
     if (bin_of(p[0], bx) && bin_of(p[1], by)) ++histogram[static_cast<std::size_t>(by * n + bx)];
   }
-  // Window sums by brute force: the grid is small (80 x 80 by default) and the
-  // window 5 x 5, i.e. 160 k additions, negligible beside the per-pixel pass.
   const int w = config.window_half_bins;
-  int best = -1, best_sum = 0;
-  for (int by = 0; by < n; ++by)
-    for (int bx = 0; bx < n; ++bx) {
-      int sum = 0;
-      for (int dy = std::max(0, by - w); dy <= std::min(n - 1, by + w); ++dy)
-        for (int dx = std::max(0, bx - w); dx <= std::min(n - 1, bx + w); ++dx)
-          sum += histogram[static_cast<std::size_t>(dy * n + dx)];
-      if (sum > best_sum) {
-        best_sum = sum;
-        best = by * n + bx;
-      }
-    }
+  int best_sum = 0;
+  const int best = densest_window(histogram, n, w, integral, best_sum);
   if (best < 0 || best_sum < config.min_votes) return out;
   const float peak_x = lo + (static_cast<float>(best % n) + 0.5f) * static_cast<float>(config.bin_width);
   const float peak_y = lo + (static_cast<float>(best / n) + 0.5f) * static_cast<float>(config.bin_width);

@@ -46,9 +46,17 @@ struct RatioVoteResult {
 // when some channel did not darken (y_c <= 0: no ratio).
 bool sun_sky_ratio_point(const cv::Vec3f& lit, const cv::Vec3f& shadow, cv::Vec2f& point);
 
+// The (2w + 1)^2 window of an n x n histogram (row-major; windows clipped at
+// its edges) with the most votes: its centre's index by * n + bx, its sum in
+// best_sum; -1 (and 0) when every window is empty. Ties go to the first
+// centre in row order. integral: a reused buffer.
+int densest_window(const std::vector<int>& histogram, int n, int w, std::vector<int>& integral,
+                   int& best_sum);
+
 // points: the ratio points of the candidates that passed the direction vote.
-// histogram, scratch: reused buffers.
+// histogram, scratch, integral: reused buffers.
 RatioVoteResult vote_sun_sky_ratio(const std::vector<cv::Vec2f>& points, const RatioVoteConfig& config,
-                                   std::vector<int>& histogram, std::vector<float>& scratch);
+                                   std::vector<int>& histogram, std::vector<float>& scratch,
+                                   std::vector<int>& integral);
 
 }  // namespace probeless::shadow

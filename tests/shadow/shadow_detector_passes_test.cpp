@@ -42,7 +42,8 @@ FullFrameMarks mark_separately(const SyntheticScene::Rendered& now, const Synthe
   for (int y = 0; y < size.height; ++y)
     shadow::colour_change_row(now.image.rgb.ptr<cv::Vec3f>(y), ref.image.rgb.ptr<cv::Vec3f>(y),
                               now.image.flags.ptr<std::uint8_t>(y), ref.image.flags.ptr<std::uint8_t>(y),
-                              size.width, noise.gain, k, noise, m.code.ptr<std::uint8_t>(y));
+                              size.width, noise.gain, k, noise, shadow::UnchangedBound{},
+                              m.code.ptr<std::uint8_t>(y));  // no bound: the exact test everywhere
   const float weak = noise.disparity_threshold_px;
   const auto strong = static_cast<float>(config.strong_disparity_change_px);
   const shadow::DepthChangeThresholds t{weak, std::max(weak, strong), strong > 0};

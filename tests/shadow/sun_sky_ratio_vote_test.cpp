@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -65,7 +66,8 @@ TEST(SunSkyRatioVote, FindsTheDenseClusterNotTheMean) {
   points.insert(points.end(), feet.begin(), feet.end());
   std::vector<int> histogram;
   std::vector<float> scratch;
-  const RatioVoteResult r = vote_sun_sky_ratio(points, RatioVoteConfig{}, histogram, scratch);
+  std::vector<int> integral;
+  const RatioVoteResult r = vote_sun_sky_ratio(points, RatioVoteConfig{}, histogram, scratch, integral);
   ASSERT_TRUE(r.found);
   EXPECT_NEAR(r.mode[0], 0.05f, 0.01f);
   EXPECT_NEAR(r.mode[1], -0.13f, 0.01f);
@@ -75,14 +77,67 @@ TEST(SunSkyRatioVote, FindsTheDenseClusterNotTheMean) {
 TEST(SunSkyRatioVote, TooFewVotesOrAllOutOfRangeFindNothing) {
   std::vector<int> histogram;
   std::vector<float> scratch;
+  std::vector<int> integral;
   RatioVoteConfig config;
-  EXPECT_FALSE(vote_sun_sky_ratio(cluster({0, -0.2f}, 0.01f, 20, 3), config, histogram, scratch).found);
-  EXPECT_FALSE(vote_sun_sky_ratio({}, config, histogram, scratch).found);
-  EXPECT_FALSE(vote_sun_sky_ratio(cluster({5, -5}, 0.01f, 500, 4), config, histogram, scratch).found);
+  EXPECT_FALSE(
+      vote_sun_sky_ratio(cluster({0, -0.2f}, 0.01f, 20, 3), config, histogram, scratch, integral).found);
+  EXPECT_FALSE(vote_sun_sky_ratio({}, config, histogram, scratch, integral).found);
+  EXPECT_FALSE(
+      vote_sun_sky_ratio(cluster({5, -5}, 0.01f, 500, 4), config, histogram, scratch, integral).found);
   std::vector<cv::Vec2f> nan_points(100, cv::Vec2f(NAN, 0.1f));
-  EXPECT_FALSE(vote_sun_sky_ratio(nan_points, config, histogram, scratch).found);
+  EXPECT_FALSE(vote_sun_sky_ratio(nan_points, config, histogram, scratch, integral).found);
   config.min_votes = 10;
-  EXPECT_TRUE(vote_sun_sky_ratio(cluster({0, -0.2f}, 0.01f, 20, 3), config, histogram, scratch).found);
+  EXPECT_TRUE(
+      vote_sun_sky_ratio(cluster({0, -0.2f}, 0.01f, 20, 3), config, histogram, scratch, integral).found);
+}
+
+// The window with most votes by adding each window up, first in row order on
+// a tie: what densest_window must find.
+int brute_force_window(const std::vector<int>& h, int n, int w, int& best_sum) {
+  int best = -1;
+  best_sum = 0;
+  for (int by = 0; by < n; ++by)
+    for (int bx = 0; bx < n; ++bx) {
+      int sum = 0;
+      for (int y = std::max(0, by - w); y <= std::min(n - 1, by + w); ++y)
+        for (int x = std::max(0, bx - w); x <= std::min(n - 1, bx + w); ++x) sum += h[y * n + x];
+      if (sum > best_sum) best_sum = sum, best = by * n + bx;
+    }
+  return best;
+}
+
+TEST(DensestWindow, FindsTheWindowAndSumThatAddingEachWindowUpFinds) {
+  // Sparse and dense histograms, windows at the edges and larger than the
+  // grid, many ties (counts of 0..2).
+  std::mt19937 rng(7);
+  std::vector<int> integral;
+  for (const int n : {1, 3, 8, 80})
+    for (const int w : {0, 1, 2, 5})
+      for (const int max_count : {0, 1, 2, 50}) {
+        std::uniform_int_distribution<int> count(0, max_count);
+        std::bernoulli_distribution occupied(0.1);
+        std::vector<int> h(static_cast<std::size_t>(n * n));
+        for (int& c : h) c = occupied(rng) ? count(rng) : 0;
+        int want_sum = 0, got_sum = -1;
+        const int want = brute_force_window(h, n, w, want_sum);
+        EXPECT_EQ(densest_window(h, n, w, integral, got_sum), want) << n << " " << w << " " << max_count;
+        EXPECT_EQ(got_sum, want_sum);
+      }
+}
+
+TEST(DensestWindow, ATieGoesToTheFirstCentreInRowOrder) {
+  // Two equal single-bin peaks that no window holds both: the first window
+  // holding the earlier one (row 1, column 2; with w = 1 the centre (0, 1))
+  // wins.
+  std::vector<int> h(25, 0), integral;
+  h[1 * 5 + 2] = 3;
+  h[4 * 5 + 4] = 3;
+  int sum = 0;
+  EXPECT_EQ(densest_window(h, 5, 1, integral, sum), 0 * 5 + 1);
+  EXPECT_EQ(sum, 3);
+  h.assign(25, 0);
+  EXPECT_EQ(densest_window(h, 5, 1, integral, sum), -1);
+  EXPECT_EQ(sum, 0);
 }
 
 }  // namespace
