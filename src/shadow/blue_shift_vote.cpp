@@ -13,8 +13,11 @@ VoteResult vote_blue_shift(const std::vector<cv::Vec2f>& shifts, const VoteConfi
   const int bins = config.bins;
   histogram.assign(static_cast<std::size_t>(bins), 0);
   const double two_pi = 2.0 * std::numbers::pi;
-  auto bin_of_angle = [&](double a) {  // a in (-pi, pi]
-    int b = static_cast<int>(std::floor((a + std::numbers::pi) / two_pi * bins));
+  auto bin_of_angle = [&](double a) {  // a in [-pi, pi]
+    // a + pi >= 0 but for float's -pi, a hair below -pi: truncation is the
+    // floor there, and both give 0 after the clamp for (-1, 0). (A floor of
+    // a double is a dozen instructions without SSE4.1; this runs per vote.)
+    const int b = static_cast<int>((a + std::numbers::pi) / two_pi * bins);
     return b < 0 ? 0 : (b >= bins ? bins - 1 : b);
   };
   // Each shift's bin, kept for the refinement below (one atan2 per shift).

@@ -487,7 +487,8 @@ Candidate ShadowDetector::Impl::make_candidate(int x, int y, const cv::Vec3f& no
   // the same level in both frames, do not show it).
   const auto q = [&](const cv::Vec3f& v, int ch) { return quantisation.log_var(v[ch]); };
   const float var_q = 0.5f * (q(now, 0) + q(now, 2) + q(ref_px, 0) + q(ref_px, 2)) + q(now, 1) + q(ref_px, 1);
-  Candidate c{x, y, s, {0, 0}, 0, 1.0f - i_now / i_lit, noise.chroma_var(i_now, i_lit) + var_q};
+  const float chroma_var = noise.chroma_var(i_now, i_lit);  // two table indices: once per candidate
+  Candidate c{x, y, s, {0, 0}, 0, 1.0f - i_now / i_lit, chroma_var + var_q};
   if (views_disagree_at(x, y, dn, now, lit, noise)) {
     c.views_disagree = true;
     disagree.at<std::uint8_t>(y, x) = 1;
@@ -512,8 +513,8 @@ Candidate ShadowDetector::Impl::make_candidate(int x, int y, const cv::Vec3f& no
     // Capped at 1 (a factor e either way): a ratio that uncertain says
     // nothing, and r_max -> 1 must not make the test accept anything.
     const float ratio_k = static_cast<float>(config.ratio_noise_k);
-    c.ratio_tolerance = std::clamp(ratio_k * std::sqrt(noise.chroma_var(i_now, i_lit)) / (1.0f - r_max),
-                                   ratio_tol, std::max(ratio_tol, 1.0f));
+    c.ratio_tolerance =
+        std::clamp(ratio_k * std::sqrt(chroma_var) / (1.0f - r_max), ratio_tol, std::max(ratio_tol, 1.0f));
   }
   return c;
 }
