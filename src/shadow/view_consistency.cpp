@@ -2,6 +2,7 @@
 
 #include "probeless/error.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace probeless::shadow {
@@ -34,8 +35,16 @@ cv::Vec3f RightView::linear_at(const cv::Mat& right, int x, int y) const {
 
 bool views_disagree(const ViewPair& v, float variance, float k_sigma) {
   if (!(v.left_now > 0 && v.left_lit > 0 && v.right_now > 0 && v.right_lit > 0)) return false;
-  const float diff = std::log((v.left_now * v.right_lit) / (v.left_lit * v.right_now));
-  return diff * diff > k_sigma * k_sigma * variance;
+  const float ratio = (v.left_now * v.right_lit) / (v.left_lit * v.right_now);
+  const float limit = k_sigma * k_sigma * variance;
+  // |log r| <= |r - 1| / min(r, 1) for r > 0: a ratio that bound puts within
+  // the noise, by a margin far beyond float rounding, agrees without the
+  // logarithm (most candidates' views agree, and this runs for up to three
+  // right pixels each). Not finite: the logarithm decides.
+  const float bound = std::abs(ratio - 1.0f) / std::min(ratio, 1.0f);
+  if (bound * bound <= 0.999f * limit) return false;
+  const float diff = std::log(ratio);
+  return diff * diff > limit;
 }
 
 }  // namespace probeless::shadow

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 namespace probeless::shadow {
 namespace {
@@ -19,6 +20,39 @@ TEST(ViewsDisagree, ComparesTheTwoLogRatiosWithTheirNoise) {
   // No evidence from non-positive values.
   EXPECT_FALSE(views_disagree({0.3f, 1.0f, 0.0f, 0.2f}, 1e-4f, 5.0f));
   EXPECT_FALSE(views_disagree({0.3f, 1.0f, 0.1f, -1.0f}, 1e-4f, 5.0f));
+}
+
+// The test as stated: the squared difference of the two log ratios against
+// k^2 times its variance, a logarithm every time.
+bool disagree_by_logarithm(const ViewPair& v, float variance, float k_sigma) {
+  if (!(v.left_now > 0 && v.left_lit > 0 && v.right_now > 0 && v.right_lit > 0)) return false;
+  const float diff = std::log((v.left_now * v.right_lit) / (v.left_lit * v.right_now));
+  return diff * diff > k_sigma * k_sigma * variance;
+}
+
+TEST(ViewsDisagree, DecidesAsTheLogarithmAloneDoesNearTheLimitToo) {
+  // Ratios spread around e^(+-k sigma), where the shortcut's bound and the
+  // logarithm are closest, and far inside and outside; tiny and huge values.
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<float> unit(0.05f, 1.0f), noise(-1.5f, 1.5f), log_var(-12.0f, 0.0f);
+  int agree = 0, disagree = 0;
+  for (int i = 0; i < 400000; ++i) {
+    const float variance = std::exp(log_var(rng));
+    const float k = 5.0f;
+    const float log_ratio = noise(rng) * k * std::sqrt(variance);  // within 1.5 limits either way
+    const float left_now = unit(rng), left_lit = unit(rng), right_lit = unit(rng);
+    const float right_now = left_now * right_lit / (left_lit * std::exp(log_ratio));
+    const ViewPair v{left_now, left_lit, right_now, right_lit};
+    const bool want = disagree_by_logarithm(v, variance, k);
+    ASSERT_EQ(views_disagree(v, variance, k), want) << i;
+    (want ? disagree : agree) += 1;
+  }
+  EXPECT_GT(agree, 100000);  // both outcomes, many near the limit
+  EXPECT_GT(disagree, 100000);
+  for (const ViewPair& v : {ViewPair{1e-30f, 1e30f, 1e30f, 1e-30f}, ViewPair{1e30f, 1e-30f, 1e-30f, 1e30f},
+                            ViewPair{0.5f, 0.5f, 0.5f, 0.5f}})
+    for (const float variance : {0.0f, 1e-4f, 1.0f})
+      EXPECT_EQ(views_disagree(v, variance, 5.0f), disagree_by_logarithm(v, variance, 5.0f));
 }
 
 TEST(RightView, LinearisesEncodedImagesAsTheLeftOnesAre) {
