@@ -17,31 +17,57 @@ double median_of(std::vector<double>& v) {
   return *mid;
 }
 
-// G's level bracket when the lines' own level is doubtful (level_bracket.hpp):
-// the lines' BIC weight against the fixed level on the window's candidates
-// (their free level costs 3 parameters). Only the published uncertainty
-// carries it: the sun test asks whether the shadows are a sun, which either
-// level answers, and the filter's change gate must still see a cloud (with
-// it, agc-gusty's cloud step was not followed).
-std::array<double, 3> bracket_var(const FrameContext& ctx, const Attempt& lines, const Attempt& fixed) {
+// The BICs of the lines and of G at the fixed level on the window's
+// candidates (the lines' free level costs 3 parameters).
+std::array<double, 2> level_bics(const FrameContext& ctx, const Attempt& lines, const Attempt& fixed) {
   const double tol = std::max(lines.tol, fixed.tol);
-  const double bic_lines =
-      robust_bic(ctx.candidates, lines.uni.params, LightModel::SunUniformSky, 6, tol, ctx.eff);
-  const double bic_fixed =
-      robust_bic(ctx.candidates, fixed.uni.params, LightModel::SunUniformSky, 3, tol, ctx.eff);
-  const auto cap = k_at_indirect_share(fixed.inliers, ctx.cfg.max_indirect_share);
-  return level_bracket_var(lines.uni.params.log_k, fixed.uni.params.log_k, cap,
-                           bic_weight(bic_lines, bic_fixed));
+  return {robust_bic(ctx.candidates, lines.uni.params, LightModel::SunUniformSky, 6, tol, ctx.eff),
+          robust_bic(ctx.candidates, fixed.uni.params, LightModel::SunUniformSky, 3, tol, ctx.eff)};
 }
 
-// G must earn its place: the model with G (and its level) is kept only when
-// its BIC beats the ratio model's on the same samples and tolerance. A scene
-// without interreflection (or whose G is wrong) fits better without it.
-void indirect_must_earn_its_place(const FrameContext& ctx, const Attempt& ratio, AttemptChoice& out) {
+// G's log k over its two levels, the lines' and the fixed one (docs/estimator.md,
+// "Indirect light"). Trusted lines and the fixed level are averaged by their
+// BIC weights. Doubtful lines have weight 0 in the mean (line_level_weight)
+// but not in the variance: the level they reach, at most the share bound
+// (level_bracket.hpp), is as likely as their BIC weight w says, so the
+// level's variance is the bracket's second moment about the fixed level,
+// w (k_bound / k_fixed - 1)^2. Lines or a fixed level that did not fit leave
+// the chosen fit alone.
+LogKMixture mix_levels(const FrameContext& ctx, const Attempt& ln, const Attempt& fixed, bool trusted,
+                       const Attempt& chosen, std::string& note) {
+  LogKMixture g{chosen.uni.params.log_k, {}};
+  if (!ln.ok || !fixed.ok) return g;
+  const auto [bic_lines, bic_fixed] = level_bics(ctx, ln, fixed);
+  const double w = bic_weight(bic_lines, bic_fixed);
+  g = mix_log_k(ln.uni.params.log_k, {}, fixed.uni.params.log_k, {},
+                line_level_weight(trusted, bic_lines, bic_fixed));
+  if (!trusted) {
+    const auto bound = plausible_line_log_k(ln.uni.params.log_k,
+                                            k_at_indirect_share(fixed.inliers, ctx.cfg.max_indirect_share));
+    for (int c = 0; c < 3; ++c) g.var[c] = w * std::pow(std::expm1(bound[c] - g.mean[c]), 2);
+  }
+  std::ostringstream os;
+  os.precision(3);
+  os << "; G's level: the lines' weight " << w << " against the fixed level's";
+  note += os.str();
+  return g;
+}
+
+// G must earn its place: the model with G (at its levels' mean) is kept only
+// when its BIC beats the ratio model's on the same samples and tolerance. A
+// scene without interreflection (or whose G is wrong) fits better without it.
+// This choice stays a choice: averaging k over the two (BMA with the same
+// weights) moved wet-glossy-square's red k by 2-4 points and
+// bright-horizon's fast green and blue by 6-8 points away from the truth
+// (docs/estimator.md, "Indirect light").
+void indirect_must_earn_its_place(const FrameContext& ctx, const Attempt& ratio, const LogKMixture& g,
+                                  AttemptChoice& out) {
   // The ratio vote's attempt, refined now (its peak and inliers are this
   // frame's already; `ratio` is intact when G was chosen).
   Attempt plain = ratio;
   if (plain.ok) refine_attempt(ctx, plain);
+  for (int c = 0; c < 3; ++c) out.log_k_shift[c] = g.mean[c] - out.chosen.uni.params.log_k[c];
+  out.level_var = g.var;
   if (!plain.ok) return;
   const Attempt& with_g = out.chosen;
   const double tol = std::max(with_g.tol, plain.tol);
@@ -55,7 +81,7 @@ void indirect_must_earn_its_place(const FrameContext& ctx, const Attempt& ratio,
   // itself known to indirect_rel_sigma of its size.
   const double w = bic_weight(bic_g, bic_plain);
   for (int c = 0; c < 3; ++c) {
-    const double d = with_g.uni.params.log_k[c] - plain.uni.params.log_k[c];
+    const double d = g.mean[c] - plain.uni.params.log_k[c];
     out.indirect_var[c] = w * (1 - w) * d * d;
     if (bic_g < bic_plain) out.indirect_var[c] += std::pow(ctx.cfg.indirect_rel_sigma * d, 2);
   }
@@ -66,6 +92,8 @@ void indirect_must_earn_its_place(const FrameContext& ctx, const Attempt& ratio,
        << " without): ratio vote without G";
     out.note = os.str();
     out.chosen = std::move(plain);
+    out.log_k_shift = {};
+    out.level_var = {};
   } else {
     os << "; G supported (BIC " << bic_g << " with it, " << bic_plain << " without)";
     out.note += os.str();
@@ -75,11 +103,8 @@ void indirect_must_earn_its_place(const FrameContext& ctx, const Attempt& ratio,
 // The lines' level is doubtful, not G itself: G at the albedo prior's level
 // (or the scene's); only without any usable fit is G dropped. Returns false
 // when the ratio vote without G was chosen (nothing left to weigh).
-bool choose_fixed_level(const FrameContext& ctx, const Attempt& ratio, const Attempt& ln,
-                        const std::string& doubt, const SceneAlbedo& scene, AttemptChoice& out) {
-  const double albedo = scene.at(ctx.t, ctx.cfg);
-  Attempt fixed = fixed_level_attempt(ctx, ratio, albedo);
-  if (fixed.ok && ln.ok) out.level_var = bracket_var(ctx, ln, fixed);
+bool choose_fixed_level(const FrameContext& ctx, const Attempt& ratio, const Attempt& fixed, double albedo,
+                        const std::string& doubt, AttemptChoice& out) {
   if (!fixed.ok) {
     out.note = "; indirect light unreliable (" + doubt + "): ratio vote without G";
     out.chosen = ratio;
@@ -91,7 +116,7 @@ bool choose_fixed_level(const FrameContext& ctx, const Attempt& ratio, const Att
   os << "; line level doubtful (" << doubt << "): G at the level of albedo " << albedo
      << (albedo == ctx.cfg.albedo_prior ? " (the prior)" : " (the scene's, from trusted lines)");
   out.note = os.str();
-  out.chosen = std::move(fixed);
+  out.chosen = fixed;
   return true;
 }
 
@@ -105,6 +130,22 @@ double SceneAlbedo::at(TimePoint now, const EstimatorConfig& cfg) const {
 
 double bic_weight(double bic_a, double bic_b) {
   return 1.0 / (1.0 + std::exp(std::clamp(0.5 * (bic_a - bic_b), -50.0, 50.0)));
+}
+
+double line_level_weight(bool plausible, double bic_lines, double bic_fixed) {
+  return plausible ? bic_weight(bic_lines, bic_fixed) : 0.0;
+}
+
+LogKMixture mix_log_k(const std::array<double, 3>& a, const std::array<double, 3>& var_a,
+                      const std::array<double, 3>& b, const std::array<double, 3>& var_b, double w) {
+  w = std::clamp(w, 0.0, 1.0);
+  LogKMixture m;
+  for (std::size_t c = 0; c < 3; ++c) {
+    const double d = a[c] - b[c];
+    m.mean[c] = b[c] + w * d;
+    m.var[c] = w * var_a[c] + (1 - w) * var_b[c] + w * (1 - w) * d * d;
+  }
+  return m;
 }
 
 // Per channel: one channel's level can run away on its own (its k with it),
@@ -153,6 +194,9 @@ std::string indirect_doubt(const EstimatorConfig& cfg, const Attempt& ln, const 
 }
 
 // The ratio attempt is refined only when it is the one used (or weighed).
+// G at the fixed level is fitted also beside trusted lines: the two levels
+// are weighed in every frame, so that k moves smoothly as the lines' evidence
+// crosses the doubt checks.
 AttemptChoice choose_attempt(const FrameContext& ctx, bool have_lines, SceneAlbedo& scene) {
   AttemptChoice out;
   Attempt ratio = vote_attempt(ctx, false, !have_lines);
@@ -163,15 +207,19 @@ AttemptChoice choose_attempt(const FrameContext& ctx, bool have_lines, SceneAlbe
   Attempt ln = vote_attempt(ctx, true);
   double implied_albedo = NAN;
   const std::string doubt = indirect_doubt(ctx.cfg, ln, ratio, implied_albedo);
+  const double albedo = scene.at(ctx.t, ctx.cfg);
+  const Attempt fixed = fixed_level_attempt(ctx, ratio, albedo);
   if (doubt.empty()) {
-    out.chosen = std::move(ln);
+    out.chosen = ln;
     scene.have = true;  // the scene's albedo, as trusted lines measure it
     scene.value = implied_albedo;
     scene.t = ctx.t;
-  } else if (!choose_fixed_level(ctx, ratio, ln, doubt, scene, out)) {
+  } else if (!choose_fixed_level(ctx, ratio, fixed, albedo, doubt, out)) {
     return out;
   }
-  if (out.chosen.ok) indirect_must_earn_its_place(ctx, ratio, out);
+  if (!out.chosen.ok) return out;
+  const LogKMixture g = mix_levels(ctx, ln, fixed, doubt.empty(), out.chosen, out.note);
+  indirect_must_earn_its_place(ctx, ratio, g, out);
   return out;
 }
 

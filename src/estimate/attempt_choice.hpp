@@ -21,15 +21,35 @@ struct SceneAlbedo {
   double at(TimePoint now, const EstimatorConfig& cfg) const;
 };
 
+// G's log k is not one level's but the mean of the lines' and the fixed
+// level's fits, weighted by their BIC evidence (Bayesian model averaging;
+// docs/estimator.md, "Indirect light"): a level's weight moves smoothly with
+// the evidence, where a choice of one level made k jump by their difference.
+// The fit kept (`chosen`) gives the inliers, the level and the sky model.
 struct AttemptChoice {
   Attempt chosen;
   std::string note;                      // appended to the reason
+  std::array<double, 3> log_k_shift{};   // the levels' mean log k minus chosen's
   std::array<double, 3> indirect_var{};  // variance of log k from G (see docs)
-  std::array<double, 3> level_var{};     // k's squared relative sigma from G's doubtful level (bracket_var)
+  std::array<double, 3> level_var{};     // variance of log k from G's level (mix_levels)
 };
 
 // Weight of model a in the two-model mixture exp(-BIC / 2) of a and b.
 double bic_weight(double bic_a, double bic_b);
+
+// Mean and variance of log k of the two-model mixture with weight w of a:
+// mean = w a + (1 - w) b, var = w var_a + (1 - w) var_b + w (1 - w) (a - b)^2.
+struct LogKMixture {
+  std::array<double, 3> mean{};
+  std::array<double, 3> var{};
+};
+LogKMixture mix_log_k(const std::array<double, 3>& a, const std::array<double, 3>& var_a,
+                      const std::array<double, 3>& b, const std::array<double, 3>& var_b, double w);
+
+// The lines' weight in the mean of G's level mixture against the fixed level:
+// their BIC weight, 0 when indirect_doubt finds them implausible (a hard gate:
+// no ground has such a fit, however well it explains the window).
+double line_level_weight(bool plausible, double bic_lines, double bic_fixed);
 
 // Why G looks unreliable for the line attempt (empty: it looks fine).
 // implied_albedo: the median lit albedo the line solution implies (NaN when

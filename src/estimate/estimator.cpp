@@ -192,6 +192,8 @@ struct IlluminationEstimator::Impl {
       chosen.inliers = inliers_of(ctx, sky.best.params, sky.model, chosen.tol);
     last_fit.have = true;
     last_fit.params = sky.best.params;
+    // The fits' mixture mean (choose_attempt); the warm start keeps the chosen fit's own k.
+    for (int c = 0; c < 3; ++c) sky.best.params.log_k[c] += choice.log_k_shift[c];
     std::string why = sky.why;
 
     // 7b. Temporal filter; the systematic terms of the sky model and of G.
@@ -255,9 +257,9 @@ struct IlluminationEstimator::Impl {
     if (presence_memory.decide(SunPresence::Present, t, cfg.hold_max_s, sun_confirm_s(), pending) !=
         SunPresence::Present)
       return sky_only("SkyOnly: " + why + pending, sun, s, ex, level, t, idx, SunPresence::Absent, true);
-    if (chosen.fixed_level)  // G's level bracket: published, not tested (see bracket_var)
-      for (int c = 0; c < 3; ++c)
-        st.sigma_k[c] = st.k[c] * std::sqrt(sigma_log_k[c] * sigma_log_k[c] + choice.level_var[c]);
+    // G's level: published, not tested (see AttemptChoice::level_var).
+    for (int c = 0; c < 3; ++c)
+      st.sigma_k[c] = st.k[c] * std::sqrt(sigma_log_k[c] * sigma_log_k[c] + choice.level_var[c]);
     st.confidence = estimate_confidence(chosen.support, distinct_cells(chosen.inliers), cfg.min_inliers,
                                         relative_sigma(st.k, st.sigma_k));
     st.reason = why;

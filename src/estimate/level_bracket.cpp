@@ -28,17 +28,12 @@ std::array<double, 3> k_at_indirect_share(const std::vector<const Sample*>& samp
   return out;
 }
 
-std::array<double, 3> level_bracket_var(const std::array<double, 3>& lines_log_k,
-                                        const std::array<double, 3>& fixed_log_k,
-                                        const std::array<double, 3>& cap_k, double w_lines) {
-  const double w = std::clamp(w_lines, 0.0, 1.0);
-  std::array<double, 3> v{};
-  for (std::size_t c = 0; c < 3; ++c) {
-    double other = lines_log_k[c];
-    if (cap_k[c] > 0) other = std::min(other, std::log(cap_k[c]));
-    v[c] = w * std::pow(std::expm1(other - fixed_log_k[c]), 2);
-  }
-  return v;
+std::array<double, 3> plausible_line_log_k(const std::array<double, 3>& lines_log_k,
+                                           const std::array<double, 3>& cap_k) {
+  std::array<double, 3> out = lines_log_k;
+  for (std::size_t c = 0; c < 3; ++c)
+    if (cap_k[c] > 0) out[c] = std::min(out[c], std::log(cap_k[c]));
+  return out;
 }
 
 }  // namespace probeless::estimate_detail

@@ -5,12 +5,10 @@
 // max_indirect_share of every sample's shadowed light, the doubt check's bound
 // -- bracket k (winter-low-sun: red k -21 % at the prior's level, +90 % at the
 // lines'). Which end the evidence supports is weighed by BIC, as between the
-// other models: with w the lines' weight and d = k_other / k_fixed - 1, the
-// second moment of the two-level mixture about the published fixed-level k is
-// w d^2. Lines that fit no better than the fixed level leave a narrow sigma;
-// lines that fit clearly better (a wrong albedo prior) put the published
-// +-2 sigma beyond the other end. It was (d / 2)^2 whatever the evidence,
-// which put the error at 0.05-0.3 sigma on agc-gusty and wet-glossy-square.
+// other models, and the published log k is the two-level mixture's mean with
+// its variance (attempt_choice.hpp, mix_log_k). The cap makes the lines' end
+// continuous at the doubt check's share bound: lines just inside it and lines
+// just beyond it give nearly the same end.
 #pragma once
 
 #include "sample_model.hpp"
@@ -26,12 +24,10 @@ namespace probeless::estimate_detail {
 // from r = P_shadow / P_lit. NaN where no sample carries G, or h not in (0, 1).
 std::array<double, 3> k_at_indirect_share(const std::vector<const Sample*>& samples, double h);
 
-// k's squared relative sigma from the bracket: w_lines (k_other / k_fixed - 1)^2
-// per channel, k_other = min(lines' k, cap_k) where cap_k is positive (the
-// k at max_indirect_share), else the lines' k. As a share of k (linear:
-// ratio_uncertainty is k's sigma).
-std::array<double, 3> level_bracket_var(const std::array<double, 3>& lines_log_k,
-                                        const std::array<double, 3>& fixed_log_k,
-                                        const std::array<double, 3>& cap_k, double w_lines);
+// The lines' log k moved to the nearest level the data plausibly allow:
+// min(lines' k, cap_k) per channel where cap_k is positive (the k at
+// max_indirect_share), else the lines' own. The lines' end of the bracket.
+std::array<double, 3> plausible_line_log_k(const std::array<double, 3>& lines_log_k,
+                                           const std::array<double, 3>& cap_k);
 
 }  // namespace probeless::estimate_detail

@@ -20,6 +20,31 @@ TEST(AttemptChoice, BicWeightIsTheMixtureShare) {
   EXPECT_LT(bic_weight(1000, 0), 1e-12);
 }
 
+TEST(AttemptChoice, TheMixtureMeanIsTheBicWeightedMeanOfLogK) {
+  // Two fits whose BICs differ by 2 ln 3: weights 3/4 and 1/4.
+  const std::array<double, 3> a{std::log(4.0), 1.0, 0.5}, b{std::log(2.0), 1.0, -0.5};
+  const double w = bic_weight(100, 100 + 2 * std::log(3.0));
+  const LogKMixture m = mix_log_k(a, {0.01, 0.02, 0.0}, b, {0.03, 0.0, 0.0}, w);
+  EXPECT_NEAR(m.mean[0], std::log(2.0) + 0.75 * std::log(2.0), 1e-12);  // k = 2 * 2^(3/4)
+  EXPECT_NEAR(m.mean[1], 1.0, 1e-12);                                   // the fits agree
+  EXPECT_NEAR(m.mean[2], 0.25, 1e-12);
+  // w var_a + (1 - w) var_b + w (1 - w) d^2
+  EXPECT_NEAR(m.var[0], 0.75 * 0.01 + 0.25 * 0.03 + 0.1875 * std::pow(std::log(2.0), 2), 1e-12);
+  EXPECT_NEAR(m.var[1], 0.75 * 0.02, 1e-12);
+  EXPECT_NEAR(m.var[2], 0.1875, 1e-12);  // d = 1
+  // One fit with all the weight: its own mean and variance, nothing of the other's.
+  const LogKMixture only_a = mix_log_k(a, {0.01, 0.02, 0.0}, b, {0.03, 0.0, 0.0}, 1.0);
+  EXPECT_NEAR(only_a.mean[0], std::log(4.0), 1e-12);
+  EXPECT_NEAR(only_a.var[0], 0.01, 1e-12);
+}
+
+TEST(AttemptChoice, ImplausibleLinesGetNoWeightWhateverTheirBic) {
+  // Lines that fit far better by BIC still weigh nothing when implausible.
+  EXPECT_EQ(line_level_weight(false, -1000, 0), 0.0);
+  EXPECT_GT(line_level_weight(true, -1000, 0), 1 - 1e-12);
+  EXPECT_NEAR(line_level_weight(true, 0, 2 * std::log(3.0)), 0.75, 1e-12);
+}
+
 TEST(AttemptChoice, SceneAlbedoHedgesWithThePriorWhileFresh) {
   EstimatorConfig cfg;
   SceneAlbedo scene;
@@ -57,6 +82,13 @@ TEST(AttemptChoice, TrustedLinesAreChosenAndMeasureTheSceneAlbedo) {
   EXPECT_TRUE(ch.chosen.lines) << ch.note;
   EXPECT_NE(ch.note.find("G supported"), std::string::npos) << ch.note;
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(std::exp(ch.chosen.uni.params.log_k[c]) / light.k[c], 1, 0.05) << c;
+  // The lines are weighed against G at the fixed level; the levels' mean is as close.
+  EXPECT_NE(ch.note.find("G's level: the lines' weight"), std::string::npos) << ch.note;
+  for (int c = 0; c < 3; ++c) {
+    const double mean_k = std::exp(ch.chosen.uni.params.log_k[c] + ch.log_k_shift[c]);
+    EXPECT_NEAR(mean_k / light.k[c], 1, 0.05) << c;
+    EXPECT_GE(ch.level_var[c], 0) << c;
+  }
   ASSERT_TRUE(scene.have);
   EXPECT_GT(scene.value, o.albedo_lo);  // the median albedo of the lit surfaces
   EXPECT_LT(scene.value, o.albedo_hi);

@@ -39,26 +39,13 @@ TEST(LevelBracket, KAtTheShareRecoversTheKOfThatShare) {
   EXPECT_TRUE(std::isnan(k_at_indirect_share({&no_g}, 0.4)[0]));
 }
 
-TEST(LevelBracket, VarianceIsTheLinesWeightTimesTheSquaredRelativeGap) {
-  const std::array<double, 3> fixed{std::log(2.0), std::log(2.0), std::log(2.0)};
-  const std::array<double, 3> lines{std::log(4.0), std::log(3.0), std::log(2.0)};
-  const std::array<double, 3> no_cap{NAN, NAN, NAN};
-  const auto full = level_bracket_var(lines, fixed, no_cap, 1.0);
-  EXPECT_NEAR(full[0], 1.0, 1e-12);   // k 2 -> 4: d = 1
-  EXPECT_NEAR(full[1], 0.25, 1e-12);  // 2 -> 3: d = 0.5
-  EXPECT_NEAR(full[2], 0.0, 1e-12);   // the two levels agree
-  const auto quarter = level_bracket_var(lines, fixed, no_cap, 0.25);
-  EXPECT_NEAR(quarter[0], 0.25, 1e-12);
-  // Lines that fit no better than the fixed level (weight 0) add nothing.
-  EXPECT_NEAR(level_bracket_var(lines, fixed, no_cap, 0.0)[0], 0.0, 1e-12);
-}
-
-TEST(LevelBracket, TheShareCapLimitsTheOtherEnd) {
-  const std::array<double, 3> fixed{0, 0, 0}, lines{std::log(5.0), std::log(5.0), std::log(5.0)};
-  const auto capped = level_bracket_var(lines, fixed, {2.0, NAN, 8.0}, 1.0);
-  EXPECT_NEAR(capped[0], 1.0, 1e-12);   // k 1 -> min(5, 2): d = 1
-  EXPECT_NEAR(capped[1], 16.0, 1e-12);  // no cap: the lines' 5
-  EXPECT_NEAR(capped[2], 16.0, 1e-12);  // a cap beyond the lines' k does not widen it
+TEST(LevelBracket, TheShareCapLimitsTheLinesEnd) {
+  const std::array<double, 3> lines{std::log(5.0), std::log(5.0), std::log(5.0)};
+  const auto end = plausible_line_log_k(lines, {2.0, NAN, 8.0});
+  EXPECT_NEAR(end[0], std::log(2.0), 1e-12);  // the cap below the lines' k: the cap
+  EXPECT_NEAR(end[1], std::log(5.0), 1e-12);  // no cap: the lines' own
+  EXPECT_NEAR(end[2], std::log(5.0), 1e-12);  // a cap beyond the lines' k does not move it
+  EXPECT_NEAR(plausible_line_log_k(lines, {-1.0, 0.0, 5.0})[0], std::log(5.0), 1e-12);  // no k
 }
 
 }  // namespace
