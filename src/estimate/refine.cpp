@@ -222,25 +222,12 @@ double robust_bic(const std::vector<const Sample*>& samples, const ModelParams& 
   return f * n * std::log(std::max(rss / n, 1e-300)) + free_params * std::log(std::max(1.0, f * n));
 }
 
-FitResult refine_fit(const std::vector<const Sample*>& inliers, const ModelParams& init,
-                     const FitOptions& o) {
-  FitResult out;
-  out.params = init;
-  if (inliers.empty()) return out;
-  Layout L;
-  L.level = o.fit_level;
-  L.gradient = o.model == LightModel::SunGradientSky && o.fit_gradient;
-  L.halo = o.model == LightModel::SunGradientSky && o.fit_circumsolar;
-  ModelParams p = init;
-  if (!L.gradient) p.g = 0;
-  if (!L.halo) p.h = 0;
-  {
-    Vec v = L.pack(p);
-    L.clamp(v);
-    p = L.unpack(v, p);
-  }
-  Normal cur = evaluate(inliers, p, L, o, true);
-  if (!cur.ok) return out;
+namespace {
+
+// Damped Gauss-Newton (Levenberg-Marquardt) from p, at most max_iterations
+// steps; p and cur hold the last accepted point and its normal equations.
+void levenberg_marquardt(const std::vector<const Sample*>& inliers, const Layout& L, const FitOptions& o,
+                         ModelParams& p, Normal& cur) {
   double lambda = 1e-3;
   for (int it = 0; it < o.max_iterations; ++it) {
     Mat A = cur.H;
@@ -265,10 +252,12 @@ FitResult refine_fit(const std::vector<const Sample*>& inliers, const ModelParam
       if (lambda > 1e8) break;
     }
   }
-  out.ok = true;
-  out.params = p;
-  if (!o.uncertainty) return out;
+}
 
+// The parameters' covariance at the solution: the independent-sample one
+// scaled by the residual variance, widened to the cells' sandwich estimate.
+void put_uncertainty(const std::vector<const Sample*>& inliers, const ModelParams& p, const Layout& L,
+                     const FitOptions& o, const Normal& cur, FitResult& out) {
   // Residual variance of the inliers (plain, weighted), for scaling the covariance.
   double rss = 0, wsum = 0;
   const Predictor pred(p, o.model);
@@ -302,6 +291,35 @@ FitResult refine_fit(const std::vector<const Sample*>& inliers, const ModelParam
   }
   if (L.gradient) out.sigma_g = std::sqrt(std::max(0.0, cov(L.g(), L.g())));
   if (L.halo) out.sigma_h = std::sqrt(std::max(0.0, cov(L.h(), L.h())));
+}
+
+}  // namespace
+
+FitResult refine_fit(const std::vector<const Sample*>& inliers, const ModelParams& init,
+                     const FitOptions& o) {
+  FitResult out;
+  out.params = init;
+  if (inliers.empty()) return out;
+  Layout L;
+  L.level = o.fit_level;
+  L.gradient = o.model == LightModel::SunGradientSky && o.fit_gradient;
+  L.halo = o.model == LightModel::SunGradientSky && o.fit_circumsolar;
+  ModelParams p = init;
+  if (!L.gradient) p.g = 0;
+  if (!L.halo) p.h = 0;
+  {
+    Vec v = L.pack(p);
+    L.clamp(v);
+    p = L.unpack(v, p);
+  }
+  Normal cur = evaluate(inliers, p, L, o, true);
+  if (!cur.ok) return out;
+  levenberg_marquardt(inliers, L, o, p, cur);
+  out.ok = true;
+  out.params = p;
+  if (!o.uncertainty) return out;
+
+  put_uncertainty(inliers, p, L, o, cur, out);
   return out;
 }
 

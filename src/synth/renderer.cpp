@@ -185,6 +185,61 @@ StaticView render_static(const Scene& scene, const ViewCamera& camera, int view,
   return sv;
 }
 
+namespace {
+
+// A surface point as a frame shades it: where, facing where, its albedo,
+// whether the sun reaches it, and its sky view factor (plain for the truth,
+// weighted by the sky's shape for shading).
+struct SurfaceState {
+  cv::Vec3d point, n;
+  cv::Vec3f albedo;
+  bool lit = false;
+  bool wet = false;
+  double v = 0, sky = 0;
+};
+
+// The walker's own surface, seen by this pixel.
+SurfaceState walker_surface(const Scene& scene, const PlacedWalker& w, const SurfaceHit& hit, const Ray& ray,
+                            const Lighting& light, const cv::Vec3d* pattern, int samples, double fx,
+                            const RenderOptions& options) {
+  SurfaceState st;
+  st.point = hit.point;
+  st.n = hit.normal;
+  st.albedo = albedo_at(hit, ray, fx, options);
+  st.lit = sun_free(scene, &w, st.point, st.n, light);
+  st.v = sky_visibility(scene, &w, st.point, st.n, pattern, samples, &light.sky, &st.sky);
+  return st;
+}
+
+// A static surface this frame: wet from its patch's first frame on, shadowed
+// by the walker, and with the sky the walker hides taken off its view factor.
+SurfaceState static_surface(const Scene& scene, const PlacedWalker* w, const StaticPixel& px, int frame,
+                            const Lighting& light, const cv::Vec3d* occluder_pattern, int occluder_samples) {
+  SurfaceState st;
+  st.point = px.point;
+  st.n = px.normal;
+  st.albedo = px.albedo;
+  if (px.wet >= 0 && frame >= scene.wet[static_cast<std::size_t>(px.wet)].first_frame) {
+    st.albedo *= static_cast<float>(scene.wet[static_cast<std::size_t>(px.wet)].albedo_factor);
+    st.wet = true;
+  }
+  st.lit = px.lit;
+  if (w && st.lit) st.lit = !walker_blocks(*w, Ray{st.point + st.n * kOffset, light.sun_direction});
+  st.v = px.vsky;
+  st.sky = px.sky_factor;
+  if (w) {
+    const HiddenSky hidden =
+        sky_hidden_by_walker(scene, *w, st.point, st.n, occluder_pattern, occluder_samples, light.sky);
+    st.v -= hidden.plain;
+    st.sky -= hidden.weighted;
+  }
+  st.v = std::max(0.0, st.v);
+  st.sky = std::max(0.0, st.sky);
+  return st;
+}
+
+}  // namespace
+
 FrameRender render_frame(const Scene& scene, const StaticView& base, const Lighting& light, int frame,
                          int frame_count, const HemispherePatterns& patterns,
                          const HemispherePatterns& occluder_patterns, const RenderOptions& options) {
@@ -217,39 +272,15 @@ FrameRender render_frame(const Scene& scene, const StaticView& base, const Light
         SurfaceHit hit;
         const Ray ray = cam.pixel_ray(x, y);
         const bool sees_walker = w && trace_walker(*w, ray, px.id == kIdSky ? 1e30 : px.t, hit);
-        cv::Vec3d point, n;
-        cv::Vec3f albedo;
-        bool lit = false;
-        double v = 0, sky = 0;  // plain view factor (truth), and weighted by the sky's shape (shading)
+        SurfaceState st;
         if (sees_walker) {
-          point = hit.point;
-          n = hit.normal;
-          albedo = albedo_at(hit, ray, cam.fx, options);
-          lit = sun_free(scene, w, point, n, light);
-          v = sky_visibility(scene, w, point, n, patterns.pattern_for(x, y, base.view), patterns.samples(),
-                             &light.sky, &sky);
+          st = walker_surface(scene, *w, hit, ray, light, patterns.pattern_for(x, y, base.view),
+                              patterns.samples(), cam.fx, options);
           occ[x] = 255;
         } else if (px.id != kIdSky) {
-          point = px.point;
-          n = px.normal;
-          albedo = px.albedo;
-          if (px.wet >= 0 && frame >= scene.wet[static_cast<std::size_t>(px.wet)].first_frame) {
-            albedo *= static_cast<float>(scene.wet[static_cast<std::size_t>(px.wet)].albedo_factor);
-            wet[x] = 255;
-          }
-          lit = px.lit;
-          if (w && lit) lit = !walker_blocks(*w, Ray{point + n * kOffset, light.sun_direction});
-          v = px.vsky;
-          sky = px.sky_factor;
-          if (w) {
-            const HiddenSky hidden =
-                sky_hidden_by_walker(scene, *w, point, n, occluder_patterns.pattern_for(x, y, base.view),
-                                     occluder_patterns.samples(), light.sky);
-            v -= hidden.plain;
-            sky -= hidden.weighted;
-          }
-          v = std::max(0.0, v);
-          sky = std::max(0.0, sky);
+          st = static_surface(scene, w, px, frame, light, occluder_patterns.pattern_for(x, y, base.view),
+                              occluder_patterns.samples());
+          wet[x] = st.wet ? 255 : 0;
         } else {
           rad[x] = cv::Vec3f(light.L_sky * (ray.d[2] > 0 ? light.sky.factor(cv::normalize(ray.d)) : 1.0));
           depth[x] = kNaN;
@@ -258,6 +289,11 @@ FrameRender render_frame(const Scene& scene, const StaticView& base, const Light
           vs[x] = kNaN;
           continue;
         }
+        const cv::Vec3d& point = st.point;
+        const cv::Vec3d& n = st.n;
+        const bool lit = st.lit;
+        const double v = st.v, sky = st.sky;
+        const cv::Vec3f albedo = st.albedo;
         rad[x] = shade(albedo, light, n, lit, sky, sees_walker ? cv::Vec3f(0, 0, 0) : px.indirect);
         depth[x] = static_cast<float>((point - cam.centre).dot(axis));
         normal[x] = cv::Vec3f(n);

@@ -34,6 +34,36 @@ double saturated_fraction(const cv::Mat& rgb8) {
   return static_cast<double>(n) / static_cast<double>(rgb8.total());
 }
 
+// The sun's direction and the sky's radiance and shape; the sun's irradiance
+// is set per frame (clouds).
+Lighting sky_lighting(const SynthConfig& config, const SunSetup& sun) {
+  Lighting light;
+  light.sun_present = sun.present;
+  light.sun_direction = sun.direction_enu;
+  light.L_sky = config.sky_radiance_rgb;
+  light.sky = {config.sky_horizon, config.sky_circumsolar, config.sky_circumsolar_power, sun.direction_enu};
+  light.sky_horizontal = light.sky.horizontal_factor();
+  return light;
+}
+
+// Frame i as the camera delivers it: both views exposed by `gain` and
+// encoded to 8-bit sRGB with the configured noise, and the rig's readings.
+Frame encode_frame(const SynthConfig& config, const Rig& rig, const std::array<FrameRender, 2>& views, int i,
+                   double gain, const PanTilt& pt) {
+  Frame frame;
+  frame.index = i;
+  frame.t = config.t_first + std::chrono::round<std::chrono::nanoseconds>(
+                                 std::chrono::duration<double>(config.interval_s * i));
+  frame.left = encode_srgb8(views[0].radiance, gain, config.noise_sigma_dn, config.seed, i, 0);
+  frame.right = encode_srgb8(views[1].radiance, gain, config.noise_sigma_dn, config.seed, i, 1);
+  if (config.with_disparity) frame.disparity = disparity_from_depth(views[0].depth_m, rig.camera);
+  if (config.pan_tilt) {
+    frame.pan_deg = pt.pan_deg;
+    frame.tilt_deg = pt.tilt_deg;
+  }
+  return frame;
+}
+
 }  // namespace
 
 void write_synthetic_recording(const std::filesystem::path& dir, const SynthConfig& config) {
@@ -48,12 +78,7 @@ void write_synthetic_recording(const std::filesystem::path& dir, const SynthConf
   truth.sun = sun;
   truth.rig = rig;
   truth.scene = scene;
-  Lighting light;
-  light.sun_present = sun.present;
-  light.sun_direction = sun.direction_enu;
-  light.L_sky = config.sky_radiance_rgb;
-  light.sky = {config.sky_horizon, config.sky_circumsolar, config.sky_circumsolar_power, sun.direction_enu};
-  light.sky_horizontal = light.sky.horizontal_factor();
+  Lighting light = sky_lighting(config, sun);
   truth.sky_horizontal = light.sky_horizontal;
   truth.K = exposure_K(config, sun.present, light.sky_horizontal);
   truth.diff_lag_frames = diff_lag_frames(config.interval_s);
@@ -94,18 +119,8 @@ void write_synthetic_recording(const std::filesystem::path& dir, const SynthConf
           render_frame(scene, *sv, light, i, n, patterns, occluder_patterns, options);
     }
 
-    const double gain = truth.K * truth.exposure_factors[static_cast<std::size_t>(i)];
-    Frame frame;
-    frame.index = i;
-    frame.t = config.t_first + std::chrono::round<std::chrono::nanoseconds>(
-                                   std::chrono::duration<double>(config.interval_s * i));
-    frame.left = encode_srgb8(views[0].radiance, gain, config.noise_sigma_dn, config.seed, i, 0);
-    frame.right = encode_srgb8(views[1].radiance, gain, config.noise_sigma_dn, config.seed, i, 1);
-    if (config.with_disparity) frame.disparity = disparity_from_depth(views[0].depth_m, rig.camera);
-    if (config.pan_tilt) {
-      frame.pan_deg = pt.pan_deg;
-      frame.tilt_deg = pt.tilt_deg;
-    }
+    const Frame frame = encode_frame(config, rig, views, i,
+                                     truth.K * truth.exposure_factors[static_cast<std::size_t>(i)], pt);
     writer.write(frame);
     truth.saturated_fraction_left.push_back(saturated_fraction(frame.left));
 

@@ -44,13 +44,8 @@ json lights_at(const TruthSummary& t, double sun_factor) {
   return {{"E_sun_perp_rgb", vec(e_sun)}, {"ratio_sun_over_sky_rgb", vec(ratio)}};
 }
 
-}  // namespace
-
-int diff_lag_frames(double interval_s) {
-  return std::max(1, static_cast<int>(std::lround(0.5 / interval_s)));
-}
-
-json truth_json(const TruthSummary& t) {
+// The site, the sun and the light of frame 0 (with the sky's shape).
+void put_site_and_light(json& j, const TruthSummary& t) {
   const SynthConfig& c = *t.config;
   const json frame0 = lights_at(t, t.sun_factors.empty() ? 1.0 : t.sun_factors[0]);
   const cv::Vec3d e_sky = c.sky_radiance_rgb * (std::numbers::pi * t.sky_horizontal);
@@ -58,7 +53,6 @@ json truth_json(const TruthSummary& t) {
   cv::Vec3d e_sun_horizontal;
   for (int k = 0; k < 3; ++k) e_sun_horizontal[k] = frame0["E_sun_perp_rgb"][k].get<double>() * sin_el;
 
-  json j;
   j["case"] = "probeless-synth";
   j["site"] = {{"latitude_deg", c.site.latitude_deg},
                {"longitude_deg", c.site.longitude_deg},
@@ -90,7 +84,11 @@ json truth_json(const TruthSummary& t) {
   j["units_note"] =
       "renderer units, consistent: a white Lambertian horizontal surface renders as "
       "(E_sun_perp*max(0,n.s)*lit + pi*L_sky*V_sky)/pi; only ratios matter to the estimator";
+}
 
+// How linear radiance became 8-bit pixels: exposure per frame and noise.
+void put_image_formation(json& j, const TruthSummary& t) {
+  const SynthConfig& c = *t.config;
   bool exposure_changes = false;
   for (double f : t.exposure_factors) exposure_changes |= f != t.exposure_factors.front();
   j["exposure"] = {{"K", t.K},
@@ -105,7 +103,11 @@ json truth_json(const TruthSummary& t) {
                                                : "none added (only sky-sampling noise and 8-bit rounding)"}};
   j["saturated_fraction_left"] = t.saturated_fraction_left;
   j["ephemeris"] = {{"position", t.sun.ephemeris}};
+}
 
+// What changes over the recording: the sun (clouds) and the pan-tilt pose.
+void put_changes(json& j, const TruthSummary& t) {
+  const SynthConfig& c = *t.config;
   json steps = json::array();
   for (const FrameFactor& s : c.clouds) steps.push_back({{"frame", s.frame}, {"sun_factor", s.factor}});
   if (!c.clouds.empty()) {
@@ -124,7 +126,11 @@ json truth_json(const TruthSummary& t) {
     j["camera_R_world_from_camera_per_frame"] = Rs;
     j["pan_tilt_per_frame"] = pt;
   }
+}
 
+// The renderer's method and the left camera.
+void put_renderer_and_camera(json& j, const TruthSummary& t) {
+  const SynthConfig& c = *t.config;
   j["renderer"] = {
       {"program", "probeless synth"},
       {"seed", c.seed},
@@ -152,7 +158,10 @@ json truth_json(const TruthSummary& t) {
                       {"height_m", c.camera_height_m},
                       {"pitch_down_deg", c.pitch_down_deg},
                       {"view_azimuth_deg", c.view_azimuth_deg}};
+}
 
+// The static scene's boxes and materials.
+void put_scene(json& j, const TruthSummary& t) {
   json boxes = json::array();
   for (const SceneBox& b : t.scene.boxes)
     boxes.push_back({{"name", b.name},
@@ -178,6 +187,11 @@ json truth_json(const TruthSummary& t) {
                 {"materials",
                  "all Lambertian, procedural textures (albedo 0.05..0.65), or white (1.0) when "
                  "renderer.white_surfaces"}};
+}
+
+// What moves or changes in the scene: the walker and the wet patches.
+void put_movers(json& j, const TruthSummary& t) {
+  const SynthConfig& c = *t.config;
   if (t.scene.has_walker) {
     const Walker& w = t.scene.walker;
     const double length = cv::norm(w.end - w.start);
@@ -204,6 +218,10 @@ json truth_json(const TruthSummary& t) {
                    {"note", "grey albedo darkening (all channels times albedo_factor), not a shadow"}});
   }
   j["wet_patches"] = wet;
+}
+
+// What each per-pixel truth image holds.
+void put_truth_images(json& j) {
   j["truth_images"] = {
       {"depth_mm/NNNNNN.png",
        "16-bit planar depth along the left optical axis (camera z) in mm; 0 = sky; "
@@ -221,6 +239,23 @@ json truth_json(const TruthSummary& t) {
        "16-bit cosine-weighted sky view factor of the static scene at frame 0's pose (no "
        "occluder), value*65535; the same values shade the static pixels"},
       {"object_id.png", "8-bit object id of the static scene at frame 0's pose (ids above)"}};
+}
+
+}  // namespace
+
+int diff_lag_frames(double interval_s) {
+  return std::max(1, static_cast<int>(std::lround(0.5 / interval_s)));
+}
+
+json truth_json(const TruthSummary& t) {
+  json j;
+  put_site_and_light(j, t);
+  put_image_formation(j, t);
+  put_changes(j, t);
+  put_renderer_and_camera(j, t);
+  put_scene(j, t);
+  put_movers(j, t);
+  put_truth_images(j);
   return j;
 }
 
