@@ -33,6 +33,24 @@ struct BenchRow {
   // throughput / bare-disparity throughput (1000 / bare_disparity_ms), each
   // pass against a bare pass right after it, median over passes.
   double throughput_ratio = 0;
+  // The figures above are of the whole run, start-up included. A daemon runs
+  // for hours, so what it delivers is the steady state after its start-up:
+  // - start-up: wall ms from the first frame handed over to the first report
+  //   whose frame has its static maps (V_sky of the static scene), median
+  //   over passes; `startup_frame` is that frame's index in the pass.
+  // - steady state: the frames handed over after that report (not those that
+  //   waited behind the start-up): throughput over the span from the report
+  //   before the first of them to the last report, latency over them, process
+  //   CPU over that span, and the throughput's ratio to the bare disparity's
+  //   (each pass against its own bare pass, median over passes). NaN when no
+  //   frame of a pass follows the start-up.
+  double startup_ms = 0;
+  std::size_t startup_frame = 0;
+  std::size_t steady_frames = 0;  // every pass
+  double steady_throughput_fps = 0, steady_ms_per_frame = 0;
+  double steady_latency_p50_ms = 0, steady_latency_p99_ms = 0;
+  double steady_cpu_ms_per_frame = 0;
+  double steady_throughput_ratio = 0;
   double peak_rss_mb = 0;
   std::map<std::string, double> stage_ms;  // median wall ms per stage and frame
   nlohmann::json accuracy;                 // the eval keys (null without truth)
@@ -54,7 +72,14 @@ struct BenchSummary {
   double throughput_ratio = 0;
   double latency_p50_ms = 0, latency_p99_ms = 0;  // median, worst
   double cpu_ms_per_frame = 0, bare_disparity_ms = 0;
-  double cpu_beyond_disparity_ms = 0;      // median over recordings of cpu - bare disparity cpu
+  double cpu_beyond_disparity_ms = 0;  // median over recordings of cpu - bare disparity cpu
+  // Start-up and steady state (BenchRow): medians over recordings, the worst
+  // for the start-up and the p99 latency.
+  double startup_ms = 0, max_startup_ms = 0;
+  double steady_throughput_fps = 0, min_steady_throughput_fps = 0;
+  double steady_throughput_ratio = 0;
+  double steady_latency_p50_ms = 0, steady_latency_p99_ms = 0;
+  double steady_cpu_ms_per_frame = 0, steady_cpu_beyond_disparity_ms = 0;
   double peak_rss_mb = 0;                  // worst
   std::map<std::string, double> stage_ms;  // median over recordings
   double ratio_error = 0;                  // mean over recordings with truth

@@ -36,12 +36,22 @@ std::string fmt(double v, const char* f = "%.2f") {
 void print_row(const BenchRow& r) {
   std::printf("\n%s on %s (%zu frames, %d threads)\n", r.preset.c_str(), r.recording.c_str(), r.frames,
               r.threads);
-  std::printf("  throughput %6s fps (%s ms/frame)  latency p50 %s / p99 %s ms  peak RSS %s MB\n",
+  std::printf(
+      "  start-up %s ms (to frame %zu, the first with static maps); steady state over %zu frames: "
+      "throughput %s fps (%s ms/frame), throughput / bare %s, latency p50 %s / p99 %s ms, CPU %s ms/frame "
+      "(%s beyond the bare disparity's)\n",
+      fmt(r.startup_ms, "%.0f").c_str(), r.startup_frame, r.steady_frames,
+      fmt(r.steady_throughput_fps, "%.1f").c_str(), fmt(r.steady_ms_per_frame).c_str(),
+      fmt(r.steady_throughput_ratio).c_str(), fmt(r.steady_latency_p50_ms).c_str(),
+      fmt(r.steady_latency_p99_ms).c_str(), fmt(r.steady_cpu_ms_per_frame).c_str(),
+      fmt(r.steady_cpu_ms_per_frame - r.bare_disparity_cpu_ms).c_str());
+  std::printf("  whole run: throughput %6s fps (%s ms/frame)  latency p50 %s / p99 %s ms  peak RSS %s MB\n",
               fmt(r.throughput_fps, "%.1f").c_str(), fmt(r.ms_per_frame).c_str(),
               fmt(r.latency_p50_ms).c_str(), fmt(r.latency_p99_ms).c_str(),
               fmt(r.peak_rss_mb, "%.0f").c_str());
   std::printf(
-      "  bare disparity %s ms (%s fps, CPU %s ms)  throughput / bare %s  CPU %s ms/frame (%s beyond "
+      "  bare disparity %s ms (%s fps, CPU %s ms)  whole run: throughput / bare %s  CPU %s ms/frame (%s "
+      "beyond "
       "the bare disparity's)\n",
       fmt(r.bare_disparity_ms).c_str(), fmt(1000.0 / r.bare_disparity_ms, "%.1f").c_str(),
       fmt(r.bare_disparity_cpu_ms).c_str(), fmt(r.throughput_ratio).c_str(), fmt(r.cpu_ms_per_frame).c_str(),
@@ -61,9 +71,15 @@ void print_row(const BenchRow& r) {
 
 void print_summary(const BenchSummary& s) {
   std::printf(
-      "\n%s over %zu recordings: throughput %s fps (slowest %s), throughput / bare %s, latency p50 %s / "
-      "p99 %s ms (worst), CPU %s ms/frame, peak RSS %s MB, k error %s %%\n",
-      s.preset.c_str(), s.recordings, fmt(s.throughput_fps, "%.1f").c_str(),
+      "\n%s over %zu recordings: start-up %s ms (worst %s); steady state: throughput %s fps (slowest %s), "
+      "throughput / bare %s, latency p50 %s / p99 %s ms (worst), CPU %s ms/frame; whole run: throughput %s "
+      "fps (slowest %s), throughput / bare %s, latency p50 %s / p99 %s ms (worst), CPU %s ms/frame; peak RSS "
+      "%s MB, k error %s %%\n",
+      s.preset.c_str(), s.recordings, fmt(s.startup_ms, "%.0f").c_str(),
+      fmt(s.max_startup_ms, "%.0f").c_str(), fmt(s.steady_throughput_fps, "%.1f").c_str(),
+      fmt(s.min_steady_throughput_fps, "%.1f").c_str(), fmt(s.steady_throughput_ratio).c_str(),
+      fmt(s.steady_latency_p50_ms).c_str(), fmt(s.steady_latency_p99_ms).c_str(),
+      fmt(s.steady_cpu_ms_per_frame).c_str(), fmt(s.throughput_fps, "%.1f").c_str(),
       fmt(s.min_throughput_fps, "%.1f").c_str(), fmt(s.throughput_ratio).c_str(),
       fmt(s.latency_p50_ms).c_str(), fmt(s.latency_p99_ms).c_str(), fmt(s.cpu_ms_per_frame).c_str(),
       fmt(s.peak_rss_mb, "%.0f").c_str(), fmt(s.ratio_error * 100, "%.1f").c_str());
@@ -82,6 +98,15 @@ nlohmann::json row_json(const BenchRow& r) {
           {"bare_disparity_ms", r.bare_disparity_ms},
           {"bare_disparity_cpu_ms", r.bare_disparity_cpu_ms},
           {"throughput_ratio", r.throughput_ratio},
+          {"startup_ms", r.startup_ms},
+          {"startup_frame", r.startup_frame},
+          {"steady_frames", r.steady_frames},
+          {"steady_throughput_fps", r.steady_throughput_fps},
+          {"steady_ms_per_frame", r.steady_ms_per_frame},
+          {"steady_latency_p50_ms", r.steady_latency_p50_ms},
+          {"steady_latency_p99_ms", r.steady_latency_p99_ms},
+          {"steady_cpu_ms_per_frame", r.steady_cpu_ms_per_frame},
+          {"steady_throughput_ratio", r.steady_throughput_ratio},
           {"peak_rss_mb", r.peak_rss_mb},
           {"stage_ms", r.stage_ms},
           {"accuracy", r.accuracy}};

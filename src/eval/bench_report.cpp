@@ -68,6 +68,7 @@ double mean_of_finite(const std::vector<double>& v) {
 
 BenchSummary summary_of(const std::string& preset, const std::vector<const BenchRow*>& rows) {
   std::vector<double> fps, ratio, p50, p99, cpu, bare, beyond, rss, err;
+  std::vector<double> startup, steady_fps, steady_ratio, steady_p50, steady_p99, steady_cpu, steady_beyond;
   std::map<std::string, std::vector<double>> stages;
   for (const BenchRow* r : rows) {
     fps.push_back(r->throughput_fps);
@@ -79,6 +80,13 @@ BenchSummary summary_of(const std::string& preset, const std::vector<const Bench
     beyond.push_back(r->cpu_ms_per_frame - r->bare_disparity_cpu_ms);
     rss.push_back(r->peak_rss_mb);
     err.push_back(ratio_error_of(*r));
+    startup.push_back(r->startup_ms);
+    steady_fps.push_back(r->steady_throughput_fps);
+    steady_ratio.push_back(r->steady_throughput_ratio);
+    steady_p50.push_back(r->steady_latency_p50_ms);
+    steady_p99.push_back(r->steady_latency_p99_ms);
+    steady_cpu.push_back(r->steady_cpu_ms_per_frame);
+    steady_beyond.push_back(r->steady_cpu_ms_per_frame - r->bare_disparity_cpu_ms);
     for (const auto& [k, v] : r->stage_ms) stages[k].push_back(v);
   }
   BenchSummary s;
@@ -92,6 +100,15 @@ BenchSummary summary_of(const std::string& preset, const std::vector<const Bench
   s.cpu_ms_per_frame = median_of_finite(cpu);
   s.bare_disparity_ms = median_of_finite(bare);
   s.cpu_beyond_disparity_ms = median_of_finite(beyond);
+  s.startup_ms = median_of_finite(startup);
+  s.max_startup_ms = max_of_finite(startup);
+  s.steady_throughput_fps = median_of_finite(steady_fps);
+  s.min_steady_throughput_fps = min_of_finite(steady_fps);
+  s.steady_throughput_ratio = median_of_finite(steady_ratio);
+  s.steady_latency_p50_ms = median_of_finite(steady_p50);
+  s.steady_latency_p99_ms = max_of_finite(steady_p99);
+  s.steady_cpu_ms_per_frame = median_of_finite(steady_cpu);
+  s.steady_cpu_beyond_disparity_ms = median_of_finite(steady_beyond);
   s.peak_rss_mb = max_of_finite(rss);
   for (const auto& [k, v] : stages) s.stage_ms[k] = median_of_finite(v);
   s.ratio_error = mean_of_finite(err);
@@ -138,18 +155,33 @@ std::string bench_markdown(const std::vector<BenchSummary>& summaries) {
     for (const auto& s : summaries) out << " | " << text(s);
     out << " |\n";
   };
-  row("throughput fps (slowest recording)", [](const BenchSummary& s) {
+  row("start-up ms, to the first report with static maps (worst)", [](const BenchSummary& s) {
+    return fixed(s.startup_ms, "%.0f") + " (" + fixed(s.max_startup_ms, "%.0f") + ")";
+  });
+  row("steady state: throughput fps (slowest recording)", [](const BenchSummary& s) {
+    return fixed(s.steady_throughput_fps, "%.1f") + " (" + fixed(s.min_steady_throughput_fps, "%.1f") + ")";
+  });
+  row("steady state: throughput / bare-disparity throughput",
+      [](const BenchSummary& s) { return fixed(s.steady_throughput_ratio, "%.2f"); });
+  row("steady state: latency p50 / p99 (worst) ms", [](const BenchSummary& s) {
+    return fixed(s.steady_latency_p50_ms, "%.1f") + " / " + fixed(s.steady_latency_p99_ms, "%.1f");
+  });
+  row("steady state: CPU ms per frame (all threads)",
+      [](const BenchSummary& s) { return fixed(s.steady_cpu_ms_per_frame, "%.1f"); });
+  row("steady state: CPU ms per frame beyond the bare disparity's",
+      [](const BenchSummary& s) { return fixed(s.steady_cpu_beyond_disparity_ms, "%.1f"); });
+  row("whole run: throughput fps (slowest recording)", [](const BenchSummary& s) {
     return fixed(s.throughput_fps, "%.1f") + " (" + fixed(s.min_throughput_fps, "%.1f") + ")";
   });
-  row("throughput / bare-disparity throughput",
+  row("whole run: throughput / bare-disparity throughput",
       [](const BenchSummary& s) { return fixed(s.throughput_ratio, "%.2f"); });
   row("bare disparity ms", [](const BenchSummary& s) { return fixed(s.bare_disparity_ms, "%.1f"); });
-  row("latency p50 / p99 (worst) ms", [](const BenchSummary& s) {
+  row("whole run: latency p50 / p99 (worst) ms", [](const BenchSummary& s) {
     return fixed(s.latency_p50_ms, "%.1f") + " / " + fixed(s.latency_p99_ms, "%.1f");
   });
-  row("CPU ms per frame (all threads)",
+  row("whole run: CPU ms per frame (all threads)",
       [](const BenchSummary& s) { return fixed(s.cpu_ms_per_frame, "%.1f"); });
-  row("CPU ms per frame beyond the bare disparity's",
+  row("whole run: CPU ms per frame beyond the bare disparity's",
       [](const BenchSummary& s) { return fixed(s.cpu_beyond_disparity_ms, "%.1f"); });
   row("stages wall ms: disparity, geometry, gather, vsky, shadow, samples, estimate",
       [](const BenchSummary& s) {
@@ -166,7 +198,10 @@ std::string bench_markdown(const std::vector<BenchSummary>& summaries) {
 std::string bench_csv(const std::vector<BenchRow>& rows) {
   std::ostringstream out;
   out << "preset,recording,threads,frames,throughput_fps,ms_per_frame,latency_p50_ms,latency_p99_ms,"
-         "cpu_ms_per_frame,bare_disparity_ms,bare_disparity_cpu_ms,throughput_ratio,peak_rss_mb";
+         "cpu_ms_per_frame,bare_disparity_ms,bare_disparity_cpu_ms,throughput_ratio,startup_ms,startup_frame,"
+         "steady_frames,steady_throughput_fps,steady_ms_per_frame,steady_latency_p50_ms,steady_latency_p99_"
+         "ms,"
+         "steady_cpu_ms_per_frame,steady_throughput_ratio,peak_rss_mb";
   for (const char* s : kStages) out << ",stage_" << s << "_ms";
   for (const char* k : kAccuracyKeys) out << "," << k;
   out << "\n";
@@ -174,7 +209,11 @@ std::string bench_csv(const std::vector<BenchRow>& rows) {
     out << r.preset << "," << r.recording << "," << r.threads << "," << r.frames << ","
         << num(r.throughput_fps) << "," << num(r.ms_per_frame) << "," << num(r.latency_p50_ms) << ","
         << num(r.latency_p99_ms) << "," << num(r.cpu_ms_per_frame) << "," << num(r.bare_disparity_ms) << ","
-        << num(r.bare_disparity_cpu_ms) << "," << num(r.throughput_ratio) << "," << num(r.peak_rss_mb);
+        << num(r.bare_disparity_cpu_ms) << "," << num(r.throughput_ratio) << "," << num(r.startup_ms) << ","
+        << r.startup_frame << "," << r.steady_frames << "," << num(r.steady_throughput_fps) << ","
+        << num(r.steady_ms_per_frame) << "," << num(r.steady_latency_p50_ms) << ","
+        << num(r.steady_latency_p99_ms) << "," << num(r.steady_cpu_ms_per_frame) << ","
+        << num(r.steady_throughput_ratio) << "," << num(r.peak_rss_mb);
     for (const char* s : kStages) out << "," << (r.stage_ms.count(s) ? num(r.stage_ms.at(s)) : "");
     for (const char* k : kAccuracyKeys)
       out << "," << (r.accuracy.is_object() && r.accuracy.contains(k) ? cell(r.accuracy[k]) : "");

@@ -98,14 +98,52 @@ struct PassTimes {
   std::vector<double> latency_ms;                           // every frame
   std::vector<double> wall_ms_per_frame, cpu_ms_per_frame;  // one per pass
   std::vector<double> ratio;                                // one per pass
+  // Start-up and steady state (BenchRow): one per pass, latency every frame.
+  std::vector<double> startup_ms, startup_frame;
+  std::vector<double> steady_wall_ms_per_frame, steady_cpu_ms_per_frame, steady_ratio;
+  std::vector<double> steady_latency_ms;
 };
 
+// When one report of a pass reached the sink, relative to the pass's start.
+struct ReportTime {
+  double handed_ms = 0, reported_ms = 0, cpu_ms = 0;  // cpu: process CPU so far
+  bool has_static_maps = false;
+};
+
+// Splits a pass's reports into start-up and steady state (BenchRow); adds the
+// steady wall ms per frame and returns it (NaN without steady frames).
+double split_startup(const std::vector<ReportTime>& reports, PassTimes& times) {
+  std::size_t s = 0;
+  while (s < reports.size() && !reports[s].has_static_maps) ++s;
+  if (s == reports.size()) {
+    times.startup_ms.push_back(NAN);
+    times.startup_frame.push_back(NAN);
+    return NAN;
+  }
+  const double end = reports[s].reported_ms;
+  times.startup_ms.push_back(end);
+  times.startup_frame.push_back(static_cast<double>(s));
+  std::size_t first = s + 1;  // frames that entered while the start-up ran waited behind it
+  while (first < reports.size() && reports[first].handed_ms < end) ++first;
+  if (first >= reports.size()) return NAN;
+  const ReportTime& before = reports[first - 1];
+  const double n = static_cast<double>(reports.size() - first);
+  for (std::size_t i = first; i < reports.size(); ++i)
+    times.steady_latency_ms.push_back(reports[i].reported_ms - reports[i].handed_ms);
+  const double wall = (reports.back().reported_ms - before.reported_ms) / n;
+  times.steady_wall_ms_per_frame.push_back(wall);
+  times.steady_cpu_ms_per_frame.push_back((reports.back().cpu_ms - before.cpu_ms) / n);
+  return wall;
+}
+
 // One pass over the preloaded frames with a fresh pipeline; returns the wall
-// milliseconds per frame and adds the pass's process CPU ms per frame.
+// milliseconds per frame and adds the pass's process CPU ms per frame and its
+// start-up and steady state; `steady_ms` gets the steady wall ms per frame.
 double timed_pass(const Rig& rig, const PipelineConfig& config, const std::vector<Frame>& frames,
-                  PassTimes& times) {
+                  PassTimes& times, double* steady_ms = nullptr) {
   Pipeline pipeline(rig, config);
   std::size_t next = 0;
+  std::vector<ReportTime> reports;
   const double cpu_start = process_cpu_ms();
   const auto start = Clock::now();
   run_frames(
@@ -116,10 +154,16 @@ double timed_pass(const Rig& rig, const PipelineConfig& config, const std::vecto
       [&](RunReport run) {
         for (const auto& [k, v] : run.report.timings_ms) times.stages[k].push_back(v);
         times.latency_ms.push_back(run.latency_ms);
+        const double at = ms_between(start, Clock::now());
+        reports.push_back(
+            {at - run.latency_ms, at, process_cpu_ms() - cpu_start, !pipeline.last_geometry().vsky.empty()});
       });
   const double n = static_cast<double>(std::max<std::size_t>(1, frames.size()));
   times.cpu_ms_per_frame.push_back((process_cpu_ms() - cpu_start) / n);
-  return ms_between(start, Clock::now()) / n;
+  const double wall = ms_between(start, Clock::now()) / n;
+  const double steady = split_startup(reports, times);
+  if (steady_ms) *steady_ms = steady;
+  return wall;
 }
 
 nlohmann::json measure_preset(const fs::path& recording, const PipelineConfig& config, int repeat) {
@@ -134,7 +178,8 @@ nlohmann::json measure_preset(const fs::path& recording, const PipelineConfig& c
   PassTimes times;
   std::vector<double> bare, bare_cpu;
   for (int p = 0; p < std::max(1, repeat); ++p) {
-    const double wall = timed_pass(reader.rig(), config, all, times);
+    double steady = NAN;
+    const double wall = timed_pass(reader.rig(), config, all, times, &steady);
     // The bare disparity right after, so the machine's load is the same for both.
     const double cpu_before_bare = process_cpu_ms();
     bare.push_back(bare_disparity_ms(all, config));
@@ -142,6 +187,7 @@ nlohmann::json measure_preset(const fs::path& recording, const PipelineConfig& c
                        static_cast<double>(std::max<std::size_t>(1, all.size())));
     times.wall_ms_per_frame.push_back(wall);
     times.ratio.push_back(bare.back() / wall);
+    if (std::isfinite(steady)) times.steady_ratio.push_back(bare.back() / steady);
   }
   nlohmann::json stage_json = nlohmann::json::object();
   for (const auto& [k, v] : times.stages) stage_json[k] = number_or_null(median_of_finite(v));
@@ -154,6 +200,14 @@ nlohmann::json measure_preset(const fs::path& recording, const PipelineConfig& c
                         {"bare", number_or_null(median_of_finite(bare))},
                         {"bare_cpu", number_or_null(median_of_finite(bare_cpu))},
                         {"ratio", number_or_null(median_of_finite(times.ratio))},
+                        {"startup_ms", number_or_null(median_of_finite(times.startup_ms))},
+                        {"startup_frame", number_or_null(median_of_finite(times.startup_frame))},
+                        {"steady_frames", times.steady_latency_ms.size()},
+                        {"steady_wall_ms", number_or_null(median_of_finite(times.steady_wall_ms_per_frame))},
+                        {"steady_cpu_ms", number_or_null(median_of_finite(times.steady_cpu_ms_per_frame))},
+                        {"steady_p50", number_or_null(quantile_of_finite(times.steady_latency_ms, 0.5))},
+                        {"steady_p99", number_or_null(quantile_of_finite(times.steady_latency_ms, 0.99))},
+                        {"steady_ratio", number_or_null(median_of_finite(times.steady_ratio))},
                         {"accuracy", accuracy}};
 }
 
@@ -179,6 +233,16 @@ BenchRow bench_preset(const fs::path& recording, const std::string& preset, int 
   row.bare_disparity_ms = number_or_nan(v["bare"]);
   row.bare_disparity_cpu_ms = number_or_nan(v["bare_cpu"]);
   row.throughput_ratio = number_or_nan(v["ratio"]);
+  row.startup_ms = number_or_nan(v["startup_ms"]);
+  const double startup_frame = number_or_nan(v["startup_frame"]);
+  row.startup_frame = std::isfinite(startup_frame) ? static_cast<std::size_t>(startup_frame) : 0;
+  row.steady_frames = v["steady_frames"].get<std::size_t>();
+  row.steady_ms_per_frame = number_or_nan(v["steady_wall_ms"]);
+  row.steady_throughput_fps = row.steady_ms_per_frame > 0 ? 1000.0 / row.steady_ms_per_frame : NAN;
+  row.steady_latency_p50_ms = number_or_nan(v["steady_p50"]);
+  row.steady_latency_p99_ms = number_or_nan(v["steady_p99"]);
+  row.steady_cpu_ms_per_frame = number_or_nan(v["steady_cpu_ms"]);
+  row.steady_throughput_ratio = number_or_nan(v["steady_ratio"]);
   row.peak_rss_mb = child.peak_rss_mb;
   row.accuracy = v["accuracy"];
   return row;

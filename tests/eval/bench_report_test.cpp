@@ -24,6 +24,16 @@ BenchRow row(const std::string& preset, const std::string& recording, double fps
   r.bare_disparity_ms = 10;
   r.bare_disparity_cpu_ms = 12;
   r.throughput_ratio = 10 / r.ms_per_frame;
+  // The steady state: faster than the whole run, which the start-up slows.
+  r.startup_ms = 2000 + fps;
+  r.startup_frame = 0;
+  r.steady_frames = 10;
+  r.steady_throughput_fps = 1.5 * fps;
+  r.steady_ms_per_frame = 1000 / r.steady_throughput_fps;
+  r.steady_latency_p50_ms = 0.25 * p99;
+  r.steady_latency_p99_ms = 0.5 * p99;
+  r.steady_cpu_ms_per_frame = 1000 / fps;
+  r.steady_throughput_ratio = 10 / r.steady_ms_per_frame;
   r.peak_rss_mb = 100 + fps;
   r.stage_ms = {{"disparity", 9}, {"shadow", 3}, {"total", 1500 / fps}};
   if (std::isfinite(err)) r.accuracy = {{"ratio_rel_err_rgb", {err, err, err}}};
@@ -46,6 +56,13 @@ TEST(BenchSummary, MediansOverRecordingsAndTheWorstLatencyAndMemory) {
   EXPECT_NEAR(s[0].ratio_error, 0.09, 1e-12);  // the recording without truth does not count
   EXPECT_DOUBLE_EQ(s[0].stage_ms.at("disparity"), 9);
   EXPECT_DOUBLE_EQ(s[0].cpu_beyond_disparity_ms, 1500.0 / 50 - 12);  // the median recording's
+  EXPECT_DOUBLE_EQ(s[0].startup_ms, 2050);                           // median
+  EXPECT_DOUBLE_EQ(s[0].max_startup_ms, 2060);                       // worst
+  EXPECT_DOUBLE_EQ(s[0].steady_throughput_fps, 75);
+  EXPECT_DOUBLE_EQ(s[0].min_steady_throughput_fps, 60);
+  EXPECT_DOUBLE_EQ(s[0].steady_latency_p99_ms, 25);  // the worst recording's
+  EXPECT_DOUBLE_EQ(s[0].steady_cpu_beyond_disparity_ms, 1000.0 / 50 - 12);
+  EXPECT_NEAR(s[1].steady_throughput_ratio, 0.15, 1e-12);
   EXPECT_EQ(s[1].preset, "accurate");
   EXPECT_NEAR(s[1].throughput_ratio, 0.1, 1e-12);  // 10 ms bare against 100 ms per frame
 }
@@ -65,9 +82,20 @@ TEST(BenchMarkdown, OneColumnPerPresetWithItsFigures) {
   std::getline(lines, first);
   EXPECT_EQ(header, "| | fast | accurate |");
   EXPECT_EQ(rule, "|---|---|---|");
-  EXPECT_NE(first.find("61.0 (61.0)"), std::string::npos) << first;
+  EXPECT_NE(first.find("start-up ms"), std::string::npos) << first;
+  EXPECT_NE(first.find("| 2061 (2061) | 2010 (2010) |"), std::string::npos) << first;
+  EXPECT_NE(md.find("| steady state: throughput fps (slowest recording) | 91.6 (91.6) | 15.0 (15.0) |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| whole run: throughput fps (slowest recording) | 61.0 (61.0) | 10.0 (10.0) |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| steady state: CPU ms per frame beyond the bare disparity's | 4.4 | 88.0 |"),
+            std::string::npos)
+      << md;
   EXPECT_NE(md.find("| k error, mean RGB | 8.0 % | 5.0 % |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| CPU ms per frame beyond the bare disparity's | 12.6 | 138.0 |"), std::string::npos)
+  EXPECT_NE(md.find("| whole run: CPU ms per frame beyond the bare disparity's | 12.6 | 138.0 |"),
+            std::string::npos)
       << md;
 }
 
@@ -81,4 +109,7 @@ TEST(BenchCsv, AHeaderAndOneLinePerRow) {
   while (std::getline(lines, line)) ++n;
   EXPECT_EQ(n, 2);
   EXPECT_NE(csv.find("\nfast,a,2,12,60,"), std::string::npos) << csv;
+  EXPECT_NE(header.find(",startup_ms,startup_frame,steady_frames,steady_throughput_fps,"), std::string::npos)
+      << header;
+  EXPECT_NE(csv.find(",2060,0,10,90,"), std::string::npos) << csv;  // fast's start-up and steady state
 }

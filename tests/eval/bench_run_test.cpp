@@ -50,5 +50,36 @@ TEST(BenchRun, ARowReportsMeasuredTimesCpuAndMemory) {
   EXPECT_TRUE(row.accuracy.is_object());  // synthetic recordings carry truth
 }
 
+// The start-up ends with the first frame's report (it waits for its own static
+// maps); with two frames in flight the second frame entered while it ran and
+// waited behind it, so the steady state is frames 2..5 of each pass.
+TEST(BenchRun, StartUpEndsWithTheFirstFrameAndTheSteadyStateFollowsIt) {
+  test::TempDir dir;
+  write_synthetic_recording(dir.path(), small_scene());
+  const BenchRow row = bench_preset(dir.path(), "fast", 2, 2);
+  EXPECT_EQ(row.startup_frame, 0u);
+  EXPECT_EQ(row.steady_frames, 8u);  // 4 of each pass
+  ASSERT_TRUE(std::isfinite(row.startup_ms));
+  EXPECT_GT(row.startup_ms, 0);
+  EXPECT_LT(row.startup_ms, row.ms_per_frame * 6);  // within the pass
+  ASSERT_TRUE(std::isfinite(row.steady_ms_per_frame));
+  EXPECT_NEAR(row.steady_throughput_fps * row.steady_ms_per_frame, 1000.0, 1e-6);
+  EXPECT_GT(row.steady_latency_p50_ms, 0);
+  EXPECT_LE(row.steady_latency_p50_ms, row.steady_latency_p99_ms);
+  EXPECT_GT(row.steady_cpu_ms_per_frame, 0);
+  EXPECT_TRUE(std::isfinite(row.steady_throughput_ratio));
+  EXPECT_GT(row.steady_throughput_ratio, 0);
+}
+
+// One frame at a time: the second frame enters only after the first one's
+// report, so every frame after the first is steady.
+TEST(BenchRun, OneFrameInFlightMakesEveryLaterFrameSteady) {
+  test::TempDir dir;
+  write_synthetic_recording(dir.path(), small_scene());
+  const BenchRow row = bench_preset(dir.path(), "fast", 1, 1);
+  EXPECT_EQ(row.startup_frame, 0u);
+  EXPECT_EQ(row.steady_frames, 5u);
+}
+
 }  // namespace
 }  // namespace probeless
