@@ -2,6 +2,7 @@
 #include "probeless/geometry.hpp"
 
 #include <benchmark/benchmark.h>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
@@ -148,6 +149,27 @@ BENCHMARK(BM_DenseVsky)
     ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond)
     ->Iterations(2);
+
+// The static cache's first update, what the first frame waits for: normals and
+// the tracked dense V_sky from scratch (default knobs), with OpenCV's loops on
+// range(0) threads (1: the serial computation).
+void BM_CacheFirstUpdate(benchmark::State& state) {
+  const Scene& s = scene();
+  const int before = cv::getNumThreads();
+  cv::setNumThreads(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    StaticGeometryCache cache(s.cam);
+    benchmark::DoNotOptimize(cache.update(s.depth, s.pose));
+  }
+  cv::setNumThreads(before);
+}
+BENCHMARK(BM_CacheFirstUpdate)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 void BM_CacheHit(benchmark::State& state) {
   const Scene& s = scene();

@@ -3,8 +3,11 @@
 #include "synthetic_scene.hpp"
 
 #include <gtest/gtest.h>
+#include <opencv2/core/utility.hpp>
 
 #include <cmath>
+#include <cstring>
+#include <vector>
 
 namespace probeless {
 namespace {
@@ -130,6 +133,47 @@ TEST(StaticGeometryCache, VskyMatchesTheDenseComputation) {
   cv::Mat diff;
   cv::absdiff(cache.vsky(), direct, diff);
   EXPECT_LT(cv::norm(diff, cv::NORM_INF, direct == direct), 1e-6);
+}
+
+// The maps a cache leaves after its first (full) update and after a partial
+// one, computed with OpenCV's loops on `threads` threads.
+std::vector<cv::Mat> maps_with_threads(int threads) {
+  const auto cam = test::test_camera(160, 120, 80);
+  const Pose pose = test::looking_north(1.6, 25);
+  test::Scene scene;
+  scene.wall = true;
+  scene.wall_y = 6;
+  scene.wall_h = 2;
+  const cv::Mat depth = test::render_depth(scene, cam, pose);
+  cv::Mat placed = depth.clone();
+  placed(cv::Rect(70, 70, 14, 12)).setTo(3.2f);
+  CacheConfig every_change;
+  every_change.min_changed_fraction = 0;
+  const int before = cv::getNumThreads();
+  cv::setNumThreads(threads);
+  StaticGeometryCache cache(cam, NormalConfig{}, VskyConfig{}, every_change);
+  cache.update(depth, pose);
+  std::vector<cv::Mat> maps{cache.normals_world(), cache.vsky()};
+  cache.update(placed, pose);
+  maps.push_back(cache.normals_world());
+  maps.push_back(cache.vsky());
+  cv::setNumThreads(before);
+  return maps;
+}
+
+// The rows and grid nodes are split among OpenCV's threads; each value is
+// computed by one of them from the same inputs, so the maps do not depend on
+// how many there are (the first frame's full update runs on every core).
+TEST(StaticGeometryCache, ParallelMapsAreThoseOfTheSerialComputation) {
+  const std::vector<cv::Mat> serial = maps_with_threads(1), parallel = maps_with_threads(4);
+  ASSERT_EQ(serial.size(), parallel.size());
+  for (std::size_t i = 0; i < serial.size(); ++i) {
+    ASSERT_EQ(serial[i].size(), parallel[i].size());
+    ASSERT_EQ(serial[i].type(), parallel[i].type());
+    // Byte for byte, NaN included.
+    EXPECT_EQ(std::memcmp(serial[i].data, parallel[i].data, serial[i].total() * serial[i].elemSize()), 0)
+        << "map " << i;
+  }
 }
 
 }  // namespace
