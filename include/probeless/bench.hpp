@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -55,6 +56,24 @@ struct BenchRow {
   std::map<std::string, double> stage_ms;  // median wall ms per stage and frame
   nlohmann::json accuracy;                 // the eval keys (null without truth)
 };
+
+// When one report of a pass reached the sink, in ms from the pass's start.
+struct BenchReportTime {
+  double handed_ms = 0, reported_ms = 0;
+  double cpu_ms = 0;  // process CPU ms since the pass's start, at the report
+  bool has_static_maps = false;
+};
+// A pass's reports (in frame order) split into start-up and steady state as
+// BenchRow defines them. Without a report with static maps, startup_ms is
+// NaN; without steady frames, the steady figures are NaN.
+struct StartupSplit {
+  double startup_ms = NAN;
+  std::size_t startup_frame = 0;
+  std::size_t first_steady = 0;           // index of the first steady report
+  std::vector<double> steady_latency_ms;  // one per steady report
+  double steady_ms_per_frame = NAN, steady_cpu_ms_per_frame = NAN;
+};
+StartupSplit split_startup(const std::vector<BenchReportTime>& reports);
 
 // Runs one preset over one recording (in a child process): an eval pass for
 // the accuracy when the recording has truth, then `repeat` timed passes over

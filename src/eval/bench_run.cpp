@@ -104,36 +104,19 @@ struct PassTimes {
   std::vector<double> steady_latency_ms;
 };
 
-// When one report of a pass reached the sink, relative to the pass's start.
-struct ReportTime {
-  double handed_ms = 0, reported_ms = 0, cpu_ms = 0;  // cpu: process CPU so far
-  bool has_static_maps = false;
-};
-
-// Splits a pass's reports into start-up and steady state (BenchRow); adds the
-// steady wall ms per frame and returns it (NaN without steady frames).
-double split_startup(const std::vector<ReportTime>& reports, PassTimes& times) {
-  std::size_t s = 0;
-  while (s < reports.size() && !reports[s].has_static_maps) ++s;
-  if (s == reports.size()) {
-    times.startup_ms.push_back(NAN);
-    times.startup_frame.push_back(NAN);
-    return NAN;
+// Adds a pass's start-up and steady state; returns its steady wall ms per frame.
+double add_split(const std::vector<BenchReportTime>& reports, PassTimes& times) {
+  const StartupSplit split = split_startup(reports);
+  times.startup_ms.push_back(split.startup_ms);
+  times.startup_frame.push_back(std::isfinite(split.startup_ms) ? static_cast<double>(split.startup_frame)
+                                                                : NAN);
+  times.steady_latency_ms.insert(times.steady_latency_ms.end(), split.steady_latency_ms.begin(),
+                                 split.steady_latency_ms.end());
+  if (std::isfinite(split.steady_ms_per_frame)) {
+    times.steady_wall_ms_per_frame.push_back(split.steady_ms_per_frame);
+    times.steady_cpu_ms_per_frame.push_back(split.steady_cpu_ms_per_frame);
   }
-  const double end = reports[s].reported_ms;
-  times.startup_ms.push_back(end);
-  times.startup_frame.push_back(static_cast<double>(s));
-  std::size_t first = s + 1;  // frames that entered while the start-up ran waited behind it
-  while (first < reports.size() && reports[first].handed_ms < end) ++first;
-  if (first >= reports.size()) return NAN;
-  const ReportTime& before = reports[first - 1];
-  const double n = static_cast<double>(reports.size() - first);
-  for (std::size_t i = first; i < reports.size(); ++i)
-    times.steady_latency_ms.push_back(reports[i].reported_ms - reports[i].handed_ms);
-  const double wall = (reports.back().reported_ms - before.reported_ms) / n;
-  times.steady_wall_ms_per_frame.push_back(wall);
-  times.steady_cpu_ms_per_frame.push_back((reports.back().cpu_ms - before.cpu_ms) / n);
-  return wall;
+  return split.steady_ms_per_frame;
 }
 
 // One pass over the preloaded frames with a fresh pipeline; returns the wall
@@ -143,7 +126,7 @@ double timed_pass(const Rig& rig, const PipelineConfig& config, const std::vecto
                   PassTimes& times, double* steady_ms = nullptr) {
   Pipeline pipeline(rig, config);
   std::size_t next = 0;
-  std::vector<ReportTime> reports;
+  std::vector<BenchReportTime> reports;
   const double cpu_start = process_cpu_ms();
   const auto start = Clock::now();
   run_frames(
@@ -161,7 +144,7 @@ double timed_pass(const Rig& rig, const PipelineConfig& config, const std::vecto
   const double n = static_cast<double>(std::max<std::size_t>(1, frames.size()));
   times.cpu_ms_per_frame.push_back((process_cpu_ms() - cpu_start) / n);
   const double wall = ms_between(start, Clock::now()) / n;
-  const double steady = split_startup(reports, times);
+  const double steady = add_split(reports, times);
   if (steady_ms) *steady_ms = steady;
   return wall;
 }
@@ -212,6 +195,27 @@ nlohmann::json measure_preset(const fs::path& recording, const PipelineConfig& c
 }
 
 }  // namespace
+
+StartupSplit split_startup(const std::vector<BenchReportTime>& reports) {
+  StartupSplit split;
+  std::size_t s = 0;
+  while (s < reports.size() && !reports[s].has_static_maps) ++s;
+  if (s == reports.size()) return split;
+  const double end = reports[s].reported_ms;
+  split.startup_ms = end;
+  split.startup_frame = s;
+  std::size_t first = s + 1;  // frames that entered while the start-up ran waited behind it
+  while (first < reports.size() && reports[first].handed_ms < end) ++first;
+  split.first_steady = first;
+  if (first >= reports.size()) return split;
+  const BenchReportTime& before = reports[first - 1];
+  const double n = static_cast<double>(reports.size() - first);
+  for (std::size_t i = first; i < reports.size(); ++i)
+    split.steady_latency_ms.push_back(reports[i].reported_ms - reports[i].handed_ms);
+  split.steady_ms_per_frame = (reports.back().reported_ms - before.reported_ms) / n;
+  split.steady_cpu_ms_per_frame = (reports.back().cpu_ms - before.cpu_ms) / n;
+  return split;
+}
 
 BenchRow bench_preset(const fs::path& recording, const std::string& preset, int repeat, int threads) {
   PipelineConfig config = preset_config(preset);

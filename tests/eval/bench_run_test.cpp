@@ -58,7 +58,10 @@ TEST(BenchRun, StartUpEndsWithTheFirstFrameAndTheSteadyStateFollowsIt) {
   write_synthetic_recording(dir.path(), small_scene());
   const BenchRow row = bench_preset(dir.path(), "fast", 2, 2);
   EXPECT_EQ(row.startup_frame, 0u);
-  EXPECT_EQ(row.steady_frames, 8u);  // 4 of each pass
+  // 4 of each pass; 5 in a pass where the second frame was handed over only
+  // after the first one's report (a thread started late on a loaded machine).
+  EXPECT_GE(row.steady_frames, 8u);
+  EXPECT_LE(row.steady_frames, 10u);
   ASSERT_TRUE(std::isfinite(row.startup_ms));
   EXPECT_GT(row.startup_ms, 0);
   EXPECT_LT(row.startup_ms, row.ms_per_frame * 6);  // within the pass
@@ -79,6 +82,35 @@ TEST(BenchRun, OneFrameInFlightMakesEveryLaterFrameSteady) {
   const BenchRow row = bench_preset(dir.path(), "fast", 1, 1);
   EXPECT_EQ(row.startup_frame, 0u);
   EXPECT_EQ(row.steady_frames, 5u);
+}
+
+// The split itself, on made-up report times: frame 0 has no static maps
+// (a bad frame), frame 1 ends the start-up at 1000 ms; frame 2 entered at
+// 10 ms and waited behind it; frames 3..5 entered after it.
+TEST(SplitStartup, TheStartUpEndsAtTheFirstReportWithStaticMaps) {
+  const std::vector<BenchReportTime> reports = {{0, 5, 4, false},         {1, 1000, 900, true},
+                                                {10, 1100, 1000, true},   {1000, 1200, 1100, true},
+                                                {1100, 1300, 1160, true}, {1200, 1500, 1300, true}};
+  const StartupSplit split = split_startup(reports);
+  EXPECT_DOUBLE_EQ(split.startup_ms, 1000);
+  EXPECT_EQ(split.startup_frame, 1u);
+  EXPECT_EQ(split.first_steady, 3u);
+  ASSERT_EQ(split.steady_latency_ms.size(), 3u);
+  EXPECT_DOUBLE_EQ(split.steady_latency_ms[0], 200);
+  EXPECT_DOUBLE_EQ(split.steady_latency_ms[2], 300);
+  EXPECT_DOUBLE_EQ(split.steady_ms_per_frame, (1500.0 - 1100.0) / 3);  // from frame 2's report on
+  EXPECT_DOUBLE_EQ(split.steady_cpu_ms_per_frame, (1300.0 - 1000.0) / 3);
+}
+
+TEST(SplitStartup, NoStaticMapsOrNothingAfterTheStartUp) {
+  const StartupSplit none = split_startup({{0, 5, 4, false}, {1, 9, 8, false}});
+  EXPECT_TRUE(std::isnan(none.startup_ms));
+  EXPECT_TRUE(none.steady_latency_ms.empty());
+  EXPECT_TRUE(std::isnan(none.steady_ms_per_frame));
+  const StartupSplit only = split_startup({{0, 500, 400, true}, {1, 600, 500, true}});
+  EXPECT_DOUBLE_EQ(only.startup_ms, 500);
+  EXPECT_TRUE(only.steady_latency_ms.empty());  // frame 1 entered during the start-up
+  EXPECT_TRUE(std::isnan(only.steady_ms_per_frame));
 }
 
 }  // namespace
