@@ -98,14 +98,35 @@ struct PassTimes {
   std::vector<double> latency_ms;                           // every frame
   std::vector<double> wall_ms_per_frame, cpu_ms_per_frame;  // one per pass
   std::vector<double> ratio;                                // one per pass
+  // Start-up and steady state (BenchRow): one per pass, latency every frame.
+  std::vector<double> startup_ms, startup_frame;
+  std::vector<double> steady_wall_ms_per_frame, steady_cpu_ms_per_frame, steady_ratio;
+  std::vector<double> steady_latency_ms;
 };
 
+// Adds a pass's start-up and steady state; returns its steady wall ms per frame.
+double add_split(const std::vector<BenchReportTime>& reports, PassTimes& times) {
+  const StartupSplit split = split_startup(reports);
+  times.startup_ms.push_back(split.startup_ms);
+  times.startup_frame.push_back(std::isfinite(split.startup_ms) ? static_cast<double>(split.startup_frame)
+                                                                : NAN);
+  times.steady_latency_ms.insert(times.steady_latency_ms.end(), split.steady_latency_ms.begin(),
+                                 split.steady_latency_ms.end());
+  if (std::isfinite(split.steady_ms_per_frame)) {
+    times.steady_wall_ms_per_frame.push_back(split.steady_ms_per_frame);
+    times.steady_cpu_ms_per_frame.push_back(split.steady_cpu_ms_per_frame);
+  }
+  return split.steady_ms_per_frame;
+}
+
 // One pass over the preloaded frames with a fresh pipeline; returns the wall
-// milliseconds per frame and adds the pass's process CPU ms per frame.
+// milliseconds per frame and adds the pass's process CPU ms per frame and its
+// start-up and steady state; `steady_ms` gets the steady wall ms per frame.
 double timed_pass(const Rig& rig, const PipelineConfig& config, const std::vector<Frame>& frames,
-                  PassTimes& times) {
+                  PassTimes& times, double* steady_ms = nullptr) {
   Pipeline pipeline(rig, config);
   std::size_t next = 0;
+  std::vector<BenchReportTime> reports;
   const double cpu_start = process_cpu_ms();
   const auto start = Clock::now();
   run_frames(
@@ -116,10 +137,16 @@ double timed_pass(const Rig& rig, const PipelineConfig& config, const std::vecto
       [&](RunReport run) {
         for (const auto& [k, v] : run.report.timings_ms) times.stages[k].push_back(v);
         times.latency_ms.push_back(run.latency_ms);
+        const double at = ms_between(start, Clock::now());
+        reports.push_back(
+            {at - run.latency_ms, at, process_cpu_ms() - cpu_start, !pipeline.last_geometry().vsky.empty()});
       });
   const double n = static_cast<double>(std::max<std::size_t>(1, frames.size()));
   times.cpu_ms_per_frame.push_back((process_cpu_ms() - cpu_start) / n);
-  return ms_between(start, Clock::now()) / n;
+  const double wall = ms_between(start, Clock::now()) / n;
+  const double steady = add_split(reports, times);
+  if (steady_ms) *steady_ms = steady;
+  return wall;
 }
 
 nlohmann::json measure_preset(const fs::path& recording, const PipelineConfig& config, int repeat) {
@@ -134,7 +161,8 @@ nlohmann::json measure_preset(const fs::path& recording, const PipelineConfig& c
   PassTimes times;
   std::vector<double> bare, bare_cpu;
   for (int p = 0; p < std::max(1, repeat); ++p) {
-    const double wall = timed_pass(reader.rig(), config, all, times);
+    double steady = NAN;
+    const double wall = timed_pass(reader.rig(), config, all, times, &steady);
     // The bare disparity right after, so the machine's load is the same for both.
     const double cpu_before_bare = process_cpu_ms();
     bare.push_back(bare_disparity_ms(all, config));
@@ -142,6 +170,7 @@ nlohmann::json measure_preset(const fs::path& recording, const PipelineConfig& c
                        static_cast<double>(std::max<std::size_t>(1, all.size())));
     times.wall_ms_per_frame.push_back(wall);
     times.ratio.push_back(bare.back() / wall);
+    if (std::isfinite(steady)) times.steady_ratio.push_back(bare.back() / steady);
   }
   nlohmann::json stage_json = nlohmann::json::object();
   for (const auto& [k, v] : times.stages) stage_json[k] = number_or_null(median_of_finite(v));
@@ -154,10 +183,39 @@ nlohmann::json measure_preset(const fs::path& recording, const PipelineConfig& c
                         {"bare", number_or_null(median_of_finite(bare))},
                         {"bare_cpu", number_or_null(median_of_finite(bare_cpu))},
                         {"ratio", number_or_null(median_of_finite(times.ratio))},
+                        {"startup_ms", number_or_null(median_of_finite(times.startup_ms))},
+                        {"startup_frame", number_or_null(median_of_finite(times.startup_frame))},
+                        {"steady_frames", times.steady_latency_ms.size()},
+                        {"steady_wall_ms", number_or_null(median_of_finite(times.steady_wall_ms_per_frame))},
+                        {"steady_cpu_ms", number_or_null(median_of_finite(times.steady_cpu_ms_per_frame))},
+                        {"steady_p50", number_or_null(quantile_of_finite(times.steady_latency_ms, 0.5))},
+                        {"steady_p99", number_or_null(quantile_of_finite(times.steady_latency_ms, 0.99))},
+                        {"steady_ratio", number_or_null(median_of_finite(times.steady_ratio))},
                         {"accuracy", accuracy}};
 }
 
 }  // namespace
+
+StartupSplit split_startup(const std::vector<BenchReportTime>& reports) {
+  StartupSplit split;
+  std::size_t s = 0;
+  while (s < reports.size() && !reports[s].has_static_maps) ++s;
+  if (s == reports.size()) return split;
+  const double end = reports[s].reported_ms;
+  split.startup_ms = end;
+  split.startup_frame = s;
+  std::size_t first = s + 1;  // frames that entered while the start-up ran waited behind it
+  while (first < reports.size() && reports[first].handed_ms < end) ++first;
+  split.first_steady = first;
+  if (first >= reports.size()) return split;
+  const BenchReportTime& before = reports[first - 1];
+  const double n = static_cast<double>(reports.size() - first);
+  for (std::size_t i = first; i < reports.size(); ++i)
+    split.steady_latency_ms.push_back(reports[i].reported_ms - reports[i].handed_ms);
+  split.steady_ms_per_frame = (reports.back().reported_ms - before.reported_ms) / n;
+  split.steady_cpu_ms_per_frame = (reports.back().cpu_ms - before.cpu_ms) / n;
+  return split;
+}
 
 BenchRow bench_preset(const fs::path& recording, const std::string& preset, int repeat, int threads) {
   PipelineConfig config = preset_config(preset);
@@ -179,6 +237,16 @@ BenchRow bench_preset(const fs::path& recording, const std::string& preset, int 
   row.bare_disparity_ms = number_or_nan(v["bare"]);
   row.bare_disparity_cpu_ms = number_or_nan(v["bare_cpu"]);
   row.throughput_ratio = number_or_nan(v["ratio"]);
+  row.startup_ms = number_or_nan(v["startup_ms"]);
+  const double startup_frame = number_or_nan(v["startup_frame"]);
+  row.startup_frame = std::isfinite(startup_frame) ? static_cast<std::size_t>(startup_frame) : 0;
+  row.steady_frames = v["steady_frames"].get<std::size_t>();
+  row.steady_ms_per_frame = number_or_nan(v["steady_wall_ms"]);
+  row.steady_throughput_fps = row.steady_ms_per_frame > 0 ? 1000.0 / row.steady_ms_per_frame : NAN;
+  row.steady_latency_p50_ms = number_or_nan(v["steady_p50"]);
+  row.steady_latency_p99_ms = number_or_nan(v["steady_p99"]);
+  row.steady_cpu_ms_per_frame = number_or_nan(v["steady_cpu_ms"]);
+  row.steady_throughput_ratio = number_or_nan(v["steady_ratio"]);
   row.peak_rss_mb = child.peak_rss_mb;
   row.accuracy = v["accuracy"];
   return row;
