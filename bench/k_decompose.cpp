@@ -10,15 +10,18 @@
 // k per channel and the mean relative bias of the samples' V_sky (shadowed and
 // lit) against the reference march at the same pixels.
 //
-//   k_decompose DIR [--preset P] [--steps 12,48] [--reference-dirs 256] [--margin REL] [--only-stereo]
+//   k_decompose DIR [--preset P] [--steps 12,48] [--reference-dirs 256] [--margin REL]
+//               [--noise-sigmas N] [--only-stereo]
 //
-// --margin sets the gather's noise_margin_rel; --only-stereo keeps the variants
+// --margin sets the gather's noise_margin_rel, --noise-sigmas its noise_sigmas
+// (the margin from the depth noise measured at the marched pixel); --only-stereo keeps the variants
 // with stereo depth and "truth depth" (the fast subset).
 //
 // A diagnostic: the pipeline's published figures come from `probeless eval`.
 #include "pipeline/frame_measures.hpp"
 #include "pipeline/gather_maps.hpp"
 #include "pipeline/sample_builder.hpp"
+#include "pipeline/static_depth.hpp"
 #include "probeless/estimate.hpp"
 #include "probeless/geometry.hpp"
 #include "probeless/pipeline.hpp"
@@ -47,7 +50,10 @@ namespace {
 
 // StereoTruthWalker: stereo depth, but the truth's within a few pixels of the moving object.
 // StereoTruthShadow: the same on the moving object's shadow.
-enum class Geometry { Stereo, Truth, StereoTruthWalker, StereoTruthShadow };
+// StereoOutline: stereo depth, the static scene's where the depth moved nearer
+// but the colour is the static background's (the silhouette's spill).
+enum class Geometry { Stereo, Truth, StereoTruthWalker, StereoTruthShadow, StereoOutline };
+constexpr int kGeometries = 5;
 enum class Pixels { Pipeline, Truth };
 
 struct Variant {
@@ -66,9 +72,10 @@ struct FrameData {
   TimePoint t;
   LinearImage image;  // the left image, linear, with its flags
   cv::Mat linear, depth_stereo, normals_stereo, depth_truth, normals_truth;
-  cv::Mat depth_walker;   // stereo depth with the truth's around the moving object
-  cv::Mat depth_shadow;   // stereo depth with the truth's on the moving object's shadow
-  GatherMaps maps[4][2];  // [depth source][normal source]
+  cv::Mat depth_walker;             // stereo depth with the truth's around the moving object
+  cv::Mat depth_shadow;             // stereo depth with the truth's on the moving object's shadow
+  cv::Mat depth_outline;            // stereo depth, the spill of the silhouette replaced by the static depth
+  GatherMaps maps[kGeometries][2];  // [depth source][normal source]
   double exposure_factor = 1;
 };
 
@@ -99,6 +106,8 @@ std::vector<Variant> variants(const std::vector<int>& steps) {
       out.push_back({"stereo, truth at walker" + st + gs, Geometry::StereoTruthWalker, Geometry::Stereo,
                      Pixels::Pipeline, s, g, false});
       out.push_back({"stereo, truth at shadow" + st + gs, Geometry::StereoTruthShadow, Geometry::Stereo,
+                     Pixels::Pipeline, s, g, false});
+      out.push_back({"stereo, colour outline" + st + gs, Geometry::StereoOutline, Geometry::Stereo,
                      Pixels::Pipeline, s, g, false});
       out.push_back(
           {"truth depth" + st + gs, Geometry::Truth, Geometry::Stereo, Pixels::Pipeline, s, g, false});
@@ -173,7 +182,8 @@ struct Args {
   std::string dir, preset = "balanced";
   std::vector<int> steps{12, 48};
   int reference_dirs = 256;
-  float margin = -1;  // the gather's noise_margin_rel, when >= 0
+  float margin = -1;        // the gather's noise_margin_rel, when >= 0
+  float noise_sigmas = -1;  // the gather's noise_sigmas, when >= 0
   bool only_stereo = false;
 };
 
@@ -189,6 +199,8 @@ Args parse(int argc, char** argv) {
       for (std::string t; std::getline(ss, t, ',');) a.steps.push_back(std::stoi(t));
     } else if (s == "--margin" && i + 1 < argc)
       a.margin = std::stof(argv[++i]);
+    else if (s == "--noise-sigmas" && i + 1 < argc)
+      a.noise_sigmas = std::stof(argv[++i]);
     else if (s == "--only-stereo")
       a.only_stereo = true;
     else if (s == "--reference-dirs" && i + 1 < argc)
@@ -199,14 +211,61 @@ Args parse(int argc, char** argv) {
   if (a.dir.empty()) {
     std::fprintf(stderr,
                  "usage: k_decompose DIR [--preset P] [--steps 12,48] [--reference-dirs N] [--margin REL] "
-                 "[--only-stereo]\n");
+                 "[--noise-sigmas N] [--only-stereo]\n");
     std::exit(2);
   }
   return a;
 }
 
+// The static scene as the stereo camera sees it: its depth (the pipeline's
+// model) and, per pixel, the mean and variance of the log colour over the
+// frames whose depth was the static one (the background's own colour and its
+// noise).
+struct StaticBackground {
+  StaticDepthModel depth;
+  cv::Mat log_mean, log_var;  // CV_32FC3
+};
+
+// Stereo depth with the silhouette's spill taken out: a pixel whose depth moved
+// nearer than the static scene's (beyond the model's tolerance) is the moving
+// object only where its colour changed too; where the colour is the static
+// background's within 3 sigma in every channel, the nearer depth is a match
+// that spilled over from the object beside it, and the static depth stands.
+cv::Mat outline_depth(const cv::Mat& stereo, const cv::Mat& linear, TimePoint t, StaticBackground& bg) {
+  const float tol = StaticDepthConfig{}.tolerance_rel, rate = StaticDepthConfig{}.follow_rate;
+  const cv::Mat stat = bg.depth.update(stereo, t).clone();
+  cv::Mat logc;
+  cv::log(cv::max(linear, 1e-6f), logc);
+  if (bg.log_mean.empty()) {
+    bg.log_mean = logc.clone();
+    bg.log_var = cv::Mat(linear.size(), CV_32FC3, cv::Scalar::all(0));
+  }
+  cv::Mat out = stereo.clone();
+  for (int y = 0; y < stereo.rows; ++y)
+    for (int x = 0; x < stereo.cols; ++x) {
+      const float D = stereo.at<float>(y, x), S = stat.at<float>(y, x);
+      if (!std::isfinite(D) || !std::isfinite(S)) continue;
+      const cv::Vec3f c = logc.at<cv::Vec3f>(y, x);
+      cv::Vec3f& m = bg.log_mean.at<cv::Vec3f>(y, x);
+      cv::Vec3f& v = bg.log_var.at<cv::Vec3f>(y, x);
+      if (std::abs(D - S) <= tol * S) {
+        for (int k = 0; k < 3; ++k) {
+          const float e = c[k] - m[k];
+          m[k] += rate * e;
+          v[k] = (1 - rate) * (v[k] + rate * e * e);
+        }
+        continue;
+      }
+      if (D >= S) continue;
+      bool unchanged = true;
+      for (int k = 0; k < 3; ++k) unchanged = unchanged && std::abs(c[k] - m[k]) <= 3 * std::sqrt(v[k]);
+      if (unchanged) out.at<float>(y, x) = S;
+    }
+  return out;
+}
+
 FrameData frame_data(const Frame& f, const Pipeline& pipeline, const Truth& truth, const Rig& rig,
-                     const PipelineConfig& cfg, std::size_t i) {
+                     const PipelineConfig& cfg, std::size_t i, StaticBackground& bg) {
   FrameData d;
   d.t = f.t;
   d.image = linearise(f.left, rig.camera.response, response_config(cfg));
@@ -230,9 +289,11 @@ FrameData frame_data(const Frame& f, const Pipeline& pipeline, const Truth& trut
     cv::dilate(dyn, near, cv::Mat(), cv::Point(-1, -1), 4);
     d.depth_truth.copyTo(d.depth_shadow, near);
   }
-  const cv::Mat* depth[4] = {&d.depth_stereo, &d.depth_truth, &d.depth_walker, &d.depth_shadow};
+  d.depth_outline = outline_depth(d.depth_stereo, d.linear, f.t, bg);
+  const cv::Mat* depth[kGeometries] = {&d.depth_stereo, &d.depth_truth, &d.depth_walker, &d.depth_shadow,
+                                       &d.depth_outline};
   const cv::Mat* normals[2] = {&d.normals_stereo, &d.normals_truth};
-  for (int a = 0; a < 4; ++a)
+  for (int a = 0; a < kGeometries; ++a)
     for (int b = 0; b < 2; ++b)
       d.maps[a][b] = make_gather_maps(static_cast<std::int64_t>(i), f.t, cfg.gather_scale, rig.camera,
                                       rig.pose, *depth[a], *normals[b], d.linear);
@@ -263,6 +324,7 @@ void step_variant(VariantState& vs, const Args& args, const PipelineConfig& cfg,
     SampleBuilderConfig sc{cfg.max_votes, v.indirect, gather_config(cfg)};
     sc.gather.steps = v.steps;
     if (args.margin >= 0) sc.gather.noise_margin_rel = args.margin;
+    if (args.noise_sigmas >= 0) sc.gather.noise_sigmas = args.noise_sigmas;
     samples = build_samples(*shadows, normals, now.maps[g][n], &frames.at(lit_index).maps[g][n], sc);
     VskyConfig ref = vsky_config(cfg);
     ref.directions = args.reference_dirs;
@@ -310,10 +372,11 @@ int run(int argc, char** argv) {
     states.push_back(std::move(s));
   }
   std::map<std::size_t, FrameData> frames;
+  StaticBackground background;
   for (std::size_t i = 0; i < reader.size(); ++i) {
     const Frame f = reader.load(i);
     pipeline.process(f);
-    frames[i] = frame_data(f, pipeline, truth, rig, cfg, i);
+    frames[i] = frame_data(f, pipeline, truth, rig, cfg, i, background);
     while (!frames.empty() && frames.begin()->first + 8 < i) frames.erase(frames.begin());
     const ShadowFrameResult& sh = pipeline.last_shadows();
     ShadowEvidence ev;

@@ -137,6 +137,13 @@ struct VskyConfig {
   // A step counts as behind the surface only beyond noise_margin_rel * depth
   // (stereo depth noise: 1 % halves the stereo V_sky error on the demo).
   float noise_margin_rel = 0.01f;
+  // When > 0, the margin at a marched pixel is at least noise_sigmas times the
+  // depth noise measured there: stereo depth Z = f B / d has
+  // sigma_Z = Z^2 sigma_d / (f B) = Z^2 sigma_q with q = 1/Z, and sigma_q is
+  // read from the map's own second differences of 1/Z (zero on any plane; the
+  // smaller of the horizontal and vertical ones, so a silhouette edge along
+  // one axis does not count as noise). 0 = the relative margin alone.
+  float noise_sigmas = 0.0f;
   // Dense V_sky only: march every dense_stride-th pixel in x and y and
   // upsample edge-aware (1 = march every pixel).
   int dense_stride = 4;

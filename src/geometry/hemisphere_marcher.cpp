@@ -3,6 +3,8 @@
 
 #include "probeless/error.hpp"
 
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -46,6 +48,53 @@ Marcher::Marcher(const cv::Mat& depth, const CameraIntrinsics& camera, const Pos
     t_.push_back(steps == 1 ? t0
                             : t0 * std::pow(t1 / t0, static_cast<float>(k) / static_cast<float>(steps - 1)));
   local_dirs_ = cosine_directions(std::max(1, cfg_.directions));
+  if (cfg_.noise_sigmas > 0) noise_margin_m_ = depth_noise_m(depth) * cfg_.noise_sigmas;
+}
+
+namespace {
+
+// Mean over a 5x5 window of |second difference| along one axis, NaN-aware:
+// each valid difference e = q[-1] - 2 q[0] + q[+1] of iid noise has
+// E|e| = sqrt(6) sigma_q sqrt(2/pi), so the result is sigma_q.
+cv::Mat second_difference_sigma(const cv::Mat& q, int dx, int dy) {
+  cv::Mat sum(q.size(), CV_32F, cv::Scalar(0)), count(q.size(), CV_32F, cv::Scalar(0));
+  for (int y = dy; y < q.rows - dy; ++y)
+    for (int x = dx; x < q.cols - dx; ++x) {
+      const float e = q.at<float>(y - dy, x - dx) - 2 * q.at<float>(y, x) + q.at<float>(y + dy, x + dx);
+      if (!std::isfinite(e)) continue;
+      sum.at<float>(y, x) = std::abs(e);
+      count.at<float>(y, x) = 1;
+    }
+  cv::boxFilter(sum, sum, CV_32F, cv::Size(5, 5), cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
+  cv::boxFilter(count, count, CV_32F, cv::Size(5, 5), cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
+  const float to_sigma = static_cast<float>(std::sqrt(std::numbers::pi / 2.0) / std::sqrt(6.0));
+  cv::Mat out(q.size(), CV_32F);
+  for (int y = 0; y < q.rows; ++y)
+    for (int x = 0; x < q.cols; ++x) {
+      const float c = count.at<float>(y, x);
+      out.at<float>(y, x) = c >= 3 ? to_sigma * sum.at<float>(y, x) / c : NAN;
+    }
+  return out;
+}
+
+}  // namespace
+
+cv::Mat depth_noise_m(const cv::Mat& depth) {
+  cv::Mat q(depth.size(), CV_32F);
+  for (int y = 0; y < depth.rows; ++y)
+    for (int x = 0; x < depth.cols; ++x) {
+      const float z = depth.at<float>(y, x);
+      q.at<float>(y, x) = std::isfinite(z) && z > 0 ? 1.0f / z : NAN;
+    }
+  const cv::Mat h = second_difference_sigma(q, 1, 0), v = second_difference_sigma(q, 0, 1);
+  cv::Mat out(depth.size(), CV_32F);
+  for (int y = 0; y < depth.rows; ++y)
+    for (int x = 0; x < depth.cols; ++x) {
+      const float a = h.at<float>(y, x), b = v.at<float>(y, x), z = depth.at<float>(y, x);
+      const float s = std::isfinite(a) && std::isfinite(b) ? std::min(a, b) : (std::isfinite(a) ? a : b);
+      out.at<float>(y, x) = s * z * z;  // sigma_Z = Z^2 sigma_q
+    }
+  return out;
 }
 
 TileGrid::TileGrid(cv::Size map) {
@@ -80,7 +129,13 @@ RayEnd Marcher::march(const cv::Vec3f& o, const cv::Vec3f& d, const TileGrid* ti
     if (std::isfinite(D)) {
       // Depth noise: a step less than the margin behind the surface is on it
       // (grazing rays over noisy ground must not hit the ground they start on).
-      const float behind = pz - D - cfg_.noise_margin_rel * D;
+      // The margin is at least the depth noise measured at this pixel (noise_sigmas).
+      float margin = cfg_.noise_margin_rel * D;
+      if (!noise_margin_m_.empty()) {
+        const float m = noise_margin_m_.ptr<float>(v)[u];
+        if (m > margin) margin = m;
+      }
+      const float behind = pz - D - margin;
       const float thick = cfg_.thickness_m + cfg_.relative_thickness * D;
       // Behind the surface within its assumed thickness, or crossed it since
       // the last step on a continuous surface (through a face, not past a
@@ -184,7 +239,8 @@ void check_inputs(const char* where, const cv::Mat& depth, const cv::Mat& normal
                          std::to_string(cfg.dense_stride) + ")");
   if (!std::isfinite(cfg.max_distance_m) || !std::isfinite(cfg.min_distance_m) ||
       !std::isfinite(cfg.thickness_m) || !std::isfinite(cfg.relative_thickness) ||
-      !std::isfinite(cfg.start_offset_m) || !std::isfinite(cfg.noise_margin_rel))
+      !std::isfinite(cfg.start_offset_m) || !std::isfinite(cfg.noise_margin_rel) ||
+      !std::isfinite(cfg.noise_sigmas))
     throw InputError(where, 0, "VskyConfig distances must be finite");
 }
 

@@ -70,12 +70,19 @@ class Marcher {
 
  private:
   const cv::Mat& depth_;
+  cv::Mat noise_margin_m_;  // noise_sigmas * sigma_Z per pixel (metres); empty when off
   float fx_, fy_, cx_, cy_;
   cv::Matx33f R_cw_;  // camera from world
   std::vector<float> t_;
   std::vector<cv::Vec3f> local_dirs_;
   VskyConfig cfg_;
 };
+
+// Per pixel sigma_Z = Z^2 sigma_q (metres) of a depth map, sigma_q the noise
+// of q = 1/Z from the mean absolute second difference of q over a 5x5
+// window, the smaller of the horizontal and vertical one; NaN where the
+// depth or both differences are missing.
+cv::Mat depth_noise_m(const cv::Mat& depth);
 
 // Throws InputError naming `where` on maps or a config the marcher cannot use.
 void check_inputs(const char* where, const cv::Mat& depth, const cv::Mat& normals,

@@ -185,3 +185,40 @@ TEST(Hemisphere, MeanUpwardRgbUsesOnlyUpFacingPixels) {
 
 }  // namespace
 }  // namespace probeless
+
+namespace probeless {
+namespace {
+
+TEST(Hemisphere, ANoiseScaledMarginKeepsNoisyGroundFromHidingItsOwnSky) {
+  // Open ground whose depth carries stereo-like noise (Gaussian in 1/Z, so
+  // sigma_Z grows as Z^2): grazing rays "hit" the noise with the relative
+  // margin alone; a margin of 3 sigma of the measured noise gives most of the
+  // sky back. Normals from the noise-free depth isolate the margin's effect.
+  Rendered r({});
+  cv::Mat noisy = r.depth.clone();
+  cv::RNG rng(3);
+  for (int y = 0; y < noisy.rows; ++y)
+    for (int x = 0; x < noisy.cols; ++x) {
+      float& z = noisy.at<float>(y, x);
+      if (std::isfinite(z)) z = 1.0f / (1.0f / z * (1.0f + static_cast<float>(rng.gaussian(0.02))));
+    }
+  std::vector<cv::Point> px;
+  for (double x = -1.0; x <= 1.0; x += 0.5)
+    for (double y = 4; y <= 8; y += 1) px.push_back(test::project({x, y, 0}, r.cam, r.pose));
+  const cv::Mat rgb(r.depth.size(), CV_32FC3, cv::Scalar(0.2, 0.3, 0.4));
+  VskyConfig c;
+  c.steps = 48;
+  auto mean_v = [&](const cv::Mat& depth, float sigmas) {
+    c.noise_sigmas = sigmas;
+    double sum = 0;
+    for (const auto& s : gather_hemisphere(px, depth, r.normals, rgb, r.cam, r.pose, c)) sum += s.vsky;
+    return sum / static_cast<double>(px.size());
+  };
+  const double relative = mean_v(noisy, 0), scaled = mean_v(noisy, 3);
+  EXPECT_LT(relative, 0.95);  // about 0.91
+  EXPECT_GT(scaled, relative + 0.05);
+  EXPECT_NEAR(mean_v(r.depth, 3), 1.0, 1e-5);  // no noise, no change
+}
+
+}  // namespace
+}  // namespace probeless
