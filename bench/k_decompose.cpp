@@ -6,7 +6,9 @@
 // truth depth and normals), the shadow pixels (the shadow stage's or the truth
 // dynamic_shadow mask), the per-sample V_sky and sky moment (gathered, or a
 // dense reference march on truth depth), the gather's march steps and the
-// indirect term (on / off). Prints, per variant, the signed error of the median
+// indirect term (on / off); beside them, stereo depth with the moving object's
+// silhouette spill replaced by the static depth where the colour is the static
+// background's ("colour outline"). Prints, per variant, the signed error of the median
 // k per channel and the mean relative bias of the samples' V_sky (shadowed and
 // lit) against the reference march at the same pixels.
 //
@@ -14,8 +16,9 @@
 //               [--noise-sigmas N] [--only-stereo]
 //
 // --margin sets the gather's noise_margin_rel, --noise-sigmas its noise_sigmas
-// (the margin from the depth noise measured at the marched pixel); --only-stereo keeps the variants
-// with stereo depth and "truth depth" (the fast subset).
+// (the margin from the depth noise measured at the marched pixel);
+// --only-stereo keeps the variants with stereo depth and "truth depth" (the
+// fast subset).
 //
 // A diagnostic: the pipeline's published figures come from `probeless eval`.
 #include "pipeline/frame_measures.hpp"
