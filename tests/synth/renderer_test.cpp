@@ -71,19 +71,44 @@ TEST(Renderer, WallOverLitGroundReceivesHalfTheGroundsLight) {
   EXPECT_EQ(g, cv::Vec3f(0, 0, 0));
 }
 
-TEST(Renderer, WalkerCastsShadowAndHidesSky) {
+namespace {
+
+// A walker on open ground (no wall, no box), 160x120, under a clear sun.
+struct OpenGround {
   SynthConfig c;
-  c.width = 160;
-  c.height = 120;
-  c.with_wall = false;
-  c.with_box = false;
-  const Scene scene = build_scene(c);
-  const Rig rig = make_rig(c);
+  Scene scene;
+  Rig rig;
   Lighting light;
-  light.sun_direction =
-      cv::Vec3d(0.6747, -0.4036, 0.6179) * (1.0 / cv::norm(cv::Vec3d(0.6747, -0.4036, 0.6179)));
-  light.E_sun_perp = {600, 580, 520};
-  light.L_sky = {70, 74, 80};
+  OpenGround() {
+    c.width = 160;
+    c.height = 120;
+    c.with_wall = false;
+    c.with_box = false;
+    scene = build_scene(c);
+    rig = make_rig(c);
+    light.sun_direction =
+        cv::Vec3d(0.6747, -0.4036, 0.6179) * (1.0 / cv::norm(cv::Vec3d(0.6747, -0.4036, 0.6179)));
+    light.E_sun_perp = {600, 580, 520};
+    light.L_sky = {70, 74, 80};
+  }
+};
+
+// The pixel that sees the ground where the walker's head centre casts its shadow.
+cv::Vec2i head_shadow_pixel(const Scene& scene, const StaticView& sv, const Lighting& light, int frame,
+                            int n) {
+  const PlacedWalker w = place_walker(scene, frame, n);
+  const cv::Vec3d g = w.head.centre - light.sun_direction * (w.head.centre[2] / light.sun_direction[2]);
+  return project(sv.camera, g);
+}
+
+}  // namespace
+
+TEST(Renderer, WalkerCastsShadowAndHidesSky) {
+  OpenGround og;
+  const SynthConfig& c = og.c;
+  const Scene& scene = og.scene;
+  const Rig& rig = og.rig;
+  Lighting& light = og.light;
   const HemispherePatterns patterns(64, 8, 1), occ(64, 8, 2);
   const RenderOptions options;
   const StaticView sv =
@@ -93,9 +118,7 @@ TEST(Renderer, WalkerCastsShadowAndHidesSky) {
   EXPECT_GT(cv::countNonZero(f.occluder), 50);
 
   // The shadow of the head's centre on the ground is in sun shadow.
-  const PlacedWalker w = place_walker(scene, frame, n);
-  const cv::Vec3d g = w.head.centre - light.sun_direction * (w.head.centre[2] / light.sun_direction[2]);
-  const cv::Vec2i px = project(sv.camera, g);
+  const cv::Vec2i px = head_shadow_pixel(scene, sv, light, frame, n);
   ASSERT_TRUE(px[0] >= 0 && px[0] < c.width && px[1] >= 0 && px[1] < c.height);
   EXPECT_EQ(f.sun_shadow.at<std::uint8_t>(px[1], px[0]), 255);
   EXPECT_EQ(f.occluder.at<std::uint8_t>(px[1], px[0]), 0);
@@ -141,18 +164,11 @@ TEST(Renderer, AShapedSkyWeighsTheVisibleDirections) {
 // The walker stands between its shadow and the sun, so under a circumsolar sky
 // the sky it hides from its shadow is brighter than the sky's mean.
 TEST(Renderer, TheWalkerHidesTheBrightSkyAroundTheSun) {
-  SynthConfig c;
-  c.width = 160;
-  c.height = 120;
-  c.with_wall = false;
-  c.with_box = false;
-  const Scene scene = build_scene(c);
-  const Rig rig = make_rig(c);
-  Lighting light;
-  light.sun_direction =
-      cv::Vec3d(0.6747, -0.4036, 0.6179) * (1.0 / cv::norm(cv::Vec3d(0.6747, -0.4036, 0.6179)));
-  light.E_sun_perp = {600, 580, 520};
-  light.L_sky = {70, 74, 80};
+  OpenGround og;
+  const SynthConfig& c = og.c;
+  const Scene& scene = og.scene;
+  const Rig& rig = og.rig;
+  Lighting& light = og.light;
   light.sky.circumsolar = 1.8;
   light.sky.sun = light.sun_direction;
   light.sky_horizontal = light.sky.horizontal_factor();
@@ -162,9 +178,7 @@ TEST(Renderer, TheWalkerHidesTheBrightSkyAroundTheSun) {
       render_static(scene, make_view(rig, rig.pose.R_world_from_camera, 0), 0, light, patterns, options);
   const int frame = 2, n = 6;
   const FrameRender f = render_frame(scene, sv, light, frame, n, patterns, occ, options);
-  const PlacedWalker w = place_walker(scene, frame, n);
-  const cv::Vec3d g = w.head.centre - light.sun_direction * (w.head.centre[2] / light.sun_direction[2]);
-  const cv::Vec2i px = project(sv.camera, g);
+  const cv::Vec2i px = head_shadow_pixel(scene, sv, light, frame, n);
   ASSERT_TRUE(px[0] >= 0 && px[0] < c.width && px[1] >= 0 && px[1] < c.height);
   ASSERT_EQ(f.sun_shadow.at<std::uint8_t>(px[1], px[0]), 255);
   const StaticPixel& sp = sv.pixels[static_cast<std::size_t>(px[1]) * c.width + px[0]];
