@@ -102,25 +102,37 @@ GradientFit best_nonuniform(const FrameContext& ctx, const Attempt& chosen, int 
 
 }  // namespace
 
+namespace {
+
+// Standard deviation of a regressor's values: 0 with fewer than 8 (a term
+// whose regressor barely varies is not identifiable).
+class Spread {
+ public:
+  void add(double x) { sum_ += x, sum2_ += x * x, n_ += 1; }
+  double std_dev() const {
+    if (n_ < 8) return 0;
+    const double mean = sum_ / n_;
+    return std::sqrt(std::max(0.0, sum2_ / n_ - mean * mean));
+  }
+
+ private:
+  double sum_ = 0, sum2_ = 0, n_ = 0;
+};
+
+}  // namespace
+
 double moment_spread(const std::vector<const Sample*>& s) {
-  double sum = 0, sum2 = 0, n = 0;
+  Spread spread;
   for (const Sample* p : s)
     if (p->has_moment)
-      for (double x : {p->m_shadow / p->v_shadow, p->m_lit / p->v_lit}) sum += x, sum2 += x * x, n += 1;
-  if (n < 8) return 0;
-  const double mean = sum / n;
-  return std::sqrt(std::max(0.0, sum2 / n - mean * mean));
+      for (double x : {p->m_shadow / p->v_shadow, p->m_lit / p->v_lit}) spread.add(x);
+  return spread.std_dev();
 }
 
 double hidden_sky_spread(const std::vector<const Sample*>& s) {
-  double sum = 0, sum2 = 0, n = 0;
-  for (const Sample* p : s) {
-    const double x = hidden_sky(*p);
-    sum += x, sum2 += x * x, n += 1;
-  }
-  if (n < 8) return 0;
-  const double mean = sum / n;
-  return std::sqrt(std::max(0.0, sum2 / n - mean * mean));
+  Spread spread;
+  for (const Sample* p : s) spread.add(hidden_sky(*p));
+  return spread.std_dev();
 }
 
 // No sun when its BIC is not worse than the sun's; the gradient is fitted
