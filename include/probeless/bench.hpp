@@ -14,28 +14,28 @@
 
 namespace probeless {
 
+// Throughput, latency and CPU over a span of the timed passes' frames: the
+// whole run, or its steady state (BenchRow). NaN where the span is empty.
+struct RunFigures {
+  std::size_t frames = 0;  // reports in the span, every pass
+  // Frames per wall-clock second (frames overlapped), median over passes, and
+  // its inverse.
+  double throughput_fps = NAN, ms_per_frame = NAN;
+  // From a frame handed to the pipeline to its report, over every frame of the
+  // span (frames preloaded: the pipeline is never starved).
+  double latency_p50_ms = NAN, latency_p99_ms = NAN;
+  double cpu_ms_per_frame = NAN;  // process CPU ms (all threads) per frame, median over passes
+  // throughput / bare-disparity throughput (1000 / bare_disparity_ms), each
+  // pass against a bare pass right after it, median over passes.
+  double throughput_ratio = NAN;
+};
+
 struct BenchRow {
   std::string preset;
   std::string recording;
-  std::size_t frames = 0;  // reports timed (every pass)
-  int threads = 1;         // frames in flight (PipelineConfig::threads)
-  // Frames per wall-clock second over the timed passes (frames overlapped),
-  // median over passes, and its inverse.
-  double throughput_fps = 0;
-  double ms_per_frame = 0;
-  // From a frame handed to the pipeline to its report, over every frame of the
-  // timed passes (frames preloaded: the pipeline is never starved).
-  double latency_p50_ms = 0, latency_p99_ms = 0;
-  double cpu_ms_per_frame = 0;   // process CPU ms (all threads) per frame, median over passes
-  double bare_disparity_ms = 0;  // the preset's disparity alone, median (NaN: camera-supplied)
-  // Process CPU ms per frame of the bare-disparity passes, median over passes:
-  // cpu_ms_per_frame minus this is what the pipeline costs beyond its disparity.
-  double bare_disparity_cpu_ms = 0;
-  // throughput / bare-disparity throughput (1000 / bare_disparity_ms), each
-  // pass against a bare pass right after it, median over passes.
-  double throughput_ratio = 0;
-  // The figures above are of the whole run, start-up included. A daemon runs
-  // for hours, so what it delivers is the steady state after its start-up:
+  int threads = 1;  // frames in flight (PipelineConfig::threads)
+  // The whole run, start-up included. A daemon runs for hours, so what it
+  // delivers is the steady state after its start-up:
   // - start-up: wall ms from the first frame handed over to the first report
   //   whose frame has its static maps (V_sky of the static scene), median
   //   over passes; `startup_frame` is that frame's index in the pass.
@@ -45,13 +45,14 @@ struct BenchRow {
   //   CPU over that span, and the throughput's ratio to the bare disparity's
   //   (each pass against its own bare pass, median over passes). NaN when no
   //   frame of a pass follows the start-up.
+  RunFigures whole, steady;
   double startup_ms = 0;
   std::size_t startup_frame = 0;
-  std::size_t steady_frames = 0;  // every pass
-  double steady_throughput_fps = 0, steady_ms_per_frame = 0;
-  double steady_latency_p50_ms = 0, steady_latency_p99_ms = 0;
-  double steady_cpu_ms_per_frame = 0;
-  double steady_throughput_ratio = 0;
+  double bare_disparity_ms = 0;  // the preset's disparity alone, median (NaN: camera-supplied)
+  // Process CPU ms per frame of the bare-disparity passes, median over passes:
+  // a span's cpu_ms_per_frame minus this is what the pipeline costs beyond its
+  // disparity.
+  double bare_disparity_cpu_ms = 0;
   double peak_rss_mb = 0;
   std::map<std::string, double> stage_ms;  // median wall ms per stage and frame
   nlohmann::json accuracy;                 // the eval keys (null without truth)
@@ -81,24 +82,26 @@ StartupSplit split_startup(const std::vector<BenchReportTime>& reports);
 BenchRow bench_preset(const std::filesystem::path& recording, const std::string& preset, int repeat = 1,
                       int threads = 0);
 
-// One preset over all recordings benched: medians of the rows' figures (the
-// worst for latency and memory), and the accuracy plotted, the mean RGB ratio
-// error (NaN when no recording has truth).
+// A span's figures (RunFigures) over the recordings benched: medians, the
+// slowest recording's throughput and the worst p99 latency.
+struct SummaryFigures {
+  double throughput_fps = NAN, min_throughput_fps = NAN;
+  double throughput_ratio = NAN;
+  double latency_p50_ms = NAN, latency_p99_ms = NAN;  // median, worst
+  double cpu_ms_per_frame = NAN;
+  double cpu_beyond_disparity_ms = NAN;  // median over recordings of cpu - bare disparity cpu
+};
+
+// One preset over all recordings benched: the whole run's and the steady
+// state's figures, medians of the rest (the worst for the start-up and
+// memory), and the accuracy plotted, the mean RGB ratio error (NaN when no
+// recording has truth).
 struct BenchSummary {
   std::string preset;
   std::size_t recordings = 0;
-  double throughput_fps = 0, min_throughput_fps = 0;
-  double throughput_ratio = 0;
-  double latency_p50_ms = 0, latency_p99_ms = 0;  // median, worst
-  double cpu_ms_per_frame = 0, bare_disparity_ms = 0;
-  double cpu_beyond_disparity_ms = 0;  // median over recordings of cpu - bare disparity cpu
-  // Start-up and steady state (BenchRow): medians over recordings, the worst
-  // for the start-up and the p99 latency.
+  SummaryFigures whole, steady;
   double startup_ms = 0, max_startup_ms = 0;
-  double steady_throughput_fps = 0, min_steady_throughput_fps = 0;
-  double steady_throughput_ratio = 0;
-  double steady_latency_p50_ms = 0, steady_latency_p99_ms = 0;
-  double steady_cpu_ms_per_frame = 0, steady_cpu_beyond_disparity_ms = 0;
+  double bare_disparity_ms = 0;
   double peak_rss_mb = 0;                  // worst
   std::map<std::string, double> stage_ms;  // median over recordings
   double ratio_error = 0;                  // mean over recordings with truth
@@ -133,6 +136,8 @@ std::vector<ShadowLoadPoint> bench_shadow_load(const std::filesystem::path& reco
                                                const std::vector<double>& fractions);
 
 std::string bench_csv(const std::vector<BenchRow>& rows);
+// A row as `probeless bench --json` prints it (the CSV's names).
+nlohmann::json bench_row_json(const BenchRow& row);
 // Accuracy (mean ratio error over RGB) against throughput: one small point per
 // row, one large point per preset (its summary over the recordings), and the
 // Pareto front through the presets no other beats on both.

@@ -33,29 +33,44 @@ std::string fmt(double v, const char* f = "%.2f") {
   return buf;
 }
 
+// "throughput 27.4 fps (36.48 ms/frame), throughput / bare 0.24, latency p50 66.03 / p99 122.88 ms,
+// CPU 63.53 ms/frame (50.19 beyond the bare disparity's)" for a span of a row.
+std::string describe(const RunFigures& f, double bare_cpu_ms) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "throughput %s fps (%s ms/frame), throughput / bare %s, latency p50 %s / p99 %s ms, CPU %s "
+                "ms/frame (%s beyond the bare disparity's)",
+                fmt(f.throughput_fps, "%.1f").c_str(), fmt(f.ms_per_frame).c_str(),
+                fmt(f.throughput_ratio).c_str(), fmt(f.latency_p50_ms).c_str(), fmt(f.latency_p99_ms).c_str(),
+                fmt(f.cpu_ms_per_frame).c_str(), fmt(f.cpu_ms_per_frame - bare_cpu_ms).c_str());
+  return buf;
+}
+
+// The same over recordings: medians, the slowest throughput, the worst p99.
+std::string describe(const SummaryFigures& f) {
+  char buf[512];
+  std::snprintf(
+      buf, sizeof buf,
+      "throughput %s fps (slowest %s), throughput / bare %s, latency p50 %s / p99 %s ms (worst), CPU "
+      "%s ms/frame (%s beyond the bare disparity's)",
+      fmt(f.throughput_fps, "%.1f").c_str(), fmt(f.min_throughput_fps, "%.1f").c_str(),
+      fmt(f.throughput_ratio).c_str(), fmt(f.latency_p50_ms).c_str(), fmt(f.latency_p99_ms).c_str(),
+      fmt(f.cpu_ms_per_frame).c_str(), fmt(f.cpu_beyond_disparity_ms).c_str());
+  return buf;
+}
+
 void print_row(const BenchRow& r) {
-  std::printf("\n%s on %s (%zu frames, %d threads)\n", r.preset.c_str(), r.recording.c_str(), r.frames,
+  std::printf("\n%s on %s (%zu frames, %d threads)\n", r.preset.c_str(), r.recording.c_str(), r.whole.frames,
               r.threads);
-  std::printf(
-      "  start-up %s ms (to frame %zu, the first with static maps); steady state over %zu frames: "
-      "throughput %s fps (%s ms/frame), throughput / bare %s, latency p50 %s / p99 %s ms, CPU %s ms/frame "
-      "(%s beyond the bare disparity's)\n",
-      fmt(r.startup_ms, "%.0f").c_str(), r.startup_frame, r.steady_frames,
-      fmt(r.steady_throughput_fps, "%.1f").c_str(), fmt(r.steady_ms_per_frame).c_str(),
-      fmt(r.steady_throughput_ratio).c_str(), fmt(r.steady_latency_p50_ms).c_str(),
-      fmt(r.steady_latency_p99_ms).c_str(), fmt(r.steady_cpu_ms_per_frame).c_str(),
-      fmt(r.steady_cpu_ms_per_frame - r.bare_disparity_cpu_ms).c_str());
-  std::printf("  whole run: throughput %6s fps (%s ms/frame)  latency p50 %s / p99 %s ms  peak RSS %s MB\n",
-              fmt(r.throughput_fps, "%.1f").c_str(), fmt(r.ms_per_frame).c_str(),
-              fmt(r.latency_p50_ms).c_str(), fmt(r.latency_p99_ms).c_str(),
-              fmt(r.peak_rss_mb, "%.0f").c_str());
-  std::printf(
-      "  bare disparity %s ms (%s fps, CPU %s ms)  whole run: throughput / bare %s  CPU %s ms/frame (%s "
-      "beyond "
-      "the bare disparity's)\n",
-      fmt(r.bare_disparity_ms).c_str(), fmt(1000.0 / r.bare_disparity_ms, "%.1f").c_str(),
-      fmt(r.bare_disparity_cpu_ms).c_str(), fmt(r.throughput_ratio).c_str(), fmt(r.cpu_ms_per_frame).c_str(),
-      fmt(r.cpu_ms_per_frame - r.bare_disparity_cpu_ms).c_str());
+  std::printf("  start-up %s ms (to frame %zu, the first with static maps)\n",
+              fmt(r.startup_ms, "%.0f").c_str(), r.startup_frame);
+  std::printf("  steady state over %zu frames: %s\n", r.steady.frames,
+              describe(r.steady, r.bare_disparity_cpu_ms).c_str());
+  std::printf("  whole run over %zu frames: %s\n", r.whole.frames,
+              describe(r.whole, r.bare_disparity_cpu_ms).c_str());
+  std::printf("  bare disparity %s ms (%s fps, CPU %s ms)  peak RSS %s MB\n",
+              fmt(r.bare_disparity_ms).c_str(), fmt(1000.0 / r.bare_disparity_ms, "%.1f").c_str(),
+              fmt(r.bare_disparity_cpu_ms).c_str(), fmt(r.peak_rss_mb, "%.0f").c_str());
   std::printf("  stages wall (ms):");
   for (const auto& [k, v] : r.stage_ms)
     if (k != "total") std::printf(" %s %s", k.c_str(), fmt(v).c_str());
@@ -70,46 +85,12 @@ void print_row(const BenchRow& r) {
 }
 
 void print_summary(const BenchSummary& s) {
-  std::printf(
-      "\n%s over %zu recordings: start-up %s ms (worst %s); steady state: throughput %s fps (slowest %s), "
-      "throughput / bare %s, latency p50 %s / p99 %s ms (worst), CPU %s ms/frame; whole run: throughput %s "
-      "fps (slowest %s), throughput / bare %s, latency p50 %s / p99 %s ms (worst), CPU %s ms/frame; peak RSS "
-      "%s MB, k error %s %%\n",
-      s.preset.c_str(), s.recordings, fmt(s.startup_ms, "%.0f").c_str(),
-      fmt(s.max_startup_ms, "%.0f").c_str(), fmt(s.steady_throughput_fps, "%.1f").c_str(),
-      fmt(s.min_steady_throughput_fps, "%.1f").c_str(), fmt(s.steady_throughput_ratio).c_str(),
-      fmt(s.steady_latency_p50_ms).c_str(), fmt(s.steady_latency_p99_ms).c_str(),
-      fmt(s.steady_cpu_ms_per_frame).c_str(), fmt(s.throughput_fps, "%.1f").c_str(),
-      fmt(s.min_throughput_fps, "%.1f").c_str(), fmt(s.throughput_ratio).c_str(),
-      fmt(s.latency_p50_ms).c_str(), fmt(s.latency_p99_ms).c_str(), fmt(s.cpu_ms_per_frame).c_str(),
-      fmt(s.peak_rss_mb, "%.0f").c_str(), fmt(s.ratio_error * 100, "%.1f").c_str());
-}
-
-nlohmann::json row_json(const BenchRow& r) {
-  return {{"preset", r.preset},
-          {"recording", r.recording},
-          {"threads", r.threads},
-          {"frames", r.frames},
-          {"throughput_fps", r.throughput_fps},
-          {"ms_per_frame", r.ms_per_frame},
-          {"latency_p50_ms", r.latency_p50_ms},
-          {"latency_p99_ms", r.latency_p99_ms},
-          {"cpu_ms_per_frame", r.cpu_ms_per_frame},
-          {"bare_disparity_ms", r.bare_disparity_ms},
-          {"bare_disparity_cpu_ms", r.bare_disparity_cpu_ms},
-          {"throughput_ratio", r.throughput_ratio},
-          {"startup_ms", r.startup_ms},
-          {"startup_frame", r.startup_frame},
-          {"steady_frames", r.steady_frames},
-          {"steady_throughput_fps", r.steady_throughput_fps},
-          {"steady_ms_per_frame", r.steady_ms_per_frame},
-          {"steady_latency_p50_ms", r.steady_latency_p50_ms},
-          {"steady_latency_p99_ms", r.steady_latency_p99_ms},
-          {"steady_cpu_ms_per_frame", r.steady_cpu_ms_per_frame},
-          {"steady_throughput_ratio", r.steady_throughput_ratio},
-          {"peak_rss_mb", r.peak_rss_mb},
-          {"stage_ms", r.stage_ms},
-          {"accuracy", r.accuracy}};
+  std::printf("\n%s over %zu recordings: start-up %s ms (worst %s); peak RSS %s MB; k error %s %%\n",
+              s.preset.c_str(), s.recordings, fmt(s.startup_ms, "%.0f").c_str(),
+              fmt(s.max_startup_ms, "%.0f").c_str(), fmt(s.peak_rss_mb, "%.0f").c_str(),
+              fmt(s.ratio_error * 100, "%.1f").c_str());
+  std::printf("  steady state: %s\n", describe(s.steady).c_str());
+  std::printf("  whole run: %s\n", describe(s.whole).c_str());
 }
 
 int run(const BenchArgs& args) {
@@ -168,7 +149,7 @@ int run(const BenchArgs& args) {
   }
   if (args.json) {
     nlohmann::json out = nlohmann::json::array();
-    for (const auto& r : rows) out.push_back(row_json(r));
+    for (const auto& r : rows) out.push_back(bench_row_json(r));
     std::cout << nlohmann::json{{"rows", out}, {"scaling", scaling}}.dump() << "\n";
   }
   return 0;

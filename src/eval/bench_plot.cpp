@@ -45,7 +45,7 @@ struct Axes {
 Axes axes_for(const std::vector<BenchRow>& rows) {
   double fps = 1, err = 0.01;
   for (const auto& r : rows) {
-    if (std::isfinite(r.throughput_fps)) fps = std::max(fps, r.throughput_fps);
+    if (std::isfinite(r.whole.throughput_fps)) fps = std::max(fps, r.whole.throughput_fps);
     if (std::isfinite(ratio_error_of(r))) err = std::max(err, ratio_error_of(r));
   }
   Axes a;
@@ -88,9 +88,9 @@ void draw_axes(cv::Mat& img, const Axes& a) {
 std::vector<const BenchSummary*> pareto_front(const std::vector<BenchSummary>& s) {
   std::vector<const BenchSummary*> pts;
   for (const auto& p : s)
-    if (std::isfinite(p.throughput_fps) && std::isfinite(p.ratio_error)) pts.push_back(&p);
+    if (std::isfinite(p.whole.throughput_fps) && std::isfinite(p.ratio_error)) pts.push_back(&p);
   std::sort(pts.begin(), pts.end(), [](const BenchSummary* a, const BenchSummary* b) {
-    return a->throughput_fps > b->throughput_fps;
+    return a->whole.throughput_fps > b->whole.throughput_fps;
   });
   std::vector<const BenchSummary*> front;
   double best = INFINITY;
@@ -132,17 +132,17 @@ void write_bench_plot(const std::vector<BenchRow>& rows, const std::filesystem::
     return std::size_t{0};
   };
   for (const auto& r : rows)
-    if (std::isfinite(r.throughput_fps) && std::isfinite(ratio_error_of(r)))
-      cv::circle(img, a.at(r.throughput_fps, ratio_error_of(r)), 3, colour_of(index_of(r.preset)), cv::FILLED,
-                 cv::LINE_AA);
+    if (std::isfinite(r.whole.throughput_fps) && std::isfinite(ratio_error_of(r)))
+      cv::circle(img, a.at(r.whole.throughput_fps, ratio_error_of(r)), 3, colour_of(index_of(r.preset)),
+                 cv::FILLED, cv::LINE_AA);
   std::vector<cv::Point> front;
   for (const BenchSummary* p : pareto_front(summaries))
-    front.push_back(a.at(p->throughput_fps, p->ratio_error));
+    front.push_back(a.at(p->whole.throughput_fps, p->ratio_error));
   if (front.size() >= 2) cv::polylines(img, front, false, kFront, 2, cv::LINE_AA);
   for (std::size_t i = 0; i < summaries.size(); ++i) {
     const BenchSummary& s = summaries[i];
-    if (!std::isfinite(s.throughput_fps) || !std::isfinite(s.ratio_error)) continue;
-    const cv::Point p = a.at(s.throughput_fps, s.ratio_error);
+    if (!std::isfinite(s.whole.throughput_fps) || !std::isfinite(s.ratio_error)) continue;
+    const cv::Point p = a.at(s.whole.throughput_fps, s.ratio_error);
     cv::circle(img, p, 8, colour_of(i), cv::FILLED, cv::LINE_AA);
     text(img, s.preset, p + cv::Point(-20, -14), 0.5);
   }

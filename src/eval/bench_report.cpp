@@ -66,53 +66,59 @@ double mean_of_finite(const std::vector<double>& v) {
   return n > 0 ? s / n : NAN;
 }
 
-BenchSummary summary_of(const std::string& preset, const std::vector<const BenchRow*>& rows) {
-  std::vector<double> fps, ratio, p50, p99, cpu, bare, beyond, rss, err;
-  std::vector<double> startup, steady_fps, steady_ratio, steady_p50, steady_p99, steady_cpu, steady_beyond;
-  std::map<std::string, std::vector<double>> stages;
+// A span's figures over the rows: medians, the slowest throughput, the worst p99.
+SummaryFigures summary_figures(const std::vector<const BenchRow*>& rows, RunFigures BenchRow::*span) {
+  std::vector<double> fps, ratio, p50, p99, cpu, beyond;
   for (const BenchRow* r : rows) {
-    fps.push_back(r->throughput_fps);
-    ratio.push_back(r->throughput_ratio);
-    p50.push_back(r->latency_p50_ms);
-    p99.push_back(r->latency_p99_ms);
-    cpu.push_back(r->cpu_ms_per_frame);
-    bare.push_back(r->bare_disparity_ms);
-    beyond.push_back(r->cpu_ms_per_frame - r->bare_disparity_cpu_ms);
-    rss.push_back(r->peak_rss_mb);
-    err.push_back(ratio_error_of(*r));
-    startup.push_back(r->startup_ms);
-    steady_fps.push_back(r->steady_throughput_fps);
-    steady_ratio.push_back(r->steady_throughput_ratio);
-    steady_p50.push_back(r->steady_latency_p50_ms);
-    steady_p99.push_back(r->steady_latency_p99_ms);
-    steady_cpu.push_back(r->steady_cpu_ms_per_frame);
-    steady_beyond.push_back(r->steady_cpu_ms_per_frame - r->bare_disparity_cpu_ms);
-    for (const auto& [k, v] : r->stage_ms) stages[k].push_back(v);
+    const RunFigures& f = r->*span;
+    fps.push_back(f.throughput_fps);
+    ratio.push_back(f.throughput_ratio);
+    p50.push_back(f.latency_p50_ms);
+    p99.push_back(f.latency_p99_ms);
+    cpu.push_back(f.cpu_ms_per_frame);
+    beyond.push_back(f.cpu_ms_per_frame - r->bare_disparity_cpu_ms);
   }
-  BenchSummary s;
-  s.preset = preset;
-  s.recordings = rows.size();
+  SummaryFigures s;
   s.throughput_fps = median_of_finite(fps);
   s.min_throughput_fps = min_of_finite(fps);
   s.throughput_ratio = median_of_finite(ratio);
   s.latency_p50_ms = median_of_finite(p50);
   s.latency_p99_ms = max_of_finite(p99);
   s.cpu_ms_per_frame = median_of_finite(cpu);
-  s.bare_disparity_ms = median_of_finite(bare);
   s.cpu_beyond_disparity_ms = median_of_finite(beyond);
+  return s;
+}
+
+BenchSummary summary_of(const std::string& preset, const std::vector<const BenchRow*>& rows) {
+  std::vector<double> bare, rss, err, startup;
+  std::map<std::string, std::vector<double>> stages;
+  for (const BenchRow* r : rows) {
+    bare.push_back(r->bare_disparity_ms);
+    rss.push_back(r->peak_rss_mb);
+    err.push_back(ratio_error_of(*r));
+    startup.push_back(r->startup_ms);
+    for (const auto& [k, v] : r->stage_ms) stages[k].push_back(v);
+  }
+  BenchSummary s;
+  s.preset = preset;
+  s.recordings = rows.size();
+  s.whole = summary_figures(rows, &BenchRow::whole);
+  s.steady = summary_figures(rows, &BenchRow::steady);
+  s.bare_disparity_ms = median_of_finite(bare);
   s.startup_ms = median_of_finite(startup);
   s.max_startup_ms = max_of_finite(startup);
-  s.steady_throughput_fps = median_of_finite(steady_fps);
-  s.min_steady_throughput_fps = min_of_finite(steady_fps);
-  s.steady_throughput_ratio = median_of_finite(steady_ratio);
-  s.steady_latency_p50_ms = median_of_finite(steady_p50);
-  s.steady_latency_p99_ms = max_of_finite(steady_p99);
-  s.steady_cpu_ms_per_frame = median_of_finite(steady_cpu);
-  s.steady_cpu_beyond_disparity_ms = median_of_finite(steady_beyond);
   s.peak_rss_mb = max_of_finite(rss);
   for (const auto& [k, v] : stages) s.stage_ms[k] = median_of_finite(v);
   s.ratio_error = mean_of_finite(err);
   return s;
+}
+
+// The CSV / JSON names of a span's figures, in RunFigures' order, after `prefix`.
+std::vector<std::pair<std::string, double>> span_fields(const std::string& prefix, const RunFigures& f) {
+  return {
+      {prefix + "throughput_fps", f.throughput_fps},     {prefix + "ms_per_frame", f.ms_per_frame},
+      {prefix + "latency_p50_ms", f.latency_p50_ms},     {prefix + "latency_p99_ms", f.latency_p99_ms},
+      {prefix + "cpu_ms_per_frame", f.cpu_ms_per_frame}, {prefix + "throughput_ratio", f.throughput_ratio}};
 }
 
 }  // namespace
@@ -158,31 +164,24 @@ std::string bench_markdown(const std::vector<BenchSummary>& summaries) {
   row("start-up ms, to the first report with static maps (worst)", [](const BenchSummary& s) {
     return fixed(s.startup_ms, "%.0f") + " (" + fixed(s.max_startup_ms, "%.0f") + ")";
   });
-  row("steady state: throughput fps (slowest recording)", [](const BenchSummary& s) {
-    return fixed(s.steady_throughput_fps, "%.1f") + " (" + fixed(s.min_steady_throughput_fps, "%.1f") + ")";
-  });
-  row("steady state: throughput / bare-disparity throughput",
-      [](const BenchSummary& s) { return fixed(s.steady_throughput_ratio, "%.2f"); });
-  row("steady state: latency p50 / p99 (worst) ms", [](const BenchSummary& s) {
-    return fixed(s.steady_latency_p50_ms, "%.1f") + " / " + fixed(s.steady_latency_p99_ms, "%.1f");
-  });
-  row("steady state: CPU ms per frame (all threads)",
-      [](const BenchSummary& s) { return fixed(s.steady_cpu_ms_per_frame, "%.1f"); });
-  row("steady state: CPU ms per frame beyond the bare disparity's",
-      [](const BenchSummary& s) { return fixed(s.steady_cpu_beyond_disparity_ms, "%.1f"); });
-  row("whole run: throughput fps (slowest recording)", [](const BenchSummary& s) {
-    return fixed(s.throughput_fps, "%.1f") + " (" + fixed(s.min_throughput_fps, "%.1f") + ")";
-  });
-  row("whole run: throughput / bare-disparity throughput",
-      [](const BenchSummary& s) { return fixed(s.throughput_ratio, "%.2f"); });
+  const auto span_rows = [&](const std::string& name, SummaryFigures BenchSummary::*span) {
+    row(name + ": throughput fps (slowest recording)", [&](const BenchSummary& s) {
+      const SummaryFigures& f = s.*span;
+      return fixed(f.throughput_fps, "%.1f") + " (" + fixed(f.min_throughput_fps, "%.1f") + ")";
+    });
+    row(name + ": throughput / bare-disparity throughput",
+        [&](const BenchSummary& s) { return fixed((s.*span).throughput_ratio, "%.2f"); });
+    row(name + ": latency p50 / p99 (worst) ms", [&](const BenchSummary& s) {
+      return fixed((s.*span).latency_p50_ms, "%.1f") + " / " + fixed((s.*span).latency_p99_ms, "%.1f");
+    });
+    row(name + ": CPU ms per frame (all threads)",
+        [&](const BenchSummary& s) { return fixed((s.*span).cpu_ms_per_frame, "%.1f"); });
+    row(name + ": CPU ms per frame beyond the bare disparity's",
+        [&](const BenchSummary& s) { return fixed((s.*span).cpu_beyond_disparity_ms, "%.1f"); });
+  };
+  span_rows("steady state", &BenchSummary::steady);
+  span_rows("whole run", &BenchSummary::whole);
   row("bare disparity ms", [](const BenchSummary& s) { return fixed(s.bare_disparity_ms, "%.1f"); });
-  row("whole run: latency p50 / p99 (worst) ms", [](const BenchSummary& s) {
-    return fixed(s.latency_p50_ms, "%.1f") + " / " + fixed(s.latency_p99_ms, "%.1f");
-  });
-  row("whole run: CPU ms per frame (all threads)",
-      [](const BenchSummary& s) { return fixed(s.cpu_ms_per_frame, "%.1f"); });
-  row("whole run: CPU ms per frame beyond the bare disparity's",
-      [](const BenchSummary& s) { return fixed(s.cpu_beyond_disparity_ms, "%.1f"); });
   row("stages wall ms: disparity, geometry, gather, vsky, shadow, samples, estimate",
       [](const BenchSummary& s) {
         std::string t;
@@ -196,30 +195,54 @@ std::string bench_markdown(const std::vector<BenchSummary>& summaries) {
 }
 
 std::string bench_csv(const std::vector<BenchRow>& rows) {
-  std::ostringstream out;
-  out << "preset,recording,threads,frames,throughput_fps,ms_per_frame,latency_p50_ms,latency_p99_ms,"
-         "cpu_ms_per_frame,bare_disparity_ms,bare_disparity_cpu_ms,throughput_ratio,startup_ms,startup_frame,"
-         "steady_frames,steady_throughput_fps,steady_ms_per_frame,steady_latency_p50_ms,steady_latency_p99_"
-         "ms,"
-         "steady_cpu_ms_per_frame,steady_throughput_ratio,peak_rss_mb";
-  for (const char* s : kStages) out << ",stage_" << s << "_ms";
-  for (const char* k : kAccuracyKeys) out << "," << k;
-  out << "\n";
-  for (const auto& r : rows) {
-    out << r.preset << "," << r.recording << "," << r.threads << "," << r.frames << ","
-        << num(r.throughput_fps) << "," << num(r.ms_per_frame) << "," << num(r.latency_p50_ms) << ","
-        << num(r.latency_p99_ms) << "," << num(r.cpu_ms_per_frame) << "," << num(r.bare_disparity_ms) << ","
-        << num(r.bare_disparity_cpu_ms) << "," << num(r.throughput_ratio) << "," << num(r.startup_ms) << ","
-        << r.startup_frame << "," << r.steady_frames << "," << num(r.steady_throughput_fps) << ","
-        << num(r.steady_ms_per_frame) << "," << num(r.steady_latency_p50_ms) << ","
-        << num(r.steady_latency_p99_ms) << "," << num(r.steady_cpu_ms_per_frame) << ","
-        << num(r.steady_throughput_ratio) << "," << num(r.peak_rss_mb);
-    for (const char* s : kStages) out << "," << (r.stage_ms.count(s) ? num(r.stage_ms.at(s)) : "");
+  // One row's columns: the whole run's, the bare disparity, the start-up and
+  // the steady state's, memory, the stages and the accuracy.
+  const auto columns = [](const BenchRow& r) {
+    std::vector<std::pair<std::string, std::string>> c = {{"preset", r.preset},
+                                                          {"recording", r.recording},
+                                                          {"threads", std::to_string(r.threads)},
+                                                          {"frames", std::to_string(r.whole.frames)}};
+    for (const auto& [k, v] : span_fields("", r.whole)) c.emplace_back(k, num(v));
+    c.emplace_back("bare_disparity_ms", num(r.bare_disparity_ms));
+    c.emplace_back("bare_disparity_cpu_ms", num(r.bare_disparity_cpu_ms));
+    c.emplace_back("startup_ms", num(r.startup_ms));
+    c.emplace_back("startup_frame", std::to_string(r.startup_frame));
+    c.emplace_back("steady_frames", std::to_string(r.steady.frames));
+    for (const auto& [k, v] : span_fields("steady_", r.steady)) c.emplace_back(k, num(v));
+    c.emplace_back("peak_rss_mb", num(r.peak_rss_mb));
+    for (const char* s : kStages)
+      c.emplace_back(std::string("stage_") + s + "_ms", r.stage_ms.count(s) ? num(r.stage_ms.at(s)) : "");
     for (const char* k : kAccuracyKeys)
-      out << "," << (r.accuracy.is_object() && r.accuracy.contains(k) ? cell(r.accuracy[k]) : "");
-    out << "\n";
-  }
+      c.emplace_back(k, r.accuracy.is_object() && r.accuracy.contains(k) ? cell(r.accuracy[k]) : "");
+    return c;
+  };
+  const auto line = [](const auto& cells, auto&& field) {
+    std::string s;
+    for (const auto& c : cells) s += (s.empty() ? "" : ",") + field(c);
+    return s + "\n";
+  };
+  std::ostringstream out;
+  out << line(columns(BenchRow{}), [](const auto& c) { return c.first; });
+  for (const auto& r : rows) out << line(columns(r), [](const auto& c) { return c.second; });
   return out.str();
+}
+
+nlohmann::json bench_row_json(const BenchRow& r) {
+  nlohmann::json j = {{"preset", r.preset},
+                      {"recording", r.recording},
+                      {"threads", r.threads},
+                      {"frames", r.whole.frames},
+                      {"bare_disparity_ms", r.bare_disparity_ms},
+                      {"bare_disparity_cpu_ms", r.bare_disparity_cpu_ms},
+                      {"startup_ms", r.startup_ms},
+                      {"startup_frame", r.startup_frame},
+                      {"steady_frames", r.steady.frames},
+                      {"peak_rss_mb", r.peak_rss_mb},
+                      {"stage_ms", r.stage_ms},
+                      {"accuracy", r.accuracy}};
+  for (const auto& [k, v] : span_fields("", r.whole)) j[k] = v;
+  for (const auto& [k, v] : span_fields("steady_", r.steady)) j[k] = v;
+  return j;
 }
 
 }  // namespace probeless

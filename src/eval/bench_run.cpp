@@ -92,16 +92,18 @@ double process_cpu_ms() {
   return ms(u.ru_utime) + ms(u.ru_stime);
 }
 
-// What the timed passes of one preset over one recording collect.
-struct PassTimes {
-  std::map<std::string, std::vector<double>> stages;        // wall ms per stage, every frame
+// What the timed passes collect over a span of their frames (RunFigures).
+struct SpanTimes {
   std::vector<double> latency_ms;                           // every frame
   std::vector<double> wall_ms_per_frame, cpu_ms_per_frame;  // one per pass
   std::vector<double> ratio;                                // one per pass
-  // Start-up and steady state (BenchRow): one per pass, latency every frame.
-  std::vector<double> startup_ms, startup_frame;
-  std::vector<double> steady_wall_ms_per_frame, steady_cpu_ms_per_frame, steady_ratio;
-  std::vector<double> steady_latency_ms;
+};
+
+// What the timed passes of one preset over one recording collect.
+struct PassTimes {
+  std::map<std::string, std::vector<double>> stages;  // wall ms per stage, every frame
+  SpanTimes whole, steady;
+  std::vector<double> startup_ms, startup_frame;  // one per pass
 };
 
 // Adds a pass's start-up and steady state; returns its steady wall ms per frame.
@@ -110,13 +112,35 @@ double add_split(const std::vector<BenchReportTime>& reports, PassTimes& times) 
   times.startup_ms.push_back(split.startup_ms);
   times.startup_frame.push_back(std::isfinite(split.startup_ms) ? static_cast<double>(split.startup_frame)
                                                                 : NAN);
-  times.steady_latency_ms.insert(times.steady_latency_ms.end(), split.steady_latency_ms.begin(),
-                                 split.steady_latency_ms.end());
+  SpanTimes& steady = times.steady;
+  steady.latency_ms.insert(steady.latency_ms.end(), split.steady_latency_ms.begin(),
+                           split.steady_latency_ms.end());
   if (std::isfinite(split.steady_ms_per_frame)) {
-    times.steady_wall_ms_per_frame.push_back(split.steady_ms_per_frame);
-    times.steady_cpu_ms_per_frame.push_back(split.steady_cpu_ms_per_frame);
+    steady.wall_ms_per_frame.push_back(split.steady_ms_per_frame);
+    steady.cpu_ms_per_frame.push_back(split.steady_cpu_ms_per_frame);
   }
   return split.steady_ms_per_frame;
+}
+
+nlohmann::json span_json(const SpanTimes& t) {
+  return {{"frames", t.latency_ms.size()},
+          {"wall_ms", number_or_null(median_of_finite(t.wall_ms_per_frame))},
+          {"cpu_ms", number_or_null(median_of_finite(t.cpu_ms_per_frame))},
+          {"p50", number_or_null(quantile_of_finite(t.latency_ms, 0.5))},
+          {"p99", number_or_null(quantile_of_finite(t.latency_ms, 0.99))},
+          {"ratio", number_or_null(median_of_finite(t.ratio))}};
+}
+
+RunFigures figures_of(const nlohmann::json& v) {
+  RunFigures f;
+  f.frames = v["frames"].get<std::size_t>();
+  f.ms_per_frame = number_or_nan(v["wall_ms"]);
+  f.throughput_fps = f.ms_per_frame > 0 ? 1000.0 / f.ms_per_frame : NAN;
+  f.latency_p50_ms = number_or_nan(v["p50"]);
+  f.latency_p99_ms = number_or_nan(v["p99"]);
+  f.cpu_ms_per_frame = number_or_nan(v["cpu_ms"]);
+  f.throughput_ratio = number_or_nan(v["ratio"]);
+  return f;
 }
 
 // One pass over the preloaded frames with a fresh pipeline; returns the wall
@@ -136,13 +160,13 @@ double timed_pass(const Rig& rig, const PipelineConfig& config, const std::vecto
       },
       [&](RunReport run) {
         for (const auto& [k, v] : run.report.timings_ms) times.stages[k].push_back(v);
-        times.latency_ms.push_back(run.latency_ms);
+        times.whole.latency_ms.push_back(run.latency_ms);
         const double at = ms_between(start, Clock::now());
         reports.push_back(
             {at - run.latency_ms, at, process_cpu_ms() - cpu_start, !pipeline.last_geometry().vsky.empty()});
       });
   const double n = static_cast<double>(std::max<std::size_t>(1, frames.size()));
-  times.cpu_ms_per_frame.push_back((process_cpu_ms() - cpu_start) / n);
+  times.whole.cpu_ms_per_frame.push_back((process_cpu_ms() - cpu_start) / n);
   const double wall = ms_between(start, Clock::now()) / n;
   const double steady = add_split(reports, times);
   if (steady_ms) *steady_ms = steady;
@@ -168,29 +192,19 @@ nlohmann::json measure_preset(const fs::path& recording, const PipelineConfig& c
     bare.push_back(bare_disparity_ms(all, config));
     bare_cpu.push_back((process_cpu_ms() - cpu_before_bare) /
                        static_cast<double>(std::max<std::size_t>(1, all.size())));
-    times.wall_ms_per_frame.push_back(wall);
-    times.ratio.push_back(bare.back() / wall);
-    if (std::isfinite(steady)) times.steady_ratio.push_back(bare.back() / steady);
+    times.whole.wall_ms_per_frame.push_back(wall);
+    times.whole.ratio.push_back(bare.back() / wall);
+    if (std::isfinite(steady)) times.steady.ratio.push_back(bare.back() / steady);
   }
   nlohmann::json stage_json = nlohmann::json::object();
   for (const auto& [k, v] : times.stages) stage_json[k] = number_or_null(median_of_finite(v));
-  return nlohmann::json{{"frames", times.latency_ms.size()},
-                        {"stages", stage_json},
-                        {"wall_ms", number_or_null(median_of_finite(times.wall_ms_per_frame))},
-                        {"cpu_ms", number_or_null(median_of_finite(times.cpu_ms_per_frame))},
-                        {"p50", number_or_null(quantile_of_finite(times.latency_ms, 0.5))},
-                        {"p99", number_or_null(quantile_of_finite(times.latency_ms, 0.99))},
+  return nlohmann::json{{"stages", stage_json},
+                        {"whole", span_json(times.whole)},
+                        {"steady", span_json(times.steady)},
                         {"bare", number_or_null(median_of_finite(bare))},
                         {"bare_cpu", number_or_null(median_of_finite(bare_cpu))},
-                        {"ratio", number_or_null(median_of_finite(times.ratio))},
                         {"startup_ms", number_or_null(median_of_finite(times.startup_ms))},
                         {"startup_frame", number_or_null(median_of_finite(times.startup_frame))},
-                        {"steady_frames", times.steady_latency_ms.size()},
-                        {"steady_wall_ms", number_or_null(median_of_finite(times.steady_wall_ms_per_frame))},
-                        {"steady_cpu_ms", number_or_null(median_of_finite(times.steady_cpu_ms_per_frame))},
-                        {"steady_p50", number_or_null(quantile_of_finite(times.steady_latency_ms, 0.5))},
-                        {"steady_p99", number_or_null(quantile_of_finite(times.steady_latency_ms, 0.99))},
-                        {"steady_ratio", number_or_null(median_of_finite(times.steady_ratio))},
                         {"accuracy", accuracy}};
 }
 
@@ -227,26 +241,14 @@ BenchRow bench_preset(const fs::path& recording, const std::string& preset, int 
   // "DIR/" names the recording by its last non-empty component.
   row.recording = (recording.has_filename() ? recording : recording.parent_path()).filename().string();
   row.threads = config.threads;
-  row.frames = v["frames"].get<std::size_t>();
   for (const auto& [k, ms] : v["stages"].items()) row.stage_ms[k] = number_or_nan(ms);
-  row.ms_per_frame = number_or_nan(v["wall_ms"]);
-  row.throughput_fps = row.ms_per_frame > 0 ? 1000.0 / row.ms_per_frame : NAN;
-  row.latency_p50_ms = number_or_nan(v["p50"]);
-  row.latency_p99_ms = number_or_nan(v["p99"]);
-  row.cpu_ms_per_frame = number_or_nan(v["cpu_ms"]);
+  row.whole = figures_of(v["whole"]);
+  row.steady = figures_of(v["steady"]);
   row.bare_disparity_ms = number_or_nan(v["bare"]);
   row.bare_disparity_cpu_ms = number_or_nan(v["bare_cpu"]);
-  row.throughput_ratio = number_or_nan(v["ratio"]);
   row.startup_ms = number_or_nan(v["startup_ms"]);
   const double startup_frame = number_or_nan(v["startup_frame"]);
   row.startup_frame = std::isfinite(startup_frame) ? static_cast<std::size_t>(startup_frame) : 0;
-  row.steady_frames = v["steady_frames"].get<std::size_t>();
-  row.steady_ms_per_frame = number_or_nan(v["steady_wall_ms"]);
-  row.steady_throughput_fps = row.steady_ms_per_frame > 0 ? 1000.0 / row.steady_ms_per_frame : NAN;
-  row.steady_latency_p50_ms = number_or_nan(v["steady_p50"]);
-  row.steady_latency_p99_ms = number_or_nan(v["steady_p99"]);
-  row.steady_cpu_ms_per_frame = number_or_nan(v["steady_cpu_ms"]);
-  row.steady_throughput_ratio = number_or_nan(v["steady_ratio"]);
   row.peak_rss_mb = child.peak_rss_mb;
   row.accuracy = v["accuracy"];
   return row;

@@ -99,6 +99,108 @@ void validate(const PipelineConfig& c) {
   range("sun.temperature_c", c.temperature_c, -90, 60);
 }
 
+namespace {
+
+// Each [pipeline.<section>] table's keys, read into the config.
+void read_response(TomlFields& f, PipelineConfig& c) {
+  f.read("saturation_level", c.saturation_level);
+  f.read("dark_level", c.dark_level);
+}
+
+void read_disparity(TomlFields& f, PipelineConfig& c) {
+  f.read("source", c.disparity_source);
+  f.read("method", c.disparity_method);
+  f.read("num_disparities", c.num_disparities);
+  f.read("adaptive_range", c.adaptive_range);
+  f.read("block_size", c.block_size);
+  f.read("lr_check", c.lr_check);
+  f.read("wls_filter", c.wls_filter);
+  f.read("processing_scale", c.processing_scale);
+}
+
+void read_normals(TomlFields& f, PipelineConfig& c) {
+  f.read("max_radius", c.normal_max_radius);
+  f.read("gravity_snap_deg", c.normal_gravity_snap_deg);
+}
+
+void read_vsky(TomlFields& f, PipelineConfig& c) {
+  f.read("directions", c.vsky_directions);
+  f.read("steps", c.vsky_steps);
+  f.read("max_distance_m", c.vsky_max_distance_m);
+  f.read("update", c.vsky_update);
+  f.read("min_interval_s", c.vsky_min_interval_s);
+}
+
+void read_shadow(TomlFields& f, PipelineConfig& c) {
+  f.read("lag_s", c.shadow_lag_s);
+  f.read("lag_tolerance_s", c.shadow_lag_tolerance_s);
+}
+
+void read_estimate(TomlFields& f, PipelineConfig& c) {
+  f.read("max_votes", c.max_votes);
+  f.read("accumulator_bins", c.accumulator_bins);
+  f.read("robust_refinement", c.robust_refinement);
+  f.read("temporal_window_s", c.temporal_window_s);
+  f.read("indirect_light", c.indirect_light);
+  f.read("gradient_sky", c.gradient_sky);
+  f.read("gather_directions", c.gather_directions);
+  f.read("gather_scale", c.gather_scale);
+  f.read("vsky_rel_sigma", c.vsky_rel_sigma);
+}
+
+void read_sun(TomlFields& f, PipelineConfig& c) {
+  f.read("refraction", c.refraction);
+  f.read("pressure_hpa", c.pressure_hpa);
+  f.read("temperature_c", c.temperature_c);
+  f.read("delta_t_s", c.delta_t_s);
+}
+
+void read_pan_tilt(TomlFields& f, PipelineConfig& c) {
+  f.read("pan_offset_deg", c.pan_offset_deg);
+  f.read("tilt_offset_deg", c.tilt_offset_deg);
+  f.read("pan_axis_tilt_east_deg", c.pan_axis_tilt_east_deg);
+  f.read("pan_axis_tilt_north_deg", c.pan_axis_tilt_north_deg);
+  f.read("tilt_axis_yaw_deg", c.tilt_axis_yaw_deg);
+  f.read("tilt_axis_roll_deg", c.tilt_axis_roll_deg);
+  f.read("north_offset_deg", c.north_offset_deg);
+}
+
+struct Section {
+  const char* name;
+  void (*read)(TomlFields&, PipelineConfig&);
+};
+constexpr Section kSections[] = {{"response", read_response}, {"disparity", read_disparity},
+                                 {"normals", read_normals},   {"vsky", read_vsky},
+                                 {"shadow", read_shadow},     {"estimate", read_estimate},
+                                 {"sun", read_sun},           {"pan_tilt", read_pan_tilt}};
+
+// The preset named by `preset` (default balanced), an unknown name failing at its line.
+PipelineConfig preset_of(TomlFields& top) {
+  std::string preset = "balanced";
+  top.read("preset", preset);
+  try {
+    return preset_config(preset);
+  } catch (const std::invalid_argument& e) {
+    top.fail("preset", e.what());
+  }
+}
+
+// validate(), naming the line of the knob that is out of range (its messages
+// start with the knob's key).
+void validate_at_lines(const PipelineConfig& c, const toml::table& table, const std::string& file) {
+  try {
+    validate(c);
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    const std::string key = what.substr(0, what.find(':'));
+    const toml::node_view<const toml::node> at = table.at_path(key);
+    const int line = static_cast<int>(at ? at.node()->source().begin.line : table.source().begin.line);
+    throw InputError(file, line, "pipeline." + what);
+  }
+}
+
+}  // namespace
+
 PipelineConfig parse_pipeline_config(const toml::table& root, const std::string& file) {
   const toml::node* node = root.get("pipeline");
   if (!node) return preset_config("balanced");
@@ -106,90 +208,16 @@ PipelineConfig parse_pipeline_config(const toml::table& root, const std::string&
     throw InputError(file, static_cast<int>(node->source().begin.line), "pipeline: expected a table");
   const toml::table& table = *node->as_table();
   TomlFields top(table, file, "pipeline");
-  std::string preset = "balanced";
-  top.read("preset", preset);
-  PipelineConfig c;
-  try {
-    c = preset_config(preset);
-  } catch (const std::invalid_argument& e) {
-    top.fail("preset", e.what());
-  }
-
+  PipelineConfig c = preset_of(top);
   top.read("threads", c.threads);
-
-  auto section = [&](const char* name, auto&& body) {
-    if (const toml::table* t = top.subtable(name)) {
-      TomlFields f(*t, file, std::string("pipeline.") + name);
-      body(f);
+  for (const Section& s : kSections)
+    if (const toml::table* t = top.subtable(s.name)) {
+      TomlFields f(*t, file, std::string("pipeline.") + s.name);
+      s.read(f, c);
       f.reject_unknown();
     }
-  };
-  section("response", [&](TomlFields& f) {
-    f.read("saturation_level", c.saturation_level);
-    f.read("dark_level", c.dark_level);
-  });
-  section("disparity", [&](TomlFields& f) {
-    f.read("source", c.disparity_source);
-    f.read("method", c.disparity_method);
-    f.read("num_disparities", c.num_disparities);
-    f.read("adaptive_range", c.adaptive_range);
-    f.read("block_size", c.block_size);
-    f.read("lr_check", c.lr_check);
-    f.read("wls_filter", c.wls_filter);
-    f.read("processing_scale", c.processing_scale);
-  });
-  section("normals", [&](TomlFields& f) {
-    f.read("max_radius", c.normal_max_radius);
-    f.read("gravity_snap_deg", c.normal_gravity_snap_deg);
-  });
-  section("vsky", [&](TomlFields& f) {
-    f.read("directions", c.vsky_directions);
-    f.read("steps", c.vsky_steps);
-    f.read("max_distance_m", c.vsky_max_distance_m);
-    f.read("update", c.vsky_update);
-    f.read("min_interval_s", c.vsky_min_interval_s);
-  });
-  section("shadow", [&](TomlFields& f) {
-    f.read("lag_s", c.shadow_lag_s);
-    f.read("lag_tolerance_s", c.shadow_lag_tolerance_s);
-  });
-  section("estimate", [&](TomlFields& f) {
-    f.read("max_votes", c.max_votes);
-    f.read("accumulator_bins", c.accumulator_bins);
-    f.read("robust_refinement", c.robust_refinement);
-    f.read("temporal_window_s", c.temporal_window_s);
-    f.read("indirect_light", c.indirect_light);
-    f.read("gradient_sky", c.gradient_sky);
-    f.read("gather_directions", c.gather_directions);
-    f.read("gather_scale", c.gather_scale);
-    f.read("vsky_rel_sigma", c.vsky_rel_sigma);
-  });
-  section("sun", [&](TomlFields& f) {
-    f.read("refraction", c.refraction);
-    f.read("pressure_hpa", c.pressure_hpa);
-    f.read("temperature_c", c.temperature_c);
-    f.read("delta_t_s", c.delta_t_s);
-  });
-  section("pan_tilt", [&](TomlFields& f) {
-    f.read("pan_offset_deg", c.pan_offset_deg);
-    f.read("tilt_offset_deg", c.tilt_offset_deg);
-    f.read("pan_axis_tilt_east_deg", c.pan_axis_tilt_east_deg);
-    f.read("pan_axis_tilt_north_deg", c.pan_axis_tilt_north_deg);
-    f.read("tilt_axis_yaw_deg", c.tilt_axis_yaw_deg);
-    f.read("tilt_axis_roll_deg", c.tilt_axis_roll_deg);
-    f.read("north_offset_deg", c.north_offset_deg);
-  });
   top.reject_unknown();
-  try {
-    validate(c);
-  } catch (const std::invalid_argument& e) {
-    // Name the line of the knob that is out of range (messages start with its key).
-    const std::string what = e.what();
-    const std::string key = what.substr(0, what.find(':'));
-    const toml::node_view<const toml::node> at = table.at_path(key);
-    const int line = static_cast<int>(at ? at.node()->source().begin.line : table.source().begin.line);
-    throw InputError(file, line, "pipeline." + what);
-  }
+  validate_at_lines(c, table, file);
   return c;
 }
 

@@ -15,7 +15,7 @@ BenchRow row(const std::string& preset, double fps, double err) {
   BenchRow r;
   r.preset = preset;
   r.recording = "a";
-  r.throughput_fps = fps;
+  r.whole.throughput_fps = fps;
   r.accuracy = {{"ratio_rel_err_rgb", {err, err, err}}};
   return r;
 }

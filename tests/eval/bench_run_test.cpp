@@ -30,17 +30,17 @@ TEST(BenchRun, ARowReportsMeasuredTimesCpuAndMemory) {
   const BenchRow row = bench_preset(dir.path(), "fast", 2, 2);
   EXPECT_EQ(row.preset, "fast");
   EXPECT_EQ(row.threads, 2);
-  EXPECT_EQ(row.frames, 12u);  // every frame of both passes
-  EXPECT_GT(row.ms_per_frame, 0);
-  EXPECT_NEAR(row.throughput_fps * row.ms_per_frame, 1000.0, 1e-6);
+  EXPECT_EQ(row.whole.frames, 12u);  // every frame of both passes
+  EXPECT_GT(row.whole.ms_per_frame, 0);
+  EXPECT_NEAR(row.whole.throughput_fps * row.whole.ms_per_frame, 1000.0, 1e-6);
   // CPU of the whole process over the timed passes (getrusage), not a sum of
   // stage wall times: positive, and at most what every core could have spent
   // (2 frames in flight plus the static scene's thread and OpenCV's workers
   // cannot exceed the machine's cores times the wall time).
-  ASSERT_TRUE(std::isfinite(row.cpu_ms_per_frame));
-  EXPECT_GT(row.cpu_ms_per_frame, 0);
+  ASSERT_TRUE(std::isfinite(row.whole.cpu_ms_per_frame));
+  EXPECT_GT(row.whole.cpu_ms_per_frame, 0);
   const double cores = std::max(1u, std::thread::hardware_concurrency());
-  EXPECT_LE(row.cpu_ms_per_frame, row.ms_per_frame * cores * 1.05 + 1.0);
+  EXPECT_LE(row.whole.cpu_ms_per_frame, row.whole.ms_per_frame * cores * 1.05 + 1.0);
   EXPECT_TRUE(std::isfinite(row.bare_disparity_ms));
   ASSERT_TRUE(std::isfinite(row.bare_disparity_cpu_ms));  // the bare passes' own process CPU
   EXPECT_GT(row.bare_disparity_cpu_ms, 0);
@@ -60,18 +60,18 @@ TEST(BenchRun, StartUpEndsWithTheFirstFrameAndTheSteadyStateFollowsIt) {
   EXPECT_EQ(row.startup_frame, 0u);
   // 4 of each pass; 5 in a pass where the second frame was handed over only
   // after the first one's report (a thread started late on a loaded machine).
-  EXPECT_GE(row.steady_frames, 8u);
-  EXPECT_LE(row.steady_frames, 10u);
+  EXPECT_GE(row.steady.frames, 8u);
+  EXPECT_LE(row.steady.frames, 10u);
   ASSERT_TRUE(std::isfinite(row.startup_ms));
   EXPECT_GT(row.startup_ms, 0);
-  EXPECT_LT(row.startup_ms, row.ms_per_frame * 6);  // within the pass
-  ASSERT_TRUE(std::isfinite(row.steady_ms_per_frame));
-  EXPECT_NEAR(row.steady_throughput_fps * row.steady_ms_per_frame, 1000.0, 1e-6);
-  EXPECT_GT(row.steady_latency_p50_ms, 0);
-  EXPECT_LE(row.steady_latency_p50_ms, row.steady_latency_p99_ms);
-  EXPECT_GT(row.steady_cpu_ms_per_frame, 0);
-  EXPECT_TRUE(std::isfinite(row.steady_throughput_ratio));
-  EXPECT_GT(row.steady_throughput_ratio, 0);
+  EXPECT_LT(row.startup_ms, row.whole.ms_per_frame * 6);  // within the pass
+  ASSERT_TRUE(std::isfinite(row.steady.ms_per_frame));
+  EXPECT_NEAR(row.steady.throughput_fps * row.steady.ms_per_frame, 1000.0, 1e-6);
+  EXPECT_GT(row.steady.latency_p50_ms, 0);
+  EXPECT_LE(row.steady.latency_p50_ms, row.steady.latency_p99_ms);
+  EXPECT_GT(row.steady.cpu_ms_per_frame, 0);
+  EXPECT_TRUE(std::isfinite(row.steady.throughput_ratio));
+  EXPECT_GT(row.steady.throughput_ratio, 0);
 }
 
 // One frame at a time: the second frame enters only after the first one's
@@ -81,7 +81,7 @@ TEST(BenchRun, OneFrameInFlightMakesEveryLaterFrameSteady) {
   write_synthetic_recording(dir.path(), small_scene());
   const BenchRow row = bench_preset(dir.path(), "fast", 1, 1);
   EXPECT_EQ(row.startup_frame, 0u);
-  EXPECT_EQ(row.steady_frames, 5u);
+  EXPECT_EQ(row.steady.frames, 5u);
 }
 
 // The split itself, on made-up report times: frame 0 has no static maps
