@@ -127,7 +127,15 @@ struct EstimatorConfig {
   // excess puts k +10 % high. Added to the published sigma of log k, not
   // averaged by the temporal filter.
   double vsky_rel_sigma = 0.08;
-  double albedo_prior = 0.25;      // prior albedo of the lit surfaces (level = median lit / albedo)
+  double albedo_prior = 0.25;  // prior albedo of the lit surfaces (level = median lit / albedo)
+  // The relative 1-sigma (in log) of albedo_prior as the albedo of a scene's
+  // ground: worn asphalt ~0.1, concrete and grass 0.25-0.3, sand 0.4, so the
+  // prior is known to a factor 1.5 (+-2 sigma: 0.11-0.56; the public scenes'
+  // shadowed ground measures 0.19-0.37 against their truth). Where G is held
+  // at an albedo's level, k moves with that albedo (G's share of the shadowed
+  // light scales with it); the published sigma of log k allows for it
+  // (docs/estimator.md, "Indirect light").
+  double albedo_log_sigma = 0.405;
   double level_prior_sigma = 3.0;  // with G: sigma of log S around the albedo-prior level
   double sky_only_vsky = 0.8;      // SkyOnly level from the frame median: typical V_sky
   bool white_balance = true;       // the paper's normalisation: a white up-facing surface is grey

@@ -193,6 +193,25 @@ std::string indirect_doubt(const EstimatorConfig& cfg, const Attempt& ln, const 
   return {};
 }
 
+// The larger of the bracket and the albedo's spread (see attempt_choice.hpp).
+void add_albedo_spread(const EstimatorConfig& cfg, AttemptChoice& out) {
+  const Attempt& a = out.chosen;
+  if (!a.ok || !a.lines || !a.fixed_level) return;
+  const auto k0 = k_without_indirect(a.inliers);
+  std::array<double, 3> shift{};
+  for (int c = 0; c < 3; ++c) {
+    const double log_k = a.uni.params.log_k[c] + out.log_k_shift[c];  // the published mean's
+    shift[c] = k0[c] > 0 ? log_k - std::log(k0[c]) : 0.0;
+  }
+  const auto var = albedo_level_var(shift, cfg.albedo_log_sigma);
+  bool used = false;
+  for (int c = 0; c < 3; ++c) {
+    used = used || var[c] > out.level_var[c];
+    out.level_var[c] = std::max(out.level_var[c], var[c]);
+  }
+  if (used) out.note += "; G's level known to the albedo's spread";
+}
+
 // The ratio attempt is refined only when it is the one used (or weighed).
 // G at the fixed level is fitted also beside trusted lines: the two levels
 // are weighed in every frame, so that k moves smoothly as the lines' evidence
@@ -220,6 +239,7 @@ AttemptChoice choose_attempt(const FrameContext& ctx, bool have_lines, SceneAlbe
   if (!out.chosen.ok) return out;
   const LogKMixture g = mix_levels(ctx, ln, fixed, doubt.empty(), out.chosen, out.note);
   indirect_must_earn_its_place(ctx, ratio, g, out);
+  add_albedo_spread(ctx.cfg, out);
   return out;
 }
 

@@ -57,6 +57,17 @@ double line_level_weight(bool plausible, double bic_lines, double bic_fixed);
 std::string indirect_doubt(const EstimatorConfig& cfg, const Attempt& ln, const Attempt& ratio,
                            double& implied_albedo);
 
+// A fixed level rests on an albedo known to a factor (albedo_log_sigma), and
+// k moves with it by G's share of k, as the chosen fit's inliers measure it
+// against the ratio model (level_bracket.hpp, albedo_level_var). The level's
+// bracket (mix_levels) and this spread describe one uncertainty, G's level:
+// the bracket what the lines' evidence says of it, the albedo's spread what
+// is known without them. So level_var becomes the larger of the two per
+// channel, nothing counted twice where the lines bracket the level widely.
+// Published only, like the bracket (not in the sun test or the filter's
+// change gate). Nothing changes unless `chosen` is a fixed-level fit with G.
+void add_albedo_spread(const EstimatorConfig& cfg, AttemptChoice& out);
+
 // The chosen attempt of this frame; updates `scene` when the lines are trusted.
 AttemptChoice choose_attempt(const FrameContext& ctx, bool have_lines, SceneAlbedo& scene);
 

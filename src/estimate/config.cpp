@@ -41,6 +41,8 @@ void validate(const EstimatorConfig& c) {
   if (!(c.albedo_prior > 0 && c.albedo_prior <= 1)) fail("albedo_prior must be in (0, 1]");
   if (!(c.indirect_rel_sigma >= 0) || !std::isfinite(c.indirect_rel_sigma))
     fail("indirect_rel_sigma must be finite and >= 0");
+  if (!(c.albedo_log_sigma >= 0) || !std::isfinite(c.albedo_log_sigma))
+    fail("albedo_log_sigma must be finite and >= 0");
   if (!(c.vsky_rel_sigma >= 0) || !std::isfinite(c.vsky_rel_sigma))
     fail("vsky_rel_sigma must be finite and >= 0");
   if (!(c.level_prior_sigma > 0)) fail("level_prior_sigma must be > 0");

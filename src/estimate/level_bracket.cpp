@@ -36,4 +36,31 @@ std::array<double, 3> plausible_line_log_k(const std::array<double, 3>& lines_lo
   return out;
 }
 
+std::array<double, 3> k_without_indirect(const std::vector<const Sample*>& samples) {
+  std::array<double, 3> out{NAN, NAN, NAN};
+  std::vector<double> v;
+  v.reserve(samples.size());
+  for (int c = 0; c < 3; ++c) {
+    v.clear();
+    for (const Sample* x : samples) {
+      const double k = (x->v_shadow / std::exp(x->log_ratio[c]) - x->v_lit) / x->cos_sun;
+      if (std::isfinite(k)) v.push_back(k);
+    }
+    if (v.empty()) continue;
+    const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+    std::nth_element(v.begin(), mid, v.end());
+    out[static_cast<std::size_t>(c)] = *mid;
+  }
+  return out;
+}
+
+std::array<double, 3> albedo_level_var(const std::array<double, 3>& g_shift_log_k, double albedo_log_sigma) {
+  std::array<double, 3> out{};
+  for (std::size_t c = 0; c < 3; ++c) {
+    const double d = -std::expm1(-g_shift_log_k[c]);  // 1 - k_without_G / k
+    out[c] = std::isfinite(d) ? std::pow(albedo_log_sigma * d, 2) : 0.0;
+  }
+  return out;
+}
+
 }  // namespace probeless::estimate_detail

@@ -30,4 +30,17 @@ std::array<double, 3> k_at_indirect_share(const std::vector<const Sample*>& samp
 std::array<double, 3> plausible_line_log_k(const std::array<double, 3>& lines_log_k,
                                            const std::array<double, 3>& cap_k);
 
+// The variance of log k from the albedo a fixed level rests on, per channel.
+// At a fixed level S = median (pi P_lit / albedo - G_lit) / (V + (n.s) k), so
+// G / S scales with the albedo, and from k = ((V_s + G_s/S) / r - V_l -
+// G_l/S) / (n.s) the part of k that G adds does too: d log k / d log albedo =
+// 1 - k_without_G / k = 1 - exp(-shift), shift = log k with G minus log k
+// without it (the shift the samples' k_without_indirect measures). Returns (albedo_log_sigma (1 -
+// exp(-shift)))^2: zero where G moves k by nothing, the albedo's whole spread where G claims all of k.
+std::array<double, 3> albedo_level_var(const std::array<double, 3>& g_shift_log_k, double albedo_log_sigma);
+
+// Median k per channel over the samples with G as if there were no G (the
+// paper's ratio model): k = (V_s / r - V_l) / (n.s). NaN without samples.
+std::array<double, 3> k_without_indirect(const std::vector<const Sample*>& samples);
+
 }  // namespace probeless::estimate_detail

@@ -1,10 +1,12 @@
 // The choice between the ratio vote, the lines and G at a fixed level.
 #include "estimate/attempt_choice.hpp"
+#include "estimate/level_bracket.hpp"
 #include "frame_fixture.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 namespace probeless::estimate_detail {
 namespace {
@@ -43,6 +45,63 @@ TEST(AttemptChoice, ImplausibleLinesGetNoWeightWhateverTheirBic) {
   EXPECT_EQ(line_level_weight(false, -1000, 0), 0.0);
   EXPECT_GT(line_level_weight(true, -1000, 0), 1 - 1e-12);
   EXPECT_NEAR(line_level_weight(true, 0, 2 * std::log(3.0)), 0.75, 1e-12);
+}
+
+// A fixed-level choice whose inliers are pairs under k with G the share h of
+// the shadowed light (S = 1): G's part of k is known from the samples.
+struct FixedLevelChoice {
+  std::vector<Sample> samples;
+  AttemptChoice choice;
+  FixedLevelChoice(double k, double h) {
+    for (int i = 0; i < 20; ++i) {
+      Sample s;
+      s.has_indirect = true;
+      s.v_shadow = 0.4 + 0.02 * i;
+      s.v_lit = 0.9;
+      s.cos_sun = 0.5 + 0.01 * i;
+      const double gs = s.v_shadow * h / (1 - h);
+      for (int c = 0; c < 3; ++c) {
+        s.g_shadow[c] = s.g_lit[c] = gs;
+        s.log_ratio[c] = std::log((s.v_shadow + gs) / (s.v_lit + s.cos_sun * k + gs));
+      }
+      samples.push_back(s);
+    }
+    Attempt& a = choice.chosen;
+    a.ok = a.lines = a.fixed_level = true;
+    for (const Sample& s : samples) a.inliers.push_back(&s);
+    a.uni.params.log_k = {std::log(k), std::log(k), std::log(k)};
+  }
+};
+
+TEST(AttemptChoice, AFixedLevelCarriesTheAlbedosSpread) {
+  EstimatorConfig cfg;
+  FixedLevelChoice f(4.0, 0.4);
+  add_albedo_spread(cfg, f.choice);
+  const double k0 = k_without_indirect(f.choice.chosen.inliers)[0];
+  ASSERT_LT(k0, 4.0);
+  const double expect = std::pow(cfg.albedo_log_sigma * (1 - k0 / 4.0), 2);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(f.choice.level_var[c], expect, 1e-9) << c;
+  EXPECT_NE(f.choice.note.find("known to the albedo's spread"), std::string::npos);
+  // A wider bracket from the lines is kept as it is: one uncertainty, not two.
+  FixedLevelChoice wide(4.0, 0.4);
+  wide.choice.level_var = {1.0, 0.0, 1.0};
+  add_albedo_spread(cfg, wide.choice);
+  EXPECT_EQ(wide.choice.level_var[0], 1.0);
+  EXPECT_NEAR(wide.choice.level_var[1], expect, 1e-9);
+}
+
+TEST(AttemptChoice, NoAlbedoSpreadWithoutAFixedLevel) {
+  EstimatorConfig cfg;
+  FixedLevelChoice lines(4.0, 0.4), ratio(4.0, 0.4), none(4.0, 1e-9);
+  lines.choice.chosen.fixed_level = false;  // the lines' own level rests on no albedo
+  ratio.choice.chosen.lines = ratio.choice.chosen.fixed_level = false;  // no G
+  for (AttemptChoice* c : {&lines.choice, &ratio.choice}) {
+    add_albedo_spread(cfg, *c);
+    EXPECT_EQ(c->level_var[0], 0.0);
+    EXPECT_TRUE(c->note.empty()) << c->note;
+  }
+  add_albedo_spread(cfg, none.choice);  // G that adds nothing to k: no spread from its level
+  EXPECT_NEAR(none.choice.level_var[0], 0.0, 1e-12);
 }
 
 TEST(AttemptChoice, SceneAlbedoHedgesWithThePriorWhileFresh) {

@@ -35,6 +35,7 @@ TEST(EstimatorConfig, TheEstimatorRejectsABadConfig) {
 TEST(EstimatorConfig, NamesTheBadKnob) {
   expect_rejected([](EstimatorConfig& c) { c.k_min = 10, c.k_max = 1; }, "k_min");
   expect_rejected([](EstimatorConfig& c) { c.albedo_prior = 0; }, "albedo_prior");
+  expect_rejected([](EstimatorConfig& c) { c.albedo_log_sigma = -0.1; }, "albedo_log_sigma");
   expect_rejected([](EstimatorConfig& c) { c.correlation_px = 0; }, "correlation_px");
   expect_rejected([](EstimatorConfig& c) { c.correlation_px = 5000; }, "correlation_px");
   expect_rejected([](EstimatorConfig& c) { c.filter_drift_per_sqrt_s = 0; }, "filter_drift_per_sqrt_s");

@@ -548,6 +548,55 @@ TEST(Estimator, DoubtfulLineLevelIsInThePublishedUncertainty) {
   }
 }
 
+TEST(Estimator, FixedLevelKCarriesTheAlbedosSpread) {
+  // G at the prior's fixed level on a ground whose albedo (0.45) is not the
+  // prior (0.25): k is low by G's under-claimed share. The albedo's spread
+  // widens only the published sigma (never narrows it: here the lines'
+  // bracket is the wider, so it is kept), k is the same as with the albedo
+  // known exactly, and the truth is within 2 sigma.
+  const SyntheticLight L = white_balanced_light();
+  SyntheticOptions o;
+  o.indirect = true;
+  o.indirect_fraction = 0.4;
+  o.albedo_lo = o.albedo_hi = 0.45;
+  EstimatorConfig cfg;
+  cfg.max_implied_albedo = 0.3;  // the lines' level is doubtful: G at a fixed level
+  EstimatorConfig exact = cfg;
+  exact.albedo_log_sigma = 0;
+  IlluminationEstimator est(cfg), known(exact);
+  for (int i = 0; i < 3; ++i) {
+    o.seed = 40 + i;
+    const auto samples = make_samples(L, o);
+    const auto ill = est.update(at_seconds(0.25 * i), i, samples, sun_input(L), ExposureInput{});
+    const auto ref = known.update(at_seconds(0.25 * i), i, samples, sun_input(L), ExposureInput{});
+    ASSERT_NE(ill.reason.find("G at the level of albedo"), std::string::npos) << ill.reason;
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_DOUBLE_EQ(ill.ratio_sun_over_sky[c], ref.ratio_sun_over_sky[c]) << c;
+      EXPECT_GE(ill.ratio_uncertainty[c], ref.ratio_uncertainty[c]) << c;
+      EXPECT_LE(std::abs(ill.ratio_sun_over_sky[c] - L.k[c]), 2 * ill.ratio_uncertainty[c]) << c;
+    }
+  }
+}
+
+TEST(Estimator, NoAlbedoSpreadWithoutAFixedLevel) {
+  // No interreflection gathered (the ratio model) or G not borne out by the
+  // pixels: k rests on no albedo, and its sigma is the same with or without
+  // the albedo's spread.
+  SyntheticLight L;
+  for (const bool phantom : {false, true}) {
+    SyntheticOptions o;
+    o.phantom_indirect = phantom;
+    o.indirect_fraction = 0.3;
+    EstimatorConfig exact;
+    exact.albedo_log_sigma = 0;
+    IlluminationEstimator est, known(exact);
+    const auto ill = est.update(at_seconds(0), 0, make_samples(L, o), sun_input(L), ExposureInput{});
+    const auto ref = known.update(at_seconds(0), 0, make_samples(L, o), sun_input(L), ExposureInput{});
+    EXPECT_EQ(ill.reason.find("albedo's spread"), std::string::npos) << ill.reason;
+    for (int c = 0; c < 3; ++c) EXPECT_DOUBLE_EQ(ill.ratio_uncertainty[c], ref.ratio_uncertainty[c]) << c;
+  }
+}
+
 TEST(Estimator, IndirectLightMustEarnItsPlace) {
   // The samples carry a gathered G, but the scene has no interreflection (as
   // `probeless synth` renders): the model with G fits worse, BIC drops it and

@@ -1,5 +1,6 @@
 // G's level bracket: k where G is a given share of the shadowed light, and
-// the BIC-weighted second moment of the two levels about the fixed one.
+// the BIC-weighted second moment of the two levels about the fixed one, and
+// how far k moves with the albedo a fixed level rests on.
 #include "estimate/level_bracket.hpp"
 
 #include <gtest/gtest.h>
@@ -46,6 +47,45 @@ TEST(LevelBracket, TheShareCapLimitsTheLinesEnd) {
   EXPECT_NEAR(end[1], std::log(5.0), 1e-12);  // no cap: the lines' own
   EXPECT_NEAR(end[2], std::log(5.0), 1e-12);  // a cap beyond the lines' k does not move it
   EXPECT_NEAR(plausible_line_log_k(lines, {-1.0, 0.0, 5.0})[0], std::log(5.0), 1e-12);  // no k
+}
+
+TEST(LevelBracket, KWithoutIndirectIsTheRatioModelsK) {
+  // G is 40 % of the shadowed light: ignoring it, the ratio model's k is low.
+  const Sample a = pair_with_share(3.0, 0.4, 0.5, 0.8, 0.6), b = pair_with_share(3.0, 0.4, 0.3, 0.9, 0.4);
+  const auto k0 = k_without_indirect({&a, &b});
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_LT(k0[c], 3.0) << c;
+    EXPECT_GT(k0[c], 0.0) << c;
+  }
+  const Sample none = pair_with_share(3.0, 1e-9, 0.5, 0.8, 0.6);  // no G: the ratio model is exact
+  EXPECT_NEAR(k_without_indirect({&none})[0], 3.0, 1e-6);
+  EXPECT_TRUE(std::isnan(k_without_indirect({})[0]));
+}
+
+TEST(LevelBracket, TheAlbedosSpreadMovesKByGsShareOfIt) {
+  // G adds nothing to k: the albedo its level rests on does not matter.
+  EXPECT_EQ(albedo_level_var({0.0, 0.0, 0.0}, 0.4)[0], 0.0);
+  // G doubles k (shift ln 2): half of k scales with the albedo.
+  const auto v = albedo_level_var({std::log(2.0), std::log(1.25), 0.0}, 0.4);
+  EXPECT_NEAR(v[0], std::pow(0.4 * 0.5, 2), 1e-12);
+  EXPECT_NEAR(v[1], std::pow(0.4 * 0.2, 2), 1e-12);
+  EXPECT_EQ(v[2], 0.0);
+  // Nearly all of k from G: the albedo's whole spread.
+  EXPECT_NEAR(albedo_level_var({20.0, 0, 0}, 0.4)[0], 0.16, 1e-9);
+  EXPECT_EQ(albedo_level_var({std::log(2.0), 0, 0}, 0.0)[0], 0.0);  // an albedo known exactly
+  EXPECT_EQ(albedo_level_var({NAN, 0, 0}, 0.4)[0], 0.0);
+}
+
+TEST(LevelBracket, TheAlbedosSpreadMatchesKAtAnotherAlbedo) {
+  // At a fixed level the albedo scales G/S: k at albedo x e^sigma against k at
+  // the albedo is the slope albedo_level_var states (to first order).
+  const double k = 3.0, h = 0.4, v_s = 0.5, v_l = 0.8, cs = 0.6, sigma = 0.05;
+  const Sample a = pair_with_share(k, h, v_s, v_l, cs);
+  const double r = std::exp(a.log_ratio[0]);
+  const double gs = a.g_shadow[0] * std::exp(sigma), gl = a.g_lit[0] * std::exp(sigma);
+  const double k_scaled = ((v_s + gs) / r - v_l - gl) / cs;
+  const double shift = std::log(k / k_without_indirect({&a})[0]);
+  EXPECT_NEAR(std::log(k_scaled / k), std::sqrt(albedo_level_var({shift, 0, 0}, sigma)[0]), 1e-3);
 }
 
 }  // namespace
