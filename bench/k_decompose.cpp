@@ -10,15 +10,17 @@
 // silhouette spill replaced by the static depth where the colour is the static
 // background's ("colour outline"). Prints, per variant, the signed error of the median
 // k per channel and the mean relative bias of the samples' V_sky (shadowed and
-// lit) against the reference march at the same pixels.
+// lit) against the reference march at the same pixels, and the shadowed
+// ground's albedo measured from the truth alone (add_ground_albedo).
 //
 //   k_decompose DIR [--preset P] [--steps 12,48] [--reference-dirs 256] [--margin REL]
-//               [--noise-sigmas N] [--only-stereo]
+//               [--noise-sigmas N] [--albedo A] [--only-stereo]
 //
 // --margin sets the gather's noise_margin_rel, --noise-sigmas its noise_sigmas
 // (the margin from the depth noise measured at the marched pixel);
-// --only-stereo keeps the variants with stereo depth and "truth depth" (the
-// fast subset).
+// --albedo sets every variant's albedo_prior (the albedo a fixed G level rests
+// on, e.g. the truth's that the last line prints); --only-stereo keeps the variants with stereo depth and
+// "truth depth" (the fast subset).
 //
 // A diagnostic: the pipeline's published figures come from `probeless eval`.
 #include "pipeline/frame_measures.hpp"
@@ -44,6 +46,7 @@
 #include <cstdlib>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -188,6 +191,7 @@ struct Args {
   float margin = -1;        // the gather's noise_margin_rel, when >= 0
   float noise_sigmas = -1;  // the gather's noise_sigmas, when >= 0
   bool only_stereo = false;
+  double albedo = NAN;  // every variant's albedo_prior, when given
 };
 
 Args parse(int argc, char** argv) {
@@ -204,6 +208,8 @@ Args parse(int argc, char** argv) {
       a.margin = std::stof(argv[++i]);
     else if (s == "--noise-sigmas" && i + 1 < argc)
       a.noise_sigmas = std::stof(argv[++i]);
+    else if (s == "--albedo" && i + 1 < argc)
+      a.albedo = std::stod(argv[++i]);
     else if (s == "--only-stereo")
       a.only_stereo = true;
     else if (s == "--reference-dirs" && i + 1 < argc)
@@ -214,10 +220,42 @@ Args parse(int argc, char** argv) {
   if (a.dir.empty()) {
     std::fprintf(stderr,
                  "usage: k_decompose DIR [--preset P] [--steps 12,48] [--reference-dirs N] [--margin REL] "
-                 "[--noise-sigmas N] [--only-stereo]\n");
+                 "[--noise-sigmas N] [--albedo A] [--only-stereo]\n");
     std::exit(2);
   }
   return a;
+}
+
+// The albedo of the shadowed ground from the truth alone: on the pixels of
+// the truth's new shadow (dynamic_shadow of frame i, not the moving object two
+// frames earlier), up-facing (truth normal z > 0.9) and facing the sun
+// (n.s > 0.1), P_lit - P_shadow = (albedo / pi) E_sun_perp (n.s) when the
+// sky and the interreflection the pixel sees are the same in both frames, so
+// albedo = pi (P_lit - P_shadow) / (E_sun_perp n.s), P in the renderer's units
+// (linear / K / the frame's exposure factor). The albedo a fixed G level
+// should rest on (docs/estimator.md, "Winter-low-sun's red k").
+void add_ground_albedo(const Truth& truth, const FrameData& now, const FrameData& lit, std::size_t i,
+                       std::array<std::vector<double>, 3>& out) {
+  const std::size_t lag = static_cast<std::size_t>(truth.diff_lag_frames);
+  const cv::Mat shadow = truth_mask(truth, "dynamic_shadow", i);
+  const cv::Mat walker = truth_mask(truth, "occluder", i - lag);
+  if (shadow.empty() || now.normals_truth.empty()) return;
+  const cv::Vec3d s = truth.sun_direction_enu;
+  const Rgb e_sun = truth.light(i).E_sun_perp;
+  const double scale_now = truth.exposure_K * truth.exposure(i),
+               scale_lit = truth.exposure_K * truth.exposure(i - lag);
+  for (int y = 0; y < shadow.rows; ++y)
+    for (int x = 0; x < shadow.cols; ++x) {
+      if (!shadow.at<std::uint8_t>(y, x) || (!walker.empty() && walker.at<std::uint8_t>(y, x))) continue;
+      const cv::Vec3f n = now.normals_truth.at<cv::Vec3f>(y, x);
+      const double ns = n.dot(cv::Vec3f(s));
+      if (!(n[2] > 0.9f) || !(ns > 0.1)) continue;
+      const cv::Vec3f pl = lit.linear.at<cv::Vec3f>(y, x), ps = now.linear.at<cv::Vec3f>(y, x);
+      for (int c = 0; c < 3; ++c) {
+        const double a = std::numbers::pi * (pl[c] / scale_lit - ps[c] / scale_now) / (e_sun[c] * ns);
+        if (std::isfinite(a)) out[static_cast<std::size_t>(c)].push_back(a);
+      }
+    }
 }
 
 // The static scene as the stereo camera sees it: its depth (the pipeline's
@@ -371,10 +409,12 @@ int run(int argc, char** argv) {
     s.v = v;
     EstimatorConfig ec = estimator_config(cfg);
     ec.use_indirect = v.indirect;
+    if (std::isfinite(args.albedo)) ec.albedo_prior = args.albedo;
     s.estimator = std::make_unique<IlluminationEstimator>(ec);
     states.push_back(std::move(s));
   }
   std::map<std::size_t, FrameData> frames;
+  std::array<std::vector<double>, 3> albedo;  // the shadowed ground's, from the truth
   StaticBackground background;
   for (std::size_t i = 0; i < reader.size(); ++i) {
     const Frame f = reader.load(i);
@@ -387,6 +427,8 @@ int run(int argc, char** argv) {
     ev.moving_object = sh.compared && sh.counts.moving > 0;
     ReferenceCache caches[2];
     for (auto& s : states) step_variant(s, args, cfg, rig, truth, frames, i, sh, ev, caches);
+    const std::size_t lag = static_cast<std::size_t>(truth.diff_lag_frames);
+    if (i >= lag && frames.count(i - lag)) add_ground_albedo(truth, frames[i], frames[i - lag], i, albedo);
     std::fprintf(stderr, "frame %zu done\n", i);
   }
   std::printf(
@@ -398,6 +440,8 @@ int run(int argc, char** argv) {
                 100 * (median(s.k_rel[2]) - 1), s.vbias_frames ? 100 * s.vs_bias_sum / s.vbias_frames : NAN,
                 s.vbias_frames ? 100 * s.vl_bias_sum / s.vbias_frames : NAN, s.samples);
   }
+  std::printf("  shadowed ground's albedo from the truth (R/G/B, median of %zu pixels): %.3f %.3f %.3f\n",
+              albedo[0].size(), median(albedo[0]), median(albedo[1]), median(albedo[2]));
   return 0;
 }
 
