@@ -171,6 +171,38 @@ BENCHMARK(BM_CacheFirstUpdate)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 
+// A partial update of the static cache, as the pipeline makes it when a
+// person stands in front of the far wall and leaves again: a 220 x 50 px
+// face 1 m in front of the wall at its foot (3.6 % of the pixels, the band
+// nearly every ground ray towards the wall crosses) appears and disappears in
+// turn. V_sky knobs (directions, steps) as the presets; counter: the grid
+// nodes with a ray marched again (of 19 481).
+void BM_CachePartialUpdate(benchmark::State& state) {
+  const Scene& s = scene();
+  VskyConfig v;
+  v.directions = static_cast<int>(state.range(0));
+  v.steps = static_cast<int>(state.range(1));
+  StaticGeometryCache cache(s.cam, NormalConfig{}, v);
+  cache.update(s.depth, s.pose);
+  cv::Mat with_person = s.depth.clone();
+  with_person(cv::Rect(200, 120, 220, 50)).setTo(6.0f);
+  double nodes = 0;
+  bool present = false;
+  for (auto _ : state) {
+    present = !present;
+    benchmark::DoNotOptimize(cache.update(present ? with_person : s.depth, s.pose));
+    nodes += static_cast<double>(cache.last_update().nodes_marched);
+  }
+  state.counters["nodes_marched"] = nodes / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_CachePartialUpdate)
+    ->Args({24, 16})
+    ->Args({48, 32})
+    ->Args({96, 48})
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(6);
+
 void BM_CacheHit(benchmark::State& state) {
   const Scene& s = scene();
   StaticGeometryCache cache(s.cam);

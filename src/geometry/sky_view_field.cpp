@@ -7,6 +7,7 @@
 #include "probeless/error.hpp"
 
 #include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -42,8 +43,21 @@ SkyViewField::SkyViewField(const CameraIntrinsics& camera, const Pose& pose, con
     : camera_(camera),
       pose_(pose),
       config_(config),
+      fx_(static_cast<float>(camera.fx)),
+      fy_(static_cast<float>(camera.fy)),
+      cx_(static_cast<float>(camera.cx)),
+      cy_(static_cast<float>(camera.cy)),
+      R_cw_(cv::Matx33f(pose.R_world_from_camera).t()),
+      local_dirs_(cosine_directions(std::max(1, config.directions))),
       track_(track),
-      stride_(std::max(1, config.dense_stride)) {}
+      stride_(std::max(1, config.dense_stride)),
+      directions_(static_cast<int>(local_dirs_.size())) {
+  const int steps = std::max(1, config.steps);
+  const float t0 = std::max(1e-3f, config.min_distance_m), t1 = std::max(t0, config.max_distance_m);
+  for (int k = 0; k < steps; ++k)
+    t_.push_back(steps == 1 ? t0
+                            : t0 * std::pow(t1 / t0, static_cast<float>(k) / static_cast<float>(steps - 1)));
+}
 
 void SkyViewField::size_to(cv::Size map) {
   size_ = map;
@@ -55,13 +69,14 @@ void SkyViewField::size_to(cv::Size map) {
   fallbacks_.assign(static_cast<std::size_t>(map.height), RowFallbacks{});
   if (track_) {
     tiles_ = TileGrid(map);
-    node_reads_.assign(static_cast<std::size_t>(gw_) * gh_ * tiles_.words(), 0);
+    cell_shift_ = 0;
+    while (static_cast<long>((map.width + (1 << cell_shift_) - 1) >> cell_shift_) *
+               ((map.height + (1 << cell_shift_) - 1) >> cell_shift_) >
+           0x7FFF)
+      ++cell_shift_;
+    rays_.assign(static_cast<std::size_t>(gw_) * gh_ * directions_, kNothingRead);
+    rays_.shrink_to_fit();
   }
-}
-
-std::uint64_t* SkyViewField::node_reads(int gx, int gy) {
-  if (!track_) return nullptr;
-  return &node_reads_[(static_cast<std::size_t>(gy) * gw_ + gx) * tiles_.words()];
 }
 
 float SkyViewField::march(const Maps& maps, int x, int y, std::uint64_t* reads) const {
@@ -107,16 +122,180 @@ float SkyViewField::blend(const Maps& maps, int x, int y, bool& marched) const {
   return NAN;
 }
 
-void SkyViewField::march_nodes(const Maps& maps, const std::vector<int>& nodes) {
-  const int words = track_ ? tiles_.words() : 0;
-  cv::parallel_for_(cv::Range(0, static_cast<int>(nodes.size())), [&](const cv::Range& r) {
-    for (int i = r.start; i < r.end; ++i) {
-      const int gx = nodes[static_cast<std::size_t>(i)] % gw_, gy = nodes[static_cast<std::size_t>(i)] / gw_;
-      std::uint64_t* reads = node_reads(gx, gy);
-      if (reads) std::fill(reads, reads + words, 0);
-      grid_.ptr<float>(gy)[gx] = march(maps, node_x(gx), node_y(gy), reads);
+// The rays of the node at (x, y): origin and camera-frame directions built
+// exactly as Marcher::sample builds them, and V_open of the world normal.
+struct SkyViewField::NodeRays {
+  bool valid = false;
+  cv::Vec3f o, t1, t2, n, c1, c2, cn;
+  double v_open = 0;
+
+  NodeRays(const SkyViewField& f, const Maps& maps, int x, int y) {
+    const float z = maps.depth.ptr<float>(y)[x];
+    const cv::Vec3f nw = maps.normals.ptr<cv::Vec3f>(y)[x];
+    if (!(std::isfinite(z) && z > 0) || !finite3(nw)) return;
+    const float len = std::sqrt(nw.dot(nw));
+    if (!(len > 0.5f)) return;
+    n = nw / len;
+    const cv::Vec3f xc((static_cast<float>(x) - f.cx_) * z / f.fx_,
+                       (static_cast<float>(y) - f.cy_) * z / f.fy_, z);
+    o = xc + f.config_.start_offset_m * (f.R_cw_ * n);
+    tangent_frame(n, t1, t2);
+    c1 = f.R_cw_ * t1;
+    c2 = f.R_cw_ * t2;
+    cn = f.R_cw_ * n;
+    v_open = (1.0 + std::clamp(static_cast<double>(n[2]), -1.0, 1.0)) / 2.0;
+    valid = true;
+  }
+  // World up component of local direction l: above the horizon when > 0.
+  float up(const cv::Vec3f& l) const { return l[0] * t1[2] + l[1] * t2[2] + l[2] * n[2]; }
+  cv::Vec3f direction(const cv::Vec3f& l) const { return l[0] * c1 + l[1] * c2 + l[2] * cn; }
+};
+
+namespace {
+
+// Step k of a march from o along d projected as Marcher::march projects it;
+// false where the march stops before reading (behind the camera, off the map).
+bool project_step(const cv::Vec3f& o, const cv::Vec3f& d, float tk, float fx, float fy, float cx, float cy,
+                  cv::Size map, float& uf, float& vf) {
+  const float pz = o[2] + tk * d[2];
+  if (pz <= 1e-3f) return false;
+  const float iz = 1.0f / pz;
+  uf = fx * (o[0] + tk * d[0]) * iz + cx;
+  vf = fy * (o[1] + tk * d[1]) * iz + cy;
+  const float umax = static_cast<float>(map.width) - 0.5f, vmax = static_cast<float>(map.height) - 0.5f;
+  return uf >= -0.5f && vf >= -0.5f && uf < umax && vf < vmax;
+}
+
+}  // namespace
+
+// Where an update's changed depth pixels lie, by RayRecord cell: a cell is
+// hot when a changed pixel lies within `reach` px of it. A ray read pixels
+// within 0.5 px of the image segment from its first read position to its
+// last read pixel; the test walks the segment from the first position to the
+// centre of the last pixel's cell (within c/2 of it, c the cell size) in
+// steps of at most c, so a read pixel lies within 0.5 + c/2 + c/2 + 0.5 px of
+// a walked position's pixel: reach = c + 2 covers it with a pixel to spare
+// (+3 when the march reads the depth noise, a 7x7 function of the depth).
+class SkyViewField::ChangedCells {
+ public:
+  ChangedCells(const cv::Mat& depth_changed, int shift, bool noise) : shift_(shift) {
+    const int c = 1 << shift, reach = c + 2 + (noise ? 3 : 0);
+    cols_ = (depth_changed.cols + c - 1) >> shift;
+    rows_ = (depth_changed.rows + c - 1) >> shift;
+    cv::Mat any = cv::Mat::zeros(rows_, cols_, CV_8U);
+    for (int y = 0; y < depth_changed.rows; ++y) {
+      const uchar* r = depth_changed.ptr<uchar>(y);
+      for (int x = 0; x < depth_changed.cols; ++x)
+        if (r[x]) any.ptr<uchar>(y >> shift)[x >> shift] = 1;
     }
+    const int k = (reach + c - 1) / c;  // cells within reach px of a cell's pixels
+    cv::dilate(any, hot_, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * k + 1, 2 * k + 1)));
+    cv::integral(hot_, sum_, CV_32S);
+  }
+
+  // Whether the ray from camera-frame (u0, v0) to the cell `end` may have read
+  // a changed pixel.
+  bool reached(float u0, float v0, int end) const {
+    const int c = 1 << shift_;
+    const int ex = end % cols_, ey = end / cols_;
+    const int sx = std::clamp(static_cast<int>(u0 + 0.5f), 0, cols_ * c - 1) >> shift_;
+    const int sy = std::clamp(static_cast<int>(v0 + 0.5f), 0, rows_ * c - 1) >> shift_;
+    const int x0 = std::min(sx, ex), x1 = std::max(sx, ex) + 1, y0 = std::min(sy, ey),
+              y1 = std::max(sy, ey) + 1;
+    if (sum_.ptr<int>(y1)[x1] - sum_.ptr<int>(y0)[x1] - sum_.ptr<int>(y1)[x0] + sum_.ptr<int>(y0)[x0] == 0)
+      return false;  // no hot cell in the segment's bounding box
+    const float eu = static_cast<float>(ex * c) + 0.5f * static_cast<float>(c - 1);
+    const float ev = static_cast<float>(ey * c) + 0.5f * static_cast<float>(c - 1);
+    const float span = std::max(std::abs(eu - u0), std::abs(ev - v0));
+    const int n = std::max(1, static_cast<int>(std::ceil(span / static_cast<float>(c))));
+    for (int i = 0; i <= n; ++i) {
+      const float a = static_cast<float>(i) / static_cast<float>(n);
+      const int u = std::clamp(static_cast<int>(u0 + a * (eu - u0) + 0.5f), 0, cols_ * c - 1);
+      const int v = std::clamp(static_cast<int>(v0 + a * (ev - v0) + 0.5f), 0, rows_ * c - 1);
+      if (hot_.ptr<uchar>(v >> shift_)[u >> shift_]) return true;
+    }
+    return false;
+  }
+
+ private:
+  int shift_, cols_ = 0, rows_ = 0;
+  cv::Mat hot_, sum_;
+};
+
+// V_sky at (x, y) from its above-horizon rays, as Marcher::sample gives it.
+// With records, each ray's record is kept there; with `changed` too, only
+// the rays whose record may have read a changed pixel are marched (the
+// others keep their record).
+float SkyViewField::march_rays(const Maps& maps, int x, int y, std::uint64_t* reads, RayRecord* records,
+                               const ChangedCells* changed, RayCounts& counts) const {
+  const NodeRays node(*this, maps, x, y);
+  if (!node.valid) {
+    if (records) std::fill(records, records + directions_, kNothingRead);
+    return NAN;
+  }
+  const int cell_cols = (size_.width + (1 << cell_shift_) - 1) >> cell_shift_;
+  int n_sky = 0, n_open = 0;
+  for (int i = 0; i < directions_; ++i) {
+    const cv::Vec3f& l = local_dirs_[static_cast<std::size_t>(i)];
+    if (!(node.up(l) > 0)) {
+      if (records) records[i] = kNothingRead;
+      continue;
+    }
+    ++n_sky;
+    ++counts.sky;
+    const cv::Vec3f d = node.direction(l);
+    RayRecord rec = records ? records[i] : kNothingRead;
+    if (changed) {
+      // A ray that read nothing stays open; one whose first step no longer
+      // projects as it did is marched again.
+      float u0 = 0, v0 = 0;
+      if (rec == kNothingRead || (project_step(node.o, d, t_[0], fx_, fy_, cx_, cy_, size_, u0, v0) &&
+                                  !changed->reached(u0, v0, rec & 0x7FFF))) {
+        n_open += rec == kNothingRead || (rec & kOpenBit);
+        continue;
+      }
+    }
+    ++counts.marched;
+    const RayEnd end = maps.marcher.march(node.o, d, reads ? &tiles_ : nullptr, reads);
+    if (!records) {
+      n_open += !end.hit;
+    } else if (end.hit) {
+      rec = static_cast<RayRecord>((end.y >> cell_shift_) * cell_cols + (end.x >> cell_shift_));
+    } else {
+      ++n_open;
+      // The last pixel read: the march stops where the projection first fails.
+      int lu = -1, lv = -1;
+      float uf = 0, vf = 0;
+      for (const float tk : t_) {
+        if (!project_step(node.o, d, tk, fx_, fy_, cx_, cy_, size_, uf, vf)) break;
+        lu = static_cast<int>(uf + 0.5f);
+        lv = static_cast<int>(vf + 0.5f);
+      }
+      rec = lu < 0
+                ? kNothingRead
+                : static_cast<RayRecord>(kOpenBit | ((lv >> cell_shift_) * cell_cols + (lu >> cell_shift_)));
+    }
+    if (records) records[i] = rec;
+  }
+  const double sky_share = n_sky > 0 ? static_cast<double>(n_open) / n_sky : 1.0;
+  return static_cast<float>(node.v_open * sky_share);
+}
+
+void SkyViewField::march_nodes(const Maps& maps, FieldUpdate& counts) {
+  std::mutex counts_mutex;
+  cv::parallel_for_(cv::Range(0, gw_ * gh_), [&](const cv::Range& r) {
+    RayCounts rays;
+    for (int g = r.start; g < r.end; ++g) {
+      const int gx = g % gw_, gy = g / gw_;
+      grid_.ptr<float>(gy)[gx] =
+          track_ ? march_rays(maps, node_x(gx), node_y(gy), nullptr, node_rays(g), nullptr, rays)
+                 : march(maps, node_x(gx), node_y(gy), nullptr);
+    }
+    std::lock_guard lock(counts_mutex);
+    counts.rays += rays.marched;
+    counts.node_rays += rays.sky;
   });
+  counts.nodes = static_cast<std::size_t>(gw_) * gh_;
 }
 
 // Computes again the pixels of row y where redo is set (every pixel when
@@ -143,7 +322,9 @@ void SkyViewField::redo_row(const Maps& maps, int y, const uchar* redo, FieldUpd
       if (marched) {
         ++counts.fallbacks;
         std::fill(reads.begin(), reads.end(), 0);
-        out[x] = march(maps, x, y, track_ ? reads.data() : nullptr);
+        RayCounts rays;
+        out[x] = track_ ? march_rays(maps, x, y, reads.data(), nullptr, nullptr, rays)
+                        : march(maps, x, y, nullptr);
         row.xs.push_back(x);
         row.reads.insert(row.reads.end(), reads.begin(), reads.end());
       }
@@ -157,11 +338,8 @@ FieldUpdate SkyViewField::compute(const cv::Mat& depth, const cv::Mat& normals_w
   check_inputs("sky_view_factor", depth, normals_world, camera_, config_);
   size_to(depth.size());
   const Maps maps{depth, normals_world, Marcher(depth, camera_, pose_, config_)};
-  std::vector<int> all(static_cast<std::size_t>(gw_) * gh_);
-  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
-  march_nodes(maps, all);
   FieldUpdate counts;
-  counts.nodes = all.size();
+  march_nodes(maps, counts);
   redo_rows(maps, cv::Mat(), counts);
   return counts;
 }
@@ -204,6 +382,37 @@ cv::Mat SkyViewField::pixels_to_redo(const cv::Mat& depth_changed, const cv::Mat
   return redo;
 }
 
+// Marches again the rays that may have read a changed depth pixel (all rays
+// of a node whose own depth or normal changed); `changed_nodes` gets the
+// nodes whose value, depth or normal changed (their blends change).
+void SkyViewField::update_nodes(const Maps& maps, const cv::Mat& depth_changed, const cv::Mat& normal_changed,
+                                std::vector<int>& changed_nodes, FieldUpdate& counts) {
+  const ChangedCells cells(depth_changed, cell_shift_, config_.noise_sigmas > 0);
+  std::mutex counts_mutex;
+  cv::parallel_for_(cv::Range(0, gh_), [&](const cv::Range& rows) {
+    std::vector<int> part;
+    std::size_t nodes = 0, rays = 0, sky_rays = 0;
+    for (int gy = rows.start; gy < rows.end; ++gy)
+      for (int gx = 0; gx < gw_; ++gx) {
+        const int x = node_x(gx), y = node_y(gy), g = gy * gw_ + gx;
+        const bool self = depth_changed.ptr<uchar>(y)[x] || normal_changed.ptr<uchar>(y)[x];
+        float& value = grid_.ptr<float>(gy)[gx];
+        const float before = value;
+        RayCounts ray_counts;
+        value = march_rays(maps, x, y, nullptr, node_rays(g), self ? nullptr : &cells, ray_counts);
+        nodes += ray_counts.marched > 0;
+        rays += ray_counts.marched;
+        sky_rays += ray_counts.sky;
+        if (self || !same_value(before, value)) part.push_back(g);
+      }
+    std::lock_guard lock(counts_mutex);
+    changed_nodes.insert(changed_nodes.end(), part.begin(), part.end());
+    counts.nodes += nodes;
+    counts.rays += rays;
+    counts.node_rays += sky_rays;
+  });
+}
+
 FieldUpdate SkyViewField::update(const cv::Mat& depth, const cv::Mat& normals_world,
                                  const cv::Mat& depth_changed, const cv::Mat& normal_changed) {
   if (!track_) throw std::logic_error("SkyViewField::update needs a tracking field");
@@ -222,28 +431,10 @@ FieldUpdate SkyViewField::update(const cv::Mat& depth, const cv::Mat& normals_wo
     for (int x = 0; x < size_.width; ++x)
       if (r[x]) tiles_.set(changed_tiles.data(), x, y);
   }
-  // Nodes whose own depth or normal changed, or whose rays read a changed tile.
-  std::vector<int> dirty, own;
-  for (int gy = 0; gy < gh_; ++gy)
-    for (int gx = 0; gx < gw_; ++gx) {
-      const int x = node_x(gx), y = node_y(gy);
-      const bool self = depth_changed.ptr<uchar>(y)[x] || normal_changed.ptr<uchar>(y)[x];
-      if (self || overlap(node_reads(gx, gy), changed_tiles.data(), words)) {
-        dirty.push_back(gy * gw_ + gx);
-        if (self) own.push_back(gy * gw_ + gx);
-      }
-    }
-  std::vector<float> before(dirty.size());
-  for (std::size_t i = 0; i < dirty.size(); ++i) before[i] = grid_.ptr<float>(dirty[i] / gw_)[dirty[i] % gw_];
-  march_nodes(maps, dirty);
-  // A node changed for its blends when its value, depth or normal did.
-  std::vector<int> changed_nodes = own;
-  for (std::size_t i = 0; i < dirty.size(); ++i)
-    if (!same_value(before[i], grid_.ptr<float>(dirty[i] / gw_)[dirty[i] % gw_]))
-      changed_nodes.push_back(dirty[i]);
-  const cv::Mat redo = pixels_to_redo(depth_changed, normal_changed, changed_nodes, changed_tiles);
   FieldUpdate counts;
-  counts.nodes = dirty.size();
+  std::vector<int> changed_nodes;
+  update_nodes(maps, depth_changed, normal_changed, changed_nodes, counts);
+  const cv::Mat redo = pixels_to_redo(depth_changed, normal_changed, changed_nodes, changed_tiles);
   redo_rows(maps, redo, counts);
   return counts;
 }

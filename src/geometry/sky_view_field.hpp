@@ -13,10 +13,18 @@
 //   their likeness to the pixel (depth and normal): a function of its own depth
 //   and normal and of the four nodes' values, depths and normals; where no node
 //   is alike it is marched itself (a fallback), like a node.
-// The pixels a march read are recorded by tile (TileGrid), a superset of the
-// exact set: an update marches again every node and fallback whose record
-// meets a tile where the depth changed, and blends again every pixel around a
-// node that changed.
+// A node's V_sky is V_open times the share of its above-horizon rays that
+// leave the view or the march unoccluded: each ray is a function of the node's
+// own depth and normal and of the depth at the pixels it read, which lie
+// along the straight image segment from its first read pixel to its last one.
+// A tracking field keeps, per node and direction, whether the ray was open and
+// the image cell of its last read pixel (RayRecord, two bytes): an update
+// marches again only the rays whose segment passes near a changed depth pixel
+// (all rays of a node whose own depth or normal changed) and counts the
+// node's open rays again. A fallback's reads are recorded by tile (TileGrid),
+// a superset of the exact set: an update marches again every fallback whose
+// record meets a tile where the depth changed, and blends again every pixel
+// around a node that changed.
 #pragma once
 
 #include "hemisphere_marcher.hpp"
@@ -27,7 +35,9 @@
 namespace probeless::hemisphere {
 
 struct FieldUpdate {
-  std::size_t nodes = 0;      // grid nodes marched again
+  std::size_t nodes = 0;      // grid nodes with a ray marched again
+  std::size_t rays = 0;       // above-horizon node rays marched again
+  std::size_t node_rays = 0;  // above-horizon node rays of the grid
   std::size_t pixels = 0;     // pixels whose value was computed again
   std::size_t fallbacks = 0;  // of those, pixels marched directly
 };
@@ -62,14 +72,28 @@ class SkyViewField {
     const cv::Mat& normals;
     Marcher marcher;
   };
+  class ChangedCells;  // where an update's changed depth pixels lie (.cpp)
+  struct NodeRays;     // the rays of one node, as Marcher::sample builds them (.cpp)
+  // One ray's record: kOpenBit when it left the view or the march unoccluded,
+  // and the cell (cell_shift_) of its last read pixel; kNothingRead when it
+  // read no pixel (or lies below the horizon).
+  using RayRecord = std::uint16_t;
+  static constexpr RayRecord kOpenBit = 0x8000, kNothingRead = 0xFFFF;
 
   void size_to(cv::Size map);
   int node_x(int gx) const { return std::min(gx * stride_, size_.width - 1); }
   int node_y(int gy) const { return std::min(gy * stride_, size_.height - 1); }
-  std::uint64_t* node_reads(int gx, int gy);
   float march(const Maps& maps, int x, int y, std::uint64_t* reads) const;
+  struct RayCounts {
+    std::size_t marched = 0, sky = 0;  // rays marched; above-horizon rays
+  };
+  float march_rays(const Maps& maps, int x, int y, std::uint64_t* reads, RayRecord* records,
+                   const ChangedCells* changed, RayCounts& counts) const;
+  RayRecord* node_rays(int g) { return track_ ? &rays_[static_cast<std::size_t>(g) * directions_] : nullptr; }
+  void update_nodes(const Maps& maps, const cv::Mat& depth_changed, const cv::Mat& normal_changed,
+                    std::vector<int>& changed_nodes, FieldUpdate& counts);
   float blend(const Maps& maps, int x, int y, bool& marched) const;
-  void march_nodes(const Maps& maps, const std::vector<int>& nodes);
+  void march_nodes(const Maps& maps, FieldUpdate& counts);
   void redo_row(const Maps& maps, int y, const uchar* redo, FieldUpdate& counts);
   void redo_rows(const Maps& maps, const cv::Mat& redo, FieldUpdate& counts);
   cv::Mat pixels_to_redo(const cv::Mat& depth_changed, const cv::Mat& normal_changed,
@@ -79,14 +103,22 @@ class SkyViewField {
   CameraIntrinsics camera_;
   Pose pose_;
   VskyConfig config_;
+  // What Marcher::sample builds its rays from (hemisphere_marcher.cpp), in
+  // the same float arithmetic, so that a node's rays are its rays.
+  float fx_, fy_, cx_, cy_;
+  cv::Matx33f R_cw_;
+  std::vector<cv::Vec3f> local_dirs_;
+  std::vector<float> t_;
   bool track_;
   int stride_;
   cv::Size size_;
   int gw_ = 0, gh_ = 0;  // grid nodes per row and column
+  int directions_;
+  int cell_shift_ = 0;  // RayRecord cells: 2^cell_shift_ px squares, at most 0x7FFF of them
   TileGrid tiles_;
-  cv::Mat grid_;                           // CV_32F gh x gw node values
-  std::vector<std::uint64_t> node_reads_;  // gw * gh records
-  std::vector<RowFallbacks> fallbacks_;    // one per row
+  cv::Mat grid_;                         // CV_32F gh x gw node values
+  std::vector<RayRecord> rays_;          // gw * gh * directions_ records
+  std::vector<RowFallbacks> fallbacks_;  // one per row
   cv::Mat vsky_;
 };
 

@@ -140,6 +140,62 @@ TEST_F(Fixture, MarchingEveryPixelUpdatesToo) {
   EXPECT_EQ(differing(field.vsky(), sky_view_factor(placed, placed_normals, cam, pose, vc)), 0);
 }
 
+// Several updates in a row, each with random patches of changed depth (a
+// nearer face, a farther one, lost pixels; on the ground, the wall and the
+// border), every one equal to a computation from scratch of its maps.
+TEST_F(Fixture, UpdatesInARowWithRandomPatchesEqualComputationsFromScratch) {
+  SkyViewField field(cam, pose, vc, true);
+  field.compute(depth, normals);
+  cv::RNG rng(15);
+  cv::Mat current = depth.clone(), current_normals = normals.clone();
+  std::size_t rays = 0, node_rays = 0;
+  for (int update = 0; update < 6; ++update) {
+    cv::Mat next = current.clone();
+    for (int patch = 0; patch < 3; ++patch) {
+      const int w = rng.uniform(3, 16), h = rng.uniform(3, 12);
+      const cv::Rect r(rng.uniform(0, 160 - w), rng.uniform(0, 120 - h), w, h);
+      const int kind = rng.uniform(0, 3);
+      if (kind == 2) {
+        next(r).setTo(NAN);
+      } else {
+        cv::Mat face = depth(r).clone();
+        face.forEach<float>(
+            [&](float& z, const int*) { z = std::isnan(z) ? 6.0f : z * (kind ? 0.7f : 1.3f); });
+        face.copyTo(next(r));
+      }
+    }
+    const cv::Mat depth_changed = depth_changes(next, current);
+    const cv::Mat normal_changed = take_changed(estimate_normals(next, cam, pose, nc), current_normals);
+    const hemisphere::FieldUpdate done = field.update(next, current_normals, depth_changed, normal_changed);
+    ASSERT_EQ(differing(field.vsky(), sky_view_factor(next, current_normals, cam, pose, vc)), 0)
+        << "update " << update;
+    rays += done.rays;
+    node_rays += done.node_rays;
+    current = next;
+  }
+  EXPECT_GT(rays, 0u);
+  EXPECT_LT(rays, node_rays / 2);  // most rays pass by small patches
+}
+
+// A box on the ground: the nodes around it march again only those of their
+// rays that pass near it, a small share of the grid's rays.
+TEST_F(Fixture, OnlyTheRaysThatReadAChangeAreMarchedAgain) {
+  SkyViewField field(cam, pose, vc, true);
+  const hemisphere::FieldUpdate full = field.compute(depth, normals);
+  EXPECT_EQ(full.rays, full.node_rays);
+  EXPECT_GT(full.node_rays, 0u);
+  cv::Mat placed = depth.clone();
+  placed(cv::Rect(70, 70, 14, 12)).setTo(3.2f);
+  cv::Mat placed_normals = normals.clone();
+  const cv::Mat normal_changed = take_changed(estimate_normals(placed, cam, pose, nc), placed_normals);
+  const hemisphere::FieldUpdate done =
+      field.update(placed, placed_normals, depth_changes(placed, depth), normal_changed);
+  EXPECT_EQ(differing(field.vsky(), sky_view_factor(placed, placed_normals, cam, pose, vc)), 0);
+  EXPECT_GT(done.rays, 0u);
+  EXPECT_LT(done.rays, done.node_rays / 4);  // a node's rays but not all of them
+  EXPECT_GE(done.rays, done.nodes);
+}
+
 TEST_F(Fixture, UpdateRefusesWhatItCannotUse) {
   SkyViewField untracked(cam, pose, vc, false);
   untracked.compute(depth, normals);
