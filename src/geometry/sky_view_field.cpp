@@ -168,59 +168,65 @@ bool project_step(const cv::Vec3f& o, const cv::Vec3f& d, float tk, float fx, fl
 
 }  // namespace
 
-// Where an update's changed depth pixels lie, by RayRecord cell: a cell is
-// hot when a changed pixel lies within `reach` px of it. A ray read pixels
-// within 0.5 px of the image segment from its first read position to its
-// last read pixel; the test walks the segment from the first position to the
-// centre of the last pixel's cell (within c/2 of it, c the cell size) in
-// steps of at most c, so a read pixel lies within 0.5 + c/2 + c/2 + 0.5 px of
-// a walked position's pixel: reach = c + 2 covers it with a pixel to spare
-// (+3 when the march reads the depth noise, a 7x7 function of the depth).
+// Where an update's changed depth pixels lie: the pixels (grown by 3 px
+// when the march reads the depth noise, a 7x7 function of the depth), and
+// per RayRecord cell whether it holds one, summed for box queries.
 class SkyViewField::ChangedCells {
  public:
   ChangedCells(const cv::Mat& depth_changed, int shift, bool noise) : shift_(shift) {
-    const int c = 1 << shift, reach = c + 2 + (noise ? 3 : 0);
-    cols_ = (depth_changed.cols + c - 1) >> shift;
-    rows_ = (depth_changed.rows + c - 1) >> shift;
-    cv::Mat any = cv::Mat::zeros(rows_, cols_, CV_8U);
-    for (int y = 0; y < depth_changed.rows; ++y) {
-      const uchar* r = depth_changed.ptr<uchar>(y);
-      for (int x = 0; x < depth_changed.cols; ++x)
+    if (noise)
+      cv::dilate(depth_changed, pixels_, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(7, 7)));
+    else
+      pixels_ = depth_changed;
+    const int c = 1 << shift;
+    cols_ = (pixels_.cols + c - 1) >> shift;
+    cv::Mat any = cv::Mat::zeros((pixels_.rows + c - 1) >> shift, cols_, CV_8U);
+    for (int y = 0; y < pixels_.rows; ++y) {
+      const uchar* r = pixels_.ptr<uchar>(y);
+      for (int x = 0; x < pixels_.cols; ++x)
         if (r[x]) any.ptr<uchar>(y >> shift)[x >> shift] = 1;
     }
-    const int k = (reach + c - 1) / c;  // cells within reach px of a cell's pixels
-    cv::dilate(any, hot_, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * k + 1, 2 * k + 1)));
-    cv::integral(hot_, sum_, CV_32S);
+    cv::integral(any, sum_, CV_32S);
   }
-
-  // Whether the ray from camera-frame (u0, v0) to the cell `end` may have read
-  // a changed pixel.
-  bool reached(float u0, float v0, int end) const {
-    const int c = 1 << shift_;
-    const int ex = end % cols_, ey = end / cols_;
-    const int sx = std::clamp(static_cast<int>(u0 + 0.5f), 0, cols_ * c - 1) >> shift_;
-    const int sy = std::clamp(static_cast<int>(v0 + 0.5f), 0, rows_ * c - 1) >> shift_;
-    const int x0 = std::min(sx, ex), x1 = std::max(sx, ex) + 1, y0 = std::min(sy, ey),
-              y1 = std::max(sy, ey) + 1;
-    if (sum_.ptr<int>(y1)[x1] - sum_.ptr<int>(y0)[x1] - sum_.ptr<int>(y1)[x0] + sum_.ptr<int>(y0)[x0] == 0)
-      return false;  // no hot cell in the segment's bounding box
-    const float eu = static_cast<float>(ex * c) + 0.5f * static_cast<float>(c - 1);
-    const float ev = static_cast<float>(ey * c) + 0.5f * static_cast<float>(c - 1);
-    const float span = std::max(std::abs(eu - u0), std::abs(ev - v0));
-    const int n = std::max(1, static_cast<int>(std::ceil(span / static_cast<float>(c))));
-    for (int i = 0; i <= n; ++i) {
-      const float a = static_cast<float>(i) / static_cast<float>(n);
-      const int u = std::clamp(static_cast<int>(u0 + a * (eu - u0) + 0.5f), 0, cols_ * c - 1);
-      const int v = std::clamp(static_cast<int>(v0 + a * (ev - v0) + 0.5f), 0, rows_ * c - 1);
-      if (hot_.ptr<uchar>(v >> shift_)[u >> shift_]) return true;
-    }
-    return false;
+  bool pixel(int u, int v) const { return pixels_.ptr<uchar>(v)[u] != 0; }
+  int cell(int u, int v) const { return (v >> shift_) * cols_ + (u >> shift_); }
+  // Whether a cell of the box spanned by cells a and b holds a changed pixel.
+  bool any_between(int a, int b) const {
+    const int x0 = std::min(a % cols_, b % cols_), x1 = std::max(a % cols_, b % cols_) + 1;
+    const int y0 = std::min(a / cols_, b / cols_), y1 = std::max(a / cols_, b / cols_) + 1;
+    return sum_.ptr<int>(y1)[x1] - sum_.ptr<int>(y0)[x1] - sum_.ptr<int>(y1)[x0] + sum_.ptr<int>(y0)[x0] > 0;
   }
 
  private:
-  int shift_, cols_ = 0, rows_ = 0;
-  cv::Mat hot_, sum_;
+  int shift_, cols_ = 0;
+  cv::Mat pixels_, sum_;
 };
+
+// Whether the ray along d from the node, whose last march left record rec,
+// read a changed pixel: its steps projected as the march projects them, up
+// to where the march stopped. An open ray read every step until one failed
+// to project; a hit ray every step until the first one in its record's cell,
+// and after it only pixels of that cell (the projected ray is a straight
+// line, the cell convex). The box of cells from the first step's to the
+// record's holds every pixel read (rounding is monotone): a box without a
+// changed pixel ends the test at once.
+bool SkyViewField::read_change(const NodeRays& node, const cv::Vec3f& d, RayRecord rec,
+                               const ChangedCells& changed) const {
+  const bool open = (rec & kOpenBit) != 0;
+  const int end = rec & 0x7FFF;
+  float uf = 0, vf = 0;
+  bool first = true;
+  for (const float tk : t_) {
+    if (!project_step(node.o, d, tk, fx_, fy_, cx_, cy_, size_, uf, vf)) return false;
+    const int u = static_cast<int>(uf + 0.5f), v = static_cast<int>(vf + 0.5f);
+    const int cell = changed.cell(u, v);
+    if (first && !changed.any_between(cell, end)) return false;
+    first = false;
+    if (changed.pixel(u, v)) return true;
+    if (!open && cell == end) return changed.any_between(end, end);
+  }
+  return false;
+}
 
 // V_sky at (x, y) from its above-horizon rays, as Marcher::sample gives it.
 // With records, each ray's record is kept there; with `changed` too, only
@@ -246,11 +252,8 @@ float SkyViewField::march_rays(const Maps& maps, int x, int y, std::uint64_t* re
     const cv::Vec3f d = node.direction(l);
     RayRecord rec = records ? records[i] : kNothingRead;
     if (changed) {
-      // A ray that read nothing stays open; one whose first step no longer
-      // projects as it did is marched again.
-      float u0 = 0, v0 = 0;
-      if (rec == kNothingRead || (project_step(node.o, d, t_[0], fx_, fy_, cx_, cy_, size_, u0, v0) &&
-                                  !changed->reached(u0, v0, rec & 0x7FFF))) {
+      // A ray that read nothing stays open.
+      if (rec == kNothingRead || !read_change(node, d, rec, *changed)) {
         n_open += rec == kNothingRead || (rec & kOpenBit);
         continue;
       }

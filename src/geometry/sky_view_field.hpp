@@ -14,17 +14,17 @@
 //   and normal and of the four nodes' values, depths and normals; where no node
 //   is alike it is marched itself (a fallback), like a node.
 // A node's V_sky is V_open times the share of its above-horizon rays that
-// leave the view or the march unoccluded: each ray is a function of the node's
-// own depth and normal and of the depth at the pixels it read, which lie
-// along the straight image segment from its first read pixel to its last one.
-// A tracking field keeps, per node and direction, whether the ray was open and
-// the image cell of its last read pixel (RayRecord, two bytes): an update
-// marches again only the rays whose segment passes near a changed depth pixel
-// (all rays of a node whose own depth or normal changed) and counts the
-// node's open rays again. A fallback's reads are recorded by tile (TileGrid),
-// a superset of the exact set: an update marches again every fallback whose
-// record meets a tile where the depth changed, and blends again every pixel
-// around a node that changed.
+// leave the view or the march unoccluded (the others do not enter V_sky and
+// are not marched): each ray is a function of the node's own depth and normal
+// and of the depth at the pixels its steps read, one pixel a step. A tracking
+// field keeps, per node and direction, whether the ray was open and the image
+// cell of its last read pixel (RayRecord, two bytes). An update projects each
+// ray's steps again up to where its march stopped (no depth is read) and
+// marches again only the rays that read a changed depth pixel, all rays of a
+// node whose own depth or normal changed, and counts the node's open rays
+// again. A fallback's reads are recorded by tile (TileGrid), a superset of the exact set: an update marches
+// again every fallback whose record meets a tile where the depth changed, and blends again every pixel around
+// a node that changed.
 #pragma once
 
 #include "hemisphere_marcher.hpp"
@@ -87,6 +87,8 @@ class SkyViewField {
   struct RayCounts {
     std::size_t marched = 0, sky = 0;  // rays marched; above-horizon rays
   };
+  bool read_change(const NodeRays& node, const cv::Vec3f& d, RayRecord rec,
+                   const ChangedCells& changed) const;
   float march_rays(const Maps& maps, int x, int y, std::uint64_t* reads, RayRecord* records,
                    const ChangedCells* changed, RayCounts& counts) const;
   RayRecord* node_rays(int g) { return track_ ? &rays_[static_cast<std::size_t>(g) * directions_] : nullptr; }
