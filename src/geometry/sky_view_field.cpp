@@ -394,7 +394,7 @@ void SkyViewField::update_nodes(const Maps& maps, const cv::Mat& depth_changed, 
   std::mutex counts_mutex;
   cv::parallel_for_(cv::Range(0, gh_), [&](const cv::Range& rows) {
     std::vector<int> part;
-    std::size_t nodes = 0, rays = 0, sky_rays = 0;
+    std::size_t nodes = 0, own = 0, rays = 0, sky_rays = 0;
     for (int gy = rows.start; gy < rows.end; ++gy)
       for (int gx = 0; gx < gw_; ++gx) {
         const int x = node_x(gx), y = node_y(gy), g = gy * gw_ + gx;
@@ -404,6 +404,7 @@ void SkyViewField::update_nodes(const Maps& maps, const cv::Mat& depth_changed, 
         RayCounts ray_counts;
         value = march_rays(maps, x, y, nullptr, node_rays(g), self ? nullptr : &cells, ray_counts);
         nodes += ray_counts.marched > 0;
+        own += self && ray_counts.marched > 0;
         rays += ray_counts.marched;
         sky_rays += ray_counts.sky;
         if (self || !same_value(before, value)) part.push_back(g);
@@ -411,6 +412,7 @@ void SkyViewField::update_nodes(const Maps& maps, const cv::Mat& depth_changed, 
     std::lock_guard lock(counts_mutex);
     changed_nodes.insert(changed_nodes.end(), part.begin(), part.end());
     counts.nodes += nodes;
+    counts.own += own;
     counts.rays += rays;
     counts.node_rays += sky_rays;
   });

@@ -36,6 +36,7 @@ namespace probeless::hemisphere {
 
 struct FieldUpdate {
   std::size_t nodes = 0;      // grid nodes with a ray marched again
+  std::size_t own = 0;        // of those, nodes whose own depth or normal changed (every ray marched)
   std::size_t rays = 0;       // above-horizon node rays marched again
   std::size_t node_rays = 0;  // above-horizon node rays of the grid
   std::size_t pixels = 0;     // pixels whose value was computed again

@@ -142,8 +142,11 @@ TEST_F(Fixture, MarchingEveryPixelUpdatesToo) {
 
 // Several updates in a row, each with random patches of changed depth (a
 // nearer face, a farther one, lost pixels; on the ground, the wall and the
-// border), every one equal to a computation from scratch of its maps.
-TEST_F(Fixture, UpdatesInARowWithRandomPatchesEqualComputationsFromScratch) {
+// border), every one equal to a computation from scratch of its maps; with
+// the relative margin and with the depth-noise margin (which reads the depth
+// around each step).
+void random_updates(const CameraIntrinsics& cam, const Pose& pose, const VskyConfig& vc,
+                    const NormalConfig& nc, const cv::Mat& depth, const cv::Mat& normals) {
   SkyViewField field(cam, pose, vc, true);
   field.compute(depth, normals);
   cv::RNG rng(15);
@@ -175,6 +178,12 @@ TEST_F(Fixture, UpdatesInARowWithRandomPatchesEqualComputationsFromScratch) {
   }
   EXPECT_GT(rays, 0u);
   EXPECT_LT(rays, node_rays / 2);  // most rays pass by small patches
+}
+
+TEST_F(Fixture, UpdatesInARowWithRandomPatchesEqualComputationsFromScratch) {
+  random_updates(cam, pose, vc, nc, depth, normals);
+  vc.noise_sigmas = 2;
+  random_updates(cam, pose, vc, nc, depth, normals);
 }
 
 // A box on the ground: the nodes around it march again only those of their
