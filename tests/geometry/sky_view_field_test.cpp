@@ -144,7 +144,7 @@ TEST_F(Fixture, MarchingEveryPixelUpdatesToo) {
 // nearer face, a farther one, lost pixels; on the ground, the wall and the
 // border), every one equal to a computation from scratch of its maps; with
 // the relative margin and with the depth-noise margin (which reads the depth
-// around each step).
+// around each step). Patches scale with the map.
 void random_updates(const CameraIntrinsics& cam, const Pose& pose, const VskyConfig& vc,
                     const NormalConfig& nc, const cv::Mat& depth, const cv::Mat& normals) {
   SkyViewField field(cam, pose, vc, true);
@@ -155,8 +155,9 @@ void random_updates(const CameraIntrinsics& cam, const Pose& pose, const VskyCon
   for (int update = 0; update < 6; ++update) {
     cv::Mat next = current.clone();
     for (int patch = 0; patch < 3; ++patch) {
-      const int w = rng.uniform(3, 16), h = rng.uniform(3, 12);
-      const cv::Rect r(rng.uniform(0, 160 - w), rng.uniform(0, 120 - h), w, h);
+      const int scale = depth.cols / 160;
+      const int w = scale * rng.uniform(3, 16), h = scale * rng.uniform(3, 12);
+      const cv::Rect r(rng.uniform(0, depth.cols - w), rng.uniform(0, depth.rows - h), w, h);
       const int kind = rng.uniform(0, 3);
       if (kind == 2) {
         next(r).setTo(NAN);
@@ -184,6 +185,19 @@ TEST_F(Fixture, UpdatesInARowWithRandomPatchesEqualComputationsFromScratch) {
   random_updates(cam, pose, vc, nc, depth, normals);
   vc.noise_sigmas = 2;
   random_updates(cam, pose, vc, nc, depth, normals);
+}
+
+// At 640 x 480 a ray's record keeps the 4 x 4 px cell of its last pixel, not
+// the pixel (at 160 x 120 the cell is one pixel): the steps of a hit ray
+// after its first one in that cell are tested through the cell.
+TEST_F(Fixture, UpdatesAtFullResolutionEqualComputationsFromScratch) {
+  const CameraIntrinsics vga = test::test_camera(640, 480, 320);
+  test::Scene scene;
+  scene.wall = true;
+  scene.wall_y = 6;
+  scene.wall_h = 2;
+  const cv::Mat vga_depth = test::render_depth(scene, vga, pose);
+  random_updates(vga, pose, vc, nc, vga_depth, estimate_normals(vga_depth, vga, pose, nc));
 }
 
 // A box on the ground: the nodes around it march again only those of their
