@@ -1,7 +1,7 @@
 // Dense V_sky: marched on a coarse grid of the full-resolution depth map and
 // upsampled edge-aware (joint bilateral on depth and normal), with a direct
 // march wherever no grid neighbour lies on the same surface; kept up to date
-// per pixel (sky_view_field.hpp).
+// per node ray and per pixel (sky_view_field.hpp).
 #include "sky_view_field.hpp"
 
 #include "probeless/error.hpp"
