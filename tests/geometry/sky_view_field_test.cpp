@@ -140,6 +140,85 @@ TEST_F(Fixture, MarchingEveryPixelUpdatesToo) {
   EXPECT_EQ(differing(field.vsky(), sky_view_factor(placed, placed_normals, cam, pose, vc)), 0);
 }
 
+// Several updates in a row, each with random patches of changed depth (a
+// nearer face, a farther one, lost pixels; on the ground, the wall and the
+// border), every one equal to a computation from scratch of its maps; with
+// the relative margin and with the depth-noise margin (which reads the depth
+// around each step). Patches scale with the map.
+void random_updates(const CameraIntrinsics& cam, const Pose& pose, const VskyConfig& vc,
+                    const NormalConfig& nc, const cv::Mat& depth, const cv::Mat& normals) {
+  SkyViewField field(cam, pose, vc, true);
+  field.compute(depth, normals);
+  cv::RNG rng(15);
+  cv::Mat current = depth.clone(), current_normals = normals.clone();
+  std::size_t rays = 0, node_rays = 0;
+  for (int update = 0; update < 6; ++update) {
+    cv::Mat next = current.clone();
+    for (int patch = 0; patch < 3; ++patch) {
+      const int scale = depth.cols / 160;
+      const int w = scale * rng.uniform(3, 16), h = scale * rng.uniform(3, 12);
+      const cv::Rect r(rng.uniform(0, depth.cols - w), rng.uniform(0, depth.rows - h), w, h);
+      const int kind = rng.uniform(0, 3);
+      if (kind == 2) {
+        next(r).setTo(NAN);
+      } else {
+        cv::Mat face = depth(r).clone();
+        face.forEach<float>(
+            [&](float& z, const int*) { z = std::isnan(z) ? 6.0f : z * (kind ? 0.7f : 1.3f); });
+        face.copyTo(next(r));
+      }
+    }
+    const cv::Mat depth_changed = depth_changes(next, current);
+    const cv::Mat normal_changed = take_changed(estimate_normals(next, cam, pose, nc), current_normals);
+    const hemisphere::FieldUpdate done = field.update(next, current_normals, depth_changed, normal_changed);
+    ASSERT_EQ(differing(field.vsky(), sky_view_factor(next, current_normals, cam, pose, vc)), 0)
+        << "update " << update;
+    rays += done.rays;
+    node_rays += done.node_rays;
+    current = next;
+  }
+  EXPECT_GT(rays, 0u);
+  EXPECT_LT(rays, node_rays / 2);  // most rays pass by small patches
+}
+
+TEST_F(Fixture, UpdatesInARowWithRandomPatchesEqualComputationsFromScratch) {
+  random_updates(cam, pose, vc, nc, depth, normals);
+  vc.noise_sigmas = 2;
+  random_updates(cam, pose, vc, nc, depth, normals);
+}
+
+// At 640 x 480 a ray's record keeps the 4 x 4 px cell of its last pixel, not
+// the pixel (at 160 x 120 the cell is one pixel): the steps of a hit ray
+// after its first one in that cell are tested through the cell.
+TEST_F(Fixture, UpdatesAtFullResolutionEqualComputationsFromScratch) {
+  const CameraIntrinsics vga = test::test_camera(640, 480, 320);
+  test::Scene scene;
+  scene.wall = true;
+  scene.wall_y = 6;
+  scene.wall_h = 2;
+  const cv::Mat vga_depth = test::render_depth(scene, vga, pose);
+  random_updates(vga, pose, vc, nc, vga_depth, estimate_normals(vga_depth, vga, pose, nc));
+}
+
+// A box on the ground: the nodes around it march again only those of their
+// rays that pass near it, a small share of the grid's rays.
+TEST_F(Fixture, OnlyTheRaysThatReadAChangeAreMarchedAgain) {
+  SkyViewField field(cam, pose, vc, true);
+  const hemisphere::FieldUpdate full = field.compute(depth, normals);
+  EXPECT_EQ(full.rays, full.node_rays);
+  EXPECT_GT(full.node_rays, 0u);
+  cv::Mat placed = depth.clone();
+  placed(cv::Rect(70, 70, 14, 12)).setTo(3.2f);
+  cv::Mat placed_normals = normals.clone();
+  const cv::Mat normal_changed = take_changed(estimate_normals(placed, cam, pose, nc), placed_normals);
+  const hemisphere::FieldUpdate done =
+      field.update(placed, placed_normals, depth_changes(placed, depth), normal_changed);
+  EXPECT_EQ(differing(field.vsky(), sky_view_factor(placed, placed_normals, cam, pose, vc)), 0);
+  EXPECT_GT(done.rays, 0u);
+  EXPECT_LT(done.rays, done.node_rays / 4);  // a node's rays but not all of them
+  EXPECT_GE(done.rays, done.nodes);
+}
+
 TEST_F(Fixture, UpdateRefusesWhatItCannotUse) {
   SkyViewField untracked(cam, pose, vc, false);
   untracked.compute(depth, normals);
