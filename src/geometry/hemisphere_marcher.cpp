@@ -33,6 +33,22 @@ void tangent_frame(const cv::Vec3f& n, cv::Vec3f& t1, cv::Vec3f& t2) {
   t2 = cv::Vec3f(b, s + n[1] * n[1] * a, -n[1]);
 }
 
+PointRays::PointRays(int x, int y, float z, const cv::Vec3f& nw, float fx, float fy, float cx, float cy,
+                     const cv::Matx33f& R_cw, float start_offset_m) {
+  if (!(std::isfinite(z) && z > 0) || !std::isfinite(nw[0]) || !std::isfinite(nw[1]) || !std::isfinite(nw[2]))
+    return;
+  const float len = std::sqrt(nw.dot(nw));
+  if (!(len > 0.5f)) return;
+  n = nw / len;
+  const cv::Vec3f xc((static_cast<float>(x) - cx) * z / fx, (static_cast<float>(y) - cy) * z / fy, z);
+  o = xc + start_offset_m * (R_cw * n);
+  tangent_frame(n, t1, t2);
+  c1 = R_cw * t1;
+  c2 = R_cw * t2;
+  cn = R_cw * n;
+  valid = true;
+}
+
 Marcher::Marcher(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose,
                  const VskyConfig& config)
     : depth_(depth),
@@ -156,18 +172,9 @@ RayEnd Marcher::march(const cv::Vec3f& o, const cv::Vec3f& d, const TileGrid* ti
 HemisphereSample Marcher::sample(int x, int y, const cv::Vec3f& nw, const cv::Mat& rgb, const cv::Vec3f& fill,
                                  const TileGrid* tiles, std::uint64_t* read) const {
   HemisphereSample out;
-  const float z = depth_.ptr<float>(y)[x];
-  if (!(std::isfinite(z) && z > 0) || !std::isfinite(nw[0]) || !std::isfinite(nw[1]) || !std::isfinite(nw[2]))
-    return out;
-  const float len = std::sqrt(nw.dot(nw));
-  if (!(len > 0.5f)) return out;
-  const cv::Vec3f n = nw / len;
-  const cv::Vec3f xc((static_cast<float>(x) - cx_) * z / fx_, (static_cast<float>(y) - cy_) * z / fy_, z);
-  const cv::Vec3f o = xc + cfg_.start_offset_m * (R_cw_ * n);
-  cv::Vec3f t1, t2;
-  tangent_frame(n, t1, t2);
-  // The camera-frame images of the local axes: d_c = l0 c1 + l1 c2 + l2 cn.
-  const cv::Vec3f c1 = R_cw_ * t1, c2 = R_cw_ * t2, cn = R_cw_ * n;
+  const PointRays rays(x, y, depth_.ptr<float>(y)[x], nw, fx_, fy_, cx_, cy_, R_cw_, cfg_.start_offset_m);
+  if (!rays.valid) return out;
+  const cv::Vec3f &n = rays.n, &o = rays.o;
 
   int n_sky = 0, n_sky_vis = 0, n_sky_hit = 0, n_gnd = 0, n_gnd_hit = 0;
   double dz_sky = 0, dz_vis = 0;
@@ -175,8 +182,8 @@ HemisphereSample Marcher::sample(int x, int y, const cv::Vec3f& nw, const cv::Ma
   bool fill_needed = false;
   const bool colour = !rgb.empty();
   for (const cv::Vec3f& l : local_dirs_) {
-    const float dz = l[0] * t1[2] + l[1] * t2[2] + l[2] * n[2];  // world up component
-    const RayEnd end = march(o, l[0] * c1 + l[1] * c2 + l[2] * cn, tiles, read);
+    const float dz = rays.up(l);
+    const RayEnd end = march(o, rays.direction(l), tiles, read);
     cv::Vec3f c = fill;
     if (end.hit && colour) {
       const cv::Vec3f p = rgb.ptr<cv::Vec3f>(end.y)[end.x];

@@ -19,6 +19,23 @@ std::vector<cv::Vec3f> cosine_directions(int n);
 // Orthonormal tangents t1, t2 of a unit normal n (Duff et al. 2017, branchless).
 void tangent_frame(const cv::Vec3f& n, cv::Vec3f& t1, cv::Vec3f& t2);
 
+// The rays of a point of the depth map: the march origin (the camera-frame
+// point lifted `start_offset_m` off the surface along its normal) and the
+// camera-frame images of its local axes, so that the local direction l is
+// marched along d_c = l0 c1 + l1 c2 + l2 cn. `valid` is false where the depth
+// or the normal cannot start a march (not finite, depth <= 0, normal length
+// <= 0.5).
+struct PointRays {
+  bool valid = false;
+  cv::Vec3f o, t1, t2, n, c1, c2, cn;  // n: the unit world normal; t1, t2 its tangents
+
+  PointRays(int x, int y, float z, const cv::Vec3f& normal_world, float fx, float fy, float cx, float cy,
+            const cv::Matx33f& R_cw, float start_offset_m);
+  // World up component of local direction l: above the horizon when > 0.
+  float up(const cv::Vec3f& l) const { return l[0] * t1[2] + l[1] * t2[2] + l[2] * n[2]; }
+  cv::Vec3f direction(const cv::Vec3f& l) const { return l[0] * c1 + l[1] * c2 + l[2] * cn; }
+};
+
 // The depth map cut into square tiles, for recording which parts of it a
 // march read: one bit per tile, `words` 64-bit words per record.
 class TileGrid {

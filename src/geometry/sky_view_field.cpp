@@ -122,33 +122,16 @@ float SkyViewField::blend(const Maps& maps, int x, int y, bool& marched) const {
   return NAN;
 }
 
-// The rays of the node at (x, y): origin and camera-frame directions built
-// exactly as Marcher::sample builds them, and V_open of the world normal.
-struct SkyViewField::NodeRays {
-  bool valid = false;
-  cv::Vec3f o, t1, t2, n, c1, c2, cn;
+// The rays of the node at (x, y), as Marcher::sample builds them, and V_open
+// of the world normal.
+struct SkyViewField::NodeRays : hemisphere::PointRays {
   double v_open = 0;
 
-  NodeRays(const SkyViewField& f, const Maps& maps, int x, int y) {
-    const float z = maps.depth.ptr<float>(y)[x];
-    const cv::Vec3f nw = maps.normals.ptr<cv::Vec3f>(y)[x];
-    if (!(std::isfinite(z) && z > 0) || !finite3(nw)) return;
-    const float len = std::sqrt(nw.dot(nw));
-    if (!(len > 0.5f)) return;
-    n = nw / len;
-    const cv::Vec3f xc((static_cast<float>(x) - f.cx_) * z / f.fx_,
-                       (static_cast<float>(y) - f.cy_) * z / f.fy_, z);
-    o = xc + f.config_.start_offset_m * (f.R_cw_ * n);
-    tangent_frame(n, t1, t2);
-    c1 = f.R_cw_ * t1;
-    c2 = f.R_cw_ * t2;
-    cn = f.R_cw_ * n;
-    v_open = (1.0 + std::clamp(static_cast<double>(n[2]), -1.0, 1.0)) / 2.0;
-    valid = true;
+  NodeRays(const SkyViewField& f, const Maps& maps, int x, int y)
+      : PointRays(x, y, maps.depth.ptr<float>(y)[x], maps.normals.ptr<cv::Vec3f>(y)[x], f.fx_, f.fy_, f.cx_,
+                  f.cy_, f.R_cw_, f.config_.start_offset_m) {
+    if (valid) v_open = (1.0 + std::clamp(static_cast<double>(n[2]), -1.0, 1.0)) / 2.0;
   }
-  // World up component of local direction l: above the horizon when > 0.
-  float up(const cv::Vec3f& l) const { return l[0] * t1[2] + l[1] * t2[2] + l[2] * n[2]; }
-  cv::Vec3f direction(const cv::Vec3f& l) const { return l[0] * c1 + l[1] * c2 + l[2] * cn; }
 };
 
 namespace {
