@@ -32,11 +32,8 @@ double spread_tolerance(const FrameContext& ctx, const ModelParams& p) {
   std::vector<double>& spread = ctx.buffers.spread;
   spread.clear();
   const double wide = 2 * cfg.max_inlier_log_tol;
-  const Predictor pred(p, LightModel::SunUniformSky);
-  for (const Sample* x : ctx.candidates) {
-    const double e = pred.worst(*x);
+  for (const double e : ctx.buffers.residuals.of(ctx.candidates, p, LightModel::SunUniformSky).worst)
     if (e <= wide) spread.push_back(e);
-  }
   if (spread.size() < static_cast<std::size_t>(cfg.min_inliers)) return cfg.inlier_log_tol;
   auto mid = spread.begin() + static_cast<std::ptrdiff_t>(spread.size() / 2);
   std::nth_element(spread.begin(), mid, spread.end());
@@ -47,10 +44,16 @@ std::vector<const Sample*> inliers_of(const FrameContext& ctx, const ModelParams
                                       double tol) {
   std::vector<const Sample*> out;
   out.reserve(ctx.candidates.size());
-  const Predictor pred(p, m);
-  for (const Sample* x : ctx.candidates)
-    if (pred.worst(*x) <= tol) out.push_back(x);
+  const std::vector<double>& worst = ctx.buffers.residuals.of(ctx.candidates, p, m).worst;
+  for (std::size_t i = 0; i < worst.size(); ++i)
+    if (worst[i] <= tol) out.push_back(ctx.candidates[i]);
   return out;
+}
+
+double candidate_bic(const FrameContext& ctx, const ModelParams& p, LightModel m, int free_params,
+                     double tol) {
+  return robust_bic(ctx.candidates, ctx.buffers.residuals.of(ctx.candidates, p, m).residuals, free_params,
+                    tol, ctx.eff);
 }
 
 // The level is free with lines, held at `around`'s with a fixed level; a free

@@ -33,8 +33,13 @@ double weight_of(const std::vector<const Sample*>& v);
 // of the candidates within twice the largest tolerance), at most max_inlier_log_tol.
 double spread_tolerance(const FrameContext& ctx, const ModelParams& p);
 // The candidates whose worst-channel residual under (p, m) is within tol.
+// The residuals of the candidates under each fit are computed once per frame
+// (ctx.buffers.residuals).
 std::vector<const Sample*> inliers_of(const FrameContext& ctx, const ModelParams& p, LightModel m,
                                       double tol);
+// robust_bic of the candidates under (p, m), samples counted as cells (ctx.eff).
+double candidate_bic(const FrameContext& ctx, const ModelParams& p, LightModel m, int free_params,
+                     double tol);
 // Options for refining around `around` over `inliers`, strided into
 // ctx.buffers.fit_set (the refinement's samples).
 FitOptions fit_options(const FrameContext& ctx, const std::vector<const Sample*>& inliers,

@@ -21,8 +21,8 @@ double median_of(std::vector<double>& v) {
 // candidates (the lines' free level costs 3 parameters).
 std::array<double, 2> level_bics(const FrameContext& ctx, const Attempt& lines, const Attempt& fixed) {
   const double tol = std::max(lines.tol, fixed.tol);
-  return {robust_bic(ctx.candidates, lines.uni.params, LightModel::SunUniformSky, 6, tol, ctx.eff),
-          robust_bic(ctx.candidates, fixed.uni.params, LightModel::SunUniformSky, 3, tol, ctx.eff)};
+  return {candidate_bic(ctx, lines.uni.params, LightModel::SunUniformSky, 6, tol),
+          candidate_bic(ctx, fixed.uni.params, LightModel::SunUniformSky, 3, tol)};
 }
 
 // G's log k over its two levels, the lines' and the fixed one (docs/estimator.md,
@@ -72,10 +72,9 @@ void indirect_must_earn_its_place(const FrameContext& ctx, const Attempt& ratio,
   const Attempt& with_g = out.chosen;
   const double tol = std::max(with_g.tol, plain.tol);
   const int level_params = with_g.fixed_level ? 0 : 3;
-  const double bic_g = robust_bic(ctx.candidates, with_g.uni.params, LightModel::SunUniformSky,
-                                  3 + level_params, tol, ctx.eff);
-  const double bic_plain =
-      robust_bic(ctx.candidates, plain.uni.params, LightModel::SunUniformSky, 3, tol, ctx.eff);
+  const double bic_g =
+      candidate_bic(ctx, with_g.uni.params, LightModel::SunUniformSky, 3 + level_params, tol);
+  const double bic_plain = candidate_bic(ctx, plain.uni.params, LightModel::SunUniformSky, 3, tol);
   // The two fits disagree by G's correction d: as a mixture weighted by
   // their BIC evidence its spread is w (1 - w) d^2, and G, when used, is
   // itself known to indirect_rel_sigma of its size.

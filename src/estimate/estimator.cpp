@@ -168,6 +168,7 @@ struct IlluminationEstimator::Impl {
                         const ExposureInput& ex, double level) {
     // 3. The window's evidence; the ratio vote always, the line vote when G is carried.
     window.candidates(t, candidates);
+    buffers.residuals.clear();  // the residuals are of this frame's candidates
     const std::int64_t votes = window.votes();
     const bool have_lines = cfg.use_indirect && window.line_votes() > 0 && window.line_votes() * 2 >= votes;
     // Samples of one image cell share their errors: the BICs count cells.

@@ -7,6 +7,7 @@
 
 #include "evidence.hpp"
 #include "refine.hpp"
+#include "residual_cache.hpp"
 
 #include "probeless/estimate.hpp"
 #include "probeless/time.hpp"
@@ -25,6 +26,7 @@ struct PreviousFit {
 struct FrameBuffers {
   std::vector<const Sample*> fit_set;  // the refinement's samples (a stride of the inliers)
   std::vector<double> spread;          // residuals for the inlier tolerance
+  ResidualCache residuals;             // the candidates' residuals per fit, this frame's
 };
 
 struct FrameContext {

@@ -7,6 +7,8 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 namespace probeless::estimate_detail {
 namespace {
@@ -52,59 +54,80 @@ struct Layout {
   }
 };
 
+using Terms = ChannelTerms<double>;
+
+// One point of the fit: its robust cost, every sample's residual and
+// derivatives (terms[3 i + c]: they serve the normal equations and the
+// uncertainty without a second pass of logs), and the re-weighted normal
+// equations once the point is accepted.
 struct Normal {
   bool ok = false;
   double cost = 0;  // robust cost: sum w b^2 log(1 + e^2 / b^2) / 2 + prior
   Mat H;            // re-weighted J^T J
   Vec grad;         // re-weighted J^T e
+  std::vector<Terms> terms;
 };
 
-// Robust cost and (optionally) the re-weighted normal equations at p.
-Normal evaluate(const std::vector<const Sample*>& samples, const ModelParams& p, const Layout& L,
-                const FitOptions& o, bool with_normal) {
-  Normal n;
-  const int np = L.size();
-  if (with_normal) {
-    n.H = Mat::Zero(np, np);
-    n.grad = Vec::Zero(np);
-  }
+// The robust cost and the terms at p (n.ok false, the rest unset, where a
+// trial step left the model's defined region).
+void evaluate_cost(const std::vector<const Sample*>& samples, const ModelParams& p, const Layout& L,
+                   const FitOptions& o, Normal& n) {
+  n.ok = false;
+  n.cost = 0;
+  n.terms.resize(3 * samples.size());
   const double b2 = o.loss_scale * o.loss_scale;
   const double g = L.gradient ? p.g : 0.0, h = L.halo ? p.h : 0.0;
   double k[3], S[3];
   for (int c = 0; c < 3; ++c) k[c] = std::exp(p.log_k[c]), S[c] = std::exp(p.log_s[c]);
+  Terms* out = n.terms.data();
   for (const Sample* s : samples)
     for (int c = 0; c < 3; ++c) {
-      const auto t = channel_terms_at<double>(*s, c, k[c], S[c], g, p.indirect, h);
-      if (!t.ok) return n;  // a trial step left the defined region
+      const Terms t = channel_terms_at<double>(*s, c, k[c], S[c], g, p.indirect, h);
+      if (!t.ok) return;
+      *out++ = t;
       const double e2 = t.e * t.e;
-      const double w_loss = o.robust ? 1.0 / (1.0 + e2 / b2) : 1.0;
       n.cost += 0.5 * s->weight * (o.robust ? b2 * std::log1p(e2 / b2) : e2);
-      if (!with_normal) continue;
-      double j[kMaxParams] = {};
-      int idx[kMaxParams];
-      int m = 0;
-      idx[m] = c, j[m++] = t.d_kappa;
-      if (L.level && s->has_indirect && p.indirect) idx[m] = L.sigma(c), j[m++] = t.d_sigma;
-      if (L.gradient) idx[m] = L.g(), j[m++] = t.d_g;
-      if (L.halo) idx[m] = L.h(), j[m++] = t.d_h;
-      const double w = s->weight * w_loss;
-      for (int a = 0; a < m; ++a) {
-        n.grad[idx[a]] += w * j[a] * t.e;
-        for (int b = 0; b < m; ++b) n.H(idx[a], idx[b]) += w * j[a] * j[b];
-      }
     }
   if (L.level)
     for (int c = 0; c < 3; ++c) {
       const double r = (p.log_s[c] - o.log_s_prior[c]) / o.level_prior_sigma;
       n.cost += 0.5 * r * r;
-      if (with_normal) {
-        // The prior's residual r has the derivative 1 / sigma.
-        n.grad[L.sigma(c)] += r / o.level_prior_sigma;
-        n.H(L.sigma(c), L.sigma(c)) += 1.0 / (o.level_prior_sigma * o.level_prior_sigma);
-      }
     }
   n.ok = std::isfinite(n.cost);
-  return n;
+}
+
+// The re-weighted normal equations from the terms evaluate_cost left in n.
+void accumulate_normal(const std::vector<const Sample*>& samples, const ModelParams& p, const Layout& L,
+                       const FitOptions& o, Normal& n) {
+  const int np = L.size();
+  n.H = Mat::Zero(np, np);
+  n.grad = Vec::Zero(np);
+  const double b2 = o.loss_scale * o.loss_scale;
+  const Terms* t = n.terms.data();
+  for (const Sample* s : samples)
+    for (int c = 0; c < 3; ++c, ++t) {
+      const double e2 = t->e * t->e;
+      const double w_loss = o.robust ? 1.0 / (1.0 + e2 / b2) : 1.0;
+      double j[kMaxParams] = {};
+      int idx[kMaxParams];
+      int m = 0;
+      idx[m] = c, j[m++] = t->d_kappa;
+      if (L.level && s->has_indirect && p.indirect) idx[m] = L.sigma(c), j[m++] = t->d_sigma;
+      if (L.gradient) idx[m] = L.g(), j[m++] = t->d_g;
+      if (L.halo) idx[m] = L.h(), j[m++] = t->d_h;
+      const double w = s->weight * w_loss;
+      for (int a = 0; a < m; ++a) {
+        n.grad[idx[a]] += w * j[a] * t->e;
+        for (int b = 0; b < m; ++b) n.H(idx[a], idx[b]) += w * j[a] * j[b];
+      }
+    }
+  if (L.level)
+    for (int c = 0; c < 3; ++c) {
+      // The prior's residual r has the derivative 1 / sigma.
+      const double r = (p.log_s[c] - o.log_s_prior[c]) / o.level_prior_sigma;
+      n.grad[L.sigma(c)] += r / o.level_prior_sigma;
+      n.H(L.sigma(c), L.sigma(c)) += 1.0 / (o.level_prior_sigma * o.level_prior_sigma);
+    }
 }
 
 // Pseudo-inverse of a symmetric positive semi-definite matrix.
@@ -125,29 +148,29 @@ struct ClusterScores {
   Mat meat;
 };
 
-ClusterScores cluster_scores(const std::vector<const Sample*>& samples, const ModelParams& p, const Layout& L,
-                             const FitOptions& o) {
+// The terms are those of the solution (Normal::terms, every one defined). The
+// samples are visited in cell order (a sort of their indices by cell).
+ClusterScores cluster_scores(const std::vector<const Sample*>& samples, const std::vector<Terms>& terms,
+                             const ModelParams& p, const Layout& L, const FitOptions& o) {
   ClusterScores out;
   const int np = L.size();
   out.meat = Mat::Zero(np, np);
-  std::vector<const Sample*> sorted(samples);
-  std::sort(sorted.begin(), sorted.end(), [](const Sample* a, const Sample* b) { return a->cell < b->cell; });
+  std::vector<std::size_t> order(samples.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return samples[a]->cell < samples[b]->cell; });
   const double b2 = o.loss_scale * o.loss_scale;
-  const double g = L.gradient ? p.g : 0.0, h = L.halo ? p.h : 0.0;
-  double k[3], S[3];
-  for (int c = 0; c < 3; ++c) k[c] = std::exp(p.log_k[c]), S[c] = std::exp(p.log_s[c]);
   Vec score = Vec::Zero(np);
   const auto close_cell = [&] {
     out.meat += score * score.transpose();
     score.setZero();
     ++out.clusters;
   };
-  for (std::size_t i = 0; i < sorted.size(); ++i) {
-    const Sample& s = *sorted[i];
-    if (i > 0 && s.cell != sorted[i - 1]->cell) close_cell();
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const Sample& s = *samples[order[i]];
+    if (i > 0 && s.cell != samples[order[i - 1]]->cell) close_cell();
     for (int c = 0; c < 3; ++c) {
-      const auto t = channel_terms_at<double>(s, c, k[c], S[c], g, p.indirect, h);
-      if (!t.ok) continue;
+      const Terms& t = terms[3 * order[i] + static_cast<std::size_t>(c)];
       const double w = s.weight * (o.robust ? 1.0 / (1.0 + t.e * t.e / b2) : 1.0);
       score[c] += w * t.d_kappa * t.e;
       if (L.level && s.has_indirect && p.indirect) score[L.sigma(c)] += w * t.d_sigma * t.e;
@@ -155,7 +178,7 @@ ClusterScores cluster_scores(const std::vector<const Sample*>& samples, const Mo
       if (L.halo) score[L.h()] += w * t.d_h * t.e;
     }
   }
-  if (!sorted.empty()) close_cell();
+  if (!order.empty()) close_cell();
   return out;
 }
 
@@ -175,8 +198,8 @@ double Predictor::residual(const Sample& s, int c) const {
     const double el = s.v_lit + (with_g ? s.g_lit[c] : 0.0);
     return s.log_ratio[c] - std::log(es / el);
   }
-  const auto t = channel_terms_at<double>(s, c, k[c], S[c], g, indirect, h);
-  return t.ok ? t.e : NAN;
+  double e = NAN;
+  return channel_residual_at<double>(s, c, k[c], S[c], g, indirect, h, e) ? e : NAN;
 }
 
 double Predictor::worst(const Sample& s) const {
@@ -203,23 +226,47 @@ double cell_fraction(const std::vector<const Sample*>& samples) {
   return static_cast<double>(distinct) / static_cast<double>(samples.size());
 }
 
+namespace {
+
+// The BIC from the truncated weighted RSS and the weighted count.
+double bic_of(double rss, double wsum, int free_params, double effective_fraction) {
+  const double n = std::max(1.0, wsum);
+  // Correlated samples: the log-likelihood of n samples is worth that of
+  // f n independent ones (f = effective_fraction), and so is the penalty's n.
+  const double f = std::clamp(effective_fraction, 1e-6, 1.0);
+  return f * n * std::log(std::max(rss / n, 1e-300)) + free_params * std::log(std::max(1.0, f * n));
+}
+
+// The truncated squared residual (undefined residuals cost the cap).
+double capped_square(double e, double cap) { return std::isfinite(e) ? std::min(e * e, cap) : cap; }
+
+}  // namespace
+
 double robust_bic(const std::vector<const Sample*>& samples, const ModelParams& p, LightModel model,
                   int free_params, double tol, double effective_fraction) {
   double rss = 0, wsum = 0;
   const double cap = tol * tol;
   const Predictor pred(p, model);
   for (const Sample* s : samples) {
-    for (int c = 0; c < 3; ++c) {
-      const double e = pred.residual(*s, c);
-      rss += s->weight * (std::isfinite(e) ? std::min(e * e, cap) : cap);
-    }
+    for (int c = 0; c < 3; ++c) rss += s->weight * capped_square(pred.residual(*s, c), cap);
     wsum += 3 * s->weight;
   }
-  const double n = std::max(1.0, wsum);
-  // Correlated samples: the log-likelihood of n samples is worth that of
-  // f n independent ones (f = effective_fraction), and so is the penalty's n.
-  const double f = std::clamp(effective_fraction, 1e-6, 1.0);
-  return f * n * std::log(std::max(rss / n, 1e-300)) + free_params * std::log(std::max(1.0, f * n));
+  return bic_of(rss, wsum, free_params, effective_fraction);
+}
+
+double robust_bic(const std::vector<const Sample*>& samples, const std::vector<Residual3>& residuals,
+                  int free_params, double tol, double effective_fraction) {
+  if (residuals.size() != samples.size())
+    throw std::invalid_argument("robust_bic: " + std::to_string(residuals.size()) + " residuals for " +
+                                std::to_string(samples.size()) + " samples");
+  double rss = 0, wsum = 0;
+  const double cap = tol * tol;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const double w = samples[i]->weight;
+    for (int c = 0; c < 3; ++c) rss += w * capped_square(residuals[i][static_cast<std::size_t>(c)], cap);
+    wsum += 3 * w;
+  }
+  return bic_of(rss, wsum, free_params, effective_fraction);
 }
 
 namespace {
@@ -229,6 +276,7 @@ namespace {
 void levenberg_marquardt(const std::vector<const Sample*>& inliers, const Layout& L, const FitOptions& o,
                          ModelParams& p, Normal& cur) {
   double lambda = 1e-3;
+  Normal next;
   for (int it = 0; it < o.max_iterations; ++it) {
     Mat A = cur.H;
     for (int i = 0; i < A.rows(); ++i) A(i, i) += lambda * std::max(A(i, i), 1e-9);
@@ -238,13 +286,14 @@ void levenberg_marquardt(const std::vector<const Sample*>& inliers, const Layout
     Vec v = L.pack(p) + step;
     L.clamp(v);
     const ModelParams trial = L.unpack(v, p);
-    const Normal next = evaluate(inliers, trial, L, o, true);
+    evaluate_cost(inliers, trial, L, o, next);
     if (next.ok && next.cost <= cur.cost) {
       // Converged far below the statistical precision (1e-5 in log k is 0.001 %).
       const bool converged = (L.pack(trial) - L.pack(p)).cwiseAbs().maxCoeff() < 1e-5 ||
                              cur.cost - next.cost <= 1e-9 * std::max(1e-12, cur.cost);
       p = trial;
-      cur = next;
+      accumulate_normal(inliers, p, L, o, next);
+      std::swap(cur, next);
       lambda = std::max(1e-9, lambda / 3);
       if (converged) break;
     } else {
@@ -260,17 +309,14 @@ void put_uncertainty(const std::vector<const Sample*>& inliers, const ModelParam
                      const FitOptions& o, const Normal& cur, FitResult& out) {
   // Residual variance of the inliers (plain, weighted), for scaling the covariance.
   double rss = 0, wsum = 0;
-  const Predictor pred(p, o.model);
+  const Terms* t = cur.terms.data();
   for (const Sample* s : inliers)
-    for (int c = 0; c < 3; ++c) {
-      const double e = pred.residual(*s, c);
-      if (std::isfinite(e)) rss += s->weight * e * e, wsum += s->weight;
-    }
+    for (int c = 0; c < 3; ++c, ++t) rss += s->weight * t->e * t->e, wsum += s->weight;
   const double dof = std::max(1.0, wsum - L.size());
   const double var = std::max(rss / dof, 1e-12);
   const Mat h_inv = pseudo_inverse(cur.H);
   const Mat cov_iid = h_inv * var;
-  const ClusterScores scores = cluster_scores(inliers, p, L, o);
+  const ClusterScores scores = cluster_scores(inliers, cur.terms, p, L, o);
   out.clusters = scores.clusters;
   Mat cov = cov_iid;
   if (scores.clusters >= kMinClusters) {
@@ -312,8 +358,10 @@ FitResult refine_fit(const std::vector<const Sample*>& inliers, const ModelParam
     L.clamp(v);
     p = L.unpack(v, p);
   }
-  Normal cur = evaluate(inliers, p, L, o, true);
+  Normal cur;
+  evaluate_cost(inliers, p, L, o, cur);
   if (!cur.ok) return out;
+  accumulate_normal(inliers, p, L, o, cur);
   levenberg_marquardt(inliers, L, o, p, cur);
   out.ok = true;
   out.params = p;

@@ -98,6 +98,14 @@ double residual(const Sample& s, int c, const ModelParams& p, LightModel model);
 double robust_bic(const std::vector<const Sample*>& samples, const ModelParams& p, LightModel model,
                   int free_params, double tol, double effective_fraction = 1.0);
 
+// Residuals of one sample's three channels (NaN where undefined).
+using Residual3 = std::array<double, 3>;
+// The same from residuals already computed (residuals[i] of samples[i]; the
+// weights are the samples'): the window's candidates are judged under one
+// fit several times (inliers, tolerance, BICs at several tolerances).
+double robust_bic(const std::vector<const Sample*>& samples, const std::vector<Residual3>& residuals,
+                  int free_params, double tol, double effective_fraction = 1.0);
+
 // Distinct image cells (Sample::cell) per sample: the effective fraction of
 // independent samples when the samples of one cell share their errors.
 double cell_fraction(const std::vector<const Sample*>& samples);

@@ -28,6 +28,44 @@ struct ChannelTerms {
   T e{}, d_kappa{}, d_sigma{}, d_g{}, d_h{};
 };
 
+// The shadowed and lit irradiances A and B of channel c and the pieces their
+// derivatives reuse; ok is false where either is not positive and finite.
+template <typename T>
+struct ChannelIrradiance {
+  bool ok = false;
+  bool with_g = false;
+  T S{}, ms{}, ml{}, hidden{}, ves{}, vel{}, sun{}, A{}, B{};
+};
+
+template <typename T>
+ChannelIrradiance<T> channel_irradiance(const Sample& s, int c, T k, T S_level, T g, bool indirect, T h) {
+  ChannelIrradiance<T> q;
+  q.with_g = indirect && s.has_indirect;
+  q.S = q.with_g ? S_level : T(1);
+  const T G_s = q.with_g ? T(s.g_shadow[c]) : T(0), G_l = q.with_g ? T(s.g_lit[c]) : T(0);
+  q.ms = T(s.m_shadow) - T(2.0 / 3.0) * T(s.v_shadow);
+  q.ml = T(s.m_lit) - T(2.0 / 3.0) * T(s.v_lit);
+  q.hidden = T(hidden_sky(s));
+  q.ves = T(s.v_shadow) + g * q.ms - h * q.hidden;
+  q.vel = T(s.v_lit) + g * q.ml;
+  q.sun = T(s.cos_sun) * k;
+  q.A = q.S * q.ves + G_s;
+  q.B = q.S * (q.vel + q.sun) + G_l;
+  q.ok = q.A > T(0) && q.B > T(0) && std::isfinite(static_cast<double>(q.A)) &&
+         std::isfinite(static_cast<double>(q.B));
+  return q;
+}
+
+// The residual e alone (the passes that judge a model, not fit it), the same
+// arithmetic as channel_terms_at; ok false where the model is undefined.
+template <typename T>
+bool channel_residual_at(const Sample& s, int c, T k, T S_level, T g, bool indirect, T h, T& e) {
+  const ChannelIrradiance<T> q = channel_irradiance<T>(s, c, k, S_level, g, indirect, h);
+  if (!q.ok) return false;
+  e = T(s.log_ratio[c]) - T(std::log(q.A / q.B));
+  return std::isfinite(static_cast<double>(e));
+}
+
 // Residual and derivatives of channel c at k, S (not logs: exp() is hoisted out
 // of the per-sample loops), g and the circumsolar excess h; S is ignored for a
 // sample without indirect light, and G is ignored (the ratio model) when
@@ -36,26 +74,16 @@ template <typename T>
 ChannelTerms<T> channel_terms_at(const Sample& s, int c, T k, T S_level, T g, bool indirect = true,
                                  T h = T(0)) {
   ChannelTerms<T> out;
-  const bool with_g = indirect && s.has_indirect;
-  const T S = with_g ? S_level : T(1);
-  const T G_s = with_g ? T(s.g_shadow[c]) : T(0), G_l = with_g ? T(s.g_lit[c]) : T(0);
-  const T ms = T(s.m_shadow) - T(2.0 / 3.0) * T(s.v_shadow);
-  const T ml = T(s.m_lit) - T(2.0 / 3.0) * T(s.v_lit);
-  const T hidden = T(hidden_sky(s));
-  const T ves = T(s.v_shadow) + g * ms - h * hidden, vel = T(s.v_lit) + g * ml;
-  const T sun = T(s.cos_sun) * k;
-  const T A = S * ves + G_s;
-  const T B = S * (vel + sun) + G_l;
-  if (!(A > T(0)) || !(B > T(0)) || !std::isfinite(static_cast<double>(A)) ||
-      !std::isfinite(static_cast<double>(B)))
-    return out;
-  out.e = T(s.log_ratio[c]) - T(std::log(A / B));
+  const ChannelIrradiance<T> q = channel_irradiance<T>(s, c, k, S_level, g, indirect, h);
+  if (!q.ok) return out;
+  out.e = T(s.log_ratio[c]) - T(std::log(q.A / q.B));
   if (!std::isfinite(static_cast<double>(out.e))) return out;
   out.ok = true;
-  out.d_kappa = sun * S / B;
-  out.d_sigma = with_g ? -S * ves / A + S * (vel + sun) / B : T(0);
-  out.d_g = -S * ms / A + S * ml / B;
-  out.d_h = S * hidden / A;
+  const T S = q.S;
+  out.d_kappa = q.sun * S / q.B;
+  out.d_sigma = q.with_g ? -S * q.ves / q.A + S * (q.vel + q.sun) / q.B : T(0);
+  out.d_g = -S * q.ms / q.A + S * q.ml / q.B;
+  out.d_h = S * q.hidden / q.A;
   return out;
 }
 

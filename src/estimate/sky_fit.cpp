@@ -66,8 +66,8 @@ GradientFit fit_nonuniform(const FrameContext& ctx, const Attempt& chosen, int l
     out.darkening = true;
     return out;
   }
-  out.bic = robust_bic(ctx.candidates, out.fit.params, LightModel::SunGradientSky,
-                       3 + out.terms + level_params, chosen.tol, ctx.eff);
+  out.bic = candidate_bic(ctx, out.fit.params, LightModel::SunGradientSky, 3 + out.terms + level_params,
+                          chosen.tol);
   return out;
 }
 
@@ -143,9 +143,8 @@ SkyFit choose_sky(const FrameContext& ctx, const Attempt& chosen, SkyModelChoice
   const FitResult& uni = chosen.uni;
   const double tol = chosen.tol;
   const int level_params = chosen.lines && !chosen.fixed_level ? 3 : 0;
-  const double bic_sky = robust_bic(ctx.candidates, uni.params, LightModel::SkyOnly, 0, tol, ctx.eff);
-  const double bic_uni =
-      robust_bic(ctx.candidates, uni.params, LightModel::SunUniformSky, 3 + level_params, tol, ctx.eff);
+  const double bic_sky = candidate_bic(ctx, uni.params, LightModel::SkyOnly, 0, tol);
+  const double bic_uni = candidate_bic(ctx, uni.params, LightModel::SunUniformSky, 3 + level_params, tol);
   std::ostringstream why;
   why.precision(4);
   if (bic_sky <= bic_uni) {

@@ -335,5 +335,48 @@ TEST(Refine, EffectiveCountScalesTheBicEvidence) {
   EXPECT_NEAR(eff + 3 * std::log(f * n), f * (full + 3 * std::log(n)), 1e-6 * std::abs(full));
 }
 
+TEST(Refine, ResidualOnlyPathIsTheTermsResidual) {
+  // The passes that judge a model compute e alone; it must be the fit's e to the bit.
+  const test::SyntheticLight L;
+  test::SyntheticOptions o;
+  o.indirect = true;
+  o.count = 200;
+  for (const Sample& s : prepared(L, o))
+    for (int c = 0; c < 3; ++c) {
+      const auto t = channel_terms_at<double>(s, c, 1.7, 0.8, 0.3, true, 0.2);
+      double e = NAN;
+      ASSERT_EQ(channel_residual_at<double>(s, c, 1.7, 0.8, 0.3, true, 0.2, e), t.ok);
+      if (t.ok) EXPECT_EQ(e, t.e);
+    }
+  Sample bad = extreme_sample(0.5, 0.5, 0.5, 0);
+  bad.m_shadow = 0;  // Veff_s = V_s (1 - 2g/3) < 0 for g = 3
+  double e = 0;
+  EXPECT_FALSE(channel_residual_at<double>(bad, 0, 1.0, 1.0, 3.0, true, 0.0, e));
+}
+
+TEST(Refine, BicFromResidualsEqualsTheBicOfTheParameters) {
+  const test::SyntheticLight L;
+  test::SyntheticOptions o;
+  o.count = 300;
+  const auto samples = prepared(L, o);
+  std::vector<const Sample*> ptr;
+  for (const Sample& x : samples) ptr.push_back(&x);
+  ModelParams p;
+  p.indirect = false;
+  for (int c = 0; c < 3; ++c) p.log_k[c] = std::log(1.1 * L.k[c]);
+  std::vector<Residual3> res(ptr.size());
+  const Predictor pred(p, LightModel::SunUniformSky);
+  for (std::size_t i = 0; i < ptr.size(); ++i)
+    for (int c = 0; c < 3; ++c) res[i][static_cast<std::size_t>(c)] = pred.residual(*ptr[i], c);
+  res[0][1] = NAN;  // undefined costs the cap in both
+  const double direct = robust_bic(ptr, p, LightModel::SunUniformSky, 3, 0.08, 0.4);
+  const double cached = robust_bic(ptr, res, 3, 0.08, 0.4);
+  EXPECT_NE(direct, cached);  // the NaN changed one term
+  res[0][1] = pred.residual(*ptr[0], 1);
+  EXPECT_EQ(robust_bic(ptr, res, 3, 0.08, 0.4), direct);
+  res.pop_back();
+  EXPECT_THROW(robust_bic(ptr, res, 3, 0.08, 0.4), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace probeless::estimate_detail
