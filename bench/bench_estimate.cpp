@@ -1,11 +1,15 @@
 // Estimate stage: one frame of voting + refinement + model selection with a
 // few thousand shadow samples (target: <= 2 ms on one core).
 #include "probeless/estimate.hpp"
+#include "probeless/pipeline_config.hpp"
 #include "probeless/sh.hpp"
+#include "probeless/stage_configs.hpp"
 
 #include "../tests/estimate/synthetic_samples.hpp"
 
 #include <benchmark/benchmark.h>
+
+#include <string>
 
 namespace {
 
@@ -30,6 +34,55 @@ void BM_EstimateFrame(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_EstimateFrame)->Args({3000, 0})->Args({3000, 1})->Unit(benchmark::kMillisecond);
+
+// A frame as the recordings give it: the preset's estimator settings, about
+// 1000 usable samples per frame (courtyard-demo, fast: 958-1400 votes a
+// frame) at 4 frames per second, every sample carrying G, the pixels a
+// compact shadow of 40 x 25 px that moves a little from frame to frame (so
+// the samples of one 16 px cell share it, as a real shadow's do), and each
+// frame new noise: the window then holds 8 frames, the refinement's warm
+// start sees a sun that moved by noise, as in a replay.
+constexpr const char* kPresets[] = {"fast", "balanced", "accurate"};
+
+std::vector<std::vector<ShadowSample>> recording_like_frames(int frames) {
+  test::SyntheticLight L;
+  std::vector<std::vector<ShadowSample>> out;
+  for (int f = 0; f < frames; ++f) {
+    test::SyntheticOptions o;
+    o.count = 1000;
+    o.indirect = true;
+    o.noise = 0.02;
+    o.seed = 1234u + static_cast<unsigned>(f);
+    auto samples = test::make_samples(L, o);
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      samples[i].x = 300 + 3 * f + static_cast<int>(i % 40);
+      samples[i].y = 280 + static_cast<int>(i / 40);
+    }
+    out.push_back(std::move(samples));
+  }
+  return out;
+}
+
+void BM_EstimateRecordingLikeFrame(benchmark::State& state) {
+  const auto frames = recording_like_frames(8);
+  const test::SyntheticLight L;
+  IlluminationEstimator est(estimator_config(preset_config(kPresets[state.range(0)])));
+  ExposureInput ex;
+  ex.level = 1;
+  double t = 0;
+  std::int64_t i = 0;
+  LightModel last = LightModel::None;
+  for (auto _ : state) {
+    const auto& samples = frames[static_cast<std::size_t>(i) % frames.size()];
+    const auto ill = est.update(test::at_seconds(t), i++, samples, test::sun_input(L), ex);
+    benchmark::DoNotOptimize(ill.ratio_sun_over_sky);
+    last = ill.model;
+    t += 0.25;
+  }
+  // The label says what the frames were fitted as (a sun model, as on the recordings).
+  state.SetLabel(std::string(kPresets[state.range(0)]) + ", " + to_string(last));
+}
+BENCHMARK(BM_EstimateRecordingLikeFrame)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 
 void BM_ShProjection(benchmark::State& state) {
   ShEnvironment env;

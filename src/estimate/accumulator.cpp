@@ -43,6 +43,10 @@ void vote_lines(const std::vector<Sample>& samples, const LogAxis& k_axis, const
   const int nk = k_axis.bins, ns = s_axis.bins;
   std::vector<double> k_centres(static_cast<std::size_t>(nk));
   for (int j = 0; j < nk; ++j) k_centres[j] = k_axis.centre(j + 0.5);
+  // An S this far outside [s_min, s_max] has a bin coordinate outside
+  // [0, ns) whatever the log's rounding: it is dropped without taking the log.
+  const double s_below = std::exp(s_axis.log_lo) * (1 - 1e-9);
+  const double s_above = std::exp(s_axis.log_hi) * (1 + 1e-9);
   for (const auto& s : samples) {
     if (!s.has_indirect) continue;
     for (int c = 0; c < 3; ++c) {
@@ -54,7 +58,7 @@ void vote_lines(const std::vector<Sample>& samples, const LogAxis& k_axis, const
       for (int j = 0; j < nk; ++j) {
         const double denom = a + b * k_centres[j];
         const double S = rhs / denom;
-        if (!(S > 0) || !std::isfinite(S)) continue;
+        if (!(S > 0) || !std::isfinite(S) || S < s_below || S > s_above) continue;
         const double u = s_axis.coordinate(S);
         if (u >= 0 && u < ns) hc[j * ns + static_cast<int>(u)] += 1.0f;
       }

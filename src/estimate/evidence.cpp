@@ -85,16 +85,19 @@ void EvidenceWindow::add(TimePoint t, std::vector<Sample>& usable) {
   ratio_.add_scaled(f.ratio, 1.0f);
 
   // The 2-D vote costs line_k_bins per sample and channel: a stride subset votes.
-  line_subset_.clear();
-  for (const Sample& s : usable)
-    if (s.has_indirect) line_subset_.push_back(s);
-  f.line_votes = static_cast<std::int64_t>(line_subset_.size());
+  // Only the subset is copied: the stride is taken over the indices.
+  line_index_.clear();
+  for (std::size_t i = 0; i < usable.size(); ++i)
+    if (usable[i].has_indirect) line_index_.push_back(i);
+  f.line_votes = static_cast<std::int64_t>(line_index_.size());
   if (f.line_votes > 0) {
     const int limit = cfg_.max_line_votes;
-    if (static_cast<int>(line_subset_.size()) > limit) {  // in place: the source index is never behind
-      const double step = static_cast<double>(line_subset_.size()) / limit;
-      for (int i = 0; i < limit; ++i) line_subset_[i] = line_subset_[static_cast<std::size_t>(i * step)];
-      line_subset_.resize(static_cast<std::size_t>(limit));
+    line_subset_.clear();
+    if (static_cast<int>(line_index_.size()) > limit) {
+      const double step = static_cast<double>(line_index_.size()) / limit;
+      for (int i = 0; i < limit; ++i) line_subset_.push_back(usable[line_index_[static_cast<std::size_t>(i * step)]]);
+    } else {
+      for (const std::size_t i : line_index_) line_subset_.push_back(usable[i]);
     }
     f.lines.clear(cfg_.line_k_bins * cfg_.line_s_bins);
     vote_lines(line_subset_, lk_axis_, ls_axis_, f.lines);

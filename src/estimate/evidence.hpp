@@ -59,6 +59,7 @@ class EvidenceWindow {
   TimePoint sum_t_;
   std::int64_t votes_ = 0, line_votes_ = 0;
   std::vector<Sample> line_subset_;
+  std::vector<std::size_t> line_index_;  // the frame's samples that carry G
 };
 
 }  // namespace probeless::estimate_detail

@@ -17,9 +17,9 @@ ScreenCounts screen_samples(const std::vector<ShadowSample>& in, const cv::Vec3d
     ++counts.total;
     if (static_cast<double>(i) < next) continue;
     next += step;
-    Sample p;
-    const Reject r = prepare_sample(in[i], sun_enu, exposure_level, config, p);
-    if (r == Reject::None) usable.push_back(p);
+    // Prepared in place; a rejected sample is taken off again.
+    const Reject r = prepare_sample(in[i], sun_enu, exposure_level, config, usable.emplace_back());
+    if (r != Reject::None) usable.pop_back();
     counts.count(r);
   }
   counts.used = static_cast<std::int64_t>(usable.size());
