@@ -95,7 +95,8 @@ void EvidenceWindow::add(TimePoint t, std::vector<Sample>& usable) {
     line_subset_.clear();
     if (static_cast<int>(line_index_.size()) > limit) {
       const double step = static_cast<double>(line_index_.size()) / limit;
-      for (int i = 0; i < limit; ++i) line_subset_.push_back(usable[line_index_[static_cast<std::size_t>(i * step)]]);
+      for (int i = 0; i < limit; ++i)
+        line_subset_.push_back(usable[line_index_[static_cast<std::size_t>(i * step)]]);
     } else {
       for (const std::size_t i : line_index_) line_subset_.push_back(usable[i]);
     }

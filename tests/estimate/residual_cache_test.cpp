@@ -41,8 +41,10 @@ TEST(ResidualCache, ValuesAreThoseOfAFreshPass) {
     for (int c = 0; c < 3; ++c) {
       const double r = pred.residual(*cand.ptr[i], c);
       const double cached = e.residuals[i][static_cast<std::size_t>(c)];
-      if (std::isfinite(r)) EXPECT_EQ(cached, r);
-      else EXPECT_FALSE(std::isfinite(cached));
+      if (std::isfinite(r))
+        EXPECT_EQ(cached, r);
+      else
+        EXPECT_FALSE(std::isfinite(cached));
     }
     EXPECT_EQ(e.worst[i], pred.worst(*cand.ptr[i]));
   }
