@@ -100,8 +100,8 @@ void evaluate_cost(const std::vector<const Sample*>& samples, const ModelParams&
 void accumulate_normal(const std::vector<const Sample*>& samples, const ModelParams& p, const Layout& L,
                        const FitOptions& o, Normal& n) {
   const int np = L.size();
-  n.H = Mat::Zero(np, np);
-  n.grad = Vec::Zero(np);
+  // Plain arrays in the loop (each element sums in sample order, as Eigen's would).
+  double H[kMaxParams][kMaxParams] = {}, grad[kMaxParams] = {};
   const double b2 = o.loss_scale * o.loss_scale;
   const Terms* t = n.terms.data();
   for (const Sample* s : samples)
@@ -117,17 +117,23 @@ void accumulate_normal(const std::vector<const Sample*>& samples, const ModelPar
       if (L.halo) idx[m] = L.h(), j[m++] = t->d_h;
       const double w = s->weight * w_loss;
       for (int a = 0; a < m; ++a) {
-        n.grad[idx[a]] += w * j[a] * t->e;
-        for (int b = 0; b < m; ++b) n.H(idx[a], idx[b]) += w * j[a] * j[b];
+        grad[idx[a]] += w * j[a] * t->e;
+        for (int b = 0; b < m; ++b) H[idx[a]][idx[b]] += w * j[a] * j[b];
       }
     }
   if (L.level)
     for (int c = 0; c < 3; ++c) {
       // The prior's residual r has the derivative 1 / sigma.
       const double r = (p.log_s[c] - o.log_s_prior[c]) / o.level_prior_sigma;
-      n.grad[L.sigma(c)] += r / o.level_prior_sigma;
-      n.H(L.sigma(c), L.sigma(c)) += 1.0 / (o.level_prior_sigma * o.level_prior_sigma);
+      grad[L.sigma(c)] += r / o.level_prior_sigma;
+      H[L.sigma(c)][L.sigma(c)] += 1.0 / (o.level_prior_sigma * o.level_prior_sigma);
     }
+  n.H.resize(np, np);
+  n.grad.resize(np);
+  for (int a = 0; a < np; ++a) {
+    n.grad[a] = grad[a];
+    for (int b = 0; b < np; ++b) n.H(a, b) = H[a][b];
+  }
 }
 
 // Pseudo-inverse of a symmetric positive semi-definite matrix.
