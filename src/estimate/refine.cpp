@@ -69,9 +69,11 @@ struct Normal {
 };
 
 // The robust cost and the terms at p (n.ok false, the rest unset, where a
-// trial step left the model's defined region).
+// trial step left the model's defined region). Every term of the cost is
+// >= 0, so its running sum never falls: once it exceeds `reject_above` the
+// point cannot be accepted, and it is given up as not ok there.
 void evaluate_cost(const std::vector<const Sample*>& samples, const ModelParams& p, const Layout& L,
-                   const FitOptions& o, Normal& n) {
+                   const FitOptions& o, Normal& n, double reject_above = INFINITY) {
   n.ok = false;
   n.cost = 0;
   n.terms.resize(3 * samples.size());
@@ -87,6 +89,7 @@ void evaluate_cost(const std::vector<const Sample*>& samples, const ModelParams&
       *out++ = t;
       const double e2 = t.e * t.e;
       n.cost += 0.5 * s->weight * (o.robust ? b2 * std::log1p(e2 / b2) : e2);
+      if (n.cost > reject_above) return;
     }
   if (L.level)
     for (int c = 0; c < 3; ++c) {
@@ -292,7 +295,7 @@ void levenberg_marquardt(const std::vector<const Sample*>& inliers, const Layout
     Vec v = L.pack(p) + step;
     L.clamp(v);
     const ModelParams trial = L.unpack(v, p);
-    evaluate_cost(inliers, trial, L, o, next);
+    evaluate_cost(inliers, trial, L, o, next, cur.cost);
     if (next.ok && next.cost <= cur.cost) {
       // Converged far below the statistical precision (1e-5 in log k is 0.001 %).
       const bool converged = (L.pack(trial) - L.pack(p)).cwiseAbs().maxCoeff() < 1e-5 ||
