@@ -346,7 +346,9 @@ TEST(Refine, ResidualOnlyPathIsTheTermsResidual) {
       const auto t = channel_terms_at<double>(s, c, 1.7, 0.8, 0.3, true, 0.2);
       double e = NAN;
       ASSERT_EQ(channel_residual_at<double>(s, c, 1.7, 0.8, 0.3, true, 0.2, e), t.ok);
-      if (t.ok) EXPECT_EQ(e, t.e);
+      if (t.ok) {
+        EXPECT_EQ(e, t.e);
+      }
     }
   Sample bad = extreme_sample(0.5, 0.5, 0.5, 0);
   bad.m_shadow = 0;  // Veff_s = V_s (1 - 2g/3) < 0 for g = 3
