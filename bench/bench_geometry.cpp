@@ -105,6 +105,45 @@ void BM_Normals(benchmark::State& state) {
 }
 BENCHMARK(BM_Normals)->Arg(8)->Arg(64)->Unit(benchmark::kMillisecond);
 
+// The frame's normals against the static scene's (the pipeline's case): the
+// static depth with a person-sized patch of nearer depth standing on the
+// ground (range(1) per mille of the pixels: 30 = 3 %, a walker at 8-10 m,
+// the fraction of changed pixels on the kiosk recordings), and the
+// static-scene depth moved by stereo-like noise below the reuse tolerance;
+// range(1) = -1: no reference, the full fit. Process CPU over all threads.
+void BM_NormalsWithReference(benchmark::State& state) {
+  const Scene& s = scene();
+  NormalConfig c;
+  c.max_radius = static_cast<int>(state.range(0));
+  const cv::Mat reference_normals = estimate_normals(s.depth, s.cam, s.pose, c);
+  cv::Mat depth = s.depth.clone();
+  cv::Mat noise(depth.size(), CV_32F);
+  cv::RNG(3).fill(noise, cv::RNG::UNIFORM, -0.1, 0.1);  // disparity px
+  const double k = s.cam.fx * s.cam.baseline_m;
+  depth = k / (k / depth + noise);
+  const double area =
+      static_cast<double>(depth.total()) * static_cast<double>(std::max<int64_t>(0, state.range(1))) / 1000.0;
+  const int width = std::max(1, static_cast<int>(std::sqrt(area / 2.5)));
+  const int height = std::min(depth.rows - 10, static_cast<int>(area / width));
+  if (height > 0) depth(cv::Rect(300, 400 - height, width, height)).setTo(5.0f);
+  const NormalReference reference =
+      state.range(1) < 0 ? NormalReference{} : NormalReference{s.depth, reference_normals};
+  std::size_t fitted = 0;
+  for (auto _ : state) {
+    const NormalEstimate e = estimate_normals(depth, s.cam, s.pose, c, reference);
+    fitted = e.fitted_px;
+    benchmark::DoNotOptimize(e.normals_world.data);
+  }
+  state.counters["fitted_pct"] = 100.0 * static_cast<double>(fitted) / static_cast<double>(depth.total());
+}
+BENCHMARK(BM_NormalsWithReference)
+    ->Args({64, -1})
+    ->Args({64, 0})
+    ->Args({64, 30})
+    ->Args({64, 100})
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
+
 // CPU time over all threads (MeasureProcessCPUTime): the marchers run in parallel.
 // range(2) = 1: the fill colour is computed once by the caller (as the pipeline can).
 void BM_GatherHemisphere(benchmark::State& state) {

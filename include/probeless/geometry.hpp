@@ -100,12 +100,43 @@ struct NormalConfig {
   // within it of horizontal become horizontal (level ground, plumb walls).
   // 0 = off. See normals.cpp for why stereo needs it on far surfaces.
   double gravity_snap_deg = 0;
+  // With a reference (NormalReference): a cell counts as unchanged when every
+  // pixel's w is within this of the reference's (disparity px; NaN only where
+  // the reference is NaN too).
+  float reuse_tolerance_px = 0.25f;
+  bool operator==(const NormalConfig&) const = default;
 };
 // Unit world normals (CV_32FC3, ENU), oriented towards the camera; NaN where
 // no plane could be fitted. Disparity units use fx*baseline; with baseline 0
 // the thresholds are applied to fx * 0.1 m / z instead.
 cv::Mat estimate_normals(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose,
                          const NormalConfig& config = {});
+
+// Normals fitted before on a depth map of the same view (same camera, pose and
+// NormalConfig): in the pipeline the static scene's depth and normals.
+struct NormalReference {
+  cv::Mat depth;          // CV_32FC1
+  cv::Mat normals_world;  // CV_32FC3, estimate_normals(depth) or a map kept as close as that
+  bool usable_for(const cv::Mat& frame_depth) const {
+    return !depth.empty() && depth.size() == frame_depth.size() && depth.type() == CV_32FC1 &&
+           normals_world.size() == frame_depth.size() && normals_world.type() == CV_32FC3;
+  }
+};
+struct NormalEstimate {
+  cv::Mat normals_world;          // as estimate_normals
+  double noise_px = 0;            // the residual a window is accepted at (disparity px)
+  std::size_t changed_cells = 0;  // cells whose depth differs from the reference's
+  std::size_t fitted_px = 0;      // pixels whose normal was fitted (the rest: the reference's)
+};
+// estimate_normals, fitting only near depth that differs from the reference.
+// Cells (cell_px) whose every pixel lies within reuse_tolerance_px of the
+// reference's w are unchanged; the pixels of the changed cells and of the
+// cells next to them are fitted exactly as estimate_normals fits them (the
+// same moment integral, windows and noise level, the latter from this depth);
+// every other pixel takes the reference's normal. Without a usable reference
+// this is estimate_normals (fitted_px = all pixels).
+NormalEstimate estimate_normals(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose,
+                                const NormalConfig& config, const NormalReference& reference);
 
 // -------------------------------------------------- sky view factor, gathering
 // Hemisphere integrals by ray marching through the depth buffer. The
@@ -238,6 +269,9 @@ class StaticGeometryCache {
   const cv::Mat& normals_world() const { return normals_; }
   const cv::Mat& depth() const { return depth_; }
   const Pose& pose() const { return pose_; }
+  const NormalConfig& normal_config() const { return normal_config_; }
+  // Whether `pose` is within the tolerances of the cached one (and the cache holds maps).
+  bool pose_matches(const Pose& pose) const { return valid() && !pose_changed(pose); }
   int recomputations() const { return recomputations_; }  // from scratch
   int partial_updates() const { return partial_updates_; }
   const CacheUpdate& last_update() const { return last_; }

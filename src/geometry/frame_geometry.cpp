@@ -19,7 +19,14 @@ FrameGeometry compute_geometry(const Frame& frame, const Rig& rig, const Pose& p
   }
   g.depth = depth_from_disparity(g.disparity, rig.camera);
   g.points_world = points_world_from_depth(g.depth, rig.camera, pose_this_frame);
-  g.normals_world = estimate_normals(g.depth, rig.camera, pose_this_frame, config.normals);
+  // Fitted only where the depth differs from the cache's (its depth and
+  // normals are of the frames before, at the same pose unless it recomputes).
+  const bool reuse =
+      cache && cache->normal_config() == config.normals && cache->pose_matches(pose_this_frame);
+  g.normals_world = reuse ? estimate_normals(g.depth, rig.camera, pose_this_frame, config.normals,
+                                             NormalReference{cache->depth(), cache->normals_world()})
+                                .normals_world
+                          : estimate_normals(g.depth, rig.camera, pose_this_frame, config.normals);
   if (cache) {
     cache->update(g.depth, pose_this_frame);
     g.vsky = cache->vsky();

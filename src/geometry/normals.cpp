@@ -24,6 +24,7 @@
 #include "probeless/geometry.hpp"
 
 #include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <array>
@@ -162,11 +163,6 @@ PlaneFit fit_cells(const CellIntegral& ci, int x0, int y0, int x1, int y1, int m
   return f;
 }
 
-// Plane per cell, scale by scale (largest first). A window with the cell at a
-// corner is the centred window of the cell r cells away diagonally, so one
-// centred fit per cell and scale serves all five candidates. Only the cells
-// still without a plane (and their diagonal partners) are fitted at the next
-// scale.
 // Median RMS residual over the fitted windows: the scene's disparity noise
 // level (most windows lie on one smooth surface).
 double median_rms(const std::vector<PlaneFit>& fits) {
@@ -201,60 +197,86 @@ double cell_rms(const Moments& s, const PlaneFit& f) {
 
 struct CellChoice {
   std::vector<PlaneFit> chosen, centred;
-  std::vector<int> open, still_open;  // cells with pixels and no plane yet
+  std::vector<int> open, still_open;  // cells to give a plane, and those still without one
   std::vector<uchar> need;
 };
 
-void choose_cell_planes(const CellIntegral& ci, int r_max, int r_min, double max_rms, int min_support,
-                        CellChoice& ws) {
+// The centre and the four diagonal partners at distance r of a cell: the
+// centred windows whose fits serve as its five candidate windows.
+constexpr int kOffsets[5][2] = {{0, 0}, {-1, -1}, {1, -1}, {-1, 1}, {1, 1}};
+
+// Centred fits of radius r at every cell that is an open cell's candidate.
+void fit_candidates(const CellIntegral& ci, int r, int min_support, CellChoice& ws) {
   const int cols = ci.cols, rows = ci.rows;
-  const std::size_t cells = static_cast<std::size_t>(cols) * rows;
-  ws.chosen.assign(cells, PlaneFit{});
+  std::fill(ws.need.begin(), ws.need.end(), uchar{0});
+  for (const int c : ws.open)
+    for (const auto& o : kOffsets) {
+      const int gx = c % cols + o[0] * r, gy = c / cols + o[1] * r;
+      if (gx >= 0 && gx < cols && gy >= 0 && gy < rows) ws.need[static_cast<std::size_t>(gy) * cols + gx] = 1;
+    }
+  cv::parallel_for_(cv::Range(0, rows), [&](const cv::Range& range) {
+    for (int gy = range.start; gy < range.end; ++gy)
+      for (int gx = 0; gx < cols; ++gx) {
+        const std::size_t i = static_cast<std::size_t>(gy) * cols + gx;
+        if (ws.need[i]) ws.centred[i] = fit_cells(ci, gx - r, gy - r, gx + r + 1, gy + r + 1, min_support);
+      }
+  });
+}
+
+// The accepted residual: max_residual_px, or the noise level of the whole map
+// (the median residual of the largest windows around every cell with pixels)
+// times noise_factor. Leaves those largest-scale fits in ws.centred.
+double noise_level(const CellIntegral& ci, int r_max, double max_residual, int min_support, CellChoice& ws) {
+  const std::size_t cells = static_cast<std::size_t>(ci.cols) * ci.rows;
   ws.centred.assign(cells, PlaneFit{});
   ws.need.resize(cells);
-  auto& open = ws.open;
-  auto& still_open = ws.still_open;
-  auto& need = ws.need;
-  auto& centred = ws.centred;
-  open.clear();
-  for (int gy = 0; gy < rows; ++gy)
-    for (int gx = 0; gx < cols; ++gx)
-      if (block_moments(ci, gx, gy, gx + 1, gy + 1)[0] >= 1) open.push_back(gy * cols + gx);
-  static constexpr int kOffsets[5][2] = {{0, 0}, {-1, -1}, {1, -1}, {-1, 1}, {1, 1}};
-  for (int r = r_max; !open.empty(); r = std::max(r_min, r / 2)) {
-    std::fill(need.begin(), need.end(), uchar{0});
-    for (const int c : open)
-      for (const auto& o : kOffsets) {
-        const int gx = c % cols + o[0] * r, gy = c / cols + o[1] * r;
-        if (gx >= 0 && gx < cols && gy >= 0 && gy < rows) need[static_cast<std::size_t>(gy) * cols + gx] = 1;
-      }
-    cv::parallel_for_(cv::Range(0, rows), [&](const cv::Range& range) {
-      for (int gy = range.start; gy < range.end; ++gy)
-        for (int gx = 0; gx < cols; ++gx) {
-          const std::size_t i = static_cast<std::size_t>(gy) * cols + gx;
-          if (need[i]) centred[i] = fit_cells(ci, gx - r, gy - r, gx + r + 1, gy + r + 1, min_support);
-        }
-    });
-    if (r == r_max) max_rms = std::max(max_rms, noise_factor * median_rms(centred));
-    still_open.clear();
-    for (const int c : open) {
-      const PlaneFit* best = nullptr;
-      const Moments own = block_moments(ci, c % cols, c / cols, c % cols + 1, c / cols + 1);
-      for (const auto& o : kOffsets) {
-        const int gx = c % cols + o[0] * r, gy = c / cols + o[1] * r;
-        if (gx < 0 || gx >= cols || gy < 0 || gy >= rows) continue;
-        const PlaneFit& f = centred[static_cast<std::size_t>(gy) * cols + gx];
-        // The window must fit the cell itself, not only on average: a large
-        // window mostly on the ground fits a small box standing on it well
-        // overall, and would hand the box's cells the ground's plane.
-        if (f.ok && (!best || f.rms < best->rms) && cell_rms(own, f) <= kCellFactor * max_rms) best = &f;
-      }
+  ws.open.clear();
+  for (int gy = 0; gy < ci.rows; ++gy)
+    for (int gx = 0; gx < ci.cols; ++gx)
+      if (block_moments(ci, gx, gy, gx + 1, gy + 1)[0] >= 1) ws.open.push_back(gy * ci.cols + gx);
+  fit_candidates(ci, r_max, min_support, ws);
+  return std::max(max_residual, noise_factor * median_rms(ws.centred));
+}
+
+// The best of cell c's five candidate windows at scale r that also fits the
+// cell itself, or null.
+const PlaneFit* best_candidate(const CellIntegral& ci, const CellChoice& ws, int c, int r, double max_rms) {
+  const int cols = ci.cols, rows = ci.rows;
+  const PlaneFit* best = nullptr;
+  const Moments own = block_moments(ci, c % cols, c / cols, c % cols + 1, c / cols + 1);
+  for (const auto& o : kOffsets) {
+    const int gx = c % cols + o[0] * r, gy = c / cols + o[1] * r;
+    if (gx < 0 || gx >= cols || gy < 0 || gy >= rows) continue;
+    const PlaneFit& f = ws.centred[static_cast<std::size_t>(gy) * cols + gx];
+    // The window must fit the cell itself, not only on average: a large
+    // window mostly on the ground fits a small box standing on it well
+    // overall, and would hand the box's cells the ground's plane.
+    if (f.ok && (!best || f.rms < best->rms) && cell_rms(own, f) <= kCellFactor * max_rms) best = &f;
+  }
+  return best;
+}
+
+// Plane per open cell (ws.open, a subset of the cells noise_level saw), scale
+// by scale (largest first). A window with the cell at a corner is the centred
+// window of the cell r cells away diagonally, so one centred fit per cell and
+// scale serves all five candidates (those of the largest scale are
+// noise_level's). Only the cells still without a plane are fitted at the
+// next scale.
+void choose_cell_planes(const CellIntegral& ci, int r_max, int r_min, double max_rms, int min_support,
+                        CellChoice& ws) {
+  ws.chosen.assign(static_cast<std::size_t>(ci.cols) * ci.rows, PlaneFit{});
+  for (int r = r_max; !ws.open.empty(); r = std::max(r_min, r / 2)) {
+    if (r != r_max) fit_candidates(ci, r, min_support, ws);
+    ws.still_open.clear();
+    for (const int c : ws.open) {
+      const PlaneFit* best = best_candidate(ci, ws, c, r, max_rms);
       if (best && best->rms <= max_rms)
         ws.chosen[static_cast<std::size_t>(c)] = *best;
       else if (r > r_min)
-        still_open.push_back(c);
+        ws.still_open.push_back(c);
     }
-    open.swap(still_open);
+    ws.open.swap(ws.still_open);
+    if (r == r_min) break;
   }
 }
 
@@ -318,14 +340,17 @@ struct Workspace {
   std::vector<Plane> planes;
   std::vector<uchar> uniform;
   std::vector<int> col_cell, col_side;
+  cv::Mat changed, fitted;  // per cell (CV_8U): depth differs from the reference's; normals fitted
 };
 
 // What every step of one estimate_normals call shares.
 struct NormalJob {
   const CameraIntrinsics& camera;
   const NormalConfig& config;
-  cv::Matx33f R;  // world from camera
-  int cell = 1;   // cell size, pixels
+  cv::Matx33f R;             // world from camera
+  double k = 0;              // w = k / z
+  int cell = 1;              // cell size, pixels
+  int r_max = 1, r_min = 1;  // window half-sizes, cells
   bool snap = false;
   float cos_snap = 1, sin_snap = 0;
   Workspace& ws;
@@ -344,6 +369,67 @@ void check_inputs(const cv::Mat& depth, const CameraIntrinsics& camera, const No
                          " and " + std::to_string(config.max_radius));
   if (config.cell_px < 1)
     throw InputError("estimate_normals", 0, "cell_px must be >= 1, got " + std::to_string(config.cell_px));
+  if (!(config.reuse_tolerance_px >= 0))
+    throw InputError("estimate_normals", 0,
+                     "reuse_tolerance_px must be >= 0, got " + std::to_string(config.reuse_tolerance_px));
+}
+
+NormalJob make_job(const CameraIntrinsics& camera, const Pose& pose, const NormalConfig& config,
+                   Workspace& ws) {
+  NormalJob job{camera, config, cv::Matx33f(pose.R_world_from_camera), 0, 1,
+                1,      1,      config.gravity_snap_deg > 0,           1, 0,
+                ws};
+  job.cos_snap = static_cast<float>(std::cos(config.gravity_snap_deg * CV_PI / 180.0));
+  job.sin_snap = static_cast<float>(std::sin(config.gravity_snap_deg * CV_PI / 180.0));
+  job.k = camera.fx * (camera.baseline_m > 0 ? camera.baseline_m : 0.1);
+  // Cells no larger than a quarter of the largest window, so it spans >= 9 cells.
+  job.cell = std::clamp(config.max_radius / 4, 1, config.cell_px);
+  job.r_max = std::max(1, config.max_radius / job.cell);
+  job.r_min = std::max(1, config.min_radius / job.cell);
+  return job;
+}
+
+// Per cell, 1 where a pixel's w differs from the reference's by more than the
+// tolerance or has a value where the reference has none (or the reverse).
+void changed_cells(const NormalJob& job, const cv::Mat& reference_depth) {
+  const cv::Mat& w = job.ws.w;
+  const CellIntegral& ci = job.ws.cells;
+  job.ws.changed = cv::Mat::zeros(ci.rows, ci.cols, CV_8U);
+  const float kf = static_cast<float>(job.k), tol = job.config.reuse_tolerance_px;
+  cv::parallel_for_(cv::Range(0, ci.rows), [&](const cv::Range& range) {
+    for (int gy = range.start; gy < range.end; ++gy) {
+      uchar* out = job.ws.changed.ptr<uchar>(gy);
+      for (int y = gy * job.cell; y < std::min(w.rows, (gy + 1) * job.cell); ++y) {
+        const float* a = w.ptr<float>(y);
+        const float* z = reference_depth.ptr<float>(y);
+        for (int x = 0; x < w.cols; ++x) {
+          const float b = kf / z[x];
+          const bool fb = b > 0 && b < std::numeric_limits<float>::infinity();  // as inverse_depth
+          const bool fa = std::isfinite(a[x]);
+          if (fa != fb || (fa && !(std::abs(a[x] - b) <= tol))) out[x / job.cell] = 1;
+        }
+      }
+    }
+  });
+}
+
+// Cells within `reach` cells (Chebyshev) of a marked one.
+cv::Mat grown(const cv::Mat& cells, int reach) {
+  cv::Mat out;
+  cv::dilate(cells, out, cv::Mat::ones(2 * reach + 1, 2 * reach + 1, CV_8U), cv::Point(-1, -1), 1,
+             cv::BORDER_CONSTANT, cv::Scalar(0));
+  return out;
+}
+
+// The cells given a plane: those with pixels among `wanted` (all when empty).
+void open_cells(const NormalJob& job, const cv::Mat& wanted) {
+  const CellIntegral& ci = job.ws.cells;
+  std::vector<int>& open = job.ws.choice.open;
+  open.clear();
+  for (int gy = 0; gy < ci.rows; ++gy)
+    for (int gx = 0; gx < ci.cols; ++gx)
+      if ((wanted.empty() || wanted.at<uchar>(gy, gx)) && block_moments(ci, gx, gy, gx + 1, gy + 1)[0] >= 1)
+        open.push_back(gy * ci.cols + gx);
 }
 
 // The chosen fit of every cell as a plane in w and its (snapped) world normal.
@@ -386,15 +472,19 @@ bool same_plane_around(const NormalJob& job, int gx, int gy, float tol_w) {
 // A cell is uniform when its eight neighbours carry nearly the same plane
 // (normals within 2 deg, which stereo noise gives between neighbouring
 // windows, and w within a quarter of max_step_px over the cell): its pixels
-// need no choice. Creases and steps are not uniform.
+// need no choice. Creases and steps are not uniform. Only the fitted cells
+// are looked at.
 void mark_uniform_cells(NormalJob& job) {
   const CellIntegral& ci = job.ws.cells;
   job.ws.uniform.assign(job.ws.planes.size(), 0);
   const float tol_w = 0.25f * job.config.max_step_px;
   cv::parallel_for_(cv::Range(0, ci.rows), [&](const cv::Range& range) {
-    for (int gy = range.start; gy < range.end; ++gy)
+    for (int gy = range.start; gy < range.end; ++gy) {
+      const uchar* fitted = job.ws.fitted.ptr<uchar>(gy);
       for (int gx = 0; gx < ci.cols; ++gx)
-        job.ws.uniform[static_cast<std::size_t>(gy) * ci.cols + gx] = same_plane_around(job, gx, gy, tol_w);
+        if (fitted[gx])
+          job.ws.uniform[static_cast<std::size_t>(gy) * ci.cols + gx] = same_plane_around(job, gx, gy, tol_w);
+    }
   });
 }
 
@@ -411,9 +501,10 @@ void column_cells(NormalJob& job, int cols) {
   }
 }
 
-// One row's normals: a uniform cell's plane, else the plane among the 2x2
-// nearest cells' that predicts the pixel's own w best, else a local fit.
-void row_normals(const NormalJob& job, int y, cv::Vec3f* out) {
+// Normals of row y over columns [x0, x1): a uniform cell's plane, else the
+// plane among the 2x2 nearest cells' that predicts the pixel's own w best,
+// else a local fit.
+void row_normals(const NormalJob& job, int y, int x0, int x1, cv::Vec3f* out) {
   const Workspace& ws = job.ws;
   const CellIntegral& ci = ws.cells;
   const float* wr = ws.w.ptr<float>(y);
@@ -425,7 +516,7 @@ void row_normals(const NormalJob& job, int y, cv::Vec3f* out) {
   const Plane* side_row = &ws.planes[static_cast<std::size_t>(gy2) * ci.cols];
   const uchar* uniform_row = &ws.uniform[static_cast<std::size_t>(gy) * ci.cols];
   const float cxf = static_cast<float>(job.camera.cx);
-  for (int x = 0; x < ws.w.cols; ++x) {
+  for (int x = x0; x < x1; ++x) {
     const float wx = wr[x];
     if (!std::isfinite(wx)) {
       out[x] = cv::Vec3f(NAN, NAN, NAN);
@@ -457,34 +548,91 @@ void row_normals(const NormalJob& job, int y, cv::Vec3f* out) {
   }
 }
 
-}  // namespace
+// The fitted cells' pixels of `normals` (the others are left as they are);
+// returns how many pixels that is.
+std::size_t fitted_normals(const NormalJob& job, cv::Mat& normals) {
+  const cv::Mat& fitted = job.ws.fitted;
+  cv::parallel_for_(cv::Range(0, normals.rows), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      const uchar* f = fitted.ptr<uchar>(y / job.cell);
+      cv::Vec3f* out = normals.ptr<cv::Vec3f>(y);
+      for (int gx = 0; gx < fitted.cols;) {
+        if (!f[gx]) {
+          ++gx;
+          continue;
+        }
+        const int span_start = gx;
+        while (gx < fitted.cols && f[gx]) ++gx;
+        row_normals(job, y, span_start * job.cell, std::min(normals.cols, gx * job.cell), out);
+      }
+    }
+  });
+  std::size_t pixels = 0;
+  for (int gy = 0; gy < fitted.rows; ++gy)
+    for (int gx = 0; gx < fitted.cols; ++gx)
+      if (fitted.at<uchar>(gy, gx))
+        pixels += static_cast<std::size_t>(std::min(normals.cols, (gx + 1) * job.cell) - gx * job.cell) *
+                  static_cast<std::size_t>(std::min(normals.rows, (gy + 1) * job.cell) - gy * job.cell);
+  return pixels;
+}
 
-cv::Mat estimate_normals(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose,
-                         const NormalConfig& config) {
+// Which cells get fitted normals (ws.fitted) and which cells get planes
+// (ws.choice.open). Without a reference: all. With one: the changed cells and
+// their neighbours (a pixel takes a plane of its 2x2 nearest cells, so a
+// pixel next to a changed cell may take that cell's new plane), and planes
+// for the cells next to those (the uniform test and the 2x2 choice read them).
+void select_cells(NormalJob& job, const NormalReference* reference, NormalEstimate& out) {
+  const CellIntegral& ci = job.ws.cells;
+  if (!reference) {
+    job.ws.fitted = cv::Mat(ci.rows, ci.cols, CV_8U, cv::Scalar(1));
+    open_cells(job, cv::Mat());
+    out.changed_cells = static_cast<std::size_t>(ci.rows) * ci.cols;
+    return;
+  }
+  changed_cells(job, reference->depth);
+  out.changed_cells = static_cast<std::size_t>(cv::countNonZero(job.ws.changed));
+  job.ws.fitted = grown(job.ws.changed, 1);
+  open_cells(job, grown(job.ws.fitted, 1));
+}
+
+NormalEstimate estimate(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose,
+                        const NormalConfig& config, const NormalReference* reference) {
   check_inputs(depth, camera, config);
   // Scratch buffers reused between calls on one thread (the maps are large and
   // per-frame); frames prepared on other threads have their own.
   thread_local Workspace ws;
-  NormalJob job{camera, config, cv::Matx33f(pose.R_world_from_camera), 1, config.gravity_snap_deg > 0, 1,
-                0,      ws};
-  job.cos_snap = static_cast<float>(std::cos(config.gravity_snap_deg * CV_PI / 180.0));
-  job.sin_snap = static_cast<float>(std::sin(config.gravity_snap_deg * CV_PI / 180.0));
-  const double k = camera.fx * (camera.baseline_m > 0 ? camera.baseline_m : 0.1);
-  inverse_depth(depth, k, ws.w);
-  // Cells no larger than a quarter of the largest window, so it spans >= 9 cells.
-  job.cell = std::clamp(config.max_radius / 4, 1, config.cell_px);
-  const int r_max = std::max(1, config.max_radius / job.cell),
-            r_min = std::max(1, config.min_radius / job.cell);
+  NormalJob job = make_job(camera, pose, config, ws);
+  NormalEstimate out;
+  inverse_depth(depth, job.k, ws.w);
   cell_integral(ws.w, job.cell, camera.cx, camera.cy, ws.cells);
-  choose_cell_planes(ws.cells, r_max, r_min, config.max_residual_px, config.min_support, ws.choice);
+  // The noise level is the whole map's, so a fitted cell gets the plane a
+  // fit of the whole map would give it.
+  out.noise_px = noise_level(ws.cells, job.r_max, config.max_residual_px, config.min_support, ws.choice);
+  select_cells(job, reference, out);
+  if (reference && out.changed_cells == 0) {
+    out.normals_world = reference->normals_world.clone();
+    return out;
+  }
+  choose_cell_planes(ws.cells, job.r_max, job.r_min, out.noise_px, config.min_support, ws.choice);
   cell_planes(job);
   mark_uniform_cells(job);
   column_cells(job, depth.cols);
-  cv::Mat normals(depth.size(), CV_32FC3);  // every pixel is written
-  cv::parallel_for_(cv::Range(0, depth.rows), [&](const cv::Range& rows) {
-    for (int y = rows.start; y < rows.end; ++y) row_normals(job, y, normals.ptr<cv::Vec3f>(y));
-  });
-  return normals;
+  // Every pixel is written: by a fit, or from the reference.
+  out.normals_world = reference ? reference->normals_world.clone() : cv::Mat(depth.size(), CV_32FC3);
+  out.fitted_px = fitted_normals(job, out.normals_world);
+  return out;
+}
+
+}  // namespace
+
+cv::Mat estimate_normals(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose,
+                         const NormalConfig& config) {
+  return estimate(depth, camera, pose, config, nullptr).normals_world;
+}
+
+NormalEstimate estimate_normals(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose,
+                                const NormalConfig& config, const NormalReference& reference) {
+  return estimate(depth, camera, pose, config, reference.usable_for(depth) ? &reference : nullptr);
 }
 
 }  // namespace probeless

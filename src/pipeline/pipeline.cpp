@@ -149,7 +149,8 @@ struct PreparedFrame {
   SolarPosition sun;
   ExposureInput exposure;
   GatherMaps gather;
-  int search_px = 0;  // the disparity search range used (full-resolution px)
+  int search_px = 0;                 // the disparity search range used (full-resolution px)
+  NormalReference normal_reference;  // the static scene's depth and normals, when at this pose
   StageTimings timings_ms;
   double prepare_ms = 0;  // wall time of prepare(), part of the frame's "total"
 };
@@ -187,7 +188,9 @@ void prepare_stages(PreparedFrame& p, const Rig& rig) {
   {
     StageTimer timer(ms, "geometry");
     p.depth = depth_from_disparity(p.disparity, rig.camera);
-    p.normals_world = estimate_normals(p.depth, rig.camera, p.pose, s.normals);
+    // Fitted only where the depth differs from the static scene's (normals.cpp).
+    p.normals_world =
+        estimate_normals(p.depth, rig.camera, p.pose, s.normals, p.normal_reference).normals_world;
   }
   {
     StageTimer timer(ms, "sun");
@@ -209,6 +212,16 @@ void prepare_stages(PreparedFrame& p, const Rig& rig) {
 }  // namespace
 
 struct Pipeline::Impl {
+  // What each of the last finishes left for the frames being prepared.
+  struct StateAfter {
+    std::uint64_t finished = 0;  // frames finished when it was published
+    int range_px = 0;
+    bool has_frame = false;  // a frame had been processed (else: search everything)
+    std::optional<double> pan, tilt;
+    NormalReference normal_reference;  // the static maps (shared, never edited)
+    NormalConfig normal_config;        // what they were fitted with
+  };
+
   Rig rig;
   StaticSceneUpdates static_scene;
   StaticDepthModel static_depth;
@@ -252,7 +265,9 @@ struct Pipeline::Impl {
     p->frame = f;
     p->settings = settings();
     const int max_px = p->settings->disparity.num_disparities;
-    p->search_px = p->settings->config.adaptive_range ? search_range_for(f, sequence, max_px) : max_px;
+    const std::optional<StateAfter> state = state_for(f, sequence);
+    p->search_px = p->settings->config.adaptive_range && state ? std::min(state->range_px, max_px) : max_px;
+    if (state && state->normal_config == p->settings->normals) p->normal_reference = state->normal_reference;
     p->problem = check_frame(f, rig);
     if (p->problem.empty()) {
       p->checked = true;
@@ -293,19 +308,22 @@ struct Pipeline::Impl {
     last_tilt = f.tilt_deg;
   }
 
-  // The search range after the frames before `sequence - 1` finished (waits
-  // for them), or the whole range when this frame is not at that frame's pose.
-  int search_range_for(const Frame& f, std::uint64_t sequence, int max_px) const {
+  // What the frames before `sequence - 1` left for this frame (waits for
+  // them to finish): the search range and the static scene's normals; nothing
+  // when this frame is not at their pose, or they are not kept (a sequence
+  // far behind).
+  std::optional<StateAfter> state_for(const Frame& f, std::uint64_t sequence) const {
     const std::uint64_t after = sequence >= 1 ? sequence - 1 : 0;
     std::unique_lock lock(range_mutex);
     range_cv.wait(lock, [&] { return finished >= after; });
-    for (const RangeAfter& r : ranges)
+    for (const StateAfter& r : ranges)
       if (r.finished == after) {
         const bool same_pose =
             r.has_frame && !f.after_gap && same_angles(f.pan_deg, r.pan) && same_angles(f.tilt_deg, r.tilt);
-        return same_pose ? std::min(r.range_px, max_px) : max_px;
+        if (same_pose) return r;
+        return std::nullopt;
       }
-    return max_px;  // not kept (a sequence far behind): search everything
+    return std::nullopt;
   }
 
   // After every finish, whatever its outcome: the range the next frames need.
@@ -313,8 +331,13 @@ struct Pipeline::Impl {
     {
       std::lock_guard lock(range_mutex);
       ++finished;
-      ranges.push_back({finished, search.range_px(), have_frame, last_pan, last_tilt});
+      const StaticSceneMaps& maps = static_scene.maps();
+      ranges.push_back({finished, search.range_px(), have_frame, last_pan, last_tilt,
+                        NormalReference{maps.depth, maps.normals_world}, settings()->normals});
       while (ranges.size() > kRangesKept) ranges.pop_front();
+      // A frame being prepared reads the entry one or two back (finishes are
+      // in order, and its own comes after), so only the newest keep the maps.
+      if (ranges.size() > kReferencesKept) ranges[ranges.size() - 1 - kReferencesKept].normal_reference = {};
     }
     range_cv.notify_all();
   }
@@ -423,18 +446,12 @@ struct Pipeline::Impl {
   mutable std::mutex settings_mutex;
   std::shared_ptr<const PipelineSettings> settings_;
 
-  // The search range after each of the last finishes, for the frames being prepared.
-  struct RangeAfter {
-    std::uint64_t finished = 0;  // frames finished when it was published
-    int range_px = 0;
-    bool has_frame = false;  // a frame had been processed (else: search everything)
-    std::optional<double> pan, tilt;
-  };
   static constexpr std::size_t kRangesKept = 256;
+  static constexpr std::size_t kReferencesKept = 4;  // newest entries holding static maps
   mutable std::mutex range_mutex;
   mutable std::condition_variable range_cv;
   std::uint64_t finished = 0;  // guarded by range_mutex
-  std::deque<RangeAfter> ranges{RangeAfter{}};
+  std::deque<StateAfter> ranges{StateAfter{}};
 };
 
 Pipeline::Pipeline(const Rig& rig, const PipelineConfig& config)

@@ -227,5 +227,137 @@ TEST(Normals, InvalidInputsGiveNaNNotACrash) {
   EXPECT_NEAR(n.at<cv::Vec3f>(50, 51)[2], -1.0f, 1e-4);
 }
 
+// ------------------------------------------------ fitting against a reference
+
+// Whether two normals are the same bits, NaN equal to NaN.
+bool same_normal(const cv::Vec3f& a, const cv::Vec3f& b) {
+  for (int k = 0; k < 3; ++k)
+    if (!(a[k] == b[k]) && !(std::isnan(a[k]) && std::isnan(b[k]))) return false;
+  return true;
+}
+
+int differing_pixels(const cv::Mat& a, const cv::Mat& b, const cv::Rect& where) {
+  int n = 0;
+  for (int y = where.y; y < where.y + where.height; ++y)
+    for (int x = where.x; x < where.x + where.width; ++x)
+      n += !same_normal(a.at<cv::Vec3f>(y, x), b.at<cv::Vec3f>(y, x));
+  return n;
+}
+
+// A noisy tilted ground-like plane, the static scene of these tests.
+cv::Mat noisy_scene(const CameraIntrinsics& cam) {
+  cv::Mat depth = plane_depth(cam, cv::normalize(cv::Vec3d(0.2, -0.6, 1.0)), 4.0);
+  add_correlated_disparity_noise(depth, cam, 0.1, 7);
+  return depth;
+}
+
+TEST(NormalsWithReference, UnchangedDepthTakesTheReferenceAndEqualsAFullFit) {
+  const auto cam = test::test_camera();
+  const cv::Mat depth = noisy_scene(cam);
+  const cv::Mat full = estimate_normals(depth, cam, Pose{});
+  const NormalEstimate got =
+      estimate_normals(depth, cam, Pose{}, NormalConfig{}, NormalReference{depth, full});
+  EXPECT_EQ(got.changed_cells, 0u);
+  EXPECT_EQ(got.fitted_px, 0u);
+  EXPECT_EQ(differing_pixels(got.normals_world, full, cv::Rect(0, 0, cam.width, cam.height)), 0);
+  EXPECT_NE(got.normals_world.data, full.data);  // a copy: the reference's map is never edited
+}
+
+TEST(NormalsWithReference, DepthWithinTheToleranceCountsAsUnchanged) {
+  const auto cam = test::test_camera();
+  const cv::Mat reference = noisy_scene(cam);
+  const cv::Mat full = estimate_normals(reference, cam, Pose{});
+  cv::Mat depth = reference.clone();
+  add_correlated_disparity_noise(depth, cam, 0.03, 11);  // max |dw| well below 0.25 px
+  const NormalEstimate got =
+      estimate_normals(depth, cam, Pose{}, NormalConfig{}, NormalReference{reference, full});
+  EXPECT_EQ(got.changed_cells, 0u);
+  NormalConfig strict;
+  strict.reuse_tolerance_px = 0.001f;
+  const NormalEstimate refit = estimate_normals(depth, cam, Pose{}, strict, NormalReference{reference, full});
+  EXPECT_GT(refit.changed_cells, 0u);
+}
+
+// A fronto-parallel box at 2 m standing in the noisy scene.
+struct BoxScene {
+  cv::Rect box{140, 90, 30, 40};
+  cv::Mat reference, reference_normals, depth;
+  explicit BoxScene(const CameraIntrinsics& cam) {
+    reference = noisy_scene(cam);
+    reference_normals = estimate_normals(reference, cam, Pose{});
+    depth = reference.clone();
+    depth(box).setTo(2.0f);
+  }
+};
+
+TEST(NormalsWithReference, AChangedPatchIsFittedExactlyAsAFullFitFitsIt) {
+  const auto cam = test::test_camera();
+  const BoxScene s(cam);
+  const NormalConfig config;
+  const NormalEstimate got =
+      estimate_normals(s.depth, cam, Pose{}, config, NormalReference{s.reference, s.reference_normals});
+  const cv::Mat full = estimate_normals(s.depth, cam, Pose{}, config);
+  // The box's cells (30x40 px from (140, 90), on 4 px cells: 8x11 cells),
+  // and a cell around them, are fitted; nothing else.
+  EXPECT_EQ(got.changed_cells, 8u * 11u);
+  EXPECT_EQ(got.fitted_px, 10u * 13u * 16u);
+  const cv::Rect fitted(136, 84, 40, 52);
+  EXPECT_EQ(differing_pixels(got.normals_world, full, fitted), 0);
+  EXPECT_GT(got.normals_world.at<cv::Vec3f>(110, 155).dot(cv::Vec3f(0, 0, -1)), 0.9999f);
+  // Outside: the reference's normals.
+  const cv::Rect above(0, 0, cam.width, fitted.y);
+  EXPECT_EQ(differing_pixels(got.normals_world, s.reference_normals, above), 0);
+  EXPECT_GT(differing_pixels(got.normals_world, s.reference_normals, fitted), 0);
+}
+
+// What taking the reference costs against fitting the whole map again: the
+// box moves the noise level (a median over the whole map) and enters the
+// windows up to 2 max_radius around it, so a full fit chooses some
+// neighbouring windows differently; on this scene by a fraction of a degree.
+TEST(NormalsWithReference, TheReferenceOutsideTheChangeIsCloseToAFullFit) {
+  const auto cam = test::test_camera();
+  const BoxScene s(cam);
+  const NormalEstimate got = estimate_normals(s.depth, cam, Pose{}, NormalConfig{},
+                                              NormalReference{s.reference, s.reference_normals});
+  const cv::Mat full = estimate_normals(s.depth, cam, Pose{});
+  cv::Mat outside = got.normals_world.clone();
+  outside(cv::Rect(136, 84, 40, 52)).setTo(cv::Scalar(NAN, NAN, NAN));
+  EXPECT_LT(normal_median_error_deg(outside, full), 0.05);
+}
+
+TEST(NormalsWithReference, NaNDepthAndUnusableReferences) {
+  const auto cam = test::test_camera();
+  const cv::Mat reference = noisy_scene(cam);
+  const cv::Mat normals = estimate_normals(reference, cam, Pose{});
+  // Depth lost where the reference had some: those cells are changed, and NaN.
+  cv::Mat depth = reference.clone();
+  depth(cv::Rect(40, 40, 8, 8)).setTo(NAN);
+  NormalEstimate got =
+      estimate_normals(depth, cam, Pose{}, NormalConfig{}, NormalReference{reference, normals});
+  EXPECT_EQ(got.changed_cells, 4u);
+  EXPECT_TRUE(std::isnan(got.normals_world.at<cv::Vec3f>(44, 44)[0]));
+  // NaN in both maps is no change.
+  cv::Mat holed = reference.clone();
+  holed(cv::Rect(40, 40, 8, 8)).setTo(NAN);
+  got = estimate_normals(holed, cam, Pose{}, NormalConfig{},
+                         NormalReference{holed, estimate_normals(holed, cam, Pose{})});
+  EXPECT_EQ(got.changed_cells, 0u);
+  // No depth at all: every normal NaN.
+  const cv::Mat none(reference.size(), CV_32F, cv::Scalar(NAN));
+  got = estimate_normals(none, cam, Pose{}, NormalConfig{}, NormalReference{reference, normals});
+  EXPECT_EQ(cv::countNonZero(got.normals_world.reshape(1) == got.normals_world.reshape(1)), 0);
+  // An empty or mis-sized reference: a full fit.
+  const cv::Mat full = estimate_normals(depth, cam, Pose{});
+  for (const NormalReference& unusable :
+       {NormalReference{}, NormalReference{reference(cv::Rect(0, 0, 100, 100)).clone(), normals}}) {
+    got = estimate_normals(depth, cam, Pose{}, NormalConfig{}, unusable);
+    EXPECT_EQ(got.fitted_px, depth.total());
+    EXPECT_EQ(differing_pixels(got.normals_world, full, cv::Rect(0, 0, cam.width, cam.height)), 0);
+  }
+  NormalConfig bad;
+  bad.reuse_tolerance_px = -1;
+  EXPECT_THROW(estimate_normals(depth, cam, Pose{}, bad, NormalReference{reference, normals}), InputError);
+}
+
 }  // namespace
 }  // namespace probeless
