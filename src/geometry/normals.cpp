@@ -23,6 +23,7 @@
 #include "probeless/error.hpp"
 #include "probeless/geometry.hpp"
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -43,12 +44,22 @@ using Moments = std::array<double, kMoments>;
 void inverse_depth(const cv::Mat& depth, double k, cv::Mat& w) {
   w.create(depth.size(), CV_32F);
   const float kf = static_cast<float>(k);
+  const float inf = std::numeric_limits<float>::infinity();
+  const cv::v_float32 vk = cv::vx_setall_f32(kf), vzero = cv::vx_setzero_f32(), vinf = cv::vx_setall_f32(inf),
+                      vnan = cv::vx_setall_f32(NAN);
+  const int lanes = cv::v_float32::nlanes;
   for (int y = 0; y < depth.rows; ++y) {
     const float* z = depth.ptr<float>(y);
     float* o = w.ptr<float>(y);
-    for (int x = 0; x < depth.cols; ++x) {
+    int x = 0;
+    // The same IEEE division as the tail's, a row of lanes at a time.
+    for (; x + lanes <= depth.cols; x += lanes) {
+      const cv::v_float32 v = vk / cv::vx_load(z + x);
+      cv::v_store(o + x, cv::v_select((v > vzero) & (v < vinf), v, vnan));
+    }
+    for (; x < depth.cols; ++x) {
       const float v = kf / z[x];  // NaN stays NaN, 0 gives Inf, negative stays negative
-      o[x] = v > 0 && v < std::numeric_limits<float>::infinity() ? v : NAN;
+      o[x] = v > 0 && v < inf ? v : NAN;
     }
   }
 }
@@ -223,19 +234,29 @@ void fit_candidates(const CellIntegral& ci, int r, int min_support, CellChoice& 
   });
 }
 
+// Cells between the windows that measure the noise level, each way: a
+// median over a quarter of the cells' windows is that of all of them to
+// within its scatter, at a quarter of the fits.
+constexpr int kNoiseStride = 2;
+
 // The accepted residual: max_residual_px, or the noise level of the whole map
-// (the median residual of the largest windows around every cell with pixels)
-// times noise_factor. Leaves those largest-scale fits in ws.centred.
-double noise_level(const CellIntegral& ci, int r_max, double max_residual, int min_support, CellChoice& ws) {
-  const std::size_t cells = static_cast<std::size_t>(ci.cols) * ci.rows;
-  ws.centred.assign(cells, PlaneFit{});
-  ws.need.resize(cells);
-  ws.open.clear();
-  for (int gy = 0; gy < ci.rows; ++gy)
-    for (int gx = 0; gx < ci.cols; ++gx)
-      if (block_moments(ci, gx, gy, gx + 1, gy + 1)[0] >= 1) ws.open.push_back(gy * ci.cols + gx);
-  fit_candidates(ci, r_max, min_support, ws);
-  return std::max(max_residual, noise_factor * median_rms(ws.centred));
+// (the median residual of the largest windows, centred on every
+// kNoiseStride-th cell each way) times noise_factor. A statistic of the
+// whole map, so that a cell fitted alone gets the plane a fit of the whole
+// map gives it.
+double noise_level(const CellIntegral& ci, int r_max, double max_residual, int min_support) {
+  const int cols = (ci.cols + kNoiseStride - 1) / kNoiseStride,
+            rows = (ci.rows + kNoiseStride - 1) / kNoiseStride;
+  std::vector<PlaneFit> fits(static_cast<std::size_t>(cols) * rows);
+  cv::parallel_for_(cv::Range(0, rows), [&](const cv::Range& range) {
+    for (int sy = range.start; sy < range.end; ++sy)
+      for (int sx = 0; sx < cols; ++sx) {
+        const int gx = sx * kNoiseStride, gy = sy * kNoiseStride;
+        fits[static_cast<std::size_t>(sy) * cols + sx] =
+            fit_cells(ci, gx - r_max, gy - r_max, gx + r_max + 1, gy + r_max + 1, min_support);
+      }
+  });
+  return std::max(max_residual, noise_factor * median_rms(fits));
 }
 
 // The best of cell c's five candidate windows at scale r that also fits the
@@ -256,17 +277,19 @@ const PlaneFit* best_candidate(const CellIntegral& ci, const CellChoice& ws, int
   return best;
 }
 
-// Plane per open cell (ws.open, a subset of the cells noise_level saw), scale
-// by scale (largest first). A window with the cell at a corner is the centred
-// window of the cell r cells away diagonally, so one centred fit per cell and
-// scale serves all five candidates (those of the largest scale are
-// noise_level's). Only the cells still without a plane are fitted at the
-// next scale.
+// Plane per open cell (ws.open), scale by scale (largest first). A window
+// with the cell at a corner is the centred window of the cell r cells away
+// diagonally, so one centred fit per cell and scale serves all five
+// candidates. Only the cells still without a plane are fitted at the next
+// scale.
 void choose_cell_planes(const CellIntegral& ci, int r_max, int r_min, double max_rms, int min_support,
                         CellChoice& ws) {
-  ws.chosen.assign(static_cast<std::size_t>(ci.cols) * ci.rows, PlaneFit{});
+  const std::size_t cells = static_cast<std::size_t>(ci.cols) * ci.rows;
+  ws.chosen.assign(cells, PlaneFit{});
+  ws.centred.resize(cells);
+  ws.need.resize(cells);
   for (int r = r_max; !ws.open.empty(); r = std::max(r_min, r / 2)) {
-    if (r != r_max) fit_candidates(ci, r, min_support, ws);
+    fit_candidates(ci, r, min_support, ws);
     ws.still_open.clear();
     for (const int c : ws.open) {
       const PlaneFit* best = best_candidate(ci, ws, c, r, max_rms);
@@ -391,7 +414,8 @@ NormalJob make_job(const CameraIntrinsics& camera, const Pose& pose, const Norma
 
 // Per cell, 1 where a pixel's w differs from the reference's by more than the
 // tolerance or has a value where the reference has none (or the reverse).
-void changed_cells(const NormalJob& job, const cv::Mat& reference_depth) {
+// |k/z - k/z_ref| <= tol is tested as |z_ref - z| k <= tol z z_ref (no division).
+void changed_cells(const NormalJob& job, const cv::Mat& depth, const cv::Mat& reference_depth) {
   const cv::Mat& w = job.ws.w;
   const CellIntegral& ci = job.ws.cells;
   job.ws.changed = cv::Mat::zeros(ci.rows, ci.cols, CV_8U);
@@ -401,12 +425,12 @@ void changed_cells(const NormalJob& job, const cv::Mat& reference_depth) {
       uchar* out = job.ws.changed.ptr<uchar>(gy);
       for (int y = gy * job.cell; y < std::min(w.rows, (gy + 1) * job.cell); ++y) {
         const float* a = w.ptr<float>(y);
-        const float* z = reference_depth.ptr<float>(y);
+        const float* z = depth.ptr<float>(y);
+        const float* zr = reference_depth.ptr<float>(y);
         for (int x = 0; x < w.cols; ++x) {
-          const float b = kf / z[x];
-          const bool fb = b > 0 && b < std::numeric_limits<float>::infinity();  // as inverse_depth
-          const bool fa = std::isfinite(a[x]);
-          if (fa != fb || (fa && !(std::abs(a[x] - b) <= tol))) out[x / job.cell] = 1;
+          const bool fa = a[x] == a[x];  // inverse_depth leaves NaN where there is no depth
+          const bool fb = zr[x] > 0 && zr[x] < std::numeric_limits<float>::infinity();
+          if (fa != fb || (fa && !(std::abs(zr[x] - z[x]) * kf <= tol * z[x] * zr[x]))) out[x / job.cell] = 1;
         }
       }
     }
@@ -581,7 +605,8 @@ std::size_t fitted_normals(const NormalJob& job, cv::Mat& normals) {
 // their neighbours (a pixel takes a plane of its 2x2 nearest cells, so a
 // pixel next to a changed cell may take that cell's new plane), and planes
 // for the cells next to those (the uniform test and the 2x2 choice read them).
-void select_cells(NormalJob& job, const NormalReference* reference, NormalEstimate& out) {
+void select_cells(NormalJob& job, const cv::Mat& depth, const NormalReference* reference,
+                  NormalEstimate& out) {
   const CellIntegral& ci = job.ws.cells;
   if (!reference) {
     job.ws.fitted = cv::Mat(ci.rows, ci.cols, CV_8U, cv::Scalar(1));
@@ -589,7 +614,7 @@ void select_cells(NormalJob& job, const NormalReference* reference, NormalEstima
     out.changed_cells = static_cast<std::size_t>(ci.rows) * ci.cols;
     return;
   }
-  changed_cells(job, reference->depth);
+  changed_cells(job, depth, reference->depth);
   out.changed_cells = static_cast<std::size_t>(cv::countNonZero(job.ws.changed));
   job.ws.fitted = grown(job.ws.changed, 1);
   open_cells(job, grown(job.ws.fitted, 1));
@@ -607,8 +632,8 @@ NormalEstimate estimate(const cv::Mat& depth, const CameraIntrinsics& camera, co
   cell_integral(ws.w, job.cell, camera.cx, camera.cy, ws.cells);
   // The noise level is the whole map's, so a fitted cell gets the plane a
   // fit of the whole map would give it.
-  out.noise_px = noise_level(ws.cells, job.r_max, config.max_residual_px, config.min_support, ws.choice);
-  select_cells(job, reference, out);
+  out.noise_px = noise_level(ws.cells, job.r_max, config.max_residual_px, config.min_support);
+  select_cells(job, depth, reference, out);
   if (reference && out.changed_cells == 0) {
     out.normals_world = reference->normals_world.clone();
     return out;
