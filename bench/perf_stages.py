@@ -29,7 +29,8 @@ STAGES = [
     ("linearise", r"probeless::linearise"),
     ("disparity", r"compute_disparity|StereoSGBM|SGBM|cv::.*Stereo"),
     ("depth", r"depth_from_disparity"),
-    ("normals", r"estimate_normals|cell_integral|choose_cell_planes|mark_uniform_cells|row_normals"),
+    ("normals", r"estimate_normals|cell_integral|choose_cell_planes|fit_candidates|noise_level|changed_cells|"
+                r"mark_uniform_cells|row_normals|fitted_normals"),
     ("exposure", r"exposure_of|ground_mean_of"),
     ("gather maps", r"make_gather_maps"),
     ("sun", r"solar_position"),

@@ -234,29 +234,19 @@ void fit_candidates(const CellIntegral& ci, int r, int min_support, CellChoice& 
   });
 }
 
-// Cells between the windows that measure the noise level, each way: a
-// median over a quarter of the cells' windows is that of all of them to
-// within its scatter, at a quarter of the fits.
-constexpr int kNoiseStride = 2;
-
 // The accepted residual: max_residual_px, or the noise level of the whole map
-// (the median residual of the largest windows, centred on every
-// kNoiseStride-th cell each way) times noise_factor. A statistic of the
-// whole map, so that a cell fitted alone gets the plane a fit of the whole
-// map gives it.
-double noise_level(const CellIntegral& ci, int r_max, double max_residual, int min_support) {
-  const int cols = (ci.cols + kNoiseStride - 1) / kNoiseStride,
-            rows = (ci.rows + kNoiseStride - 1) / kNoiseStride;
-  std::vector<PlaneFit> fits(static_cast<std::size_t>(cols) * rows);
-  cv::parallel_for_(cv::Range(0, rows), [&](const cv::Range& range) {
-    for (int sy = range.start; sy < range.end; ++sy)
-      for (int sx = 0; sx < cols; ++sx) {
-        const int gx = sx * kNoiseStride, gy = sy * kNoiseStride;
-        fits[static_cast<std::size_t>(sy) * cols + sx] =
-            fit_cells(ci, gx - r_max, gy - r_max, gx + r_max + 1, gy + r_max + 1, min_support);
-      }
-  });
-  return std::max(max_residual, noise_factor * median_rms(fits));
+// (the median residual of the largest windows around every cell with pixels)
+// times noise_factor. Leaves those largest-scale fits in ws.centred.
+double noise_level(const CellIntegral& ci, int r_max, double max_residual, int min_support, CellChoice& ws) {
+  const std::size_t cells = static_cast<std::size_t>(ci.cols) * ci.rows;
+  ws.centred.assign(cells, PlaneFit{});
+  ws.need.resize(cells);
+  ws.open.clear();
+  for (int gy = 0; gy < ci.rows; ++gy)
+    for (int gx = 0; gx < ci.cols; ++gx)
+      if (block_moments(ci, gx, gy, gx + 1, gy + 1)[0] >= 1) ws.open.push_back(gy * ci.cols + gx);
+  fit_candidates(ci, r_max, min_support, ws);
+  return std::max(max_residual, noise_factor * median_rms(ws.centred));
 }
 
 // The best of cell c's five candidate windows at scale r that also fits the
@@ -277,19 +267,17 @@ const PlaneFit* best_candidate(const CellIntegral& ci, const CellChoice& ws, int
   return best;
 }
 
-// Plane per open cell (ws.open), scale by scale (largest first). A window
-// with the cell at a corner is the centred window of the cell r cells away
-// diagonally, so one centred fit per cell and scale serves all five
-// candidates. Only the cells still without a plane are fitted at the next
-// scale.
+// Plane per open cell (ws.open, a subset of the cells noise_level saw), scale
+// by scale (largest first). A window with the cell at a corner is the centred
+// window of the cell r cells away diagonally, so one centred fit per cell and
+// scale serves all five candidates (those of the largest scale are
+// noise_level's). Only the cells still without a plane are fitted at the
+// next scale.
 void choose_cell_planes(const CellIntegral& ci, int r_max, int r_min, double max_rms, int min_support,
                         CellChoice& ws) {
-  const std::size_t cells = static_cast<std::size_t>(ci.cols) * ci.rows;
-  ws.chosen.assign(cells, PlaneFit{});
-  ws.centred.resize(cells);
-  ws.need.resize(cells);
+  ws.chosen.assign(static_cast<std::size_t>(ci.cols) * ci.rows, PlaneFit{});
   for (int r = r_max; !ws.open.empty(); r = std::max(r_min, r / 2)) {
-    fit_candidates(ci, r, min_support, ws);
+    if (r != r_max) fit_candidates(ci, r, min_support, ws);
     ws.still_open.clear();
     for (const int c : ws.open) {
       const PlaneFit* best = best_candidate(ci, ws, c, r, max_rms);
@@ -632,7 +620,7 @@ NormalEstimate estimate(const cv::Mat& depth, const CameraIntrinsics& camera, co
   cell_integral(ws.w, job.cell, camera.cx, camera.cy, ws.cells);
   // The noise level is the whole map's, so a fitted cell gets the plane a
   // fit of the whole map would give it.
-  out.noise_px = noise_level(ws.cells, job.r_max, config.max_residual_px, config.min_support);
+  out.noise_px = noise_level(ws.cells, job.r_max, config.max_residual_px, config.min_support, ws.choice);
   select_cells(job, depth, reference, out);
   if (reference && out.changed_cells == 0) {
     out.normals_world = reference->normals_world.clone();

@@ -91,6 +91,14 @@ constexpr double kMovingObjectFraction = 5e-4;
 // car, a revealed background) is spread over them instead of holding up one.
 constexpr int kStaticSceneLag = 2;
 
+// Whether a frame's normals are fitted only where its depth differs from the
+// static scene's (beyond NormalConfig::reuse_tolerance_px) and taken from the
+// static scene's elsewhere (docs/geometry.md, "Normals against the static
+// scene"). Off: on the public scenes it saved about a third of the frames'
+// normals CPU and moved the k errors both ways (the static normals are a fit
+// of other, smoothed depth), which is no gain.
+constexpr bool kFrameNormalsFromStaticScene = false;
+
 ShadowEvidence evidence_of(const ShadowFrameResult& shadow) {
   ShadowEvidence e;
   e.compared = shadow.compared;
@@ -188,9 +196,10 @@ void prepare_stages(PreparedFrame& p, const Rig& rig) {
   {
     StageTimer timer(ms, "geometry");
     p.depth = depth_from_disparity(p.disparity, rig.camera);
-    // Fitted only where the depth differs from the static scene's (normals.cpp).
     p.normals_world =
-        estimate_normals(p.depth, rig.camera, p.pose, s.normals, p.normal_reference).normals_world;
+        kFrameNormalsFromStaticScene
+            ? estimate_normals(p.depth, rig.camera, p.pose, s.normals, p.normal_reference).normals_world
+            : estimate_normals(p.depth, rig.camera, p.pose, s.normals);
   }
   {
     StageTimer timer(ms, "sun");
@@ -332,8 +341,10 @@ struct Pipeline::Impl {
       std::lock_guard lock(range_mutex);
       ++finished;
       const StaticSceneMaps& maps = static_scene.maps();
-      ranges.push_back({finished, search.range_px(), have_frame, last_pan, last_tilt,
-                        NormalReference{maps.depth, maps.normals_world}, settings()->normals});
+      NormalReference reference;
+      if (kFrameNormalsFromStaticScene) reference = NormalReference{maps.depth, maps.normals_world};
+      ranges.push_back(
+          {finished, search.range_px(), have_frame, last_pan, last_tilt, reference, settings()->normals});
       while (ranges.size() > kRangesKept) ranges.pop_front();
       // A frame being prepared reads the entry one or two back (finishes are
       // in order, and its own comes after), so only the newest keep the maps.
