@@ -94,9 +94,10 @@ constexpr int kStaticSceneLag = 2;
 // Whether a frame's normals are fitted only where its depth differs from the
 // static scene's (beyond NormalConfig::reuse_tolerance_px) and taken from the
 // static scene's elsewhere (docs/geometry.md, "Normals against the static
-// scene"). Off: on the public scenes it saved about a third of the frames'
-// normals CPU and moved the k errors both ways (the static normals are a fit
-// of other, smoothed depth), which is no gain.
+// scene"). Off: on the public scenes 45-69 % of the pixels still differed
+// from the static depth beyond the tolerance, so it saved little CPU, and it
+// moved the k errors both ways (the static normals are a fit of other,
+// smoothed depth).
 constexpr bool kFrameNormalsFromStaticScene = false;
 
 ShadowEvidence evidence_of(const ShadowFrameResult& shadow) {
