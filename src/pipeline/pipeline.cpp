@@ -12,12 +12,13 @@
 // so the next frames can be prepared while the current one finishes
 // (pipeline_runner.hpp), and Pipeline::process is prepare then finish.
 //
-// The one thing prepare takes from the state is the disparity search range
-// (search_range.hpp), and it takes it with a lag of two frames: frame n
-// searches the range the static scene needed after frame n - 2 finished. With
-// two frames in flight that range is always known when frame n starts, so the
-// lag costs no waiting, and the reports are the same however many frames are
-// in flight.
+// What prepare takes from the state is the disparity search range
+// (search_range.hpp), and (with kFrameNormalsFromStaticScene) the static
+// scene's depth and normals, and it takes them with a lag of two frames:
+// frame n searches the range the static scene needed after frame n - 2
+// finished. With two frames in flight that state is always known when frame n
+// starts, so the lag costs no waiting, and the reports are the same however
+// many frames are in flight.
 #include "probeless/pipeline.hpp"
 
 #include "pipeline/frame_measures.hpp"
@@ -275,7 +276,9 @@ struct Pipeline::Impl {
     p->frame = f;
     p->settings = settings();
     const int max_px = p->settings->disparity.num_disparities;
-    const std::optional<StateAfter> state = state_for(f, sequence);
+    // Without an adaptive range or reused normals nothing is taken from the state: no waiting.
+    const bool takes_state = p->settings->config.adaptive_range || kFrameNormalsFromStaticScene;
+    const std::optional<StateAfter> state = takes_state ? state_for(f, sequence) : std::nullopt;
     p->search_px = p->settings->config.adaptive_range && state ? std::min(state->range_px, max_px) : max_px;
     if (state && state->normal_config == p->settings->normals) p->normal_reference = state->normal_reference;
     p->problem = check_frame(f, rig);
