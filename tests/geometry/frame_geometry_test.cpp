@@ -32,6 +32,33 @@ TEST(ComputeGeometry, UsesCameraSuppliedDisparity) {
   EXPECT_THROW(compute_geometry(f, rig, pose, cfg), InputError);
 }
 
+TEST(ComputeGeometry, WithACacheTheNormalsAreFittedOnlyWhereTheDepthChanged) {
+  Rig rig;
+  rig.camera = test::test_camera(160, 120, 80);
+  const Pose pose = test::looking_north(1.6, 25);
+  const cv::Mat depth = test::render_depth({}, rig.camera, pose);
+  Frame f;
+  f.left = cv::Mat(depth.size(), CV_8UC3, cv::Scalar::all(100));
+  f.right = f.left.clone();
+  f.disparity = rig.camera.fx * rig.camera.baseline_m / depth;
+  StaticGeometryCache cache(rig.camera);
+  compute_geometry(f, rig, pose, GeometryConfig{}, &cache);  // fills the cache
+  // Disparity 0.1 px larger everywhere (within the reuse tolerance; a fit
+  // would tilt every normal a little) and a nearer patch: fitted there, the
+  // cache's normals (the same bits) elsewhere.
+  f.disparity = f.disparity + 0.1f;
+  f.disparity(cv::Rect(60, 80, 12, 12)).setTo(cv::Scalar(30.0f));
+  const cv::Mat cached = cache.normals_world().clone();
+  const FrameGeometry g = compute_geometry(f, rig, pose, GeometryConfig{}, &cache);
+  const cv::Vec3f far = g.normals_world.at<cv::Vec3f>(110, 140), kept = cached.at<cv::Vec3f>(110, 140);
+  EXPECT_TRUE(far == kept);
+  EXPECT_NEAR(far[2], 1.0f, 1e-4);  // ground
+  const cv::Vec3f patch = g.normals_world.at<cv::Vec3f>(86, 66);
+  EXPECT_LT(patch[2], 0.9f);  // a face towards the camera, not the ground's up
+  const cv::Vec3f refit = estimate_normals(g.depth, rig.camera, pose).at<cv::Vec3f>(110, 140);
+  EXPECT_FALSE(refit == kept);  // so the kept normal was taken, not fitted again
+}
+
 TEST(ComputeGeometry, ComputesDisparityWhenTheFrameHasNone) {
   Rig rig;
   rig.camera = test::test_camera(160, 120, 80);
