@@ -12,13 +12,12 @@
 // so the next frames can be prepared while the current one finishes
 // (pipeline_runner.hpp), and Pipeline::process is prepare then finish.
 //
-// What prepare takes from the state is the disparity search range
-// (search_range.hpp), and (with kFrameNormalsFromStaticScene) the static
-// scene's depth and normals, and it takes them with a lag of two frames:
-// frame n searches the range the static scene needed after frame n - 2
-// finished. With two frames in flight that state is always known when frame n
-// starts, so the lag costs no waiting, and the reports are the same however
-// many frames are in flight.
+// The one thing prepare takes from the state is the disparity search range
+// (search_range.hpp), and it takes it with a lag of two frames: frame n
+// searches the range the static scene needed after frame n - 2 finished. With
+// two frames in flight that range is always known when frame n starts, so the
+// lag costs no waiting, and the reports are the same however many frames are
+// in flight.
 #include "probeless/pipeline.hpp"
 
 #include "pipeline/frame_measures.hpp"
@@ -92,15 +91,6 @@ constexpr double kMovingObjectFraction = 5e-4;
 // car, a revealed background) is spread over them instead of holding up one.
 constexpr int kStaticSceneLag = 2;
 
-// Whether a frame's normals are fitted only where its depth differs from the
-// static scene's (beyond NormalConfig::reuse_tolerance_px) and taken from the
-// static scene's elsewhere (docs/geometry.md, "Normals against the static
-// scene"). Off: on the public scenes 45-69 % of the pixels still differed
-// from the static depth beyond the tolerance, so it saved little CPU, and it
-// moved the k errors both ways (the static normals are a fit of other,
-// smoothed depth).
-constexpr bool kFrameNormalsFromStaticScene = false;
-
 ShadowEvidence evidence_of(const ShadowFrameResult& shadow) {
   ShadowEvidence e;
   e.compared = shadow.compared;
@@ -159,8 +149,7 @@ struct PreparedFrame {
   SolarPosition sun;
   ExposureInput exposure;
   GatherMaps gather;
-  int search_px = 0;                 // the disparity search range used (full-resolution px)
-  NormalReference normal_reference;  // the static scene's depth and normals, when at this pose
+  int search_px = 0;  // the disparity search range used (full-resolution px)
   StageTimings timings_ms;
   double prepare_ms = 0;  // wall time of prepare(), part of the frame's "total"
 };
@@ -198,10 +187,7 @@ void prepare_stages(PreparedFrame& p, const Rig& rig) {
   {
     StageTimer timer(ms, "geometry");
     p.depth = depth_from_disparity(p.disparity, rig.camera);
-    p.normals_world =
-        kFrameNormalsFromStaticScene
-            ? estimate_normals(p.depth, rig.camera, p.pose, s.normals, p.normal_reference).normals_world
-            : estimate_normals(p.depth, rig.camera, p.pose, s.normals);
+    p.normals_world = estimate_normals(p.depth, rig.camera, p.pose, s.normals);
   }
   {
     StageTimer timer(ms, "sun");
@@ -223,16 +209,6 @@ void prepare_stages(PreparedFrame& p, const Rig& rig) {
 }  // namespace
 
 struct Pipeline::Impl {
-  // What each of the last finishes left for the frames being prepared.
-  struct StateAfter {
-    std::uint64_t finished = 0;  // frames finished when it was published
-    int range_px = 0;
-    bool has_frame = false;  // a frame had been processed (else: search everything)
-    std::optional<double> pan, tilt;
-    NormalReference normal_reference;  // the static maps (shared, never edited)
-    NormalConfig normal_config;        // what they were fitted with
-  };
-
   Rig rig;
   StaticSceneUpdates static_scene;
   StaticDepthModel static_depth;
@@ -276,11 +252,7 @@ struct Pipeline::Impl {
     p->frame = f;
     p->settings = settings();
     const int max_px = p->settings->disparity.num_disparities;
-    // Without an adaptive range or reused normals nothing is taken from the state: no waiting.
-    const bool takes_state = p->settings->config.adaptive_range || kFrameNormalsFromStaticScene;
-    const std::optional<StateAfter> state = takes_state ? state_for(f, sequence) : std::nullopt;
-    p->search_px = p->settings->config.adaptive_range && state ? std::min(state->range_px, max_px) : max_px;
-    if (state && state->normal_config == p->settings->normals) p->normal_reference = state->normal_reference;
+    p->search_px = p->settings->config.adaptive_range ? search_range_for(f, sequence, max_px) : max_px;
     p->problem = check_frame(f, rig);
     if (p->problem.empty()) {
       p->checked = true;
@@ -321,22 +293,19 @@ struct Pipeline::Impl {
     last_tilt = f.tilt_deg;
   }
 
-  // What the frames before `sequence - 1` left for this frame (waits for
-  // them to finish): the search range and the static scene's normals; nothing
-  // when this frame is not at their pose, or they are not kept (a sequence
-  // far behind).
-  std::optional<StateAfter> state_for(const Frame& f, std::uint64_t sequence) const {
+  // The search range after the frames before `sequence - 1` finished (waits
+  // for them), or the whole range when this frame is not at that frame's pose.
+  int search_range_for(const Frame& f, std::uint64_t sequence, int max_px) const {
     const std::uint64_t after = sequence >= 1 ? sequence - 1 : 0;
     std::unique_lock lock(range_mutex);
     range_cv.wait(lock, [&] { return finished >= after; });
-    for (const StateAfter& r : ranges)
+    for (const RangeAfter& r : ranges)
       if (r.finished == after) {
         const bool same_pose =
             r.has_frame && !f.after_gap && same_angles(f.pan_deg, r.pan) && same_angles(f.tilt_deg, r.tilt);
-        if (same_pose) return r;
-        return std::nullopt;
+        return same_pose ? std::min(r.range_px, max_px) : max_px;
       }
-    return std::nullopt;
+    return max_px;  // not kept (a sequence far behind): search everything
   }
 
   // After every finish, whatever its outcome: the range the next frames need.
@@ -344,15 +313,8 @@ struct Pipeline::Impl {
     {
       std::lock_guard lock(range_mutex);
       ++finished;
-      const StaticSceneMaps& maps = static_scene.maps();
-      NormalReference reference;
-      if (kFrameNormalsFromStaticScene) reference = NormalReference{maps.depth, maps.normals_world};
-      ranges.push_back(
-          {finished, search.range_px(), have_frame, last_pan, last_tilt, reference, settings()->normals});
+      ranges.push_back({finished, search.range_px(), have_frame, last_pan, last_tilt});
       while (ranges.size() > kRangesKept) ranges.pop_front();
-      // A frame being prepared reads the entry one or two back (finishes are
-      // in order, and its own comes after), so only the newest keep the maps.
-      if (ranges.size() > kReferencesKept) ranges[ranges.size() - 1 - kReferencesKept].normal_reference = {};
     }
     range_cv.notify_all();
   }
@@ -461,12 +423,18 @@ struct Pipeline::Impl {
   mutable std::mutex settings_mutex;
   std::shared_ptr<const PipelineSettings> settings_;
 
+  // The search range after each of the last finishes, for the frames being prepared.
+  struct RangeAfter {
+    std::uint64_t finished = 0;  // frames finished when it was published
+    int range_px = 0;
+    bool has_frame = false;  // a frame had been processed (else: search everything)
+    std::optional<double> pan, tilt;
+  };
   static constexpr std::size_t kRangesKept = 256;
-  static constexpr std::size_t kReferencesKept = 4;  // newest entries holding static maps
   mutable std::mutex range_mutex;
   mutable std::condition_variable range_cv;
   std::uint64_t finished = 0;  // guarded by range_mutex
-  std::deque<StateAfter> ranges{StateAfter{}};
+  std::deque<RangeAfter> ranges{RangeAfter{}};
 };
 
 Pipeline::Pipeline(const Rig& rig, const PipelineConfig& config)
