@@ -1,11 +1,19 @@
 // Shadow detection on a 640x480 frame pair: the whole process() call (noise
-// estimation on the subsample, the pass over the pixels, the vote, cleaning).
+// estimation on the subsample, the pass over the pixels, the vote, cleaning),
+// on a synthetic pair and on the frames of the public demo recording as the
+// pipeline hands them over (linearised, with their stereo disparity).
+#include "probeless/geometry.hpp"
+#include "probeless/pipeline_config.hpp"
+#include "probeless/recording.hpp"
+#include "probeless/response.hpp"
 #include "probeless/shadow.hpp"
+#include "probeless/stage_configs.hpp"
 
 #include <benchmark/benchmark.h>
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <random>
 
 namespace {
@@ -85,5 +93,73 @@ BENCHMARK(BM_ShadowDetect640x480)->Unit(benchmark::kMillisecond);
 
 void BM_ShadowDetect640x480Stereo(benchmark::State& state) { time_compared_frame(state, true); }
 BENCHMARK(BM_ShadowDetect640x480Stereo)->Unit(benchmark::kMillisecond);
+
+// The demo recording's frames as the shadow stage receives them in the fast
+// preset: linear left image, disparity over the whole search range, right
+// view as encoded. Null when ../shared/data/courtyard-demo is not beside the
+// repository.
+struct DemoFrame {
+  TimePoint t;
+  std::int64_t index = 0;
+  LinearImage linear;
+  cv::Mat disparity, right;
+};
+
+const std::vector<DemoFrame>* demo_frames() {
+  static const std::vector<DemoFrame>* loaded = []() -> const std::vector<DemoFrame>* {
+    const auto dir =
+        std::filesystem::path(PROBELESS_SOURCE_DIR) / ".." / "shared" / "data" / "courtyard-demo";
+    if (!std::filesystem::exists(dir / "recording.json")) return nullptr;
+    const RecordingReader reader(dir);
+    const PipelineConfig config = preset_config("fast");
+    auto* frames = new std::vector<DemoFrame>;
+    for (std::size_t i = 0; i < reader.size(); ++i) {
+      const Frame f = reader.load(i);
+      frames->push_back({f.t, f.index,
+                         linearise(f.left, reader.rig().camera.response, response_config(config)),
+                         compute_disparity(f.left, f.right, disparity_config(config)), f.right});
+    }
+    return frames;
+  }();
+  return loaded;
+}
+
+// Every frame of the demo recording that has a reference lag_s before it,
+// in turn: the reference is processed untimed, then the frame timed. The
+// walker and its shadow, the stereo noise and the lighting are those the
+// pipeline sees; counters are the means over the frames.
+void BM_ShadowDetectDemo(benchmark::State& state) {
+  const std::vector<DemoFrame>* frames = demo_frames();
+  if (frames == nullptr) return state.SkipWithError("courtyard-demo not present");
+  const ShadowConfig config = shadow_config(preset_config("fast"));
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;  // (reference, frame)
+  for (std::size_t i = 0; i < frames->size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (std::abs(seconds_between((*frames)[j].t, (*frames)[i].t) - config.lag_s) <=
+          config.lag_tolerance_s) {
+        pairs.emplace_back(j, i);
+        break;
+      }
+  if (pairs.empty()) return state.SkipWithError("no frame pair lag_s apart");
+  ShadowDetector detector(config);
+  double candidates = 0, verified = 0;
+  std::size_t n = 0;
+  for (auto _ : state) {
+    const auto [j, i] = pairs[n++ % pairs.size()];
+    const DemoFrame& ref = (*frames)[j];
+    const DemoFrame& now = (*frames)[i];
+    state.PauseTiming();
+    detector.reset();
+    detector.process(ref.t, ref.index, ref.linear, ref.disparity, {}, ref.right);
+    state.ResumeTiming();
+    const ShadowFrameResult r = detector.process(now.t, now.index, now.linear, now.disparity, {}, now.right);
+    candidates += static_cast<double>(r.counts.candidates);
+    verified += static_cast<double>(r.counts.verified);
+  }
+  state.counters["candidates"] = candidates / static_cast<double>(n);
+  state.counters["verified"] = verified / static_cast<double>(n);
+  state.counters["pairs"] = static_cast<double>(pairs.size());
+}
+BENCHMARK(BM_ShadowDetectDemo)->Unit(benchmark::kMillisecond);
 
 }  // namespace

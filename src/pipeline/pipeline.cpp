@@ -226,6 +226,7 @@ struct Pipeline::Impl {
       : rig(r),
         static_scene(StaticGeometryCache(r.camera, normal_config(c), vsky_config(c)), kStaticSceneLag,
                      c.vsky_min_interval_s),
+        static_depth(StaticDepthConfig{}, r.camera.fx * r.camera.baseline_m),
         shadows(shadow_config(c)),
         estimator(estimator_config(c)),
         history(gather_history(c)),
@@ -329,7 +330,7 @@ struct Pipeline::Impl {
   // object by it. "vsky" times what this frame's thread spends on the static
   // maps: starting or joining an update, or all of it for the first frame and
   // with vsky_update = "every_frame" (this frame's own depth, from scratch).
-  const cv::Mat& update_static_scene(const PreparedFrame& p, StageTimings& ms) {
+  void update_static_scene(const PreparedFrame& p, StageTimings& ms) {
     StageTimer timer(ms, "vsky");
     const cv::Mat& depth_static = static_depth.update(p.depth, p.frame.t);
     if (config().vsky_update == "every_frame") {
@@ -338,7 +339,6 @@ struct Pipeline::Impl {
     } else {
       static_scene.frame(depth_static, p.pose, p.frame.t);
     }
-    return depth_static;
   }
 
   // The disparity range the next frames search, from the static scene and
@@ -380,9 +380,9 @@ struct Pipeline::Impl {
     FrameReport report;
     report.timings_ms = p.timings_ms;
     auto& ms = report.timings_ms;
-    const cv::Mat& depth_static = update_static_scene(p, ms);
-    const cv::Mat disparity_static =
-        depth_static.empty() ? cv::Mat() : disparity_from_depth(depth_static, rig.camera);
+    update_static_scene(p, ms);
+    // Kept by the model where its depth changed (disparity_from_depth's values).
+    const cv::Mat& disparity_static = static_depth.disparity();
     follow_search_range(p, disparity_static, ms);
     ShadowFrameResult shadow = detect_shadows(p, disparity_static, ms);
     const std::vector<ShadowSample> batch = sample(p, shadow, ms);

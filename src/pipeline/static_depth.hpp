@@ -16,6 +16,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <cstdint>
 #include <optional>
 
 namespace probeless {
@@ -29,15 +30,29 @@ struct StaticDepthConfig {
 
 class StaticDepthModel {
  public:
-  explicit StaticDepthModel(StaticDepthConfig config = {}) : config_(config) {}
+  // disparity_scale: fx * baseline_m (px m); when > 0 the model keeps the
+  // static disparity fb / depth beside the depth (disparity()).
+  explicit StaticDepthModel(StaticDepthConfig config = {}, double disparity_scale = 0)
+      : config_(config), fb_(disparity_scale) {}
   // Feeds one frame's depth (CV_32F metres, NaN = none). Returns the static depth.
   const cv::Mat& update(const cv::Mat& depth, TimePoint t);
   const cv::Mat& depth() const { return static_; }
+  // The static depth as disparity (CV_32F px, NaN where the depth is not a
+  // positive finite value), the value disparity_from_depth gives, kept up to
+  // date pixel by pixel where the static depth changed; empty when the
+  // disparity scale is 0 or no frame was fed. A frame's update may write it
+  // in place: a caller copies what it keeps beyond the next update.
+  const cv::Mat& disparity() const { return disparity_; }
   void reset();
 
  private:
+  void start(const cv::Mat& depth, TimePoint t);
+  float disparity_of(float z) const;
+  void follow(float c, float& st, std::uint16_t& far, double& since, double now) const;
   StaticDepthConfig config_;
+  double fb_;             // fx * baseline_m; 0: no disparity kept
   cv::Mat static_;        // CV_32F
+  cv::Mat disparity_;     // CV_32F, fb_ / static_
   cv::Mat farther_;       // CV_16U consecutive frames farther
   cv::Mat closer_since_;  // CV_64F seconds since start when the pixel first read closer (NaN = not)
   std::optional<TimePoint> start_;

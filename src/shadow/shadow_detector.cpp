@@ -3,6 +3,7 @@
 #include "depth_change.hpp"
 #include "frame_history.hpp"
 #include "noise_estimate.hpp"
+#include "point_box_sums.hpp"
 #include "probeless/shadow.hpp"
 #include "quantisation_noise.hpp"
 #include "sun_sky_ratio_vote.hpp"
@@ -194,7 +195,9 @@ struct ShadowDetector::Impl {
   shadow::RightView right_view;
   void reject_near_moving(ShadowFrameResult& out);
   void reject_grey_regions(ShadowFrameResult& out);
-  cv::Mat box_sums, box_integral;  // reject_grey_regions' work buffers
+  std::vector<shadow::BoxPoint> box_points;  // reject_grey_regions' work buffers
+  std::vector<cv::Vec4d> small_sums, wide_sums;
+  shadow::BoxSumScratch box_scratch;
   void reject_in_dense_moving(ShadowFrameResult& out);
   // The pass over the disparities (depth change and the moving object),
   // then the pass over the colours that classifies the changed pixels row by
@@ -631,24 +634,18 @@ void ShadowDetector::Impl::reject_non_lambertian(ShadowFrameResult& out) {
 void ShadowDetector::Impl::reject_grey_regions(ShadowFrameResult& out) {
   if (candidates.empty()) return;
   const int r = config.grey_region_radius_px;
-  // No margin: the box sums outside the candidates' bounds would be empty.
-  const cv::Rect box = candidate_bounds(candidates, 0, out.candidates.size());
-  box_sums.create(box.size(), CV_32FC4);
-  box_sums.setTo(cv::Scalar::all(0));
+  // The candidates are in row-scan order (classify_pixels); the box sums
+  // cost a few column sums per candidate (point_box_sums.hpp).
+  box_points.clear();
   for (const Candidate& c : candidates)
-    box_sums.at<cv::Vec4f>(c.y - box.y, c.x - box.x) = cv::Vec4f(c.shift[0], c.shift[1], c.shift_var, 1.0f);
-  cv::integral(box_sums, box_integral, CV_64F);
+    box_points.push_back({c.x, c.y, cv::Vec4d(c.shift[0], c.shift[1], c.shift_var, 1.0)});
+  const int cols = out.candidates.cols;
+  shadow::point_box_sums(box_points, cols, r, small_sums, box_scratch);
+  shadow::point_box_sums(box_points, cols, 2 * r, wide_sums, box_scratch);
   const double k2 = config.grey_k_sigma * config.grey_k_sigma;
   const double floor2 = config.min_chroma_shift * config.min_chroma_shift;
-  const int rows = box.height, cols = box.width;
   // Not grey at radius `radius`: enough candidates, and a mean shift beyond
   // both its noise and the floor.
-  const auto box_sum = [&](int cx, int cy, int radius) {
-    const int bx0 = std::max(cx - radius, 0), bx1 = std::min(cx + radius + 1, cols);
-    const int by0 = std::max(cy - radius, 0), by1 = std::min(cy + radius + 1, rows);
-    return cv::Vec4d(box_integral.at<cv::Vec4d>(by1, bx1) - box_integral.at<cv::Vec4d>(by0, bx1) -
-                     box_integral.at<cv::Vec4d>(by1, bx0) + box_integral.at<cv::Vec4d>(by0, bx0));
-  };
   // `near`: the mean shift of the candidate's own small box, which must lie
   // nearer the wide region's mean than grey (zero shift): a region that mixes
   // a shadow with a grey patch beside it has a mean shift, and the grey part
@@ -672,17 +669,16 @@ void ShadowDetector::Impl::reject_grey_regions(ShadowFrameResult& out) {
     return mr * mr + mb * mb >= floor2;
   };
   std::size_t kept = 0;
-  for (const Candidate& c : candidates) {
-    const int cx = c.x - box.x, cy = c.y - box.y;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const Candidate& c = candidates[i];
     // A candidate at a shadow's edge or in a sparse part of it (noise
     // rejected its neighbours) has few candidates in its box, and at 2-3 DN
     // their mean is not precise enough; the box of twice the radius holds
     // about four times as many, so half the noise on their mean. The floor
     // holds at both radii, so a grey region stays grey at either; at the
     // wider one the candidate's own box must look like the region.
-    const cv::Vec4d small = box_sum(cx, cy, r);
-    const bool grey =
-        !passes(small, nullptr) && !(noise_limited(small) && passes(box_sum(cx, cy, 2 * r), &small));
+    const cv::Vec4d& small = small_sums[i];
+    const bool grey = !passes(small, nullptr) && !(noise_limited(small) && passes(wide_sums[i], &small));
     if (grey) {
       ++out.counts.rejected_grey;
       out.classification.at<std::uint8_t>(c.y, c.x) = static_cast<std::uint8_t>(ShadowPixelClass::kGrey);
