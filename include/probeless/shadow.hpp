@@ -179,6 +179,13 @@ class ShadowDetector {
                             const cv::Mat& disparity, const cv::Mat& static_disparity = {},
                             const cv::Mat& right = {}, std::optional<double> exposure = std::nullopt);
 
+  // Hands back a result the caller no longer needs: the next process()
+  // writes its maps into these buffers, zeroed, instead of new ones, where
+  // nothing else refers to them any more (a map another header still shares
+  // is left to that header). Saves mapping and zeroing 1.2 MB a frame at
+  // 640x480.
+  void recycle(ShadowFrameResult&& old);
+
   // Forgets all buffered frames (call when the camera pose changes).
   void reset();
   std::size_t buffered_frames() const;

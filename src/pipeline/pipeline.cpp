@@ -43,6 +43,7 @@
 #include <deque>
 #include <mutex>
 #include <optional>
+#include <utility>
 
 namespace probeless {
 
@@ -399,7 +400,8 @@ struct Pipeline::Impl {
     geometry.normals_world = p.normals_world;
     geometry.vsky = static_scene.maps().vsky;
     geometry.disparity_search_px = p.search_px;
-    last_shadow = std::move(shadow);
+    // The frame before's maps become the next frame's (ShadowDetector::recycle).
+    shadows.recycle(std::exchange(last_shadow, std::move(shadow)));
     ms["total"] = p.prepare_ms + ms_since(start);
     return report;
   }

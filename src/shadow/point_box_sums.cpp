@@ -26,8 +26,10 @@ void check_points(const std::vector<BoxPoint>& points, int cols, int radius) {
 }  // namespace
 
 void point_box_sums(const std::vector<BoxPoint>& points, int cols, int radius, std::vector<cv::Vec4d>& sums,
-                    BoxSumScratch& scratch) {
+                    BoxSumScratch& scratch, const std::vector<std::uint8_t>* wanted) {
   check_points(points, cols, radius);
+  if (wanted != nullptr && wanted->size() != points.size())
+    throw InputError("point_box_sums", 0, "wanted must hold one flag per point");
   const std::size_t n = points.size();
   sums.assign(n, cv::Vec4d::all(0));
   scratch.column.assign(static_cast<std::size_t>(cols), cv::Vec4d::all(0));
@@ -49,6 +51,7 @@ void point_box_sums(const std::vector<BoxPoint>& points, int cols, int radius, s
     }
     std::size_t row_end = row_begin;
     for (; row_end < n && points[row_end].y == y; ++row_end) {
+      if (wanted != nullptr && (*wanted)[row_end] == 0) continue;
       const int x0 = std::max(points[row_end].x - radius, 0);
       const int x1 = std::min(points[row_end].x + radius, cols - 1);
       cv::Vec4d s = cv::Vec4d::all(0);

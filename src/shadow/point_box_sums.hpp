@@ -7,6 +7,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <cstdint>
 #include <vector>
 
 namespace probeless::shadow {
@@ -31,8 +32,10 @@ struct BoxSumScratch {
 // is then 2 radius + 1 column sums. A column whose last point leaves the
 // window is set to exact zero, so the rounding of values added and taken away
 // again does not carry past a gap in the column. Cost: O(points x radius),
-// whatever the image's size.
+// whatever the image's size. With `wanted` (one flag per point), only the
+// flagged points' sums are formed (the others are left zero): every point
+// still counts in the boxes of the flagged ones.
 void point_box_sums(const std::vector<BoxPoint>& points, int cols, int radius, std::vector<cv::Vec4d>& sums,
-                    BoxSumScratch& scratch);
+                    BoxSumScratch& scratch, const std::vector<std::uint8_t>* wanted = nullptr);
 
 }  // namespace probeless::shadow

@@ -64,6 +64,18 @@ cv::Rect candidate_bounds(const std::vector<Candidate>& candidates, int margin, 
          cv::Rect(cv::Point(0, 0), image);
 }
 
+// A zeroed CV_8UC1 map of `size`: `spare`'s buffer when only `spare` refers to
+// it (ShadowDetector::recycle), else a new one. `spare` is emptied.
+cv::Mat zeroed_map(cv::Mat& spare, cv::Size size) {
+  cv::Mat m = std::move(spare);
+  spare = cv::Mat();
+  const bool reusable = m.u != nullptr && m.u->refcount == 1 && m.size() == size && m.type() == CV_8UC1 &&
+                        m.isContinuous() && m.data == m.datastart;
+  if (!reusable) return cv::Mat::zeros(size, CV_8UC1);
+  m.setTo(0);
+  return m;
+}
+
 void check_inputs(std::int64_t index, const LinearImage& image, const cv::Mat& disparity) {
   const std::string at = frame_label(index);
   if (image.rgb.empty() || image.rgb.type() != CV_32FC3)
@@ -136,6 +148,7 @@ struct ShadowDetector::Impl {
 
   ShadowConfig config;
   shadow::FrameHistory history;
+  ShadowFrameResult spare;  // a result handed back (recycle): its maps' buffers
   shadow::NoiseScratch scratch;
   shadow::QuantisationNoise quantisation;
   std::vector<Candidate> candidates;  // non-grey candidates awaiting the vote
@@ -197,6 +210,7 @@ struct ShadowDetector::Impl {
   void reject_grey_regions(ShadowFrameResult& out);
   std::vector<shadow::BoxPoint> box_points;  // reject_grey_regions' work buffers
   std::vector<cv::Vec4d> small_sums, wide_sums;
+  std::vector<std::uint8_t> need_wide;
   shadow::BoxSumScratch box_scratch;
   void reject_in_dense_moving(ShadowFrameResult& out);
   // The pass over the disparities (depth change and the moving object),
@@ -242,6 +256,7 @@ ShadowDetector::ShadowDetector(ShadowDetector&&) noexcept = default;
 ShadowDetector& ShadowDetector::operator=(ShadowDetector&&) noexcept = default;
 
 void ShadowDetector::reset() { impl_->history.clear(); }
+void ShadowDetector::recycle(ShadowFrameResult&& old) { impl_->spare = std::move(old); }
 std::size_t ShadowDetector::buffered_frames() const { return impl_->history.size(); }
 const ShadowConfig& ShadowDetector::config() const { return impl_->config; }
 
@@ -315,10 +330,10 @@ void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearI
   out.intensity_noise_rel = noise.intensity_noise_rel;
 
   const cv::Size size = image.rgb.size();
-  out.verified = cv::Mat::zeros(size, CV_8UC1);
-  out.moving = cv::Mat::zeros(size, CV_8UC1);
-  out.candidates = cv::Mat::zeros(size, CV_8UC1);
-  out.classification = cv::Mat::zeros(size, CV_8UC1);
+  out.verified = zeroed_map(spare.verified, size);
+  out.moving = zeroed_map(spare.moving, size);
+  out.candidates = zeroed_map(spare.candidates, size);
+  out.classification = zeroed_map(spare.classification, size);
   surface = static_disparity.empty() ? ref.disparity : static_disparity;
   mark_depth_changes(disparity, noise);
   quantisation.configure(image.response, image.full_scale);
@@ -641,7 +656,6 @@ void ShadowDetector::Impl::reject_grey_regions(ShadowFrameResult& out) {
     box_points.push_back({c.x, c.y, cv::Vec4d(c.shift[0], c.shift[1], c.shift_var, 1.0)});
   const int cols = out.candidates.cols;
   shadow::point_box_sums(box_points, cols, r, small_sums, box_scratch);
-  shadow::point_box_sums(box_points, cols, 2 * r, wide_sums, box_scratch);
   const double k2 = config.grey_k_sigma * config.grey_k_sigma;
   const double floor2 = config.min_chroma_shift * config.min_chroma_shift;
   // Not grey at radius `radius`: enough candidates, and a mean shift beyond
@@ -668,6 +682,12 @@ void ShadowDetector::Impl::reject_grey_regions(ShadowFrameResult& out) {
     const double mr = sum[0] / n, mb = sum[1] / n;
     return mr * mr + mb * mb >= floor2;
   };
+  // The wide box only where the small one cannot decide (most of a
+  // shadow's candidates pass in their small box).
+  need_wide.resize(candidates.size());
+  for (std::size_t i = 0; i < candidates.size(); ++i)
+    need_wide[i] = !passes(small_sums[i], nullptr) && noise_limited(small_sums[i]) ? 1 : 0;
+  shadow::point_box_sums(box_points, cols, 2 * r, wide_sums, box_scratch, &need_wide);
   std::size_t kept = 0;
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     const Candidate& c = candidates[i];
@@ -678,7 +698,7 @@ void ShadowDetector::Impl::reject_grey_regions(ShadowFrameResult& out) {
     // holds at both radii, so a grey region stays grey at either; at the
     // wider one the candidate's own box must look like the region.
     const cv::Vec4d& small = small_sums[i];
-    const bool grey = !passes(small, nullptr) && !(noise_limited(small) && passes(wide_sums[i], &small));
+    const bool grey = !passes(small, nullptr) && !(need_wide[i] != 0 && passes(wide_sums[i], &small));
     if (grey) {
       ++out.counts.rejected_grey;
       out.classification.at<std::uint8_t>(c.y, c.x) = static_cast<std::uint8_t>(ShadowPixelClass::kGrey);

@@ -96,6 +96,19 @@ TEST(PointBoxSums, AColumnThatEmptiedCarriesNoRounding) {
   EXPECT_EQ(sums[2], cv::Vec4d(1.5, 0, 0, 2));
 }
 
+TEST(PointBoxSums, OnlyTheWantedSumsAreFormedWithEveryPointCounted) {
+  const std::vector<BoxPoint> points{{0, 0, {1, 0, 0, 1}}, {1, 0, {2, 0, 0, 1}}, {0, 1, {4, 0, 0, 1}}};
+  const std::vector<std::uint8_t> wanted{0, 1, 0};
+  BoxSumScratch scratch;
+  std::vector<cv::Vec4d> sums;
+  point_box_sums(points, 2, 1, sums, scratch, &wanted);
+  EXPECT_EQ(sums[0], cv::Vec4d::all(0));
+  EXPECT_EQ(sums[1], cv::Vec4d(7, 0, 0, 3));  // the unwanted points count in its box
+  EXPECT_EQ(sums[2], cv::Vec4d::all(0));
+  const std::vector<std::uint8_t> too_few{1};
+  EXPECT_THROW(point_box_sums(points, 2, 1, sums, scratch, &too_few), InputError);
+}
+
 TEST(PointBoxSums, NoPointsNoSums) {
   BoxSumScratch scratch;
   std::vector<cv::Vec4d> sums{cv::Vec4d::all(1)};

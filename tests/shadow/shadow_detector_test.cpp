@@ -61,6 +61,62 @@ TEST(ShadowDetector, FindsMovingShadowNoiseFree) {
   EXPECT_GE(s.recall(), 0.95);
 }
 
+bool same_map(const cv::Mat& a, const cv::Mat& b) {
+  return a.size() == b.size() && a.type() == b.type() && cv::countNonZero(a != b) == 0;
+}
+
+TEST(ShadowDetector, RecycledMapsGiveTheSameResultsInTheSameBuffers) {
+  // Every result handed back: each frame is written over the one before's
+  // maps (full of its shadow), and must read as a fresh detector's.
+  SyntheticScene scene;
+  ShadowDetector plain, recycling;
+  const uchar* last_verified = nullptr;
+  const uchar* last_classes = nullptr;
+  int reused = 0;
+  for (int i = 0; i < 8; ++i) {
+    const auto f = scene.render(i, 1);
+    const ShadowFrameResult want = plain.process(scene.t(i), i, f.image, f.disparity);
+    ShadowFrameResult got = recycling.process(scene.t(i), i, f.image, f.disparity);
+    ASSERT_EQ(got.compared, want.compared);
+    if (!got.compared) continue;
+    EXPECT_TRUE(same_map(got.verified, want.verified)) << "frame " << i;
+    EXPECT_TRUE(same_map(got.moving, want.moving)) << "frame " << i;
+    EXPECT_TRUE(same_map(got.candidates, want.candidates)) << "frame " << i;
+    EXPECT_TRUE(same_map(got.classification, want.classification)) << "frame " << i;
+    EXPECT_EQ(got.counts.verified, want.counts.verified);
+    EXPECT_GT(cv::countNonZero(got.verified), 0);
+    if (last_verified != nullptr) {
+      EXPECT_EQ(got.verified.data, last_verified) << "frame " << i;
+      EXPECT_EQ(got.classification.data, last_classes) << "frame " << i;
+      ++reused;
+    }
+    last_verified = got.verified.data;
+    last_classes = got.classification.data;
+    recycling.recycle(std::move(got));
+  }
+  EXPECT_EQ(reused, 5);  // frames 3..7
+}
+
+TEST(ShadowDetector, RecycleLeavesAMapSomeoneStillHolds) {
+  SyntheticScene scene;
+  ShadowDetector detector;
+  ShadowFrameResult r;
+  for (int i = 0; i < 3; ++i) {
+    const auto f = scene.render(i, 1);
+    r = detector.process(scene.t(i), i, f.image, f.disparity);
+  }
+  ASSERT_TRUE(r.compared);
+  const cv::Mat kept = r.verified;  // a header sharing the buffer
+  const cv::Mat before = kept.clone();
+  const uchar* moving = r.moving.data;
+  detector.recycle(std::move(r));
+  const auto f = scene.render(3, 1);
+  const ShadowFrameResult next = detector.process(scene.t(3), 3, f.image, f.disparity);
+  EXPECT_NE(next.verified.data, kept.data);  // a new buffer instead
+  EXPECT_TRUE(same_map(kept, before));       // and the shared one untouched
+  EXPECT_EQ(next.moving.data, moving);       // the unshared ones are reused
+}
+
 TEST(ShadowDetector, ObservationsCarryTheIlluminationRatio) {
   SyntheticScene scene;
   scene.noise_dn = 1.0;
