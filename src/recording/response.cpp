@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <vector>
 
@@ -39,31 +40,38 @@ double encode_value(double linear, const CameraResponse& response) {
 
 namespace {
 
+// Per encoded level: its linear value, and its flag bits as a table, so a
+// pixel costs six loads and no comparison: kPixelSaturated where the level is
+// at or above the saturation level, kLevelLit where at or above the dark level
+// (the same comparisons, made once per level instead of per pixel channel).
+constexpr std::uint8_t kLevelLit = 0x80;  // a level's "not dark" bit; never in a pixel's flags
+static_assert((kLevelLit & (kPixelSaturated | kPixelDark | kPixelNonFinite)) == 0);
+
 template <typename T>
 LinearImage linearise_integer(const cv::Mat& encoded, const CameraResponse& response,
                               const ResponseConfig& config, double full_scale) {
   const std::size_t levels = static_cast<std::size_t>(full_scale) + 1;
   std::vector<float> lut(levels);
-  for (std::size_t i = 0; i < levels; ++i)
-    lut[i] = static_cast<float>(linearise_value(static_cast<double>(i) / full_scale, response));
+  std::vector<std::uint8_t> level_flags(levels);
   const double sat = config.saturation_level * full_scale;
   const double dark = config.dark_level * full_scale;
+  for (std::size_t i = 0; i < levels; ++i) {
+    lut[i] = static_cast<float>(linearise_value(static_cast<double>(i) / full_scale, response));
+    const auto v = static_cast<double>(static_cast<T>(i));
+    level_flags[i] =
+        static_cast<std::uint8_t>((v >= sat ? kPixelSaturated : 0) | (v >= dark ? kLevelLit : 0));
+  }
   LinearImage out{cv::Mat(encoded.size(), CV_32FC3), cv::Mat(encoded.size(), CV_8UC1)};
   for (int y = 0; y < encoded.rows; ++y) {
     const auto* in = encoded.ptr<cv::Vec<T, 3>>(y);
     auto* rgb = out.rgb.ptr<cv::Vec3f>(y);
     auto* flags = out.flags.ptr<std::uint8_t>(y);
     for (int x = 0; x < encoded.cols; ++x) {
-      std::uint8_t f = 0;
-      bool all_dark = true;
-      for (int c = 0; c < 3; ++c) {
-        const T v = in[x][c];
-        rgb[x][c] = lut[v];
-        if (v >= sat) f |= kPixelSaturated;
-        if (v >= dark) all_dark = false;
-      }
-      if (all_dark) f |= kPixelDark;
-      flags[x] = f;
+      const T r = in[x][0], g = in[x][1], b = in[x][2];
+      rgb[x] = cv::Vec3f(lut[r], lut[g], lut[b]);
+      const std::uint8_t f = level_flags[r] | level_flags[g] | level_flags[b];
+      // Dark: no channel at or above the dark level.
+      flags[x] = static_cast<std::uint8_t>((f & kPixelSaturated) | ((f & kLevelLit) != 0 ? 0 : kPixelDark));
     }
   }
   out.response = response;

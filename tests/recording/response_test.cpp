@@ -46,3 +46,58 @@ TEST(Response, SixteenBitAndNonFinite) {
   EXPECT_TRUE(std::isfinite(linf.rgb.at<cv::Vec3f>(0, 0)[0]));
   EXPECT_THROW(linearise(cv::Mat(1, 1, CV_8UC1), {}), std::invalid_argument);
 }
+
+namespace {
+
+// The flags by their definition, channel by channel.
+std::uint8_t flags_by_definition(const cv::Vec3b& v, const ResponseConfig& c) {
+  std::uint8_t f = 0;
+  bool all_dark = true;
+  for (int i = 0; i < 3; ++i) {
+    if (v[i] >= c.saturation_level * 255.0) f |= kPixelSaturated;
+    if (v[i] >= c.dark_level * 255.0) all_dark = false;
+  }
+  return all_dark ? static_cast<std::uint8_t>(f | kPixelDark) : f;
+}
+
+}  // namespace
+
+TEST(Response, EveryEightBitLevelTakesItsValueAndFlags) {
+  // Each level in each channel, beside levels either side of both
+  // thresholds, which lie between levels (250.5, 7.5) and on one (8).
+  for (const ResponseConfig config : {ResponseConfig{}, ResponseConfig{250.5 / 255.0, 7.5 / 255.0}}) {
+    cv::Mat img(3, 256 * 3, CV_8UC3);
+    for (int x = 0; x < img.cols; ++x) {
+      const auto level = static_cast<std::uint8_t>(x / 3);
+      const auto other = static_cast<std::uint8_t>(x % 3 == 0 ? 0 : x % 3 == 1 ? 8 : 251);
+      img.at<cv::Vec3b>(0, x) = {level, other, 0};
+      img.at<cv::Vec3b>(1, x) = {other, 7, level};
+      img.at<cv::Vec3b>(2, x) = {level, level, level};
+    }
+    const CameraResponse srgb{CameraResponse::Kind::Srgb, 0};
+    const LinearImage lin = linearise(img, srgb, config);
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x) {
+        const cv::Vec3b v = img.at<cv::Vec3b>(y, x);
+        ASSERT_EQ(lin.flags.at<std::uint8_t>(y, x), flags_by_definition(v, config)) << y << ", " << x;
+        for (int c = 0; c < 3; ++c)
+          ASSERT_EQ(lin.rgb.at<cv::Vec3f>(y, x)[c], static_cast<float>(linearise_value(v[c] / 255.0, srgb)));
+      }
+  }
+}
+
+TEST(Response, SixteenBitThresholdsBetweenLevels) {
+  // Saturation at 65000.5 (between two levels), darkness at 100.
+  const ResponseConfig config{65000.5 / 65535.0, 100.0 / 65535.0};
+  cv::Mat img(1, 4, CV_16UC3);
+  img.at<cv::Vec<std::uint16_t, 3>>(0, 0) = {65000, 0, 0};  // below saturation, dark
+  img.at<cv::Vec<std::uint16_t, 3>>(0, 1) = {65001, 0, 0};  // saturated
+  img.at<cv::Vec<std::uint16_t, 3>>(0, 2) = {99, 99, 99};   // dark
+  img.at<cv::Vec<std::uint16_t, 3>>(0, 3) = {99, 100, 99};  // one channel at the dark level
+  const LinearImage lin = linearise(img, {CameraResponse::Kind::Linear, 0}, config);
+  EXPECT_EQ(lin.flags.at<std::uint8_t>(0, 0), 0);
+  EXPECT_EQ(lin.flags.at<std::uint8_t>(0, 1), kPixelSaturated);
+  EXPECT_EQ(lin.flags.at<std::uint8_t>(0, 2), kPixelDark);
+  EXPECT_EQ(lin.flags.at<std::uint8_t>(0, 3), 0);
+  EXPECT_FLOAT_EQ(lin.rgb.at<cv::Vec3f>(0, 1)[0], static_cast<float>(65001.0 / 65535.0));
+}
