@@ -382,7 +382,7 @@ struct Pipeline::Impl {
     report.timings_ms = p.timings_ms;
     auto& ms = report.timings_ms;
     update_static_scene(p, ms);
-    // Kept by the model where its depth changed (disparity_from_depth's values).
+    // Made by the model in its update (disparity_from_depth's values, no new map).
     const cv::Mat& disparity_static = static_depth.disparity();
     follow_search_range(p, disparity_static, ms);
     ShadowFrameResult shadow = detect_shadows(p, disparity_static, ms);

@@ -75,15 +75,16 @@ const cv::Mat& StaticDepthModel::update(const cv::Mat& depth, TimePoint t) {
     for (int x = 0; x < depth.cols; ++x) {
       const float c = cur[x];
       if (!std::isfinite(c)) continue;  // no measurement: keep what we know
-      const float before = st[x];
-      if (!std::isfinite(before)) {
+      if (!std::isfinite(st[x]))
         st[x] = c;
-      } else {
+      else
         follow(c, st[x], far[x], since[x], now);
-      }
-      // Only where the static depth moved (or was NaN) is its disparity redone.
-      if (disp != nullptr && st[x] != before) disp[x] = disparity_of(st[x]);
     }
+    // The running mean moves nearly every pixel every frame, so the row's
+    // disparity is redone whole while the row is in cache: a pass without
+    // branches per pixel, into the model's own buffer (no new map a frame).
+    if (disp != nullptr)
+      for (int x = 0; x < depth.cols; ++x) disp[x] = disparity_of(st[x]);
   }
   return static_;
 }

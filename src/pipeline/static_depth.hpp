@@ -38,9 +38,8 @@ class StaticDepthModel {
   const cv::Mat& update(const cv::Mat& depth, TimePoint t);
   const cv::Mat& depth() const { return static_; }
   // The static depth as disparity (CV_32F px, NaN where the depth is not a
-  // positive finite value), the value disparity_from_depth gives, kept up to
-  // date pixel by pixel where the static depth changed; empty when the
-  // disparity scale is 0 or no frame was fed. A frame's update may write it
+  // positive finite value), the value disparity_from_depth gives, made in
+  // the update's pass; empty when the disparity scale is 0 or no frame was fed. A frame's update may write it
   // in place: a caller copies what it keeps beyond the next update.
   const cv::Mat& disparity() const { return disparity_; }
   void reset();
