@@ -24,32 +24,39 @@ std::string check_frame(const Frame& f, const Rig& rig) {
   return "";
 }
 
+namespace {
+
+float median_of(std::vector<float>& v) {
+  const auto mid = v.begin() + static_cast<long>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+}  // namespace
+
+// On every 4th pixel of every 4th row: the luminance and each channel go
+// straight into a vector of their own, sized for the whole sample once.
 ExposureInput exposure_of(const LinearImage& img) {
-  std::vector<float> lum;
-  std::vector<cv::Vec3f> rgb;
   const int step = 4;
+  const std::size_t most = static_cast<std::size_t>((img.rgb.rows + step - 1) / step) *
+                           static_cast<std::size_t>((img.rgb.cols + step - 1) / step);
+  std::vector<float> lum, r, g, b;
+  for (std::vector<float>* v : {&lum, &r, &g, &b}) v->reserve(most);
   for (int y = 0; y < img.rgb.rows; y += step) {
     const auto* p = img.rgb.ptr<cv::Vec3f>(y);
     const auto* f = img.flags.ptr<std::uint8_t>(y);
     for (int x = 0; x < img.rgb.cols; x += step) {
       if (f[x] != 0) continue;
       lum.push_back(0.2126f * p[x][0] + 0.7152f * p[x][1] + 0.0722f * p[x][2]);
-      rgb.push_back(p[x]);
+      r.push_back(p[x][0]);
+      g.push_back(p[x][1]);
+      b.push_back(p[x][2]);
     }
   }
   ExposureInput e;
   if (lum.empty()) return e;
-  const std::size_t mid = lum.size() / 2;
-  std::nth_element(lum.begin(), lum.begin() + static_cast<long>(mid), lum.end());
-  e.level = lum[mid];
-  cv::Vec3d med;
-  for (int c = 0; c < 3; ++c) {
-    std::vector<float> ch(rgb.size());
-    for (std::size_t i = 0; i < rgb.size(); ++i) ch[i] = rgb[i][c];
-    std::nth_element(ch.begin(), ch.begin() + static_cast<long>(mid), ch.end());
-    med[c] = ch[mid];
-  }
-  e.frame_median = med;
+  e.level = median_of(lum);
+  e.frame_median = cv::Vec3d(median_of(r), median_of(g), median_of(b));
   return e;
 }
 

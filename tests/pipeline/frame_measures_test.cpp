@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 using namespace probeless;
 
@@ -58,6 +60,28 @@ TEST(ExposureOf, IsTheMedianOfTheUsablePixels) {
   const ExposureInput e = exposure_of(img);
   EXPECT_NEAR(e.level, 0.2126 * 0.2 + 0.7152 * 0.4 + 0.0722 * 0.6, 1e-6);
   EXPECT_NEAR(e.frame_median[2], 0.6, 1e-6);
+}
+
+TEST(ExposureOf, TheUpperMedianOfEachChannelOnTheSubsample) {
+  // Only every 4th pixel of every 4th row counts: a 5 x 4 sample of a
+  // 17 x 13 image (x, y = 0, 4, 8, 12, 16 and 0, 4, 8, 12), each sampled
+  // pixel a distinct value; the others are set far off and must not count.
+  LinearImage img = uniform_linear(17, 13, {100, 100, 100});
+  std::vector<float> red;
+  for (int y = 0; y < 13; y += 4)
+    for (int x = 0; x < 17; x += 4) {
+      const float v = static_cast<float>(x + 17 * y);
+      img.rgb.at<cv::Vec3f>(y, x) = cv::Vec3f(v, 2 * v, 1000 - v);
+      red.push_back(v);
+    }
+  std::sort(red.begin(), red.end());
+  const float median = red[red.size() / 2];  // 20 values: the 11th smallest
+  const ExposureInput e = exposure_of(img);
+  EXPECT_FLOAT_EQ(static_cast<float>(e.frame_median[0]), median);
+  EXPECT_FLOAT_EQ(static_cast<float>(e.frame_median[1]), 2 * median);
+  EXPECT_FLOAT_EQ(static_cast<float>(e.frame_median[2]), 1000 - red[red.size() / 2 - 1]);  // reversed order
+  EXPECT_FLOAT_EQ(static_cast<float>(e.level),
+                  0.2126f * median + 0.7152f * 2 * median + 0.0722f * (1000 - median));
 }
 
 TEST(ExposureOf, AllFlaggedLeavesTheDefault) {
