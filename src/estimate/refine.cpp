@@ -380,4 +380,34 @@ FitResult refine_fit(const std::vector<const Sample*>& inliers, const ModelParam
   return out;
 }
 
+CircumsolarStep circumsolar_step(const std::vector<const Sample*>& samples, const ModelParams& at,
+                                 const FitOptions& o) {
+  CircumsolarStep out;
+  if (samples.empty()) return out;
+  Layout L;
+  L.level = o.fit_level;
+  L.gradient = false;
+  L.halo = true;
+  ModelParams p = at;
+  p.g = 0;
+  p.h = 0;
+  Normal n;
+  evaluate_cost(samples, p, L, o, n);
+  if (!n.ok) return out;
+  accumulate_normal(samples, p, L, o, n);
+  const Mat h_inv = pseudo_inverse(n.H);
+  const int ih = L.h();
+  if (!(h_inv(ih, ih) > 0)) return out;
+  const Vec step = -h_inv * n.grad;
+  double rss = 0, wsum = 0;
+  const Terms* t = n.terms.data();
+  for (const Sample* s : samples)
+    for (int c = 0; c < 3; ++c, ++t) rss += s->weight * t->e * t->e, wsum += s->weight;
+  const double var = std::max(rss / std::max(1.0, wsum - L.size()), 1e-12);
+  out.h = step[ih];
+  out.sigma_h = std::sqrt(h_inv(ih, ih) * var);
+  out.ok = std::isfinite(out.h) && std::isfinite(out.sigma_h);
+  return out;
+}
+
 }  // namespace probeless::estimate_detail

@@ -73,6 +73,21 @@ struct FitResult {
 
 FitResult refine_fit(const std::vector<const Sample*>& inliers, const ModelParams& init, const FitOptions& o);
 
+// One undamped Gauss-Newton step in all of o's parameters plus the
+// circumsolar h, from `at` with h = 0 (at: a fit without h, the uniform
+// sky's solution): the normal equations' minimum h_step and its
+// independent-sample sigma (the residual variance times (J^T W J)^-1 at h).
+// At a solution of the other parameters the step's h is the score test's
+// estimate, the minimum of the cost's quadratic model along h with the
+// other parameters following (their gradient is zero there). ok false
+// where the model is undefined at `at` or h is not identifiable.
+struct CircumsolarStep {
+  bool ok = false;
+  double h = NAN, sigma_h = NAN;
+};
+CircumsolarStep circumsolar_step(const std::vector<const Sample*>& samples, const ModelParams& at,
+                                 const FitOptions& o);
+
 // The model at fixed parameters, exp() hoisted out of the per-sample loops.
 struct Predictor {
   Predictor(const ModelParams& p, LightModel model);

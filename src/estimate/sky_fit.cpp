@@ -30,12 +30,26 @@ struct GradientFit {
   double bic = INFINITY;
   int terms = 0;           // sky parameters fitted (g and/or h)
   bool darkening = false;  // h fitted, and not a brightening
+  bool step_only = false;  // h judged by circumsolar_step alone, not fitted
 };
 
 // Fitted from the uniform solution (g and h from the last fit when it had the
 // same kind of vote): each sky term adds one parameter to the uniform model.
-// With h, the sign is judged first without the cluster-robust sigma (a pass
-// over the samples): an h <= 0 cannot be a brightening whatever its sigma.
+// With h, the sign is judged first, by one Gauss-Newton step from the uniform
+// solution at h = 0 (circumsolar_step), and only when that step brightens by
+// the fit without the cluster-robust sigma (a pass over the samples): an
+// h <= 0 cannot be a brightening whatever its sigma.
+//
+// Why the step's sign suffices: at the uniform solution the cost's slope in
+// the other parameters is (nearly) zero, so the step's h is the minimum of
+// the cost's quadratic model along h with log k (and log S) following, and
+// its sign is that of the profile cost's descent at h = 0 (the score test).
+// With a profile unimodal in h (the log ratio is smooth in h, and the Cauchy
+// weights of inliers are near 1), a step that does not brighten means a
+// minimum at h <= 0, which the fit would reject. The step is also the more
+// cautious of the two: the fitted h is 1.2-4x the step's, of the same sign,
+// on every courtyard-demo frame (step -0.02..-0.44, fit -0.06..-0.68), so
+// the step errs towards fitting.
 GradientFit fit_nonuniform(const FrameContext& ctx, const Attempt& chosen, int level_params, bool gradient,
                            bool circumsolar) {
   const FitResult& uni = chosen.uni;
@@ -52,6 +66,15 @@ GradientFit fit_nonuniform(const FrameContext& ctx, const Attempt& chosen, int l
   GradientFit out;
   out.terms = (gradient ? 1 : 0) + (circumsolar ? 1 : 0);
   if (circumsolar) {
+    const CircumsolarStep step = circumsolar_step(ctx.buffers.fit_set, uni.params, fo);
+    if (step.ok && !(step.h > 0)) {
+      out.fit.ok = true;
+      out.fit.params = uni.params;
+      out.fit.params.h = step.h;
+      out.fit.sigma_h = step.sigma_h;
+      out.darkening = out.step_only = true;
+      return out;
+    }
     fo.uncertainty = false;
     out.fit = refine_fit(ctx.buffers.fit_set, init, fo);
     if (!out.fit.ok) return out;
@@ -86,7 +109,7 @@ GradientFit best_nonuniform(const FrameContext& ctx, const Attempt& chosen, int 
       if (!said) {
         why << "; circumsolar h = " << f.fit.params.h;
         if (std::isfinite(f.fit.sigma_h)) why << " +- " << f.fit.sigma_h;
-        why << " is no brightening";
+        why << (f.step_only ? " (one step from the uniform sky, not fitted)" : "") << " is no brightening";
       }
       said = true;
       return false;

@@ -139,7 +139,36 @@ TEST(SkyFit, ANegativeCircumsolarExcessIsNoSky) {
     const SkyFit s = choose_sky(ctx, a, choice);
     EXPECT_EQ(s.model, LightModel::SunUniformSky) << s.why;
     EXPECT_NE(s.why.find("is no brightening"), std::string::npos) << s.why;
+    // Judged by one Gauss-Newton step from the uniform sky: h is not fitted.
+    EXPECT_NE(s.why.find("not fitted) is no brightening"), std::string::npos) << s.why;
   }
+}
+
+// Under a uniform sky h is 0 up to noise: where one Gauss-Newton step from
+// the uniform solution does not brighten, h is not fitted (and the uniform sky
+// stays); where it does, h is fitted. Over the seeds both happen.
+TEST(SkyFit, AUniformSkySkipsTheCircumsolarFitWhereItsStepDoesNotBrighten) {
+  SyntheticOptions o;
+  o.moment_lo = o.moment_hi = 0.5;
+  int skipped = 0, fitted = 0;
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    o.seed = seed;
+    FrameFixture f(SyntheticLight{}, o);
+    const FrameContext ctx = f.context();
+    const Attempt a = refined_ratio(ctx);
+    SkyModelChoice choice;
+    const SkyFit s = choose_sky(ctx, a, choice);
+    EXPECT_EQ(s.model, LightModel::SunUniformSky) << seed << ": " << s.why;
+    // choose_sky's own fit_set: the chosen attempt's inliers, strided.
+    const FitOptions fo = fit_options(ctx, a.inliers, a.uni.params, a.lines, a.fixed_level);
+    const CircumsolarStep step = circumsolar_step(ctx.buffers.fit_set, a.uni.params, fo);
+    ASSERT_TRUE(step.ok) << seed;
+    const bool skip = s.why.find("not fitted) is no brightening") != std::string::npos;
+    EXPECT_EQ(skip, !(step.h > 0)) << seed << ": step " << step.h << "; " << s.why;
+    (skip ? skipped : fitted) += 1;
+  }
+  EXPECT_GT(skipped, 0);
+  EXPECT_GT(fitted, 0);
 }
 
 TEST(SkyFit, ConstantMomentsSkipTheGradient) {

@@ -124,6 +124,39 @@ TEST(Refine, WithoutUncertaintyTheParametersAreTheSame) {
   }
 }
 
+// One Gauss-Newton step in h from the uniform sky's solution has the sign of
+// the fitted h, a brightening (h = 1) as a darkening (h = -0.5), and is no
+// larger than it: the sign test that spares the circumsolar fit.
+TEST(Refine, TheCircumsolarStepHasTheFittedSign) {
+  for (const double truth : {1.0, -0.5}) {
+    test::SyntheticLight L;
+    L.circumsolar = truth;
+    test::SyntheticOptions o;
+    o.noise = 0.01;
+    o.moment_lo = o.moment_hi = 0.5;
+    const auto s = prepared(L, o);
+    std::vector<const Sample*> ptr;
+    for (const auto& x : s) ptr.push_back(&x);
+    ModelParams init;
+    init.indirect = false;
+    for (int c = 0; c < 3; ++c) init.log_k[c] = std::log(L.k[c]);
+    FitOptions fo;
+    const FitResult uni = refine_fit(ptr, init, fo);
+    ASSERT_TRUE(uni.ok);
+    const CircumsolarStep step = circumsolar_step(ptr, uni.params, fo);
+    fo.model = LightModel::SunGradientSky;
+    fo.fit_gradient = false;
+    fo.fit_circumsolar = true;
+    const FitResult with_h = refine_fit(ptr, uni.params, fo);
+    ASSERT_TRUE(step.ok && with_h.ok) << truth;
+    EXPECT_EQ(step.h > 0, truth > 0) << step.h;
+    EXPECT_EQ(with_h.params.h > 0, truth > 0) << with_h.params.h;
+    EXPECT_LE(std::abs(step.h), std::abs(with_h.params.h) * 1.05) << step.h << " " << with_h.params.h;
+    EXPECT_GT(step.sigma_h, 0);
+    EXPECT_LT(step.sigma_h, std::abs(step.h)) << truth;
+  }
+}
+
 TEST(Refine, MatchesBruteForceMinimumPerChannel) {
   NoisyFit fit;
   const auto& L = fit.L;
