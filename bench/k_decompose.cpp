@@ -11,7 +11,13 @@
 // background's ("colour outline"). Prints, per variant, the signed error of the median
 // k per channel and the mean relative bias of the samples' V_sky (shadowed and
 // lit) against the reference march at the same pixels, and the shadowed
-// ground's albedo measured from the truth alone (add_ground_albedo).
+// ground's albedo measured from the truth alone (add_ground_albedo). For the
+// plain stereo variant it also splits the gathered G by what its rays land on
+// (the truth's object ids and moving object: share of G and of the
+// hemisphere), and runs variants whose gather takes the truth's
+// non-Lambertian object as unseen (the fill) or the moving object as unseen
+// or black (its image shows the side the camera faces, not the side its
+// shadow sees).
 //
 //   k_decompose DIR [--preset P] [--steps 12,48] [--reference-dirs 256] [--margin REL]
 //               [--noise-sigmas N] [--albedo A] [--only-stereo]
@@ -37,6 +43,8 @@
 #include "probeless/sun.hpp"
 #include "probeless/truth.hpp"
 
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -44,6 +52,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <numbers>
@@ -70,7 +79,15 @@ struct Variant {
   int steps = 12;
   bool indirect = true;
   bool reference_vsky = false;  // V_sky and M of every sample from the reference march
+  // 0: the gather maps as they are; else the colour of the truth's pixels of
+  // one kind replaced (FrameData::maps_replaced[exclude - 1]).
+  int exclude = 0;
 };
+
+// The replacements a variant can gather with (the truth's pixels of a kind).
+const char* const kReplacements[] = {"non-Lambertian as fill", "moving object as fill", "moving object as 0",
+                                     "moving object + non-Lambertian as 0"};
+constexpr int kReplacementCount = 4;
 
 // What the tool keeps of a frame: its linear image and both geometries, full
 // resolution and as the gather maps the pipeline would march.
@@ -82,6 +99,9 @@ struct FrameData {
   cv::Mat depth_shadow;             // stereo depth with the truth's on the moving object's shadow
   cv::Mat depth_outline;            // stereo depth, the spill of the silhouette replaced by the static depth
   GatherMaps maps[kGeometries][2];  // [depth source][normal source]
+  GatherMaps maps_replaced[kReplacementCount];  // stereo maps with kReplacements' colours
+  cv::Mat glossy, wet;                          // CV_32F 0/1: the truth's non-Lambertian object, wet patches
+  std::vector<cv::Mat> kinds;                   // CV_32F 0/1 per HitKind: what the left pixel shows
   double exposure_factor = 1;
 };
 
@@ -91,6 +111,20 @@ struct VariantState {
   std::array<std::vector<double>, 3> k_rel;  // k / k_true per sun frame
   double vs_bias_sum = 0, vl_bias_sum = 0;   // sum of V / V_ref - 1 over frames
   int vbias_frames = 0;
+  // Sums over the samples of the gathered G (shadowed, lit), of its part from
+  // rays that land on the non-Lambertian object / wet patches, and of the
+  // cosine-weighted share of the hemisphere those rays take.
+  struct Source {
+    cv::Vec3d g_part{0, 0, 0};
+    double solid = 0;
+  };
+  cv::Vec3d g_sum[2] = {{0, 0, 0}, {0, 0, 0}};
+  Source glossy[2], wet[2];
+  std::vector<Source> kinds[2];  // per HitKind
+  long long g_samples = 0;
+  // Sums of G_s / P_shadow and of the non-Lambertian part over it: times
+  // albedo / pi, G's share of the shadowed light (pi P / albedo = irradiance).
+  cv::Vec3d g_over_p{0, 0, 0}, glossy_over_p{0, 0, 0};
   long long samples = 0;
 };
 
@@ -107,6 +141,9 @@ std::vector<Variant> variants(const std::vector<int>& steps) {
     for (const bool g : {true, false}) {
       const std::string gs = g ? "" : ", G off";
       out.push_back({"stereo" + st + gs, Geometry::Stereo, Geometry::Stereo, Pixels::Pipeline, s, g, false});
+      for (int r = 0; g && r < kReplacementCount; ++r)
+        out.push_back({std::string("stereo, ") + kReplacements[r] + st, Geometry::Stereo, Geometry::Stereo,
+                       Pixels::Pipeline, s, g, false, r + 1});
       out.push_back(
           {"stereo, ref V" + st + gs, Geometry::Stereo, Geometry::Stereo, Pixels::Pipeline, s, g, true});
       out.push_back({"stereo, truth at walker" + st + gs, Geometry::StereoTruthWalker, Geometry::Stereo,
@@ -305,9 +342,69 @@ cv::Mat outline_depth(const cv::Mat& stereo, const cv::Mat& linear, TimePoint t,
   return out;
 }
 
+// What a gathered ray can land on, from truth/object_id.png and the
+// frame's occluder mask (the moving object counts before the static ids).
+const char* const kHitKinds[] = {"ground", "walls", "other static", "non-Lambertian", "moving object"};
+constexpr int kHitKindCount = 5;
+
+std::vector<cv::Mat> hit_kinds(const Truth& truth, std::size_t i, const cv::Mat& glossy) {
+  const cv::Mat ids = cv::imread((truth.dir / "truth" / "object_id.png").string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat walker = truth_mask(truth, "occluder", i);
+  if (ids.empty() || ids.type() != CV_8UC1 || walker.empty()) return {};
+  std::vector<cv::Mat> out(kHitKindCount);
+  for (auto& m : out) m = cv::Mat(ids.size(), CV_32F, cv::Scalar(0));
+  for (int y = 0; y < ids.rows; ++y)
+    for (int x = 0; x < ids.cols; ++x) {
+      const int id = ids.at<std::uint8_t>(y, x);
+      int k = -1;
+      if (walker.at<std::uint8_t>(y, x))
+        k = 4;
+      else if (!glossy.empty() && glossy.at<float>(y, x) > 0)
+        k = 3;
+      else if (id == 1 || id >= 200)
+        k = 0;
+      else if (id == 2 || id == 3)
+        k = 1;
+      else if (id > 0)
+        k = 2;
+      if (k >= 0) out[static_cast<std::size_t>(k)].at<float>(y, x) = 1;
+    }
+  return out;
+}
+
+// 1 where truth/object_id.png shows one of truth.json's
+// scene.non_lambertian_object_ids (CV_32F; empty when there are none).
+cv::Mat non_lambertian_mask(const Truth& truth) {
+  std::ifstream in(truth.dir / "truth.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const auto scene = j.find("scene");
+  if (scene == j.end() || !scene->contains("non_lambertian_object_ids")) return {};
+  const cv::Mat ids = cv::imread((truth.dir / "truth" / "object_id.png").string(), cv::IMREAD_UNCHANGED);
+  if (ids.empty() || ids.type() != CV_8UC1) return {};
+  cv::Mat out(ids.size(), CV_32F, cv::Scalar(0));
+  for (const auto& id : (*scene)["non_lambertian_object_ids"]) out.setTo(1.0f, ids == id.get<int>());
+  return out;
+}
+
+// The gather maps with the colour `value` where any full-resolution pixel of
+// a map pixel is in `mask` (NaN: the gather takes the fill colour there).
+GatherMaps with_colour(const GatherMaps& maps, const cv::Mat& mask, float value) {
+  GatherMaps out = maps;
+  if (mask.empty()) return out;
+  out.linear_rgb = maps.linear_rgb.clone();
+  cv::Mat m;
+  cv::resize(mask, m, maps.linear_rgb.size(), 0, 0, cv::INTER_AREA);
+  out.linear_rgb.setTo(cv::Scalar::all(value), m > 0);
+  return out;
+}
+
 FrameData frame_data(const Frame& f, const Pipeline& pipeline, const Truth& truth, const Rig& rig,
-                     const PipelineConfig& cfg, std::size_t i, StaticBackground& bg) {
+                     const PipelineConfig& cfg, std::size_t i, StaticBackground& bg, const cv::Mat& glossy) {
   FrameData d;
+  d.glossy = glossy;
+  d.kinds = hit_kinds(truth, i, glossy);
+  const cv::Mat wet = truth_mask(truth, "wet", i);
+  if (!wet.empty()) wet.convertTo(d.wet, CV_32F, 1.0 / 255);
   d.t = f.t;
   d.image = linearise(f.left, rig.camera.response, response_config(cfg));
   d.linear = d.image.rgb;
@@ -338,7 +435,81 @@ FrameData frame_data(const Frame& f, const Pipeline& pipeline, const Truth& trut
     for (int b = 0; b < 2; ++b)
       d.maps[a][b] = make_gather_maps(static_cast<std::int64_t>(i), f.t, cfg.gather_scale, rig.camera,
                                       rig.pose, *depth[a], *normals[b], d.linear);
+  const cv::Mat none;
+  const cv::Mat& walker = d.kinds.empty() ? none : d.kinds[4];
+  cv::Mat both = walker.empty() ? glossy : (glossy.empty() ? walker : cv::max(walker, glossy));
+  d.maps_replaced[0] = with_colour(d.maps[0][0], glossy, NAN);
+  d.maps_replaced[1] = with_colour(d.maps[0][0], walker, NAN);
+  d.maps_replaced[2] = with_colour(d.maps[0][0], walker, 0);
+  d.maps_replaced[3] = with_colour(d.maps[0][0], both, 0);
   return d;
+}
+
+// The part of each sample's gathered G that comes from rays landing on the
+// pixels of `mask` (CV_32F 0..1, full resolution), and the cosine-weighted
+// share of the hemisphere they take: the gather of the colour times the mask
+// and of the mask itself, with a zero fill (unseen directions bring nothing).
+void add_source(VariantState::Source& out, const std::vector<cv::Point>& px, const GatherMaps& maps,
+                const cv::Mat& mask, const VskyConfig& gather) {
+  if (mask.empty() || px.empty()) return;
+  cv::Mat m, m3, part;
+  cv::resize(mask, m, maps.linear_rgb.size(), 0, 0, cv::INTER_AREA);
+  cv::merge(std::vector<cv::Mat>{m, m, m}, m3);
+  part = maps.linear_rgb.mul(m3);
+  const cv::Vec3f zero(0, 0, 0);
+  const auto g =
+      gather_hemisphere(px, maps.depth, maps.normals_world, part, maps.camera, maps.pose, gather, zero);
+  const auto w =
+      gather_hemisphere(px, maps.depth, maps.normals_world, m3, maps.camera, maps.pose, gather, zero);
+  for (std::size_t j = 0; j < px.size(); ++j) {
+    if (!std::isfinite(g[j].indirect[0]) || !std::isfinite(w[j].indirect[0])) continue;
+    out.g_part += cv::Vec3d(g[j].indirect);
+    out.solid += w[j].indirect[0] / std::numbers::pi;
+  }
+}
+
+// Where the samples' gathered G comes from (the plain stereo variant only).
+void add_g_sources(VariantState& vs, const std::vector<ShadowSample>& samples, const FrameData& now,
+                   const FrameData& lit, const VskyConfig& gather) {
+  std::vector<cv::Point> px[2];
+  for (const auto& s : samples) {
+    if (!std::isfinite(s.indirect_shadowed[0]) || !std::isfinite(s.indirect_lit[0])) continue;
+    px[0].push_back(now.maps[0][0].to_map(s.x, s.y));
+    px[1].push_back(lit.maps[0][0].to_map(s.x, s.y));
+    vs.g_sum[0] += cv::Vec3d(s.indirect_shadowed);
+    vs.g_sum[1] += cv::Vec3d(s.indirect_lit);
+    ++vs.g_samples;
+    for (int c = 0; c < 3; ++c) vs.g_over_p[c] += s.indirect_shadowed[c] / std::max(1e-6f, s.shadow[c]);
+  }
+  const FrameData* f[2] = {&now, &lit};
+  for (int k = 0; k < 2; ++k) {
+    add_source(vs.wet[k], px[k], f[k]->maps[0][0], f[k]->wet, gather);
+    vs.kinds[k].resize(f[k]->kinds.size());
+    for (std::size_t h = 0; h < f[k]->kinds.size(); ++h)
+      add_source(vs.kinds[k][h], px[k], f[k]->maps[0][0], f[k]->kinds[h], gather);
+    if (k == 1 || f[k]->glossy.empty() || px[k].empty()) {
+      add_source(vs.glossy[k], px[k], f[k]->maps[0][0], f[k]->glossy, gather);
+      continue;
+    }
+    // The shadowed frame's part per sample, for its share of the shadowed light.
+    VariantState::Source before = vs.glossy[0];
+    cv::Mat m, m3;
+    cv::resize(f[k]->glossy, m, f[k]->maps[0][0].linear_rgb.size(), 0, 0, cv::INTER_AREA);
+    cv::merge(std::vector<cv::Mat>{m, m, m}, m3);
+    const GatherMaps& mp = f[k]->maps[0][0];
+    const auto g = gather_hemisphere(px[k], mp.depth, mp.normals_world, mp.linear_rgb.mul(m3), mp.camera,
+                                     mp.pose, gather, cv::Vec3f(0, 0, 0));
+    std::size_t j = 0;
+    for (const auto& s : samples) {
+      if (!std::isfinite(s.indirect_shadowed[0]) || !std::isfinite(s.indirect_lit[0])) continue;
+      for (int c = 0; c < 3; ++c)
+        if (std::isfinite(g[j].indirect[c]))
+          vs.glossy_over_p[c] += g[j].indirect[c] / std::max(1e-6f, s.shadow[c]);
+      ++j;
+    }
+    add_source(before, px[k], mp, f[k]->glossy, gather);
+    vs.glossy[0] = before;
+  }
 }
 
 void step_variant(VariantState& vs, const Args& args, const PipelineConfig& cfg, const Rig& rig,
@@ -366,7 +537,14 @@ void step_variant(VariantState& vs, const Args& args, const PipelineConfig& cfg,
     sc.gather.steps = v.steps;
     if (args.margin >= 0) sc.gather.noise_margin_rel = args.margin;
     if (args.noise_sigmas >= 0) sc.gather.noise_sigmas = args.noise_sigmas;
-    samples = build_samples(*shadows, normals, now.maps[g][n], &frames.at(lit_index).maps[g][n], sc);
+    if (v.exclude > 0)
+      samples = build_samples(*shadows, normals, now.maps_replaced[v.exclude - 1],
+                              &frames.at(lit_index).maps_replaced[v.exclude - 1], sc);
+    else
+      samples = build_samples(*shadows, normals, now.maps[g][n], &frames.at(lit_index).maps[g][n], sc);
+    if (v.geometry == Geometry::Stereo && !n && v.indirect && !v.reference_vsky && !v.exclude &&
+        v.pixels == Pixels::Pipeline)
+      add_g_sources(vs, samples, now, frames.at(lit_index), sc.gather);
     VskyConfig ref = vsky_config(cfg);
     ref.directions = args.reference_dirs;
     ref.steps = 96;
@@ -416,10 +594,11 @@ int run(int argc, char** argv) {
   std::map<std::size_t, FrameData> frames;
   std::array<std::vector<double>, 3> albedo;  // the shadowed ground's, from the truth
   StaticBackground background;
+  const cv::Mat glossy = non_lambertian_mask(truth);
   for (std::size_t i = 0; i < reader.size(); ++i) {
     const Frame f = reader.load(i);
     pipeline.process(f);
-    frames[i] = frame_data(f, pipeline, truth, rig, cfg, i, background);
+    frames[i] = frame_data(f, pipeline, truth, rig, cfg, i, background, glossy);
     while (!frames.empty() && frames.begin()->first + 8 < i) frames.erase(frames.begin());
     const ShadowFrameResult& sh = pipeline.last_shadows();
     ShadowEvidence ev;
@@ -439,6 +618,38 @@ int run(int argc, char** argv) {
                 100 * (median(s.k_rel[0]) - 1), 100 * (median(s.k_rel[1]) - 1),
                 100 * (median(s.k_rel[2]) - 1), s.vbias_frames ? 100 * s.vs_bias_sum / s.vbias_frames : NAN,
                 s.vbias_frames ? 100 * s.vl_bias_sum / s.vbias_frames : NAN, s.samples);
+  }
+  for (const auto& s : states) {
+    if (!s.g_samples) continue;
+    std::printf(
+        "  where %s's gathered G comes from (%lld samples; share of G R/G/B %%, of the hemisphere %%):\n",
+        s.v.name.c_str(), s.g_samples);
+    const char* frame[2] = {"shadowed", "lit"};
+    for (int k = 0; k < 2; ++k) {
+      const cv::Vec3d& t = s.g_sum[k];
+      const auto& a = s.glossy[k];
+      const auto& b = s.wet[k];
+      std::printf("    %-8s non-Lambertian %5.1f %5.1f %5.1f (%4.1f)   wet %5.1f %5.1f %5.1f (%4.1f)\n",
+                  frame[k], 100 * a.g_part[0] / t[0], 100 * a.g_part[1] / t[1], 100 * a.g_part[2] / t[2],
+                  100 * a.solid / s.g_samples, 100 * b.g_part[0] / t[0], 100 * b.g_part[1] / t[1],
+                  100 * b.g_part[2] / t[2], 100 * b.solid / s.g_samples);
+    }
+    for (int k = 0; k < 2; ++k)
+      for (std::size_t h = 0; h < s.kinds[k].size(); ++h) {
+        const auto& q = s.kinds[k][h];
+        const cv::Vec3d& t = s.g_sum[k];
+        std::printf("    %-8s on %-15s %5.1f %5.1f %5.1f (%4.1f)\n", frame[k], kHitKinds[h],
+                    100 * q.g_part[0] / t[0], 100 * q.g_part[1] / t[1], 100 * q.g_part[2] / t[2],
+                    100 * q.solid / s.g_samples);
+      }
+    const double a[3] = {median(albedo[0]), median(albedo[1]), median(albedo[2])};
+    const double n = static_cast<double>(s.g_samples) * std::numbers::pi;
+    std::printf(
+        "    G_s's share of the shadowed light at the truth's albedo (R/G/B %%): %.1f %.1f %.1f, of which "
+        "non-Lambertian %.1f %.1f %.1f\n",
+        100 * a[0] * s.g_over_p[0] / n, 100 * a[1] * s.g_over_p[1] / n, 100 * a[2] * s.g_over_p[2] / n,
+        100 * a[0] * s.glossy_over_p[0] / n, 100 * a[1] * s.glossy_over_p[1] / n,
+        100 * a[2] * s.glossy_over_p[2] / n);
   }
   std::printf("  shadowed ground's albedo from the truth (R/G/B, median of %zu pixels): %.3f %.3f %.3f\n",
               albedo[0].size(), median(albedo[0]), median(albedo[1]), median(albedo[2]));
