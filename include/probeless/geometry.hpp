@@ -65,8 +65,10 @@ cv::Mat compute_disparity(const cv::Mat& left_rgb, const cv::Mat& right_rgb, con
 
 // ------------------------------------------------------------ depth, points
 // depth = fx * baseline / disparity (metres along camera z); NaN where the
-// disparity is zero, negative, NaN or Inf.
-cv::Mat depth_from_disparity(const cv::Mat& disparity, const CameraIntrinsics& camera);
+// disparity is zero, negative, NaN or Inf. Written into out's buffer when out
+// is CV_32F of the disparity's size (every pixel is written; the caller must
+// be its only user), else into a new one.
+cv::Mat depth_from_disparity(const cv::Mat& disparity, const CameraIntrinsics& camera, cv::Mat out = {});
 // The inverse: disparity = fx * baseline / depth (px); NaN where the depth is
 // not a positive finite number.
 cv::Mat disparity_from_depth(const cv::Mat& depth, const CameraIntrinsics& camera);

@@ -50,5 +50,11 @@ double encode_value(double linear, const CameraResponse& response);
 // Exact: 8- and 16-bit inputs go through a lookup table of the exact curve.
 LinearImage linearise(const cv::Mat& encoded, const CameraResponse& response,
                       const ResponseConfig& config = {});
+// The same into out: its rgb and flags are written in place where they already
+// have the image's size and type (every pixel is written), else allocated
+// afresh. The caller must be their only user: whoever shares them sees the
+// new frame.
+void linearise_into(const cv::Mat& encoded, const CameraResponse& response, const ResponseConfig& config,
+                    LinearImage& out);
 
 }  // namespace probeless

@@ -3,6 +3,7 @@
 #include "probeless/geometry.hpp"
 
 #include <cmath>
+#include <utility>
 
 namespace probeless {
 
@@ -20,12 +21,13 @@ void check_map(const cv::Mat& m, const char* where, const char* what) {
 
 }  // namespace
 
-cv::Mat depth_from_disparity(const cv::Mat& disparity, const CameraIntrinsics& camera) {
+cv::Mat depth_from_disparity(const cv::Mat& disparity, const CameraIntrinsics& camera, cv::Mat out) {
   check_map(disparity, "depth_from_disparity", "disparity");
   check_camera(camera, "depth_from_disparity");
   if (!(camera.baseline_m > 0)) throw InputError("depth_from_disparity", 0, "baseline_m must be positive");
   const float fb = static_cast<float>(camera.fx * camera.baseline_m);
-  cv::Mat depth(disparity.size(), CV_32F);
+  cv::Mat depth = std::move(out);
+  depth.create(disparity.size(), CV_32F);  // keeps out's buffer when it fits
   for (int y = 0; y < disparity.rows; ++y) {
     const float* d = disparity.ptr<float>(y);
     float* z = depth.ptr<float>(y);

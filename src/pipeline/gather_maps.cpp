@@ -15,7 +15,7 @@ cv::Point GatherMaps::to_map(int x, int y) const {
 
 GatherMaps make_gather_maps(std::int64_t index, TimePoint t, double scale, const CameraIntrinsics& camera,
                             const Pose& pose, const cv::Mat& depth, const cv::Mat& normals_world,
-                            const cv::Mat& linear_rgb) {
+                            const cv::Mat& linear_rgb, MatPool* pool) {
   GatherMaps m;
   m.index = index;
   m.t = t;
@@ -30,10 +30,16 @@ GatherMaps make_gather_maps(std::int64_t index, TimePoint t, double scale, const
   m.camera.fy = camera.fy * m.scale;
   m.camera.cx = (camera.cx + 0.5) * m.scale - 0.5;
   m.camera.cy = (camera.cy + 0.5) * m.scale - 0.5;
+  if (pool != nullptr) {
+    // create() in copyTo and resize keeps a buffer of the right size and type.
+    m.depth = pool->take(size, depth.type());
+    m.normals_world = pool->take(size, normals_world.type());
+    m.linear_rgb = pool->take(size, linear_rgb.type());
+  }
   if (size == depth.size()) {
-    m.depth = depth.clone();
-    m.normals_world = normals_world.clone();
-    m.linear_rgb = linear_rgb.clone();
+    depth.copyTo(m.depth);
+    normals_world.copyTo(m.normals_world);
+    linear_rgb.copyTo(m.linear_rgb);
   } else {
     cv::resize(depth, m.depth, size, 0, 0, cv::INTER_NEAREST);
     cv::resize(normals_world, m.normals_world, size, 0, 0, cv::INTER_NEAREST);

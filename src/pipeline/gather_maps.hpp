@@ -4,6 +4,7 @@
 // its own geometry: the moving object stood elsewhere then.
 #pragma once
 
+#include "pipeline/mat_pool.hpp"
 #include "probeless/rig.hpp"
 #include "probeless/time.hpp"
 
@@ -29,9 +30,11 @@ struct GatherMaps {
   cv::Point to_map(int x, int y) const;
 };
 
+// The maps are written into buffers from pool when given (they outlive the
+// frame in a GatherHistory, so each frame needs buffers no one else holds).
 GatherMaps make_gather_maps(std::int64_t index, TimePoint t, double scale, const CameraIntrinsics& camera,
                             const Pose& pose, const cv::Mat& depth, const cv::Mat& normals_world,
-                            const cv::Mat& linear_rgb);
+                            const cv::Mat& linear_rgb, MatPool* pool = nullptr);
 
 // A bounded history of GatherMaps. Entries are kept at least min_spacing_s
 // apart, so a high frame rate does not push the lag's reference out, and no

@@ -22,6 +22,7 @@
 
 #include "pipeline/frame_measures.hpp"
 #include "pipeline/gather_maps.hpp"
+#include "pipeline/mat_pool.hpp"
 #include "pipeline/sample_builder.hpp"
 #include "pipeline/search_range.hpp"
 #include "pipeline/stage_timer.hpp"
@@ -172,14 +173,23 @@ cv::Mat disparity_of(const Frame& f, const PipelineSettings& s, int search_px) {
   return compute_disparity(f.left, f.right, d);
 }
 
-void prepare_stages(PreparedFrame& p, const Rig& rig) {
+// A frame's linear image and gather maps outlive it (the shadow detector's and
+// the gather history's frames, scene snapshots), so they come from a pool that
+// hands out only buffers no one holds any more. Bounds what the pool keeps:
+// the shadow detector's 16 buffered frames (rgb and flags), the gather
+// history's 8 (three maps each) and the frames in flight.
+constexpr std::size_t kPooledBuffers = 72;
+
+void prepare_stages(PreparedFrame& p, const Rig& rig, MatPool& buffers) {
   const Frame& f = p.frame;
   const PipelineSettings& s = *p.settings;
   auto& ms = p.timings_ms;
   p.pose = pose_at(rig.pose, f.pan_deg, f.tilt_deg, s.pan_tilt, s.config.north_offset_deg);
   {
     StageTimer timer(ms, "linearise");
-    p.linear = linearise(f.left, rig.camera.response, s.response);
+    p.linear.rgb = buffers.take(f.left.size(), CV_32FC3);
+    p.linear.flags = buffers.take(f.left.size(), CV_8UC1);
+    linearise_into(f.left, rig.camera.response, s.response, p.linear);
   }
   {
     StageTimer timer(ms, "disparity");
@@ -187,7 +197,7 @@ void prepare_stages(PreparedFrame& p, const Rig& rig) {
   }
   {
     StageTimer timer(ms, "geometry");
-    p.depth = depth_from_disparity(p.disparity, rig.camera);
+    p.depth = depth_from_disparity(p.disparity, rig.camera, buffers.take(p.disparity.size(), CV_32F));
     p.normals_world = estimate_normals(p.depth, rig.camera, p.pose, s.normals);
   }
   {
@@ -203,7 +213,7 @@ void prepare_stages(PreparedFrame& p, const Rig& rig) {
   {
     StageTimer timer(ms, "gather");
     p.gather = make_gather_maps(f.index, f.t, s.config.gather_scale, rig.camera, p.pose, p.depth,
-                                p.normals_world, p.linear.rgb);
+                                p.normals_world, p.linear.rgb, &buffers);
   }
 }
 
@@ -216,6 +226,7 @@ struct Pipeline::Impl {
   ShadowDetector shadows;
   IlluminationEstimator estimator;
   GatherHistory history;
+  mutable MatPool buffers{kPooledBuffers};  // prepare() is const but takes from it (thread-safe)
   std::optional<double> last_pan, last_tilt;
   bool have_frame = false;
   Illumination last;
@@ -259,7 +270,7 @@ struct Pipeline::Impl {
     if (p->problem.empty()) {
       p->checked = true;
       try {
-        prepare_stages(*p, rig);
+        prepare_stages(*p, rig, buffers);
       } catch (const std::exception& e) {
         // A stage refused this frame's content: the daemon goes on with the next.
         p->problem = "frame " + std::to_string(f.index) + ": " + e.what();

@@ -48,8 +48,8 @@ constexpr std::uint8_t kLevelLit = 0x80;  // a level's "not dark" bit; never in 
 static_assert((kLevelLit & (kPixelSaturated | kPixelDark | kPixelNonFinite)) == 0);
 
 template <typename T>
-LinearImage linearise_integer(const cv::Mat& encoded, const CameraResponse& response,
-                              const ResponseConfig& config, double full_scale) {
+void linearise_integer(const cv::Mat& encoded, const CameraResponse& response, const ResponseConfig& config,
+                       double full_scale, LinearImage& out) {
   const std::size_t levels = static_cast<std::size_t>(full_scale) + 1;
   std::vector<float> lut(levels);
   std::vector<std::uint8_t> level_flags(levels);
@@ -61,7 +61,8 @@ LinearImage linearise_integer(const cv::Mat& encoded, const CameraResponse& resp
     level_flags[i] =
         static_cast<std::uint8_t>((v >= sat ? kPixelSaturated : 0) | (v >= dark ? kLevelLit : 0));
   }
-  LinearImage out{cv::Mat(encoded.size(), CV_32FC3), cv::Mat(encoded.size(), CV_8UC1)};
+  out.rgb.create(encoded.size(), CV_32FC3);
+  out.flags.create(encoded.size(), CV_8UC1);
   for (int y = 0; y < encoded.rows; ++y) {
     const auto* in = encoded.ptr<cv::Vec<T, 3>>(y);
     auto* rgb = out.rgb.ptr<cv::Vec3f>(y);
@@ -76,12 +77,15 @@ LinearImage linearise_integer(const cv::Mat& encoded, const CameraResponse& resp
   }
   out.response = response;
   out.full_scale = full_scale;
-  return out;
 }
 
-LinearImage linearise_float(const cv::Mat& encoded, const CameraResponse& response,
-                            const ResponseConfig& config) {
-  LinearImage out{cv::Mat(encoded.size(), CV_32FC3), cv::Mat(encoded.size(), CV_8UC1)};
+// Float input is not quantised (full_scale 0) and keeps the default response.
+void linearise_float(const cv::Mat& encoded, const CameraResponse& response, const ResponseConfig& config,
+                     LinearImage& out) {
+  out.rgb.create(encoded.size(), CV_32FC3);
+  out.flags.create(encoded.size(), CV_8UC1);
+  out.response = CameraResponse{};
+  out.full_scale = 0;
   for (int y = 0; y < encoded.rows; ++y) {
     const auto* in = encoded.ptr<cv::Vec3f>(y);
     auto* rgb = out.rgb.ptr<cv::Vec3f>(y);
@@ -104,7 +108,6 @@ LinearImage linearise_float(const cv::Mat& encoded, const CameraResponse& respon
       flags[x] = f;
     }
   }
-  return out;
 }
 
 }  // namespace
@@ -126,16 +129,23 @@ double log_quantisation_variance(double linear, const CameraResponse& response, 
 }
 
 LinearImage linearise(const cv::Mat& encoded, const CameraResponse& response, const ResponseConfig& config) {
+  LinearImage out;
+  linearise_into(encoded, response, config, out);
+  return out;
+}
+
+void linearise_into(const cv::Mat& encoded, const CameraResponse& response, const ResponseConfig& config,
+                    LinearImage& out) {
   if (encoded.channels() != 3)
     throw std::invalid_argument("linearise: expected a 3-channel RGB image, got " +
                                 std::to_string(encoded.channels()) + " channels");
   switch (encoded.depth()) {
     case CV_8U:
-      return linearise_integer<std::uint8_t>(encoded, response, config, 255.0);
+      return linearise_integer<std::uint8_t>(encoded, response, config, 255.0, out);
     case CV_16U:
-      return linearise_integer<std::uint16_t>(encoded, response, config, 65535.0);
+      return linearise_integer<std::uint16_t>(encoded, response, config, 65535.0, out);
     case CV_32F:
-      return linearise_float(encoded, response, config);
+      return linearise_float(encoded, response, config, out);
     default:
       throw std::invalid_argument("linearise: unsupported pixel depth (expected 8U, 16U or 32F)");
   }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace probeless {
@@ -22,6 +23,20 @@ TEST(DepthFromDisparity, InvertsFxBaseline) {
   const cv::Mat z = depth_from_disparity(disp, cam);
   EXPECT_NEAR(z.at<float>(0, 0), cam.fx * cam.baseline_m / 10, 1e-5);
   for (int i = 1; i < 6; ++i) EXPECT_TRUE(std::isnan(z.at<float>(i / 3, i % 3))) << i;
+}
+
+TEST(DepthFromDisparity, WritesIntoAGivenBufferOfTheRightShape) {
+  const auto cam = test::test_camera();
+  cv::Mat disp(2, 3, CV_32F, cv::Scalar(4));
+  disp.at<float>(1, 2) = NAN;
+  const cv::Mat buffer(2, 3, CV_32F, cv::Scalar(-1));
+  const cv::Mat z = depth_from_disparity(disp, cam, buffer);
+  EXPECT_EQ(z.data, buffer.data);
+  const cv::Mat fresh = depth_from_disparity(disp, cam);
+  EXPECT_EQ(std::memcmp(z.data, fresh.data, fresh.total() * fresh.elemSize()), 0)
+      << "the same depths, and NaN where the fresh map has NaN";
+  EXPECT_NE(depth_from_disparity(disp, cam, cv::Mat(3, 2, CV_32F)).data, nullptr);  // wrong shape: a new map
+  EXPECT_EQ(depth_from_disparity(disp, cam, cv::Mat(3, 2, CV_32F)).size(), disp.size());
 }
 
 TEST(DepthFromDisparity, RejectsBadInput) {

@@ -65,3 +65,30 @@ TEST(GatherHistory, DropsEntriesOlderThanTheMaximumAgeBehindTheNewest) {
   ASSERT_NE(h.find(2, TimePoint{}, 0.0), nullptr);
   EXPECT_EQ(h.find(2, TimePoint{}, 0.0)->index, 2);
 }
+
+// From a pool: the same maps as without one, in buffers a held entry never shares.
+TEST(GatherMaps, PooledMapsMatchFreshOnesAndAreNotShared) {
+  cv::Mat depth(6, 8, CV_32F);
+  cv::Mat normals(6, 8, CV_32FC3);
+  cv::Mat rgb(6, 8, CV_32FC3);
+  cv::randu(depth, 1.0f, 9.0f);
+  cv::randu(normals, -1.0f, 1.0f);
+  cv::randu(rgb, 0.0f, 1.0f);
+  for (const double scale : {0.5, 1.0}) {
+    MatPool pool(8);
+    const GatherMaps fresh = make_gather_maps(0, TimePoint{}, scale, camera(), Pose{}, depth, normals, rgb);
+    const GatherMaps held =
+        make_gather_maps(0, TimePoint{}, scale, camera(), Pose{}, depth, normals, rgb, &pool);
+    const GatherMaps next =
+        make_gather_maps(1, TimePoint{}, scale, camera(), Pose{}, depth, normals, rgb, &pool);
+    EXPECT_EQ(pool.size(), 6u);
+    for (const GatherMaps* m : {&held, &next}) {
+      EXPECT_EQ(cv::norm(m->depth, fresh.depth, cv::NORM_INF), 0.0);
+      EXPECT_EQ(cv::norm(m->normals_world, fresh.normals_world, cv::NORM_INF), 0.0);
+      EXPECT_EQ(cv::norm(m->linear_rgb, fresh.linear_rgb, cv::NORM_INF), 0.0);
+    }
+    EXPECT_NE(held.depth.data, next.depth.data);
+    EXPECT_NE(held.linear_rgb.data, next.linear_rgb.data);
+    EXPECT_NE(held.depth.data, depth.data);  // a copy even at full resolution: the frame's maps move on
+  }
+}

@@ -101,3 +101,32 @@ TEST(Response, SixteenBitThresholdsBetweenLevels) {
   EXPECT_EQ(lin.flags.at<std::uint8_t>(0, 3), 0);
   EXPECT_FLOAT_EQ(lin.rgb.at<cv::Vec3f>(0, 1)[0], static_cast<float>(65001.0 / 65535.0));
 }
+
+// Into buffers of the right shape: written in place, every pixel, and the same
+// values and flags as a fresh linearise (the buffers' old content and the
+// previous image's response and full scale leave no trace).
+TEST(Response, LineariseIntoReusesBuffersOfTheRightShape) {
+  cv::Mat img(3, 4, CV_8UC3);
+  cv::randu(img, 0, 256);
+  const CameraResponse srgb{CameraResponse::Kind::Srgb, 0};
+  LinearImage out{cv::Mat(3, 4, CV_32FC3, cv::Scalar::all(-7)), cv::Mat(3, 4, CV_8UC1, cv::Scalar(0xff))};
+  const uchar* rgb_data = out.rgb.data;
+  const uchar* flags_data = out.flags.data;
+  linearise_into(img, srgb, {}, out);
+  EXPECT_EQ(out.rgb.data, rgb_data);
+  EXPECT_EQ(out.flags.data, flags_data);
+  const LinearImage fresh = linearise(img, srgb);
+  EXPECT_EQ(cv::norm(out.rgb, fresh.rgb, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(out.flags, fresh.flags, cv::NORM_INF), 0.0);
+  EXPECT_EQ(out.full_scale, 255.0);
+
+  cv::Mat f(3, 4, CV_32FC3, cv::Scalar(0.25, 0.5, 1.0));
+  linearise_into(f, srgb, {}, out);
+  EXPECT_EQ(out.rgb.data, rgb_data);
+  EXPECT_EQ(out.full_scale, 0.0);
+  EXPECT_EQ(out.response.kind, linearise(f, srgb).response.kind);
+
+  linearise_into(cv::Mat(2, 2, CV_8UC3, cv::Scalar::all(10)), srgb, {}, out);  // another size: fresh buffers
+  EXPECT_EQ(out.rgb.size(), cv::Size(2, 2));
+  EXPECT_EQ(out.flags.size(), cv::Size(2, 2));
+}
