@@ -8,6 +8,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -72,6 +73,11 @@ cv::Mat depth_from_disparity(const cv::Mat& disparity, const CameraIntrinsics& c
 // The inverse: disparity = fx * baseline / depth (px); NaN where the depth is
 // not a positive finite number.
 cv::Mat disparity_from_depth(const cv::Mat& depth, const CameraIntrinsics& camera);
+// One pixel of disparity_from_depth: fx·baseline / z in double, rounded to
+// float; NaN where the depth is not finite or not positive.
+inline float disparity_at(double fx_baseline, float z) {
+  return std::isfinite(z) && z > 0 ? static_cast<float>(fx_baseline / z) : NAN;
+}
 // Camera-frame points X = ((u-cx) z/fx, (v-cy) z/fy, z), CV_32FC3; NaN where depth is.
 cv::Mat points_camera_from_depth(const cv::Mat& depth, const CameraIntrinsics& camera);
 // World (ENU) points X_w = R_world_from_camera X_c + camera_position, CV_32FC3.

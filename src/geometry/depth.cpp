@@ -50,8 +50,7 @@ cv::Mat disparity_from_depth(const cv::Mat& depth, const CameraIntrinsics& camer
   for (int y = 0; y < depth.rows; ++y) {
     const float* z = depth.ptr<float>(y);
     float* d = disparity.ptr<float>(y);
-    for (int x = 0; x < depth.cols; ++x)
-      d[x] = std::isfinite(z[x]) && z[x] > 0 ? static_cast<float>(fb / z[x]) : NAN;
+    for (int x = 0; x < depth.cols; ++x) d[x] = disparity_at(fb, z[x]);
   }
   return disparity;
 }

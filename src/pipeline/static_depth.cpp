@@ -1,5 +1,7 @@
 #include "pipeline/static_depth.hpp"
 
+#include "probeless/geometry.hpp"
+
 #include <cmath>
 #include <cstdint>
 
@@ -13,10 +15,8 @@ void StaticDepthModel::reset() {
   start_.reset();
 }
 
-// In double, then rounded: the value disparity_from_depth gives.
-float StaticDepthModel::disparity_of(float z) const {
-  return std::isfinite(z) && z > 0 ? static_cast<float>(fb_ / z) : NAN;
-}
+// The value disparity_from_depth gives (disparity_at).
+float StaticDepthModel::disparity_of(float z) const { return disparity_at(fb_, z); }
 
 void StaticDepthModel::start(const cv::Mat& depth, TimePoint t) {
   static_ = depth.clone();
