@@ -130,15 +130,13 @@ bool overlap(const std::uint64_t* a, const std::uint64_t* b, int words) {
 
 RayEnd Marcher::march(const cv::Vec3f& o, const cv::Vec3f& d, const TileGrid* tiles,
                       std::uint64_t* read) const {
-  const int W = depth_.cols, H = depth_.rows;
-  const float umax = static_cast<float>(W) - 0.5f, vmax = static_cast<float>(H) - 0.5f;
+  const cv::Size map = depth_.size();
   float prev_behind = -1.0f, prev_D = NAN, prev_z = o[2];
   for (const float tk : t_) {
+    float uf = 0, vf = 0;
+    if (!project_step(o, d, tk, fx_, fy_, cx_, cy_, map, uf, vf))
+      return {};  // behind the camera or out of view
     const float pz = o[2] + tk * d[2];
-    if (pz <= 1e-3f) return {};  // behind the camera: out of view
-    const float iz = 1.0f / pz;
-    const float uf = fx_ * (o[0] + tk * d[0]) * iz + cx_, vf = fy_ * (o[1] + tk * d[1]) * iz + cy_;
-    if (!(uf >= -0.5f && vf >= -0.5f && uf < umax && vf < vmax)) return {};
     const int u = static_cast<int>(uf + 0.5f), v = static_cast<int>(vf + 0.5f);
     const float D = depth_.ptr<float>(v)[u];
     if (read) tiles->set(read, u, v);

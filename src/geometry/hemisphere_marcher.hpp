@@ -36,6 +36,21 @@ struct PointRays {
   cv::Vec3f direction(const cv::Vec3f& l) const { return l[0] * c1 + l[1] * c2 + l[2] * cn; }
 };
 
+// Step tk (m) of a march from o along d (camera frame) projected into a map
+// of `map`'s size: (uf, vf) in pixels; false where the march stops there
+// without reading (behind the camera, off the map). Marcher::march and the
+// static V_sky field's ray records project through this one function.
+inline bool project_step(const cv::Vec3f& o, const cv::Vec3f& d, float tk, float fx, float fy, float cx,
+                         float cy, cv::Size map, float& uf, float& vf) {
+  const float pz = o[2] + tk * d[2];
+  if (pz <= 1e-3f) return false;
+  const float iz = 1.0f / pz;
+  uf = fx * (o[0] + tk * d[0]) * iz + cx;
+  vf = fy * (o[1] + tk * d[1]) * iz + cy;
+  const float umax = static_cast<float>(map.width) - 0.5f, vmax = static_cast<float>(map.height) - 0.5f;
+  return uf >= -0.5f && vf >= -0.5f && uf < umax && vf < vmax;
+}
+
 // The depth map cut into square tiles, for recording which parts of it a
 // march read: one bit per tile, `words` 64-bit words per record.
 class TileGrid {

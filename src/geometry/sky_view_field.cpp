@@ -134,23 +134,6 @@ struct SkyViewField::NodeRays : hemisphere::PointRays {
   }
 };
 
-namespace {
-
-// Step k of a march from o along d projected as Marcher::march projects it;
-// false where the march stops before reading (behind the camera, off the map).
-bool project_step(const cv::Vec3f& o, const cv::Vec3f& d, float tk, float fx, float fy, float cx, float cy,
-                  cv::Size map, float& uf, float& vf) {
-  const float pz = o[2] + tk * d[2];
-  if (pz <= 1e-3f) return false;
-  const float iz = 1.0f / pz;
-  uf = fx * (o[0] + tk * d[0]) * iz + cx;
-  vf = fy * (o[1] + tk * d[1]) * iz + cy;
-  const float umax = static_cast<float>(map.width) - 0.5f, vmax = static_cast<float>(map.height) - 0.5f;
-  return uf >= -0.5f && vf >= -0.5f && uf < umax && vf < vmax;
-}
-
-}  // namespace
-
 // Where an update's changed depth pixels lie: the pixels (grown by 3 px
 // when the march reads the depth noise, a 7x7 function of the depth), and
 // per RayRecord cell whether it holds one, summed for box queries.
