@@ -15,9 +15,6 @@ void StaticDepthModel::reset() {
   start_.reset();
 }
 
-// The value disparity_from_depth gives (disparity_at).
-float StaticDepthModel::disparity_of(float z) const { return disparity_at(fb_, z); }
-
 void StaticDepthModel::start(const cv::Mat& depth, TimePoint t) {
   static_ = depth.clone();
   farther_ = cv::Mat::zeros(depth.size(), CV_16UC1);
@@ -29,7 +26,7 @@ void StaticDepthModel::start(const cv::Mat& depth, TimePoint t) {
   for (int y = 0; y < depth.rows; ++y) {
     const float* z = static_.ptr<float>(y);
     float* d = disparity_.ptr<float>(y);
-    for (int x = 0; x < depth.cols; ++x) d[x] = disparity_of(z[x]);
+    for (int x = 0; x < depth.cols; ++x) d[x] = disparity_at(fb_, z[x]);  // disparity_from_depth's value
   }
 }
 
@@ -84,7 +81,7 @@ const cv::Mat& StaticDepthModel::update(const cv::Mat& depth, TimePoint t) {
     // disparity is redone whole while the row is in cache: a pass without
     // branches per pixel, into the model's own buffer (no new map a frame).
     if (disp != nullptr)
-      for (int x = 0; x < depth.cols; ++x) disp[x] = disparity_of(st[x]);
+      for (int x = 0; x < depth.cols; ++x) disp[x] = disparity_at(fb_, st[x]);
   }
   return static_;
 }

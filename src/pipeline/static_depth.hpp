@@ -46,7 +46,6 @@ class StaticDepthModel {
 
  private:
   void start(const cv::Mat& depth, TimePoint t);
-  float disparity_of(float z) const;
   void follow(float c, float& st, std::uint16_t& far, double& since, double now) const;
   StaticDepthConfig config_;
   double fb_;             // fx * baseline_m; 0: no disparity kept
