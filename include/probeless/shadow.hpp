@@ -21,6 +21,7 @@
 #pragma once
 
 #include "probeless/error.hpp"
+#include "probeless/mat_pool.hpp"
 #include "probeless/response.hpp"
 #include "probeless/shadow_types.hpp"
 #include "probeless/time.hpp"
@@ -145,7 +146,12 @@ void validate(const ShadowConfig& config);
 // Not thread-safe; one instance per camera.
 class ShadowDetector {
  public:
-  explicit ShadowDetector(ShadowConfig config = {});
+  // buffers: where the result's maps (verified, moving, candidates,
+  // classification) come from, zeroed: a buffer again once no one holds the
+  // result that had it, instead of mapping and zeroing 1.2 MB a frame at
+  // 640x480. The pipeline passes the pool its frames' maps come from; null:
+  // the detector keeps a pool of its own.
+  explicit ShadowDetector(ShadowConfig config = {}, std::shared_ptr<MatPool> buffers = nullptr);
   ~ShadowDetector();
   ShadowDetector(ShadowDetector&&) noexcept;
   ShadowDetector& operator=(ShadowDetector&&) noexcept;
@@ -178,13 +184,6 @@ class ShadowDetector {
   ShadowFrameResult process(TimePoint t, std::int64_t index, const LinearImage& image,
                             const cv::Mat& disparity, const cv::Mat& static_disparity = {},
                             const cv::Mat& right = {}, std::optional<double> exposure = std::nullopt);
-
-  // Hands back a result the caller no longer needs: the next process()
-  // writes its maps into these buffers, zeroed, instead of new ones, where
-  // nothing else refers to them any more (a map another header still shares
-  // is left to that header). Saves mapping and zeroing 1.2 MB a frame at
-  // 640x480.
-  void recycle(ShadowFrameResult&& old);
 
   // Forgets all buffered frames (call when the camera pose changes).
   void reset();

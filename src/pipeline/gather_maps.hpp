@@ -4,7 +4,7 @@
 // its own geometry: the moving object stood elsewhere then.
 #pragma once
 
-#include "pipeline/mat_pool.hpp"
+#include "probeless/mat_pool.hpp"
 #include "probeless/rig.hpp"
 #include "probeless/time.hpp"
 

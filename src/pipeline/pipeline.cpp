@@ -22,12 +22,12 @@
 
 #include "pipeline/frame_measures.hpp"
 #include "pipeline/gather_maps.hpp"
-#include "pipeline/mat_pool.hpp"
 #include "pipeline/sample_builder.hpp"
 #include "pipeline/search_range.hpp"
 #include "pipeline/stage_timer.hpp"
 #include "pipeline/static_depth.hpp"
 #include "pipeline/static_scene_updates.hpp"
+#include "probeless/mat_pool.hpp"
 #include "probeless/pipeline_config.hpp"
 #include "probeless/pose.hpp"
 #include "probeless/stage_configs.hpp"
@@ -175,10 +175,12 @@ cv::Mat disparity_of(const Frame& f, const PipelineSettings& s, int search_px) {
 
 // A frame's linear image and gather maps outlive it (the shadow detector's and
 // the gather history's frames, scene snapshots), so they come from a pool that
-// hands out only buffers no one holds any more. Bounds what the pool keeps:
-// the shadow detector's 16 buffered frames (rgb and flags), the gather
-// history's 8 (three maps each) and the frames in flight.
-constexpr std::size_t kPooledBuffers = 72;
+// hands out only buffers no one holds any more; so do the shadow detector's
+// result maps. Bounds what the pool keeps: the shadow detector's 16 buffered
+// frames (rgb and flags), the gather history's 8 (three maps each), the
+// frames in flight, and the shadow maps (four) of the last frame's result,
+// of the one being made and of one in between.
+constexpr std::size_t kPooledBuffers = 84;
 
 void prepare_stages(PreparedFrame& p, const Rig& rig, MatPool& buffers) {
   const Frame& f = p.frame;
@@ -223,10 +225,11 @@ struct Pipeline::Impl {
   Rig rig;
   StaticSceneUpdates static_scene;
   StaticDepthModel static_depth;
+  // prepare() is const but takes from it (thread-safe); so does the shadow detector.
+  std::shared_ptr<MatPool> buffers = std::make_shared<MatPool>(kPooledBuffers);
   ShadowDetector shadows;
   IlluminationEstimator estimator;
   GatherHistory history;
-  mutable MatPool buffers{kPooledBuffers};  // prepare() is const but takes from it (thread-safe)
   std::optional<double> last_pan, last_tilt;
   bool have_frame = false;
   Illumination last;
@@ -239,7 +242,7 @@ struct Pipeline::Impl {
         static_scene(StaticGeometryCache(r.camera, normal_config(c), vsky_config(c)), kStaticSceneLag,
                      c.vsky_min_interval_s),
         static_depth(StaticDepthConfig{}, r.camera.fx * r.camera.baseline_m),
-        shadows(shadow_config(c)),
+        shadows(shadow_config(c), buffers),
         estimator(estimator_config(c)),
         history(gather_history(c)),
         search(c.num_disparities) {
@@ -270,7 +273,7 @@ struct Pipeline::Impl {
     if (p->problem.empty()) {
       p->checked = true;
       try {
-        prepare_stages(*p, rig, buffers);
+        prepare_stages(*p, rig, *buffers);
       } catch (const std::exception& e) {
         // A stage refused this frame's content: the daemon goes on with the next.
         p->problem = "frame " + std::to_string(f.index) + ": " + e.what();
@@ -411,8 +414,8 @@ struct Pipeline::Impl {
     geometry.normals_world = p.normals_world;
     geometry.vsky = static_scene.maps().vsky;
     geometry.disparity_search_px = p.search_px;
-    // The frame before's maps become the next frame's (ShadowDetector::recycle).
-    shadows.recycle(std::exchange(last_shadow, std::move(shadow)));
+    // The frame before's maps go back to the pool once no one else holds them.
+    last_shadow = std::move(shadow);
     ms["total"] = p.prepare_ms + ms_since(start);
     return report;
   }

@@ -64,17 +64,16 @@ cv::Rect candidate_bounds(const std::vector<Candidate>& candidates, int margin, 
          cv::Rect(cv::Point(0, 0), image);
 }
 
-// A zeroed CV_8UC1 map of `size`: `spare`'s buffer when only `spare` refers to
-// it (ShadowDetector::recycle), else a new one. `spare` is emptied.
-cv::Mat zeroed_map(cv::Mat& spare, cv::Size size) {
-  cv::Mat m = std::move(spare);
-  spare = cv::Mat();
-  const bool reusable = m.u != nullptr && m.u->refcount == 1 && m.size() == size && m.type() == CV_8UC1 &&
-                        m.isContinuous() && m.data == m.datastart;
-  if (!reusable) return cv::Mat::zeros(size, CV_8UC1);
+// A zeroed CV_8UC1 map of `size` in a buffer no one else holds.
+cv::Mat zeroed_map(MatPool& buffers, cv::Size size) {
+  cv::Mat m = buffers.take(size, CV_8UC1);
   m.setTo(0);
   return m;
 }
+
+// The detector's own pool when none is given: the maps of the result being
+// made, of the one the caller still holds and of one in between.
+constexpr std::size_t kOwnBuffers = 12;
 
 void check_inputs(std::int64_t index, const LinearImage& image, const cv::Mat& disparity) {
   const std::string at = frame_label(index);
@@ -141,14 +140,15 @@ void validate(const ShadowConfig& c) {
 }
 
 struct ShadowDetector::Impl {
-  explicit Impl(const ShadowConfig& c)
+  Impl(const ShadowConfig& c, std::shared_ptr<MatPool> pool)
       : config(c),
         history(c.lag_s + c.lag_tolerance_s, c.max_buffered_frames,
-                (c.lag_s + c.lag_tolerance_s) / c.max_buffered_frames) {}
+                (c.lag_s + c.lag_tolerance_s) / c.max_buffered_frames),
+        buffers(pool ? std::move(pool) : std::make_shared<MatPool>(kOwnBuffers)) {}
 
   ShadowConfig config;
   shadow::FrameHistory history;
-  ShadowFrameResult spare;  // a result handed back (recycle): its maps' buffers
+  std::shared_ptr<MatPool> buffers;  // the result maps' buffers
   shadow::NoiseScratch scratch;
   shadow::QuantisationNoise quantisation;
   std::vector<Candidate> candidates;  // non-grey candidates awaiting the vote
@@ -247,16 +247,15 @@ struct ShadowDetector::Impl {
   void drop_verified(ShadowFrameResult& out, ShadowPixelClass why, std::int64_t& counter, Predicate drop);
 };
 
-ShadowDetector::ShadowDetector(ShadowConfig config) {
+ShadowDetector::ShadowDetector(ShadowConfig config, std::shared_ptr<MatPool> buffers) {
   validate(config);
-  impl_ = std::make_unique<Impl>(config);
+  impl_ = std::make_unique<Impl>(config, std::move(buffers));
 }
 ShadowDetector::~ShadowDetector() = default;
 ShadowDetector::ShadowDetector(ShadowDetector&&) noexcept = default;
 ShadowDetector& ShadowDetector::operator=(ShadowDetector&&) noexcept = default;
 
 void ShadowDetector::reset() { impl_->history.clear(); }
-void ShadowDetector::recycle(ShadowFrameResult&& old) { impl_->spare = std::move(old); }
 std::size_t ShadowDetector::buffered_frames() const { return impl_->history.size(); }
 const ShadowConfig& ShadowDetector::config() const { return impl_->config; }
 
@@ -330,10 +329,10 @@ void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearI
   out.intensity_noise_rel = noise.intensity_noise_rel;
 
   const cv::Size size = image.rgb.size();
-  out.verified = zeroed_map(spare.verified, size);
-  out.moving = zeroed_map(spare.moving, size);
-  out.candidates = zeroed_map(spare.candidates, size);
-  out.classification = zeroed_map(spare.classification, size);
+  out.verified = zeroed_map(*buffers, size);
+  out.moving = zeroed_map(*buffers, size);
+  out.candidates = zeroed_map(*buffers, size);
+  out.classification = zeroed_map(*buffers, size);
   surface = static_disparity.empty() ? ref.disparity : static_disparity;
   mark_depth_changes(disparity, noise);
   quantisation.configure(image.response, image.full_scale);

@@ -1,4 +1,4 @@
-#include "pipeline/mat_pool.hpp"
+#include "probeless/mat_pool.hpp"
 
 #include <gtest/gtest.h>
 

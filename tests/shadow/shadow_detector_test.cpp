@@ -66,19 +66,23 @@ bool same_map(const cv::Mat& a, const cv::Mat& b) {
 }
 
 TEST(ShadowDetector, RecycledMapsGiveTheSameResultsInTheSameBuffers) {
-  // Every result handed back: each frame is written over the one before's
-  // maps (full of its shadow), and must read as a fresh detector's.
+  // Every result dropped before the next frame: each frame is written over
+  // the one before's maps (full of its shadow), and must read as the maps of
+  // a detector whose every result is kept (so never recycled).
   SyntheticScene scene;
   ShadowDetector plain, recycling;
+  std::vector<ShadowFrameResult> kept;
   const uchar* last_verified = nullptr;
   const uchar* last_classes = nullptr;
   int reused = 0;
   for (int i = 0; i < 8; ++i) {
     const auto f = scene.render(i, 1);
-    const ShadowFrameResult want = plain.process(scene.t(i), i, f.image, f.disparity);
-    ShadowFrameResult got = recycling.process(scene.t(i), i, f.image, f.disparity);
+    kept.push_back(plain.process(scene.t(i), i, f.image, f.disparity));
+    const ShadowFrameResult& want = kept.back();
+    const ShadowFrameResult got = recycling.process(scene.t(i), i, f.image, f.disparity);
     ASSERT_EQ(got.compared, want.compared);
     if (!got.compared) continue;
+    EXPECT_NE(got.verified.data, want.verified.data);
     EXPECT_TRUE(same_map(got.verified, want.verified)) << "frame " << i;
     EXPECT_TRUE(same_map(got.moving, want.moving)) << "frame " << i;
     EXPECT_TRUE(same_map(got.candidates, want.candidates)) << "frame " << i;
@@ -92,12 +96,11 @@ TEST(ShadowDetector, RecycledMapsGiveTheSameResultsInTheSameBuffers) {
     }
     last_verified = got.verified.data;
     last_classes = got.classification.data;
-    recycling.recycle(std::move(got));
   }
   EXPECT_EQ(reused, 5);  // frames 3..7
 }
 
-TEST(ShadowDetector, RecycleLeavesAMapSomeoneStillHolds) {
+TEST(ShadowDetector, NeverReusesAMapSomeoneStillHolds) {
   SyntheticScene scene;
   ShadowDetector detector;
   ShadowFrameResult r;
@@ -108,13 +111,35 @@ TEST(ShadowDetector, RecycleLeavesAMapSomeoneStillHolds) {
   ASSERT_TRUE(r.compared);
   const cv::Mat kept = r.verified;  // a header sharing the buffer
   const cv::Mat before = kept.clone();
-  const uchar* moving = r.moving.data;
-  detector.recycle(std::move(r));
+  const std::vector<const uchar*> unshared = {r.moving.data, r.candidates.data, r.classification.data};
+  r = ShadowFrameResult();
   const auto f = scene.render(3, 1);
   const ShadowFrameResult next = detector.process(scene.t(3), 3, f.image, f.disparity);
-  EXPECT_NE(next.verified.data, kept.data);  // a new buffer instead
-  EXPECT_TRUE(same_map(kept, before));       // and the shared one untouched
-  EXPECT_EQ(next.moving.data, moving);       // the unshared ones are reused
+  const std::vector<const uchar*> now = {next.verified.data, next.moving.data, next.candidates.data,
+                                         next.classification.data};
+  EXPECT_EQ(std::count(now.begin(), now.end(), kept.data), 0);  // never the shared buffer
+  EXPECT_TRUE(same_map(kept, before));                          // which is untouched
+  for (const uchar* old : unshared)                             // the unshared ones are reused
+    EXPECT_EQ(std::count(now.begin(), now.end(), old), 1);
+}
+
+// The pipeline's frames and its shadow maps share one pool.
+TEST(ShadowDetector, TakesItsMapsFromTheGivenPool) {
+  SyntheticScene scene;
+  const auto pool = std::make_shared<MatPool>(8);
+  ShadowDetector detector({}, pool);
+  ShadowFrameResult r;
+  for (int i = 0; i < 3; ++i) {
+    const auto f = scene.render(i, 1);
+    r = detector.process(scene.t(i), i, f.image, f.disparity);
+  }
+  ASSERT_TRUE(r.compared);
+  EXPECT_EQ(pool->size(), 4u);  // verified, moving, candidates, classification
+  const uchar* verified = r.verified.data;
+  r = ShadowFrameResult();
+  // Free again: the next map of that size and type is one of the four.
+  const cv::Mat again = pool->take(scene.render(0, 1).image.rgb.size(), CV_8UC1);
+  EXPECT_EQ(again.data, verified);
 }
 
 TEST(ShadowDetector, ObservationsCarryTheIlluminationRatio) {
