@@ -131,6 +131,12 @@ bool overlap(const std::uint64_t* a, const std::uint64_t* b, int words) {
 RayEnd Marcher::march(const cv::Vec3f& o, const cv::Vec3f& d, const TileGrid* tiles,
                       std::uint64_t* read) const {
   const cv::Size map = depth_.size();
+  // The maps' rows read directly: a march is a few multiplies a step, and
+  // Mat::empty() and Mat::ptr() per step were a tenth of it.
+  const std::uint8_t* const depth_rows = depth_.data;
+  const std::size_t depth_step = depth_.step[0];
+  const std::uint8_t* const margin_rows = noise_margin_m_.empty() ? nullptr : noise_margin_m_.data;
+  const std::size_t margin_step = noise_margin_m_.step[0];
   float prev_behind = -1.0f, prev_D = NAN, prev_z = o[2];
   for (const float tk : t_) {
     float uf = 0, vf = 0;
@@ -138,15 +144,16 @@ RayEnd Marcher::march(const cv::Vec3f& o, const cv::Vec3f& d, const TileGrid* ti
       return {};  // behind the camera or out of view
     const float pz = o[2] + tk * d[2];
     const int u = static_cast<int>(uf + 0.5f), v = static_cast<int>(vf + 0.5f);
-    const float D = depth_.ptr<float>(v)[u];
+    const float D = reinterpret_cast<const float*>(depth_rows + static_cast<std::size_t>(v) * depth_step)[u];
     if (read) tiles->set(read, u, v);
     if (std::isfinite(D)) {
       // Depth noise: a step less than the margin behind the surface is on it
       // (grazing rays over noisy ground must not hit the ground they start on).
       // The margin is at least the depth noise measured at this pixel (noise_sigmas).
       float margin = cfg_.noise_margin_rel * D;
-      if (!noise_margin_m_.empty()) {
-        const float m = noise_margin_m_.ptr<float>(v)[u];
+      if (margin_rows != nullptr) {
+        const float m =
+            reinterpret_cast<const float*>(margin_rows + static_cast<std::size_t>(v) * margin_step)[u];
         if (m > margin) margin = m;
       }
       const float behind = pz - D - margin;

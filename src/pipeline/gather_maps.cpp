@@ -1,5 +1,7 @@
 #include "pipeline/gather_maps.hpp"
 
+#include "probeless/geometry.hpp"
+
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
@@ -11,6 +13,15 @@ cv::Point GatherMaps::to_map(int x, int y) const {
   const int mx = static_cast<int>(std::lround((x + 0.5) * scale - 0.5));
   const int my = static_cast<int>(std::lround((y + 0.5) * scale - 0.5));
   return {std::clamp(mx, 0, depth.cols - 1), std::clamp(my, 0, depth.rows - 1)};
+}
+
+cv::Vec3f GatherMaps::fill_rgb() const {
+  if (fill_.normals != normals_world.data || fill_.rgb != linear_rgb.data || fill_.rgb == nullptr) {
+    fill_.value = mean_upward_rgb(normals_world, linear_rgb);
+    fill_.normals = normals_world.data;
+    fill_.rgb = linear_rgb.data;
+  }
+  return fill_.value;
 }
 
 GatherMaps make_gather_maps(std::int64_t index, TimePoint t, double scale, const CameraIntrinsics& camera,

@@ -28,6 +28,20 @@ struct GatherMaps {
 
   // A full-resolution pixel in map coordinates (pixel centres at integers).
   cv::Point to_map(int x, int y) const;
+
+  // The fill colour of unseen ground, mean_upward_rgb of these maps: a pass
+  // over the whole map, made on first use and kept with the maps (a lit
+  // frame's maps serve the gathers of later frames), again only if the maps
+  // now point at other buffers. Not for two threads at once.
+  cv::Vec3f fill_rgb() const;
+
+ private:
+  struct FillCache {
+    const std::uint8_t* normals = nullptr;  // the buffers it was computed from
+    const std::uint8_t* rgb = nullptr;
+    cv::Vec3f value;
+  };
+  mutable FillCache fill_;
 };
 
 // The maps are written into buffers from pool when given (they outlive the

@@ -1,17 +1,45 @@
 #include "pipeline/sample_builder.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace probeless {
 
 namespace {
 
+// The map pixels, each once, and for each of `pixels` its place among them:
+// the maps are coarser than the image (gather_scale 0.5: four image pixels a
+// map pixel) and a shadow's observations lie side by side, so most samples
+// share their map pixel with another, whose gather gives the same values.
+std::vector<cv::Point> distinct(const std::vector<cv::Point>& pixels, std::vector<std::size_t>& place) {
+  std::vector<std::size_t> order(pixels.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  const auto before = [&](std::size_t a, std::size_t b) {
+    const cv::Point &p = pixels[a], &q = pixels[b];
+    return p.y != q.y ? p.y < q.y : p.x < q.x;
+  };
+  std::sort(order.begin(), order.end(), before);
+  std::vector<cv::Point> unique;
+  place.assign(pixels.size(), 0);
+  for (const std::size_t i : order) {
+    if (unique.empty() || unique.back() != pixels[i]) unique.push_back(pixels[i]);
+    place[i] = unique.size() - 1;
+  }
+  return unique;
+}
+
 std::vector<HemisphereSample> gather(const std::vector<cv::Point>& pixels, const GatherMaps& maps,
                                      const VskyConfig& config) {
-  // The fill colour of unseen ground belongs to the frame: computed once per gather.
-  const cv::Vec3f fill = mean_upward_rgb(maps.normals_world, maps.linear_rgb);
-  return gather_hemisphere(pixels, maps.depth, maps.normals_world, maps.linear_rgb, maps.camera, maps.pose,
-                           config, fill);
+  std::vector<std::size_t> place;
+  const std::vector<cv::Point> unique = distinct(pixels, place);
+  // The fill colour of unseen ground belongs to the frame: computed once per maps.
+  const std::vector<HemisphereSample> once =
+      gather_hemisphere(unique, maps.depth, maps.normals_world, maps.linear_rgb, maps.camera, maps.pose,
+                        config, maps.fill_rgb());
+  std::vector<HemisphereSample> out;
+  out.reserve(pixels.size());
+  for (const std::size_t k : place) out.push_back(once[k]);
+  return out;
 }
 
 }  // namespace

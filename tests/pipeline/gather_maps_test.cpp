@@ -1,5 +1,7 @@
 #include "pipeline/gather_maps.hpp"
 
+#include "probeless/geometry.hpp"
+
 #include <gtest/gtest.h>
 
 using namespace probeless;
@@ -91,4 +93,17 @@ TEST(GatherMaps, PooledMapsMatchFreshOnesAndAreNotShared) {
     EXPECT_NE(held.linear_rgb.data, next.linear_rgb.data);
     EXPECT_NE(held.depth.data, depth.data);  // a copy even at full resolution: the frame's maps move on
   }
+}
+
+// The fill colour is the maps' mean upward colour, and follows the maps when
+// they are given other buffers (a copy with its colours replaced).
+TEST(GatherMaps, FillColourIsTheMeanUpwardColourOfTheMapsNow) {
+  const GatherMaps m = maps(0, 0, 1.0);
+  const cv::Vec3f fill = m.fill_rgb();
+  EXPECT_NEAR(fill[1], 0.3f, 1e-6);
+  EXPECT_EQ(m.fill_rgb(), mean_upward_rgb(m.normals_world, m.linear_rgb));
+  GatherMaps other = m;
+  other.linear_rgb = cv::Mat(m.linear_rgb.size(), CV_32FC3, cv::Scalar(0.5, 0.6, 0.7));
+  EXPECT_NEAR(other.fill_rgb()[1], 0.6f, 1e-6);
+  EXPECT_NEAR(m.fill_rgb()[1], 0.3f, 1e-6);
 }
