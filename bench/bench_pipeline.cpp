@@ -2,16 +2,22 @@
 // a time against frames overlapped (run_frames with 1 and 2 threads), and the
 // two halves of a frame on their own: prepare (linearise, disparity, depth,
 // normals, gather maps) and finish (static depth, V_sky, shadow, samples,
-// estimate). Skipped when ../shared/data/courtyard-demo is not beside the
+// estimate), and the samples stage alone. Skipped when ../shared/data/courtyard-demo is not beside the
 // repository.
+#include "pipeline/sample_builder.hpp"
+#include "probeless/geometry.hpp"
 #include "probeless/pipeline_config.hpp"
 #include "probeless/pipeline_runner.hpp"
 #include "probeless/recording.hpp"
+#include "probeless/shadow.hpp"
+#include "probeless/stage_configs.hpp"
 
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
 #include <memory>
+#include <set>
+#include <utility>
 
 namespace {
 
@@ -95,5 +101,79 @@ void BM_Finish(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Finish)->DenseRange(0, 2)->ArgName("preset")->Unit(benchmark::kMillisecond);
+
+// The samples stage on the demo recording's frames: every frame with a
+// reference lag_s before it, its verified shadows (the detector's, over the
+// whole search range) gathered in its maps and in the reference's, in turn.
+// state.range(0): preset index. Counters: the mean samples per frame and the
+// mean map pixels they fall in. The fill colours, computed once per maps, are
+// in the first pass only.
+struct SamplesInput {
+  ShadowFrameResult shadow;
+  cv::Mat normals_world;
+  GatherMaps now, lit;
+};
+
+std::vector<SamplesInput> samples_inputs(const Demo& d, const PipelineConfig& c) {
+  const ShadowConfig sc = shadow_config(c);
+  std::vector<SamplesInput> out;
+  std::vector<GatherMaps> maps;
+  std::vector<cv::Mat> normals;
+  std::vector<LinearImage> linear;
+  std::vector<cv::Mat> disparity;
+  for (const Frame& f : d.frames) {
+    linear.push_back(linearise(f.left, d.rig.camera.response, response_config(c)));
+    disparity.push_back(compute_disparity(f.left, f.right, disparity_config(c)));
+    const cv::Mat depth = depth_from_disparity(disparity.back(), d.rig.camera);
+    normals.push_back(estimate_normals(depth, d.rig.camera, d.rig.pose, normal_config(c)));
+    maps.push_back(make_gather_maps(f.index, f.t, c.gather_scale, d.rig.camera, d.rig.pose, depth,
+                                    normals.back(), linear.back().rgb));
+  }
+  for (std::size_t i = 0; i < d.frames.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) {
+      if (std::abs(seconds_between(d.frames[j].t, d.frames[i].t) - sc.lag_s) > sc.lag_tolerance_s) continue;
+      ShadowDetector detector(sc);
+      detector.process(d.frames[j].t, d.frames[j].index, linear[j], disparity[j], {}, d.frames[j].right);
+      ShadowFrameResult r =
+          detector.process(d.frames[i].t, d.frames[i].index, linear[i], disparity[i], {}, d.frames[i].right);
+      if (!r.observations.empty()) out.push_back({std::move(r), normals[i], maps[i], maps[j]});
+      break;
+    }
+  return out;
+}
+
+void BM_BuildSamplesDemo(benchmark::State& state) {
+  const Demo* d = demo();
+  if (!d) return state.SkipWithError("courtyard-demo not present");
+  const PipelineConfig c = preset_config(kPresets[state.range(0)]);
+  const std::vector<SamplesInput> inputs = samples_inputs(*d, c);
+  if (inputs.empty()) return state.SkipWithError("no frame with verified shadows");
+  const SampleBuilderConfig config{c.max_votes, c.indirect_light, gather_config(c)};
+  // The map pixels the samples fall in: what the stage gathers (each once).
+  double distinct = 0;
+  for (const SamplesInput& in : inputs) {
+    std::set<std::pair<int, int>> px;
+    for (const ShadowSample& s : build_samples(in.shadow, in.normals_world, in.now, &in.lit, config)) {
+      const cv::Point m = in.now.to_map(s.x, s.y);
+      px.insert({m.y, m.x});
+    }
+    distinct += static_cast<double>(px.size());
+  }
+  double samples = 0;
+  std::size_t n = 0;
+  for (auto _ : state) {
+    const SamplesInput& in = inputs[n++ % inputs.size()];
+    samples +=
+        static_cast<double>(build_samples(in.shadow, in.normals_world, in.now, &in.lit, config).size());
+  }
+  state.counters["samples"] = samples / static_cast<double>(n);
+  state.counters["frames"] = static_cast<double>(inputs.size());
+  state.counters["map_px"] = distinct / static_cast<double>(inputs.size());
+}
+BENCHMARK(BM_BuildSamplesDemo)
+    ->DenseRange(0, 2)
+    ->ArgName("preset")
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -7,7 +7,8 @@ call stack (root first), and prints CPU ms per frame for each stage.
 The stacks of OpenCV's worker threads start in TBB, not in a stage, so their
 samples are filed by the parallel loop's body: SGBM's (calib3d) as disparity,
 the normals' loops as normals (the frames' and the static scene's, which the
-workers cannot tell apart), the V_sky field's marches as the static V_sky.
+workers cannot tell apart), the V_sky field's marches as the static V_sky,
+the per-sample gathers' marches (gather_hemisphere's loop) as samples.
 Samples count CPU time of every thread, so the figures are CPU, not wall,
 and hold under load (the sampling rate's statistics aside: ~1/sqrt(samples)).
 
@@ -24,7 +25,7 @@ STAGES = [
     ("static depth model", r"StaticDepthModel::update"),
     ("search range", r"SearchRange::update|follow_search_range|disparity_from_depth"),
     ("shadow", r"ShadowDetector::process|detect_shadows|probeless::shadow::"),
-    ("samples", r"build_samples|Pipeline::Impl::sample\b|GatherHistory"),
+    ("samples", r"build_samples|Pipeline::Impl::sample\b|GatherHistory|gather_hemisphere"),
     ("estimate", r"IlluminationEstimator|estimate_detail|probeless::estimate::"),
     ("linearise", r"probeless::linearise"),
     ("disparity", r"compute_disparity|StereoSGBM|SGBM|cv::.*Stereo"),
