@@ -44,8 +44,8 @@
 #include "probeless/truth.hpp"
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include "probeless/image_file.hpp"
 
 #include <algorithm>
 #include <array>
@@ -347,8 +347,14 @@ cv::Mat outline_depth(const cv::Mat& stereo, const cv::Mat& linear, TimePoint t,
 const char* const kHitKinds[] = {"ground", "walls", "other static", "non-Lambertian", "moving object"};
 constexpr int kHitKindCount = 5;
 
+// truth/object_id.png, or an empty image when the recording has none.
+cv::Mat object_ids(const Truth& truth) {
+  const std::filesystem::path p = truth.dir / "truth" / "object_id.png";
+  return std::filesystem::exists(p) ? probeless::read_png(p) : cv::Mat();
+}
+
 std::vector<cv::Mat> hit_kinds(const Truth& truth, std::size_t i, const cv::Mat& glossy) {
-  const cv::Mat ids = cv::imread((truth.dir / "truth" / "object_id.png").string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat ids = object_ids(truth);
   const cv::Mat walker = truth_mask(truth, "occluder", i);
   if (ids.empty() || ids.type() != CV_8UC1 || walker.empty()) return {};
   std::vector<cv::Mat> out(kHitKindCount);
@@ -379,7 +385,7 @@ cv::Mat non_lambertian_mask(const Truth& truth) {
   const nlohmann::json j = nlohmann::json::parse(in);
   const auto scene = j.find("scene");
   if (scene == j.end() || !scene->contains("non_lambertian_object_ids")) return {};
-  const cv::Mat ids = cv::imread((truth.dir / "truth" / "object_id.png").string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat ids = object_ids(truth);
   if (ids.empty() || ids.type() != CV_8UC1) return {};
   cv::Mat out(ids.size(), CV_32F, cv::Scalar(0));
   for (const auto& id : (*scene)["non_lambertian_object_ids"]) out.setTo(1.0f, ids == id.get<int>());

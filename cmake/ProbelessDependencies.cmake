@@ -1,8 +1,13 @@
 # Every dependency comes from Debian 12's packages (see README.md and .ci/run).
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d rgbd ximgproc)
-find_package(PNG REQUIRED)  # the recording writer encodes its PNGs with libpng directly
+# No imgcodecs: image files go through libpng and libjpeg directly
+# (include/probeless/image_file.hpp), which keeps imgcodecs' own dependencies
+# (GDAL, GDCM, OpenEXR, ...: some 60 MB of shared libraries) out of every
+# process.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d rgbd)
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(spdlog REQUIRED)

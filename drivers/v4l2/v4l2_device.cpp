@@ -1,17 +1,20 @@
 #include "v4l2/v4l2_device.hpp"
 
+#include "probeless/error.hpp"
 #include "probeless/frame_source.hpp"
+#include "probeless/image_file.hpp"
 
 #include <fcntl.h>
 #include <linux/videodev2.h>
 #include <sys/mman.h>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <ctime>
+#include <span>
 #include <stdexcept>
 
 namespace probeless::drivers {
@@ -180,9 +183,13 @@ cv::Mat V4l2Device::decode(const Mapped& buffer, std::size_t bytes) const {
     const cv::Mat yuyv(height_, width_, CV_8UC2, buffer.data);
     cv::cvtColor(yuyv, rgb, cv::COLOR_YUV2RGB_YUYV);
   } else {
-    const cv::Mat jpeg(1, static_cast<int>(std::min(bytes, buffer.length)), CV_8UC1, buffer.data);
-    const cv::Mat bgr = cv::imdecode(jpeg, cv::IMREAD_COLOR);
-    if (bgr.empty()) throw std::invalid_argument("MJPEG frame does not decode");
+    const std::span jpeg(static_cast<const std::uint8_t*>(buffer.data), std::min(bytes, buffer.length));
+    cv::Mat bgr;
+    try {
+      bgr = decode_jpeg(jpeg, "MJPEG frame");
+    } catch (const InputError& e) {
+      throw std::invalid_argument(std::string("MJPEG frame does not decode: ") + e.what());
+    }
     cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
   }
   return rgb;

@@ -42,7 +42,8 @@ struct DisparityConfig {
   int prefilter_cap = 31;
   // SGBM smoothness penalties per matching-window pixel: P1 = p1 * 3 * block^2.
   int p1 = 8, p2 = 32;
-  // Densify with ximgproc's DisparityWLSFilter (edge-aware, guided by the left image).
+  // Densify edge-aware, guided by the left image: a left-right-consistency
+  // confidence and a fast global smoother (weighted least squares, docs/geometry.md).
   bool wls = false;
   double wls_lambda = 8000.0;
   double wls_sigma_color = 1.5;

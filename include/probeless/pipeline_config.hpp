@@ -42,7 +42,7 @@ struct PipelineConfig {
   bool adaptive_range = false;
   int block_size = 5;             // matching window (odd)
   bool lr_check = true;           // left-right consistency check
-  bool wls_filter = false;        // ximgproc DisparityWLSFilter densification
+  bool wls_filter = false;        // edge-aware WLS densification (geometry.hpp, DisparityConfig::wls)
   double processing_scale = 1.0;  // disparity/geometry resolution factor (0.25 .. 1)
 
   // [pipeline.normals]

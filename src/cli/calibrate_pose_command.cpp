@@ -2,11 +2,11 @@
 // --square M [--pan-tilt pan,tilt ...] [--json]: camera pose from a level,
 // north-aligned checkerboard, and with several views the pan-tilt calibration.
 #include "cli/commands.hpp"
+#include "probeless/image_file.hpp"
 #include "probeless/pose.hpp"
 #include "probeless/recording.hpp"
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <cstdio>
@@ -72,8 +72,7 @@ int run(const CalibrateArgs& args) {
 
   std::vector<BoardView> views;
   for (std::size_t i = 0; i < args.images.size(); ++i) {
-    cv::Mat image = cv::imread(args.images[i], cv::IMREAD_COLOR);
-    if (image.empty()) throw InputError(args.images[i], 0, "cannot read image");
+    cv::Mat image = read_colour_image(args.images[i]);
     cv::cvtColor(image, image, cv::COLOR_BGR2RGB);
     const auto corners = detect_checkerboard(image, spec);
     if (!corners) throw InputError(args.images[i], 0, "checkerboard " + args.board + " not found");

@@ -1,11 +1,11 @@
 #include "cli/debug_output.hpp"
 
 #include "probeless/error.hpp"
+#include "probeless/image_file.hpp"
 #include "probeless/recording.hpp"
 #include "probeless/shadow.hpp"
 #include "probeless/synth.hpp"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -29,9 +29,7 @@ cv::Mat encode_vsky(const cv::Mat& vsky) {
   return out;
 }
 
-void write(const std::filesystem::path& file, const cv::Mat& image) {
-  if (!cv::imwrite(file.string(), image)) throw InputError(file.string(), 0, "cannot write debug image");
-}
+void write(const std::filesystem::path& file, const cv::Mat& image) { write_png(file, image); }
 
 std::string numbered(const char* stem, std::int64_t index) {
   char name[64];

@@ -1,8 +1,8 @@
 // The speed/accuracy plot of `probeless bench`: throughput against the mean
 // RGB ratio error, the Pareto front of the presets over all recordings.
 #include "probeless/bench.hpp"
+#include "probeless/image_file.hpp"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -147,7 +147,7 @@ void write_bench_plot(const std::vector<BenchRow>& rows, const std::filesystem::
     text(img, s.preset, p + cv::Point(-20, -14), 0.5);
   }
   draw_legend(img, summaries);
-  if (!cv::imwrite(png.string(), img)) throw std::runtime_error("cannot write " + png.string());
+  write_png(png, img);
 }
 
 }  // namespace probeless

@@ -2,9 +2,9 @@
 #include "probeless/truth.hpp"
 
 #include "probeless/error.hpp"
+#include "probeless/image_file.hpp"
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -102,8 +102,8 @@ Truth read_truth(const fs::path& dir) {
 cv::Mat truth_depth_m(const Truth& truth, std::size_t i) {
   const fs::path p = truth.dir / "truth" / "depth_mm" / frame_png(i);
   if (!fs::exists(p)) return {};
-  const cv::Mat raw = cv::imread(p.string(), cv::IMREAD_UNCHANGED);
-  if (raw.empty() || raw.type() != CV_16UC1) throw InputError(p.string(), 0, "expected a 16-bit depth PNG");
+  const cv::Mat raw = read_png(p);
+  if (raw.type() != CV_16UC1) throw InputError(p.string(), 0, "expected a 16-bit depth PNG");
   cv::Mat out(raw.size(), CV_32F);
   for (int y = 0; y < raw.rows; ++y)
     for (int x = 0; x < raw.cols; ++x) {
@@ -116,9 +116,8 @@ cv::Mat truth_depth_m(const Truth& truth, std::size_t i) {
 cv::Mat truth_normals(const Truth& truth, std::size_t i) {
   const fs::path p = truth.dir / "truth" / "normal" / frame_png(i);
   if (!fs::exists(p)) return {};
-  const cv::Mat raw = cv::imread(p.string(), cv::IMREAD_UNCHANGED);  // BGR on read
-  if (raw.empty() || raw.type() != CV_16UC3)
-    throw InputError(p.string(), 0, "expected a 16-bit RGB normal PNG");
+  const cv::Mat raw = read_png(p);  // BGR on read
+  if (raw.type() != CV_16UC3) throw InputError(p.string(), 0, "expected a 16-bit RGB normal PNG");
   cv::Mat out(raw.size(), CV_32FC3);
   for (int y = 0; y < raw.rows; ++y)
     for (int x = 0; x < raw.cols; ++x) {
@@ -136,16 +135,14 @@ cv::Mat truth_normals(const Truth& truth, std::size_t i) {
 cv::Mat truth_mask(const Truth& truth, const char* name, std::size_t i) {
   const fs::path p = truth.dir / "truth" / name / frame_png(i);
   if (!fs::exists(p)) return {};
-  cv::Mat m = cv::imread(p.string(), cv::IMREAD_GRAYSCALE);
-  if (m.empty()) throw InputError(p.string(), 0, "unreadable mask");
-  return m > 127;
+  return read_png(p, PngPixels::Grey8) > 127;
 }
 
 cv::Mat truth_vsky(const Truth& truth) {
   const fs::path p = truth.dir / "truth" / "vsky.png";
   if (!fs::exists(p)) return {};
-  const cv::Mat raw = cv::imread(p.string(), cv::IMREAD_UNCHANGED);
-  if (raw.empty() || raw.depth() != CV_16U) throw InputError(p.string(), 0, "expected a 16-bit V_sky PNG");
+  const cv::Mat raw = read_png(p);
+  if (raw.depth() != CV_16U) throw InputError(p.string(), 0, "expected a 16-bit V_sky PNG");
   cv::Mat grey = raw;
   if (raw.channels() != 1) cv::extractChannel(raw, grey, 0);
   cv::Mat out;

@@ -1,12 +1,12 @@
 // Disparity of a rectified pair with OpenCV's block matchers (BM, SGBM), at an
 // optional reduced resolution, with the matcher's left-right check, speckle
-// filtering and optional WLS densification. Output: full-resolution pixels.
+// filtering and optional WLS densification (wls_filter.hpp). Output: full-resolution pixels.
+#include "geometry/wls_filter.hpp"
 #include "probeless/error.hpp"
 #include "probeless/geometry.hpp"
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/ximgproc/disparity_filter.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -120,6 +120,40 @@ void drop_out_of_view(cv::Mat& disp) {
   }
 }
 
+// The right view's disparity (positive, towards its own left image): the same
+// matcher on the mirrored pair, the mirrored right image taking the left's
+// role, padded like the left view's so that the right view's last columns
+// (the mirrored image's first) are matched too.
+cv::Mat right_view_disparity(cv::StereoMatcher& matcher, const cv::Mat& left, const cv::Mat& right, int min_d,
+                             int pad) {
+  cv::Mat left_m, right_m, fixed;
+  cv::flip(left, left_m, 1);
+  cv::flip(right, right_m, 1);
+  matcher.compute(pad > 0 ? pad_left(right_m, pad) : right_m, pad > 0 ? pad_left(left_m, pad) : left_m,
+                  fixed);
+  cv::Mat disp = fixed_to_float(fixed, min_d);
+  if (pad > 0) disp = disp(cv::Rect(pad, 0, right.cols, right.rows)).clone();
+  cv::flip(disp, disp, 1);
+  return disp;
+}
+
+// Edge-aware densification of the left disparity, guided by the left image:
+// confidence from the left-right check (1.5 matching px to zero confidence),
+// none within a third of the matching window of a depth edge (a jump of more
+// than one matching px), then FGS(c * d) / FGS(c). Pixels below
+// wls_min_confidence become NaN.
+void densify(cv::Mat& disp, cv::StereoMatcher& matcher, const cv::Mat& left, const cv::Mat& right, int min_d,
+             int pad, const DisparityConfig& config) {
+  cv::Mat conf = left_right_confidence(disp, right_view_disparity(matcher, left, right, min_d, pad), 1.5f);
+  suppress_depth_edges(conf, disp, static_cast<int>(std::ceil(0.33 * odd_at_least(config.block_size, 1))),
+                       1.0f);
+  disp = wls_densify(disp, conf, left, WlsSmoothing{config.wls_lambda, config.wls_sigma_color});
+  if (config.wls_min_confidence <= 0) return;
+  for (int y = 0; y < disp.rows; ++y)
+    for (int x = 0; x < disp.cols; ++x)
+      if (conf.at<float>(y, x) < config.wls_min_confidence) disp.at<float>(y, x) = NAN;
+}
+
 // Back to full resolution (x scale): bilinear where the four source samples
 // exist and agree within one matching pixel (smooth surfaces keep their
 // sub-pixel slope, which normals need), nearest neighbour elsewhere (edges
@@ -202,26 +236,8 @@ cv::Mat compute_disparity(const cv::Mat& left_rgb, const cv::Mat& right_rgb, con
   const cv::Mat lp = pad > 0 ? pad_left(l, pad) : l, rp = pad > 0 ? pad_left(r, pad) : r;
   cv::Mat fixed_left;
   matcher->compute(lp, rp, fixed_left);
-  cv::Mat disp;
-  if (config.wls) {
-    auto right_matcher = cv::ximgproc::createRightMatcher(matcher);
-    cv::Mat fixed_right;
-    right_matcher->compute(rp, lp, fixed_right);
-    auto wls = cv::ximgproc::createDisparityWLSFilter(matcher);
-    wls->setLambda(config.wls_lambda);
-    wls->setSigmaColor(config.wls_sigma_color);
-    cv::Mat filtered;
-    wls->filter(fixed_left, lp, filtered, fixed_right);
-    disp = fixed_to_float(filtered, min_d);
-    if (config.wls_min_confidence > 0) {
-      const cv::Mat conf = wls->getConfidenceMap();
-      for (int y = 0; y < disp.rows; ++y)
-        for (int x = 0; x < disp.cols; ++x)
-          if (conf.at<float>(y, x) < config.wls_min_confidence) disp.at<float>(y, x) = NAN;
-    }
-  } else {
-    disp = fixed_to_float(fixed_left, min_d);
-  }
+  cv::Mat disp = fixed_to_float(fixed_left, min_d);
+  if (config.wls) densify(disp, *matcher, lp, rp, min_d, pad, config);
   if (pad > 0) {
     disp = disp(cv::Rect(pad, 0, l.cols, l.rows)).clone();
     drop_out_of_view(disp);

@@ -97,7 +97,7 @@ cv::Mat decode_truth_normal(const cv::Mat& bgr) {
         out.at<cv::Vec3f>(y, x) = cv::Vec3f(NAN, NAN, NAN);
         continue;
       }
-      // imread gives BGR: channel 2 is the file's first channel (E).
+      // read_png gives BGR: channel 2 is the file's first channel (E).
       cv::Vec3f n(v[2] / 65535.0f * 2 - 1, v[1] / 65535.0f * 2 - 1, v[0] / 65535.0f * 2 - 1);
       const float len = static_cast<float>(cv::norm(n));
       out.at<cv::Vec3f>(y, x) = len > 0 ? n / len : cv::Vec3f(NAN, NAN, NAN);

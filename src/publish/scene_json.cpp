@@ -1,8 +1,8 @@
 #include "scene_json.hpp"
 
+#include "probeless/image_file.hpp"
 #include "probeless/response.hpp"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -112,8 +112,7 @@ std::string albedo_png(const SceneModel& m) {
       };
       bgra.at<cv::Vec4b>(y, x) = cv::Vec4b(enc(v[2]), enc(v[1]), enc(v[0]), 255);
     }
-  std::vector<uchar> buf;
-  cv::imencode(".png", bgra, buf);
+  const std::vector<std::uint8_t> buf = encode_png(bgra, "albedo map");
   return std::string(buf.begin(), buf.end());
 }
 
@@ -123,8 +122,7 @@ std::string frame_jpeg(const SceneSnapshot& s, int quality) {
   if (img.depth() == CV_32F) img.convertTo(img, CV_8U, 255.0);
   cv::Mat bgr;
   cv::cvtColor(img, bgr, img.channels() == 1 ? cv::COLOR_GRAY2BGR : cv::COLOR_RGB2BGR);
-  std::vector<uchar> buf;
-  cv::imencode(".jpg", bgr, buf, {cv::IMWRITE_JPEG_QUALITY, quality});
+  const std::vector<std::uint8_t> buf = encode_jpeg(bgr, quality, "frame");
   return std::string(buf.begin(), buf.end());
 }
 

@@ -1,8 +1,8 @@
 #include "recording/frame_image.hpp"
 
 #include "probeless/error.hpp"
+#include "recording/png_codec.hpp"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <array>
@@ -45,8 +45,8 @@ std::string size_text(std::uint64_t width, std::uint64_t height) {
 }
 
 // Checks the header's size against the camera's, then decodes the PNG as stored.
-cv::Mat decode_png(std::string_view bytes, const CameraIntrinsics& camera, const ImageOrigin& origin,
-                   const std::string& kind) {
+cv::Mat decode_checked_png(std::string_view bytes, const CameraIntrinsics& camera, const ImageOrigin& origin,
+                           const std::string& kind) {
   const auto size = png_header_size(bytes);
   if (!size) corrupt(origin, kind, "not a PNG file");
   if (size->width != static_cast<std::uint32_t>(camera.width) ||
@@ -55,15 +55,11 @@ cv::Mat decode_png(std::string_view bytes, const CameraIntrinsics& camera, const
         origin.file, 0,
         kind + " is " + size_text(size->width, size->height) + ", recording.json says " +
             size_text(static_cast<std::uint64_t>(camera.width), static_cast<std::uint64_t>(camera.height)));
-  const cv::Mat encoded(1, static_cast<int>(bytes.size()), CV_8UC1,
-                        const_cast<char*>(bytes.data()));  // imdecode only reads it
-  cv::Mat img;
-  try {
-    img = cv::imdecode(encoded, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    corrupt(origin, kind, e.err);
-  }
-  if (img.empty()) corrupt(origin, kind, "");
+  std::string why;
+  const cv::Mat img =
+      decode_png_pixels(std::span(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()),
+                        PngPixels::AsStored, ChannelOrder::Rgb, why);
+  if (img.empty()) corrupt(origin, kind, why);
   if (img.cols != camera.width || img.rows != camera.height)
     corrupt(origin, kind,
             "decoded size " +
@@ -76,28 +72,26 @@ cv::Mat decode_png(std::string_view bytes, const CameraIntrinsics& camera, const
 
 cv::Mat decode_colour_image(std::string_view bytes, const CameraIntrinsics& camera, const ImageOrigin& origin,
                             ColourNeed need) {
-  cv::Mat img = decode_png(bytes, camera, origin, "image");
+  cv::Mat img = decode_checked_png(bytes, camera, origin, "image");
   if (img.depth() != CV_8U && img.depth() != CV_16U)
     throw InputError(origin.file, 0, "expected an 8- or 16-bit image");
-  // imdecode gives BGR(A) channel order; the pipeline works in RGB.
-  if (img.channels() == 4)
-    cv::cvtColor(img, img, cv::COLOR_BGRA2RGB);
-  else if (img.channels() == 3)
-    cv::cvtColor(img, img, cv::COLOR_BGR2RGB);
-  else if (img.channels() == 1 && need == ColourNeed::Required)
+  if (img.channels() == 1 && need == ColourNeed::Required)
     throw InputError(
         origin.file, 0,
         "the left image is greyscale; the shadow test needs colour (only the right image may be grey)");
+  // Decoded in the file's (and the pipeline's) RGB order; alpha is dropped.
+  if (img.channels() == 4)
+    cv::cvtColor(img, img, cv::COLOR_RGBA2RGB);
   else if (img.channels() == 1)
     cv::cvtColor(img, img, cv::COLOR_GRAY2RGB);
-  else
+  else if (img.channels() != 3)
     throw InputError(origin.file, 0, "unsupported channel count " + std::to_string(img.channels()));
   return img;
 }
 
 cv::Mat decode_disparity_image(std::string_view bytes, const CameraIntrinsics& camera,
                                const DisparityEncoding& encoding, const ImageOrigin& origin) {
-  const cv::Mat raw = decode_png(bytes, camera, origin, "disparity image");
+  const cv::Mat raw = decode_checked_png(bytes, camera, origin, "disparity image");
   if (raw.channels() != 1 || raw.depth() != CV_16U)
     throw InputError(origin.file, 0, "disparity must be a 16-bit single-channel PNG");
   cv::Mat disp(raw.size(), CV_32FC1);

@@ -1,5 +1,7 @@
 #include "recording/png_file.hpp"
 
+#include "recording/png_error.hpp"
+
 #include "probeless/error.hpp"
 
 #include <png.h>
@@ -14,18 +16,6 @@
 
 namespace probeless {
 namespace {
-
-struct PngError {
-  char message[256] = "";
-};
-
-void on_png_error(png_structp png, png_const_charp message) {
-  auto* error = static_cast<PngError*>(png_get_error_ptr(png));
-  std::snprintf(error->message, sizeof error->message, "%s", message);
-  png_longjmp(png, 1);
-}
-
-void on_png_warning(png_structp, png_const_charp) {}
 
 struct PngLayout {
   int width = 0, height = 0, bit_depth = 8, colour = PNG_COLOR_TYPE_RGB;

@@ -1,6 +1,6 @@
 #include "probeless/shadow.hpp"
 
-#include <opencv2/imgcodecs.hpp>
+#include "probeless/image_file.hpp"
 
 #include <array>
 #include <cstdio>
@@ -24,16 +24,6 @@ constexpr std::array<std::array<std::uint8_t, 3>, kShadowPixelClassCount> kClass
     {0, 64, 128},     // no umbra (overcast): brown
     {255, 128, 255},  // non-Lambertian (saturated, views disagree): pink
 }};
-
-void write_png(const std::filesystem::path& file, const cv::Mat& image) {
-  bool ok = false;
-  try {
-    ok = cv::imwrite(file.string(), image);
-  } catch (const cv::Exception& e) {
-    throw InputError(file.string(), 0, std::string("cannot write debug image: ") + e.what());
-  }
-  if (!ok) throw InputError(file.string(), 0, "cannot write debug image");
-}
 
 }  // namespace
 

@@ -1,8 +1,8 @@
 // The per-pixel truth images (truth/ of truth-v1).
 #include "probeless/error.hpp"
+#include "probeless/image_file.hpp"
 #include "synth/truth_writer.hpp"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
@@ -22,7 +22,7 @@ std::string frame_name(int n) {
 
 void write_png(const fs::path& path, const cv::Mat& img) {
   fs::create_directories(path.parent_path());
-  if (!cv::imwrite(path.string(), img)) throw InputError(path.string(), 0, "cannot write image");
+  probeless::write_png(path, img);
 }
 
 void write_rgb_png(const fs::path& path, const cv::Mat& rgb) {

@@ -9,8 +9,8 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include "probeless/image_file.hpp"
 
 #include <cstdio>
 #include <cstdlib>
@@ -49,18 +49,18 @@ TruthRun run(const fs::path& demo, bool indirect) {
   const CameraIntrinsics& cam = rec.rig().camera;
   const int lag = truth["diff_lag_frames"];
 
-  cv::Mat vsky16 = cv::imread((demo / "truth" / "vsky.png").string(), cv::IMREAD_UNCHANGED);
+  cv::Mat vsky16 = probeless::read_png(demo / "truth" / "vsky.png");
   cv::Mat vsky;
   vsky16.convertTo(vsky, CV_32F, 1.0 / 65535);
   auto load_linear = [&](std::size_t i) { return linearise(rec.load(i).left, cam.response).rgb; };
   auto load_normals = [&](std::size_t i) {
-    cv::Mat n16 = cv::imread(frame_png(demo / "truth" / "normal", i), cv::IMREAD_UNCHANGED), n;
+    cv::Mat n16 = probeless::read_png(frame_png(demo / "truth" / "normal", i)), n;
     cv::cvtColor(n16, n16, cv::COLOR_BGR2RGB);
     n16.convertTo(n, CV_32FC3, 2.0 / 65535, -1.0);
     return n;
   };
   auto load_depth = [&](std::size_t i) {
-    cv::Mat d16 = cv::imread(frame_png(demo / "truth" / "depth_mm", i), cv::IMREAD_UNCHANGED), d;
+    cv::Mat d16 = probeless::read_png(frame_png(demo / "truth" / "depth_mm", i)), d;
     d16.convertTo(d, CV_32F, 1e-3);
     d.setTo(NAN, d16 == 0);
     return d;
@@ -78,8 +78,10 @@ TruthRun run(const fs::path& demo, bool indirect) {
   std::vector<TruthLight> tl;
   std::array<std::vector<double>, 3> signed_err;
   for (std::size_t i = lag; i < rec.size(); ++i) {
-    const cv::Mat mask = cv::imread(frame_png(demo / "truth" / "dynamic_shadow", i), cv::IMREAD_GRAYSCALE);
-    const cv::Mat occl = cv::imread(frame_png(demo / "truth" / "occluder", i - lag), cv::IMREAD_GRAYSCALE);
+    const cv::Mat mask =
+        probeless::read_png(frame_png(demo / "truth" / "dynamic_shadow", i), probeless::PngPixels::Grey8);
+    const cv::Mat occl =
+        probeless::read_png(frame_png(demo / "truth" / "occluder", i - lag), probeless::PngPixels::Grey8);
     const cv::Mat lit = load_linear(i - lag), shadow = load_linear(i), normals = load_normals(i);
     std::vector<cv::Point> px;
     for (int y = 0; y < mask.rows; ++y)

@@ -3,7 +3,7 @@
 #include "probeless/bench.hpp"
 #include "test_support.hpp"
 
-#include <opencv2/imgcodecs.hpp>
+#include "probeless/image_file.hpp"
 
 #include <gtest/gtest.h>
 
@@ -34,7 +34,7 @@ TEST(BenchPlot, DrawsEveryPresetAndTheFront) {
   test::TempDir tmp;
   const auto png = tmp.path() / "plot.png";
   write_bench_plot({row("fast", 62, 0.09), row("balanced", 27, 0.06), row("accurate", 11, 0.07)}, png);
-  const cv::Mat img = cv::imread(png.string());
+  const cv::Mat img = probeless::read_png(png, probeless::PngPixels::Colour8);
   ASSERT_FALSE(img.empty());
   EXPECT_EQ(img.cols, 820);
   EXPECT_EQ(img.rows, 560);

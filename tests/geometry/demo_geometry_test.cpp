@@ -5,7 +5,7 @@
 #include "probeless/recording.hpp"
 #include "test_support.hpp"
 
-#include <opencv2/imgcodecs.hpp>
+#include "probeless/image_file.hpp"
 
 #include <cstdio>
 #include <string>
@@ -18,7 +18,7 @@ struct Demo {
   Frame frame;
   cv::Mat truth_depth, truth_normal, truth_vsky;
   explicit Demo(const std::filesystem::path& dir) : reader(dir), frame(reader.load(0)) {
-    auto read = [&](const char* f) { return cv::imread((dir / f).string(), cv::IMREAD_UNCHANGED); };
+    auto read = [&](const char* f) { return probeless::read_png(dir / f); };
     truth_depth = decode_truth_depth_mm(read("truth/depth_mm/000000.png"));
     truth_normal = decode_truth_normal(read("truth/normal/000000.png"));
     truth_vsky = decode_truth_vsky(read("truth/vsky.png"));

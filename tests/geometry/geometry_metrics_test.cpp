@@ -34,7 +34,7 @@ TEST(GeometryMetrics, TruthDecoders) {
   const cv::Mat d = decode_truth_depth_mm(mm);
   EXPECT_TRUE(std::isnan(d.at<float>(0, 0)));
   EXPECT_FLOAT_EQ(d.at<float>(0, 1), 2.5f);
-  // File order E, N, U; imread gives B, G, R = U, N, E.
+  // File order E, N, U; read_png gives B, G, R = U, N, E.
   cv::Mat n(1, 2, CV_16UC3, cv::Scalar(0, 0, 0));
   n.at<cv::Vec<std::uint16_t, 3>>(0, 1) = {65535, 32768, 32768};  // U = +1
   const cv::Mat nn = decode_truth_normal(n);

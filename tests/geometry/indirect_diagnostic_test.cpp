@@ -15,7 +15,7 @@
 #include "test_support.hpp"
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include "probeless/image_file.hpp"
 
 #include <algorithm>
 #include <array>
@@ -54,7 +54,7 @@ struct Courtyard {
       sun[c] = t.at("sun_direction_enu").at(c).get<double>();
     }
   }
-  cv::Mat read(const std::string& f) const { return cv::imread((dir / f).string(), cv::IMREAD_UNCHANGED); }
+  cv::Mat read(const std::string& f) const { return probeless::read_png(dir / f); }
   TruthFrame frame(int i) const {
     TruthFrame f;
     f.linear = linearise(reader.load(static_cast<std::size_t>(i)).left, reader.rig().camera.response).rgb;

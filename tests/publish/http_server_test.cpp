@@ -1,7 +1,7 @@
 #include "http_client.hpp"
 #include "server_fixture.hpp"
 
-#include <opencv2/imgcodecs.hpp>
+#include "probeless/image_file.hpp"
 
 #include <fstream>
 #include <thread>
@@ -80,7 +80,8 @@ TEST_F(HttpFixture, ServesTheFrameTheSceneMeshAndItsAlbedo) {
   publish_scene();
   const auto jpg = http_request(http->port(), "GET", "/frame.jpg");
   ASSERT_EQ(jpg.status, 200);
-  const cv::Mat img = cv::imdecode(std::vector<uchar>(jpg.body.begin(), jpg.body.end()), cv::IMREAD_COLOR);
+  const cv::Mat img = probeless::decode_jpeg(
+      std::span(reinterpret_cast<const std::uint8_t*>(jpg.body.data()), jpg.body.size()), "frame.jpg");
   ASSERT_EQ(img.size(), cv::Size(64, 48));
   EXPECT_NEAR(img.at<cv::Vec3b>(20, 20)[2], 90, 3);  // red (BGR order after decoding)
 
@@ -99,8 +100,8 @@ TEST_F(HttpFixture, ServesTheFrameTheSceneMeshAndItsAlbedo) {
 
   const auto png = http_request(http->port(), "GET", scene["albedo"].get<std::string>());
   ASSERT_EQ(png.status, 200);
-  const cv::Mat albedo =
-      cv::imdecode(std::vector<uchar>(png.body.begin(), png.body.end()), cv::IMREAD_UNCHANGED);
+  const cv::Mat albedo = probeless::decode_png(
+      std::span(reinterpret_cast<const std::uint8_t*>(png.body.data()), png.body.size()), "albedo.png");
   ASSERT_EQ(albedo.size(), cv::Size(64, 48));  // the image's size: the texture keeps its detail
   // 0.1 = a (0.3 + s_z 0.9) / pi: a = 0.308 (below 1: albedo_scale 1), sRGB-encoded 150.
   EXPECT_EQ(scene["albedo_scale"], 1.0);

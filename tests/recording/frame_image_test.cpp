@@ -2,7 +2,7 @@
 #include "probeless/error.hpp"
 
 #include <gmock/gmock.h>
-#include <opencv2/imgcodecs.hpp>
+#include "probeless/image_file.hpp"
 
 #include <string>
 #include <vector>
@@ -21,9 +21,13 @@ CameraIntrinsics camera(int width, int height) {
   return c;
 }
 
-std::string encode(const cv::Mat& image, const std::string& ext = ".png") {
-  std::vector<unsigned char> bytes;
-  EXPECT_TRUE(cv::imencode(ext, image, bytes));
+std::string encode(const cv::Mat& image) {
+  const std::vector<std::uint8_t> bytes = encode_png(image, "test image");
+  return {bytes.begin(), bytes.end()};
+}
+
+std::string encode_as_jpeg(const cv::Mat& image) {
+  const std::vector<std::uint8_t> bytes = encode_jpeg(image, 90, "test image");
   return {bytes.begin(), bytes.end()};
 }
 
@@ -65,7 +69,7 @@ TEST(DecodeColourImage, NonPngAndCorruptBytesNameTheImageAndItsLine) {
   EXPECT_THAT(error_of([] { decode_colour_image("not a png at all", camera(8, 6), kOrigin); }),
               HasSubstr(expected + ": not a PNG file"));
   const cv::Mat bgr(6, 8, CV_8UC3, cv::Scalar(1, 2, 3));
-  EXPECT_THAT(error_of([&] { decode_colour_image(encode(bgr, ".bmp"), camera(8, 6), kOrigin); }),
+  EXPECT_THAT(error_of([&] { decode_colour_image(encode_as_jpeg(bgr), camera(8, 6), kOrigin); }),
               HasSubstr("not a PNG file"));
   std::string png = encode(bgr);
   png.resize(png.size() - 20);  // cut into the image data

@@ -4,8 +4,8 @@
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include "probeless/image_file.hpp"
 
 namespace probeless {
 namespace {
@@ -23,7 +23,7 @@ TEST(PngFile, RgbViewsReadBackExactlyAtEveryLevel) {
   for (int level : {0, 1, 6, 9}) {
     const auto path = tmp.path() / ("v" + std::to_string(level) + ".png");
     write_png_file(path, rgb, level, level == 0);
-    cv::Mat back = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+    cv::Mat back = probeless::read_png(path);
     ASSERT_EQ(back.type(), CV_8UC3) << level;
     cv::cvtColor(back, back, cv::COLOR_BGR2RGB);  // OpenCV reads BGR: the file holds RGB
     EXPECT_EQ(cv::norm(back, rgb, cv::NORM_INF), 0) << level;
@@ -34,12 +34,12 @@ TEST(PngFile, SixteenBitGreyAndRgbReadBackExactly) {
   test::TempDir tmp;
   const cv::Mat grey = noise(CV_16UC1, 2);
   write_png_file(tmp.path() / "d.png", grey, 0, true);
-  const cv::Mat back = cv::imread((tmp.path() / "d.png").string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat back = probeless::read_png(tmp.path() / "d.png");
   ASSERT_EQ(back.type(), CV_16UC1);
   EXPECT_EQ(cv::norm(back, grey, cv::NORM_INF), 0);
   const cv::Mat rgb = noise(CV_16UC3, 6);
   write_png_file(tmp.path() / "c.png", rgb, 1, false);
-  cv::Mat rgb_back = cv::imread((tmp.path() / "c.png").string(), cv::IMREAD_UNCHANGED);
+  cv::Mat rgb_back = probeless::read_png(tmp.path() / "c.png");
   ASSERT_EQ(rgb_back.type(), CV_16UC3);
   cv::cvtColor(rgb_back, rgb_back, cv::COLOR_BGR2RGB);
   EXPECT_EQ(cv::norm(rgb_back, rgb, cv::NORM_INF), 0);
@@ -60,7 +60,7 @@ TEST(PngFile, ARoiIsWrittenAsItsOwnPixels) {
   const cv::Mat big = noise(CV_8UC3, 3);
   const cv::Mat roi = big(cv::Rect(5, 4, 20, 10));
   write_png_file(tmp.path() / "r.png", roi, 0, false);
-  cv::Mat back = cv::imread((tmp.path() / "r.png").string(), cv::IMREAD_UNCHANGED);
+  cv::Mat back = probeless::read_png(tmp.path() / "r.png");
   cv::cvtColor(back, back, cv::COLOR_BGR2RGB);
   EXPECT_EQ(cv::norm(back, roi, cv::NORM_INF), 0);
 }

@@ -96,16 +96,16 @@ TEST(RecordingReader, CorruptImageNamesTheImage) {
 TEST(RecordingReader, SizeMismatchIsAnError) {
   TempDir tmp;
   write_small_recording(tmp.path());
-  cv::imwrite((tmp.path() / "right" / "000000.png").string(), cv::Mat(6, 9, CV_8UC3, cv::Scalar::all(1)));
+  probeless::write_png(tmp.path() / "right" / "000000.png", cv::Mat(6, 9, CV_8UC3, cv::Scalar::all(1)));
   EXPECT_THAT(error_of(tmp.path(), true), HasSubstr("9x6"));
 }
 
 TEST(RecordingReader, AGreyLeftImageIsAnErrorAGreyRightOneIsNot) {
   TempDir tmp;
   write_small_recording(tmp.path());
-  cv::imwrite((tmp.path() / "right" / "000000.png").string(), cv::Mat(6, 8, CV_8UC1, cv::Scalar::all(9)));
+  probeless::write_png(tmp.path() / "right" / "000000.png", cv::Mat(6, 8, CV_8UC1, cv::Scalar::all(9)));
   EXPECT_EQ(error_of(tmp.path(), true), "");
-  cv::imwrite((tmp.path() / "left" / "000001.png").string(), cv::Mat(6, 8, CV_8UC1, cv::Scalar::all(9)));
+  probeless::write_png(tmp.path() / "left" / "000001.png", cv::Mat(6, 8, CV_8UC1, cv::Scalar::all(9)));
   EXPECT_THAT(error_of(tmp.path(), true), HasSubstr("left/000001.png: the left image is greyscale"));
 }
 

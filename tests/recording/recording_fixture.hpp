@@ -3,7 +3,7 @@
 
 #include "test_support.hpp"
 
-#include <opencv2/imgcodecs.hpp>
+#include "probeless/image_file.hpp"
 
 #include <fstream>
 #include <string>
@@ -33,11 +33,11 @@ inline void write_small_recording(const std::filesystem::path& dir) {
   for (int i = 0; i < 2; ++i) {
     cv::Mat img(6, 8, CV_8UC3, cv::Scalar(10 * i, 100, 200));  // BGR on disk
     const std::string n = "00000" + std::to_string(i) + ".png";
-    cv::imwrite((dir / "left" / n).string(), img);
-    cv::imwrite((dir / "right" / n).string(), img);
+    probeless::write_png(dir / "left" / n, img);
+    probeless::write_png(dir / "right" / n, img);
     cv::Mat d(6, 8, CV_16UC1, cv::Scalar(256 * 4));
     d.at<uint16_t>(0, 0) = 0;
-    cv::imwrite((dir / "disparity" / n).string(), d);
+    probeless::write_png(dir / "disparity" / n, d);
   }
   write_text(dir / "frames.jsonl",
              "{\"index\": 0, \"t\": \"2009-05-12T11:30:00.000Z\", \"left\": \"left/000000.png\", \"right\": "

@@ -6,7 +6,7 @@
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
-#include <opencv2/imgcodecs.hpp>
+#include "probeless/image_file.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -18,7 +18,7 @@ namespace {
 cv::Mat read_truth(const std::filesystem::path& demo, const char* kind, std::size_t i) {
   char name[32];
   std::snprintf(name, sizeof name, "%06zu.png", i);
-  cv::Mat m = cv::imread((demo / "truth" / kind / name).string(), cv::IMREAD_UNCHANGED);
+  cv::Mat m = probeless::read_png(demo / "truth" / kind / name);
   if (m.empty()) throw InputError((demo / "truth" / kind / name).string(), 0, "missing truth image");
   return m;
 }

@@ -10,7 +10,7 @@
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
-#include <opencv2/imgcodecs.hpp>
+#include "probeless/image_file.hpp"
 
 #include <cstdio>
 #include <cstdlib>
@@ -18,10 +18,22 @@
 namespace probeless {
 namespace {
 
+// Debug dump in recording-v1's disparity encoding: 1/256 px, 0 = none.
+void write_disparity_png(const std::filesystem::path& file, const cv::Mat& disp) {
+  cv::Mat fixed(disp.size(), CV_16UC1);
+  for (int y = 0; y < disp.rows; ++y)
+    for (int x = 0; x < disp.cols; ++x) {
+      const float d = disp.at<float>(y, x);
+      fixed.at<std::uint16_t>(y, x) =
+          std::isfinite(d) && d > 0 ? cv::saturate_cast<std::uint16_t>(d * 256.0f) : 0;
+    }
+  write_png(file, fixed);
+}
+
 cv::Mat read_truth(const std::filesystem::path& demo, const char* kind, std::size_t i) {
   char name[32];
   std::snprintf(name, sizeof name, "%06zu.png", i);
-  cv::Mat m = cv::imread((demo / "truth" / kind / name).string(), cv::IMREAD_UNCHANGED);
+  cv::Mat m = probeless::read_png(demo / "truth" / kind / name);
   if (m.empty()) throw InputError((demo / "truth" / kind / name).string(), 0, "missing truth image");
   return m;
 }
@@ -54,8 +66,8 @@ ShadowMaskScores run_stereo_demo(const std::filesystem::path& demo, const Dispar
     if (i < 2) {
       if (dbg) {
         char name[48];
-        std::snprintf(name, sizeof name, "/disparity_%06zu.tiff", i);
-        cv::imwrite(std::string(dbg) + name, disp);
+        std::snprintf(name, sizeof name, "/disparity_%06zu.png", i);
+        write_disparity_png(std::string(dbg) + name, disp);
       }
       continue;
     }
@@ -65,8 +77,8 @@ ShadowMaskScores run_stereo_demo(const std::filesystem::path& demo, const Dispar
     if (dbg) {
       write_debug_images(r, dbg, r.index);
       char name[48];
-      std::snprintf(name, sizeof name, "/disparity_%06zu.tiff", i);
-      cv::imwrite(std::string(dbg) + name, disp);
+      std::snprintf(name, sizeof name, "/disparity_%06zu.png", i);
+      write_disparity_png(std::string(dbg) + name, disp);
       ShadowMaskAccumulator one;
       one.add(r.verified, truth, exclude);
       const auto& c = r.counts;

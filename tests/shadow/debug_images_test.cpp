@@ -2,7 +2,7 @@
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
-#include <opencv2/imgcodecs.hpp>
+#include "probeless/image_file.hpp"
 
 namespace probeless {
 namespace {
@@ -19,12 +19,12 @@ TEST(DebugImages, WritesMasksAndColourCodedClasses) {
   r.classification.at<std::uint8_t>(2, 3) = static_cast<std::uint8_t>(ShadowPixelClass::kVerified);
   r.classification.at<std::uint8_t>(5, 5) = static_cast<std::uint8_t>(ShadowPixelClass::kGrey);
   write_debug_images(r, dir.path() / "dbg", 7);
-  const cv::Mat v =
-      cv::imread((dir.path() / "dbg" / "shadow_000007_verified.png").string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat v = probeless::read_png(dir.path() / "dbg" / "shadow_000007_verified.png");
   ASSERT_FALSE(v.empty());
   EXPECT_EQ(v.at<std::uint8_t>(2, 3), 255);
   EXPECT_EQ(cv::countNonZero(v), 1);
-  const cv::Mat c = cv::imread((dir.path() / "dbg" / "shadow_000007_classes.png").string(), cv::IMREAD_COLOR);
+  const cv::Mat c =
+      probeless::read_png(dir.path() / "dbg" / "shadow_000007_classes.png", probeless::PngPixels::Colour8);
   ASSERT_FALSE(c.empty());
   EXPECT_EQ(c.at<cv::Vec3b>(2, 3), cv::Vec3b(0, 255, 0));    // verified: green
   EXPECT_EQ(c.at<cv::Vec3b>(5, 5), cv::Vec3b(255, 255, 0));  // grey: cyan (BGR)

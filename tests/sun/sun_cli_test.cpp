@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include "probeless/image_file.hpp"
 
 #include <array>
 #include <cstdio>
@@ -93,8 +93,8 @@ TEST(CalibratePoseCommand, RecoversOffsetsFromRenderedImages) {
   const std::array<std::array<double, 2>, 4> encoders{{{-15, -45}, {0, -55}, {15, -40}, {5, -60}}};
   for (std::size_t i = 0; i < encoders.size(); ++i) {
     const auto file = dir.path() / ("view" + std::to_string(i) + ".png");
-    cv::imwrite(file.string(),
-                test::render_board(board, rig.camera, pose_at(base, encoders[i][0], encoders[i][1], truth)));
+    probeless::write_png(
+        file, test::render_board(board, rig.camera, pose_at(base, encoders[i][0], encoders[i][1], truth)));
     args += " " + file.string() + " --pan-tilt=" + std::to_string(encoders[i][0]) + "," +
             std::to_string(encoders[i][1]);
   }

@@ -8,8 +8,8 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include "probeless/image_file.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -37,9 +37,8 @@ nlohmann::json read_json(const std::filesystem::path& p) {
   return nlohmann::json::parse(in);
 }
 
-cv::Mat read_png(const std::filesystem::path& p) {
-  cv::Mat m = cv::imread(p.string(), cv::IMREAD_UNCHANGED);
-  EXPECT_FALSE(m.empty()) << p;
+cv::Mat read_rgb_png(const std::filesystem::path& p) {
+  cv::Mat m = probeless::read_png(p);
   if (m.channels() == 3) cv::cvtColor(m, m, cv::COLOR_BGR2RGB);
   return m;
 }
@@ -79,10 +78,10 @@ TEST(Synth, WhiteGroundFollowsTheModelInSunAndShadow) {
   const cv::Vec3d s = vec3(truth["sun_direction_enu"]);
   const double K = truth["exposure"]["K"].get<double>();
   const Rig rig = RecordingReader(tmp.path()).rig();
-  const cv::Mat left = read_png(tmp.path() / "left" / "000000.png");
-  const cv::Mat shadow = read_png(tmp.path() / "truth" / "sun_shadow" / "000000.png");
-  const cv::Mat vsky = read_png(tmp.path() / "truth" / "vsky.png");
-  const cv::Mat ids = read_png(tmp.path() / "truth" / "object_id.png");
+  const cv::Mat left = read_rgb_png(tmp.path() / "left" / "000000.png");
+  const cv::Mat shadow = read_rgb_png(tmp.path() / "truth" / "sun_shadow" / "000000.png");
+  const cv::Mat vsky = read_rgb_png(tmp.path() / "truth" / "vsky.png");
+  const cv::Mat ids = read_rgb_png(tmp.path() / "truth" / "object_id.png");
 
   // Open ground: the image point 1 m right of the optical axis's ground point.
   const cv::Vec3d axis = rig.pose.R_world_from_camera * cv::Vec3d(0, 0, 1);
@@ -127,12 +126,12 @@ TEST(Synth, TruthFilesFollowTruthV1) {
   for (int i = 0; i < 3; ++i) {
     char name[16];
     std::snprintf(name, sizeof name, "%06d.png", i);
-    const cv::Mat depth = read_png(t / "depth_mm" / name), normal = read_png(t / "normal" / name);
+    const cv::Mat depth = read_rgb_png(t / "depth_mm" / name), normal = read_rgb_png(t / "normal" / name);
     ASSERT_EQ(depth.type(), CV_16UC1);
     ASSERT_EQ(normal.type(), CV_16UC3);
     EXPECT_EQ(depth.size(), cv::Size(c.width, c.height));
-    EXPECT_EQ(read_png(t / "sun_shadow" / name).type(), CV_8UC1);
-    EXPECT_EQ(read_png(t / "occluder" / name).type(), CV_8UC1);
+    EXPECT_EQ(read_rgb_png(t / "sun_shadow" / name).type(), CV_8UC1);
+    EXPECT_EQ(read_rgb_png(t / "occluder" / name).type(), CV_8UC1);
     EXPECT_EQ(std::filesystem::exists(t / "dynamic_shadow" / name), i >= 2);
     EXPECT_FALSE(std::filesystem::exists(t / "wet" / name));
     // The optical axis meets flat ground at depth h / sin(pitch).
@@ -143,10 +142,10 @@ TEST(Synth, TruthFilesFollowTruthV1) {
     EXPECT_EQ(depth.at<std::uint16_t>(0, 80), 0);
     EXPECT_EQ(normal.at<cv::Vec3w>(0, 80), (cv::Vec3w(0, 0, 0)));
   }
-  const cv::Mat vsky = read_png(t / "vsky.png");
+  const cv::Mat vsky = read_rgb_png(t / "vsky.png");
   ASSERT_EQ(vsky.type(), CV_16UC1);
   EXPECT_EQ(vsky.at<std::uint16_t>(60, 80), 65535) << "open flat ground sees the whole sky";
-  EXPECT_EQ(read_png(t / "object_id.png").at<std::uint8_t>(60, 80), 1);
+  EXPECT_EQ(read_rgb_png(t / "object_id.png").at<std::uint8_t>(60, 80), 1);
 }
 
 TEST(Synth, SameSeedSameBytesOtherSeedOtherTexture) {
@@ -159,11 +158,11 @@ TEST(Synth, SameSeedSameBytesOtherSeedOtherTexture) {
   c.seed = 4;
   write_synthetic_recording(d.path(), c);
   for (const char* f : {"left/000001.png", "right/000001.png", "truth/vsky.png", "truth/depth_mm/000001.png"})
-    EXPECT_EQ(cv::norm(read_png(a.path() / f), read_png(b.path() / f), cv::NORM_INF), 0.0) << f;
+    EXPECT_EQ(cv::norm(read_rgb_png(a.path() / f), read_rgb_png(b.path() / f), cv::NORM_INF), 0.0) << f;
   EXPECT_EQ(read_json(a.path() / "truth.json"), read_json(b.path() / "truth.json"));
-  EXPECT_GT(
-      cv::norm(read_png(a.path() / "left/000001.png"), read_png(d.path() / "left/000001.png"), cv::NORM_L1),
-      0.0);
+  EXPECT_GT(cv::norm(read_rgb_png(a.path() / "left/000001.png"), read_rgb_png(d.path() / "left/000001.png"),
+                     cv::NORM_L1),
+            0.0);
 }
 
 TEST(Synth, RightViewIsShiftedByTrueDisparity) {
@@ -179,7 +178,7 @@ TEST(Synth, RightViewIsShiftedByTrueDisparity) {
   write_synthetic_recording(tmp.path(), c);
   const RecordingReader reader(tmp.path());
   const Frame f = reader.load(0);
-  const cv::Mat depth = read_png(tmp.path() / "truth" / "depth_mm" / "000000.png");
+  const cv::Mat depth = read_rgb_png(tmp.path() / "truth" / "depth_mm" / "000000.png");
   const double fxB = reader.rig().camera.fx * reader.rig().camera.baseline_m;
   cv::Mat left, right;
   cv::cvtColor(f.left, left, cv::COLOR_RGB2GRAY);
@@ -251,14 +250,14 @@ TEST(Synth, RecordingReadsBackWithAllOptions) {
   for (int k = 0; k < 9; ++k) EXPECT_NEAR(R5[k].get<double>(), expected.val[k], 1e-12);
   ASSERT_EQ(truth["wet_patches"].size(), 1u);
   const int wet_from = truth["wet_patches"][0]["first_frame"].get<int>();
-  EXPECT_EQ(cv::countNonZero(read_png(tmp.path() / "truth" / "wet" / "000000.png")), 0);
+  EXPECT_EQ(cv::countNonZero(read_rgb_png(tmp.path() / "truth" / "wet" / "000000.png")), 0);
   EXPECT_GT(cv::countNonZero(
-                read_png(tmp.path() / "truth" / "wet" / ("00000" + std::to_string(wet_from) + ".png"))),
+                read_rgb_png(tmp.path() / "truth" / "wet" / ("00000" + std::to_string(wet_from) + ".png"))),
             20);
   int dynamic = 0;
   for (int i = 2; i < 6; ++i)
     dynamic += cv::countNonZero(
-        read_png(tmp.path() / "truth" / "dynamic_shadow" / ("00000" + std::to_string(i) + ".png")));
+        read_rgb_png(tmp.path() / "truth" / "dynamic_shadow" / ("00000" + std::to_string(i) + ".png")));
   EXPECT_GT(dynamic, 20) << "the walker's moving shadow";
 }
 

@@ -4,8 +4,8 @@
 #include "probeless/error.hpp"
 
 #include <gtest/gtest.h>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include "probeless/image_file.hpp"
 
 #include <thread>
 
@@ -74,10 +74,9 @@ TEST(V4l2Source, YuyvFramesAreDecodedSplitAndStamped) {
 }
 
 TEST(V4l2Source, MjpegFramesAreDecoded) {
-  cv::Mat both(kH, 2 * kW, CV_8UC3, cv::Scalar(40, 120, 220));  // BGR, as imencode takes it
+  cv::Mat both(kH, 2 * kW, CV_8UC3, cv::Scalar(40, 120, 220));  // BGR, as encode_jpeg takes it
   both(cv::Rect(kW, 0, kW, kH)).setTo(cv::Scalar(200, 60, 10));
-  std::vector<std::uint8_t> jpeg;
-  cv::imencode(".jpg", both, jpeg, {cv::IMWRITE_JPEG_QUALITY, 100});
+  const std::vector<std::uint8_t> jpeg = encode_jpeg(both, 100, "test frame");
   auto dev = std::make_shared<test::FakeV4l2>(
       "/dev/video7", std::vector<std::uint32_t>{V4L2_PIX_FMT_YUYV, V4L2_PIX_FMT_MJPEG}, 2 * kW, kH);
   dev->push_frame(jpeg, 0);
