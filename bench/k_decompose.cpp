@@ -20,10 +20,11 @@
 // shadow sees).
 //
 //   k_decompose DIR [--preset P] [--steps 12,48] [--reference-dirs 256] [--margin REL]
-//               [--noise-sigmas N] [--albedo A] [--only-stereo]
+//               [--noise-sigmas N] [--spill-px P] [--albedo A] [--only-stereo]
 //
 // --margin sets the gather's noise_margin_rel, --noise-sigmas its noise_sigmas
-// (the margin from the depth noise measured at the marched pixel);
+// (the margin from the depth noise measured at the marched pixel), --spill-px
+// the sample builder's moving_spill_px;
 // --albedo sets every variant's albedo_prior (the albedo a fixed G level rests
 // on, e.g. the truth's that the last line prints); --only-stereo keeps the variants with stereo depth and
 // "truth depth" (the fast subset).
@@ -126,7 +127,24 @@ struct VariantState {
   // albedo / pi, G's share of the shadowed light (pi P / albedo = irradiance).
   cv::Vec3d g_over_p{0, 0, 0}, glossy_over_p{0, 0, 0};
   long long samples = 0;
+  // The moving object's occlusion of each sample, H = max(0, V_lit - V_shadow):
+  // gathered (this variant's samples), on the reference march (truth depth,
+  // the walker included) and from the shadow's light (H_light, below).
+  struct Occlusion {
+    std::vector<double> ratio;  // H / H_ref per sample with H_ref > kMinHidden
+    double h = 0, ref = 0, light = 0, h_light = 0, hh = 0;
+    double diff = 0, diff_light = 0, dd = 0;  // the same for V_lit - V_shadow of the samples
+    std::vector<double> diff_ratio;
+    long long n = 0;
+    // Per bin of H_ref (kHiddenBins): sums of H, H_ref, H_light and the count.
+    std::array<std::array<double, 4>, 5> bins{};
+  } occlusion;
 };
+
+// A sample whose reference occlusion is below this hides too little sky for
+// a per-sample ratio (its H is mostly the march's noise).
+constexpr double kMinHidden = 0.02;
+constexpr double kHiddenBins[] = {0.0, 0.02, 0.05, 0.1, 0.2, 2.0};
 
 double median(std::vector<double> v) {
   if (v.empty()) return NAN;
@@ -215,10 +233,49 @@ void reference_vsky(std::vector<ShadowSample>& samples, const FrameData& now, co
     ls += s.vsky_lit, lr += r.lit.vsky;
     if (!replace) continue;
     s.vsky_shadowed = r.shadowed.vsky, s.vsky_lit = r.lit.vsky;
+    s.hidden_sky = NAN;  // the reference's V_lit - V_shadow
     s.sky_moment_shadowed = r.shadowed.sky_moment, s.sky_moment_lit = r.lit.sky_moment;
   }
   vs_bias = sr > 0 ? ss / sr - 1 : NAN;
   vl_bias = lr > 0 ? ls / lr - 1 : NAN;
+}
+
+// The sky the moving object hides from each sample: H = max(0, V_l - V_s)
+// gathered, on the reference march, and as the shadow's light says it. With
+// r = P_shadow / P_sun (green), the truth's k = U/S and the truth's n.s, a
+// sample lit by sun and sky and shadowed from the sun has
+// r = V_s / (k n.s + V_l) without interreflection, so the shadow's light says
+// V_s = r (k n.s + V_l_ref) and H_light = V_l_ref - V_s (any light the
+// shadowed pixel gets from surfaces, the walker's own included, makes
+// H_light smaller; a sky brighter where the walker hides it, larger).
+void add_occlusion(VariantState::Occlusion& out, const std::vector<ShadowSample>& samples,
+                   const ReferenceCache& cache, const FrameData& now, const cv::Vec3d& sun, double k_true) {
+  for (const auto& s : samples) {
+    const auto it = cache.find({s.x, s.y});
+    if (it == cache.end()) continue;
+    const Reference& r = it->second;
+    const double ns = cv::Vec3d(now.normals_truth.at<cv::Vec3f>(s.y, s.x)).dot(sun);
+    const double ratio = s.shadow[1] / s.lit[1];
+    if (!std::isfinite(r.shadowed.vsky) || !std::isfinite(r.lit.vsky) || !(ns > 0.1) ||
+        !std::isfinite(ratio) || !std::isfinite(s.vsky_lit) || !std::isfinite(s.vsky_shadowed))
+      continue;
+    const double h = std::isfinite(s.hidden_sky)
+                         ? static_cast<double>(s.hidden_sky)
+                         : std::max(0.0, static_cast<double>(s.vsky_lit - s.vsky_shadowed));
+    const double h_ref = std::max(0.0, static_cast<double>(r.lit.vsky - r.shadowed.vsky));
+    const double h_light = r.lit.vsky - ratio * (k_true * ns + r.lit.vsky);
+    const double diff = std::max(0.0, static_cast<double>(s.vsky_lit - s.vsky_shadowed));
+    out.h += h, out.ref += h_ref, out.light += h_light;
+    out.h_light += h * h_light, out.hh += h * h;
+    out.diff += diff, out.diff_light += diff * h_light, out.dd += diff * diff;
+    ++out.n;
+    if (h_ref > kMinHidden) out.ratio.push_back(h / h_ref), out.diff_ratio.push_back(diff / h_ref);
+    for (std::size_t b = 0; b < out.bins.size(); ++b)
+      if (h_ref >= kHiddenBins[b] && h_ref < kHiddenBins[b + 1]) {
+        out.bins[b][0] += h, out.bins[b][1] += h_ref, out.bins[b][2] += h_light, out.bins[b][3] += 1;
+        break;
+      }
+  }
 }
 
 struct Args {
@@ -227,6 +284,7 @@ struct Args {
   int reference_dirs = 256;
   float margin = -1;        // the gather's noise_margin_rel, when >= 0
   float noise_sigmas = -1;  // the gather's noise_sigmas, when >= 0
+  float spill_px = -1;      // the sample builder's moving_spill_px, when >= 0
   bool only_stereo = false;
   double albedo = NAN;  // every variant's albedo_prior, when given
 };
@@ -245,6 +303,8 @@ Args parse(int argc, char** argv) {
       a.margin = std::stof(argv[++i]);
     else if (s == "--noise-sigmas" && i + 1 < argc)
       a.noise_sigmas = std::stof(argv[++i]);
+    else if (s == "--spill-px" && i + 1 < argc)
+      a.spill_px = std::stof(argv[++i]);
     else if (s == "--albedo" && i + 1 < argc)
       a.albedo = std::stod(argv[++i]);
     else if (s == "--only-stereo")
@@ -257,7 +317,7 @@ Args parse(int argc, char** argv) {
   if (a.dir.empty()) {
     std::fprintf(stderr,
                  "usage: k_decompose DIR [--preset P] [--steps 12,48] [--reference-dirs N] [--margin REL] "
-                 "[--noise-sigmas N] [--albedo A] [--only-stereo]\n");
+                 "[--noise-sigmas N] [--spill-px P] [--albedo A] [--only-stereo]\n");
     std::exit(2);
   }
   return a;
@@ -537,6 +597,7 @@ void step_variant(VariantState& vs, const Args& args, const PipelineConfig& cfg,
     sc.gather.steps = v.steps;
     if (args.margin >= 0) sc.gather.noise_margin_rel = args.margin;
     if (args.noise_sigmas >= 0) sc.gather.noise_sigmas = args.noise_sigmas;
+    if (args.spill_px >= 0) sc.moving_spill_px = args.spill_px;
     if (v.exclude > 0)
       samples = build_samples(*shadows, normals, now.maps_replaced[v.exclude - 1],
                               &frames.at(lit_index).maps_replaced[v.exclude - 1], sc);
@@ -554,6 +615,9 @@ void step_variant(VariantState& vs, const Args& args, const PipelineConfig& cfg,
                      v.reference_vsky, bs, bl);
       if (std::isfinite(bs) && std::isfinite(bl))
         vs.vs_bias_sum += bs, vs.vl_bias_sum += bl, ++vs.vbias_frames;
+      if (i >= static_cast<std::size_t>(lag))
+        add_occlusion(vs.occlusion, samples, caches[v.pixels == Pixels::Truth], now, truth.sun_direction_enu,
+                      truth.light(i).ratio_sun_over_sky[1]);
     }
   }
   vs.samples += static_cast<long long>(samples.size());
@@ -571,6 +635,40 @@ void step_variant(VariantState& vs, const Args& args, const PipelineConfig& cfg,
   if (!ill.sun_present || i < static_cast<std::size_t>(lag)) return;
   const TruthFrameLight light = truth.light(i);
   for (int c = 0; c < 3; ++c) vs.k_rel[c].push_back(ill.ratio_sun_over_sky[c] / light.ratio_sun_over_sky[c]);
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  const auto k = static_cast<std::ptrdiff_t>(q * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[static_cast<std::size_t>(k)];
+}
+
+void print_occlusion(const std::vector<VariantState>& states) {
+  std::printf(
+      "  the moving object's occlusion H (the sample's hidden_sky, else V_lit - V_shadow; green): gathered / "
+      "reference march (V_lit - V_shadow on truth depth) per sample (median [p10, p90], samples with H_ref > "
+      "%.2f), means of H, H_ref and H_light (the shadow's light), and 1 + h = the slope of H_light on H; "
+      "then the same for the samples' V_lit - V_shadow\n",
+      kMinHidden);
+  for (const auto& s : states) {
+    const auto& o = s.occlusion;
+    if (!o.n) continue;
+    std::printf("  %-36s H/H_ref %.2f [%.2f, %.2f] (%zu)   mean H %.2f H_ref %.2f H_light %.2f   1+h %.2f\n",
+                s.v.name.c_str(), median(o.ratio), quantile(o.ratio, 0.1), quantile(o.ratio, 0.9),
+                o.ratio.size(), o.h / o.n, o.ref / o.n, o.light / o.n, o.hh > 0 ? o.h_light / o.hh : NAN);
+    std::printf("    V_lit - V_shadow: /H_ref %.2f [%.2f, %.2f]   mean %.2f   1+h %.2f\n",
+                median(o.diff_ratio), quantile(o.diff_ratio, 0.1), quantile(o.diff_ratio, 0.9), o.diff / o.n,
+                o.dd > 0 ? o.diff_light / o.dd : NAN);
+    std::printf("    by H_ref (mean H / H_ref / H_light, samples):");
+    for (std::size_t b = 0; b < o.bins.size(); ++b) {
+      const auto& q = o.bins[b];
+      if (q[3] > 0)
+        std::printf("  [%.2f, %.2f) %.3f/%.3f/%.3f %.0f", kHiddenBins[b], kHiddenBins[b + 1], q[0] / q[3],
+                    q[1] / q[3], q[2] / q[3], q[3]);
+    }
+    std::printf("\n");
+  }
 }
 
 int run(int argc, char** argv) {
@@ -619,6 +717,7 @@ int run(int argc, char** argv) {
                 100 * (median(s.k_rel[2]) - 1), s.vbias_frames ? 100 * s.vs_bias_sum / s.vbias_frames : NAN,
                 s.vbias_frames ? 100 * s.vl_bias_sum / s.vbias_frames : NAN, s.samples);
   }
+  print_occlusion(states);
   for (const auto& s : states) {
     if (!s.g_samples) continue;
     std::printf(

@@ -198,6 +198,9 @@ struct HemisphereSample {
   cv::Vec3f indirect{NAN, NAN, NAN};  // G, linear RGB camera units (see gather_hemisphere)
   float hit_fraction = NAN;           // cosine-weighted share of the hemisphere that hits a seen surface
   float sky_moment = NAN;             // M, see VskyConfig
+  // The cosine-weighted share of the hemisphere whose sky the marked occluder
+  // hides (gather_hemisphere with an occluder map; NaN without one).
+  float occluder_sky = NAN;
 };
 
 // One march per pixel gives V_sky, M and the indirect irradiance
@@ -212,11 +215,17 @@ struct HemisphereSample {
 // Stratified like V: G = pi * [ V_open * mean_{sky samples}(P_hit * hit)
 //                               + (1 - V_open) * mean_{ground samples}(P_hit or fill) ].
 // Pixels outside the image or without depth/normal give all-NaN samples.
+// occluder_thickness_m (CV_32FC1 of the depth map's size, optional) marks an
+// occluder: > 0 at its pixels, its depth extent behind the seen surface there
+// (metres). A sky direction whose march ends on a marked pixel no farther
+// behind it than that extent counts in occluder_sky (the hit test, and so
+// V_sky, M and G, are unchanged by it).
 std::vector<HemisphereSample> gather_hemisphere(const std::vector<cv::Point>& pixels, const cv::Mat& depth,
                                                 const cv::Mat& normals_world, const cv::Mat& linear_rgb,
                                                 const CameraIntrinsics& camera, const Pose& pose,
                                                 const VskyConfig& config = {},
-                                                std::optional<cv::Vec3f> fill_rgb = std::nullopt);
+                                                std::optional<cv::Vec3f> fill_rgb = std::nullopt,
+                                                const cv::Mat& occluder_thickness_m = cv::Mat());
 
 // 1 where the surface point of a pixel sees the sun (its ray towards sun_enu,
 // from the point lifted by start_offset_m along the normal, leaves the view or

@@ -32,6 +32,10 @@ struct ShadowSample {
   // (2/3 for an unoccluded horizontal surface). NaN = not computed.
   float sky_moment_shadowed = NAN;
   float sky_moment_lit = NAN;
+  // The sky the moving object hides from the pixel in the shadowed frame
+  // (cosine-weighted share of the hemisphere, as V_sky), gathered on the
+  // moving object's own pixels; NaN = not gathered (V_lit - V_shadow stands in).
+  float hidden_sky = NAN;
   int x = 0, y = 0;  // pixel, for debugging and per-pixel outlier maps
 };
 

@@ -27,6 +27,8 @@ Reject prepare_sample(const ShadowSample& in, const cv::Vec3d& sun_enu, double e
   if (!(out.cos_sun >= config.min_cos_sun)) return Reject::Grazing;
   out.v_lit = std::min(1.0, static_cast<double>(in.vsky_lit));
   out.v_shadow = std::min(1.0, static_cast<double>(in.vsky_shadowed));
+  if (std::isfinite(in.hidden_sky))
+    out.hidden = std::clamp(static_cast<double>(in.hidden_sky), 0.0, out.v_lit);
   if (!(out.v_lit >= config.min_vsky) || !(out.v_shadow >= config.min_vsky)) return Reject::LowSky;
 
   for (int c = 0; c < 3; ++c) {

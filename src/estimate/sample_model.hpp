@@ -32,6 +32,7 @@ namespace probeless::estimate_detail {
 struct Sample {
   double cos_sun = 0;  // n.s > 0
   double v_lit = 1, v_shadow = 1;
+  double hidden = NAN;  // the sky the moving object hides (ShadowSample::hidden_sky); NaN: V_lit - V_shadow
   double m_lit = 2.0 / 3.0, m_shadow = 2.0 / 3.0;  // sky moments (2/3 V when unknown)
   bool has_moment = false;
   bool has_indirect = false;
@@ -89,7 +90,9 @@ T effective_vsky(double v, double m, const T& g) {
 
 // Sky the moving occluder hides from the shadowed pixel (cosine-weighted view
 // factor, >= 0).
-inline double hidden_sky(const Sample& s) { return std::max(0.0, s.v_lit - s.v_shadow); }
+inline double hidden_sky(const Sample& s) {
+  return std::isfinite(s.hidden) ? s.hidden : std::max(0.0, s.v_lit - s.v_shadow);
+}
 
 // k of one channel from the ratio alone (G ignored, uniform sky); NaN if <= 0.
 double ratio_k(const Sample& s, int c);

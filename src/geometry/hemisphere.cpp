@@ -32,13 +32,17 @@ cv::Vec3f mean_upward_rgb(const cv::Mat& normals_world, const cv::Mat& linear_rg
 std::vector<HemisphereSample> gather_hemisphere(const std::vector<cv::Point>& pixels, const cv::Mat& depth,
                                                 const cv::Mat& normals_world, const cv::Mat& linear_rgb,
                                                 const CameraIntrinsics& camera, const Pose& pose,
-                                                const VskyConfig& config, std::optional<cv::Vec3f> fill_rgb) {
+                                                const VskyConfig& config, std::optional<cv::Vec3f> fill_rgb,
+                                                const cv::Mat& occluder_thickness_m) {
   hemisphere::check_inputs("gather_hemisphere", depth, normals_world, camera, config);
   if (linear_rgb.type() != CV_32FC3 || linear_rgb.size() != depth.size())
     throw InputError("gather_hemisphere", 0, "linear_rgb must be CV_32FC3 of the depth map's size");
+  if (!occluder_thickness_m.empty() &&
+      (occluder_thickness_m.type() != CV_32FC1 || occluder_thickness_m.size() != depth.size()))
+    throw InputError("gather_hemisphere", 0, "occluder_thickness_m must be CV_32FC1 of the depth map's size");
   std::vector<HemisphereSample> out(pixels.size());
   if (pixels.empty()) return out;
-  const hemisphere::Marcher m(depth, camera, pose, config);
+  const hemisphere::Marcher m(depth, camera, pose, config, occluder_thickness_m);
   const cv::Vec3f fill = fill_rgb ? *fill_rgb : mean_upward_rgb(normals_world, linear_rgb);
   const int n = static_cast<int>(pixels.size());
   cv::parallel_for_(

@@ -50,8 +50,9 @@ PointRays::PointRays(int x, int y, float z, const cv::Vec3f& nw, float fx, float
 }
 
 Marcher::Marcher(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose,
-                 const VskyConfig& config)
+                 const VskyConfig& config, const cv::Mat& occluder_thickness_m)
     : depth_(depth),
+      occluder_m_(occluder_thickness_m),
       fx_(static_cast<float>(camera.fx)),
       fy_(static_cast<float>(camera.fy)),
       cx_(static_cast<float>(camera.cx)),
@@ -156,7 +157,13 @@ RayEnd Marcher::march(const cv::Vec3f& o, const cv::Vec3f& d, const TileGrid* ti
       // silhouette: the seen depth changed no more than the ray's own depth).
       const bool crossed =
           prev_behind <= 0 && std::isfinite(prev_D) && std::abs(D - prev_D) <= std::abs(pz - prev_z) + thick;
-      if (behind > 0 && (behind <= thick || crossed)) return {true, u, v};
+      if (behind > 0 && (behind <= thick || crossed)) {
+        // On the occluder only within its own extent (or through its front
+        // since the last step): a depth map shows its front, and a thin body
+        // (a person) is not as deep as `thick`.
+        const float extent = occluder_m_.empty() ? 0.0f : occluder_m_.ptr<float>(v)[u];
+        return {true, u, v, extent > 0 && (behind <= extent || crossed)};
+      }
       prev_behind = behind;
     } else {
       prev_behind = -1.0f;
@@ -174,7 +181,7 @@ HemisphereSample Marcher::sample(int x, int y, const cv::Vec3f& nw, const cv::Ma
   if (!rays.valid) return out;
   const cv::Vec3f &n = rays.n, &o = rays.o;
 
-  int n_sky = 0, n_sky_vis = 0, n_sky_hit = 0, n_gnd = 0, n_gnd_hit = 0;
+  int n_sky = 0, n_sky_vis = 0, n_sky_hit = 0, n_sky_occluder = 0, n_gnd = 0, n_gnd_hit = 0;
   double dz_sky = 0, dz_vis = 0;
   cv::Vec3d g_sky(0, 0, 0), g_gnd(0, 0, 0);
   bool fill_needed = false;
@@ -196,6 +203,7 @@ HemisphereSample Marcher::sample(int x, int y, const cv::Vec3f& nw, const cv::Ma
         dz_vis += dz;
       } else {
         ++n_sky_hit;
+        if (end.on_occluder) ++n_sky_occluder;
         if (colour) g_sky += cv::Vec3d(c);
       }
     } else {
@@ -216,6 +224,8 @@ HemisphereSample Marcher::sample(int x, int y, const cv::Vec3f& nw, const cv::Ma
   const double sky_share = n_sky > 0 ? static_cast<double>(n_sky_vis) / n_sky : 1.0;
   out.vsky = static_cast<float>(v_open * sky_share);
   out.sky_moment = static_cast<float>(dz_sky > 0 ? m_open * dz_vis / dz_sky : m_open);
+  if (!occluder_m_.empty())
+    out.occluder_sky = static_cast<float>(v_open * n_sky_occluder / std::max(1, n_sky));
   out.hit_fraction = static_cast<float>((n_sky > 0 ? v_open * n_sky_hit / n_sky : 0.0) +
                                         (n_gnd > 0 ? (1.0 - v_open) * n_gnd_hit / n_gnd : 0.0));
   if (colour) {

@@ -76,15 +76,21 @@ class TileGrid {
 // Whether two records of `words` words share a tile.
 bool overlap(const std::uint64_t* a, const std::uint64_t* b, int words);
 
-// Where a ray ended: leaving the view (or the march) is Open; Hit gives the pixel.
+// Where a ray ended: leaving the view (or the march) is Open; Hit gives the
+// pixel. on_occluder: the hit is on a pixel of the marcher's occluder map,
+// within the occluder's own depth extent there.
 struct RayEnd {
   bool hit = false;
   int x = 0, y = 0;
+  bool on_occluder = false;
 };
 
 class Marcher {
  public:
-  Marcher(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose, const VskyConfig& config);
+  // occluder_thickness_m: empty, or CV_32FC1 of the depth's size, > 0 at the
+  // pixels of an occluder whose hits are reported (RayEnd::on_occluder).
+  Marcher(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose, const VskyConfig& config,
+          const cv::Mat& occluder_thickness_m = cv::Mat());
 
   // Marches from camera point o along unit camera direction d. With a tile
   // grid and a record, sets the tile of every depth pixel the march read.
@@ -102,6 +108,7 @@ class Marcher {
 
  private:
   const cv::Mat& depth_;
+  cv::Mat occluder_m_;      // the occluder's depth extent per pixel; empty when none
   cv::Mat noise_margin_m_;  // noise_sigmas * sigma_Z per pixel (metres); empty when off
   float fx_, fy_, cx_, cy_;
   cv::Matx33f R_cw_;  // camera from world

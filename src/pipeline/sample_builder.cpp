@@ -1,5 +1,8 @@
 #include "pipeline/sample_builder.hpp"
 
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
 #include <cmath>
 
 namespace probeless {
@@ -7,14 +10,61 @@ namespace probeless {
 namespace {
 
 std::vector<HemisphereSample> gather(const std::vector<cv::Point>& pixels, const GatherMaps& maps,
-                                     const VskyConfig& config) {
+                                     const VskyConfig& config, const cv::Mat& occluder = cv::Mat()) {
   // The fill colour of unseen ground belongs to the frame: computed once per gather.
   const cv::Vec3f fill = mean_upward_rgb(maps.normals_world, maps.linear_rgb);
   return gather_hemisphere(pixels, maps.depth, maps.normals_world, maps.linear_rgb, maps.camera, maps.pose,
-                           config, fill);
+                           config, fill, occluder);
+}
+
+// One row's run [a, b) of object pixels: the section of a round body.
+void round_section(const cv::Mat& depth, int y, int a, int b, double fx, float* out) {
+  std::vector<float> z;
+  for (int x = a; x < b; ++x)
+    if (const float d = depth.ptr<float>(y)[x]; std::isfinite(d) && d > 0) z.push_back(d);
+  if (z.empty()) return;
+  std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2), z.end());
+  const double px_m = z[z.size() / 2] / fx;  // one pixel's width at the run's depth
+  const double r = 0.5 * (b - a) * px_m;
+  for (int x = a; x < b; ++x) {
+    const double off = (x + 0.5 - 0.5 * (a + b)) * px_m;
+    out[x] = static_cast<float>(2.0 * std::sqrt(std::max(0.0, r * r - off * off)));
+  }
 }
 
 }  // namespace
+
+cv::Mat moving_object_extent(const cv::Mat& moving, const GatherMaps& now, const GatherMaps* lit,
+                             float spill_px) {
+  cv::Mat out(now.depth.size(), CV_32F, cv::Scalar(0));
+  if (moving.empty() || now.depth.empty()) return out;
+  const int shrink = std::max(0, static_cast<int>(std::lround(spill_px * now.scale)));  // map pixels
+  cv::Mat mask;
+  cv::resize(moving, mask, now.depth.size(), 0, 0, cv::INTER_NEAREST);
+  const double fx = now.camera.fx;
+  for (int y = 0; y < mask.rows; ++y) {
+    const std::uint8_t* m = mask.ptr<std::uint8_t>(y);
+    const float* dn = now.depth.ptr<float>(y);
+    const float* dl = lit && lit->depth.size() == now.depth.size() ? lit->depth.ptr<float>(y) : nullptr;
+    // The object where it is now: nearer than the lit frame saw the same pixel
+    // (or no lit depth to tell), by the static depth model's 3 %.
+    auto on_object = [&](int x) {
+      if (!m[x] || !(dn[x] > 0)) return false;
+      return !dl || !std::isfinite(dl[x]) || dn[x] < 0.97f * dl[x];
+    };
+    for (int x = 0; x < mask.cols;) {
+      if (!on_object(x)) {
+        ++x;
+        continue;
+      }
+      int b = x;
+      while (b < mask.cols && on_object(b)) ++b;
+      if (b - x > 2 * shrink) round_section(now.depth, y, x + shrink, b - shrink, fx, out.ptr<float>(y));
+      x = b;
+    }
+  }
+  return out;
+}
 
 std::vector<ShadowSample> build_samples(const ShadowFrameResult& shadows, const cv::Mat& normals_world,
                                         const GatherMaps& now, const GatherMaps* lit,
@@ -39,7 +89,10 @@ std::vector<ShadowSample> build_samples(const ShadowFrameResult& shadows, const 
   std::vector<cv::Point> px_now, px_lit;
   px_now.reserve(chosen.size());
   for (const auto* o : chosen) px_now.push_back(now.to_map(o->x, o->y));
-  const auto g_now = gather(px_now, now, config.gather);
+  const cv::Mat extent = shadows.moving.empty()
+                             ? cv::Mat()
+                             : moving_object_extent(shadows.moving, now, lit, config.moving_spill_px);
+  const auto g_now = gather(px_now, now, config.gather, extent);
   std::vector<HemisphereSample> g_lit;
   if (lit) {
     for (const auto* o : chosen) px_lit.push_back(lit->to_map(o->x, o->y));
@@ -61,6 +114,7 @@ std::vector<ShadowSample> build_samples(const ShadowFrameResult& shadows, const 
     s.vsky_lit = hl.vsky;
     s.sky_moment_shadowed = hs.sky_moment;
     s.sky_moment_lit = hl.sky_moment;
+    s.hidden_sky = hs.occluder_sky;
     if (config.indirect) {
       s.indirect_shadowed = hs.indirect;
       s.indirect_lit = hl.indirect;

@@ -14,12 +14,35 @@ struct SampleBuilderConfig {
   int max_samples = 4000;  // vote subsampling: a deterministic stride over the observations
   bool indirect = true;    // gather indirect light (else only V_sky)
   VskyConfig gather;       // hemisphere directions and march
+  // Full-resolution pixels at each end of a row of the moving object taken for
+  // stereo matches spilled onto the background beside it: half the default
+  // 5-px matching window, whose matches straddle the silhouette. The spill
+  // that matches the shadow's own light is wider on `probeless synth`'s
+  // untextured walker (4 px) and narrower on the path-traced ones (0-2 px;
+  // docs/estimator.md, "Model selection").
+  float moving_spill_px = 2.0f;
 };
+
+// The moving object's depth extent per pixel of `now` (CV_32FC1 of its size,
+// metres; 0 off the object), for the sky it hides from its shadow. Its
+// pixels: `moving` (the shadow stage's depth-change mask, full resolution,
+// resampled to the map) where `now`'s depth is nearer than `lit`'s (the
+// object's place now, not the one it left). A person is about as deep as it
+// is wide: each row's run of object pixels is taken for the section of a
+// round body of that width, 2 sqrt(r^2 - x^2) deep at x from its middle
+// (r = half the run's width at its median depth), where the depth map alone
+// would make it a wall of its outline as deep as the march's thickness.
+// spill_px full-resolution pixels at each end of a run are left out (the
+// stereo silhouette's spill); a run no wider than twice that is dropped.
+cv::Mat moving_object_extent(const cv::Mat& moving, const GatherMaps& now, const GatherMaps* lit,
+                             float spill_px);
 
 // Builds one sample per (subsampled) observation with a finite normal. V_sky,
 // the sky moment and the indirect light come from a hemisphere gather in `now`
 // (the shadowed frame, moving object included) and in `lit` (the reference
-// frame; when null, the shadowed frame's values stand in for it).
+// frame; when null, the shadowed frame's values stand in for it). With the
+// shadow stage's moving mask, each sample's hidden_sky is the sky the moving
+// object hides in `now` (moving_object_extent).
 std::vector<ShadowSample> build_samples(const ShadowFrameResult& shadows, const cv::Mat& normals_world,
                                         const GatherMaps& now, const GatherMaps* lit,
                                         const SampleBuilderConfig& config);

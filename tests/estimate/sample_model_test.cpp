@@ -85,6 +85,26 @@ TEST(ScreenCounts, RejectsTheSampleForEachReason) {
   EXPECT_EQ(prepare_sample(s, sun, 1.0, cfg, out), Reject::RatioOutOfRange);
 }
 
+TEST(SampleModel, HiddenSkyIsTheGatheredOneWhenGiven) {
+  const EstimatorConfig cfg;
+  const cv::Vec3d sun(0, 0, 1);
+  ShadowSample s;
+  s.lit = {0.5f, 0.5f, 0.5f};
+  s.shadow = {0.2f, 0.2f, 0.2f};
+  s.normal_world = {0, 0, 1};
+  s.vsky_lit = 0.9f;
+  s.vsky_shadowed = 0.6f;
+  Sample out;
+  ASSERT_EQ(prepare_sample(s, sun, 1.0, cfg, out), Reject::None);
+  EXPECT_NEAR(hidden_sky(out), 0.3, 1e-6) << "without a gathered one: V_lit - V_shadow";
+  s.hidden_sky = 0.1f;
+  ASSERT_EQ(prepare_sample(s, sun, 1.0, cfg, out), Reject::None);
+  EXPECT_NEAR(hidden_sky(out), 0.1, 1e-6);
+  s.hidden_sky = 2.0f;
+  ASSERT_EQ(prepare_sample(s, sun, 1.0, cfg, out), Reject::None);
+  EXPECT_NEAR(hidden_sky(out), 0.9, 1e-6) << "no more than the lit frame's sky";
+}
+
 TEST(ScreenCounts, CellFollowsThePixel) {
   EstimatorConfig cfg;
   cfg.correlation_px = 16;

@@ -152,6 +152,35 @@ TEST(Hemisphere, StridedDenseVskyMatchesEveryPixelMarching) {
   EXPECT_THROW(sky_view_factor(r.depth, r.normals, r.cam, r.pose, bad), InputError);
 }
 
+TEST(Hemisphere, TheOccluderMapCountsTheSkyItsPixelsHide) {
+  test::Scene scene;
+  scene.wall = true;
+  scene.wall_y = 6;
+  scene.wall_h = 2;
+  Rendered r(scene);
+  const cv::Mat rgb(r.depth.size(), CV_32FC3, cv::Scalar(0.2, 0.3, 0.4));
+  const cv::Point p = test::project({0, 4, 0}, r.cam, r.pose);  // ground 2 m before the wall
+  const HemisphereSample plain = gather_hemisphere({p}, r.depth, r.normals, rgb, r.cam, r.pose, fine())[0];
+  EXPECT_TRUE(std::isnan(plain.occluder_sky)) << "no occluder map, no occluder share";
+  ASSERT_LT(plain.vsky, 0.95f) << "the wall hides sky";
+  // The wall's pixels marked, deep enough: every hidden sky direction is the wall's.
+  cv::Mat wall(r.depth.size(), CV_32F, cv::Scalar(0));
+  for (int y = 0; y < r.depth.rows; ++y)
+    for (int x = 0; x < r.depth.cols; ++x)
+      if (r.normals.at<cv::Vec3f>(y, x)[2] < 0.5f) wall.at<float>(y, x) = 10.0f;
+  const HemisphereSample marked =
+      gather_hemisphere({p}, r.depth, r.normals, rgb, r.cam, r.pose, fine(), std::nullopt, wall)[0];
+  EXPECT_EQ(marked.vsky, plain.vsky) << "V_sky does not depend on the occluder map";
+  EXPECT_NEAR(marked.occluder_sky, 1.0 - plain.vsky, 1e-5);
+  const cv::Mat none(r.depth.size(), CV_32F, cv::Scalar(0));
+  EXPECT_EQ(gather_hemisphere({p}, r.depth, r.normals, rgb, r.cam, r.pose, fine(), std::nullopt, none)[0]
+                .occluder_sky,
+            0.0f);
+  EXPECT_THROW(gather_hemisphere({p}, r.depth, r.normals, rgb, r.cam, r.pose, fine(), std::nullopt,
+                                 cv::Mat(3, 3, CV_32F, cv::Scalar(1))),
+               InputError);
+}
+
 TEST(Hemisphere, AGivenFillColourIsUsedForUnseenGround) {
   test::Scene scene;
   scene.wall = true;

@@ -1,0 +1,111 @@
+#include "pipeline/sample_builder.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace probeless {
+namespace {
+
+// Maps of a 100 x 60 view at 10 m, fx = 100 (one pixel is 0.1 m at 10 m).
+GatherMaps flat_maps(float depth_m) {
+  GatherMaps m;
+  m.camera.width = 100;
+  m.camera.height = 60;
+  m.camera.fx = m.camera.fy = 100;
+  m.camera.cx = 50;
+  m.camera.cy = 30;
+  m.depth = cv::Mat(60, 100, CV_32F, cv::Scalar(depth_m));
+  m.normals_world = cv::Mat(60, 100, CV_32FC3, cv::Scalar(0, 0, 1));
+  m.linear_rgb = cv::Mat(60, 100, CV_32FC3, cv::Scalar(0.2, 0.2, 0.2));
+  return m;
+}
+
+struct MovedObject {
+  GatherMaps lit = flat_maps(10), now = flat_maps(10);
+  cv::Mat moving = cv::Mat(60, 100, CV_8U, cv::Scalar(0));
+  MovedObject() {
+    // Now: a body 8 px wide (0.4 m at 5 m) at columns 40..47; in the lit
+    // frame it stood at columns 70..77, which the depth change marks too.
+    now.depth(cv::Rect(40, 10, 8, 40)).setTo(5.0f);
+    lit.depth(cv::Rect(70, 10, 8, 40)).setTo(5.0f);
+    moving(cv::Rect(40, 10, 8, 40)).setTo(255);
+    moving(cv::Rect(70, 10, 8, 40)).setTo(255);
+  }
+};
+
+TEST(SampleBuilder, TheMovingObjectIsARoundBodyWhereItIsNow) {
+  const MovedObject o;
+  const cv::Mat e = moving_object_extent(o.moving, o.now, &o.lit, 0);
+  ASSERT_EQ(e.type(), CV_32F);
+  ASSERT_EQ(e.size(), o.now.depth.size());
+  // Half-width r = 0.2 m; the pixel centred 0.025 m off the middle is
+  // 2 sqrt(r^2 - x^2) deep, the outermost (0.175 m off) much less.
+  EXPECT_NEAR(e.at<float>(20, 43), 2 * std::sqrt(0.04 - 0.025 * 0.025), 1e-4);
+  EXPECT_NEAR(e.at<float>(20, 40), 2 * std::sqrt(0.04 - 0.175 * 0.175), 1e-4);
+  EXPECT_LT(e.at<float>(20, 40), e.at<float>(20, 43));
+  EXPECT_EQ(e.at<float>(20, 73), 0.0f) << "where the object was, the depth is the background's";
+  EXPECT_EQ(e.at<float>(5, 43), 0.0f);
+  EXPECT_EQ(e.at<float>(20, 30), 0.0f);
+}
+
+TEST(SampleBuilder, TheStereoSpillIsLeftOutOfTheMovingObject) {
+  const MovedObject o;
+  // 2 px at each end: the run 42..45 remains, 0.2 m wide.
+  const cv::Mat e = moving_object_extent(o.moving, o.now, &o.lit, 2);
+  EXPECT_EQ(e.at<float>(20, 41), 0.0f);
+  EXPECT_EQ(e.at<float>(20, 46), 0.0f);
+  EXPECT_NEAR(e.at<float>(20, 43), 2 * std::sqrt(0.01 - 0.025 * 0.025), 1e-4);
+  // A run no wider than the spill on both sides is dropped.
+  const cv::Mat thin = moving_object_extent(o.moving, o.now, &o.lit, 4);
+  EXPECT_EQ(cv::countNonZero(thin), 0);
+  // Maps at half the full resolution: the spill is half as many map pixels.
+  MovedObject half;
+  half.now.scale = 0.5;
+  const cv::Mat h = moving_object_extent(half.moving, half.now, &half.lit, 4);
+  EXPECT_EQ(h.at<float>(20, 41), 0.0f);
+  EXPECT_GT(h.at<float>(20, 42), 0.0f);
+}
+
+TEST(SampleBuilder, SamplesCarryTheSkyTheMovingObjectHides) {
+  MovedObject o;
+  // A ground plane seen from 1.6 m, looking down: the maps of a real view.
+  CameraIntrinsics cam = o.now.camera;
+  cam.width = 100;
+  cam.height = 60;
+  Pose pose;
+  pose.R_world_from_camera = cv::Matx33d(1, 0, 0, 0, 0, 1, 0, -1, 0);  // camera z = north, y = down
+  o.now.pose = o.lit.pose = pose;
+  ShadowFrameResult shadows;
+  shadows.compared = true;
+  ShadowObservation obs;
+  obs.x = 44, obs.y = 52;  // below the body, on the background
+  obs.lit = {0.5f, 0.5f, 0.5f};
+  obs.shadow = {0.2f, 0.2f, 0.2f};
+  shadows.observations.push_back(obs);
+  o.now.normals_world.setTo(cv::Scalar(0, -1, 0));  // facing the camera, for rays that see the body
+  o.lit.normals_world.setTo(cv::Scalar(0, -1, 0));
+  SampleBuilderConfig cfg;
+  cfg.gather.directions = 256;
+  cfg.gather.steps = 96;
+  cfg.moving_spill_px = 0;
+  auto without = build_samples(shadows, o.now.normals_world, o.now, &o.lit, cfg);
+  ASSERT_EQ(without.size(), 1u);
+  EXPECT_TRUE(std::isnan(without[0].hidden_sky)) << "no moving mask, no gathered hidden sky";
+  // Only the place the object left is marked: it hides nothing now.
+  shadows.moving = o.moving.clone();
+  shadows.moving(cv::Rect(40, 10, 8, 40)).setTo(0);
+  auto left = build_samples(shadows, o.now.normals_world, o.now, &o.lit, cfg);
+  ASSERT_EQ(left.size(), 1u);
+  EXPECT_EQ(left[0].hidden_sky, 0.0f);
+  shadows.moving = o.moving;
+  auto with = build_samples(shadows, o.now.normals_world, o.now, &o.lit, cfg);
+  ASSERT_EQ(with.size(), 1u);
+  EXPECT_GT(with[0].hidden_sky, 0.0f);
+  EXPECT_LE(with[0].hidden_sky, with[0].vsky_lit - with[0].vsky_shadowed + 1e-6f)
+      << "the round body hides no more than its outline as a wall";
+  EXPECT_EQ(with[0].vsky_shadowed, without[0].vsky_shadowed) << "V_sky is the gather's, with or without";
+}
+
+}  // namespace
+}  // namespace probeless
