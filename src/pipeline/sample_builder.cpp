@@ -1,5 +1,8 @@
 #include "pipeline/sample_builder.hpp"
 
+#include "pipeline/static_depth.hpp"
+#include "probeless/error.hpp"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -38,6 +41,9 @@ cv::Mat moving_object_extent(const cv::Mat& moving, const GatherMaps& now, const
                              float spill_px) {
   cv::Mat out(now.depth.size(), CV_32F, cv::Scalar(0));
   if (moving.empty() || now.depth.empty()) return out;
+  if (moving.type() != CV_8UC1)
+    throw InputError("moving_object_extent", 0, "the moving mask must be CV_8UC1");
+  const float nearer = 1.0f - StaticDepthConfig{}.tolerance_rel;
   const int shrink = std::max(0, static_cast<int>(std::lround(spill_px * now.scale)));  // map pixels
   cv::Mat mask;
   cv::resize(moving, mask, now.depth.size(), 0, 0, cv::INTER_NEAREST);
@@ -47,10 +53,10 @@ cv::Mat moving_object_extent(const cv::Mat& moving, const GatherMaps& now, const
     const float* dn = now.depth.ptr<float>(y);
     const float* dl = lit && lit->depth.size() == now.depth.size() ? lit->depth.ptr<float>(y) : nullptr;
     // The object where it is now: nearer than the lit frame saw the same pixel
-    // (or no lit depth to tell), by the static depth model's 3 %.
+    // (or no lit depth to tell), by the static depth model's tolerance.
     auto on_object = [&](int x) {
       if (!m[x] || !(dn[x] > 0)) return false;
-      return !dl || !std::isfinite(dl[x]) || dn[x] < 0.97f * dl[x];
+      return !dl || !std::isfinite(dl[x]) || dn[x] < nearer * dl[x];
     };
     for (int x = 0; x < mask.cols;) {
       if (!on_object(x)) {

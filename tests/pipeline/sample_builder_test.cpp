@@ -1,5 +1,7 @@
 #include "pipeline/sample_builder.hpp"
 
+#include "probeless/error.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -47,6 +49,13 @@ TEST(SampleBuilder, TheMovingObjectIsARoundBodyWhereItIsNow) {
   EXPECT_EQ(e.at<float>(20, 73), 0.0f) << "where the object was, the depth is the background's";
   EXPECT_EQ(e.at<float>(5, 43), 0.0f);
   EXPECT_EQ(e.at<float>(20, 30), 0.0f);
+}
+
+TEST(SampleBuilder, AMovingMaskOfAnotherTypeIsAnError) {
+  const MovedObject o;
+  cv::Mat wrong;
+  o.moving.convertTo(wrong, CV_32F);
+  EXPECT_THROW(moving_object_extent(wrong, o.now, &o.lit, 0), InputError);
 }
 
 TEST(SampleBuilder, TheStereoSpillIsLeftOutOfTheMovingObject) {
