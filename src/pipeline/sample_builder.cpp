@@ -1,5 +1,10 @@
 #include "pipeline/sample_builder.hpp"
 
+#include "pipeline/static_depth.hpp"
+#include "probeless/error.hpp"
+
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <cmath>
 
@@ -29,20 +34,70 @@ std::vector<cv::Point> distinct(const std::vector<cv::Point>& pixels, std::vecto
 }
 
 std::vector<HemisphereSample> gather(const std::vector<cv::Point>& pixels, const GatherMaps& maps,
-                                     const VskyConfig& config) {
+                                     const VskyConfig& config, const cv::Mat& occluder = cv::Mat()) {
   std::vector<std::size_t> place;
   const std::vector<cv::Point> unique = distinct(pixels, place);
   // The fill colour of unseen ground belongs to the frame: computed once per maps.
   const std::vector<HemisphereSample> once =
       gather_hemisphere(unique, maps.depth, maps.normals_world, maps.linear_rgb, maps.camera, maps.pose,
-                        config, maps.fill_rgb());
+                        config, maps.fill_rgb(), occluder);
   std::vector<HemisphereSample> out;
   out.reserve(pixels.size());
   for (const std::size_t k : place) out.push_back(once[k]);
   return out;
 }
 
+// One row's run [a, b) of object pixels: the section of a round body.
+void round_section(const cv::Mat& depth, int y, int a, int b, double fx, float* out) {
+  std::vector<float> z;
+  for (int x = a; x < b; ++x)
+    if (const float d = depth.ptr<float>(y)[x]; std::isfinite(d) && d > 0) z.push_back(d);
+  if (z.empty()) return;
+  std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2), z.end());
+  const double px_m = z[z.size() / 2] / fx;  // one pixel's width at the run's depth
+  const double r = 0.5 * (b - a) * px_m;
+  for (int x = a; x < b; ++x) {
+    const double off = (x + 0.5 - 0.5 * (a + b)) * px_m;
+    out[x] = static_cast<float>(2.0 * std::sqrt(std::max(0.0, r * r - off * off)));
+  }
+}
+
 }  // namespace
+
+cv::Mat moving_object_extent(const cv::Mat& moving, const GatherMaps& now, const GatherMaps* lit,
+                             float spill_px) {
+  cv::Mat out(now.depth.size(), CV_32F, cv::Scalar(0));
+  if (moving.empty() || now.depth.empty()) return out;
+  if (moving.type() != CV_8UC1)
+    throw InputError("moving_object_extent", 0, "the moving mask must be CV_8UC1");
+  const float nearer = 1.0f - StaticDepthConfig{}.tolerance_rel;
+  const int shrink = std::max(0, static_cast<int>(std::lround(spill_px * now.scale)));  // map pixels
+  cv::Mat mask;
+  cv::resize(moving, mask, now.depth.size(), 0, 0, cv::INTER_NEAREST);
+  const double fx = now.camera.fx;
+  for (int y = 0; y < mask.rows; ++y) {
+    const std::uint8_t* m = mask.ptr<std::uint8_t>(y);
+    const float* dn = now.depth.ptr<float>(y);
+    const float* dl = lit && lit->depth.size() == now.depth.size() ? lit->depth.ptr<float>(y) : nullptr;
+    // The object where it is now: nearer than the lit frame saw the same pixel
+    // (or no lit depth to tell), by the static depth model's tolerance.
+    auto on_object = [&](int x) {
+      if (!m[x] || !(dn[x] > 0)) return false;
+      return !dl || !std::isfinite(dl[x]) || dn[x] < nearer * dl[x];
+    };
+    for (int x = 0; x < mask.cols;) {
+      if (!on_object(x)) {
+        ++x;
+        continue;
+      }
+      int b = x;
+      while (b < mask.cols && on_object(b)) ++b;
+      if (b - x > 2 * shrink) round_section(now.depth, y, x + shrink, b - shrink, fx, out.ptr<float>(y));
+      x = b;
+    }
+  }
+  return out;
+}
 
 std::vector<ShadowSample> build_samples(const ShadowFrameResult& shadows, const cv::Mat& normals_world,
                                         const GatherMaps& now, const GatherMaps* lit,
@@ -67,7 +122,10 @@ std::vector<ShadowSample> build_samples(const ShadowFrameResult& shadows, const 
   std::vector<cv::Point> px_now, px_lit;
   px_now.reserve(chosen.size());
   for (const auto* o : chosen) px_now.push_back(now.to_map(o->x, o->y));
-  const auto g_now = gather(px_now, now, config.gather);
+  const cv::Mat extent = shadows.moving.empty()
+                             ? cv::Mat()
+                             : moving_object_extent(shadows.moving, now, lit, config.moving_spill_px);
+  const auto g_now = gather(px_now, now, config.gather, extent);
   std::vector<HemisphereSample> g_lit;
   if (lit) {
     for (const auto* o : chosen) px_lit.push_back(lit->to_map(o->x, o->y));
@@ -89,6 +147,7 @@ std::vector<ShadowSample> build_samples(const ShadowFrameResult& shadows, const 
     s.vsky_lit = hl.vsky;
     s.sky_moment_shadowed = hs.sky_moment;
     s.sky_moment_lit = hl.sky_moment;
+    s.hidden_sky = hs.occluder_sky;
     if (config.indirect) {
       s.indirect_shadowed = hs.indirect;
       s.indirect_lit = hl.indirect;
