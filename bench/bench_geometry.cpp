@@ -1,11 +1,15 @@
 // Micro-benchmarks of the geometry stage at 640x480 on a synthetic ground-and-wall scene.
 #include "probeless/geometry.hpp"
+#include "probeless/pipeline_config.hpp"
+#include "probeless/recording.hpp"
+#include "probeless/stage_configs.hpp"
 
 #include <benchmark/benchmark.h>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <optional>
 
 namespace {
@@ -143,6 +147,29 @@ BENCHMARK(BM_NormalsWithReference)
     ->Args({64, 100})
     ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond);
+
+// A frame's normals as the pipeline fits them: on the SGBM depth of a frame
+// of the public demo recording (its stereo noise decides how many cells are
+// uniform, how many scales are fitted and how many pixels need a local fit;
+// the synthetic scene above is noise-free). range(0): preset (0 fast, 1
+// balanced, 2 accurate). Skipped when ../shared/data/courtyard-demo is not
+// beside the repository. Process CPU over all threads.
+void BM_NormalsOnDemoStereo(benchmark::State& state) {
+  const std::filesystem::path demo =
+      std::filesystem::path(PROBELESS_SOURCE_DIR) / ".." / "shared" / "data" / "courtyard-demo";
+  if (!std::filesystem::exists(demo / "recording.json"))
+    return state.SkipWithError("courtyard-demo not present");
+  const char* presets[] = {"fast", "balanced", "accurate"};
+  const PipelineConfig config = preset_config(presets[state.range(0)]);
+  const RecordingReader reader(demo);
+  const Frame frame = reader.load(std::min<std::size_t>(6, reader.size() - 1));
+  const Rig& rig = reader.rig();
+  const cv::Mat depth =
+      depth_from_disparity(compute_disparity(frame.left, frame.right, disparity_config(config)), rig.camera);
+  const NormalConfig normals = normal_config(config);
+  for (auto _ : state) benchmark::DoNotOptimize(estimate_normals(depth, rig.camera, rig.pose, normals).data);
+}
+BENCHMARK(BM_NormalsOnDemoStereo)->DenseRange(0, 2)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
 
 // CPU time over all threads (MeasureProcessCPUTime): the marchers run in parallel.
 // range(2) = 1: the fill colour is computed once by the caller (as the pipeline can).

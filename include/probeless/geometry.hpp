@@ -116,9 +116,11 @@ struct NormalConfig {
 };
 // Unit world normals (CV_32FC3, ENU), oriented towards the camera; NaN where
 // no plane could be fitted. Disparity units use fx*baseline; with baseline 0
-// the thresholds are applied to fx * 0.1 m / z instead.
+// the thresholds are applied to fx * 0.1 m / z instead. `out`: a buffer to
+// write them into when it is CV_32FC3 of the depth's size (every pixel is
+// written; a caller recycling per-frame maps passes one), else a new map.
 cv::Mat estimate_normals(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose,
-                         const NormalConfig& config = {});
+                         const NormalConfig& config = {}, cv::Mat out = {});
 
 // Normals fitted before on a depth map of the same view (same camera, pose and
 // NormalConfig): in the pipeline the static scene's depth and normals.

@@ -31,6 +31,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace probeless {
@@ -65,55 +66,69 @@ void inverse_depth(const cv::Mat& depth, double k, cv::Mat& w) {
 }
 
 // Integral over the cell grid of the per-cell moment sums:
-// (rows+1) x (cols+1) x kMoments doubles, row-major.
+// (rows+1) x (cols+1) x kMoments doubles, row-major; and each cell's count of
+// pixels with depth (the integral's own count, exact: whole numbers).
 struct CellIntegral {
   int cols = 0, rows = 0;  // cells
   std::vector<double> I;
+  std::vector<int> pixels;  // per cell, row-major
   const double* at(int cy, int cx) const {
     return &I[(static_cast<std::size_t>(cy) * (cols + 1) + cx) * kMoments];
   }
+  bool has_pixels(int c) const { return pixels[static_cast<std::size_t>(c)] > 0; }
 };
+
+// The ten moment sums of one cell, pixel row by pixel row and along each row
+// in column order (the order fixes the rounding of the double sums). A pixel
+// without depth adds +0 to every sum, so the sums are those of the pixels
+// with depth, without a branch per pixel.
+void cell_moments(const cv::Mat& w, int x0, int x1, int y0, int y1, double cx, double cy, double* o) {
+  double acc[kMoments] = {};
+  for (int y = y0; y < y1; ++y) {
+    const float* r = w.ptr<float>(y);
+    const double v = y - cy;
+    // Sums relative to the cell's first column keep the inner loop in float-friendly form.
+    double n = 0, su = 0, suu = 0, sw = 0, suw = 0, sww = 0;
+    for (int x = x0; x < x1; ++x) {
+      const double d = r[x];
+      const bool valid = d == d;  // inverse_depth leaves NaN where there is no depth, else finite
+      const double u = valid ? x - cx : 0.0, dv = valid ? d : 0.0;
+      n += valid ? 1.0 : 0.0;
+      su += u;
+      suu += u * u;
+      sw += dv;
+      suw += u * dv;
+      sww += dv * dv;
+    }
+    acc[0] += n;
+    acc[1] += su;
+    acc[2] += n * v;
+    acc[3] += suu;
+    acc[4] += su * v;
+    acc[5] += n * v * v;
+    acc[6] += sw;
+    acc[7] += suw;
+    acc[8] += sw * v;
+    acc[9] += sww;
+  }
+  std::copy(acc, acc + kMoments, o);
+}
 
 void cell_integral(const cv::Mat& w, int cell, double cx, double cy, CellIntegral& ci) {
   ci.cols = (w.cols + cell - 1) / cell;
   ci.rows = (w.rows + cell - 1) / cell;
   const int W = ci.cols + 1;
   ci.I.assign(static_cast<std::size_t>(W) * (ci.rows + 1) * kMoments, 0.0);
+  ci.pixels.resize(static_cast<std::size_t>(ci.cols) * ci.rows);
   // Per-cell sums (stored at integral position +1,+1), in parallel over cell rows.
   cv::parallel_for_(cv::Range(0, ci.rows), [&](const cv::Range& range) {
     for (int gy = range.start; gy < range.end; ++gy) {
       double* out = &ci.I[(static_cast<std::size_t>(gy + 1) * W + 1) * kMoments];
-      const int y_end = std::min(w.rows, (gy + 1) * cell);
-      for (int y = gy * cell; y < y_end; ++y) {
-        const float* r = w.ptr<float>(y);
-        const double v = y - cy;
-        for (int gx = 0; gx < ci.cols; ++gx) {
-          // Sums relative to the cell's first column keep the inner loop in float-friendly form.
-          double n = 0, su = 0, suu = 0, sw = 0, suw = 0, sww = 0;
-          const int x0 = gx * cell, x_end = std::min(w.cols, x0 + cell);
-          for (int x = x0; x < x_end; ++x) {
-            const double d = r[x];
-            if (!std::isfinite(d)) continue;
-            const double u = x - cx;
-            n += 1;
-            su += u;
-            suu += u * u;
-            sw += d;
-            suw += u * d;
-            sww += d * d;
-          }
-          double* o = out + gx * kMoments;
-          o[0] += n;
-          o[1] += su;
-          o[2] += n * v;
-          o[3] += suu;
-          o[4] += su * v;
-          o[5] += n * v * v;
-          o[6] += sw;
-          o[7] += suw;
-          o[8] += sw * v;
-          o[9] += sww;
-        }
+      const int y0 = gy * cell, y1 = std::min(w.rows, (gy + 1) * cell);
+      for (int gx = 0; gx < ci.cols; ++gx) {
+        double* o = out + gx * kMoments;
+        cell_moments(w, gx * cell, std::min(w.cols, (gx + 1) * cell), y0, y1, cx, cy, o);
+        ci.pixels[static_cast<std::size_t>(gy) * ci.cols + gx] = static_cast<int>(o[0]);
       }
     }
   });
@@ -244,7 +259,7 @@ double noise_level(const CellIntegral& ci, int r_max, double max_residual, int m
   ws.open.clear();
   for (int gy = 0; gy < ci.rows; ++gy)
     for (int gx = 0; gx < ci.cols; ++gx)
-      if (block_moments(ci, gx, gy, gx + 1, gy + 1)[0] >= 1) ws.open.push_back(gy * ci.cols + gx);
+      if (ci.has_pixels(gy * ci.cols + gx)) ws.open.push_back(gy * ci.cols + gx);
   fit_candidates(ci, r_max, min_support, ws);
   return std::max(max_residual, noise_factor * median_rms(ws.centred));
 }
@@ -440,7 +455,7 @@ void open_cells(const NormalJob& job, const cv::Mat& wanted) {
   open.clear();
   for (int gy = 0; gy < ci.rows; ++gy)
     for (int gx = 0; gx < ci.cols; ++gx)
-      if ((wanted.empty() || wanted.at<uchar>(gy, gx)) && block_moments(ci, gx, gy, gx + 1, gy + 1)[0] >= 1)
+      if ((wanted.empty() || wanted.at<uchar>(gy, gx)) && ci.has_pixels(gy * ci.cols + gx))
         open.push_back(gy * ci.cols + gx);
 }
 
@@ -609,7 +624,7 @@ void select_cells(NormalJob& job, const cv::Mat& depth, const NormalReference* r
 }
 
 NormalEstimate estimate(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose,
-                        const NormalConfig& config, const NormalReference* reference) {
+                        const NormalConfig& config, const NormalReference* reference, cv::Mat out_buffer) {
   check_inputs(depth, camera, config);
   // Scratch buffers reused between calls on one thread (the maps are large and
   // per-frame); frames prepared on other threads have their own.
@@ -631,7 +646,12 @@ NormalEstimate estimate(const cv::Mat& depth, const CameraIntrinsics& camera, co
   mark_uniform_cells(job);
   column_cells(job, depth.cols);
   // Every pixel is written: by a fit, or from the reference.
-  out.normals_world = reference ? reference->normals_world.clone() : cv::Mat(depth.size(), CV_32FC3);
+  if (reference)
+    out.normals_world = reference->normals_world.clone();
+  else if (out_buffer.size() == depth.size() && out_buffer.type() == CV_32FC3)
+    out.normals_world = out_buffer;
+  else
+    out.normals_world = cv::Mat(depth.size(), CV_32FC3);
   out.fitted_px = fitted_normals(job, out.normals_world);
   return out;
 }
@@ -639,13 +659,13 @@ NormalEstimate estimate(const cv::Mat& depth, const CameraIntrinsics& camera, co
 }  // namespace
 
 cv::Mat estimate_normals(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose,
-                         const NormalConfig& config) {
-  return estimate(depth, camera, pose, config, nullptr).normals_world;
+                         const NormalConfig& config, cv::Mat out) {
+  return estimate(depth, camera, pose, config, nullptr, std::move(out)).normals_world;
 }
 
 NormalEstimate estimate_normals(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose,
                                 const NormalConfig& config, const NormalReference& reference) {
-  return estimate(depth, camera, pose, config, reference.usable_for(depth) ? &reference : nullptr);
+  return estimate(depth, camera, pose, config, reference.usable_for(depth) ? &reference : nullptr, cv::Mat());
 }
 
 }  // namespace probeless

@@ -198,7 +198,8 @@ void prepare_stages(PreparedFrame& p, const Rig& rig, MatPool& buffers) {
   {
     StageTimer timer(ms, "geometry");
     p.depth = depth_from_disparity(p.disparity, rig.camera, buffers.take(p.disparity.size(), CV_32F));
-    p.normals_world = estimate_normals(p.depth, rig.camera, p.pose, s.normals);
+    p.normals_world =
+        estimate_normals(p.depth, rig.camera, p.pose, s.normals, buffers.take(p.depth.size(), CV_32FC3));
   }
   {
     StageTimer timer(ms, "sun");

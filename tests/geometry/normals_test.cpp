@@ -251,6 +251,25 @@ cv::Mat noisy_scene(const CameraIntrinsics& cam) {
   return depth;
 }
 
+TEST(Normals, AGivenBufferIsWrittenWhollyAndAMisSizedOneIsLeftAlone) {
+  const auto cam = test::test_camera(640, 480, 490);
+  cv::Mat depth = noisy_scene(cam);
+  depth(cv::Rect(100, 100, 40, 30)).setTo(NAN);  // holes: their normals are NaN, written too
+  const cv::Mat fresh = estimate_normals(depth, cam, Pose{});
+  // A recycled buffer holds the previous frame's normals (here: garbage).
+  cv::Mat buffer(depth.size(), CV_32FC3, cv::Scalar(7, 7, 7));
+  const cv::Mat written = estimate_normals(depth, cam, Pose{}, NormalConfig{}, buffer);
+  EXPECT_EQ(written.data, buffer.data);
+  EXPECT_EQ(differing_pixels(written, fresh, cv::Rect(0, 0, depth.cols, depth.rows)), 0);
+  const cv::Mat small(10, 10, CV_32FC3, cv::Scalar(7, 7, 7)), wrong_type(depth.size(), CV_32FC1, 7.0);
+  for (const cv::Mat& unusable : {small, wrong_type}) {
+    const cv::Mat n = estimate_normals(depth, cam, Pose{}, NormalConfig{}, unusable);
+    EXPECT_NE(n.data, unusable.data);
+    EXPECT_EQ(differing_pixels(n, fresh, cv::Rect(0, 0, depth.cols, depth.rows)), 0);
+  }
+  EXPECT_EQ(small.at<cv::Vec3f>(0, 0)[0], 7.0f);
+}
+
 TEST(NormalsWithReference, UnchangedDepthTakesTheReferenceAndEqualsAFullFit) {
   const auto cam = test::test_camera();
   const cv::Mat depth = noisy_scene(cam);
