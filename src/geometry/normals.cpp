@@ -130,14 +130,16 @@ void cell_integral(const cv::Mat& w, int cell, double cx, double cy, CellIntegra
         cell_moments(w, gx * cell, std::min(w.cols, (gx + 1) * cell), y0, y1, cx, cy, o);
         ci.pixels[static_cast<std::size_t>(gy) * ci.cols + gx] = static_cast<int>(o[0]);
       }
+      // Integrate along the row (each row on its own, while it is in cache): a
+      // running sum held in registers, each element the same one addition
+      // (cell + prefix of the cells before it) as an in-place prefix sum.
+      double running[kMoments] = {};
+      for (int gx = 0; gx < ci.cols; ++gx)
+        for (int k = 0; k < kMoments; ++k)
+          out[gx * kMoments + k] = running[k] = out[gx * kMoments + k] + running[k];
     }
   });
-  // Integrate: rows first (each row independently), then columns.
-  for (int gy = 1; gy <= ci.rows; ++gy) {
-    double* row = &ci.I[static_cast<std::size_t>(gy) * W * kMoments];
-    for (int gx = 1; gx <= ci.cols; ++gx)
-      for (int k = 0; k < kMoments; ++k) row[gx * kMoments + k] += row[(gx - 1) * kMoments + k];
-  }
+  // Then integrate down the columns.
   for (int gy = 1; gy <= ci.rows; ++gy) {
     double* row = &ci.I[static_cast<std::size_t>(gy) * W * kMoments];
     const double* above = row - static_cast<std::size_t>(W) * kMoments;
@@ -189,13 +191,13 @@ PlaneFit fit_cells(const CellIntegral& ci, int x0, int y0, int x1, int y1, int m
   return f;
 }
 
-// Median RMS residual over the fitted windows: the scene's disparity noise
+// Median RMS residual over the fitted windows (fitted[i]): the scene's disparity noise
 // level (most windows lie on one smooth surface).
-double median_rms(const std::vector<PlaneFit>& fits) {
+double median_rms(const std::vector<PlaneFit>& fits, const std::vector<uchar>& fitted) {
   std::vector<double> r;
   r.reserve(fits.size());
-  for (const PlaneFit& f : fits)
-    if (f.ok) r.push_back(f.rms);
+  for (std::size_t i = 0; i < fits.size(); ++i)
+    if (fitted[i] && fits[i].ok) r.push_back(fits[i].rms);
   if (r.empty()) return 0.0;
   const auto mid = r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2);
   std::nth_element(r.begin(), mid, r.end());
@@ -254,14 +256,14 @@ void fit_candidates(const CellIntegral& ci, int r, int min_support, CellChoice& 
 // times noise_factor. Leaves those largest-scale fits in ws.centred.
 double noise_level(const CellIntegral& ci, int r_max, double max_residual, int min_support, CellChoice& ws) {
   const std::size_t cells = static_cast<std::size_t>(ci.cols) * ci.rows;
-  ws.centred.assign(cells, PlaneFit{});
+  ws.centred.resize(cells);  // only the fitted ones (ws.need) are read, so no reset
   ws.need.resize(cells);
   ws.open.clear();
   for (int gy = 0; gy < ci.rows; ++gy)
     for (int gx = 0; gx < ci.cols; ++gx)
       if (ci.has_pixels(gy * ci.cols + gx)) ws.open.push_back(gy * ci.cols + gx);
   fit_candidates(ci, r_max, min_support, ws);
-  return std::max(max_residual, noise_factor * median_rms(ws.centred));
+  return std::max(max_residual, noise_factor * median_rms(ws.centred, ws.need));
 }
 
 // The best of cell c's five candidate windows at scale r that also fits the
@@ -528,51 +530,107 @@ void column_cells(NormalJob& job, int cols) {
   }
 }
 
-// Normals of row y over columns [x0, x1): a uniform cell's plane, else the
-// plane among the 2x2 nearest cells' that predicts the pixel's own w best,
-// else a local fit.
-void row_normals(const NormalJob& job, int y, int x0, int x1, cv::Vec3f* out) {
-  const Workspace& ws = job.ws;
-  const CellIntegral& ci = ws.cells;
-  const float* wr = ws.w.ptr<float>(y);
+// One pixel row's view of the cell planes: the row's own cell row and the
+// one on its side (its two nearest), and the pixel row's v.
+struct RowPlanes {
+  const Plane* own;
+  const Plane* side;
+  const uchar* uniform;
+  float v;
+};
+
+RowPlanes row_planes(const NormalJob& job, int y) {
+  const CellIntegral& ci = job.ws.cells;
   const int gy = y / job.cell;
-  // The two cell rows nearest to this pixel row: its own and the one on its side.
   const int gy2 = std::clamp(2 * (y - gy * job.cell) + 1 < job.cell ? gy - 1 : gy + 1, 0, ci.rows - 1);
-  const float v = static_cast<float>(y) - static_cast<float>(job.camera.cy);
-  const Plane* own_row = &ws.planes[static_cast<std::size_t>(gy) * ci.cols];
-  const Plane* side_row = &ws.planes[static_cast<std::size_t>(gy2) * ci.cols];
-  const uchar* uniform_row = &ws.uniform[static_cast<std::size_t>(gy) * ci.cols];
-  const float cxf = static_cast<float>(job.camera.cx);
-  for (int x = x0; x < x1; ++x) {
-    const float wx = wr[x];
-    if (!std::isfinite(wx)) {
-      out[x] = cv::Vec3f(NAN, NAN, NAN);
-      continue;
-    }
-    const int gx = ws.col_cell[static_cast<std::size_t>(x)];
-    if (uniform_row[gx]) {
-      out[x] = own_row[gx].normal_world;
-      continue;
-    }
-    const int gx2 = ws.col_side[static_cast<std::size_t>(x)];
-    const float u = static_cast<float>(x) - cxf;
-    const Plane* best = nullptr;
-    float best_err = job.config.max_step_px;
-    for (const Plane* p : {own_row + gx, own_row + gx2, side_row + gx, side_row + gx2}) {
-      const float err = std::abs(p->a * u + p->b * v + p->g - wx);  // NaN for a cell without a plane
-      if (err <= best_err) {
-        best_err = err;
-        best = p;
-      }
-    }
-    if (best) {
-      out[x] = best->normal_world;
-    } else {
-      out[x] = job.snapped(local_fit(ws.w, x, y, std::max(2, job.config.min_radius), job.config.max_step_px,
-                                     job.config.min_support, job.camera.cx, job.camera.cy, job.camera.fx,
-                                     job.camera.fy, job.R));
+  return {&job.ws.planes[static_cast<std::size_t>(gy) * ci.cols],
+          &job.ws.planes[static_cast<std::size_t>(gy2) * ci.cols],
+          &job.ws.uniform[static_cast<std::size_t>(gy) * ci.cols],
+          static_cast<float>(y) - static_cast<float>(job.camera.cy)};
+}
+
+// A pixel that no nearby plane predicts within max_step_px: a local fit.
+cv::Vec3f unpredicted_normal(const NormalJob& job, int x, int y) {
+  return job.snapped(local_fit(job.ws.w, x, y, std::max(2, job.config.min_radius), job.config.max_step_px,
+                               job.config.min_support, job.camera.cx, job.camera.cy, job.camera.fx,
+                               job.camera.fy, job.R));
+}
+
+// The normal of pixel (x, y) with w = wx: a uniform cell's plane, else the
+// plane among the 2x2 nearest cells' that predicts wx best, else a local fit.
+cv::Vec3f pixel_normal(const NormalJob& job, const RowPlanes& rp, int x, int y, float wx) {
+  if (!std::isfinite(wx)) return {NAN, NAN, NAN};
+  const int gx = job.ws.col_cell[static_cast<std::size_t>(x)];
+  if (rp.uniform[gx]) return rp.own[gx].normal_world;
+  const int gx2 = job.ws.col_side[static_cast<std::size_t>(x)];
+  const float u = static_cast<float>(x) - static_cast<float>(job.camera.cx);
+  const Plane* best = nullptr;
+  float best_err = job.config.max_step_px;
+  for (const Plane* p : {rp.own + gx, rp.own + gx2, rp.side + gx, rp.side + gx2}) {
+    const float err = std::abs(p->a * u + p->b * rp.v + p->g - wx);  // NaN for a cell without a plane
+    if (err <= best_err) {
+      best_err = err;
+      best = p;
     }
   }
+  return best ? best->normal_world : unpredicted_normal(job, x, y);
+}
+
+// pixel_normal for the four pixels [x, x + 4) of one 4-pixel-wide cell, the
+// four candidate planes' predictions in four lanes at once. The same float
+// operations in the same order as pixel_normal's (the lanes are IEEE
+// single-precision like the scalar code's), and the same choice: a later
+// candidate wins a tie, a NaN prediction never wins; so the same bits.
+void cell_normals_x4(const NormalJob& job, const RowPlanes& rp, int x, int y, const float* wr,
+                     cv::Vec3f* out) {
+  const int gx = job.ws.col_cell[static_cast<std::size_t>(x)];
+  if (rp.uniform[gx]) {
+    for (int i = 0; i < 4; ++i)
+      out[x + i] = std::isfinite(wr[x + i]) ? rp.own[gx].normal_world : cv::Vec3f(NAN, NAN, NAN);
+    return;
+  }
+  // Columns x, x+1 take the neighbour cell on the left, x+2, x+3 the one on the right.
+  const int left = job.ws.col_side[static_cast<std::size_t>(x)],
+            right = job.ws.col_side[static_cast<std::size_t>(x) + 2];
+  const Plane* candidates[4][4] = {{rp.own + gx, rp.own + left, rp.side + gx, rp.side + left},
+                                   {rp.own + gx, rp.own + left, rp.side + gx, rp.side + left},
+                                   {rp.own + gx, rp.own + right, rp.side + gx, rp.side + right},
+                                   {rp.own + gx, rp.own + right, rp.side + gx, rp.side + right}};
+  const float cxf = static_cast<float>(job.camera.cx);
+  const cv::v_float32x4 w4 = cv::v_load(wr + x), v4 = cv::v_setall_f32(rp.v);
+  const cv::v_float32x4 u4(static_cast<float>(x) - cxf, static_cast<float>(x + 1) - cxf,
+                           static_cast<float>(x + 2) - cxf, static_cast<float>(x + 3) - cxf);
+  cv::v_float32x4 best_err = cv::v_setall_f32(job.config.max_step_px), best = cv::v_setall_f32(-1.0f);
+  for (int k = 0; k < 4; ++k) {
+    const Plane *p0 = candidates[0][k], *p2 = candidates[2][k];
+    const cv::v_float32x4 a(p0->a, p0->a, p2->a, p2->a), b(p0->b, p0->b, p2->b, p2->b),
+        g(p0->g, p0->g, p2->g, p2->g);
+    const cv::v_float32x4 err = cv::v_abs(a * u4 + b * v4 + g - w4);
+    const cv::v_float32x4 better = err <= best_err;
+    best_err = cv::v_select(better, err, best_err);
+    best = cv::v_select(better, cv::v_setall_f32(static_cast<float>(k)), best);
+  }
+  float chosen[4];
+  cv::v_store(chosen, best);
+  for (int i = 0; i < 4; ++i) {
+    if (!std::isfinite(wr[x + i]))
+      out[x + i] = cv::Vec3f(NAN, NAN, NAN);
+    else if (chosen[i] >= 0)
+      out[x + i] = candidates[i][static_cast<int>(chosen[i])]->normal_world;
+    else
+      out[x + i] = unpredicted_normal(job, x + i, y);
+  }
+}
+
+// Normals of row y over columns [x0, x1) (x0 at a cell's first column):
+// four pixels at a time where the cells are 4 pixels wide.
+void row_normals(const NormalJob& job, int y, int x0, int x1, cv::Vec3f* out) {
+  const RowPlanes rp = row_planes(job, y);
+  const float* wr = job.ws.w.ptr<float>(y);
+  int x = x0;
+  if (job.cell == 4)
+    for (; x + 4 <= x1; x += 4) cell_normals_x4(job, rp, x, y, wr, out);
+  for (; x < x1; ++x) out[x] = pixel_normal(job, rp, x, y, wr[x]);
 }
 
 // The fitted cells' pixels of `normals` (the others are left as they are);
