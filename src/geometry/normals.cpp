@@ -266,20 +266,30 @@ double noise_level(const CellIntegral& ci, int r_max, double max_residual, int m
   return std::max(max_residual, noise_factor * median_rms(ws.centred, ws.need));
 }
 
-// The best of cell c's five candidate windows at scale r that also fits the
-// cell itself, or null.
+// The best of cell c's five candidate windows at scale r that is accepted
+// (RMS within max_rms) and also fits the cell itself, or null. Skipping the
+// candidates above max_rms before the cell test chooses what choosing among
+// all and rejecting a best above max_rms did (the lowest RMS among the
+// candidates that fit the cell is within max_rms exactly when one of them is,
+// and then it is the first lowest of both sets), without their cell test.
 const PlaneFit* best_candidate(const CellIntegral& ci, const CellChoice& ws, int c, int r, double max_rms) {
   const int cols = ci.cols, rows = ci.rows;
   const PlaneFit* best = nullptr;
-  const Moments own = block_moments(ci, c % cols, c / cols, c % cols + 1, c / cols + 1);
+  Moments own;
+  bool have_own = false;
   for (const auto& o : kOffsets) {
     const int gx = c % cols + o[0] * r, gy = c / cols + o[1] * r;
     if (gx < 0 || gx >= cols || gy < 0 || gy >= rows) continue;
     const PlaneFit& f = ws.centred[static_cast<std::size_t>(gy) * cols + gx];
+    if (!f.ok || !(f.rms <= max_rms) || (best && !(f.rms < best->rms))) continue;
+    if (!have_own) {
+      own = block_moments(ci, c % cols, c / cols, c % cols + 1, c / cols + 1);
+      have_own = true;
+    }
     // The window must fit the cell itself, not only on average: a large
     // window mostly on the ground fits a small box standing on it well
     // overall, and would hand the box's cells the ground's plane.
-    if (f.ok && (!best || f.rms < best->rms) && cell_rms(own, f) <= kCellFactor * max_rms) best = &f;
+    if (cell_rms(own, f) <= kCellFactor * max_rms) best = &f;
   }
   return best;
 }
@@ -298,7 +308,7 @@ void choose_cell_planes(const CellIntegral& ci, int r_max, int r_min, double max
     ws.still_open.clear();
     for (const int c : ws.open) {
       const PlaneFit* best = best_candidate(ci, ws, c, r, max_rms);
-      if (best && best->rms <= max_rms)
+      if (best)
         ws.chosen[static_cast<std::size_t>(c)] = *best;
       else if (r > r_min)
         ws.still_open.push_back(c);
@@ -465,8 +475,9 @@ void open_cells(const NormalJob& job, const cv::Mat& wanted) {
 void cell_planes(NormalJob& job) {
   const std::vector<PlaneFit>& fits = job.ws.choice.chosen;
   std::vector<Plane>& planes = job.ws.planes;
-  planes.assign(fits.size(), Plane{});
-  for (std::size_t i = 0; i < fits.size(); ++i)
+  planes.resize(fits.size());  // every element written below: one pass, no clearing first
+  for (std::size_t i = 0; i < fits.size(); ++i) {
+    planes[i] = Plane{};
     if (fits[i].ok) {
       planes[i].a = static_cast<float>(fits[i].a);
       planes[i].b = static_cast<float>(fits[i].b);
@@ -474,6 +485,7 @@ void cell_planes(NormalJob& job) {
       planes[i].normal_world =
           job.snapped(world_normal(fits[i].a, fits[i].b, fits[i].g, job.camera.fx, job.camera.fy, job.R));
     }
+  }
 }
 
 // Whether the cell's eight neighbours carry nearly its plane: normals within
