@@ -31,6 +31,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace probeless {
@@ -65,64 +66,80 @@ void inverse_depth(const cv::Mat& depth, double k, cv::Mat& w) {
 }
 
 // Integral over the cell grid of the per-cell moment sums:
-// (rows+1) x (cols+1) x kMoments doubles, row-major.
+// (rows+1) x (cols+1) x kMoments doubles, row-major; and each cell's count of
+// pixels with depth (the integral's own count, exact: whole numbers).
 struct CellIntegral {
   int cols = 0, rows = 0;  // cells
   std::vector<double> I;
+  std::vector<int> pixels;  // per cell, row-major
   const double* at(int cy, int cx) const {
     return &I[(static_cast<std::size_t>(cy) * (cols + 1) + cx) * kMoments];
   }
+  bool has_pixels(int c) const { return pixels[static_cast<std::size_t>(c)] > 0; }
 };
+
+// The ten moment sums of one cell, pixel row by pixel row and along each row
+// in column order (the order fixes the rounding of the double sums). A pixel
+// without depth adds +0 to every sum, so the sums are those of the pixels
+// with depth, without a branch per pixel.
+void cell_moments(const cv::Mat& w, int x0, int x1, int y0, int y1, double cx, double cy, double* o) {
+  double acc[kMoments] = {};
+  for (int y = y0; y < y1; ++y) {
+    const float* r = w.ptr<float>(y);
+    const double v = y - cy;
+    // Sums relative to the cell's first column keep the inner loop in float-friendly form.
+    double n = 0, su = 0, suu = 0, sw = 0, suw = 0, sww = 0;
+    for (int x = x0; x < x1; ++x) {
+      const double d = r[x];
+      const bool valid = d == d;  // inverse_depth leaves NaN where there is no depth, else finite
+      const double u = valid ? x - cx : 0.0, dv = valid ? d : 0.0;
+      n += valid ? 1.0 : 0.0;
+      su += u;
+      suu += u * u;
+      sw += dv;
+      suw += u * dv;
+      sww += dv * dv;
+    }
+    acc[0] += n;
+    acc[1] += su;
+    acc[2] += n * v;
+    acc[3] += suu;
+    acc[4] += su * v;
+    acc[5] += n * v * v;
+    acc[6] += sw;
+    acc[7] += suw;
+    acc[8] += sw * v;
+    acc[9] += sww;
+  }
+  std::copy(acc, acc + kMoments, o);
+}
 
 void cell_integral(const cv::Mat& w, int cell, double cx, double cy, CellIntegral& ci) {
   ci.cols = (w.cols + cell - 1) / cell;
   ci.rows = (w.rows + cell - 1) / cell;
   const int W = ci.cols + 1;
   ci.I.assign(static_cast<std::size_t>(W) * (ci.rows + 1) * kMoments, 0.0);
+  ci.pixels.resize(static_cast<std::size_t>(ci.cols) * ci.rows);
   // Per-cell sums (stored at integral position +1,+1), in parallel over cell rows.
   cv::parallel_for_(cv::Range(0, ci.rows), [&](const cv::Range& range) {
     for (int gy = range.start; gy < range.end; ++gy) {
       double* out = &ci.I[(static_cast<std::size_t>(gy + 1) * W + 1) * kMoments];
-      const int y_end = std::min(w.rows, (gy + 1) * cell);
-      for (int y = gy * cell; y < y_end; ++y) {
-        const float* r = w.ptr<float>(y);
-        const double v = y - cy;
-        for (int gx = 0; gx < ci.cols; ++gx) {
-          // Sums relative to the cell's first column keep the inner loop in float-friendly form.
-          double n = 0, su = 0, suu = 0, sw = 0, suw = 0, sww = 0;
-          const int x0 = gx * cell, x_end = std::min(w.cols, x0 + cell);
-          for (int x = x0; x < x_end; ++x) {
-            const double d = r[x];
-            if (!std::isfinite(d)) continue;
-            const double u = x - cx;
-            n += 1;
-            su += u;
-            suu += u * u;
-            sw += d;
-            suw += u * d;
-            sww += d * d;
-          }
-          double* o = out + gx * kMoments;
-          o[0] += n;
-          o[1] += su;
-          o[2] += n * v;
-          o[3] += suu;
-          o[4] += su * v;
-          o[5] += n * v * v;
-          o[6] += sw;
-          o[7] += suw;
-          o[8] += sw * v;
-          o[9] += sww;
-        }
+      const int y0 = gy * cell, y1 = std::min(w.rows, (gy + 1) * cell);
+      for (int gx = 0; gx < ci.cols; ++gx) {
+        double* o = out + gx * kMoments;
+        cell_moments(w, gx * cell, std::min(w.cols, (gx + 1) * cell), y0, y1, cx, cy, o);
+        ci.pixels[static_cast<std::size_t>(gy) * ci.cols + gx] = static_cast<int>(o[0]);
       }
+      // Integrate along the row (each row on its own, while it is in cache): a
+      // running sum held in registers, each element the same one addition
+      // (cell + prefix of the cells before it) as an in-place prefix sum.
+      double running[kMoments] = {};
+      for (int gx = 0; gx < ci.cols; ++gx)
+        for (int k = 0; k < kMoments; ++k)
+          out[gx * kMoments + k] = running[k] = out[gx * kMoments + k] + running[k];
     }
   });
-  // Integrate: rows first (each row independently), then columns.
-  for (int gy = 1; gy <= ci.rows; ++gy) {
-    double* row = &ci.I[static_cast<std::size_t>(gy) * W * kMoments];
-    for (int gx = 1; gx <= ci.cols; ++gx)
-      for (int k = 0; k < kMoments; ++k) row[gx * kMoments + k] += row[(gx - 1) * kMoments + k];
-  }
+  // Then integrate down the columns.
   for (int gy = 1; gy <= ci.rows; ++gy) {
     double* row = &ci.I[static_cast<std::size_t>(gy) * W * kMoments];
     const double* above = row - static_cast<std::size_t>(W) * kMoments;
@@ -174,13 +191,13 @@ PlaneFit fit_cells(const CellIntegral& ci, int x0, int y0, int x1, int y1, int m
   return f;
 }
 
-// Median RMS residual over the fitted windows: the scene's disparity noise
+// Median RMS residual over the fitted windows (fitted[i]): the scene's disparity noise
 // level (most windows lie on one smooth surface).
-double median_rms(const std::vector<PlaneFit>& fits) {
+double median_rms(const std::vector<PlaneFit>& fits, const std::vector<uchar>& fitted) {
   std::vector<double> r;
   r.reserve(fits.size());
-  for (const PlaneFit& f : fits)
-    if (f.ok) r.push_back(f.rms);
+  for (std::size_t i = 0; i < fits.size(); ++i)
+    if (fitted[i] && fits[i].ok) r.push_back(fits[i].rms);
   if (r.empty()) return 0.0;
   const auto mid = r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2);
   std::nth_element(r.begin(), mid, r.end());
@@ -239,30 +256,40 @@ void fit_candidates(const CellIntegral& ci, int r, int min_support, CellChoice& 
 // times noise_factor. Leaves those largest-scale fits in ws.centred.
 double noise_level(const CellIntegral& ci, int r_max, double max_residual, int min_support, CellChoice& ws) {
   const std::size_t cells = static_cast<std::size_t>(ci.cols) * ci.rows;
-  ws.centred.assign(cells, PlaneFit{});
+  ws.centred.resize(cells);  // only the fitted ones (ws.need) are read, so no reset
   ws.need.resize(cells);
   ws.open.clear();
   for (int gy = 0; gy < ci.rows; ++gy)
     for (int gx = 0; gx < ci.cols; ++gx)
-      if (block_moments(ci, gx, gy, gx + 1, gy + 1)[0] >= 1) ws.open.push_back(gy * ci.cols + gx);
+      if (ci.has_pixels(gy * ci.cols + gx)) ws.open.push_back(gy * ci.cols + gx);
   fit_candidates(ci, r_max, min_support, ws);
-  return std::max(max_residual, noise_factor * median_rms(ws.centred));
+  return std::max(max_residual, noise_factor * median_rms(ws.centred, ws.need));
 }
 
-// The best of cell c's five candidate windows at scale r that also fits the
-// cell itself, or null.
+// The best of cell c's five candidate windows at scale r that is accepted
+// (RMS within max_rms) and also fits the cell itself, or null. Skipping the
+// candidates above max_rms before the cell test chooses what choosing among
+// all and rejecting a best above max_rms did (the lowest RMS among the
+// candidates that fit the cell is within max_rms exactly when one of them is,
+// and then it is the first lowest of both sets), without their cell test.
 const PlaneFit* best_candidate(const CellIntegral& ci, const CellChoice& ws, int c, int r, double max_rms) {
   const int cols = ci.cols, rows = ci.rows;
   const PlaneFit* best = nullptr;
-  const Moments own = block_moments(ci, c % cols, c / cols, c % cols + 1, c / cols + 1);
+  Moments own;
+  bool have_own = false;
   for (const auto& o : kOffsets) {
     const int gx = c % cols + o[0] * r, gy = c / cols + o[1] * r;
     if (gx < 0 || gx >= cols || gy < 0 || gy >= rows) continue;
     const PlaneFit& f = ws.centred[static_cast<std::size_t>(gy) * cols + gx];
+    if (!f.ok || !(f.rms <= max_rms) || (best && !(f.rms < best->rms))) continue;
+    if (!have_own) {
+      own = block_moments(ci, c % cols, c / cols, c % cols + 1, c / cols + 1);
+      have_own = true;
+    }
     // The window must fit the cell itself, not only on average: a large
     // window mostly on the ground fits a small box standing on it well
     // overall, and would hand the box's cells the ground's plane.
-    if (f.ok && (!best || f.rms < best->rms) && cell_rms(own, f) <= kCellFactor * max_rms) best = &f;
+    if (cell_rms(own, f) <= kCellFactor * max_rms) best = &f;
   }
   return best;
 }
@@ -281,7 +308,7 @@ void choose_cell_planes(const CellIntegral& ci, int r_max, int r_min, double max
     ws.still_open.clear();
     for (const int c : ws.open) {
       const PlaneFit* best = best_candidate(ci, ws, c, r, max_rms);
-      if (best && best->rms <= max_rms)
+      if (best)
         ws.chosen[static_cast<std::size_t>(c)] = *best;
       else if (r > r_min)
         ws.still_open.push_back(c);
@@ -440,7 +467,7 @@ void open_cells(const NormalJob& job, const cv::Mat& wanted) {
   open.clear();
   for (int gy = 0; gy < ci.rows; ++gy)
     for (int gx = 0; gx < ci.cols; ++gx)
-      if ((wanted.empty() || wanted.at<uchar>(gy, gx)) && block_moments(ci, gx, gy, gx + 1, gy + 1)[0] >= 1)
+      if ((wanted.empty() || wanted.at<uchar>(gy, gx)) && ci.has_pixels(gy * ci.cols + gx))
         open.push_back(gy * ci.cols + gx);
 }
 
@@ -448,8 +475,9 @@ void open_cells(const NormalJob& job, const cv::Mat& wanted) {
 void cell_planes(NormalJob& job) {
   const std::vector<PlaneFit>& fits = job.ws.choice.chosen;
   std::vector<Plane>& planes = job.ws.planes;
-  planes.assign(fits.size(), Plane{});
-  for (std::size_t i = 0; i < fits.size(); ++i)
+  planes.resize(fits.size());  // every element written below: one pass, no clearing first
+  for (std::size_t i = 0; i < fits.size(); ++i) {
+    planes[i] = Plane{};
     if (fits[i].ok) {
       planes[i].a = static_cast<float>(fits[i].a);
       planes[i].b = static_cast<float>(fits[i].b);
@@ -457,6 +485,7 @@ void cell_planes(NormalJob& job) {
       planes[i].normal_world =
           job.snapped(world_normal(fits[i].a, fits[i].b, fits[i].g, job.camera.fx, job.camera.fy, job.R));
     }
+  }
 }
 
 // Whether the cell's eight neighbours carry nearly its plane: normals within
@@ -513,51 +542,107 @@ void column_cells(NormalJob& job, int cols) {
   }
 }
 
-// Normals of row y over columns [x0, x1): a uniform cell's plane, else the
-// plane among the 2x2 nearest cells' that predicts the pixel's own w best,
-// else a local fit.
-void row_normals(const NormalJob& job, int y, int x0, int x1, cv::Vec3f* out) {
-  const Workspace& ws = job.ws;
-  const CellIntegral& ci = ws.cells;
-  const float* wr = ws.w.ptr<float>(y);
+// One pixel row's view of the cell planes: the row's own cell row and the
+// one on its side (its two nearest), and the pixel row's v.
+struct RowPlanes {
+  const Plane* own;
+  const Plane* side;
+  const uchar* uniform;
+  float v;
+};
+
+RowPlanes row_planes(const NormalJob& job, int y) {
+  const CellIntegral& ci = job.ws.cells;
   const int gy = y / job.cell;
-  // The two cell rows nearest to this pixel row: its own and the one on its side.
   const int gy2 = std::clamp(2 * (y - gy * job.cell) + 1 < job.cell ? gy - 1 : gy + 1, 0, ci.rows - 1);
-  const float v = static_cast<float>(y) - static_cast<float>(job.camera.cy);
-  const Plane* own_row = &ws.planes[static_cast<std::size_t>(gy) * ci.cols];
-  const Plane* side_row = &ws.planes[static_cast<std::size_t>(gy2) * ci.cols];
-  const uchar* uniform_row = &ws.uniform[static_cast<std::size_t>(gy) * ci.cols];
-  const float cxf = static_cast<float>(job.camera.cx);
-  for (int x = x0; x < x1; ++x) {
-    const float wx = wr[x];
-    if (!std::isfinite(wx)) {
-      out[x] = cv::Vec3f(NAN, NAN, NAN);
-      continue;
-    }
-    const int gx = ws.col_cell[static_cast<std::size_t>(x)];
-    if (uniform_row[gx]) {
-      out[x] = own_row[gx].normal_world;
-      continue;
-    }
-    const int gx2 = ws.col_side[static_cast<std::size_t>(x)];
-    const float u = static_cast<float>(x) - cxf;
-    const Plane* best = nullptr;
-    float best_err = job.config.max_step_px;
-    for (const Plane* p : {own_row + gx, own_row + gx2, side_row + gx, side_row + gx2}) {
-      const float err = std::abs(p->a * u + p->b * v + p->g - wx);  // NaN for a cell without a plane
-      if (err <= best_err) {
-        best_err = err;
-        best = p;
-      }
-    }
-    if (best) {
-      out[x] = best->normal_world;
-    } else {
-      out[x] = job.snapped(local_fit(ws.w, x, y, std::max(2, job.config.min_radius), job.config.max_step_px,
-                                     job.config.min_support, job.camera.cx, job.camera.cy, job.camera.fx,
-                                     job.camera.fy, job.R));
+  return {&job.ws.planes[static_cast<std::size_t>(gy) * ci.cols],
+          &job.ws.planes[static_cast<std::size_t>(gy2) * ci.cols],
+          &job.ws.uniform[static_cast<std::size_t>(gy) * ci.cols],
+          static_cast<float>(y) - static_cast<float>(job.camera.cy)};
+}
+
+// A pixel that no nearby plane predicts within max_step_px: a local fit.
+cv::Vec3f unpredicted_normal(const NormalJob& job, int x, int y) {
+  return job.snapped(local_fit(job.ws.w, x, y, std::max(2, job.config.min_radius), job.config.max_step_px,
+                               job.config.min_support, job.camera.cx, job.camera.cy, job.camera.fx,
+                               job.camera.fy, job.R));
+}
+
+// The normal of pixel (x, y) with w = wx: a uniform cell's plane, else the
+// plane among the 2x2 nearest cells' that predicts wx best, else a local fit.
+cv::Vec3f pixel_normal(const NormalJob& job, const RowPlanes& rp, int x, int y, float wx) {
+  if (!std::isfinite(wx)) return {NAN, NAN, NAN};
+  const int gx = job.ws.col_cell[static_cast<std::size_t>(x)];
+  if (rp.uniform[gx]) return rp.own[gx].normal_world;
+  const int gx2 = job.ws.col_side[static_cast<std::size_t>(x)];
+  const float u = static_cast<float>(x) - static_cast<float>(job.camera.cx);
+  const Plane* best = nullptr;
+  float best_err = job.config.max_step_px;
+  for (const Plane* p : {rp.own + gx, rp.own + gx2, rp.side + gx, rp.side + gx2}) {
+    const float err = std::abs(p->a * u + p->b * rp.v + p->g - wx);  // NaN for a cell without a plane
+    if (err <= best_err) {
+      best_err = err;
+      best = p;
     }
   }
+  return best ? best->normal_world : unpredicted_normal(job, x, y);
+}
+
+// pixel_normal for the four pixels [x, x + 4) of one 4-pixel-wide cell, the
+// four candidate planes' predictions in four lanes at once. The same float
+// operations in the same order as pixel_normal's (the lanes are IEEE
+// single-precision like the scalar code's), and the same choice: a later
+// candidate wins a tie, a NaN prediction never wins; so the same bits.
+void cell_normals_x4(const NormalJob& job, const RowPlanes& rp, int x, int y, const float* wr,
+                     cv::Vec3f* out) {
+  const int gx = job.ws.col_cell[static_cast<std::size_t>(x)];
+  if (rp.uniform[gx]) {
+    for (int i = 0; i < 4; ++i)
+      out[x + i] = std::isfinite(wr[x + i]) ? rp.own[gx].normal_world : cv::Vec3f(NAN, NAN, NAN);
+    return;
+  }
+  // Columns x, x+1 take the neighbour cell on the left, x+2, x+3 the one on the right.
+  const int left = job.ws.col_side[static_cast<std::size_t>(x)],
+            right = job.ws.col_side[static_cast<std::size_t>(x) + 2];
+  const Plane* candidates[4][4] = {{rp.own + gx, rp.own + left, rp.side + gx, rp.side + left},
+                                   {rp.own + gx, rp.own + left, rp.side + gx, rp.side + left},
+                                   {rp.own + gx, rp.own + right, rp.side + gx, rp.side + right},
+                                   {rp.own + gx, rp.own + right, rp.side + gx, rp.side + right}};
+  const float cxf = static_cast<float>(job.camera.cx);
+  const cv::v_float32x4 w4 = cv::v_load(wr + x), v4 = cv::v_setall_f32(rp.v);
+  const cv::v_float32x4 u4(static_cast<float>(x) - cxf, static_cast<float>(x + 1) - cxf,
+                           static_cast<float>(x + 2) - cxf, static_cast<float>(x + 3) - cxf);
+  cv::v_float32x4 best_err = cv::v_setall_f32(job.config.max_step_px), best = cv::v_setall_f32(-1.0f);
+  for (int k = 0; k < 4; ++k) {
+    const Plane *p0 = candidates[0][k], *p2 = candidates[2][k];
+    const cv::v_float32x4 a(p0->a, p0->a, p2->a, p2->a), b(p0->b, p0->b, p2->b, p2->b),
+        g(p0->g, p0->g, p2->g, p2->g);
+    const cv::v_float32x4 err = cv::v_abs(a * u4 + b * v4 + g - w4);
+    const cv::v_float32x4 better = err <= best_err;
+    best_err = cv::v_select(better, err, best_err);
+    best = cv::v_select(better, cv::v_setall_f32(static_cast<float>(k)), best);
+  }
+  float chosen[4];
+  cv::v_store(chosen, best);
+  for (int i = 0; i < 4; ++i) {
+    if (!std::isfinite(wr[x + i]))
+      out[x + i] = cv::Vec3f(NAN, NAN, NAN);
+    else if (chosen[i] >= 0)
+      out[x + i] = candidates[i][static_cast<int>(chosen[i])]->normal_world;
+    else
+      out[x + i] = unpredicted_normal(job, x + i, y);
+  }
+}
+
+// Normals of row y over columns [x0, x1) (x0 at a cell's first column):
+// four pixels at a time where the cells are 4 pixels wide.
+void row_normals(const NormalJob& job, int y, int x0, int x1, cv::Vec3f* out) {
+  const RowPlanes rp = row_planes(job, y);
+  const float* wr = job.ws.w.ptr<float>(y);
+  int x = x0;
+  if (job.cell == 4)
+    for (; x + 4 <= x1; x += 4) cell_normals_x4(job, rp, x, y, wr, out);
+  for (; x < x1; ++x) out[x] = pixel_normal(job, rp, x, y, wr[x]);
 }
 
 // The fitted cells' pixels of `normals` (the others are left as they are);
@@ -609,7 +694,7 @@ void select_cells(NormalJob& job, const cv::Mat& depth, const NormalReference* r
 }
 
 NormalEstimate estimate(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose,
-                        const NormalConfig& config, const NormalReference* reference) {
+                        const NormalConfig& config, const NormalReference* reference, cv::Mat out_buffer) {
   check_inputs(depth, camera, config);
   // Scratch buffers reused between calls on one thread (the maps are large and
   // per-frame); frames prepared on other threads have their own.
@@ -631,7 +716,12 @@ NormalEstimate estimate(const cv::Mat& depth, const CameraIntrinsics& camera, co
   mark_uniform_cells(job);
   column_cells(job, depth.cols);
   // Every pixel is written: by a fit, or from the reference.
-  out.normals_world = reference ? reference->normals_world.clone() : cv::Mat(depth.size(), CV_32FC3);
+  if (reference)
+    out.normals_world = reference->normals_world.clone();
+  else if (out_buffer.size() == depth.size() && out_buffer.type() == CV_32FC3)
+    out.normals_world = out_buffer;
+  else
+    out.normals_world = cv::Mat(depth.size(), CV_32FC3);
   out.fitted_px = fitted_normals(job, out.normals_world);
   return out;
 }
@@ -639,13 +729,13 @@ NormalEstimate estimate(const cv::Mat& depth, const CameraIntrinsics& camera, co
 }  // namespace
 
 cv::Mat estimate_normals(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose,
-                         const NormalConfig& config) {
-  return estimate(depth, camera, pose, config, nullptr).normals_world;
+                         const NormalConfig& config, cv::Mat out) {
+  return estimate(depth, camera, pose, config, nullptr, std::move(out)).normals_world;
 }
 
 NormalEstimate estimate_normals(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose,
                                 const NormalConfig& config, const NormalReference& reference) {
-  return estimate(depth, camera, pose, config, reference.usable_for(depth) ? &reference : nullptr);
+  return estimate(depth, camera, pose, config, reference.usable_for(depth) ? &reference : nullptr, cv::Mat());
 }
 
 }  // namespace probeless
