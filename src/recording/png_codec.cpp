@@ -1,7 +1,7 @@
 #include "recording/png_codec.hpp"
 
 #include "probeless/error.hpp"
-#include "recording/png_error.hpp"
+#include "recording/png_encode.hpp"
 
 #include <png.h>
 #include <zlib.h>
@@ -115,40 +115,6 @@ void write_bytes(png_structp png, png_bytep data, png_size_t n) {
   }
 }
 
-void flush_nothing(png_structp) {}
-
-struct EncodeLayout {
-  int width = 0, height = 0, bit_depth = 8, colour = PNG_COLOR_TYPE_RGB;
-  png_bytepp rows = nullptr;
-};
-
-bool encode_rows(const EncodeLayout& layout, std::vector<std::uint8_t>* out, PngError& error) {
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &error, on_png_error, on_png_warning);
-  if (!png) {
-    std::snprintf(error.message, sizeof error.message, "libpng cannot start");
-    return false;
-  }
-  png_infop info = png_create_info_struct(png);
-  if (!info || setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    return false;
-  }
-  png_set_write_fn(png, out, write_bytes, flush_nothing);
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
-  png_set_compression_level(png, Z_BEST_SPEED);
-  png_set_compression_strategy(png, Z_RLE);
-  png_set_IHDR(png, info, static_cast<png_uint_32>(layout.width), static_cast<png_uint_32>(layout.height),
-               layout.bit_depth, layout.colour, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_BASE,
-               PNG_FILTER_TYPE_BASE);
-  png_write_info(png, info);
-  if (layout.colour & PNG_COLOR_MASK_COLOR) png_set_bgr(png);
-  if (layout.bit_depth == 16) png_set_swap(png);
-  png_write_image(png, layout.rows);
-  png_write_end(png, nullptr);
-  png_destroy_write_struct(&png, &info);
-  return true;
-}
-
 std::vector<std::uint8_t> file_bytes(const std::filesystem::path& path) {
   errno = 0;
   std::ifstream in(path, std::ios::binary);
@@ -215,7 +181,7 @@ std::vector<std::uint8_t> encode_png(const cv::Mat& image, const std::string& na
   const int channels = image.channels();
   if ((image.depth() != CV_8U && image.depth() != CV_16U) || channels == 2 || channels > 4 || image.empty())
     throw InputError(name, 0, "cannot encode PNG: expected 8- or 16-bit pixels with 1, 3 or 4 channels");
-  EncodeLayout layout{image.cols, image.rows, image.depth() == CV_16U ? 16 : 8,
+  PngRows layout{image.cols, image.rows, image.depth() == CV_16U ? 16 : 8,
                       channels == 1   ? PNG_COLOR_TYPE_GRAY
                       : channels == 3 ? PNG_COLOR_TYPE_RGB
                                       : PNG_COLOR_TYPE_RGB_ALPHA};
@@ -225,7 +191,9 @@ std::vector<std::uint8_t> encode_png(const cv::Mat& image, const std::string& na
   layout.rows = rows.data();
   std::vector<std::uint8_t> out;
   PngError error;
-  if (!encode_rows(layout, &out, error))
+  // imwrite's defaults, so the files are the same bytes as before.
+  const PngWriteSettings settings{Z_BEST_SPEED, PNG_FILTER_SUB, Z_RLE, true};
+  if (!encode_png_rows(layout, settings, write_bytes, &out, error))
     throw InputError(name, 0, std::string("cannot encode PNG: ") + error.message);
   return out;
 }
