@@ -182,9 +182,9 @@ std::vector<std::uint8_t> encode_png(const cv::Mat& image, const std::string& na
   if ((image.depth() != CV_8U && image.depth() != CV_16U) || channels == 2 || channels > 4 || image.empty())
     throw InputError(name, 0, "cannot encode PNG: expected 8- or 16-bit pixels with 1, 3 or 4 channels");
   PngRows layout{image.cols, image.rows, image.depth() == CV_16U ? 16 : 8,
-                      channels == 1   ? PNG_COLOR_TYPE_GRAY
-                      : channels == 3 ? PNG_COLOR_TYPE_RGB
-                                      : PNG_COLOR_TYPE_RGB_ALPHA};
+                 channels == 1   ? PNG_COLOR_TYPE_GRAY
+                 : channels == 3 ? PNG_COLOR_TYPE_RGB
+                                 : PNG_COLOR_TYPE_RGB_ALPHA};
   std::vector<png_bytep> rows(static_cast<std::size_t>(image.rows));
   for (int y = 0; y < image.rows; ++y)
     rows[static_cast<std::size_t>(y)] = const_cast<png_bytep>(image.ptr(y));

@@ -15,10 +15,10 @@ struct PngRows {
 };
 
 struct PngWriteSettings {
-  int level = 1;        // zlib level 0..9
-  int filter = -1;      // PNG_FILTER_* mask, or -1 for libpng's adaptive choice
-  int strategy = -1;    // zlib strategy, or -1 for libpng's default
-  bool bgr = false;     // colour pixels in memory are B, G, R (OpenCV's order)
+  int level = 1;      // zlib level 0..9
+  int filter = -1;    // PNG_FILTER_* mask, or -1 for libpng's adaptive choice
+  int strategy = -1;  // zlib strategy, or -1 for libpng's default
+  bool bgr = false;   // colour pixels in memory are B, G, R (OpenCV's order)
 };
 
 // Encodes `rows` through `write` (libpng's write callback, reading `io` with

@@ -18,7 +18,8 @@ namespace probeless {
 namespace {
 
 void write_to_file(png_structp png, png_bytep data, png_size_t n) {
-  if (std::fwrite(data, 1, n, static_cast<std::FILE*>(png_get_io_ptr(png))) != n) png_error(png, "short write");
+  if (std::fwrite(data, 1, n, static_cast<std::FILE*>(png_get_io_ptr(png))) != n)
+    png_error(png, "short write");
 }
 
 [[noreturn]] void fail(const std::filesystem::path& path, const std::string& what, int error) {

@@ -26,7 +26,8 @@ struct Encoded {
 
 Encoded encode(const cv::Mat& image, const PngWriteSettings& settings, png_rw_ptr write = append) {
   std::vector<png_bytep> rows(static_cast<std::size_t>(image.rows));
-  for (int y = 0; y < image.rows; ++y) rows[static_cast<std::size_t>(y)] = const_cast<png_bytep>(image.ptr(y));
+  for (int y = 0; y < image.rows; ++y)
+    rows[static_cast<std::size_t>(y)] = const_cast<png_bytep>(image.ptr(y));
   const PngRows layout{image.cols, image.rows, image.depth() == CV_16U ? 16 : 8,
                        image.channels() == 3 ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_GRAY, rows.data()};
   Encoded e;
