@@ -6,8 +6,7 @@
 
 #include <cmath>
 
-using namespace probeless;
-
+namespace probeless {
 namespace {
 
 CameraIntrinsics camera() {
@@ -105,7 +104,6 @@ TEST(BuildSamples, WithoutALitFrameTheShadowedValuesStandIn) {
   EXPECT_EQ(samples[0].vsky_shadowed, samples[1].vsky_shadowed);  // one map pixel
 }
 
-namespace probeless {
 namespace {
 
 // Maps of a 100 x 60 view at 10 m, fx = 100 (one pixel is 0.1 m at 10 m).
