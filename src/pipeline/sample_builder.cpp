@@ -1,6 +1,5 @@
 #include "pipeline/sample_builder.hpp"
 
-#include "pipeline/static_depth.hpp"
 #include "probeless/error.hpp"
 
 #include <opencv2/imgproc.hpp>
@@ -47,9 +46,10 @@ std::vector<HemisphereSample> gather(const std::vector<cv::Point>& pixels, const
   return out;
 }
 
-// One row's run [a, b) of object pixels: the section of a round body.
-void round_section(const cv::Mat& depth, int y, int a, int b, double fx, float* out) {
-  std::vector<float> z;
+// One row's run [a, b) of object pixels: the section of a round body. `z`
+// is scratch space for the run's depths, kept by the caller across runs.
+void round_section(const cv::Mat& depth, int y, int a, int b, double fx, float* out, std::vector<float>& z) {
+  z.clear();
   for (int x = a; x < b; ++x)
     if (const float d = depth.ptr<float>(y)[x]; std::isfinite(d) && d > 0) z.push_back(d);
   if (z.empty()) return;
@@ -65,16 +65,17 @@ void round_section(const cv::Mat& depth, int y, int a, int b, double fx, float* 
 }  // namespace
 
 cv::Mat moving_object_extent(const cv::Mat& moving, const GatherMaps& now, const GatherMaps* lit,
-                             float spill_px) {
+                             float spill_px, float nearer_rel) {
   cv::Mat out(now.depth.size(), CV_32F, cv::Scalar(0));
   if (moving.empty() || now.depth.empty()) return out;
   if (moving.type() != CV_8UC1)
     throw InputError("moving_object_extent", 0, "the moving mask must be CV_8UC1");
-  const float nearer = 1.0f - StaticDepthConfig{}.tolerance_rel;
+  const float nearer = 1.0f - nearer_rel;
   const int shrink = std::max(0, static_cast<int>(std::lround(spill_px * now.scale)));  // map pixels
   cv::Mat mask;
   cv::resize(moving, mask, now.depth.size(), 0, 0, cv::INTER_NEAREST);
   const double fx = now.camera.fx;
+  std::vector<float> run_depths;
   for (int y = 0; y < mask.rows; ++y) {
     const std::uint8_t* m = mask.ptr<std::uint8_t>(y);
     const float* dn = now.depth.ptr<float>(y);
@@ -92,7 +93,8 @@ cv::Mat moving_object_extent(const cv::Mat& moving, const GatherMaps& now, const
       }
       int b = x;
       while (b < mask.cols && on_object(b)) ++b;
-      if (b - x > 2 * shrink) round_section(now.depth, y, x + shrink, b - shrink, fx, out.ptr<float>(y));
+      if (b - x > 2 * shrink)
+        round_section(now.depth, y, x + shrink, b - shrink, fx, out.ptr<float>(y), run_depths);
       x = b;
     }
   }
@@ -122,9 +124,10 @@ std::vector<ShadowSample> build_samples(const ShadowFrameResult& shadows, const 
   std::vector<cv::Point> px_now, px_lit;
   px_now.reserve(chosen.size());
   for (const auto* o : chosen) px_now.push_back(now.to_map(o->x, o->y));
-  const cv::Mat extent = shadows.moving.empty()
-                             ? cv::Mat()
-                             : moving_object_extent(shadows.moving, now, lit, config.moving_spill_px);
+  const cv::Mat extent =
+      shadows.moving.empty()
+          ? cv::Mat()
+          : moving_object_extent(shadows.moving, now, lit, config.moving_spill_px, config.object_nearer_rel);
   const auto g_now = gather(px_now, now, config.gather, extent);
   std::vector<HemisphereSample> g_lit;
   if (lit) {

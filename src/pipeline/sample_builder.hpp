@@ -2,6 +2,7 @@
 #pragma once
 
 #include "pipeline/gather_maps.hpp"
+#include "pipeline/static_depth.hpp"
 #include "probeless/geometry.hpp"
 #include "probeless/illumination.hpp"
 #include "probeless/shadow_types.hpp"
@@ -21,13 +22,18 @@ struct SampleBuilderConfig {
   // untextured walker (4 px) and narrower on the path-traced ones (0-2 px;
   // docs/estimator.md, "Model selection").
   float moving_spill_px = 2.0f;
+  // A moving-mask pixel is on the object where its depth is nearer than the
+  // lit frame's by this fraction: the static depth model's own tolerance for
+  // "changed", so the object is what that model calls not static.
+  float object_nearer_rel = StaticDepthConfig{}.tolerance_rel;
 };
 
 // The moving object's depth extent per pixel of `now` (CV_32FC1 of its size,
 // metres; 0 off the object), for the sky it hides from its shadow. Its
 // pixels: `moving` (the shadow stage's depth-change mask, full resolution,
 // resampled to the map) where `now`'s depth is nearer than `lit`'s (the
-// object's place now, not the one it left). A person is about as deep as it
+// object's place now, not the one it left), nearer by more than nearer_rel of
+// the lit depth. A person is about as deep as it
 // is wide: each row's run of object pixels is taken for the section of a
 // round body of that width, 2 sqrt(r^2 - x^2) deep at x from its middle
 // (r = half the run's width at its median depth), where the depth map alone
@@ -35,7 +41,7 @@ struct SampleBuilderConfig {
 // spill_px full-resolution pixels at each end of a run are left out (the
 // stereo silhouette's spill); a run no wider than twice that is dropped.
 cv::Mat moving_object_extent(const cv::Mat& moving, const GatherMaps& now, const GatherMaps* lit,
-                             float spill_px);
+                             float spill_px, float nearer_rel);
 
 // Builds one sample per (subsampled) observation with a finite normal. V_sky,
 // the sky moment and the indirect light come from a hemisphere gather in `now`

@@ -135,7 +135,7 @@ struct MovedObject {
 
 TEST(SampleBuilder, TheMovingObjectIsARoundBodyWhereItIsNow) {
   const MovedObject o;
-  const cv::Mat e = moving_object_extent(o.moving, o.now, &o.lit, 0);
+  const cv::Mat e = moving_object_extent(o.moving, o.now, &o.lit, 0, 0.03f);
   ASSERT_EQ(e.type(), CV_32F);
   ASSERT_EQ(e.size(), o.now.depth.size());
   // Half-width r = 0.2 m; the pixel centred 0.025 m off the middle is
@@ -148,27 +148,38 @@ TEST(SampleBuilder, TheMovingObjectIsARoundBodyWhereItIsNow) {
   EXPECT_EQ(e.at<float>(20, 30), 0.0f);
 }
 
+TEST(SampleBuilder, TheObjectIsWhatIsNearerThanTheToleranceSays) {
+  MovedObject o;
+  // The body 2 % nearer than the lit frame's background: within a 3 %
+  // tolerance it is background, beyond a 1 % one it is the object.
+  o.now.depth(cv::Rect(40, 10, 8, 40)).setTo(9.8f);
+  EXPECT_EQ(cv::countNonZero(moving_object_extent(o.moving, o.now, &o.lit, 0, 0.03f)), 0);
+  const cv::Mat e = moving_object_extent(o.moving, o.now, &o.lit, 0, 0.01f);
+  EXPECT_GT(e.at<float>(20, 43), 0.0f);
+  EXPECT_EQ(e.at<float>(20, 73), 0.0f);
+}
+
 TEST(SampleBuilder, AMovingMaskOfAnotherTypeIsAnError) {
   const MovedObject o;
   cv::Mat wrong;
   o.moving.convertTo(wrong, CV_32F);
-  EXPECT_THROW(moving_object_extent(wrong, o.now, &o.lit, 0), InputError);
+  EXPECT_THROW(moving_object_extent(wrong, o.now, &o.lit, 0, 0.03f), InputError);
 }
 
 TEST(SampleBuilder, TheStereoSpillIsLeftOutOfTheMovingObject) {
   const MovedObject o;
   // 2 px at each end: the run 42..45 remains, 0.2 m wide.
-  const cv::Mat e = moving_object_extent(o.moving, o.now, &o.lit, 2);
+  const cv::Mat e = moving_object_extent(o.moving, o.now, &o.lit, 2, 0.03f);
   EXPECT_EQ(e.at<float>(20, 41), 0.0f);
   EXPECT_EQ(e.at<float>(20, 46), 0.0f);
   EXPECT_NEAR(e.at<float>(20, 43), 2 * std::sqrt(0.01 - 0.025 * 0.025), 1e-4);
   // A run no wider than the spill on both sides is dropped.
-  const cv::Mat thin = moving_object_extent(o.moving, o.now, &o.lit, 4);
+  const cv::Mat thin = moving_object_extent(o.moving, o.now, &o.lit, 4, 0.03f);
   EXPECT_EQ(cv::countNonZero(thin), 0);
   // Maps at half the full resolution: the spill is half as many map pixels.
   MovedObject half;
   half.now.scale = 0.5;
-  const cv::Mat h = moving_object_extent(half.moving, half.now, &half.lit, 4);
+  const cv::Mat h = moving_object_extent(half.moving, half.now, &half.lit, 4, 0.03f);
   EXPECT_EQ(h.at<float>(20, 41), 0.0f);
   EXPECT_GT(h.at<float>(20, 42), 0.0f);
 }
