@@ -162,4 +162,34 @@ void BM_ShadowDetectDemo(benchmark::State& state) {
 }
 BENCHMARK(BM_ShadowDetectDemo)->Unit(benchmark::kMillisecond);
 
+// The demo recording's frames in their order on one detector, as the
+// pipeline runs it: the history is kept (frames age out of it), and the
+// detector's own maps from the frame before are reused, so what is timed
+// includes zeroing them again (at the cost of the pixels the frame before
+// marked) and the eviction of the frames that leave the history. The frames
+// without a reference 0.5 s earlier (the first two of each pass) only join
+// the history; `compared` is the share of timed frames that were compared.
+void BM_ShadowDetectDemoSequence(benchmark::State& state) {
+  const std::vector<DemoFrame>* frames = demo_frames();
+  if (frames == nullptr) return state.SkipWithError("courtyard-demo not present");
+  ShadowDetector detector(shadow_config(preset_config("fast")));
+  double compared = 0, verified = 0;
+  std::size_t n = 0;
+  for (auto _ : state) {
+    const std::size_t i = n++ % frames->size();
+    if (i == 0) {
+      state.PauseTiming();
+      detector.reset();  // a new pass starts with an empty history
+      state.ResumeTiming();
+    }
+    const DemoFrame& f = (*frames)[i];
+    const ShadowFrameResult r = detector.process(f.t, f.index, f.linear, f.disparity, {}, f.right);
+    compared += r.compared ? 1.0 : 0.0;
+    verified += static_cast<double>(r.counts.verified);
+  }
+  state.counters["compared"] = compared / static_cast<double>(n);
+  state.counters["verified"] = verified / static_cast<double>(n);
+}
+BENCHMARK(BM_ShadowDetectDemoSequence)->Unit(benchmark::kMillisecond);
+
 }  // namespace

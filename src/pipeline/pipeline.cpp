@@ -488,7 +488,7 @@ std::string Pipeline::reconfigure(const PipelineConfig& config) {
   std::string reset;
   if (old.shadow_lag_s != config.shadow_lag_s ||
       old.shadow_lag_tolerance_s != config.shadow_lag_tolerance_s) {
-    impl_->shadows = ShadowDetector(shadow_config(config));
+    impl_->shadows = ShadowDetector(shadow_config(config), impl_->buffers);
     impl_->history = gather_history(config);
     reset += "shadow history reset; ";
   }

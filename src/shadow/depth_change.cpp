@@ -56,13 +56,15 @@ void mark_depth_change_row(const float* now, const float* before, int cols, cons
   }
 }
 
-void grow_from_seeds(const cv::Mat& weak, std::vector<int>& seeds, cv::Mat& object) {
+void grow_from_seeds(const cv::Mat& weak, std::vector<int>& seeds, cv::Mat& object,
+                     std::vector<int>* marked) {
   CV_Assert(weak.type() == CV_8UC1 && weak.isContinuous() && object.type() == CV_8UC1 &&
             object.isContinuous() && object.size() == weak.size());
   const int cols = weak.cols, rows = weak.rows;
   const std::uint8_t* w = weak.ptr<std::uint8_t>(0);
   std::uint8_t* o = object.ptr<std::uint8_t>(0);
   for (const int i : seeds) o[i] = 255;
+  if (marked != nullptr) marked->insert(marked->end(), seeds.begin(), seeds.end());
   // Depth-first: each pixel enters the stack once, when it joins the object.
   while (!seeds.empty()) {
     const int i = seeds.back();
@@ -76,6 +78,7 @@ void grow_from_seeds(const cv::Mat& weak, std::vector<int>& seeds, cv::Mat& obje
         if (w[j] && !o[j]) {
           o[j] = 255;
           seeds.push_back(j);
+          if (marked != nullptr) marked->push_back(j);
         }
       }
   }

@@ -33,7 +33,10 @@ void mark_depth_change_row(const float* now, const float* before, int cols, cons
 // nonzero pixels of `weak` to a seed; `seeds` holds pixel indices
 // (y * cols + x) of weak pixels and is consumed as the flood's stack. One
 // visit per object pixel: the object covers a small part of most frames,
-// where labelling every region of the frame visits all of it.
-void grow_from_seeds(const cv::Mat& weak, std::vector<int>& seeds, cv::Mat& object);
+// where labelling every region of the frame visits all of it. `marked`, when
+// given, receives the index of every pixel set (each once, seeds first), so
+// that the caller can zero `object` again at the object's cost, not the frame's.
+void grow_from_seeds(const cv::Mat& weak, std::vector<int>& seeds, cv::Mat& object,
+                     std::vector<int>* marked = nullptr);
 
 }  // namespace probeless::shadow

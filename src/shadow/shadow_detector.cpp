@@ -71,6 +71,22 @@ cv::Mat zeroed_map(MatPool& buffers, cv::Size size) {
   return m;
 }
 
+// `map` as a zeroed CV_8UC1 map of `size`, where only the pixels in `set`
+// (indices y * cols + x) can be nonzero: those are zeroed again and `set`
+// emptied, at the cost of the few pixels marked (a moving object, the
+// candidates whose views disagree), not of the frame's 300 k. A map of
+// another size or type, or a new one, is zeroed whole.
+void rezero(cv::Mat& map, std::vector<int>& set, cv::Size size) {
+  if (map.size() != size || map.type() != CV_8UC1 || !map.isContinuous()) {
+    map.create(size, CV_8UC1);
+    map.setTo(0);
+  } else {
+    std::uint8_t* p = map.ptr<std::uint8_t>(0);
+    for (const int i : set) p[i] = 0;
+  }
+  set.clear();
+}
+
 // The detector's own pool when none is given: the maps of the result being
 // made, of the one the caller still holds and of one in between.
 constexpr std::size_t kOwnBuffers = 12;
@@ -201,6 +217,7 @@ struct ShadowDetector::Impl {
   // Candidates whose views disagree, in a region of such: not a diffuse surface.
   void reject_non_lambertian(ShadowFrameResult& out);
   cv::Mat disagree;                    // CV_8UC1, 1 = a candidate whose views disagree
+  std::vector<int> disagree_pixels;    // its nonzero pixels (y * cols + x), zeroed again next frame
   const cv::Mat* now_rgb = nullptr;    // this frame's linear image, during compare()
   const cv::Mat* right_now = nullptr;  // this frame's right view, during compare()
   const cv::Mat* right_ref = nullptr;  // the reference frame's
@@ -226,6 +243,7 @@ struct ShadowDetector::Impl {
   std::vector<std::uint8_t> row_code;  // the current row's shadow::ColourChange per pixel
   std::vector<int> seeds;              // the strong depth changes, then the flood's stack
   cv::Mat object;                      // CV_8UC1, 255 = depth change of the moving object
+  std::vector<int> object_pixels;      // its nonzero pixels (y * cols + x), zeroed again next frame
   cv::Mat surface;  // the disparity the current one is compared with (static scene's or reference's)
   // Per column, the lowest object pixels seen so far in the row scan: their
   // disparity and their current log-chromaticity (log R/G, log B/G), averaged
@@ -337,10 +355,7 @@ void ShadowDetector::Impl::compare(const shadow::StoredFrame& ref, const LinearI
   mark_depth_changes(disparity, noise);
   quantisation.configure(image.response, image.full_scale);
   view_gain = noise.gain;
-  if (right_now != nullptr) {
-    disagree.create(size, CV_8UC1);
-    disagree.setTo(0);
-  }
+  if (right_now != nullptr) rezero(disagree, disagree_pixels, size);
   classify_pixels(ref, image, disparity, noise, out);
   if (right_now != nullptr) reject_non_lambertian(out);
   reject_grey_regions(out);
@@ -365,11 +380,12 @@ void ShadowDetector::Impl::mark_depth_changes(const cv::Mat& disparity, const sh
   // Hysteresis: the weak changes connected to a strong one are the object.
   if (!t.hysteresis) {
     object = weak_change;
+    object_pixels.clear();
     return;
   }
-  object.create(size, CV_8UC1);
-  object.setTo(0);
-  shadow::grow_from_seeds(weak_change, seeds, object);
+  if (object.data == weak_change.data) object.release();  // it was the weak map itself: a map of its own
+  rezero(object, object_pixels, size);
+  shadow::grow_from_seeds(weak_change, seeds, object, &object_pixels);
 }
 
 namespace {
@@ -509,6 +525,7 @@ Candidate ShadowDetector::Impl::make_candidate(int x, int y, const cv::Vec3f& no
   if (views_disagree_at(x, y, dn, now, lit, noise)) {
     c.views_disagree = true;
     disagree.at<std::uint8_t>(y, x) = 1;
+    disagree_pixels.push_back(y * disagree.cols + x);
   }
   // At the contact, a pixel that looks more like the object above it than
   // like its own surface before (chromaticity distance), by more than its

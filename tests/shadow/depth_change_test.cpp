@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <limits>
 #include <random>
 
@@ -57,6 +58,32 @@ TEST(GrowFromSeeds, EqualsLabellingOnRandomMasks) {
     cv::Mat object = cv::Mat::zeros(weak.size(), CV_8UC1);
     grow_from_seeds(weak, seeds, object);
     EXPECT_EQ(cv::countNonZero(object != expected), 0) << "trial " << trial;
+  }
+}
+
+// The marked list names every pixel the flood set, each once, and nothing
+// else: zeroing those pixels leaves the map as zeroed as it was before.
+TEST(GrowFromSeeds, ListsEveryMarkedPixelOnce) {
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 10; ++trial) {
+    cv::Mat weak(29, 41, CV_8UC1);
+    std::bernoulli_distribution on(0.35 + 0.03 * trial);
+    for (auto it = weak.begin<std::uint8_t>(); it != weak.end<std::uint8_t>(); ++it) *it = on(rng) ? 255 : 0;
+    std::vector<int> seeds;
+    std::uniform_int_distribution<int> pick(0, weak.rows * weak.cols - 1);
+    for (int k = 0; k < 5; ++k)
+      if (const int i = pick(rng); weak.data[i] && std::find(seeds.begin(), seeds.end(), i) == seeds.end())
+        seeds.push_back(i);
+    cv::Mat object = cv::Mat::zeros(weak.size(), CV_8UC1);
+    std::vector<int> marked{-1};  // appended to, not replaced
+    grow_from_seeds(weak, seeds, object, &marked);
+    ASSERT_EQ(marked.front(), -1);
+    marked.erase(marked.begin());
+    EXPECT_EQ(marked.size(), static_cast<std::size_t>(cv::countNonZero(object))) << "trial " << trial;
+    std::sort(marked.begin(), marked.end());
+    EXPECT_TRUE(std::adjacent_find(marked.begin(), marked.end()) == marked.end()) << "trial " << trial;
+    for (const int i : marked) object.data[i] = 0;
+    EXPECT_EQ(cv::countNonZero(object), 0) << "trial " << trial;
   }
 }
 
