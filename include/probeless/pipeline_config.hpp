@@ -60,6 +60,11 @@ struct PipelineConfig {
   // something new standing in view), so their cost is bounded per second, not
   // per frame
   double vsky_min_interval_s = 2.0;
+  // on_change: the frame that takes an update's maps is the first at least
+  // this many seconds of frame time after the frame that started it (and two
+  // frames after it): the update runs beside the frames for that long before
+  // a frame waits for it, and the maps it reports are that much older
+  double vsky_join_after_s = 1.0;
 
   // [pipeline.shadow]
   double shadow_lag_s = 0.5;             // differencing lag

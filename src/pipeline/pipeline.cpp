@@ -7,7 +7,8 @@
 //     static depth -> search range -> shadow differencing -> samples -> estimate
 //   and beside finish, on a thread of its own: the static scene's normals and
 //   V_sky (static_scene_updates.hpp), which a frame reports from the update
-//   started kStaticSceneLag frames before it (the first frame waits for its own)
+//   started at least kStaticSceneLag frames and [pipeline.vsky] join_after_s
+//   of frame time before it (the first frame waits for its own)
 //
 // so the next frames can be prepared while the current one finishes
 // (pipeline_runner.hpp), and Pipeline::process is prepare then finish.
@@ -87,8 +88,9 @@ struct PipelineSettings {
 // stereo noise alone is filtered out by the detector's hysteresis.
 constexpr double kMovingObjectFraction = 5e-4;
 
-// Frames between the start of a static scene update and the frame that joins
-// it (static_scene_updates.hpp): two frames' finishing steps and one frame's
+// Frames at least between the start of a static scene update and the frame
+// that joins it (static_scene_updates.hpp; join_after_s sets the frame time):
+// two frames' finishing steps and one frame's
 // preparation run while it does, so a burst of changed static depth (a parked
 // car, a revealed background) is spread over them instead of holding up one.
 constexpr int kStaticSceneLag = 2;
@@ -241,7 +243,7 @@ struct Pipeline::Impl {
   Impl(const Rig& r, const PipelineConfig& c)
       : rig(r),
         static_scene(StaticGeometryCache(r.camera, normal_config(c), vsky_config(c)), kStaticSceneLag,
-                     c.vsky_min_interval_s),
+                     c.vsky_min_interval_s, c.vsky_join_after_s),
         static_depth(StaticDepthConfig{}, r.camera.fx * r.camera.baseline_m),
         shadows(shadow_config(c), buffers),
         estimator(estimator_config(c)),
@@ -485,6 +487,7 @@ std::string Pipeline::reconfigure(const PipelineConfig& config) {
   impl_->apply(config);
   impl_->search.reset(disparity_config(config).num_disparities);
   impl_->static_scene.set_min_interval_s(config.vsky_min_interval_s);
+  impl_->static_scene.set_join_after_s(config.vsky_join_after_s);
   std::string reset;
   if (old.shadow_lag_s != config.shadow_lag_s ||
       old.shadow_lag_tolerance_s != config.shadow_lag_tolerance_s) {

@@ -87,6 +87,7 @@ void validate(const PipelineConfig& c) {
   range("vsky.steps", c.vsky_steps, 2, 512);
   range("vsky.max_distance_m", c.vsky_max_distance_m, 0.1, 10000);
   range("vsky.min_interval_s", c.vsky_min_interval_s, 0.0, 3600);
+  range("vsky.join_after_s", c.vsky_join_after_s, 0.0, 3600);
   range("shadow.lag_s", c.shadow_lag_s, 0.02, 60);
   range("shadow.lag_tolerance_s", c.shadow_lag_tolerance_s, 0.0, c.shadow_lag_s);
   range("estimate.max_votes", c.max_votes, 1, 1'000'000);
@@ -129,6 +130,7 @@ void read_vsky(TomlFields& f, PipelineConfig& c) {
   f.read("max_distance_m", c.vsky_max_distance_m);
   f.read("update", c.vsky_update);
   f.read("min_interval_s", c.vsky_min_interval_s);
+  f.read("join_after_s", c.vsky_join_after_s);
 }
 
 void read_shadow(TomlFields& f, PipelineConfig& c) {

@@ -7,23 +7,45 @@
 
 namespace probeless {
 
-StaticSceneUpdates::StaticSceneUpdates(StaticGeometryCache cache, int lag, double min_interval_s)
-    : cache_(std::move(cache)), lag_(lag), min_interval_s_(0) {
+namespace {
+
+double checked_seconds(double seconds, const char* what) {
+  if (!(seconds >= 0) || !std::isfinite(seconds))
+    throw std::invalid_argument(std::string("StaticSceneUpdates: ") + what +
+                                " must be finite and >= 0 s, got " + std::to_string(seconds));
+  return seconds;
+}
+
+}  // namespace
+
+StaticSceneUpdates::StaticSceneUpdates(StaticGeometryCache cache, int lag, double min_interval_s,
+                                       double join_after_s)
+    : cache_(std::move(cache)), lag_(lag), min_interval_s_(0), join_after_s_(0) {
   if (lag < 1) throw std::invalid_argument("StaticSceneUpdates: lag must be at least one frame");
   set_min_interval_s(min_interval_s);
+  set_join_after_s(join_after_s);
 }
 
 void StaticSceneUpdates::set_min_interval_s(double seconds) {
-  if (!(seconds >= 0) || !std::isfinite(seconds))
-    throw std::invalid_argument("StaticSceneUpdates: the minimum interval must be finite and >= 0 s, got " +
-                                std::to_string(seconds));
-  min_interval_s_ = seconds;
+  min_interval_s_ = checked_seconds(seconds, "the minimum interval");
+}
+
+void StaticSceneUpdates::set_join_after_s(double seconds) {
+  join_after_s_ = checked_seconds(seconds, "the join delay");
 }
 
 // Time running backwards (a replayed stream restarted) counts as passed.
 bool StaticSceneUpdates::interval_passed(TimePoint t) const {
   const double since = seconds_between(started_t_, t);
   return since >= min_interval_s_ || since < 0;
+}
+
+// Frame `n` at time `t` joins the update in flight: both the frames and the
+// frame time since its start have run out (time running backwards counts).
+bool StaticSceneUpdates::join_due(std::uint64_t n, TimePoint t) const {
+  if (!in_flight_ || n < started_at_ + static_cast<std::uint64_t>(lag_)) return false;
+  const double since = seconds_between(started_t_, t);
+  return since >= join_after_s_ || since < 0;
 }
 
 StaticSceneUpdates::~StaticSceneUpdates() {
@@ -49,7 +71,7 @@ const StaticSceneMaps& StaticSceneUpdates::frame(const cv::Mat& static_depth, co
     started_t_ = t;
     return maps_;
   }
-  if (in_flight_ && n >= started_at_ + static_cast<std::uint64_t>(lag_)) join();
+  if (join_due(n, t)) join();
   if (!in_flight_ && interval_passed(t)) {
     started_at_ = n;
     started_t_ = t;

@@ -7,11 +7,13 @@
 // - The first frame (and the first after reset()) has no maps: its update runs
 //   at once and the frame waits for it.
 // - Otherwise, when no update is in flight, frame t starts one with its own
-//   static depth and pose, and frame t + lag joins it (waiting for it if it is
-//   not done yet) and reports its maps; frames t .. t + lag - 1 report the
-//   maps of the update joined before. At most one update is in flight, so
-//   updates start every `lag` frames and the maps a frame reports are those of
-//   the static depth between lag and 2 lag - 1 frames earlier.
+//   static depth and pose, and the first frame at least `lag` frames and
+//   `join_after_s` seconds of frame time after it joins it (waiting for it if
+//   it is not done yet) and reports its maps; the frames before report the
+//   maps of the update joined before. At most one update is in flight. The
+//   join's delay is in frame time because an update's cost is wall time: on
+//   a live stream frame time is wall time, so join_after_s is the time an
+//   update is given before a frame waits for it, whatever the frame rate.
 // - With a minimum interval, an update starts only when that much frame time
 //   has passed since the last one started (the frame times are the frames'
 //   own, so this too is the same in every run): the static scene changes over
@@ -46,9 +48,10 @@ struct StaticSceneMaps {
 
 class StaticSceneUpdates {
  public:
-  // `lag` >= 1 frames between an update's start and the frame that joins it;
-  // updates start at least `min_interval_s` >= 0 seconds of frame time apart.
-  StaticSceneUpdates(StaticGeometryCache cache, int lag, double min_interval_s = 0);
+  // `lag` >= 1 frames and `join_after_s` >= 0 seconds of frame time (both)
+  // between an update's start and the frame that joins it; updates start at
+  // least `min_interval_s` >= 0 seconds of frame time apart.
+  StaticSceneUpdates(StaticGeometryCache cache, int lag, double min_interval_s = 0, double join_after_s = 0);
   ~StaticSceneUpdates();
   StaticSceneUpdates(const StaticSceneUpdates&) = delete;
   StaticSceneUpdates& operator=(const StaticSceneUpdates&) = delete;
@@ -67,9 +70,12 @@ class StaticSceneUpdates {
   int lag() const { return lag_; }
   double min_interval_s() const { return min_interval_s_; }
   void set_min_interval_s(double seconds);
+  double join_after_s() const { return join_after_s_; }
+  void set_join_after_s(double seconds);
 
  private:
   bool interval_passed(TimePoint t) const;
+  bool join_due(std::uint64_t n, TimePoint t) const;
   void start(cv::Mat depth, const Pose& pose);
   void join();  // waits for the update in flight and takes its maps
   void worker();
@@ -78,6 +84,7 @@ class StaticSceneUpdates {
   StaticGeometryCache cache_;  // touched only by the update in flight, or with none in flight
   int lag_;
   double min_interval_s_;
+  double join_after_s_;
   StaticSceneMaps maps_;      // what frames report
   std::uint64_t frames_ = 0;  // frames since the last reset
   std::uint64_t started_at_ = 0;

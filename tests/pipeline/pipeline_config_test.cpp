@@ -51,7 +51,8 @@ TEST(PipelineConfig, KnobsOverrideThePreset) {
       "[pipeline]\npreset = \"fast\"\n[pipeline.disparity]\nmethod = \"sgbm\"\nprocessing_scale = 0.25\n"
       "[pipeline.estimate]\nrobust_refinement = false\nvsky_rel_sigma = 0.2\n[pipeline.sun]\ndelta_t_s = "
       "69.2\n"
-      "[pipeline.normals]\ngravity_snap_deg = 0.0\n[pipeline.vsky]\nmin_interval_s = 0.5\n");
+      "[pipeline.normals]\ngravity_snap_deg = 0.0\n[pipeline.vsky]\nmin_interval_s = 0.5\n"
+      "join_after_s = 1.5\n");
   EXPECT_EQ(c.preset, "fast");
   EXPECT_EQ(c.disparity_method, "sgbm");
   EXPECT_DOUBLE_EQ(c.processing_scale, 0.25);
@@ -59,6 +60,7 @@ TEST(PipelineConfig, KnobsOverrideThePreset) {
   EXPECT_DOUBLE_EQ(c.normal_gravity_snap_deg, 0.0);
   EXPECT_DOUBLE_EQ(c.vsky_rel_sigma, 0.2);
   EXPECT_DOUBLE_EQ(c.vsky_min_interval_s, 0.5);
+  EXPECT_DOUBLE_EQ(c.vsky_join_after_s, 1.5);
   EXPECT_EQ(c.vsky_directions, preset_config("fast").vsky_directions);  // untouched knob keeps the preset's
   ASSERT_TRUE(c.delta_t_s);
   EXPECT_DOUBLE_EQ(*c.delta_t_s, 69.2);
@@ -82,4 +84,5 @@ TEST(PipelineConfig, ErrorsNameFileLineAndKey) {
   EXPECT_THAT(error_of("[pipeline.estimate]\nrobust_refinement = 1\n"), HasSubstr("expected true or false"));
   EXPECT_THAT(error_of("[pipeline.estimate]\nvsky_rel_sigma = -0.1\n"), HasSubstr("estimate.vsky_rel_sigma"));
   EXPECT_THAT(error_of("[pipeline.vsky]\nmin_interval_s = -1.0\n"), HasSubstr("vsky.min_interval_s"));
+  EXPECT_THAT(error_of("[pipeline.vsky]\njoin_after_s = -0.5\n"), HasSubstr("vsky.join_after_s"));
 }

@@ -163,6 +163,38 @@ TEST(StaticSceneUpdates, UpdatesStartNoOftenerThanTheMinimumInterval) {
   EXPECT_FALSE(same_bytes(ref[1], ref[2]));
 }
 
+TEST(StaticSceneUpdates, AnUpdateIsJoinedOnceTheJoinDelayOfFrameTimeHasPassed) {
+  const ViewOfAWall s;
+  const std::vector<cv::Mat> depths = growing_box(s, 12);
+  // Frames 0.25 s apart, updates at least 1 s apart and joined 0.75 s after
+  // they start: frame 0 at once, then updates start at frames 4 and 8 and are
+  // joined at frames 7 and 11 (three frames later, not two).
+  const std::vector<cv::Mat> ref = vsky_after(s, depths, {0, 4, 8});
+  const std::vector<int> expected_from = {0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2};
+  StaticSceneUpdates updates(s.cache(), 2, 1.0, 0.75);
+  for (int t = 0; t < 12; ++t) {
+    const StaticSceneMaps& maps =
+        updates.frame(depths[static_cast<std::size_t>(t)], s.pose, at_seconds(0.25 * t));
+    EXPECT_TRUE(same_bytes(maps.vsky, ref[static_cast<std::size_t>(expected_from[t])])) << "frame " << t;
+  }
+  EXPECT_FALSE(same_bytes(ref[1], ref[2]));
+}
+
+TEST(StaticSceneUpdates, AShortJoinDelayStillWaitsTheLagInFrames) {
+  const ViewOfAWall s;
+  const std::vector<cv::Mat> depths = growing_box(s, 5);
+  // Joined 0.1 s after the start, but not before two frames: frame 1 starts
+  // an update, frame 3 (not frame 2) reports it.
+  const std::vector<cv::Mat> ref = vsky_after(s, depths, {0, 1});
+  const std::vector<int> expected_from = {0, 0, 0, 1, 1};
+  StaticSceneUpdates updates(s.cache(), 2, 0.0, 0.1);
+  for (int t = 0; t < 5; ++t) {
+    const StaticSceneMaps& maps =
+        updates.frame(depths[static_cast<std::size_t>(t)], s.pose, at_seconds(0.25 * t));
+    EXPECT_TRUE(same_bytes(maps.vsky, ref[static_cast<std::size_t>(expected_from[t])])) << "frame " << t;
+  }
+}
+
 TEST(StaticSceneUpdates, TimeRunningBackwardsStartsAnUpdate) {
   const ViewOfAWall s;
   const std::vector<cv::Mat> depths = growing_box(s, 4);
@@ -174,11 +206,14 @@ TEST(StaticSceneUpdates, TimeRunningBackwardsStartsAnUpdate) {
   EXPECT_TRUE(same_bytes(joined, vsky_after(s, depths, {0, 2}).back()));
 }
 
-TEST(StaticSceneUpdates, ALagBelowOneFrameOrANegativeIntervalIsRefused) {
+TEST(StaticSceneUpdates, ALagBelowOneFrameOrANegativeIntervalOrDelayIsRefused) {
   const ViewOfAWall s;
   EXPECT_THROW(StaticSceneUpdates(s.cache(), 0), std::invalid_argument);
   EXPECT_THROW(StaticSceneUpdates(s.cache(), 2, -1.0), std::invalid_argument);
   EXPECT_THROW(StaticSceneUpdates(s.cache(), 2, NAN), std::invalid_argument);
+  EXPECT_THROW(StaticSceneUpdates(s.cache(), 2, 1.0, -0.5), std::invalid_argument);
+  StaticSceneUpdates updates(s.cache(), 2);
+  EXPECT_THROW(updates.set_join_after_s(INFINITY), std::invalid_argument);
 }
 
 }  // namespace
