@@ -29,6 +29,8 @@ RatioFilterOutput RatioFilter::update(TimePoint t, const std::array<double, 3>& 
     // First measurement, or time did not advance (a restart): take it as it is.
     x_ = log_k;
     for (int c = 0; c < 3; ++c) P_[c] = sigma[c] * sigma[c];
+    excess_sum_ = {};
+    excess_weight_ = 0;
     have_ = true;
     t_ = t;
     out.restarted = true;
@@ -46,6 +48,13 @@ RatioFilterOutput RatioFilter::update(TimePoint t, const std::array<double, 3>& 
                       std::max(0.0, systematic_var[c]));  // channels fully correlated: the cautious spread
   }
   out.change = std::abs(nu_y) > p.change_sigmas * sd_y;
+  const double decay = std::exp(-dt / p.scatter_memory_s);
+  excess_weight_ = decay * excess_weight_ + 1;
+  for (int c = 0; c < 3; ++c) {
+    const double nu = log_k[c] - x_[c];
+    excess_sum_[c] = decay * excess_sum_[c] + nu * nu - (Pp[c] + R[c]);
+    out.scatter_var[c] = std::max(0.0, excess_sum_[c] / excess_weight_);
+  }
   for (int c = 0; c < 3; ++c) {
     const double nu = log_k[c] - x_[c];
     if (out.change) Pp[c] += nu * nu;

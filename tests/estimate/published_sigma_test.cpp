@@ -67,5 +67,29 @@ TEST(PublishedSigma, TheFilterAveragesSteadyFramesAndFollowsAStep) {
   EXPECT_NE(why.find("k changed"), std::string::npos);
 }
 
+TEST(PublishedSigma, AlternatingFitsWidenItUnlessTheSystematicTermsAlreadyDo) {
+  // Fits that alternate by 0.3 in log k with a sigma of 0.02 each: the
+  // innovations show the alternation, the fits' own sigma does not.
+  EstimatorConfig cfg;
+  cfg.vsky_rel_sigma = 0;
+  FrameFixture f(SyntheticLight{}, SyntheticOptions{}, cfg);
+  const auto last_sigma = [&](double systematic_var, double jump) {
+    RatioFilter filter;
+    std::string why;
+    std::array<double, 3> sigma{};
+    for (int frame = 0; frame < 12; ++frame) {
+      f.t = TimePoint{} + std::chrono::milliseconds(250 * frame);
+      const double z = frame % 2 ? 1 + jump : 1;
+      FitResult best = fit_with({z, z, z}, {0.02, 0.02, 0.02});
+      sigma = filter_ratio(f.context(), filter, best, {systematic_var, systematic_var, systematic_var}, why);
+    }
+    return sigma[1];
+  };
+  EXPECT_GT(last_sigma(0, 0.3), 3 * last_sigma(0, 0));
+  EXPECT_GT(last_sigma(0, 0.3), 0.1);
+  // Systematic terms that state the alternation's spread beforehand: kept as they are.
+  EXPECT_NEAR(last_sigma(0.09, 0.3), last_sigma(0.09, 0), 0.02);
+}
+
 }  // namespace
 }  // namespace probeless::estimate_detail

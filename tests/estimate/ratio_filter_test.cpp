@@ -99,6 +99,68 @@ TEST(RatioFilter, UncertaintyCoversTheTruthOfWindowedFits) {
   }
 }
 
+// The published sigma as published_sigma.cpp forms it (no systematic terms).
+double published(const RatioFilterOutput& o, int c) {
+  return std::sqrt(o.sigma_log_k[c] * o.sigma_log_k[c] + o.scatter_var[c]);
+}
+
+TEST(RatioFilter, HonestFitsShowNoScatter) {
+  // Windowed fits whose sigma is right: the innovations match P + R, so the
+  // scatter term adds (almost) nothing.
+  WindowedMeasurements m;
+  RatioFilter f;
+  double sigma2 = 0, scatter = 0;
+  for (int i = 0; i < 2000; ++i) {
+    double s = 0;
+    const double z = m.next(1.5, s);
+    const RatioFilterOutput o = f.update(at_seconds(i * kDt), all(z), all(s), kNoSystematic, {});
+    if (i < 10) continue;
+    sigma2 += o.sigma_log_k[0] * o.sigma_log_k[0], scatter += o.scatter_var[0];
+  }
+  EXPECT_LT(scatter, 0.25 * sigma2);
+}
+
+TEST(RatioFilter, FitsThatSwitchExplanationsAreCoveredByTheirScatter) {
+  // Each frame's fit rests on one of three explanations of the window (log k
+  // offsets -0.25 / 0 / +0.2, drawn anew in 70 % of the frames), each with a small sigma of its own (0.03):
+  // the fits' sigma does not see the switching, their innovations do. (The longer an explanation persists,
+  // the less the innovations show of its spread: the estimate assumes the extra scatter is new in each
+  // frame.)
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  const double offsets[3] = {-0.25, 0.0, 0.2};
+  int which = 1, inside = 0, inside_fit_only = 0, n = 0;
+  double err2 = 0, sigma2 = 0;
+  RatioFilter f;
+  for (int i = 0; i < 4000; ++i) {
+    if (u(rng) > 0.3) which = static_cast<int>(u(rng) * 3) % 3;
+    const double z = 1.5 + offsets[which] + 0.03 * std::normal_distribution<double>(0, 1)(rng);
+    const RatioFilterOutput o = f.update(at_seconds(i * kDt), all(z), all(0.03), kNoSystematic, {});
+    if (i < 10) continue;
+    const double e = o.log_k[0] - 1.5, s = published(o, 0);
+    inside += std::abs(e) <= 2 * s ? 1 : 0;
+    inside_fit_only += std::abs(e) <= 2 * o.sigma_log_k[0] ? 1 : 0;
+    err2 += e * e, sigma2 += s * s, ++n;
+  }
+  const double coverage = static_cast<double>(inside) / n;
+  const double coverage_fit_only = static_cast<double>(inside_fit_only) / n;
+  EXPECT_LT(coverage_fit_only, 0.8);  // the case: the filter's sigma alone is far too small
+  EXPECT_GE(coverage, 0.9);
+  EXPECT_LE(std::sqrt(sigma2 / n), 2.5 * std::sqrt(err2 / n));  // and not uselessly wide
+  std::printf("switching fits: rms err %.4f published sigma %.4f coverage %.3f (filter sigma alone %.3f)\n",
+              std::sqrt(err2 / n), std::sqrt(sigma2 / n), coverage, coverage_fit_only);
+}
+
+TEST(RatioFilter, ScatterStartsAfreshOnARestart) {
+  RatioFilter f;
+  for (int i = 0; i < 8; ++i)
+    f.update(at_seconds(i * kDt), all(i % 2 ? 1.3 : 1.0), all(0.02), kNoSystematic, {});
+  EXPECT_GT(f.update(at_seconds(8 * kDt), all(1.3), all(0.02), kNoSystematic, {}).scatter_var[0], 0.005);
+  const RatioFilterOutput o = f.update(at_seconds(1), all(1.0), all(0.02), kNoSystematic, {});
+  EXPECT_TRUE(o.restarted);
+  EXPECT_EQ(o.scatter_var[0], 0.0);
+}
+
 TEST(RatioFilter, CloudStepIsFollowedWithinOneSecond) {
   // The sun drops to 30 % and 55 % of its strength; the measurement moves
   // at once (the estimator's fit lags by its own window, tested there).

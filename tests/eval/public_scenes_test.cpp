@@ -169,5 +169,47 @@ TEST(PublicSceneFast, OvercastHasNoSun) {
   EXPECT_GE(number(r, "sun_present_accuracy"), 0.98);
 }
 
+// Fast's uncertainty, which misses more than balanced's (its coarser stereo,
+// its fits switching between explanations of the window): the coverage of
+// +-2 sigma reached with this revision, 0.05 below, and neither inflated nor
+// overconfident. agc-gusty stays short of the 0.9 target: its frames 2-3,
+// the sun's first, are -23 % in red at sigma 13 %, before any innovation
+// shows a scatter, and frame 9 is the cloud step's differencing lag.
+struct FastFloor {
+  const char* name;
+  double min_coverage;
+};
+void PrintTo(const FastFloor& f, std::ostream* os) { *os << f.name; }
+const FastFloor kFastScenes[] = {{"courtyard-demo", 0.95},
+                                 {"agc-gusty", 0.7},
+                                 {"winter-low-sun", 0.85},
+                                 {"wet-glossy-square", 0.95},
+                                 {"bright-horizon", 0.95}};
+
+class PublicSceneFastSigma : public ::testing::TestWithParam<FastFloor> {};
+
+TEST_P(PublicSceneFastSigma, CoversTheTruth) {
+  const auto dir = scene_dir(GetParam().name);
+  if (!std::filesystem::exists(dir / "truth.json")) {
+    PROBELESS_SKIP_WITHOUT_SHARED(dir);
+  }
+  EvalOptions options;
+  options.pipeline = preset_config("fast");
+  options.geometry_every = 0;
+  const nlohmann::json r = evaluate_recording(dir, options);
+  SCOPED_TRACE(r.dump());
+  EXPECT_GE(number(r, "ratio_coverage_2sigma"), GetParam().min_coverage);
+  EXPECT_GE(number(r, "ratio_error_over_sigma_median"), kMinErrorOverSigma);
+  EXPECT_LE(number(r, "ratio_error_over_sigma_median"), kMaxErrorOverSigma);
+}
+
+INSTANTIATE_TEST_SUITE_P(Fast, PublicSceneFastSigma, ::testing::ValuesIn(kFastScenes),
+                         [](const ::testing::TestParamInfo<FastFloor>& info) {
+                           std::string n = info.param.name;
+                           for (char& c : n)
+                             if (c == '-') c = '_';
+                           return n;
+                         });
+
 }  // namespace
 }  // namespace probeless
