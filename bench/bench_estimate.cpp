@@ -6,10 +6,14 @@
 #include "probeless/stage_configs.hpp"
 
 #include "../tests/estimate/synthetic_samples.hpp"
+#include "estimate/accumulator.hpp"
+#include "estimate/refine.hpp"
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -83,6 +87,60 @@ void BM_EstimateRecordingLikeFrame(benchmark::State& state) {
   state.SetLabel(std::string(kPresets[state.range(0)]) + ", " + to_string(last));
 }
 BENCHMARK(BM_EstimateRecordingLikeFrame)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+
+// The estimator's steps one at a time, on the screened samples of one
+// recording-like frame (1000 samples with G).
+std::vector<estimate_detail::Sample> screened_frame() {
+  const test::SyntheticLight L;
+  const auto raw = recording_like_frames(1).front();
+  const EstimatorConfig cfg = estimator_config(preset_config("fast"));
+  const cv::Vec3d s = test::sun_input(L).direction_enu;
+  std::vector<estimate_detail::Sample> out;
+  for (const ShadowSample& x : raw) {
+    estimate_detail::Sample p;
+    if (estimate_detail::prepare_sample(x, s, 1.0, cfg, p) == estimate_detail::Reject::None) out.push_back(p);
+  }
+  return out;
+}
+
+// The line vote's peak: a 96 x 96 histogram per channel, 1-2-1 smoothed in both axes.
+void BM_EstimateLinePeak(benchmark::State& state) {
+  using namespace estimate_detail;
+  const EstimatorConfig cfg = estimator_config(preset_config("fast"));
+  const LogAxis k_axis(cfg.k_min, cfg.k_max, cfg.line_k_bins), s_axis(cfg.s_min, cfg.s_max, cfg.line_s_bins);
+  auto samples = screened_frame();
+  samples.resize(std::min<std::size_t>(samples.size(), static_cast<std::size_t>(cfg.max_line_votes)));
+  Histograms h;
+  h.clear(cfg.line_k_bins * cfg.line_s_bins);
+  vote_lines(samples, k_axis, s_axis, h);
+  for (auto _ : state)
+    for (int c = 0; c < 3; ++c) benchmark::DoNotOptimize(find_peak_2d(h.channel(c), k_axis, s_axis).k);
+}
+BENCHMARK(BM_EstimateLinePeak)->Unit(benchmark::kMicrosecond);
+
+// One robust refinement over 250 inliers, by layout: 0 log k only (the ratio
+// vote and G at a fixed level), 1 with a free level (the lines), 2 with the
+// sky gradient g, 3 with the circumsolar excess h.
+void BM_EstimateRefineFit(benchmark::State& state) {
+  using namespace estimate_detail;
+  const test::SyntheticLight L;
+  const auto samples = screened_frame();
+  std::vector<const Sample*> fit_set;
+  for (std::size_t i = 0; i < samples.size() && fit_set.size() < 250; ++i) fit_set.push_back(&samples[i]);
+  FitOptions fo;
+  fo.fit_level = state.range(0) == 1;
+  fo.model = state.range(0) >= 2 ? LightModel::SunGradientSky : LightModel::SunUniformSky;
+  fo.fit_gradient = state.range(0) == 2;
+  fo.fit_circumsolar = state.range(0) == 3;
+  ModelParams init;
+  for (int c = 0; c < 3; ++c) init.log_k[c] = std::log(0.8 * L.k[c]);
+  for (auto _ : state) {
+    const FitResult r = refine_fit(fit_set, init, fo);
+    benchmark::DoNotOptimize(r.params.log_k[0]);
+  }
+  state.SetLabel(std::to_string(fit_set.size()) + " samples");
+}
+BENCHMARK(BM_EstimateRefineFit)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 
 void BM_ShProjection(benchmark::State& state) {
   ShEnvironment env;

@@ -83,22 +83,41 @@ Peak find_peak_1d(const float* h, const LogAxis& axis) {
   return p;
 }
 
+namespace {
+
+// The 1-2-1 x 1-2-1 smoothing of the 2-D vote at (j, i), its terms summed in
+// the stencil's order; a term outside the histogram would add 0 and is skipped
+// (the sum is the same).
+double smooth_2d(const float* h, int nk, int ns, int j, int i) {
+  double v = 0;
+  for (int dj = -1; dj <= 1; ++dj) {
+    const int jj = j + dj;
+    if (jj < 0 || jj >= nk) continue;
+    for (int di = -1; di <= 1; ++di) {
+      const int ii = i + di;
+      if (ii < 0 || ii >= ns) continue;
+      v += (2 - std::abs(dj)) * (2 - std::abs(di)) * static_cast<double>(h[jj * ns + ii]);
+    }
+  }
+  return v / 16.0;
+}
+
+}  // namespace
+
 Peak find_peak_2d(const float* h, const LogAxis& k_axis, const LogAxis& s_axis) {
   const int nk = k_axis.bins, ns = s_axis.bins;
   auto at = [&](int j, int i) {
     return j >= 0 && j < nk && i >= 0 && i < ns ? static_cast<double>(h[j * ns + i]) : 0.0;
   };
-  auto smooth = [&](int j, int i) {
-    double v = 0;
-    for (int dj = -1; dj <= 1; ++dj)
-      for (int di = -1; di <= 1; ++di) v += (2 - std::abs(dj)) * (2 - std::abs(di)) * at(j + dj, i + di);
-    return v / 16.0;
-  };
+  auto smooth = [&](int j, int i) { return smooth_2d(h, nk, ns, j, i); };
   int bj = -1, bi = -1;
   double best_v = 0;
   for (int j = 0; j < nk; ++j)
-    for (int i = 0; i < ns; ++i)
-      if (h[j * ns + i] > 0 && smooth(j, i) > best_v) best_v = smooth(j, i), bj = j, bi = i;
+    for (int i = 0; i < ns; ++i) {
+      if (!(h[j * ns + i] > 0)) continue;
+      const double v = smooth(j, i);  // once per bin
+      if (v > best_v) best_v = v, bj = j, bi = i;
+    }
   Peak p;
   if (bj < 0) return p;
   p.found = true;

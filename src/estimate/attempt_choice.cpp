@@ -164,13 +164,14 @@ std::string indirect_doubt(const EstimatorConfig& cfg, const Attempt& ln, const 
   std::vector<double> albedo;
   albedo.reserve(ln.inliers.size());
   const ModelParams& p = ln.uni.params;
+  double S[3], k[3];  // the same for every sample
+  for (int c = 0; c < 3; ++c) S[c] = std::exp(p.log_s[c]), k[c] = std::exp(p.log_k[c]);
   for (const Sample* x : ln.inliers) {
     if (!x->has_indirect) continue;
     double al = 0;
     for (int c = 0; c < 3; ++c) {
-      const double S = std::exp(p.log_s[c]), k = std::exp(p.log_k[c]);
-      share[static_cast<std::size_t>(c)].push_back(x->g_shadow[c] / (S * x->v_shadow + x->g_shadow[c]));
-      al += std::numbers::pi * x->p_lit[c] / (S * (x->v_lit + x->cos_sun * k) + x->g_lit[c]) / 3;
+      share[static_cast<std::size_t>(c)].push_back(x->g_shadow[c] / (S[c] * x->v_shadow + x->g_shadow[c]));
+      al += std::numbers::pi * x->p_lit[c] / (S[c] * (x->v_lit + x->cos_sun * k[c]) + x->g_lit[c]) / 3;
     }
     albedo.push_back(al);
   }

@@ -81,10 +81,11 @@ void evaluate_cost(const std::vector<const Sample*>& samples, const ModelParams&
   const double g = L.gradient ? p.g : 0.0, h = L.halo ? p.h : 0.0;
   double k[3], S[3];
   for (int c = 0; c < 3; ++c) k[c] = std::exp(p.log_k[c]), S[c] = std::exp(p.log_s[c]);
+  const WantedTerms wanted{L.level, L.gradient, L.halo};  // what the normal equations read
   Terms* out = n.terms.data();
   for (const Sample* s : samples)
     for (int c = 0; c < 3; ++c) {
-      const Terms t = channel_terms_at<double>(*s, c, k[c], S[c], g, p.indirect, h);
+      const Terms t = channel_terms_at<double>(*s, c, k[c], S[c], g, p.indirect, h, wanted);
       if (!t.ok) return;
       *out++ = t;
       const double e2 = t.e * t.e;
@@ -99,31 +100,86 @@ void evaluate_cost(const std::vector<const Sample*>& samples, const ModelParams&
   n.ok = std::isfinite(n.cost);
 }
 
+// One term's share of the normal equations: M derivatives j at parameters
+// idx, robust weight w and residual e (each element adds w j_a j_b, as before).
+template <int M>
+void add_term(const int (&idx)[M], const double (&j)[M], double w, double e,
+              double (&H)[kMaxParams][kMaxParams], double (&grad)[kMaxParams]) {
+  for (int a = 0; a < M; ++a) {
+    grad[idx[a]] += w * j[a] * e;
+    for (int b = 0; b < M; ++b) H[idx[a]][idx[b]] += w * j[a] * j[b];
+  }
+}
+
+// The terms' sums for one layout, its sizes known at compile time: log k,
+// then log S (Level; only for a sample carrying G), g (Gradient), h (Halo).
+// Every element sums over the terms in sample order.
+template <bool Level, bool Gradient, bool Halo>
+void accumulate_terms(const std::vector<const Sample*>& samples, bool indirect, const Layout& L,
+                      const FitOptions& o, const Terms* t, double (&H)[kMaxParams][kMaxParams],
+                      double (&grad)[kMaxParams]) {
+  constexpr int kSky = (Gradient ? 1 : 0) + (Halo ? 1 : 0);
+  const double b2 = o.loss_scale * o.loss_scale;
+  for (const Sample* s : samples) {
+    const bool level = Level && s->has_indirect && indirect;
+    for (int c = 0; c < 3; ++c, ++t) {
+      const double e2 = t->e * t->e;
+      const double w_loss = o.robust ? 1.0 / (1.0 + e2 / b2) : 1.0;
+      const double w = s->weight * w_loss;
+      if (level) {
+        int idx[2 + kSky] = {c, L.sigma(c)};
+        double j[2 + kSky] = {t->d_kappa, t->d_sigma};
+        if constexpr (Gradient) idx[2] = L.g(), j[2] = t->d_g;
+        if constexpr (Halo) idx[2 + kSky - 1] = L.h(), j[2 + kSky - 1] = t->d_h;
+        add_term(idx, j, w, t->e, H, grad);
+      } else {
+        int idx[1 + kSky] = {c};
+        double j[1 + kSky] = {t->d_kappa};
+        if constexpr (Gradient) idx[1] = L.g(), j[1] = t->d_g;
+        if constexpr (Halo) idx[kSky] = L.h(), j[kSky] = t->d_h;
+        add_term(idx, j, w, t->e, H, grad);
+      }
+    }
+  }
+}
+
 // The re-weighted normal equations from the terms evaluate_cost left in n.
 void accumulate_normal(const std::vector<const Sample*>& samples, const ModelParams& p, const Layout& L,
                        const FitOptions& o, Normal& n) {
   const int np = L.size();
   // Plain arrays in the loop (each element sums in sample order, as Eigen's would).
   double H[kMaxParams][kMaxParams] = {}, grad[kMaxParams] = {};
-  const double b2 = o.loss_scale * o.loss_scale;
   const Terms* t = n.terms.data();
-  for (const Sample* s : samples)
-    for (int c = 0; c < 3; ++c, ++t) {
-      const double e2 = t->e * t->e;
-      const double w_loss = o.robust ? 1.0 / (1.0 + e2 / b2) : 1.0;
-      double j[kMaxParams] = {};
-      int idx[kMaxParams];
-      int m = 0;
-      idx[m] = c, j[m++] = t->d_kappa;
-      if (L.level && s->has_indirect && p.indirect) idx[m] = L.sigma(c), j[m++] = t->d_sigma;
-      if (L.gradient) idx[m] = L.g(), j[m++] = t->d_g;
-      if (L.halo) idx[m] = L.h(), j[m++] = t->d_h;
-      const double w = s->weight * w_loss;
-      for (int a = 0; a < m; ++a) {
-        grad[idx[a]] += w * j[a] * t->e;
-        for (int b = 0; b < m; ++b) H[idx[a]][idx[b]] += w * j[a] * j[b];
-      }
-    }
+  const auto run = [&]<bool Level, bool Gradient, bool Halo>() {
+    accumulate_terms<Level, Gradient, Halo>(samples, p.indirect, L, o, t, H, grad);
+  };
+  const int kind = (L.level ? 4 : 0) + (L.gradient ? 2 : 0) + (L.halo ? 1 : 0);
+  switch (kind) {
+    case 0:
+      run.template operator()<false, false, false>();
+      break;
+    case 1:
+      run.template operator()<false, false, true>();
+      break;
+    case 2:
+      run.template operator()<false, true, false>();
+      break;
+    case 3:
+      run.template operator()<false, true, true>();
+      break;
+    case 4:
+      run.template operator()<true, false, false>();
+      break;
+    case 5:
+      run.template operator()<true, false, true>();
+      break;
+    case 6:
+      run.template operator()<true, true, false>();
+      break;
+    default:
+      run.template operator()<true, true, true>();
+      break;
+  }
   if (L.level)
     for (int c = 0; c < 3; ++c) {
       // The prior's residual r has the derivative 1 / sigma.

@@ -66,13 +66,19 @@ bool channel_residual_at(const Sample& s, int c, T k, T S_level, T g, bool indir
   return std::isfinite(static_cast<double>(e));
 }
 
+// The derivatives besides de/dkappa that a caller reads: a fit whose layout
+// has no free level, g or h never reads theirs, and each costs divisions.
+struct WantedTerms {
+  bool sigma = true, g = true, h = true;
+};
+
 // Residual and derivatives of channel c at k, S (not logs: exp() is hoisted out
 // of the per-sample loops), g and the circumsolar excess h; S is ignored for a
 // sample without indirect light, and G is ignored (the ratio model) when
-// `indirect` is false.
+// `indirect` is false. The derivatives not `wanted` are left 0.
 template <typename T>
 ChannelTerms<T> channel_terms_at(const Sample& s, int c, T k, T S_level, T g, bool indirect = true,
-                                 T h = T(0)) {
+                                 T h = T(0), WantedTerms wanted = {}) {
   ChannelTerms<T> out;
   const ChannelIrradiance<T> q = channel_irradiance<T>(s, c, k, S_level, g, indirect, h);
   if (!q.ok) return out;
@@ -81,9 +87,9 @@ ChannelTerms<T> channel_terms_at(const Sample& s, int c, T k, T S_level, T g, bo
   out.ok = true;
   const T S = q.S;
   out.d_kappa = q.sun * S / q.B;
-  out.d_sigma = q.with_g ? -S * q.ves / q.A + S * (q.vel + q.sun) / q.B : T(0);
-  out.d_g = -S * q.ms / q.A + S * q.ml / q.B;
-  out.d_h = S * q.hidden / q.A;
+  if (wanted.sigma) out.d_sigma = q.with_g ? -S * q.ves / q.A + S * (q.vel + q.sun) / q.B : T(0);
+  if (wanted.g) out.d_g = -S * q.ms / q.A + S * q.ml / q.B;
+  if (wanted.h) out.d_h = S * q.hidden / q.A;
   return out;
 }
 

@@ -1,11 +1,16 @@
-// The line vote against a plain transcription of its definition (every k bin
-// centre's S binned through its log), on samples whose curves leave the S axis
-// on both sides: the range test before the log drops no vote and adds none.
+// The line vote and its peak against plain transcriptions of their
+// definitions: the vote (every k bin centre's S binned through its log) on
+// samples whose curves leave the S axis on both sides, so the range test
+// before the log drops no vote and adds none; the peak (every bin's
+// smoothing through a bounds-checked read) inside and at the edges.
 #include "estimate/accumulator.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
+#include <vector>
 
 namespace probeless::estimate_detail {
 namespace {
@@ -27,6 +32,74 @@ void reference_vote_lines(const std::vector<Sample>& samples, const LogAxis& k_a
       }
     }
   }
+}
+
+// find_peak_2d as it was written first: every bin's smoothing through a
+// bounds-checked read, out-of-range terms included as 0.
+Peak reference_peak_2d(const float* h, const LogAxis& k_axis, const LogAxis& s_axis) {
+  const int nk = k_axis.bins, ns = s_axis.bins;
+  auto at = [&](int j, int i) {
+    return j >= 0 && j < nk && i >= 0 && i < ns ? static_cast<double>(h[j * ns + i]) : 0.0;
+  };
+  auto smooth = [&](int j, int i) {
+    double v = 0;
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di) v += (2 - std::abs(dj)) * (2 - std::abs(di)) * at(j + dj, i + di);
+    return v / 16.0;
+  };
+  int bj = -1, bi = -1;
+  double best_v = 0;
+  for (int j = 0; j < nk; ++j)
+    for (int i = 0; i < ns; ++i)
+      if (h[j * ns + i] > 0 && smooth(j, i) > best_v) best_v = smooth(j, i), bj = j, bi = i;
+  Peak p;
+  if (bj < 0) return p;
+  p.found = true;
+  const auto offset = [](double a, double b, double c) {
+    const double d = a - 2 * b + c;
+    return d < 0 ? std::clamp(0.5 * (a - c) / d, -0.5, 0.5) : 0.0;
+  };
+  p.k = k_axis.centre(bj + 0.5 + offset(smooth(bj - 1, bi), smooth(bj, bi), smooth(bj + 1, bi)));
+  p.s = s_axis.centre(bi + 0.5 + offset(smooth(bj, bi - 1), smooth(bj, bi), smooth(bj, bi + 1)));
+  for (int dj = -1; dj <= 1; ++dj)
+    for (int di = -1; di <= 1; ++di) p.support += at(bj + dj, bi + di);
+  return p;
+}
+
+TEST(Accumulator, LinePeakEqualsItsDefinitionInsideAndAtTheEdges) {
+  // Random histograms (with the slightly negative bins a forgotten frame's
+  // subtraction leaves), and a peak in each corner, on each edge and inside:
+  // the peak, its sub-bin offsets and its support are the definition's to the bit.
+  const LogAxis k_axis(0.02, 200, 12), s_axis(1e-2, 1e3, 10);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> U(-0.01f, 1.0f);
+  std::vector<std::vector<float>> cases;
+  for (int r = 0; r < 20; ++r) {
+    std::vector<float> h(120);
+    for (float& v : h) v = U(rng);
+    cases.push_back(h);
+  }
+  for (const int j : {0, 5, 11})
+    for (const int i : {0, 4, 9}) {
+      std::vector<float> h(120, 0.0f);
+      h[static_cast<std::size_t>(j * 10 + i)] = 3.0f;
+      if (j + 1 < 12) h[static_cast<std::size_t>((j + 1) * 10 + i)] = 1.0f;
+      if (i > 0) h[static_cast<std::size_t>(j * 10 + i - 1)] = 2.0f;
+      cases.push_back(h);
+    }
+  cases.emplace_back(120, 0.0f);  // no peak
+  int found = 0;
+  for (const auto& h : cases) {
+    const Peak fast = find_peak_2d(h.data(), k_axis, s_axis);
+    const Peak ref = reference_peak_2d(h.data(), k_axis, s_axis);
+    ASSERT_EQ(fast.found, ref.found);
+    if (!ref.found) continue;
+    ++found;
+    EXPECT_EQ(fast.k, ref.k);
+    EXPECT_EQ(fast.s, ref.s);
+    EXPECT_EQ(fast.support, ref.support);
+  }
+  EXPECT_EQ(found, 29);
 }
 
 TEST(Accumulator, LineVoteEqualsItsDefinitionAcrossTheAxisEnds) {

@@ -389,6 +389,36 @@ TEST(Refine, ResidualOnlyPathIsTheTermsResidual) {
   EXPECT_FALSE(channel_residual_at<double>(bad, 0, 1.0, 1.0, 3.0, true, 0.0, e));
 }
 
+TEST(Refine, OnlyTheWantedDerivativesAreComputedAndTheyAreTheFullOnes) {
+  // A fit without a free level, g or h reads only e and de/dkappa: those
+  // must be the full terms' to the bit, and the others are left 0.
+  const test::SyntheticLight L;
+  test::SyntheticOptions o;
+  o.indirect = true;
+  o.count = 200;
+  int checked = 0;
+  for (const Sample& s : prepared(L, o))
+    for (int c = 0; c < 3; ++c) {
+      const auto full = channel_terms_at<double>(s, c, 1.7, 0.8, 0.3, true, 0.2);
+      const auto lean =
+          channel_terms_at<double>(s, c, 1.7, 0.8, 0.3, true, 0.2, WantedTerms{false, false, false});
+      const auto level =
+          channel_terms_at<double>(s, c, 1.7, 0.8, 0.3, true, 0.2, WantedTerms{true, false, true});
+      ASSERT_EQ(lean.ok, full.ok);
+      if (!full.ok) continue;
+      ++checked;
+      EXPECT_EQ(lean.e, full.e);
+      EXPECT_EQ(lean.d_kappa, full.d_kappa);
+      EXPECT_EQ(lean.d_sigma, 0.0);
+      EXPECT_EQ(lean.d_g, 0.0);
+      EXPECT_EQ(lean.d_h, 0.0);
+      EXPECT_EQ(level.d_sigma, full.d_sigma);
+      EXPECT_EQ(level.d_g, 0.0);
+      EXPECT_EQ(level.d_h, full.d_h);
+    }
+  EXPECT_GT(checked, 500);
+}
+
 TEST(Refine, BicFromResidualsEqualsTheBicOfTheParameters) {
   const test::SyntheticLight L;
   test::SyntheticOptions o;
