@@ -98,6 +98,15 @@ double number(const nlohmann::json& j, const char* key) {
   return j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN;
 }
 
+// One recording scored with a preset; the geometry is scored elsewhere and is
+// costly here.
+nlohmann::json evaluate_preset(const std::filesystem::path& dir, const char* preset) {
+  EvalOptions options;
+  options.pipeline = preset_config(preset);
+  options.geometry_every = 0;
+  return evaluate_recording(dir, options);
+}
+
 class PublicScene : public ::testing::TestWithParam<SceneFloors> {};
 
 TEST_P(PublicScene, MeetsItsFloors) {
@@ -106,10 +115,7 @@ TEST_P(PublicScene, MeetsItsFloors) {
   if (!std::filesystem::exists(dir / "truth.json")) {
     PROBELESS_SKIP_WITHOUT_SHARED(dir);
   }
-  EvalOptions options;
-  options.pipeline = preset_config("balanced");
-  options.geometry_every = 0;  // scored elsewhere; costly here
-  const nlohmann::json r = evaluate_recording(dir, options);
+  const nlohmann::json r = evaluate_preset(dir, "balanced");
   SCOPED_TRACE(r.dump());
   if (std::isfinite(f.min_precision)) {
     EXPECT_GE(number(r, "shadow_precision"), f.min_precision);
@@ -161,10 +167,7 @@ TEST(PublicSceneFast, OvercastHasNoSun) {
   if (!std::filesystem::exists(dir / "truth.json")) {
     PROBELESS_SKIP_WITHOUT_SHARED(dir);
   }
-  EvalOptions options;
-  options.pipeline = preset_config("fast");
-  options.geometry_every = 0;
-  const nlohmann::json r = evaluate_recording(dir, options);
+  const nlohmann::json r = evaluate_preset(dir, "fast");
   SCOPED_TRACE(r.dump());
   EXPECT_GE(number(r, "sun_present_accuracy"), 0.98);
 }
@@ -193,10 +196,7 @@ TEST_P(PublicSceneFastSigma, CoversTheTruth) {
   if (!std::filesystem::exists(dir / "truth.json")) {
     PROBELESS_SKIP_WITHOUT_SHARED(dir);
   }
-  EvalOptions options;
-  options.pipeline = preset_config("fast");
-  options.geometry_every = 0;
-  const nlohmann::json r = evaluate_recording(dir, options);
+  const nlohmann::json r = evaluate_preset(dir, "fast");
   SCOPED_TRACE(r.dump());
   EXPECT_GE(number(r, "ratio_coverage_2sigma"), GetParam().min_coverage);
   EXPECT_GE(number(r, "ratio_error_over_sigma_median"), kMinErrorOverSigma);
