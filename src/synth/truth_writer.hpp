@@ -1,5 +1,5 @@
-// Ground truth of a synthetic recording, truth-v1 (/work/shared/formats is the
-// reference; key names and encodings follow the courtyard demo): truth.json
+// Ground truth of a synthetic recording, truth-v1 (docs/truth.md describes the
+// format; key names and encodings follow the public recordings'): truth.json
 // and the per-pixel images of truth/, all for the LEFT camera.
 #pragma once
 
