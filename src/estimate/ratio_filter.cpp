@@ -52,11 +52,9 @@ RatioFilterOutput RatioFilter::update(TimePoint t, const std::array<double, 3>& 
   excess_weight_ = decay * excess_weight_ + 1;
   for (int c = 0; c < 3; ++c) {
     const double nu = log_k[c] - x_[c];
+    // The scatter is judged against the prediction, before a change widens it.
     excess_sum_[c] = decay * excess_sum_[c] + nu * nu - (Pp[c] + R[c]);
     out.scatter_var[c] = std::max(0.0, excess_sum_[c] / excess_weight_);
-  }
-  for (int c = 0; c < 3; ++c) {
-    const double nu = log_k[c] - x_[c];
     if (out.change) Pp[c] += nu * nu;
     const double gain = Pp[c] / (Pp[c] + R[c]);
     x_[c] += gain * nu;
