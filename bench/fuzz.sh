@@ -5,4 +5,5 @@
 # first; BUILD_DIR=... to use another directory. See docs/fuzzing.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-exec fuzz/run-fuzzers.sh "${BUILD_DIR:-build-fuzz}" -runs="${RUNS:-10000000}" "$@"
+# One target at a time: the executions per second are a measurement.
+FUZZ_JOBS=${FUZZ_JOBS:-1} exec fuzz/run-fuzzers.sh "${BUILD_DIR:-build-fuzz}" -runs="${RUNS:-10000000}" "$@"

@@ -17,6 +17,11 @@ endfunction()
 function(probeless_test NAME)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
   add_executable(${NAME} ${ARG_SOURCES})
+  # One file per translation unit even in a unity build (CMAKE_UNITY_BUILD, the
+  # CI's sanitizer stage): each test file keeps its helpers in an anonymous
+  # namespace under short names (prepared, error_of, FrameFixture) that its
+  # neighbours reuse with other meanings.
+  set_target_properties(${NAME} PROPERTIES UNITY_BUILD OFF)
   target_link_libraries(${NAME} PRIVATE ${ARG_DEPENDS} GTest::gtest GTest::gtest_main GTest::gmock)
   target_include_directories(${NAME} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(${NAME} PRIVATE

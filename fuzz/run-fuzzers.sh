@@ -30,33 +30,50 @@ dictionary() {
   esac
 }
 
-failed=0
-summary=()
-for t in $targets; do
-  work="$build/fuzz-work/$t"
-  artifacts="$build/fuzz-artifacts/$t"
+# One target, start to verdict; its summary line goes to $build/fuzz-work/$t.summary.
+fuzz_one() {
+  local t=$1
+  shift
+  local work="$build/fuzz-work/$t" artifacts="$build/fuzz-artifacts/$t"
   rm -rf "$work"
   mkdir -p "$work" "$artifacts"
   cp fuzz/corpus/"$t"/* "$work"/
-  log="$build/fuzz-work/$t.log"
-  echo "== fuzz_$t $*"
+  local log="$build/fuzz-work/$t.log" status=ok start
   start=$(date +%s)
   # OpenCV reports each corrupt PNG on stderr; only libFuzzer's lines matter.
   # -timeout: an input taking 10 s is a hang (the parsers take microseconds).
-  if "$build/fuzz/fuzz_$t" -timeout=10 "$@" -dict="$(dictionary "$t")" -print_final_stats=1 \
+  if ! "$build/fuzz/fuzz_$t" -timeout=10 "$@" -dict="$(dictionary "$t")" -print_final_stats=1 \
        -artifact_prefix="$artifacts/" "$work" >"$log" 2>&1; then
-    status=ok
-  else
     status=FAILED
-    failed=1
     grep -E "ERROR|SUMMARY|what\(\)|Test unit written" "$log" | head -n 20 || true
   fi
-  seconds=$(($(date +%s) - start))
+  local seconds=$(($(date +%s) - start)) runs rate
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -n 1)
-  summary+=("$(printf '%-16s %-6s %12s runs %6d s %8s exec/s' "$t" "$status" "${runs:-?}" "$seconds" "${rate:-?}")")
-  echo "${summary[-1]}"
+  printf '%-16s %-6s %12s runs %6d s %8s exec/s\n' "$t" "$status" "${runs:-?}" "$seconds" "${rate:-?}" \
+    >"$build/fuzz-work/$t.summary"
+  [ "$status" = ok ]
+}
+
+# Each target is one single-threaded process: FUZZ_JOBS of them (default: the
+# machine's cores) run at once, so five 60 s targets take 3 minutes on two cores.
+jobs=${FUZZ_JOBS:-$(nproc)}
+mkdir -p "$build/fuzz-work"
+failed=0
+pids=()
+for t in $targets; do
+  echo "== fuzz_$t $*"
+  rm -f "$build/fuzz-work/$t.summary"
+  fuzz_one "$t" "$@" &
+  pids+=($!)
+  if [ "${#pids[@]}" -ge "$jobs" ]; then
+    wait "${pids[0]}" || failed=1
+    pids=("${pids[@]:1}")
+  fi
 done
+for pid in "${pids[@]}"; do wait "$pid" || failed=1; done
 echo "== fuzzing summary"
-printf '%s\n' "${summary[@]}"
+for t in $targets; do
+  cat "$build/fuzz-work/$t.summary" 2>/dev/null || { echo "$t: no summary (did not run)"; failed=1; }
+done
 exit $failed

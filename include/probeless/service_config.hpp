@@ -52,15 +52,16 @@ struct SiteSection {
   std::optional<double> magnetic_declination_deg;
 };
 
-#ifndef PROBELESS_DEFAULT_WEB_ROOT
-#define PROBELESS_DEFAULT_WEB_ROOT "/usr/local/share/probeless/web"
-#endif
+// The browser client's installed directory (DATADIR/probeless/web of the
+// install prefix). Defined in service_config.cpp, the one file that is compiled
+// with the prefix, so that installing to another prefix rebuilds one file.
+std::string default_web_root();
 
 struct HttpSection {
   bool enabled = false;
   std::string host = "127.0.0.1";  // TOML: bind = "HOST:PORT"
   std::uint16_t port = 8080;
-  std::string web_root = PROBELESS_DEFAULT_WEB_ROOT;
+  std::string web_root = default_web_root();
   std::size_t max_clients = 64;
 };
 

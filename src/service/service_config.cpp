@@ -11,7 +11,13 @@
 #include <sstream>
 #include <vector>
 
+#ifndef PROBELESS_DEFAULT_WEB_ROOT
+#define PROBELESS_DEFAULT_WEB_ROOT "/usr/local/share/probeless/web"
+#endif
+
 namespace probeless {
+
+std::string default_web_root() { return PROBELESS_DEFAULT_WEB_ROOT; }
 
 std::string site_text(const SiteValue& v) {
   if (const double* d = std::get_if<double>(&v)) {

@@ -7,13 +7,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
 namespace probeless {
 namespace {
-
-constexpr double kRadPerDeg = M_PI / 180.0;
 
 // Parameter block "calibration": the six PanTiltCalibration angles in degrees,
 // in declaration order. Block "position": the optical centre in the world.
@@ -32,7 +31,7 @@ struct CornerResidual {
   bool operator()(const T* calib, const T* position, T* residual) const {
     using std::sqrt;
     using std::tan;
-    const T d2r = T(kRadPerDeg);
+    const T d2r = T(std::numbers::pi / 180.0);
     T pan_axis[3] = {tan(calib[kPanAxisEast] * d2r), tan(calib[kPanAxisNorth] * d2r), T(1)};
     const T pan_norm = sqrt(pan_axis[0] * pan_axis[0] + pan_axis[1] * pan_axis[1] + T(1));
     const T pan_angle = (T(pan_deg) + calib[kPanOffset]) * d2r;

@@ -1,12 +1,12 @@
 #include "synth/scene.hpp"
 
 #include <cmath>
+#include <numbers>
 
 namespace probeless::synth {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kEps = 1e-7;
 
 }  // namespace
@@ -32,7 +32,7 @@ Sphere Walker::bounds(const cv::Vec3d& at) const {
 
 Scene build_scene(const SynthConfig& config) {
   // Layout axes: forward (horizontal view direction) and right of the camera.
-  const double az = config.view_azimuth_deg * kPi / 180.0;
+  const double az = config.view_azimuth_deg * std::numbers::pi / 180.0;
   const cv::Vec3d fwd{std::sin(az), std::cos(az), 0};
   const cv::Vec3d right{std::cos(az), -std::sin(az), 0};
   // Yaw that turns local x (East) onto the camera's right axis.

@@ -5,23 +5,24 @@
 #include "probeless/sun.hpp"
 
 #include <cmath>
+#include <numbers>
 
 namespace probeless::synth {
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kRadiansPerDegree = std::numbers::pi / 180.0;
 
 }  // namespace
 
 cv::Vec3d direction_from_az_el(double azimuth_deg, double elevation_deg) {
-  const double az = azimuth_deg * kDeg, el = elevation_deg * kDeg;
+  const double az = azimuth_deg * kRadiansPerDegree, el = elevation_deg * kRadiansPerDegree;
   return {std::sin(az) * std::cos(el), std::cos(az) * std::cos(el), std::sin(el)};
 }
 
 double refraction_deg(double h) {
   if (h < -1.0) return 0.0;
-  const double arcmin = 1.0 / std::tan((h + 7.31 / (h + 4.4)) * kDeg);
+  const double arcmin = 1.0 / std::tan((h + 7.31 / (h + 4.4)) * kRadiansPerDegree);
   return arcmin / 60.0;
 }
 

@@ -157,6 +157,10 @@ TEST(ServiceConfig, HttpSectionIsOffByDefaultAndOnLoopback) {
   EXPECT_EQ(d.http.host, "127.0.0.1");
   EXPECT_EQ(d.http.port, 8080);
   EXPECT_FALSE(http_options(d));
+  // The default page directory is the install prefix's DATADIR/probeless/web.
+  EXPECT_EQ(d.http.web_root, default_web_root());
+  EXPECT_EQ(d.http.web_root.front(), '/');
+  EXPECT_TRUE(d.http.web_root.ends_with("/share/probeless/web")) << d.http.web_root;
   const ServiceConfig c = parse(R"(
 [service]
 max_line_bytes = 2048
