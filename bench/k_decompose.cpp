@@ -9,8 +9,10 @@
 // indirect term (on / off); beside them, stereo depth with the moving object's
 // silhouette spill replaced by the static depth where the colour is the static
 // background's ("colour outline"). Prints, per variant, the signed error of the median
-// k per channel and the mean relative bias of the samples' V_sky (shadowed and
-// lit) against the reference march at the same pixels, and the shadowed
+// k per channel, the mean relative bias of the samples' V_sky (shadowed and
+// lit) against the reference march at the same pixels, the sun frames that
+// published the non-uniform sky and the circumsolar h their reasons quote (the
+// step's or the fit's, docs/estimator.md "Model selection"), and the shadowed
 // ground's albedo measured from the truth alone (add_ground_albedo). For the
 // plain stereo variant it also splits the gathered G by what its rays land on
 // (the truth's object ids and moving object: share of G and of the
@@ -110,6 +112,8 @@ struct VariantState {
   Variant v;
   std::unique_ptr<IlluminationEstimator> estimator;
   std::array<std::vector<double>, 3> k_rel;  // k / k_true per sun frame
+  int gradient_frames = 0;                   // sun frames that published the non-uniform sky
+  std::vector<double> h;                     // the circumsolar h the frame's reason quotes
   double vs_bias_sum = 0, vl_bias_sum = 0;   // sum of V / V_ref - 1 over frames
   int vbias_frames = 0;
   // Sums over the samples of the gathered G (shadowed, lit), of its part from
@@ -641,6 +645,11 @@ void step_variant(VariantState& vs, const Args& args, const PipelineConfig& cfg,
   if (!ill.sun_present || i < static_cast<std::size_t>(lag)) return;
   const TruthFrameLight light = truth.light(i);
   for (int c = 0; c < 3; ++c) vs.k_rel[c].push_back(ill.ratio_sun_over_sky[c] / light.ratio_sun_over_sky[c]);
+  vs.gradient_frames += ill.model == LightModel::SunGradientSky ? 1 : 0;
+  // The step's or the fit's h, as "Model selection" quotes it in the reason.
+  const std::string key = "circumsolar h = ";
+  if (const auto at = ill.reason.find(key); at != std::string::npos)
+    vs.h.push_back(std::strtod(ill.reason.c_str() + at + key.size(), nullptr));
 }
 
 double quantile(std::vector<double> v, double q) {
@@ -718,10 +727,13 @@ int run(int argc, char** argv) {
       "%s (%s): signed error of the median k (R/G/B %%), samples' V_sky bias vs reference (shadow/lit %%)\n",
       args.dir.c_str(), args.preset.c_str());
   for (const auto& s : states) {
-    std::printf("  %-36s k %+6.1f %+6.1f %+6.1f   V %+5.1f / %+5.1f   (%lld samples)\n", s.v.name.c_str(),
-                100 * (median(s.k_rel[0]) - 1), 100 * (median(s.k_rel[1]) - 1),
-                100 * (median(s.k_rel[2]) - 1), s.vbias_frames ? 100 * s.vs_bias_sum / s.vbias_frames : NAN,
-                s.vbias_frames ? 100 * s.vl_bias_sum / s.vbias_frames : NAN, s.samples);
+    std::printf(
+        "  %-36s k %+6.1f %+6.1f %+6.1f   V %+5.1f / %+5.1f   (%lld samples)   non-uniform sky %d of %zu, h "
+        "median %.2f [%.2f, %.2f]\n",
+        s.v.name.c_str(), 100 * (median(s.k_rel[0]) - 1), 100 * (median(s.k_rel[1]) - 1),
+        100 * (median(s.k_rel[2]) - 1), s.vbias_frames ? 100 * s.vs_bias_sum / s.vbias_frames : NAN,
+        s.vbias_frames ? 100 * s.vl_bias_sum / s.vbias_frames : NAN, s.samples, s.gradient_frames,
+        s.k_rel[0].size(), median(s.h), quantile(s.h, 0.0), quantile(s.h, 1.0));
   }
   print_occlusion(states);
   for (const auto& s : states) {
