@@ -63,6 +63,30 @@ TEST(Pipeline, SyntheticSceneEndToEnd) {
   EXPECT_EQ(compared, static_cast<int>(reader.size()) - 2);
 }
 
+// The non-uniform sky is published only on evidence the samples carry: under
+// a uniform sky (interreflection and the walker's light included) at most a
+// fifth of the sun frames may choose it (docs/estimator.md, "Why
+// bright-horizon's sky is not chosen").
+TEST(Pipeline, AUniformSyntheticSkyStaysUniform) {
+  test::TempDir tmp;
+  SynthConfig c = small_scene();
+  c.frames = 10;
+  ASSERT_EQ(c.sky_horizon, 0.0);
+  ASSERT_EQ(c.sky_circumsolar, 0.0);
+  write_synthetic_recording(tmp.path(), c);
+  const RecordingReader reader(tmp.path());
+  Pipeline pipeline(reader.rig(), preset_config("fast"));
+  int sun = 0, non_uniform = 0;
+  for (std::size_t i = 0; i < reader.size(); ++i) {
+    const Illumination il = pipeline.process(reader.load(i)).illumination;
+    if (il.model != LightModel::SunUniformSky && il.model != LightModel::SunGradientSky) continue;
+    ++sun;
+    non_uniform += il.model == LightModel::SunGradientSky ? 1 : 0;
+  }
+  ASSERT_GE(sun, 6);  // frames 2.. are differenced and see the walker's shadow
+  EXPECT_LE(non_uniform * 5, sun) << non_uniform << " of " << sun << " sun frames";
+}
+
 TEST(Pipeline, BadFramesGiveAWarningAndAStaleEstimate) {
   test::TempDir tmp;
   write_synthetic_recording(tmp.path(), small_scene());
