@@ -269,6 +269,41 @@ BENCHMARK(BM_CachePartialUpdate)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(6);
 
+// The same partial update over stereo-like depth: every pixel's depth off by
+// a Gaussian 1 % (seeded), so the fitted normals scatter and the refit after
+// a change moves them far from it, as on the public recordings. Counters per
+// update: the grid nodes marched and the pixels blended or marched again.
+void BM_CachePartialUpdateNoisyDepth(benchmark::State& state) {
+  const Scene& s = scene();
+  VskyConfig v;
+  v.directions = static_cast<int>(state.range(0));
+  v.steps = static_cast<int>(state.range(1));
+  cv::Mat noise(s.depth.size(), CV_32F);
+  cv::RNG rng(7);
+  rng.fill(noise, cv::RNG::NORMAL, 0.0, 0.01);
+  const cv::Mat noisy = s.depth.mul(1.0f + noise);
+  StaticGeometryCache cache(s.cam, NormalConfig{}, v);
+  cache.update(noisy, s.pose);
+  cv::Mat with_person = noisy.clone();
+  with_person(cv::Rect(200, 120, 220, 50)).setTo(6.0f);
+  double nodes = 0, pixels = 0;
+  bool present = false;
+  for (auto _ : state) {
+    present = !present;
+    benchmark::DoNotOptimize(cache.update(present ? with_person : noisy, s.pose));
+    nodes += static_cast<double>(cache.last_update().nodes_marched);
+    pixels += static_cast<double>(cache.last_update().pixels_recomputed);
+  }
+  state.counters["nodes_marched"] = nodes / static_cast<double>(state.iterations());
+  state.counters["pixels_recomputed"] = pixels / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_CachePartialUpdateNoisyDepth)
+    ->Args({24, 16})
+    ->Args({48, 32})
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(6);
+
 void BM_CacheHit(benchmark::State& state) {
   const Scene& s = scene();
   StaticGeometryCache cache(s.cam);

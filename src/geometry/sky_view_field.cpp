@@ -68,7 +68,6 @@ void SkyViewField::size_to(cv::Size map) {
   vsky_ = cv::Mat(map, CV_32F);  // a new map: the one handed out before stays as it was
   fallbacks_.assign(static_cast<std::size_t>(map.height), RowFallbacks{});
   if (track_) {
-    tiles_ = TileGrid(map);
     cell_shift_ = 0;
     while (static_cast<long>((map.width + (1 << cell_shift_) - 1) >> cell_shift_) *
                ((map.height + (1 << cell_shift_) - 1) >> cell_shift_) >
@@ -79,12 +78,10 @@ void SkyViewField::size_to(cv::Size map) {
   }
 }
 
-float SkyViewField::march(const Maps& maps, int x, int y, std::uint64_t* reads) const {
+float SkyViewField::march(const Maps& maps, int x, int y) const {
   static const cv::Mat no_rgb;
   const cv::Vec3f no_fill(NAN, NAN, NAN);
-  return maps.marcher
-      .sample(x, y, maps.normals.ptr<cv::Vec3f>(y)[x], no_rgb, no_fill, reads ? &tiles_ : nullptr, reads)
-      .vsky;
+  return maps.marcher.sample(x, y, maps.normals.ptr<cv::Vec3f>(y)[x], no_rgb, no_fill).vsky;
 }
 
 // The pixel's value from the four nodes around it; `marched` when none is
@@ -198,7 +195,7 @@ bool SkyViewField::read_change(const NodeRays& node, const cv::Vec3f& d, RayReco
 // With records, each ray's record is kept there; with `changed` too, only
 // the rays whose record may have read a changed pixel are marched (the
 // others keep their record).
-float SkyViewField::march_rays(const Maps& maps, int x, int y, std::uint64_t* reads, RayRecord* records,
+float SkyViewField::march_rays(const Maps& maps, int x, int y, RayRecord* records,
                                const ChangedCells* changed, RayCounts& counts) const {
   const NodeRays node(*this, maps, x, y);
   if (!node.valid) {
@@ -225,7 +222,7 @@ float SkyViewField::march_rays(const Maps& maps, int x, int y, std::uint64_t* re
       }
     }
     ++counts.marched;
-    const RayEnd end = maps.marcher.march(node.o, d, reads ? &tiles_ : nullptr, reads);
+    const RayEnd end = maps.marcher.march(node.o, d);
     if (!records) {
       n_open += !end.hit;
     } else if (end.hit) {
@@ -256,9 +253,9 @@ void SkyViewField::march_nodes(const Maps& maps, FieldUpdate& counts) {
     RayCounts rays;
     for (int g = r.start; g < r.end; ++g) {
       const int gx = g % gw_, gy = g / gw_;
-      grid_.ptr<float>(gy)[gx] =
-          track_ ? march_rays(maps, node_x(gx), node_y(gy), nullptr, node_rays(g), nullptr, rays)
-                 : march(maps, node_x(gx), node_y(gy), nullptr);
+      grid_.ptr<float>(gy)[gx] = track_
+                                     ? march_rays(maps, node_x(gx), node_y(gy), node_rays(g), nullptr, rays)
+                                     : march(maps, node_x(gx), node_y(gy));
     }
     std::lock_guard lock(counts_mutex);
     counts.rays += rays.marched;
@@ -268,37 +265,48 @@ void SkyViewField::march_nodes(const Maps& maps, FieldUpdate& counts) {
 }
 
 // Computes again the pixels of row y where redo is set (every pixel when
-// redo is null), keeping the row's other fallbacks.
-void SkyViewField::redo_row(const Maps& maps, int y, const uchar* redo, FieldUpdate& counts) {
-  const int words = track_ ? tiles_.words() : 0;
+// redo is null). A pixel that is (still) a fallback keeps its rays' records
+// when its own depth and normal stayed (`own` clear, an update's `changed`
+// given): its value is a function of those and of the depth its rays read, so
+// only the rays that read a changed pixel are marched again. A fallback
+// outside redo stays one (its maps and its nodes' are unchanged).
+void SkyViewField::redo_row(const Maps& maps, int y, const uchar* redo, const uchar* own,
+                            const ChangedCells* changed, FieldUpdate& counts) {
+  const std::size_t dirs = track_ ? static_cast<std::size_t>(directions_) : 0;
   RowFallbacks& old = fallbacks_[static_cast<std::size_t>(y)];
   RowFallbacks row;
   std::size_t k = 0;  // next old fallback
   float* out = vsky_.ptr<float>(y);
-  std::vector<std::uint64_t> reads(static_cast<std::size_t>(words));
   for (int x = 0; x < size_.width; ++x) {
     const bool at_old = k < old.xs.size() && old.xs[k] == x;
-    if (redo && !redo[x]) {
-      if (at_old) {
-        row.xs.push_back(x);
-        row.reads.insert(row.reads.end(), old.reads.begin() + static_cast<std::ptrdiff_t>(k * words),
-                         old.reads.begin() + static_cast<std::ptrdiff_t>((k + 1) * words));
-      }
-    } else {
+    const std::size_t old_k = k;
+    if (at_old) ++k;
+    const bool again = !redo || redo[x];
+    if (again) {
       ++counts.pixels;
       bool marched = false;
       out[x] = blend(maps, x, y, marched);
-      if (marched) {
-        ++counts.fallbacks;
-        std::fill(reads.begin(), reads.end(), 0);
-        RayCounts rays;
-        out[x] = track_ ? march_rays(maps, x, y, reads.data(), nullptr, nullptr, rays)
-                        : march(maps, x, y, nullptr);
-        row.xs.push_back(x);
-        row.reads.insert(row.reads.end(), reads.begin(), reads.end());
-      }
+      if (!marched) continue;
+    } else if (!at_old) {
+      continue;
     }
-    if (at_old) ++k;
+    ++counts.fallbacks;
+    row.xs.push_back(x);
+    if (!track_) {
+      out[x] = march(maps, x, y);
+      continue;
+    }
+    const bool keep = at_old && changed && !(own && own[x]);
+    if (keep)
+      row.rays.insert(row.rays.end(), old.rays.begin() + static_cast<std::ptrdiff_t>(old_k * dirs),
+                      old.rays.begin() + static_cast<std::ptrdiff_t>((old_k + 1) * dirs));
+    else
+      row.rays.insert(row.rays.end(), dirs, kNothingRead);
+    RayCounts rays;
+    out[x] = march_rays(maps, x, y, &row.rays[row.rays.size() - dirs], keep ? changed : nullptr, rays);
+    counts.pixels += !again && rays.marched > 0;
+    counts.fallback_rays += rays.marched;
+    counts.fallback_sky_rays += rays.sky;
   }
   old = std::move(row);
 }
@@ -309,27 +317,30 @@ FieldUpdate SkyViewField::compute(const cv::Mat& depth, const cv::Mat& normals_w
   const Maps maps{depth, normals_world, Marcher(depth, camera_, pose_, config_)};
   FieldUpdate counts;
   march_nodes(maps, counts);
-  redo_rows(maps, cv::Mat(), counts);
+  redo_rows(maps, cv::Mat(), cv::Mat(), nullptr, counts);
   return counts;
 }
 
 // Every row through redo_row, in parallel (every pixel when redo is empty).
-void SkyViewField::redo_rows(const Maps& maps, const cv::Mat& redo, FieldUpdate& counts) {
+void SkyViewField::redo_rows(const Maps& maps, const cv::Mat& redo, const cv::Mat& own,
+                             const ChangedCells* changed, FieldUpdate& counts) {
   std::mutex counts_mutex;
   cv::parallel_for_(cv::Range(0, size_.height), [&](const cv::Range& rows) {
     FieldUpdate part;
     for (int y = rows.start; y < rows.end; ++y)
-      redo_row(maps, y, redo.empty() ? nullptr : redo.ptr<uchar>(y), part);
+      redo_row(maps, y, redo.empty() ? nullptr : redo.ptr<uchar>(y),
+               own.empty() ? nullptr : own.ptr<uchar>(y), changed, part);
     std::lock_guard lock(counts_mutex);
     counts.pixels += part.pixels;
     counts.fallbacks += part.fallbacks;
+    counts.fallback_rays += part.fallback_rays;
+    counts.fallback_sky_rays += part.fallback_sky_rays;
   });
 }
 
-cv::Mat SkyViewField::pixels_to_redo(const cv::Mat& depth_changed, const cv::Mat& normal_changed,
-                                     const std::vector<int>& changed_nodes,
-                                     const std::vector<std::uint64_t>& changed_tiles) const {
-  cv::Mat redo = depth_changed | normal_changed;
+cv::Mat SkyViewField::pixels_to_redo(const cv::Mat& own_changed,
+                                     const std::vector<int>& changed_nodes) const {
+  cv::Mat redo = own_changed.clone();
   // The pixels that blend a changed node: those whose first or second node
   // along x (and along y) it is.
   const int s = stride_;
@@ -341,22 +352,14 @@ cv::Mat SkyViewField::pixels_to_redo(const cv::Mat& depth_changed, const cv::Mat
               yb = gy == gh_ - 1 ? size_.height : std::min(size_.height, (gy + 1) * s);
     redo(cv::Rect(xa, ya, xb - xa, yb - ya)).setTo(1);
   }
-  const int words = tiles_.words();
-  for (int y = 0; y < size_.height; ++y) {
-    const RowFallbacks& row = fallbacks_[static_cast<std::size_t>(y)];
-    uchar* r = redo.ptr<uchar>(y);
-    for (std::size_t k = 0; k < row.xs.size(); ++k)
-      if (overlap(&row.reads[k * words], changed_tiles.data(), words)) r[row.xs[k]] = 1;
-  }
   return redo;
 }
 
 // Marches again the rays that may have read a changed depth pixel (all rays
 // of a node whose own depth or normal changed); `changed_nodes` gets the
 // nodes whose value, depth or normal changed (their blends change).
-void SkyViewField::update_nodes(const Maps& maps, const cv::Mat& depth_changed, const cv::Mat& normal_changed,
+void SkyViewField::update_nodes(const Maps& maps, const cv::Mat& own_changed, const ChangedCells& cells,
                                 std::vector<int>& changed_nodes, FieldUpdate& counts) {
-  const ChangedCells cells(depth_changed, cell_shift_, config_.noise_sigmas > 0);
   std::mutex counts_mutex;
   cv::parallel_for_(cv::Range(0, gh_), [&](const cv::Range& rows) {
     std::vector<int> part;
@@ -364,11 +367,11 @@ void SkyViewField::update_nodes(const Maps& maps, const cv::Mat& depth_changed, 
     for (int gy = rows.start; gy < rows.end; ++gy)
       for (int gx = 0; gx < gw_; ++gx) {
         const int x = node_x(gx), y = node_y(gy), g = gy * gw_ + gx;
-        const bool self = depth_changed.ptr<uchar>(y)[x] || normal_changed.ptr<uchar>(y)[x];
+        const bool self = own_changed.ptr<uchar>(y)[x] != 0;
         float& value = grid_.ptr<float>(gy)[gx];
         const float before = value;
         RayCounts ray_counts;
-        value = march_rays(maps, x, y, nullptr, node_rays(g), self ? nullptr : &cells, ray_counts);
+        value = march_rays(maps, x, y, node_rays(g), self ? nullptr : &cells, ray_counts);
         nodes += ray_counts.marched > 0;
         own += self && ray_counts.marched > 0;
         rays += ray_counts.marched;
@@ -395,18 +398,12 @@ FieldUpdate SkyViewField::update(const cv::Mat& depth, const cv::Mat& normals_wo
   // A new map, not an edit of the old one: a reader of vsky() keeps the values
   // it was handed while this update runs.
   vsky_ = vsky_.clone();
-  const int words = tiles_.words();
-  std::vector<std::uint64_t> changed_tiles(static_cast<std::size_t>(words), 0);
-  for (int y = 0; y < size_.height; ++y) {
-    const uchar* r = depth_changed.ptr<uchar>(y);
-    for (int x = 0; x < size_.width; ++x)
-      if (r[x]) tiles_.set(changed_tiles.data(), x, y);
-  }
+  const cv::Mat own = depth_changed | normal_changed;  // where a value's own maps changed
+  const ChangedCells cells(depth_changed, cell_shift_, config_.noise_sigmas > 0);
   FieldUpdate counts;
   std::vector<int> changed_nodes;
-  update_nodes(maps, depth_changed, normal_changed, changed_nodes, counts);
-  const cv::Mat redo = pixels_to_redo(depth_changed, normal_changed, changed_nodes, changed_tiles);
-  redo_rows(maps, redo, counts);
+  update_nodes(maps, own, cells, changed_nodes, counts);
+  redo_rows(maps, pixels_to_redo(own, changed_nodes), own, &cells, counts);
   return counts;
 }
 

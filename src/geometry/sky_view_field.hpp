@@ -22,9 +22,11 @@
 // ray's steps again up to where its march stopped (no depth is read) and
 // marches again only the rays that read a changed depth pixel, all rays of a
 // node whose own depth or normal changed, and counts the node's open rays
-// again. A fallback's reads are recorded by tile (TileGrid), a superset of the exact set: an update marches
-// again every fallback whose record meets a tile where the depth changed, and blends again every pixel around
-// a node that changed.
+// again. A fallback keeps the same records per ray: an update marches again
+// only its rays that read a changed depth pixel (all of them when its own
+// depth or normal changed), and blends again every pixel around a node that
+// changed (a pixel that stays a fallback keeps its records: its value does
+// not depend on the nodes').
 #pragma once
 
 #include "hemisphere_marcher.hpp"
@@ -35,12 +37,14 @@
 namespace probeless::hemisphere {
 
 struct FieldUpdate {
-  std::size_t nodes = 0;      // grid nodes with a ray marched again
-  std::size_t own = 0;        // of those, nodes whose own depth or normal changed (every ray marched)
-  std::size_t rays = 0;       // above-horizon node rays marched again
-  std::size_t node_rays = 0;  // above-horizon node rays of the grid
-  std::size_t pixels = 0;     // pixels whose value was computed again
-  std::size_t fallbacks = 0;  // of those, pixels marched directly
+  std::size_t nodes = 0;              // grid nodes with a ray marched again
+  std::size_t own = 0;                // of those, nodes whose own depth or normal changed (every ray marched)
+  std::size_t rays = 0;               // above-horizon node rays marched again
+  std::size_t node_rays = 0;          // above-horizon node rays of the grid
+  std::size_t pixels = 0;             // pixels whose value was computed again
+  std::size_t fallbacks = 0;          // pixels marched directly (tested for a changed read, in an update)
+  std::size_t fallback_rays = 0;      // their above-horizon rays marched again
+  std::size_t fallback_sky_rays = 0;  // their above-horizon rays
 };
 
 class SkyViewField {
@@ -64,10 +68,6 @@ class SkyViewField {
   const cv::Mat& vsky() const { return vsky_; }
 
  private:
-  struct RowFallbacks {  // the marched pixels of one row and their records
-    std::vector<int> xs;
-    std::vector<std::uint64_t> reads;
-  };
   struct Maps {  // one call's inputs and the marcher over them
     const cv::Mat& depth;
     const cv::Mat& normals;
@@ -80,28 +80,32 @@ class SkyViewField {
   // read no pixel (or lies below the horizon).
   using RayRecord = std::uint16_t;
   static constexpr RayRecord kOpenBit = 0x8000, kNothingRead = 0xFFFF;
+  struct RowFallbacks {  // the marched pixels of one row and their rays' records (directions_ each)
+    std::vector<int> xs;
+    std::vector<RayRecord> rays;
+  };
 
   void size_to(cv::Size map);
   int node_x(int gx) const { return std::min(gx * stride_, size_.width - 1); }
   int node_y(int gy) const { return std::min(gy * stride_, size_.height - 1); }
-  float march(const Maps& maps, int x, int y, std::uint64_t* reads) const;
+  float march(const Maps& maps, int x, int y) const;
   struct RayCounts {
     std::size_t marched = 0, sky = 0;  // rays marched; above-horizon rays
   };
   bool read_change(const NodeRays& node, const cv::Vec3f& d, RayRecord rec,
                    const ChangedCells& changed) const;
-  float march_rays(const Maps& maps, int x, int y, std::uint64_t* reads, RayRecord* records,
-                   const ChangedCells* changed, RayCounts& counts) const;
+  float march_rays(const Maps& maps, int x, int y, RayRecord* records, const ChangedCells* changed,
+                   RayCounts& counts) const;
   RayRecord* node_rays(int g) { return track_ ? &rays_[static_cast<std::size_t>(g) * directions_] : nullptr; }
-  void update_nodes(const Maps& maps, const cv::Mat& depth_changed, const cv::Mat& normal_changed,
+  void update_nodes(const Maps& maps, const cv::Mat& own_changed, const ChangedCells& cells,
                     std::vector<int>& changed_nodes, FieldUpdate& counts);
   float blend(const Maps& maps, int x, int y, bool& marched) const;
   void march_nodes(const Maps& maps, FieldUpdate& counts);
-  void redo_row(const Maps& maps, int y, const uchar* redo, FieldUpdate& counts);
-  void redo_rows(const Maps& maps, const cv::Mat& redo, FieldUpdate& counts);
-  cv::Mat pixels_to_redo(const cv::Mat& depth_changed, const cv::Mat& normal_changed,
-                         const std::vector<int>& changed_nodes,
-                         const std::vector<std::uint64_t>& changed_tiles) const;
+  void redo_row(const Maps& maps, int y, const uchar* redo, const uchar* own, const ChangedCells* changed,
+                FieldUpdate& counts);
+  void redo_rows(const Maps& maps, const cv::Mat& redo, const cv::Mat& own, const ChangedCells* changed,
+                 FieldUpdate& counts);
+  cv::Mat pixels_to_redo(const cv::Mat& own_changed, const std::vector<int>& changed_nodes) const;
 
   CameraIntrinsics camera_;
   Pose pose_;
@@ -117,8 +121,7 @@ class SkyViewField {
   cv::Size size_;
   int gw_ = 0, gh_ = 0;  // grid nodes per row and column
   int directions_;
-  int cell_shift_ = 0;  // RayRecord cells: 2^cell_shift_ px squares, at most 0x7FFF of them
-  TileGrid tiles_;
+  int cell_shift_ = 0;                   // RayRecord cells: 2^cell_shift_ px squares, at most 0x7FFF of them
   cv::Mat grid_;                         // CV_32F gh x gw node values
   std::vector<RayRecord> rays_;          // gw * gh * directions_ records
   std::vector<RowFallbacks> fallbacks_;  // one per row

@@ -219,6 +219,26 @@ TEST_F(Fixture, OnlyTheRaysThatReadAChangeAreMarchedAgain) {
   EXPECT_GE(done.rays, done.nodes);
 }
 
+// The pixels marched directly (no grid node on their surface: along the
+// wall's silhouette) keep their rays' records too: a box on the ground far
+// from most of them marches again only the fallback rays that read it.
+TEST_F(Fixture, FallbacksMarchAgainOnlyTheRaysThatReadAChange) {
+  SkyViewField field(cam, pose, vc, true);
+  const hemisphere::FieldUpdate full = field.compute(depth, normals);
+  ASSERT_GT(full.fallbacks, 0u);
+  EXPECT_EQ(full.fallback_rays, full.fallback_sky_rays);
+  cv::Mat placed = depth.clone();
+  placed(cv::Rect(70, 95, 8, 6)).setTo(2.8f);
+  cv::Mat placed_normals = normals.clone();
+  const cv::Mat normal_changed = take_changed(estimate_normals(placed, cam, pose, nc), placed_normals);
+  const hemisphere::FieldUpdate done =
+      field.update(placed, placed_normals, depth_changes(placed, depth), normal_changed);
+  EXPECT_EQ(differing(field.vsky(), sky_view_factor(placed, placed_normals, cam, pose, vc)), 0);
+  EXPECT_GE(done.fallbacks, full.fallbacks / 2);  // every fallback tested
+  EXPECT_GT(done.fallback_sky_rays, 0u);
+  EXPECT_LT(done.fallback_rays, done.fallback_sky_rays / 2);
+}
+
 TEST_F(Fixture, UpdateRefusesWhatItCannotUse) {
   SkyViewField untracked(cam, pose, vc, false);
   untracked.compute(depth, normals);
