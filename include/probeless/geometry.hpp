@@ -255,7 +255,7 @@ struct CacheConfig {
 struct CacheUpdate {
   bool full = false;                  // everything computed from scratch
   std::size_t changed_pixels = 0;     // pixels whose depth was taken (beyond the tolerance)
-  std::size_t normals_changed = 0;    // normals taken (moved by more than 1e-4)
+  std::size_t normals_changed = 0;    // normals taken (moved by more than 0.01)
   std::size_t nodes_marched = 0;      // V_sky grid nodes marched (all of them when full)
   std::size_t pixels_recomputed = 0;  // V_sky pixels blended or marched again
 };
@@ -269,12 +269,11 @@ class SkyViewField;
 // depth_tolerance_rel (or gained or lost their value), the cached depth takes
 // the new values at those pixels only; the normals are then fitted again (a
 // plane fit reaches max_radius px, and the accepted residual follows the
-// median over the whole map, normals.cpp) and taken where they moved by more
-// than 1e-4; V_sky is computed again only where it depends on a changed depth
-// or normal (src/geometry/sky_view_field.hpp). The result is exactly
-// sky_view_factor() of the cached depth and normals. A pose change beyond the
-// tolerances, or a change of more than max_changed_fraction of the pixels,
-// recomputes everything.
+// median over the whole map, normals.cpp) and taken where a component moved
+// by more than 0.01 (0.6-1 deg, static_geometry_cache.cpp); V_sky is computed again only where it depends on
+// a changed depth or normal (src/geometry/sky_view_field.hpp). The result is exactly sky_view_factor() of the
+// cached depth and normals. A pose change beyond the tolerances, or a change of more than
+// max_changed_fraction of the pixels, recomputes everything.
 class StaticGeometryCache {
  public:
   StaticGeometryCache(CameraIntrinsics camera, NormalConfig normals = {}, VskyConfig vsky = {},

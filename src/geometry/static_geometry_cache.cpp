@@ -25,29 +25,34 @@ double rotation_angle_deg(const cv::Matx33d& a, const cv::Matx33d& b) {
   return std::acos(c) * 180.0 / std::numbers::pi;
 }
 
-// A normal fitted again counts as changed beyond this (per component, ~0.006
-// deg): the plane fits sum over an integral image of the whole map, so a
-// change anywhere moves every other fit in its last bits.
-constexpr float kNormalTolerance = 1e-4f;
+// A normal fitted again counts as changed beyond this per component (0.6-1
+// deg); within it the cached normal is kept, with its V_sky rays. The plane
+// fits sum over an integral image of the whole map and are accepted against
+// its median residual, so a change anywhere moves fits far from it, most by
+// tenths of a degree. That is far below what V_sky resolves: a normal turned
+// by d moves V_open = (1 + n_z) / 2 by at most d / 2 and every ray by d,
+// against the direction spiral's spacing of sqrt(pi / directions) (0.18 rad
+// at 96 directions) and the stereo normals' own error of degrees.
+constexpr float kNormalTolerance = 0.01f;
 
-bool same_normal(const cv::Vec3f& a, const cv::Vec3f& b) {
+bool same_normal(const cv::Vec3f& a, const cv::Vec3f& b, float tol) {
   const bool fa = std::isfinite(a[0]), fb = std::isfinite(b[0]);
   if (fa != fb) return false;
-  return !fa || (std::abs(a[0] - b[0]) <= kNormalTolerance && std::abs(a[1] - b[1]) <= kNormalTolerance &&
-                 std::abs(a[2] - b[2]) <= kNormalTolerance);
+  return !fa ||
+         (std::abs(a[0] - b[0]) <= tol && std::abs(a[1] - b[1]) <= tol && std::abs(a[2] - b[2]) <= tol);
 }
 
 // Makes `fitted` the new normals: the old ones of `kept` where the fit moved
 // them by no more than the tolerance, the fit where it did; returns 1 there.
 // (Written into the fitted map, a new one, so no copy of the kept map is made.)
-cv::Mat keep_unchanged_normals(cv::Mat& fitted, const cv::Mat& kept) {
+cv::Mat keep_unchanged_normals(cv::Mat& fitted, const cv::Mat& kept, float tol) {
   cv::Mat changed(fitted.size(), CV_8U);
   for (int y = 0; y < fitted.rows; ++y) {
     cv::Vec3f* f = fitted.ptr<cv::Vec3f>(y);
     const cv::Vec3f* k = kept.ptr<cv::Vec3f>(y);
     uchar* out = changed.ptr<uchar>(y);
     for (int x = 0; x < fitted.cols; ++x) {
-      out[x] = !same_normal(f[x], k[x]);
+      out[x] = !same_normal(f[x], k[x], tol);
       if (!out[x]) f[x] = k[x];
     }
   }
@@ -110,7 +115,7 @@ bool StaticGeometryCache::update(const cv::Mat& static_depth, const Pose& pose) 
   depth_ = depth_.clone();
   static_depth.copyTo(depth_, changed);
   cv::Mat fitted = estimate_normals(depth_, camera_, pose_, normal_config_);
-  const cv::Mat normals_changed = keep_unchanged_normals(fitted, normals_);
+  const cv::Mat normals_changed = keep_unchanged_normals(fitted, normals_, kNormalTolerance);
   normals_ = std::move(fitted);
   const hemisphere::FieldUpdate done = field_->update(depth_, normals_, changed, normals_changed);
   vsky_ = field_->vsky();  // shared: the field replaces its map on update

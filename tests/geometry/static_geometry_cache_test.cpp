@@ -107,20 +107,65 @@ TEST(StaticGeometryCache, APartialUpdateEqualsARecomputationFromScratch) {
     EXPECT_LT(cache.last_update().nodes_marched, 41u * 31u / 2);
     EXPECT_LT(cache.last_update().pixels_recomputed, 160u * 120u / 2);
     EXPECT_EQ(differing(cache.depth(), next), 0);
-    // The normals are taken where they moved by more than 1e-4 (a fit over
-    // a changed map moves every normal in its last bits), and V_sky is
-    // exactly that of the cached depth and normals.
+    // The normals are taken where they moved by more than the tolerance (a
+    // fit over a changed map moves normals far from the change), and V_sky
+    // is exactly that of the cached depth and normals.
     const cv::Mat fitted = estimate_normals(next, cam, pose, nc);
     cv::Mat diff;
     cv::absdiff(cache.normals_world(), fitted, diff);
-    EXPECT_LE(cv::norm(diff.reshape(1), cv::NORM_INF, fitted.reshape(1) == fitted.reshape(1)), 1e-4);
+    EXPECT_LE(cv::norm(diff.reshape(1), cv::NORM_INF, fitted.reshape(1) == fitted.reshape(1)), 0.01);
     EXPECT_EQ(differing(cache.vsky(), sky_view_factor(next, cache.normals_world(), cam, pose, vc)), 0);
-    // And within float tolerance of V_sky from scratch.
+    // And close to V_sky from scratch: a normal within 0.01 moves V_open by
+    // at most 0.005 and a ray's outcome only near an occluder's edge.
     const cv::Mat scratch = sky_view_factor(next, fitted, cam, pose, vc);
     cv::absdiff(cache.vsky(), scratch, diff);
-    EXPECT_LE(cv::norm(diff, cv::NORM_INF, scratch == scratch), 1e-5);
+    EXPECT_LE(cv::mean(diff, scratch == scratch)[0], 0.005);
   }
   EXPECT_EQ(cache.recomputations(), 1);
+}
+
+// Over stereo-like depth a change moves the refitted normals far from it,
+// most by less than the tolerance: those keep their cached value (and their
+// V_sky rays), so fewer normals are taken than the fit moved, none more than
+// 0.01 from the fit, and V_sky stays exactly that of the cached maps.
+TEST(StaticGeometryCache, NormalsMovedWithinTheToleranceKeepTheirCachedValue) {
+  const auto cam = test::test_camera(160, 120, 80);
+  const Pose pose = test::looking_north(1.6, 25);
+  test::Scene scene;
+  scene.wall = true;
+  scene.wall_y = 6;
+  scene.wall_h = 2;
+  cv::Mat depth = test::render_depth(scene, cam, pose);
+  cv::Mat noise(depth.size(), CV_32F);
+  cv::RNG rng(3);
+  rng.fill(noise, cv::RNG::NORMAL, 0.0, 0.01);
+  depth = depth.mul(1.0f + noise);
+  cv::Mat placed = depth.clone();
+  placed(cv::Rect(70, 70, 14, 12)).setTo(3.2f);
+  NormalConfig nc;
+  nc.max_radius = 16;
+  VskyConfig vc;
+  vc.directions = 16;
+  vc.steps = 12;
+  CacheConfig every_change;
+  every_change.min_changed_fraction = 0;
+  StaticGeometryCache cache(cam, nc, vc, every_change);
+  cache.update(depth, pose);
+  const cv::Mat before = cache.normals_world().clone();
+  ASSERT_TRUE(cache.update(placed, pose));
+  const cv::Mat fitted = estimate_normals(placed, cam, pose, nc);
+  int moved = 0;  // pixels whose fitted normal differs from the cached one at all
+  for (int y = 0; y < fitted.rows; ++y)
+    for (int x = 0; x < fitted.cols; ++x) {
+      const cv::Vec3f f = fitted.at<cv::Vec3f>(y, x), b = before.at<cv::Vec3f>(y, x);
+      moved += std::isnan(f[0]) != std::isnan(b[0]) || (!std::isnan(f[0]) && f != b);
+    }
+  EXPECT_GT(cache.last_update().normals_changed, 0u);
+  EXPECT_LT(static_cast<double>(cache.last_update().normals_changed), 0.8 * moved);
+  cv::Mat diff;
+  cv::absdiff(cache.normals_world(), fitted, diff);
+  EXPECT_LE(cv::norm(diff.reshape(1), cv::NORM_INF, fitted.reshape(1) == fitted.reshape(1)), 0.01);
+  EXPECT_EQ(differing(cache.vsky(), sky_view_factor(placed, cache.normals_world(), cam, pose, vc)), 0);
 }
 
 TEST(StaticGeometryCache, VskyMatchesTheDenseComputation) {
