@@ -17,7 +17,9 @@
 // hemisphere), and runs variants whose gather takes the truth's
 // non-Lambertian object as unseen (the fill) or the moving object as unseen
 // or black (its image shows the side the camera faces, not the side its
-// shadow sees).
+// shadow sees), and one whose gather takes the moving object's unsunlit
+// side's radiance for its image's (SampleBuilderConfig::occluder_unsunlit,
+// under that variant's own previous estimate).
 //
 //   k_decompose DIR [--preset P] [--steps 12,48] [--reference-dirs 256] [--margin REL]
 //               [--noise-sigmas N] [--spill-px P] [--albedo A] [--only-stereo]
@@ -83,6 +85,9 @@ struct Variant {
   // 0: the gather maps as they are; else the colour of the truth's pixels of
   // one kind replaced (FrameData::maps_replaced[exclude - 1]).
   int exclude = 0;
+  // The shadowed frame's gather takes the moving object's unsunlit radiance
+  // (the pipeline's [pipeline.estimate] occluder_unsunlit), else its image's.
+  bool occluder_unsunlit = false;
 };
 
 // The replacements a variant can gather with (the truth's pixels of a kind).
@@ -109,6 +114,7 @@ struct FrameData {
 struct VariantState {
   Variant v;
   std::unique_ptr<IlluminationEstimator> estimator;
+  Illumination last;  // the estimator's previous frame (the light the moving object is under)
   std::array<std::vector<double>, 3> k_rel;  // k / k_true per sun frame
   double vs_bias_sum = 0, vl_bias_sum = 0;   // sum of V / V_ref - 1 over frames
   int vbias_frames = 0;
@@ -159,6 +165,9 @@ std::vector<Variant> variants(const std::vector<int>& steps) {
     for (const bool g : {true, false}) {
       const std::string gs = g ? "" : ", G off";
       out.push_back({"stereo" + st + gs, Geometry::Stereo, Geometry::Stereo, Pixels::Pipeline, s, g, false});
+      if (g)
+        out.push_back({"stereo, moving object's unsunlit side" + st, Geometry::Stereo, Geometry::Stereo,
+                       Pixels::Pipeline, s, g, false, 0, true});
       for (int r = 0; g && r < kReplacementCount; ++r)
         out.push_back({std::string("stereo, ") + kReplacements[r] + st, Geometry::Stereo, Geometry::Stereo,
                        Pixels::Pipeline, s, g, false, r + 1});
@@ -596,6 +605,8 @@ void step_variant(VariantState& vs, const Args& args, const PipelineConfig& cfg,
     shadows = &truth_shadows;
   }
   std::vector<ShadowSample> samples;
+  const SolarPosition sun = solar_position(rig.site, now.t, solar_options(cfg));
+  const OccluderLight occluder = occluder_light_of(vs.last, sun.direction_enu);
   const int g = static_cast<int>(v.geometry), n = v.normals == Geometry::Truth;
   const cv::Mat& normals = n ? now.normals_truth : now.normals_stereo;
   if (shadows->compared && frames.count(lit_index)) {
@@ -604,11 +615,13 @@ void step_variant(VariantState& vs, const Args& args, const PipelineConfig& cfg,
     if (args.margin >= 0) sc.gather.noise_margin_rel = args.margin;
     if (args.noise_sigmas >= 0) sc.gather.noise_sigmas = args.noise_sigmas;
     if (args.spill_px >= 0) sc.moving_spill_px = args.spill_px;
+    sc.occluder_unsunlit = v.occluder_unsunlit;
     if (v.exclude > 0)
       samples = build_samples(*shadows, normals, now.maps_replaced[v.exclude - 1],
-                              &frames.at(lit_index).maps_replaced[v.exclude - 1], sc);
+                              &frames.at(lit_index).maps_replaced[v.exclude - 1], sc, occluder);
     else
-      samples = build_samples(*shadows, normals, now.maps[g][n], &frames.at(lit_index).maps[g][n], sc);
+      samples =
+          build_samples(*shadows, normals, now.maps[g][n], &frames.at(lit_index).maps[g][n], sc, occluder);
     if (v.geometry == Geometry::Stereo && !n && v.indirect && !v.reference_vsky && !v.exclude &&
         v.pixels == Pixels::Pipeline)
       add_g_sources(vs, samples, now, frames.at(lit_index), sc.gather);
@@ -627,7 +640,6 @@ void step_variant(VariantState& vs, const Args& args, const PipelineConfig& cfg,
     }
   }
   vs.samples += static_cast<long long>(samples.size());
-  const SolarPosition sun = solar_position(rig.site, now.t, solar_options(cfg));
   SunInput in;
   in.direction_enu = sun.direction_enu;
   in.above_horizon = sun.above_horizon;
@@ -638,6 +650,7 @@ void step_variant(VariantState& vs, const Args& args, const PipelineConfig& cfg,
   exposure.ground_mean = ground_mean_of(now.image, now.normals_stereo);
   const Illumination ill =
       vs.estimator->update(now.t, static_cast<std::int64_t>(i), samples, in, exposure, evidence);
+  vs.last = ill;
   if (!ill.sun_present || i < static_cast<std::size_t>(lag)) return;
   const TruthFrameLight light = truth.light(i);
   for (int c = 0; c < 3; ++c) vs.k_rel[c].push_back(ill.ratio_sun_over_sky[c] / light.ratio_sun_over_sky[c]);

@@ -79,6 +79,11 @@ struct PipelineConfig {
   bool gradient_sky = true;        // allow the elevation-gradient sky model
   int gather_directions = 32;      // hemisphere directions for per-sample V_sky / indirect
   double gather_scale = 0.5;       // resolution of the maps that per-sample gathering marches
+  // The shadowed pixel's gather takes the moving object's radiance towards
+  // its shadow (its unsunlit side, under the last estimate's k) for the image's.
+  // Off: alone it moves k both ways over the public scenes (docs/estimator.md,
+  // "Wet-glossy-square's gathered G").
+  bool occluder_unsunlit = false;
   // Relative 1-sigma of the V_sky error every pixel shares (a stereo depth
   // bias, the hemisphere's sampling): it moves k one to one and no ratio of
   // the frame reveals it, so it enters k's published sigma as a floor.

@@ -73,7 +73,9 @@ struct PipelineSettings {
         normals(normal_config(c)),
         samples{c.max_votes, c.indirect_light, gather_config(c)},
         solar(solar_options(c)),
-        pan_tilt(pan_tilt_calibration(c)) {}
+        pan_tilt(pan_tilt_calibration(c)) {
+    samples.occluder_unsunlit = c.occluder_unsunlit;
+  }
   PipelineConfig config;
   ResponseConfig response;
   DisparityConfig disparity;
@@ -385,7 +387,9 @@ struct Pipeline::Impl {
     if (shadow.compared && !shadow.observations.empty()) {
       const GatherMaps* lit =
           history.find(shadow.reference_index, shadow.reference_t, config().shadow_lag_tolerance_s);
-      batch = build_samples(shadow, p.normals_world, p.gather, lit, settings_->samples);
+      // The moving object under the light last estimated (the previous frame's k).
+      batch = build_samples(shadow, p.normals_world, p.gather, lit, settings_->samples,
+                            occluder_light_of(last, p.sun.direction_enu));
     }
     history.push(std::move(p.gather));
     return batch;

@@ -144,6 +144,7 @@ void read_estimate(TomlFields& f, PipelineConfig& c) {
   f.read("robust_refinement", c.robust_refinement);
   f.read("temporal_window_s", c.temporal_window_s);
   f.read("indirect_light", c.indirect_light);
+  f.read("occluder_unsunlit", c.occluder_unsunlit);
   f.read("gradient_sky", c.gradient_sky);
   f.read("gather_directions", c.gather_directions);
   f.read("gather_scale", c.gather_scale);

@@ -1,5 +1,7 @@
 #include "pipeline/sample_builder.hpp"
 
+#include "pipeline/occluder_radiance.hpp"
+
 #include "probeless/error.hpp"
 
 #include <opencv2/imgproc.hpp>
@@ -33,13 +35,14 @@ std::vector<cv::Point> distinct(const std::vector<cv::Point>& pixels, std::vecto
 }
 
 std::vector<HemisphereSample> gather(const std::vector<cv::Point>& pixels, const GatherMaps& maps,
-                                     const VskyConfig& config, const cv::Mat& occluder = cv::Mat()) {
+                                     const VskyConfig& config, const cv::Mat& occluder = cv::Mat(),
+                                     const cv::Mat& rgb = cv::Mat()) {
   std::vector<std::size_t> place;
   const std::vector<cv::Point> unique = distinct(pixels, place);
   // The fill colour of unseen ground belongs to the frame: computed once per maps.
   const std::vector<HemisphereSample> once =
-      gather_hemisphere(unique, maps.depth, maps.normals_world, maps.linear_rgb, maps.camera, maps.pose,
-                        config, maps.fill_rgb(), occluder);
+      gather_hemisphere(unique, maps.depth, maps.normals_world, rgb.empty() ? maps.linear_rgb : rgb,
+                        maps.camera, maps.pose, config, maps.fill_rgb(), occluder);
   std::vector<HemisphereSample> out;
   out.reserve(pixels.size());
   for (const std::size_t k : place) out.push_back(once[k]);
@@ -103,7 +106,7 @@ cv::Mat moving_object_extent(const cv::Mat& moving, const GatherMaps& now, const
 
 std::vector<ShadowSample> build_samples(const ShadowFrameResult& shadows, const cv::Mat& normals_world,
                                         const GatherMaps& now, const GatherMaps* lit,
-                                        const SampleBuilderConfig& config) {
+                                        const SampleBuilderConfig& config, const OccluderLight& light) {
   std::vector<ShadowSample> samples;
   const auto& obs = shadows.observations;
   if (obs.empty() || normals_world.empty()) return samples;
@@ -128,7 +131,17 @@ std::vector<ShadowSample> build_samples(const ShadowFrameResult& shadows, const 
       shadows.moving.empty()
           ? cv::Mat()
           : moving_object_extent(shadows.moving, now, lit, config.moving_spill_px, config.object_nearer_rel);
-  const auto g_now = gather(px_now, now, config.gather, extent);
+  // What the moving object sends towards its shadow: its unsunlit side. On
+  // all of the object's pixels, its stereo spill included: a ray stopped
+  // there is stopped by the object as the march sees it, and the spill's own
+  // colour is the sunlit background's.
+  const bool unsunlit = config.indirect && config.occluder_unsunlit && !extent.empty();
+  const cv::Mat object =
+      unsunlit ? moving_object_extent(shadows.moving, now, lit, 0, config.object_nearer_rel) : cv::Mat();
+  const cv::Mat rgb_now =
+      unsunlit ? unsunlit_radiance(now.linear_rgb, now.normals_world, object, now.camera, now.pose, light)
+               : cv::Mat();
+  const auto g_now = gather(px_now, now, config.gather, extent, rgb_now);
   std::vector<HemisphereSample> g_lit;
   if (lit) {
     for (const auto* o : chosen) px_lit.push_back(lit->to_map(o->x, o->y));

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "pipeline/gather_maps.hpp"
+#include "pipeline/occluder_radiance.hpp"
 #include "pipeline/static_depth.hpp"
 #include "probeless/geometry.hpp"
 #include "probeless/illumination.hpp"
@@ -26,6 +27,13 @@ struct SampleBuilderConfig {
   // lit frame's by this fraction: the static depth model's own tolerance for
   // "changed", so the object is what that model calls not static.
   float object_nearer_rel = StaticDepthConfig{}.tolerance_rel;
+  // The shadowed frame's gather takes the moving object's unsunlit radiance
+  // (unsunlit_radiance, under build_samples' OccluderLight) for its image's
+  // on all of the object's pixels (moving_object_extent without the spill
+  // left out): a shadow sees the side of its occluder away from the sun.
+  // Off by default: alone it moves k both ways over the public scenes
+  // (docs/estimator.md, "Wet-glossy-square's gathered G").
+  bool occluder_unsunlit = false;
 };
 
 // The moving object's depth extent per pixel of `now` (CV_32FC1 of its size,
@@ -48,9 +56,11 @@ cv::Mat moving_object_extent(const cv::Mat& moving, const GatherMaps& now, const
 // (the shadowed frame, moving object included) and in `lit` (the reference
 // frame; when null, the shadowed frame's values stand in for it). With the
 // shadow stage's moving mask, each sample's hidden_sky is the sky the moving
-// object hides in `now` (moving_object_extent).
+// object hides in `now` (moving_object_extent), and the indirect light the
+// shadowed frame gathers on the object is its radiance towards the shadow
+// under `light` (unsunlit_radiance; the image's own without an active light).
 std::vector<ShadowSample> build_samples(const ShadowFrameResult& shadows, const cv::Mat& normals_world,
                                         const GatherMaps& now, const GatherMaps* lit,
-                                        const SampleBuilderConfig& config);
+                                        const SampleBuilderConfig& config, const OccluderLight& light = {});
 
 }  // namespace probeless

@@ -224,5 +224,72 @@ TEST(SampleBuilder, SamplesCarryTheSkyTheMovingObjectHides) {
   EXPECT_EQ(with[0].vsky_shadowed, without[0].vsky_shadowed) << "V_sky is the gather's, with or without";
 }
 
+// The shadowed pixel's gather meets the body's side away from the sun: the
+// body's light in G is its image's times its unsunlit fraction, and nothing
+// changes without a moving object or a sun.
+TEST(SampleBuilder, TheShadowGathersTheMovingObjectsUnsunlitSide) {
+  MovedObject o;
+  Pose pose;
+  pose.R_world_from_camera = cv::Matx33d(1, 0, 0, 0, 0, 1, 0, -1, 0);  // camera z = north, y = down
+  o.now.pose = o.lit.pose = pose;
+  o.now.normals_world.setTo(cv::Scalar(0, -1, 0));  // every surface faces the camera (south)
+  o.lit.normals_world.setTo(cv::Scalar(0, -1, 0));
+  // A patch of up-facing ground gives the fill of the directions that leave the view.
+  o.now.normals_world(cv::Rect(90, 0, 10, 5)).setTo(cv::Scalar(0, 0, 1));
+  o.lit.normals_world(cv::Rect(90, 0, 10, 5)).setTo(cv::Scalar(0, 0, 1));
+  const cv::Rect body(40, 10, 8, 40);
+  o.now.linear_rgb(body).setTo(cv::Scalar(0.6, 0.5, 0.4));
+  ShadowFrameResult shadows;
+  shadows.compared = true;
+  ShadowObservation obs;
+  obs.x = 44, obs.y = 52;
+  obs.lit = {0.5f, 0.5f, 0.5f};
+  obs.shadow = {0.2f, 0.2f, 0.2f};
+  shadows.observations.push_back(obs);
+  SampleBuilderConfig cfg;
+  cfg.gather.directions = 128;
+  cfg.moving_spill_px = 0;
+  cfg.occluder_unsunlit = true;
+  OccluderLight light;
+  light.active = true;
+  light.sun_enu = cv::Vec3d(0, -std::cos(0.5), std::sin(0.5));  // in the south, behind the camera
+  light.k = {8, 5, 2};
+  light.ground_albedo = {0.3, 0.3, 0.3};
+
+  const auto without_object = build_samples(shadows, o.now.normals_world, o.now, &o.lit, cfg, light);
+  const auto image = build_samples(shadows, o.now.normals_world, o.now, &o.lit, cfg);
+  ASSERT_EQ(without_object.size(), 1u);
+  EXPECT_TRUE(same(without_object[0].indirect_shadowed, image[0].indirect_shadowed))
+      << "no moving mask: the image's radiance";
+  shadows.moving = o.moving;
+  const auto seen = build_samples(shadows, o.now.normals_world, o.now, &o.lit, cfg);
+  const auto unsunlit = build_samples(shadows, o.now.normals_world, o.now, &o.lit, cfg, light);
+  MovedObject black_body = o;
+  black_body.now.linear_rgb = o.now.linear_rgb.clone();
+  black_body.now.linear_rgb(body).setTo(cv::Scalar(0, 0, 0));
+  const auto black = build_samples(shadows, o.now.normals_world, black_body.now, &o.lit, cfg);
+  ASSERT_EQ(unsunlit.size(), 1u);
+  const double ns = light.sun_enu.dot(cv::Vec3d(0, -1, 0));
+  for (int c = 0; c < 3; ++c) {
+    const double k = light.k[static_cast<std::size_t>(c)];
+    const double shaded = 0.5 + 0.3 * (1 + k * light.sun_enu[2]) * 0.5;  // V + b of a vertical surface
+    const double f = shaded / (shaded + k * ns);
+    const double body_seen = seen[0].indirect_shadowed[c] - black[0].indirect_shadowed[c];
+    const double body_sent = unsunlit[0].indirect_shadowed[c] - black[0].indirect_shadowed[c];
+    ASSERT_GT(body_seen, 1e-3) << "the body is in the gather, channel " << c;
+    EXPECT_NEAR(body_sent, f * body_seen, 1e-5) << "channel " << c;
+    EXPECT_EQ(unsunlit[0].indirect_lit[c], seen[0].indirect_lit[c]) << "the lit frame is the image's";
+  }
+  EXPECT_EQ(unsunlit[0].vsky_shadowed, seen[0].vsky_shadowed);
+  // The spill left out of the hidden sky (2 px at each end of a row) is
+  // still the object's radiance.
+  cfg.moving_spill_px = 2;
+  const auto spilled = build_samples(shadows, o.now.normals_world, o.now, &o.lit, cfg, light);
+  EXPECT_TRUE(same(spilled[0].indirect_shadowed, unsunlit[0].indirect_shadowed));
+  cfg.occluder_unsunlit = false;  // the default
+  const auto off = build_samples(shadows, o.now.normals_world, o.now, &o.lit, cfg, light);
+  EXPECT_TRUE(same(off[0].indirect_shadowed, seen[0].indirect_shadowed));
+}
+
 }  // namespace
 }  // namespace probeless
