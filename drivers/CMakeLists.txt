@@ -1,7 +1,7 @@
 # Frame sources (frame_source.hpp, source_registry.hpp): the DeviceSource base,
 # the registry, and one folder per back end.
 probeless_stage(drivers
-  SOURCES base/device_source.cpp base/device_clock.cpp base/angle_history.cpp registry/source_registry.cpp
+  SOURCES base/device_source.cpp base/device_clock.cpp base/rig_file.cpp base/angle_history.cpp registry/source_registry.cpp
           replay/pacing_clock.cpp replay/replay_source.cpp replay/replay_kind.cpp
           encoder/quadrature_decoder.cpp encoder/encoder_angles.cpp encoder/encoder_settings.cpp
           encoder/usb_counter_report.cpp encoder/usb_encoder.cpp encoder/encoder_listing.cpp

@@ -2,23 +2,13 @@
 
 #include "aravis/aravis_settings.hpp"
 #include "aravis/aravis_source.hpp"
+#include "base/rig_file.hpp"
 #include "probeless/recording.hpp"
 
 #include <arv.h>
 
-#include <fstream>
-#include <sstream>
-
 namespace probeless::drivers {
 namespace {
-
-Rig load_rig(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "cannot read the rig file ([source.aravis] rig)");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_rig_json(text.str(), path);
-}
 
 std::vector<std::string> find_cameras() {
   arv_update_device_list();
@@ -39,11 +29,11 @@ SourceKind aravis_source_kind() {
       "aravis", "GigE Vision and USB3 Vision cameras through Aravis ([source.aravis] devices)",
       // --check-config also reads the rig file, so a wrong path shows before the camera is opened.
       [](const toml::table& options, const std::string& file) {
-        load_rig(parse_aravis_settings(options, file).rig_file);
+        load_rig_file(parse_aravis_settings(options, file).rig_file, "[source.aravis] rig");
       },
       [](const SourceSpec& spec, const std::string& file, SourceLogFn log) -> std::unique_ptr<FrameSource> {
         AravisSettings settings = parse_aravis_settings(spec.options, file);
-        Rig rig = load_rig(settings.rig_file);
+        Rig rig = load_rig_file(settings.rig_file, "[source.aravis] rig");
         return std::make_unique<AravisSource>(std::move(settings), std::move(rig), std::move(log));
       },
       find_cameras};

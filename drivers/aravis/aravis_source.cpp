@@ -10,17 +10,13 @@ namespace {
 // Exposure and gain are read back from the camera this often (auto exposure
 // changes them; reading costs a control-channel round trip).
 constexpr std::chrono::seconds kExposurePoll{1};
-// How long one camera of a pair is asked before the other one's turn.
-constexpr std::chrono::milliseconds kPairPoll{2};
-// Frames of one camera waiting for their mate before the oldest is discarded.
-constexpr std::size_t kMaxWaiting = 4;
 
 }  // namespace
 
 AravisSource::AravisSource(AravisSettings settings, Rig rig, SourceLogFn log)
     : DeviceSource(std::move(rig), settings.reconnect, std::move(log)),
       settings_(std::move(settings)),
-      pairer_(settings_.pair_tolerance_ns, kMaxWaiting) {
+      pairer_(settings_.pair_tolerance_ns, kMaxWaitingForMate) {
   if (settings_.fake_interface) arv_enable_interface("Fake");
 }
 

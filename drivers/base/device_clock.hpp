@@ -20,6 +20,12 @@
 
 namespace probeless::drivers {
 
+// The host's CLOCK_MONOTONIC now, in ns: the clock V4L2 buffers and GPIO edge
+// events are stamped with.
+std::int64_t monotonic_ns();
+// The host's UTC now (the system clock), as the frames' and events' TimePoint.
+TimePoint utc_now();
+
 class DeviceClock {
  public:
   TimePoint to_utc(std::int64_t device_ns, TimePoint host_received);

@@ -10,6 +10,7 @@
 // counted as unpaired.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <cstdlib>
 #include <deque>
@@ -19,6 +20,12 @@
 namespace probeless::drivers {
 
 enum class Side { Left = 0, Right = 1 };
+
+// A two-camera back end's polling: how long one camera of a pair is asked
+// before the other one's turn, and how many frames of one camera may wait for
+// their mate before the oldest is discarded.
+inline constexpr std::chrono::milliseconds kPairPoll{2};
+inline constexpr std::size_t kMaxWaitingForMate = 4;
 
 template <class T>
 class FramePairer {

@@ -1,15 +1,11 @@
 #include "encoder/encoder_angles.hpp"
 
+#include "base/device_clock.hpp"
+
 #include <ctime>
 
 namespace probeless::drivers {
 namespace {
-
-std::int64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 // Edge times are CLOCK_MONOTONIC; samples are stamped in UTC by the offset
 // between the two clocks when they are read (the host's clock, not the

@@ -1,5 +1,6 @@
 #include "encoder/libusb_transport.hpp"
 
+#include "base/device_clock.hpp"
 #include "encoder/usb_counter_report.hpp"
 
 #include <algorithm>
@@ -11,10 +12,6 @@ namespace {
 constexpr std::chrono::seconds kScanInterval{1};
 // Room for the largest report (8 counters) even on an endpoint that says less.
 constexpr int kMinBuffer = static_cast<int>(kCounterReportHeader) + 4 * 8;
-
-TimePoint utc_now() {
-  return std::chrono::time_point_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now());
-}
 
 std::string where(libusb_device* d) {
   return "bus " + std::to_string(libusb_get_bus_number(d)) + " device " +

@@ -1,5 +1,6 @@
 #include "v4l2/v4l2_device.hpp"
 
+#include "base/device_clock.hpp"
 #include "probeless/error.hpp"
 #include "probeless/frame_source.hpp"
 #include "probeless/image_file.hpp"
@@ -28,16 +29,6 @@ std::string fourcc_name(std::uint32_t f) {
 
 // The device is gone (unplugged, driver reset) rather than refusing a request.
 bool device_gone(int error) { return error == ENODEV || error == EIO || error == ENXIO || error == ENOENT; }
-
-TimePoint utc_now() {
-  return std::chrono::time_point_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now());
-}
-
-std::int64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 }  // namespace
 

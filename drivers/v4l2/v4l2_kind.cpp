@@ -1,23 +1,14 @@
 #include "v4l2/v4l2_kind.hpp"
 
+#include "base/rig_file.hpp"
 #include "probeless/recording.hpp"
 #include "v4l2/v4l2_source.hpp"
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 namespace probeless::drivers {
 namespace {
-
-Rig load_rig(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "cannot read the rig file ([source.v4l2] rig)");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_rig_json(text.str(), path);
-}
 
 std::vector<std::string> video_devices() {
   std::vector<std::string> found;
@@ -35,11 +26,11 @@ SourceKind v4l2_source_kind() {
       "v4l2",
       "V4L2 (UVC) cameras: one device with side by side views, or two ([source.v4l2] device or devices)",
       [](const toml::table& options, const std::string& file) {
-        load_rig(parse_v4l2_settings(options, file).rig_file);
+        load_rig_file(parse_v4l2_settings(options, file).rig_file, "[source.v4l2] rig");
       },
       [](const SourceSpec& spec, const std::string& file, SourceLogFn log) -> std::unique_ptr<FrameSource> {
         V4l2Settings settings = parse_v4l2_settings(spec.options, file);
-        Rig rig = load_rig(settings.rig_file);
+        Rig rig = load_rig_file(settings.rig_file, "[source.v4l2] rig");
         return std::make_unique<V4l2Source>(std::move(settings), std::move(rig), std::move(log));
       },
       video_devices};

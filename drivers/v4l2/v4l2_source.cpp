@@ -7,15 +7,6 @@
 #include <stdexcept>
 
 namespace probeless::drivers {
-namespace {
-
-// How long one device of a pair is asked before the other one's turn.
-constexpr std::chrono::milliseconds kPairPoll{2};
-// Frames of one device waiting for their mate before the oldest is discarded.
-constexpr std::size_t kMaxWaiting = 4;
-
-}  // namespace
-
 V4l2Settings parse_v4l2_settings(const toml::table& table, const std::string& file) {
   ConfigTable t(&table, "source.v4l2", file);
   V4l2Settings s;
@@ -59,7 +50,7 @@ V4l2Settings parse_v4l2_settings(const toml::table& table, const std::string& fi
 V4l2Source::V4l2Source(V4l2Settings settings, Rig rig, SourceLogFn log, std::shared_ptr<V4l2Io> io)
     : DeviceSource(std::move(rig), settings.reconnect, std::move(log)),
       settings_(std::move(settings)),
-      pairer_(settings_.pair_tolerance_ns, kMaxWaiting) {
+      pairer_(settings_.pair_tolerance_ns, kMaxWaitingForMate) {
   const bool pair = settings_.devices.size() == 2;
   const int width = settings_.width > 0 ? settings_.width : (pair ? 1 : 2) * this->rig().camera.width;
   const int height = settings_.height > 0 ? settings_.height : this->rig().camera.height;

@@ -1,7 +1,7 @@
 # One folder per back end (and for the shared base and registry).
 probeless_test(drivers_tests
   SOURCES replay/replay_source_test.cpp replay/pacing_clock_test.cpp base/device_source_test.cpp
-          base/device_clock_test.cpp registry/source_registry_test.cpp encoder/quadrature_decoder_test.cpp
+          base/device_clock_test.cpp base/rig_file_test.cpp registry/source_registry_test.cpp encoder/quadrature_decoder_test.cpp
           v4l2/v4l2_source_test.cpp base/angle_history_test.cpp base/frame_pairer_test.cpp encoder/encoder_settings_test.cpp
           encoder/usb_counter_report_test.cpp encoder/usb_encoder_test.cpp encoder/encoder_listing_test.cpp
   DEPENDS probeless_drivers probeless_sun)

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cstdlib>
+
 namespace probeless::drivers {
 namespace {
 
@@ -51,6 +54,18 @@ TEST(DeviceClock, StaysStrictlyIncreasingAcrossAResetAndABackwardsHostStep) {
   EXPECT_GT(b, a);
   const TimePoint c = clock.to_utc(40'000'000, kEpoch - milliseconds(960));
   EXPECT_GT(c, b);
+}
+
+TEST(MonotonicNs, IsTheSteadyClockOfTheHost) {
+  // CLOCK_MONOTONIC is what V4L2 and GPIO stamp events with; on Linux the
+  // steady clock reads it too, so the two agree to well within a second (a
+  // wall clock would differ by decades).
+  const std::int64_t a = monotonic_ns();
+  const auto steady =
+      std::chrono::duration_cast<nanoseconds>(std::chrono::steady_clock::now().time_since_epoch());
+  const std::int64_t b = monotonic_ns();
+  EXPECT_LE(a, b);
+  EXPECT_LT(std::llabs(steady.count() - a), 1'000'000'000LL);
 }
 
 }  // namespace
