@@ -35,24 +35,24 @@ double rotation_angle_deg(const cv::Matx33d& a, const cv::Matx33d& b) {
 // at 96 directions) and the stereo normals' own error of degrees.
 constexpr float kNormalTolerance = 0.01f;
 
-bool same_normal(const cv::Vec3f& a, const cv::Vec3f& b, float tol) {
+bool same_normal(const cv::Vec3f& a, const cv::Vec3f& b) {
   const bool fa = std::isfinite(a[0]), fb = std::isfinite(b[0]);
   if (fa != fb) return false;
-  return !fa ||
-         (std::abs(a[0] - b[0]) <= tol && std::abs(a[1] - b[1]) <= tol && std::abs(a[2] - b[2]) <= tol);
+  return !fa || (std::abs(a[0] - b[0]) <= kNormalTolerance && std::abs(a[1] - b[1]) <= kNormalTolerance &&
+                 std::abs(a[2] - b[2]) <= kNormalTolerance);
 }
 
 // Makes `fitted` the new normals: the old ones of `kept` where the fit moved
 // them by no more than the tolerance, the fit where it did; returns 1 there.
 // (Written into the fitted map, a new one, so no copy of the kept map is made.)
-cv::Mat keep_unchanged_normals(cv::Mat& fitted, const cv::Mat& kept, float tol) {
+cv::Mat keep_unchanged_normals(cv::Mat& fitted, const cv::Mat& kept) {
   cv::Mat changed(fitted.size(), CV_8U);
   for (int y = 0; y < fitted.rows; ++y) {
     cv::Vec3f* f = fitted.ptr<cv::Vec3f>(y);
     const cv::Vec3f* k = kept.ptr<cv::Vec3f>(y);
     uchar* out = changed.ptr<uchar>(y);
     for (int x = 0; x < fitted.cols; ++x) {
-      out[x] = !same_normal(f[x], k[x], tol);
+      out[x] = !same_normal(f[x], k[x]);
       if (!out[x]) f[x] = k[x];
     }
   }
@@ -115,7 +115,7 @@ bool StaticGeometryCache::update(const cv::Mat& static_depth, const Pose& pose) 
   depth_ = depth_.clone();
   static_depth.copyTo(depth_, changed);
   cv::Mat fitted = estimate_normals(depth_, camera_, pose_, normal_config_);
-  const cv::Mat normals_changed = keep_unchanged_normals(fitted, normals_, kNormalTolerance);
+  const cv::Mat normals_changed = keep_unchanged_normals(fitted, normals_);
   normals_ = std::move(fitted);
   const hemisphere::FieldUpdate done = field_->update(depth_, normals_, changed, normals_changed);
   vsky_ = field_->vsky();  // shared: the field replaces its map on update

@@ -1,5 +1,6 @@
 #include "pipeline/occluder_radiance.hpp"
 
+#include "geometry/synthetic_scene.hpp"
 #include "probeless/error.hpp"
 
 #include <gtest/gtest.h>
@@ -31,22 +32,10 @@ Illumination sunny() {
   return i;
 }
 
-CameraIntrinsics camera() {
-  CameraIntrinsics c;
-  c.width = 8;
-  c.height = 6;
-  c.fx = c.fy = 10;
-  c.cx = 3.5;
-  c.cy = 2.5;
-  return c;
-}
-
-// Camera z = north, y = down: it looks north, and the surface facing it faces south.
-Pose looking_north() {
-  Pose p;
-  p.R_world_from_camera = cv::Matx33d(1, 0, 0, 0, 0, 1, 0, -1, 0);
-  return p;
-}
+// 8 x 6 px, level, looking north (camera z = north, y = down): the surface
+// facing it faces south.
+CameraIntrinsics camera() { return test::test_camera(8, 6, 10); }
+Pose looking_north() { return test::looking_north(0, 0); }
 
 }  // namespace
 
