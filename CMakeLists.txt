@@ -63,6 +63,9 @@ foreach(stage recording geometry sun shadow estimate pipeline render publish cli
   target_link_libraries(probeless_core INTERFACE probeless_${stage})
 endforeach()
 
+if(PROBELESS_BUILD_TESTS OR PROBELESS_BUILD_BENCH)
+  probeless_build_paths_library()
+endif()
 if(PROBELESS_BUILD_TESTS)
   add_subdirectory(tests)
   add_subdirectory(web)

@@ -12,6 +12,8 @@
 #include <filesystem>
 #include <optional>
 
+#include "build_paths.hpp"
+
 namespace {
 
 using namespace probeless;
@@ -156,7 +158,7 @@ BENCHMARK(BM_NormalsWithReference)
 // beside the repository. Process CPU over all threads.
 void BM_NormalsOnDemoStereo(benchmark::State& state) {
   const std::filesystem::path demo =
-      std::filesystem::path(PROBELESS_SOURCE_DIR) / ".." / "shared" / "data" / "courtyard-demo";
+      probeless::test::source_dir() / ".." / "shared" / "data" / "courtyard-demo";
   if (!std::filesystem::exists(demo / "recording.json"))
     return state.SkipWithError("courtyard-demo not present");
   const char* presets[] = {"fast", "balanced", "accurate"};

@@ -19,12 +19,14 @@
 #include <set>
 #include <utility>
 
+#include "build_paths.hpp"
+
 namespace {
 
 using namespace probeless;
 
 const std::filesystem::path kDemo =
-    std::filesystem::path(PROBELESS_SOURCE_DIR) / ".." / "shared" / "data" / "courtyard-demo";
+    probeless::test::source_dir() / ".." / "shared" / "data" / "courtyard-demo";
 
 struct Demo {
   Rig rig;

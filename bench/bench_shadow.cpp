@@ -16,6 +16,8 @@
 #include <filesystem>
 #include <random>
 
+#include "build_paths.hpp"
+
 namespace {
 
 using namespace probeless;
@@ -107,8 +109,7 @@ struct DemoFrame {
 
 const std::vector<DemoFrame>* demo_frames() {
   static const std::vector<DemoFrame>* loaded = []() -> const std::vector<DemoFrame>* {
-    const auto dir =
-        std::filesystem::path(PROBELESS_SOURCE_DIR) / ".." / "shared" / "data" / "courtyard-demo";
+    const auto dir = probeless::test::source_dir() / ".." / "shared" / "data" / "courtyard-demo";
     if (!std::filesystem::exists(dir / "recording.json")) return nullptr;
     const RecordingReader reader(dir);
     const PipelineConfig config = preset_config("fast");

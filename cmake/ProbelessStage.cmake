@@ -22,12 +22,20 @@ function(probeless_test NAME)
   # namespace under short names (prepared, error_of, FrameFixture) that its
   # neighbours reuse with other meanings.
   set_target_properties(${NAME} PROPERTIES UNITY_BUILD OFF)
-  target_link_libraries(${NAME} PRIVATE ${ARG_DEPENDS} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_link_libraries(${NAME} PRIVATE ${ARG_DEPENDS} probeless_build_paths GTest::gtest GTest::gtest_main
+                                        GTest::gmock)
   target_include_directories(${NAME} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
-  target_compile_definitions(${NAME} PRIVATE
-    PROBELESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    PROBELESS_BINARY_DIR="${PROJECT_BINARY_DIR}")
   include(GoogleTest)
   gtest_discover_tests(${NAME} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "PROBELESS_BINARY_DIR=${PROJECT_BINARY_DIR}")
+endfunction()
+
+# probeless_build_paths: source_dir() and binary_dir() for the tests and the
+# benchmarks (tests/build_paths.hpp). One generated file holds the absolute
+# paths, so no other object's compile flags name the tree (a compiler cache
+# then shares the tests' objects between checkouts).
+function(probeless_build_paths_library)
+  configure_file(${PROJECT_SOURCE_DIR}/cmake/build_paths.cpp.in ${PROJECT_BINARY_DIR}/build_paths.cpp @ONLY)
+  add_library(probeless_build_paths STATIC ${PROJECT_BINARY_DIR}/build_paths.cpp)
+  target_include_directories(probeless_build_paths PUBLIC ${PROJECT_SOURCE_DIR}/tests)
 endfunction()

@@ -8,6 +8,8 @@
 #include <random>
 #include <string>
 
+#include "build_paths.hpp"
+
 namespace probeless::test {
 
 // A fresh directory under the system temp dir, removed when the object dies.
@@ -34,8 +36,7 @@ class TempDir {
 // The path-traced demo recording beside the repository (../shared/data/courtyard-demo),
 // or empty when this checkout has no shared/ folder beside it.
 inline std::filesystem::path courtyard_demo() {
-  const std::filesystem::path p =
-      std::filesystem::path(PROBELESS_SOURCE_DIR) / ".." / "shared" / "data" / "courtyard-demo";
+  const std::filesystem::path p = probeless::test::source_dir() / ".." / "shared" / "data" / "courtyard-demo";
   return std::filesystem::exists(p / "recording.json") ? p : std::filesystem::path{};
 }
 

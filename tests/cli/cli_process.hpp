@@ -1,13 +1,15 @@
 // The built `probeless` tool as a child process (stdout and stderr to a file).
 #pragma once
 
+#include "build_paths.hpp"
 #include "service/daemon_process.hpp"
 
 namespace probeless::test {
 
 inline std::filesystem::path probeless_cli_path() {
   const char* env = std::getenv("PROBELESS_BINARY_DIR");
-  return std::filesystem::path(env && *env ? env : PROBELESS_BINARY_DIR) / "src" / "cli" / "probeless";
+  return (env && *env ? std::filesystem::path(env) : probeless::test::binary_dir()) / "src" / "cli" /
+         "probeless";
 }
 
 // Runs `probeless args...` to completion; the exit code and everything it printed.

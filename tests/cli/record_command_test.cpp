@@ -11,6 +11,8 @@
 #include <fstream>
 #include <string>
 
+#include "build_paths.hpp"
+
 namespace probeless {
 namespace {
 
@@ -20,7 +22,7 @@ struct ToolRun {
 };
 
 ToolRun probeless_tool(const std::string& args) {
-  const auto tool = std::filesystem::path(PROBELESS_BINARY_DIR) / "src" / "cli" / "probeless";
+  const auto tool = probeless::test::binary_dir() / "src" / "cli" / "probeless";
   ToolRun r;
   FILE* pipe = popen((tool.string() + " " + args + " 2>&1").c_str(), "r");
   if (!pipe) return r;

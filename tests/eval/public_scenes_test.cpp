@@ -11,6 +11,8 @@
 #include <ostream>
 #include <string>
 
+#include "build_paths.hpp"
+
 namespace probeless {
 namespace {
 
@@ -91,7 +93,7 @@ const SceneFloors kScenes[] = {
 void PrintTo(const SceneFloors& f, std::ostream* os) { *os << f.name; }
 
 std::filesystem::path scene_dir(const std::string& name) {
-  return std::filesystem::path(PROBELESS_SOURCE_DIR) / ".." / "shared" / "data" / name;
+  return probeless::test::source_dir() / ".." / "shared" / "data" / name;
 }
 
 double number(const nlohmann::json& j, const char* key) {

@@ -6,6 +6,8 @@
 
 #include <fstream>
 
+#include "build_paths.hpp"
+
 namespace probeless {
 namespace {
 
@@ -199,7 +201,7 @@ TEST(ServiceConfig, LoadReportsSyntaxErrorsWithTheLine) {
 }
 
 TEST(ServiceConfig, TheShippedExampleIsValid) {
-  const auto example = std::filesystem::path(PROBELESS_SOURCE_DIR) / "config" / "probeless.toml";
+  const auto example = probeless::test::source_dir() / "config" / "probeless.toml";
   const ServiceConfig c = load_service_config(example);
   EXPECT_EQ(c.service.socket, kDefaultSocketPath);
   EXPECT_EQ(c.service.tcp_address, "127.0.0.1");  // loopback unless configured otherwise

@@ -19,11 +19,14 @@
 #include <thread>
 #include <vector>
 
+#include "build_paths.hpp"
+
 namespace probeless::test {
 
 inline std::filesystem::path probelessd_path() {
   const char* env = std::getenv("PROBELESS_BINARY_DIR");
-  return std::filesystem::path(env && *env ? env : PROBELESS_BINARY_DIR) / "src" / "service" / "probelessd";
+  return (env && *env ? std::filesystem::path(env) : probeless::test::binary_dir()) / "src" / "service" /
+         "probelessd";
 }
 
 class DaemonProcess {

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "build_paths.hpp"
+
 namespace probeless {
 namespace {
 
@@ -65,7 +67,7 @@ struct FixtureRow {
 };
 
 std::vector<FixtureRow> read_fixture() {
-  std::ifstream in(std::string(PROBELESS_SOURCE_DIR) + "/tests/sun/solar_fixture.csv");
+  std::ifstream in(probeless::test::source_dir() / "tests" / "sun" / "solar_fixture.csv");
   std::vector<FixtureRow> rows;
   std::string line;
   std::getline(in, line);  // header

@@ -14,12 +14,12 @@
 #include <fstream>
 #include <string>
 
+#include "build_paths.hpp"
+
 namespace probeless {
 namespace {
 
-std::filesystem::path tool() {
-  return std::filesystem::path(PROBELESS_BINARY_DIR) / "src" / "cli" / "probeless";
-}
+std::filesystem::path tool() { return probeless::test::binary_dir() / "src" / "cli" / "probeless"; }
 
 struct ToolRun {
   int status;
