@@ -1,5 +1,6 @@
 // Micro-benchmarks of the geometry stage at 640x480 on a synthetic ground-and-wall scene.
 #include "probeless/geometry.hpp"
+#include "probeless/mat_pool.hpp"
 #include "probeless/pipeline_config.hpp"
 #include "probeless/recording.hpp"
 #include "probeless/stage_configs.hpp"
@@ -7,6 +8,9 @@
 #include <benchmark/benchmark.h>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include <malloc.h>
+#include <sys/resource.h>
 
 #include <cmath>
 #include <filesystem>
@@ -172,6 +176,75 @@ void BM_NormalsOnDemoStereo(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(estimate_normals(depth, rig.camera, rig.pose, normals).data);
 }
 BENCHMARK(BM_NormalsOnDemoStereo)->DenseRange(0, 2)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+
+// Minor page faults of this process so far (first touches of fresh pages).
+double minor_faults() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_minflt);
+}
+
+// Frame 6 of the public demo recording and the preset range(0) selects (0
+// fast, 1 balanced, 2 accurate); nullopt when the recording is not beside
+// the repository.
+struct DemoFrame {
+  Frame frame;
+  Rig rig;
+  PipelineConfig config;
+};
+// Also fixes glibc's mmap threshold at 128 kB as a Pipeline does
+// (bound_heap_growth, pipeline.cpp), so that a fresh map larger than that is
+// a fresh mapping whose pages fault in, as in the pipeline (for every
+// benchmark after this one in the same process too).
+std::optional<DemoFrame> demo_frame(int preset) {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+#endif
+  const std::filesystem::path demo =
+      probeless::test::source_dir() / ".." / "shared" / "data" / "courtyard-demo";
+  if (!std::filesystem::exists(demo / "recording.json")) return std::nullopt;
+  const char* presets[] = {"fast", "balanced", "accurate"};
+  const RecordingReader reader(demo);
+  return DemoFrame{reader.load(std::min<std::size_t>(6, reader.size() - 1)), reader.rig(),
+                   preset_config(presets[preset])};
+}
+
+// The pipeline's per-frame disparity of a demo frame (the preset's matcher
+// at the pipeline's 96 px search). Counter: minor page faults per call.
+void BM_DisparityOnDemo(benchmark::State& state) {
+  const std::optional<DemoFrame> d = demo_frame(static_cast<int>(state.range(0)));
+  if (!d) return state.SkipWithError("courtyard-demo not present");
+  const DisparityConfig config = disparity_config(d->config);
+  benchmark::DoNotOptimize(compute_disparity(d->frame.left, d->frame.right, config).data);  // warm-up
+  const double before = minor_faults();
+  for (auto _ : state)
+    benchmark::DoNotOptimize(compute_disparity(d->frame.left, d->frame.right, config).data);
+  state.counters["faults"] = (minor_faults() - before) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_DisparityOnDemo)->DenseRange(0, 2)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+
+// The pipeline's "geometry" stage on a demo frame's disparity: depth and
+// normals into buffers recycled through a MatPool, as prepare_stages does
+// (the frame's maps are let go before the next call, as a finished frame's
+// are). Counter: minor page faults per call.
+void BM_GeometryStageOnDemo(benchmark::State& state) {
+  const std::optional<DemoFrame> d = demo_frame(static_cast<int>(state.range(0)));
+  if (!d) return state.SkipWithError("courtyard-demo not present");
+  const cv::Mat disparity = compute_disparity(d->frame.left, d->frame.right, disparity_config(d->config));
+  const NormalConfig normals = normal_config(d->config);
+  MatPool pool(8);
+  const auto stage = [&] {
+    const cv::Mat depth = depth_from_disparity(disparity, d->rig.camera, pool.take(disparity.size(), CV_32F));
+    const cv::Mat n =
+        estimate_normals(depth, d->rig.camera, d->rig.pose, normals, pool.take(depth.size(), CV_32FC3));
+    benchmark::DoNotOptimize(n.data);
+  };
+  stage();  // warm-up: the pool's buffers and the fit's scratch
+  const double before = minor_faults();
+  for (auto _ : state) stage();
+  state.counters["faults"] = (minor_faults() - before) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_GeometryStageOnDemo)->DenseRange(0, 2)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
 
 // CPU time over all threads (MeasureProcessCPUTime): the marchers run in parallel.
 // range(2) = 1: the fill colour is computed once by the caller (as the pipeline can).

@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -44,19 +45,18 @@ DisparityConfig DisparityConfig::accurate() {
 
 namespace {
 
-cv::Mat to_grey(const cv::Mat& img, const char* which) {
+// The grey image: converted into `scratch` (3 channels) or the input itself
+// (1 channel; never assigned to `scratch`, which later calls write into).
+cv::Mat to_grey(const cv::Mat& img, const char* which, cv::Mat& scratch) {
   if (img.empty()) throw InputError("compute_disparity", 0, std::string(which) + " image is empty");
   if (img.depth() != CV_8U)
     throw InputError("compute_disparity", 0,
                      std::string(which) + " image must be 8-bit, got depth " + std::to_string(img.depth()));
-  cv::Mat grey;
-  if (img.channels() == 3)
-    cv::cvtColor(img, grey, cv::COLOR_RGB2GRAY);
-  else if (img.channels() == 1)
-    grey = img;
-  else
+  if (img.channels() == 1) return img;
+  if (img.channels() != 3)
     throw InputError("compute_disparity", 0, std::string(which) + " image must have 1 or 3 channels");
-  return grey;
+  cv::cvtColor(img, scratch, cv::COLOR_RGB2GRAY);
+  return scratch;
 }
 
 int odd_at_least(int v, int lo) {
@@ -64,10 +64,15 @@ int odd_at_least(int v, int lo) {
   return v % 2 == 0 ? v + 1 : v;
 }
 
-// Matcher for the matching resolution; the search range is rounded up to the
-// multiple of 16 that OpenCV requires.
+// The search range at the matching resolution, rounded up to the multiple of
+// 16 that OpenCV requires.
+int matching_range(const DisparityConfig& c) {
+  return std::max(16, ((c.num_disparities / c.downscale + 15) / 16) * 16);
+}
+
+// Matcher for the matching resolution.
 cv::Ptr<cv::StereoMatcher> make_matcher(const DisparityConfig& c) {
-  const int num = std::max(16, ((c.num_disparities / c.downscale + 15) / 16) * 16);
+  const int num = matching_range(c);
   const int min_d = c.min_disparity / c.downscale;
   if (c.method == DisparityConfig::Method::BM) {
     auto bm = cv::StereoBM::create(num, odd_at_least(c.block_size, 5));
@@ -89,9 +94,47 @@ cv::Ptr<cv::StereoMatcher> make_matcher(const DisparityConfig& c) {
                                 c.speckle_window, c.speckle_range_px * 16, mode);
 }
 
-// OpenCV fixed-point disparity (1/16 px) to float pixels, invalid -> NaN.
-cv::Mat fixed_to_float(const cv::Mat& fixed16, int min_disparity) {
-  cv::Mat out(fixed16.size(), CV_32F);
+// What make_matcher's matcher depends on: equal keys give matchers that
+// compute the same disparities.
+using MatcherKey = std::array<int, 12>;
+MatcherKey matcher_key(const DisparityConfig& c) {
+  return {static_cast<int>(c.method),
+          matching_range(c),
+          c.min_disparity / c.downscale,
+          c.block_size,
+          c.uniqueness_ratio,
+          c.texture_threshold,
+          c.prefilter_cap,
+          c.speckle_window,
+          c.speckle_range_px,
+          c.lr_max_diff_px,
+          c.p1,
+          c.p2};
+}
+
+// Per-thread buffers of compute_disparity, reused from call to call (same
+// sizes every frame, so no fresh pages to fault in), and the matcher, kept
+// while the settings stay (OpenCV's matchers keep their speckle filter's
+// scratch between calls; the disparities do not depend on what a matcher
+// computed before). None of these maps is ever handed to the caller.
+struct DisparityScratch {
+  cv::Mat left_grey, right_grey, left_small, right_small, left_padded, right_padded, fixed, disp;
+  MatcherKey key{};
+  cv::Ptr<cv::StereoMatcher> matcher;
+
+  cv::StereoMatcher& matcher_for(const DisparityConfig& c) {
+    if (!matcher || key != matcher_key(c)) {
+      matcher = make_matcher(c);
+      key = matcher_key(c);
+    }
+    return *matcher;
+  }
+};
+
+// OpenCV fixed-point disparity (1/16 px) to float pixels, invalid -> NaN, into
+// `out` (its buffer kept when it fits); returns out.
+cv::Mat fixed_to_float(const cv::Mat& fixed16, int min_disparity, cv::Mat& out) {
+  out.create(fixed16.size(), CV_32F);
   const short invalid_below = static_cast<short>((min_disparity - 1) * 16);
   for (int y = 0; y < fixed16.rows; ++y) {
     const short* s = fixed16.ptr<short>(y);
@@ -106,8 +149,8 @@ cv::Mat fixed_to_float(const cv::Mat& fixed16, int min_disparity) {
 // both images on the left by that much lets every real pixel search; matches
 // that point into the padding (x - d < 0: the point is outside the right view)
 // are dropped afterwards.
-cv::Mat pad_left(const cv::Mat& img, int pad) {
-  cv::Mat out;
+// Into `out` (its buffer kept when it fits); returns out.
+cv::Mat pad_left(const cv::Mat& img, int pad, cv::Mat& out) {
   cv::copyMakeBorder(img, out, 0, 0, pad, 0, cv::BORDER_CONSTANT, cv::Scalar::all(0));
   return out;
 }
@@ -126,12 +169,12 @@ void drop_out_of_view(cv::Mat& disp) {
 // (the mirrored image's first) are matched too.
 cv::Mat right_view_disparity(cv::StereoMatcher& matcher, const cv::Mat& left, const cv::Mat& right, int min_d,
                              int pad) {
-  cv::Mat left_m, right_m, fixed;
+  cv::Mat left_m, right_m, left_mp, right_mp, fixed, disp;
   cv::flip(left, left_m, 1);
   cv::flip(right, right_m, 1);
-  matcher.compute(pad > 0 ? pad_left(right_m, pad) : right_m, pad > 0 ? pad_left(left_m, pad) : left_m,
-                  fixed);
-  cv::Mat disp = fixed_to_float(fixed, min_d);
+  matcher.compute(pad > 0 ? pad_left(right_m, pad, right_mp) : right_m,
+                  pad > 0 ? pad_left(left_m, pad, left_mp) : left_m, fixed);
+  fixed_to_float(fixed, min_d, disp);
   if (pad > 0) disp = disp(cv::Rect(pad, 0, right.cols, right.rows)).clone();
   cv::flip(disp, disp, 1);
   return disp;
@@ -210,8 +253,9 @@ void fill_row_gaps(cv::Mat& disp, int max_gap, float max_diff) {
 }  // namespace
 
 cv::Mat compute_disparity(const cv::Mat& left_rgb, const cv::Mat& right_rgb, const DisparityConfig& config) {
-  cv::Mat left = to_grey(left_rgb, "left");
-  cv::Mat right = to_grey(right_rgb, "right");
+  thread_local DisparityScratch scratch;
+  const cv::Mat left = to_grey(left_rgb, "left", scratch.left_grey);
+  const cv::Mat right = to_grey(right_rgb, "right", scratch.right_grey);
   if (left.size() != right.size())
     throw InputError("compute_disparity", 0, "left and right images differ in size");
   if (config.downscale < 1 || config.downscale > 8)
@@ -225,26 +269,28 @@ cv::Mat compute_disparity(const cv::Mat& left_rgb, const cv::Mat& right_rgb, con
   cv::Mat l = left, r = right;
   if (s > 1) {
     const cv::Size small(std::max(1, left.cols / s), std::max(1, left.rows / s));
-    cv::resize(left, l, small, 0, 0, cv::INTER_AREA);
-    cv::resize(right, r, small, 0, 0, cv::INTER_AREA);
+    cv::resize(left, scratch.left_small, small, 0, 0, cv::INTER_AREA);
+    cv::resize(right, scratch.right_small, small, 0, 0, cv::INTER_AREA);
+    l = scratch.left_small;
+    r = scratch.right_small;
   }
 
-  auto matcher = make_matcher(config);
+  cv::StereoMatcher& matcher = scratch.matcher_for(config);
   const int min_d = config.min_disparity / s;
-  const int pad =
-      config.pad_left ? std::max(0, matcher->getMinDisparity() + matcher->getNumDisparities()) : 0;
-  const cv::Mat lp = pad > 0 ? pad_left(l, pad) : l, rp = pad > 0 ? pad_left(r, pad) : r;
-  cv::Mat fixed_left;
-  matcher->compute(lp, rp, fixed_left);
-  cv::Mat disp = fixed_to_float(fixed_left, min_d);
-  if (config.wls) densify(disp, *matcher, lp, rp, min_d, pad, config);
+  const int pad = config.pad_left ? std::max(0, matcher.getMinDisparity() + matcher.getNumDisparities()) : 0;
+  const cv::Mat lp = pad > 0 ? pad_left(l, pad, scratch.left_padded) : l,
+                rp = pad > 0 ? pad_left(r, pad, scratch.right_padded) : r;
+  matcher.compute(lp, rp, scratch.fixed);
+  cv::Mat disp = fixed_to_float(scratch.fixed, min_d, scratch.disp);
+  if (config.wls) densify(disp, matcher, lp, rp, min_d, pad, config);
+  // The real image's columns, edited in place (the scratch is this call's).
   if (pad > 0) {
-    disp = disp(cv::Rect(pad, 0, l.cols, l.rows)).clone();
+    disp = disp(cv::Rect(pad, 0, l.cols, l.rows));
     drop_out_of_view(disp);
   }
   fill_row_gaps(disp, config.fill_gaps_px / s, 1.0f);
 
-  if (s == 1) return disp;
+  if (s == 1) return disp.clone();  // the caller's own map
   return upsample_disparity(disp, left.size(), s);
 }
 

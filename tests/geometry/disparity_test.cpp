@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 namespace probeless {
@@ -204,6 +205,42 @@ TEST(Disparity, BlankImagesGiveNoDisparityNotACrash) {
   bm.block_size = 9;
   const cv::Mat disp = compute_disparity(blank, blank, bm);
   EXPECT_LT(cv::countNonZero(disp == disp), 0.05 * disp.total());
+}
+
+// Bit for bit (NaN included): the same size and the same bytes.
+bool same_bits(const cv::Mat& a, const cv::Mat& b) {
+  if (a.size() != b.size() || a.type() != b.type()) return false;
+  for (int y = 0; y < a.rows; ++y)
+    if (std::memcmp(a.ptr(y), b.ptr(y), a.cols * a.elemSize()) != 0) return false;
+  return true;
+}
+
+// compute_disparity keeps its scratch maps and matcher between calls: a call
+// after others (other settings, sizes, grey input) gives the same map as the
+// first, a returned map is the caller's own (later calls leave it as it
+// was), and a grey input is read, not written.
+TEST(Disparity, RepeatedCallsGiveTheSameMapsAndOwnBuffers) {
+  const Pair a = textured_pair(6.3), b = textured_pair(3.7, 200, 150);
+  cv::Mat grey_left, grey_right;
+  cv::cvtColor(a.left, grey_left, cv::COLOR_RGB2GRAY);
+  cv::cvtColor(a.right, grey_right, cv::COLOR_RGB2GRAY);
+  const cv::Mat grey_left_before = grey_left.clone();
+  for (const DisparityConfig& c : {DisparityConfig::fast(), DisparityConfig::balanced()}) {
+    const cv::Mat first = compute_disparity(a.left, a.right, c);
+    const cv::Mat first_copy = first.clone();
+    DisparityConfig other = c;
+    other.block_size = 7;
+    const cv::Mat between = compute_disparity(b.left, b.right, other);
+    const cv::Mat from_grey = compute_disparity(grey_left, grey_right, c);
+    const cv::Mat again = compute_disparity(a.left, a.right, c);
+    EXPECT_TRUE(same_bits(first, again));
+    EXPECT_TRUE(same_bits(first, from_grey));
+    EXPECT_TRUE(same_bits(first, first_copy));  // not written by the later calls
+    EXPECT_NE(first.data, again.data);
+    EXPECT_NE(between.data, again.data);
+    EXPECT_GT(cv::countNonZero(first == first), first.total() / 2);  // a real map, not all NaN
+  }
+  EXPECT_TRUE(same_bits(grey_left, grey_left_before));
 }
 
 TEST(Disparity, BadInputIsAnInputError) {
