@@ -2,7 +2,10 @@
 #include "probeless/error.hpp"
 #include "probeless/geometry.hpp"
 
+#include <opencv2/core/hal/intrin.hpp>
+
 #include <cmath>
+#include <limits>
 #include <utility>
 
 namespace probeless {
@@ -28,10 +31,21 @@ cv::Mat depth_from_disparity(const cv::Mat& disparity, const CameraIntrinsics& c
   const float fb = static_cast<float>(camera.fx * camera.baseline_m);
   cv::Mat depth = std::move(out);
   depth.create(disparity.size(), CV_32F);  // keeps out's buffer when it fits
+  const float inf = std::numeric_limits<float>::infinity();
+  const cv::v_float32 vfb = cv::vx_setall_f32(fb), vzero = cv::vx_setzero_f32(),
+                      vinf = cv::vx_setall_f32(inf), vnan = cv::vx_setall_f32(NAN);
+  const int lanes = cv::v_float32::nlanes;
   for (int y = 0; y < disparity.rows; ++y) {
     const float* d = disparity.ptr<float>(y);
     float* z = depth.ptr<float>(y);
-    for (int x = 0; x < disparity.cols; ++x) {
+    int x = 0;
+    // A row of lanes at a time: the same IEEE division as the tail's, and the
+    // same tests (0 < v < Inf is v > 0 && isfinite(v); likewise for the depth).
+    for (; x + lanes <= disparity.cols; x += lanes) {
+      const cv::v_float32 v = cv::vx_load(d + x), zz = vfb / v;
+      cv::v_store(z + x, cv::v_select((v > vzero) & (v < vinf) & (zz > vzero) & (zz < vinf), zz, vnan));
+    }
+    for (; x < disparity.cols; ++x) {
       const float v = d[x];
       // v > 0 is false for NaN; Inf disparity gives 0 depth, which is no depth either.
       const float zz = v > 0 && std::isfinite(v) ? fb / v : NAN;

@@ -114,6 +114,57 @@ void cell_moments(const cv::Mat& w, int x0, int x1, int y0, int y1, double cx, d
   std::copy(acc, acc + kMoments, o);
 }
 
+// cell_moments of two cells side by side, each full (cell x cell pixels),
+// starting at columns xa and xb: lane 0 sums the first, lane 1 the second,
+// each lane the same double operations in the same order as cell_moments'
+// (IEEE double lanes, no fused multiply-add), so the same bits.
+void cell_moments_x2(const cv::Mat& w, int xa, int xb, int cell, int y0, int y1, double cx, double cy,
+                     double* oa, double* ob) {
+  using V = cv::v_float64x2;
+  const V zero = cv::v_setzero_f64(), one = cv::v_setall_f64(1.0), vcx = cv::v_setall_f64(cx);
+  V acc[kMoments];
+  for (V& a : acc) a = zero;
+  for (int y = y0; y < y1; ++y) {
+    const float* r = w.ptr<float>(y);
+    const V v = cv::v_setall_f64(y - cy);
+    V n = zero, su = zero, suu = zero, sw = zero, suw = zero, sww = zero;
+    for (int i = 0; i < cell; ++i) {
+      const V d(static_cast<double>(r[xa + i]), static_cast<double>(r[xb + i]));
+      const V valid = d == d;
+      const V u = cv::v_select(valid, V(xa + i, xb + i) - vcx, zero), dv = cv::v_select(valid, d, zero);
+      n = n + cv::v_select(valid, one, zero);
+      su = su + u;
+      suu = suu + u * u;
+      sw = sw + dv;
+      suw = suw + u * dv;
+      sww = sww + dv * dv;
+    }
+    const V sums[kMoments] = {n, su, n * v, suu, su * v, n * v * v, sw, suw, sw * v, sww};
+    for (int k = 0; k < kMoments; ++k) acc[k] = acc[k] + sums[k];
+  }
+  for (int k = 0; k < kMoments; ++k) {
+    double lanes[2];
+    cv::v_store(lanes, acc[k]);
+    oa[k] = lanes[0];
+    ob[k] = lanes[1];
+  }
+}
+
+// The moment sums of the cells of grid row gy into out (kMoments per cell),
+// and their pixel counts: full cells two at a time, the rest one by one.
+void cell_row_moments(const cv::Mat& w, int cell, int gy, int cols, double cx, double cy, double* out,
+                      int* pixels) {
+  const int y0 = gy * cell, y1 = std::min(w.rows, (gy + 1) * cell);
+  const int full = y1 - y0 == cell ? w.cols / cell : 0;  // cells of cell x cell pixels in this row
+  int gx = 0;
+  for (; gx + 2 <= full; gx += 2)
+    cell_moments_x2(w, gx * cell, (gx + 1) * cell, cell, y0, y1, cx, cy, out + gx * kMoments,
+                    out + (gx + 1) * kMoments);
+  for (; gx < cols; ++gx)
+    cell_moments(w, gx * cell, std::min(w.cols, (gx + 1) * cell), y0, y1, cx, cy, out + gx * kMoments);
+  for (gx = 0; gx < cols; ++gx) pixels[gx] = static_cast<int>(out[gx * kMoments]);
+}
+
 void cell_integral(const cv::Mat& w, int cell, double cx, double cy, CellIntegral& ci) {
   ci.cols = (w.cols + cell - 1) / cell;
   ci.rows = (w.rows + cell - 1) / cell;
@@ -124,12 +175,7 @@ void cell_integral(const cv::Mat& w, int cell, double cx, double cy, CellIntegra
   cv::parallel_for_(cv::Range(0, ci.rows), [&](const cv::Range& range) {
     for (int gy = range.start; gy < range.end; ++gy) {
       double* out = &ci.I[(static_cast<std::size_t>(gy + 1) * W + 1) * kMoments];
-      const int y0 = gy * cell, y1 = std::min(w.rows, (gy + 1) * cell);
-      for (int gx = 0; gx < ci.cols; ++gx) {
-        double* o = out + gx * kMoments;
-        cell_moments(w, gx * cell, std::min(w.cols, (gx + 1) * cell), y0, y1, cx, cy, o);
-        ci.pixels[static_cast<std::size_t>(gy) * ci.cols + gx] = static_cast<int>(o[0]);
-      }
+      cell_row_moments(w, cell, gy, ci.cols, cx, cy, out, &ci.pixels[static_cast<std::size_t>(gy) * ci.cols]);
       // Integrate along the row (each row on its own, while it is in cache): a
       // running sum held in registers, each element the same one addition
       // (cell + prefix of the cells before it) as an in-place prefix sum.

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <limits>
 
 namespace probeless {
@@ -23,6 +24,30 @@ TEST(DepthFromDisparity, InvertsFxBaseline) {
   const cv::Mat z = depth_from_disparity(disp, cam);
   EXPECT_NEAR(z.at<float>(0, 0), cam.fx * cam.baseline_m / 10, 1e-5);
   for (int i = 1; i < 6; ++i) EXPECT_TRUE(std::isnan(z.at<float>(i / 3, i % 3))) << i;
+}
+
+// Every pixel, in the vector body and in the row's tail (37 columns), bit for
+// bit what the per-pixel definition gives: fx B / d where d and the depth are
+// positive and finite, else NaN (0, negative, NaN, Inf, denormal, huge).
+TEST(DepthFromDisparity, EveryPixelIsThePerPixelDefinition) {
+  const auto cam = test::test_camera();
+  const float specials[] = {
+      0.0f,   -0.0f, -3.0f, NAN, INFINITY, -INFINITY, std::numeric_limits<float>::denorm_min(),
+      1e-30f, 3e38f, 0.25f};
+  cv::Mat disp(5, 37, CV_32F);
+  cv::RNG(11).fill(disp, cv::RNG::UNIFORM, 0.01, 120.0);
+  for (int i = 0; i < disp.rows * disp.cols; i += 3)
+    disp.at<float>(i / disp.cols, i % disp.cols) = specials[(i / 3) % std::size(specials)];
+  const cv::Mat z = depth_from_disparity(disp, cam);
+  const float fb = static_cast<float>(cam.fx * cam.baseline_m);
+  for (int y = 0; y < disp.rows; ++y)
+    for (int x = 0; x < disp.cols; ++x) {
+      const float v = disp.at<float>(y, x);
+      const float q = v > 0 && std::isfinite(v) ? fb / v : NAN;
+      const float want = std::isfinite(q) && q > 0 ? q : NAN;
+      const float got = z.at<float>(y, x);
+      EXPECT_EQ(std::memcmp(&got, &want, sizeof got), 0) << "at " << x << "," << y << " d = " << v;
+    }
 }
 
 TEST(DepthFromDisparity, WritesIntoAGivenBufferOfTheRightShape) {
