@@ -8,6 +8,7 @@
 #include "../tests/estimate/synthetic_samples.hpp"
 #include "estimate/accumulator.hpp"
 #include "estimate/refine.hpp"
+#include "estimate/residual_cache.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -141,6 +142,26 @@ void BM_EstimateRefineFit(benchmark::State& state) {
   state.SetLabel(std::to_string(fit_set.size()) + " samples");
 }
 BENCHMARK(BM_EstimateRefineFit)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
+
+// The judging pass: every candidate's three residuals under one fit (the
+// residual cache's miss), over the screened samples of one recording-like
+// frame (the window's candidates are at most max_candidates = 2000 of them).
+void BM_EstimateCandidateResiduals(benchmark::State& state) {
+  using namespace estimate_detail;
+  const test::SyntheticLight L;
+  const auto samples = screened_frame();
+  std::vector<const Sample*> candidates;
+  for (const Sample& s : samples) candidates.push_back(&s);
+  ModelParams p;
+  for (int c = 0; c < 3; ++c) p.log_k[c] = std::log(L.k[c]);
+  ResidualCache cache;
+  for (auto _ : state) {
+    cache.clear();
+    benchmark::DoNotOptimize(cache.of(candidates, p, LightModel::SunUniformSky).worst.data());
+  }
+  state.SetLabel(std::to_string(candidates.size()) + " candidates");
+}
+BENCHMARK(BM_EstimateCandidateResiduals)->Unit(benchmark::kMicrosecond);
 
 void BM_ShProjection(benchmark::State& state) {
   ShEnvironment env;

@@ -72,6 +72,7 @@ FitOptions fit_options(const FrameContext& ctx, const std::vector<const Sample*>
     fo.log_s_prior = around.log_s;
     return fo;
   }
+  if (!fo.fit_level) return fo;  // the ratio model: no level, its prior is never read
   const auto prior =
       albedo_prior_level(ctx.buffers.fit_set, around, LightModel::SunUniformSky, cfg.albedo_prior);
   for (int c = 0; c < 3; ++c)

@@ -83,15 +83,17 @@ void evaluate_cost(const std::vector<const Sample*>& samples, const ModelParams&
   for (int c = 0; c < 3; ++c) k[c] = std::exp(p.log_k[c]), S[c] = std::exp(p.log_s[c]);
   const WantedTerms wanted{L.level, L.gradient, L.halo};  // what the normal equations read
   Terms* out = n.terms.data();
-  for (const Sample* s : samples)
+  for (const Sample* s : samples) {
+    const SampleSky<double> sky = sample_sky<double>(*s, p.indirect);  // shared by the channels
     for (int c = 0; c < 3; ++c) {
-      const Terms t = channel_terms_at<double>(*s, c, k[c], S[c], g, p.indirect, h, wanted);
+      const Terms t = channel_terms_at<double>(*s, sky, c, k[c], S[c], g, h, wanted);
       if (!t.ok) return;
       *out++ = t;
       const double e2 = t.e * t.e;
       n.cost += 0.5 * s->weight * (o.robust ? b2 * std::log1p(e2 / b2) : e2);
       if (n.cost > reject_above) return;
     }
+  }
   if (L.level)
     for (int c = 0; c < 3; ++c) {
       const double r = (p.log_s[c] - o.log_s_prior[c]) / o.level_prior_sigma;
@@ -103,8 +105,8 @@ void evaluate_cost(const std::vector<const Sample*>& samples, const ModelParams&
 // One term's share of the normal equations: M derivatives j at parameters
 // idx, robust weight w and residual e (each element adds w j_a j_b, as before).
 template <int M>
-void add_term(const int (&idx)[M], const double (&j)[M], double w, double e,
-              double (&H)[kMaxParams][kMaxParams], double (&grad)[kMaxParams]) {
+[[gnu::always_inline]] inline void add_term(const int (&idx)[M], const double (&j)[M], double w, double e,
+                                            double (&H)[kMaxParams][kMaxParams], double (&grad)[kMaxParams]) {
   for (int a = 0; a < M; ++a) {
     grad[idx[a]] += w * j[a] * e;
     for (int b = 0; b < M; ++b) H[idx[a]][idx[b]] += w * j[a] * j[b];
@@ -265,6 +267,18 @@ double Predictor::residual(const Sample& s, int c) const {
   }
   double e = NAN;
   return channel_residual_at<double>(s, c, k[c], S[c], g, indirect, h, e) ? e : NAN;
+}
+
+void Predictor::residuals(const Sample& s, Residual3& out) const {
+  if (model == LightModel::SkyOnly) {
+    for (int c = 0; c < 3; ++c) out[static_cast<std::size_t>(c)] = residual(s, c);
+    return;
+  }
+  const SampleSky<double> sky = sample_sky<double>(s, indirect);  // shared by the channels
+  for (int c = 0; c < 3; ++c) {
+    double e = NAN;
+    out[static_cast<std::size_t>(c)] = channel_residual_at<double>(s, sky, c, k[c], S[c], g, h, e) ? e : NAN;
+  }
 }
 
 double Predictor::worst(const Sample& s) const {

@@ -88,11 +88,16 @@ struct CircumsolarStep {
 CircumsolarStep circumsolar_step(const std::vector<const Sample*>& samples, const ModelParams& at,
                                  const FitOptions& o);
 
+// Residuals of one sample's three channels (NaN where undefined).
+using Residual3 = std::array<double, 3>;
+
 // The model at fixed parameters, exp() hoisted out of the per-sample loops.
 struct Predictor {
   Predictor(const ModelParams& p, LightModel model);
   // Residual of one sample and channel (NaN if undefined).
   double residual(const Sample& s, int c) const;
+  // The three channels' residuals, the same values as residual(s, c).
+  void residuals(const Sample& s, Residual3& out) const;
   // Largest |residual| over the channels (infinite when undefined).
   double worst(const Sample& s) const;
   LightModel model;
@@ -113,8 +118,6 @@ double residual(const Sample& s, int c, const ModelParams& p, LightModel model);
 double robust_bic(const std::vector<const Sample*>& samples, const ModelParams& p, LightModel model,
                   int free_params, double tol, double effective_fraction = 1.0);
 
-// Residuals of one sample's three channels (NaN where undefined).
-using Residual3 = std::array<double, 3>;
 // The same from residuals already computed (residuals[i] of samples[i]; the
 // weights are the samples'): the window's candidates are judged under one
 // fit several times (inliers, tolerance, BICs at several tolerances).

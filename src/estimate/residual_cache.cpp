@@ -31,12 +31,10 @@ const ResidualCache::Entry& ResidualCache::of(const std::vector<const Sample*>& 
   e.worst.resize(candidates.size());
   const Predictor pred(p, model);
   for (std::size_t i = 0; i < candidates.size(); ++i) {
+    Residual3& r = e.residuals[i];
+    pred.residuals(*candidates[i], r);
     double w = 0;
-    for (int c = 0; c < 3; ++c) {
-      const double r = pred.residual(*candidates[i], c);
-      e.residuals[i][static_cast<std::size_t>(c)] = r;
-      w = std::isfinite(r) && std::isfinite(w) ? std::max(w, std::abs(r)) : INFINITY;
-    }
+    for (const double x : r) w = std::isfinite(x) && std::isfinite(w) ? std::max(w, std::abs(x)) : INFINITY;
     e.worst[i] = w;
   }
   return e;

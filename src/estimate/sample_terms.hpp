@@ -28,6 +28,25 @@ struct ChannelTerms {
   T e{}, d_kappa{}, d_sigma{}, d_g{}, d_h{};
 };
 
+// The pieces of one sample that every channel shares (its sky moments and
+// the hidden sky; whether G is used): computed once per sample, not per
+// channel, by the passes over many samples. The same arithmetic as per channel.
+template <typename T>
+struct SampleSky {
+  bool with_g = false;
+  T ms{}, ml{}, hidden{};
+};
+
+template <typename T>
+SampleSky<T> sample_sky(const Sample& s, bool indirect) {
+  SampleSky<T> k;
+  k.with_g = indirect && s.has_indirect;
+  k.ms = T(s.m_shadow) - T(2.0 / 3.0) * T(s.v_shadow);
+  k.ml = T(s.m_lit) - T(2.0 / 3.0) * T(s.v_lit);
+  k.hidden = T(hidden_sky(s));
+  return k;
+}
+
 // The shadowed and lit irradiances A and B of channel c and the pieces their
 // derivatives reuse; ok is false where either is not positive and finite.
 template <typename T>
@@ -38,14 +57,15 @@ struct ChannelIrradiance {
 };
 
 template <typename T>
-ChannelIrradiance<T> channel_irradiance(const Sample& s, int c, T k, T S_level, T g, bool indirect, T h) {
+ChannelIrradiance<T> channel_irradiance(const Sample& s, const SampleSky<T>& sky, int c, T k, T S_level, T g,
+                                        T h) {
   ChannelIrradiance<T> q;
-  q.with_g = indirect && s.has_indirect;
+  q.with_g = sky.with_g;
   q.S = q.with_g ? S_level : T(1);
   const T G_s = q.with_g ? T(s.g_shadow[c]) : T(0), G_l = q.with_g ? T(s.g_lit[c]) : T(0);
-  q.ms = T(s.m_shadow) - T(2.0 / 3.0) * T(s.v_shadow);
-  q.ml = T(s.m_lit) - T(2.0 / 3.0) * T(s.v_lit);
-  q.hidden = T(hidden_sky(s));
+  q.ms = sky.ms;
+  q.ml = sky.ml;
+  q.hidden = sky.hidden;
   q.ves = T(s.v_shadow) + g * q.ms - h * q.hidden;
   q.vel = T(s.v_lit) + g * q.ml;
   q.sun = T(s.cos_sun) * k;
@@ -56,14 +76,24 @@ ChannelIrradiance<T> channel_irradiance(const Sample& s, int c, T k, T S_level, 
   return q;
 }
 
+template <typename T>
+ChannelIrradiance<T> channel_irradiance(const Sample& s, int c, T k, T S_level, T g, bool indirect, T h) {
+  return channel_irradiance<T>(s, sample_sky<T>(s, indirect), c, k, S_level, g, h);
+}
+
 // The residual e alone (the passes that judge a model, not fit it), the same
 // arithmetic as channel_terms_at; ok false where the model is undefined.
 template <typename T>
-bool channel_residual_at(const Sample& s, int c, T k, T S_level, T g, bool indirect, T h, T& e) {
-  const ChannelIrradiance<T> q = channel_irradiance<T>(s, c, k, S_level, g, indirect, h);
+bool channel_residual_at(const Sample& s, const SampleSky<T>& sky, int c, T k, T S_level, T g, T h, T& e) {
+  const ChannelIrradiance<T> q = channel_irradiance<T>(s, sky, c, k, S_level, g, h);
   if (!q.ok) return false;
   e = T(s.log_ratio[c]) - T(std::log(q.A / q.B));
   return std::isfinite(static_cast<double>(e));
+}
+
+template <typename T>
+bool channel_residual_at(const Sample& s, int c, T k, T S_level, T g, bool indirect, T h, T& e) {
+  return channel_residual_at<T>(s, sample_sky<T>(s, indirect), c, k, S_level, g, h, e);
 }
 
 // The derivatives besides de/dkappa that a caller reads: a fit whose layout
@@ -77,10 +107,10 @@ struct WantedTerms {
 // sample without indirect light, and G is ignored (the ratio model) when
 // `indirect` is false. The derivatives not `wanted` are left 0.
 template <typename T>
-ChannelTerms<T> channel_terms_at(const Sample& s, int c, T k, T S_level, T g, bool indirect = true,
-                                 T h = T(0), WantedTerms wanted = {}) {
+ChannelTerms<T> channel_terms_at(const Sample& s, const SampleSky<T>& sky, int c, T k, T S_level, T g, T h,
+                                 WantedTerms wanted) {
   ChannelTerms<T> out;
-  const ChannelIrradiance<T> q = channel_irradiance<T>(s, c, k, S_level, g, indirect, h);
+  const ChannelIrradiance<T> q = channel_irradiance<T>(s, sky, c, k, S_level, g, h);
   if (!q.ok) return out;
   out.e = T(s.log_ratio[c]) - T(std::log(q.A / q.B));
   if (!std::isfinite(static_cast<double>(out.e))) return out;
@@ -91,6 +121,12 @@ ChannelTerms<T> channel_terms_at(const Sample& s, int c, T k, T S_level, T g, bo
   if (wanted.g) out.d_g = -S * q.ms / q.A + S * q.ml / q.B;
   if (wanted.h) out.d_h = S * q.hidden / q.A;
   return out;
+}
+
+template <typename T>
+ChannelTerms<T> channel_terms_at(const Sample& s, int c, T k, T S_level, T g, bool indirect = true,
+                                 T h = T(0), WantedTerms wanted = {}) {
+  return channel_terms_at<T>(s, sample_sky<T>(s, indirect), c, k, S_level, g, h, wanted);
 }
 
 // The same at (log k, log S, g).

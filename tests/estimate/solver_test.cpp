@@ -389,6 +389,47 @@ TEST(Refine, ResidualOnlyPathIsTheTermsResidual) {
   EXPECT_FALSE(channel_residual_at<double>(bad, 0, 1.0, 1.0, 3.0, true, 0.0, e));
 }
 
+TEST(Refine, PredictorsThreeChannelsAreItsChannelResidualsToTheBit) {
+  // The judging passes take a sample's three residuals at once (its sky
+  // pieces shared by the channels); each must be residual(s, c) exactly, in
+  // every model, with and without G, and NaN where the model is undefined.
+  const test::SyntheticLight L;
+  test::SyntheticOptions o;
+  o.indirect = true;
+  o.count = 200;
+  std::vector<Sample> samples = prepared(L, o);
+  Sample bad = extreme_sample(0.5, 0.5, 0.5, 0);
+  bad.m_shadow = 0;  // Veff_s < 0 at g = 3
+  samples.push_back(bad);
+  samples[0].hidden = NAN;  // H from V_lit - V_shadow
+  samples[1].hidden = 0.3;
+  int compared = 0, undefined = 0;
+  for (const LightModel m : {LightModel::SkyOnly, LightModel::SunUniformSky, LightModel::SunGradientSky})
+    for (const bool indirect : {true, false}) {
+      ModelParams p;
+      p.indirect = indirect;
+      p.g = 3.0, p.h = 0.4;
+      for (int c = 0; c < 3; ++c) p.log_k[c] = std::log(1.5 + c), p.log_s[c] = std::log(0.6);
+      const Predictor pred(p, m);
+      for (const Sample& s : samples) {
+        Residual3 r{};
+        pred.residuals(s, r);
+        for (int c = 0; c < 3; ++c) {
+          const double one = pred.residual(s, c);
+          if (std::isnan(one)) {
+            EXPECT_TRUE(std::isnan(r[static_cast<std::size_t>(c)]));
+            ++undefined;
+          } else {
+            EXPECT_EQ(r[static_cast<std::size_t>(c)], one);
+            ++compared;
+          }
+        }
+      }
+    }
+  EXPECT_GT(compared, 3000);
+  EXPECT_GT(undefined, 0);
+}
+
 TEST(Refine, OnlyTheWantedDerivativesAreComputedAndTheyAreTheFullOnes) {
   // A fit without a free level, g or h reads only e and de/dkappa: those
   // must be the full terms' to the bit, and the others are left 0.
