@@ -25,13 +25,16 @@
 //
 //   k_decompose DIR [--preset P] [--steps 12,48] [--reference-dirs 256] [--margin REL]
 //               [--noise-sigmas N] [--spill-px P] [--albedo A] [--only-stereo]
+//               [--front-faces DEG] [--sky-front-faces]
 //
 // --margin sets the gather's noise_margin_rel, --noise-sigmas its noise_sigmas
 // (the margin from the depth noise measured at the marched pixel), --spill-px
 // the sample builder's moving_spill_px;
 // --albedo sets every variant's albedo_prior (the albedo a fixed G level rests
 // on, e.g. the truth's that the last line prints); --only-stereo keeps the variants with stereo depth and
-// "truth depth" (the fast subset).
+// "truth depth" (the fast subset); --front-faces turns on the gather's
+// front-face rule with that margin (gather_front_faces, back_face_margin_deg),
+// --sky-front-faces its V_sky part (gather_sky_front_faces).
 //
 // A diagnostic: the pipeline's published figures come from `probeless eval`.
 #include "pipeline/frame_measures.hpp"
@@ -299,7 +302,9 @@ struct Args {
   float noise_sigmas = -1;  // the gather's noise_sigmas, when >= 0
   float spill_px = -1;      // the sample builder's moving_spill_px, when >= 0
   bool only_stereo = false;
-  double albedo = NAN;  // every variant's albedo_prior, when given
+  double albedo = NAN;          // every variant's albedo_prior, when given
+  double front_faces_deg = -1;  // the gather's back-face margin, when >= 0 (the rule on)
+  bool sky_front_faces = false;
 };
 
 Args parse(int argc, char** argv) {
@@ -322,6 +327,10 @@ Args parse(int argc, char** argv) {
       a.albedo = std::stod(argv[++i]);
     else if (s == "--only-stereo")
       a.only_stereo = true;
+    else if (s == "--front-faces" && i + 1 < argc)
+      a.front_faces_deg = std::stod(argv[++i]);
+    else if (s == "--sky-front-faces")
+      a.sky_front_faces = true;
     else if (s == "--reference-dirs" && i + 1 < argc)
       a.reference_dirs = std::stoi(argv[++i]);
     else
@@ -330,7 +339,8 @@ Args parse(int argc, char** argv) {
   if (a.dir.empty()) {
     std::fprintf(stderr,
                  "usage: k_decompose DIR [--preset P] [--steps 12,48] [--reference-dirs N] [--margin REL] "
-                 "[--noise-sigmas N] [--spill-px P] [--albedo A] [--only-stereo]\n");
+                 "[--noise-sigmas N] [--spill-px P] [--albedo A] [--only-stereo] [--front-faces DEG] "
+                 "[--sky-front-faces]\n");
     std::exit(2);
   }
   return a;
@@ -705,6 +715,11 @@ int run(int argc, char** argv) {
   const Truth truth = read_truth(args.dir);
   const Rig& rig = reader.rig();
   PipelineConfig cfg = preset_config(args.preset);
+  if (args.front_faces_deg >= 0) {
+    cfg.gather_front_faces = true;
+    cfg.back_face_margin_deg = args.front_faces_deg;
+  }
+  cfg.gather_sky_front_faces = args.sky_front_faces;
   Pipeline pipeline(rig, cfg);
   std::vector<VariantState> states;
   for (const Variant& v : variants(args.steps)) {

@@ -189,6 +189,16 @@ struct VskyConfig {
   // Dense V_sky only: march every dense_stride-th pixel in x and y and
   // upsample edge-aware (1 = march every pixel).
   int dense_stride = 4;
+  // gather_hemisphere only: light comes from the front of an opaque surface.
+  // A step behind a surface whose normal (normals_world at the hit) faces
+  // along the ray, n.d > sin(back_face_margin_deg), met its back: no such
+  // surface is there for the ray (the depth noise of a shadow, a silhouette's
+  // stereo spill), and the march goes on past it. G takes the first front
+  // face; V_sky, M and the hidden sky take it too only with
+  // sky_front_faces_only (else the first surface of either face stops them).
+  bool front_faces_only = false;
+  float back_face_margin_deg = 5.0f;
+  bool sky_front_faces_only = false;
 };
 
 // Dense V_sky (CV_32FC1); NaN where depth or normal is NaN. Parallel; about

@@ -84,6 +84,15 @@ struct PipelineConfig {
   // Off: alone it moves k both ways over the public scenes (docs/estimator.md,
   // "Wet-glossy-square's gathered G").
   bool occluder_unsunlit = false;
+  // The gather's rays take light from the front of a surface only: one that
+  // meets a back face (n.d > sin(back_face_margin_deg)) marches on past it
+  // (docs/estimator.md, "Front faces only"). gather_sky_front_faces: V_sky,
+  // M and the hidden sky of the samples pass back faces too.
+  bool gather_front_faces = false;
+  double back_face_margin_deg = 5.0;
+  bool gather_sky_front_faces = false;
+  // The albedo a fixed level of G rests on (EstimatorConfig::albedo_prior).
+  double albedo_prior = 0.25;
   // Relative 1-sigma of the V_sky error every pixel shares (a stereo depth
   // bias, the hemisphere's sampling): it moves k one to one and no ratio of
   // the frame reveals it, so it enters k's published sigma as a floor.

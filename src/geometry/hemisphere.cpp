@@ -42,7 +42,8 @@ std::vector<HemisphereSample> gather_hemisphere(const std::vector<cv::Point>& pi
     throw InputError("gather_hemisphere", 0, "occluder_thickness_m must be CV_32FC1 of the depth map's size");
   std::vector<HemisphereSample> out(pixels.size());
   if (pixels.empty()) return out;
-  const hemisphere::Marcher m(depth, camera, pose, config, occluder_thickness_m);
+  const hemisphere::Marcher m(depth, camera, pose, config, occluder_thickness_m,
+                              config.front_faces_only ? normals_world : cv::Mat());
   const cv::Vec3f fill = fill_rgb ? *fill_rgb : mean_upward_rgb(normals_world, linear_rgb);
   const int n = static_cast<int>(pixels.size());
   cv::parallel_for_(

@@ -50,9 +50,10 @@ PointRays::PointRays(int x, int y, float z, const cv::Vec3f& nw, float fx, float
 }
 
 Marcher::Marcher(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose,
-                 const VskyConfig& config, const cv::Mat& occluder_thickness_m)
+                 const VskyConfig& config, const cv::Mat& occluder_thickness_m, const cv::Mat& normals_world)
     : depth_(depth),
       occluder_m_(occluder_thickness_m),
+      normals_(normals_world),
       fx_(static_cast<float>(camera.fx)),
       fy_(static_cast<float>(camera.fy)),
       cx_(static_cast<float>(camera.cx)),
@@ -66,6 +67,15 @@ Marcher::Marcher(const cv::Mat& depth, const CameraIntrinsics& camera, const Pos
                             : t0 * std::pow(t1 / t0, static_cast<float>(k) / static_cast<float>(steps - 1)));
   local_dirs_ = cosine_directions(std::max(1, cfg_.directions));
   if (cfg_.noise_sigmas > 0) noise_margin_m_ = depth_noise_m(depth) * cfg_.noise_sigmas;
+  back_face_sin_ = static_cast<float>(std::sin(cfg_.back_face_margin_deg * std::numbers::pi / 180.0));
+}
+
+bool Marcher::back_face(int u, int v, const cv::Vec3f& d) const {
+  if (normals_.empty()) return false;
+  const cv::Vec3f n = normals_.ptr<cv::Vec3f>(v)[u];
+  // n is in the world frame, d in the camera's: n.(R_wc d) = (R_cw n).d.
+  const float along = (R_cw_ * n).dot(d);
+  return std::isfinite(along) && along > back_face_sin_ * std::sqrt(n.dot(n));
 }
 
 namespace {
@@ -139,10 +149,11 @@ RayEnd Marcher::march(const cv::Vec3f& o, const cv::Vec3f& d, const TileGrid* ti
   const std::uint8_t* const margin_rows = noise_margin_m_.empty() ? nullptr : noise_margin_m_.data;
   const std::size_t margin_step = noise_margin_m_.step[0];
   float prev_behind = -1.0f, prev_D = NAN, prev_z = o[2];
+  RayEnd end;
   for (const float tk : t_) {
     float uf = 0, vf = 0;
     if (!project_step(o, d, tk, fx_, fy_, cx_, cy_, map, uf, vf))
-      return {};  // behind the camera or out of view
+      return end;  // behind the camera or out of view
     const float pz = o[2] + tk * d[2];
     const int u = static_cast<int>(uf + 0.5f), v = static_cast<int>(vf + 0.5f);
     const float D = reinterpret_cast<const float*>(depth_rows + static_cast<std::size_t>(v) * depth_step)[u];
@@ -169,7 +180,22 @@ RayEnd Marcher::march(const cv::Vec3f& o, const cv::Vec3f& d, const TileGrid* ti
         // since the last step): a depth map shows its front, and a thin body
         // (a person) is not as deep as `thick`.
         const float extent = occluder_m_.empty() ? 0.0f : occluder_m_.ptr<float>(v)[u];
-        return {true, u, v, extent > 0 && (behind <= extent || crossed)};
+        const bool occluder = extent > 0 && (behind <= extent || crossed);
+        if (!end.blocked) {
+          end.blocked = true;
+          end.blocked_on_occluder = occluder;
+        }
+        // Within the occluder's own extent the ray is inside a solid body
+        // whose far side the map does not show: a hit, whatever the face.
+        if (occluder || !back_face(u, v, d)) {
+          end.hit = true;
+          end.x = u;
+          end.y = v;
+          end.on_occluder = occluder;
+          return end;
+        }
+        // A back face: no surface for this ray. The steps behind it read as
+        // behind a surface, not as having crossed one.
       }
       prev_behind = behind;
     } else {
@@ -178,7 +204,7 @@ RayEnd Marcher::march(const cv::Vec3f& o, const cv::Vec3f& d, const TileGrid* ti
     prev_D = D;
     prev_z = pz;
   }
-  return {};
+  return end;
 }
 
 HemisphereSample Marcher::sample(int x, int y, const cv::Vec3f& nw, const cv::Mat& rgb, const cv::Vec3f& fill,
@@ -193,6 +219,7 @@ HemisphereSample Marcher::sample(int x, int y, const cv::Vec3f& nw, const cv::Ma
   cv::Vec3d g_sky(0, 0, 0), g_gnd(0, 0, 0);
   bool fill_needed = false;
   const bool colour = !rgb.empty();
+  const bool sky_front = cfg_.sky_front_faces_only;
   for (const cv::Vec3f& l : local_dirs_) {
     const float dz = rays.up(l);
     const RayEnd end = march(o, rays.direction(l), tiles, read);
@@ -202,15 +229,19 @@ HemisphereSample Marcher::sample(int x, int y, const cv::Vec3f& nw, const cv::Ma
       if (std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])) c = p;
     }
     if (dz > 0) {
-      // Above the horizon: open = sky (V, M); a hit brings the surface's light (G).
+      // Above the horizon: open = sky (V, M); a hit brings the surface's light
+      // (G, from a front face only; V and M see the first surface of either
+      // face unless sky_front_faces_only).
       ++n_sky;
       dz_sky += dz;
-      if (!end.hit) {
+      if (!(sky_front ? end.hit : end.blocked)) {
         ++n_sky_vis;
         dz_vis += dz;
-      } else {
+      } else if (sky_front ? end.on_occluder : end.blocked_on_occluder) {
+        ++n_sky_occluder;
+      }
+      if (end.hit) {
         ++n_sky_hit;
-        if (end.on_occluder) ++n_sky_occluder;
         if (colour) g_sky += cv::Vec3d(c);
       }
     } else {
@@ -264,6 +295,10 @@ void check_inputs(const char* where, const cv::Mat& depth, const cv::Mat& normal
       !std::isfinite(cfg.start_offset_m) || !std::isfinite(cfg.noise_margin_rel) ||
       !std::isfinite(cfg.noise_sigmas))
     throw InputError(where, 0, "VskyConfig distances must be finite");
+  if (!(cfg.back_face_margin_deg >= 0 && cfg.back_face_margin_deg < 90))
+    throw InputError(where, 0,
+                     "back_face_margin_deg must lie in [0, 90) degrees (got " +
+                         std::to_string(cfg.back_face_margin_deg) + ")");
 }
 
 }  // namespace probeless::hemisphere

@@ -78,24 +78,37 @@ bool overlap(const std::uint64_t* a, const std::uint64_t* b, int words);
 
 // Where a ray ended: leaving the view (or the march) is Open; Hit gives the
 // pixel. on_occluder: the hit is on a pixel of the marcher's occluder map,
-// within the occluder's own depth extent there.
+// within the occluder's own depth extent there. With a normals map the march
+// goes on past back faces (but not within the occluder's extent, a solid
+// whose unseen side the ray meets): hit is then the first front face, and blocked /
+// blocked_on_occluder say the same of the first surface of either face
+// (without one the two agree).
 struct RayEnd {
   bool hit = false;
   int x = 0, y = 0;
   bool on_occluder = false;
+  bool blocked = false;
+  bool blocked_on_occluder = false;
 };
 
 class Marcher {
  public:
   // occluder_thickness_m: empty, or CV_32FC1 of the depth's size, > 0 at the
   // pixels of an occluder whose hits are reported (RayEnd::on_occluder).
+  // normals_world: empty, or the depth's CV_32FC3 world normals, by which
+  // back faces are told from front ones (VskyConfig::back_face_margin_deg).
   Marcher(const cv::Mat& depth, const CameraIntrinsics& camera, const Pose& pose, const VskyConfig& config,
-          const cv::Mat& occluder_thickness_m = cv::Mat());
+          const cv::Mat& occluder_thickness_m = cv::Mat(), const cv::Mat& normals_world = cv::Mat());
 
   // Marches from camera point o along unit camera direction d. With a tile
   // grid and a record, sets the tile of every depth pixel the march read.
   RayEnd march(const cv::Vec3f& o, const cv::Vec3f& d, const TileGrid* tiles = nullptr,
                std::uint64_t* read = nullptr) const;
+
+  // Whether the surface at map pixel (u, v) shows its back to camera
+  // direction d: its world normal n has n.d_world > sin(margin). False
+  // without a normals map or where the normal is missing (a hit then).
+  bool back_face(int u, int v, const cv::Vec3f& d) const;
 
   // All directions at pixel (x, y) of the depth map, whose world normal is
   // normal_world. rgb may be empty (V and M only); fill is the colour of
@@ -108,8 +121,10 @@ class Marcher {
 
  private:
   const cv::Mat& depth_;
-  cv::Mat occluder_m_;      // the occluder's depth extent per pixel; empty when none
-  cv::Mat noise_margin_m_;  // noise_sigmas * sigma_Z per pixel (metres); empty when off
+  cv::Mat occluder_m_;       // the occluder's depth extent per pixel; empty when none
+  cv::Mat noise_margin_m_;   // noise_sigmas * sigma_Z per pixel (metres); empty when off
+  cv::Mat normals_;          // world normals for the front-face test; empty when off
+  float back_face_sin_ = 0;  // sin(back_face_margin_deg)
   float fx_, fy_, cx_, cy_;
   cv::Matx33f R_cw_;  // camera from world
   std::vector<float> t_;

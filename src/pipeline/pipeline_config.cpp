@@ -96,6 +96,8 @@ void validate(const PipelineConfig& c) {
   range("estimate.gather_directions", c.gather_directions, 4, 1024);
   range("estimate.gather_scale", c.gather_scale, 0.1, 1.0);
   range("estimate.vsky_rel_sigma", c.vsky_rel_sigma, 0.0, 1.0);
+  range("estimate.back_face_margin_deg", c.back_face_margin_deg, 0.0, 89.0);
+  range("estimate.albedo_prior", c.albedo_prior, 0.02, 1.0);
   range("sun.pressure_hpa", c.pressure_hpa, 0, 1200);
   range("sun.temperature_c", c.temperature_c, -90, 60);
 }
@@ -145,6 +147,10 @@ void read_estimate(TomlFields& f, PipelineConfig& c) {
   f.read("temporal_window_s", c.temporal_window_s);
   f.read("indirect_light", c.indirect_light);
   f.read("occluder_unsunlit", c.occluder_unsunlit);
+  f.read("gather_front_faces", c.gather_front_faces);
+  f.read("back_face_margin_deg", c.back_face_margin_deg);
+  f.read("gather_sky_front_faces", c.gather_sky_front_faces);
+  f.read("albedo_prior", c.albedo_prior);
   f.read("gradient_sky", c.gradient_sky);
   f.read("gather_directions", c.gather_directions);
   f.read("gather_scale", c.gather_scale);

@@ -48,6 +48,9 @@ VskyConfig gather_config(const PipelineConfig& c) {
   // Per-sample gathering marches fewer steps than the dense static V_sky: it
   // runs every frame, and its samples are averaged by the vote.
   v.steps = std::min(c.vsky_steps, 12);
+  v.front_faces_only = c.gather_front_faces;
+  v.back_face_margin_deg = static_cast<float>(c.back_face_margin_deg);
+  v.sky_front_faces_only = c.gather_front_faces && c.gather_sky_front_faces;
   return v;
 }
 
@@ -71,6 +74,7 @@ EstimatorConfig estimator_config(const PipelineConfig& c) {
   e.use_indirect = c.indirect_light;
   e.allow_gradient_sky = c.gradient_sky;
   e.vsky_rel_sigma = c.vsky_rel_sigma;
+  e.albedo_prior = c.albedo_prior;
   return e;
 }
 

@@ -249,5 +249,62 @@ TEST(Hemisphere, ANoiseScaledMarginKeepsNoisyGroundFromHidingItsOwnSky) {
   EXPECT_NEAR(mean_v(r.depth, 3), 1.0, 1e-5);  // no noise, no change
 }
 
+// No ray from level ground meets ground above its horizon: the "hits" on
+// noisy open ground's own depth are the backs of the ground, and with the
+// front-face rule they bring no light (G = 0). V_sky keeps them unless
+// sky_front_faces_only, which gives open ground its whole sky back.
+TEST(Hemisphere, NoisyGroundGathersNoLightFromTheBackOfItsOwnSurface) {
+  Rendered r({});
+  cv::Mat noisy = r.depth.clone();
+  cv::RNG rng(3);
+  for (int y = 0; y < noisy.rows; ++y)
+    for (int x = 0; x < noisy.cols; ++x) {
+      float& z = noisy.at<float>(y, x);
+      if (std::isfinite(z)) z = 1.0f / (1.0f / z * (1.0f + static_cast<float>(rng.gaussian(0.02))));
+    }
+  r.normals.setTo(cv::Scalar(0, 0, 1));  // level ground, as the gravity prior makes it
+  std::vector<cv::Point> px;
+  for (double x = -1.0; x <= 1.0; x += 0.5)
+    for (double y = 4; y <= 8; y += 1) px.push_back(test::project({x, y, 0}, r.cam, r.pose));
+  const cv::Mat rgb(r.depth.size(), CV_32FC3, cv::Scalar(0.2, 0.3, 0.4));
+  VskyConfig c;
+  c.steps = 48;
+  auto mean_of = [&](auto field) {
+    double sum = 0;
+    for (const auto& s : gather_hemisphere(px, noisy, r.normals, rgb, r.cam, r.pose, c)) sum += field(s);
+    return sum / static_cast<double>(px.size());
+  };
+  auto g = [](const HemisphereSample& s) { return static_cast<double>(s.indirect[1]); };
+  auto v = [](const HemisphereSample& s) { return static_cast<double>(s.vsky); };
+  const double g_plain = mean_of(g), v_plain = mean_of(v);
+  ASSERT_GT(g_plain, 0.01) << "the noise's false hits gather the ground's light";
+  ASSERT_LT(v_plain, 0.95);
+  c.front_faces_only = true;
+  EXPECT_NEAR(mean_of(g), 0.0, 1e-9);
+  EXPECT_EQ(mean_of(v), v_plain) << "V_sky still stops at the first surface";
+  c.sky_front_faces_only = true;
+  EXPECT_NEAR(mean_of(v), 1.0, 1e-5);
+  EXPECT_NEAR(mean_of(g), 0.0, 1e-9);
+}
+
+// A wall faces the ground before it: the rule leaves that G and V_sky as they were.
+TEST(Hemisphere, TheFrontFaceRuleKeepsAWallsLightOnTheGroundBeforeIt) {
+  test::Scene scene;
+  scene.wall = true;
+  scene.wall_y = 4;
+  scene.wall_h = 2;
+  Rendered r(scene);
+  const cv::Mat rgb(r.depth.size(), CV_32FC3, cv::Scalar(0.2, 0.3, 0.4));
+  const cv::Point p = test::project({0, 3, 0}, r.cam, r.pose);
+  VskyConfig c = fine();
+  const HemisphereSample plain = gather_hemisphere({p}, r.depth, r.normals, rgb, r.cam, r.pose, c)[0];
+  ASSERT_GT(plain.indirect[0], 0.01f);
+  c.front_faces_only = true;
+  c.sky_front_faces_only = true;
+  const HemisphereSample told = gather_hemisphere({p}, r.depth, r.normals, rgb, r.cam, r.pose, c)[0];
+  EXPECT_NEAR(told.indirect[0], plain.indirect[0], 0.02 * plain.indirect[0]);
+  EXPECT_NEAR(told.vsky, plain.vsky, 0.01);
+}
+
 }  // namespace
 }  // namespace probeless

@@ -66,6 +66,28 @@ TEST(PipelineConfig, KnobsOverrideThePreset) {
   EXPECT_DOUBLE_EQ(*c.delta_t_s, 69.2);
 }
 
+TEST(PipelineConfig, TheGathersFrontFaceRuleReachesItsConfig) {
+  const VskyConfig off = gather_config(parse("[pipeline.estimate]\ngather_sky_front_faces = true\n"));
+  EXPECT_FALSE(off.front_faces_only);
+  EXPECT_FALSE(off.sky_front_faces_only) << "the sky's part only with the rule itself";
+  const PipelineConfig c = parse(
+      "[pipeline.estimate]\ngather_front_faces = true\nback_face_margin_deg = 12.5\n"
+      "gather_sky_front_faces = true\n");
+  const VskyConfig g = gather_config(c);
+  EXPECT_TRUE(g.front_faces_only);
+  EXPECT_TRUE(g.sky_front_faces_only);
+  EXPECT_FLOAT_EQ(g.back_face_margin_deg, 12.5f);
+  EXPECT_FALSE(vsky_config(c).front_faces_only) << "the dense V_sky does not take it";
+  EXPECT_THAT(error_of("[pipeline.estimate]\nback_face_margin_deg = 95.0\n"),
+              HasSubstr("estimate.back_face_margin_deg"));
+}
+
+TEST(PipelineConfig, TheAlbedoPriorReachesTheEstimator) {
+  EXPECT_DOUBLE_EQ(estimator_config(parse("[pipeline.estimate]\nalbedo_prior = 0.37\n")).albedo_prior, 0.37);
+  EXPECT_DOUBLE_EQ(estimator_config(preset_config("balanced")).albedo_prior, EstimatorConfig{}.albedo_prior);
+  EXPECT_THAT(error_of("[pipeline.estimate]\nalbedo_prior = 0.0\n"), HasSubstr("estimate.albedo_prior"));
+}
+
 TEST(PipelineConfig, ErrorsNameFileLineAndKey) {
   EXPECT_THAT(error_of("[pipeline]\npreset = \"turbo\"\n"), HasSubstr("test.toml:2: pipeline.preset"));
   EXPECT_THAT(error_of("[pipeline]\n[pipeline.disparity]\nmethdo = \"bm\"\n"),
