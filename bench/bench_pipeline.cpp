@@ -2,9 +2,12 @@
 // a time against frames overlapped (run_frames with 1 and 2 threads), and the
 // two halves of a frame on their own: prepare (linearise, disparity, depth,
 // normals, gather maps) and finish (static depth, V_sky, shadow, samples,
-// estimate), and the samples stage alone. Skipped when ../shared/data/courtyard-demo is not beside the
-// repository.
+// estimate), and the samples stage alone (skipped when
+// ../shared/data/courtyard-demo is not beside the repository); the search
+// range's quantile and update and the exposure's medians on 640x480 maps.
+#include "pipeline/frame_measures.hpp"
 #include "pipeline/sample_builder.hpp"
+#include "pipeline/search_range.hpp"
 #include "probeless/geometry.hpp"
 #include "probeless/pipeline_config.hpp"
 #include "probeless/pipeline_runner.hpp"
@@ -14,6 +17,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <set>
@@ -161,21 +165,69 @@ void BM_BuildSamplesDemo(benchmark::State& state) {
     }
     distinct += static_cast<double>(px.size());
   }
+  // state.range(1): 1 = the map buffers kept from call to call (the pipeline's
+  // SampleScratch), 0 = made afresh each call.
+  SampleScratch scratch;
+  SampleScratch* kept = state.range(1) != 0 ? &scratch : nullptr;
   double samples = 0;
   std::size_t n = 0;
   for (auto _ : state) {
     const SamplesInput& in = inputs[n++ % inputs.size()];
-    samples +=
-        static_cast<double>(build_samples(in.shadow, in.normals_world, in.now, &in.lit, config).size());
+    samples += static_cast<double>(
+        build_samples(in.shadow, in.normals_world, in.now, &in.lit, config, {}, kept).size());
   }
   state.counters["samples"] = samples / static_cast<double>(n);
   state.counters["frames"] = static_cast<double>(inputs.size());
   state.counters["map_px"] = distinct / static_cast<double>(inputs.size());
 }
 BENCHMARK(BM_BuildSamplesDemo)
-    ->DenseRange(0, 2)
-    ->ArgName("preset")
+    ->ArgsProduct({{0, 1, 2}, {0, 1}})
+    ->ArgNames({"preset", "scratch"})
     ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond);
+
+// A 640x480 disparity map as stereo gives it: 0-64 px in 1/16 steps, a
+// tenth of it without a match (NaN).
+cv::Mat disparity_like(unsigned seed) {
+  cv::Mat d(480, 640, CV_32F);
+  cv::RNG rng(seed);
+  for (int y = 0; y < d.rows; ++y)
+    for (int x = 0; x < d.cols; ++x)
+      d.at<float>(y, x) = rng.uniform(0, 10) == 0 ? NAN : static_cast<float>(rng.uniform(0, 1024)) / 16.0f;
+  return d;
+}
+
+// The search range's quantile: the 0.999 one it takes twice a frame.
+void BM_FiniteQuantile(benchmark::State& state) {
+  const cv::Mat d = disparity_like(3);
+  const double q = static_cast<double>(state.range(0)) / 1000.0;
+  double sum = 0;
+  for (auto _ : state) sum += finite_quantile(d, q);
+  benchmark::DoNotOptimize(sum);
+}
+BENCHMARK(BM_FiniteQuantile)->Arg(999)->Arg(500)->ArgName("q_permille")->Unit(benchmark::kMicrosecond);
+
+// The range stage of a frame: SearchRange::update on 640x480 maps.
+void BM_SearchRangeUpdate(benchmark::State& state) {
+  const cv::Mat now = disparity_like(4), static_d = disparity_like(5);
+  SearchRange range(96);
+  for (auto _ : state) {
+    range.update(now, 64, static_d);
+    benchmark::DoNotOptimize(range.range_px());
+  }
+}
+BENCHMARK(BM_SearchRangeUpdate)->Unit(benchmark::kMicrosecond);
+
+// The exposure stage's medians: exposure_of on a 640x480 linear image.
+void BM_ExposureOf(benchmark::State& state) {
+  LinearImage img;
+  img.rgb.create(480, 640, CV_32FC3);
+  cv::randu(img.rgb, cv::Scalar::all(0.0), cv::Scalar::all(1.0));
+  img.flags = cv::Mat::zeros(480, 640, CV_8UC1);
+  double sum = 0;
+  for (auto _ : state) sum += exposure_of(img).level;
+  benchmark::DoNotOptimize(sum);
+}
+BENCHMARK(BM_ExposureOf)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -1,11 +1,13 @@
 // Shadow detection on a 640x480 frame pair: the whole process() call (noise
 // estimation on the subsample, the pass over the pixels, the vote, cleaning),
 // on a synthetic pair and on the frames of the public demo recording as the
-// pipeline hands them over (linearised, with their stereo disparity).
+// pipeline hands them over (linearised, with their stereo disparity); and
+// the selection its noise model's medians take (probeless/select.hpp).
 #include "probeless/geometry.hpp"
 #include "probeless/pipeline_config.hpp"
 #include "probeless/recording.hpp"
 #include "probeless/response.hpp"
+#include "probeless/select.hpp"
 #include "probeless/shadow.hpp"
 #include "probeless/stage_configs.hpp"
 
@@ -15,6 +17,7 @@
 #include <cmath>
 #include <filesystem>
 #include <random>
+#include <vector>
 
 #include "build_paths.hpp"
 
@@ -192,5 +195,22 @@ void BM_ShadowDetectDemoSequence(benchmark::State& state) {
   state.counters["verified"] = verified / static_cast<double>(n);
 }
 BENCHMARK(BM_ShadowDetectDemoSequence)->Unit(benchmark::kMillisecond);
+
+// The noise model's and the exposure's selection: the median of n values
+// with a stereo-like spread and ties (in 1/64 steps), from the same copy each
+// time.
+void BM_KthSmallest(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  std::vector<float> values(n), work;
+  cv::RNG rng(11);
+  for (float& v : values) v = static_cast<float>(rng.uniform(0, 4096)) / 64.0f;
+  double sum = 0;
+  for (auto _ : state) {
+    work = values;
+    sum += probeless::median_inplace(work);
+  }
+  benchmark::DoNotOptimize(sum);
+}
+BENCHMARK(BM_KthSmallest)->Arg(5000)->Arg(19200)->ArgName("n")->Unit(benchmark::kMicrosecond);
 
 }  // namespace

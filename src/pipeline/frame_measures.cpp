@@ -1,6 +1,8 @@
 // Frame checks and the exposure and ground measurements of a linearised frame.
 #include "pipeline/frame_measures.hpp"
 
+#include "probeless/select.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -24,18 +26,10 @@ std::string check_frame(const Frame& f, const Rig& rig) {
   return "";
 }
 
-namespace {
-
-float median_of(std::vector<float>& v) {
-  const auto mid = v.begin() + static_cast<long>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
-}  // namespace
-
 // On every 4th pixel of every 4th row: the luminance and each channel go
-// straight into a vector of their own, sized for the whole sample once.
+// straight into a vector of their own, sized for the whole sample once. The
+// medians are histogram selections (select.hpp): four nth_elements over
+// ~19 k values each were most of the stage.
 ExposureInput exposure_of(const LinearImage& img) {
   const int step = 4;
   const std::size_t most = static_cast<std::size_t>((img.rgb.rows + step - 1) / step) *
@@ -55,8 +49,8 @@ ExposureInput exposure_of(const LinearImage& img) {
   }
   ExposureInput e;
   if (lum.empty()) return e;
-  e.level = median_of(lum);
-  e.frame_median = cv::Vec3d(median_of(r), median_of(g), median_of(b));
+  e.level = median_inplace(lum);
+  e.frame_median = cv::Vec3d(median_inplace(r), median_inplace(g), median_inplace(b));
   return e;
 }
 

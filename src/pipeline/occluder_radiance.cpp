@@ -48,13 +48,17 @@ cv::Vec3d facing_camera(int x, int y, const CameraIntrinsics& camera, const Pose
 }  // namespace
 
 cv::Mat unsunlit_radiance(const cv::Mat& linear_rgb, const cv::Mat& normals_world, const cv::Mat& object,
-                          const CameraIntrinsics& camera, const Pose& pose, const OccluderLight& light) {
+                          const CameraIntrinsics& camera, const Pose& pose, const OccluderLight& light,
+                          cv::Mat* buffer) {
   if (!light.active || object.empty() || linear_rgb.empty()) return linear_rgb;
   if (linear_rgb.type() != CV_32FC3 || object.type() != CV_32FC1 || object.size() != linear_rgb.size() ||
       normals_world.type() != CV_32FC3 || normals_world.size() != linear_rgb.size())
     throw InputError("unsunlit_radiance", 0,
                      "linear_rgb and normals_world must be CV_32FC3 and object CV_32FC1, all of one size");
-  cv::Mat out = linear_rgb.clone();
+  cv::Mat own;
+  cv::Mat& copy = buffer != nullptr ? *buffer : own;
+  linear_rgb.copyTo(copy);
+  cv::Mat out = copy;
   for (int y = 0; y < out.rows; ++y) {
     const float* o = object.ptr<float>(y);
     const cv::Vec3f* nw = normals_world.ptr<cv::Vec3f>(y);

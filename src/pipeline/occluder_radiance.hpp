@@ -39,8 +39,11 @@ OccluderLight occluder_light_of(const Illumination& last, const cv::Vec3d& sun_e
 // Returns a copy of linear_rgb (CV_32FC3) with that done where object > 0
 // (CV_32FC1 of its size, e.g. moving_object_extent); linear_rgb itself (the
 // lit frame of later gathers) is left as it is. Inactive: a shallow copy.
+// `buffer` (may be null): the copy is made in it, which keeps its memory
+// when it already has linear_rgb's size and type; the result shares it.
 cv::Mat unsunlit_radiance(const cv::Mat& linear_rgb, const cv::Mat& normals_world, const cv::Mat& object,
-                          const CameraIntrinsics& camera, const Pose& pose, const OccluderLight& light);
+                          const CameraIntrinsics& camera, const Pose& pose, const OccluderLight& light,
+                          cv::Mat* buffer = nullptr);
 
 // The factor (V + b) / (V + b + k max(0, n.s)) of one channel (above), n a
 // unit world normal.

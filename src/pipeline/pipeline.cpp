@@ -241,6 +241,7 @@ struct Pipeline::Impl {
   FrameGeometry geometry;
   ShadowFrameResult last_shadow;
   SearchRange search;
+  SampleScratch sample_scratch;  // the samples' map buffers, kept from frame to frame (finishing thread)
 
   Impl(const Rig& r, const PipelineConfig& c)
       : rig(r),
@@ -389,7 +390,7 @@ struct Pipeline::Impl {
           history.find(shadow.reference_index, shadow.reference_t, config().shadow_lag_tolerance_s);
       // The moving object under the light last estimated (the previous frame's k).
       batch = build_samples(shadow, p.normals_world, p.gather, lit, settings_->samples,
-                            occluder_light_of(last, p.sun.direction_enu));
+                            occluder_light_of(last, p.sun.direction_enu), &sample_scratch);
     }
     history.push(std::move(p.gather));
     return batch;

@@ -69,13 +69,20 @@ void round_section(const cv::Mat& depth, int y, int a, int b, double fx, float* 
 
 cv::Mat moving_object_extent(const cv::Mat& moving, const GatherMaps& now, const GatherMaps* lit,
                              float spill_px, float nearer_rel) {
-  cv::Mat out(now.depth.size(), CV_32F, cv::Scalar(0));
+  cv::Mat out, mask;
+  moving_object_extent(moving, now, lit, spill_px, nearer_rel, out, mask);
+  return out;
+}
+
+const cv::Mat& moving_object_extent(const cv::Mat& moving, const GatherMaps& now, const GatherMaps* lit,
+                                    float spill_px, float nearer_rel, cv::Mat& out, cv::Mat& mask) {
+  out.create(now.depth.size(), CV_32F);
+  out.setTo(0);
   if (moving.empty() || now.depth.empty()) return out;
   if (moving.type() != CV_8UC1)
     throw InputError("moving_object_extent", 0, "the moving mask must be CV_8UC1");
   const float nearer = 1.0f - nearer_rel;
   const int shrink = std::max(0, static_cast<int>(std::lround(spill_px * now.scale)));  // map pixels
-  cv::Mat mask;
   cv::resize(moving, mask, now.depth.size(), 0, 0, cv::INTER_NEAREST);
   const double fx = now.camera.fx;
   std::vector<float> run_depths;
@@ -106,7 +113,8 @@ cv::Mat moving_object_extent(const cv::Mat& moving, const GatherMaps& now, const
 
 std::vector<ShadowSample> build_samples(const ShadowFrameResult& shadows, const cv::Mat& normals_world,
                                         const GatherMaps& now, const GatherMaps* lit,
-                                        const SampleBuilderConfig& config, const OccluderLight& light) {
+                                        const SampleBuilderConfig& config, const OccluderLight& light,
+                                        SampleScratch* scratch) {
   std::vector<ShadowSample> samples;
   const auto& obs = shadows.observations;
   if (obs.empty() || normals_world.empty()) return samples;
@@ -127,20 +135,23 @@ std::vector<ShadowSample> build_samples(const ShadowFrameResult& shadows, const 
   std::vector<cv::Point> px_now, px_lit;
   px_now.reserve(chosen.size());
   for (const auto* o : chosen) px_now.push_back(now.to_map(o->x, o->y));
-  const cv::Mat extent =
-      shadows.moving.empty()
-          ? cv::Mat()
-          : moving_object_extent(shadows.moving, now, lit, config.moving_spill_px, config.object_nearer_rel);
+  SampleScratch own;
+  SampleScratch& buf = scratch != nullptr ? *scratch : own;
+  const cv::Mat extent = shadows.moving.empty()
+                             ? cv::Mat()
+                             : moving_object_extent(shadows.moving, now, lit, config.moving_spill_px,
+                                                    config.object_nearer_rel, buf.extent, buf.mask);
   // What the moving object sends towards its shadow: its unsunlit side. On
   // all of the object's pixels, its stereo spill included: a ray stopped
   // there is stopped by the object as the march sees it, and the spill's own
   // colour is the sunlit background's.
   const bool unsunlit = config.indirect && config.occluder_unsunlit && !extent.empty();
-  const cv::Mat object =
-      unsunlit ? moving_object_extent(shadows.moving, now, lit, 0, config.object_nearer_rel) : cv::Mat();
-  const cv::Mat rgb_now =
-      unsunlit ? unsunlit_radiance(now.linear_rgb, now.normals_world, object, now.camera, now.pose, light)
-               : cv::Mat();
+  const cv::Mat object = unsunlit ? moving_object_extent(shadows.moving, now, lit, 0,
+                                                         config.object_nearer_rel, buf.object, buf.mask)
+                                  : cv::Mat();
+  const cv::Mat rgb_now = unsunlit ? unsunlit_radiance(now.linear_rgb, now.normals_world, object, now.camera,
+                                                       now.pose, light, &buf.unsunlit)
+                                   : cv::Mat();
   const auto g_now = gather(px_now, now, config.gather, extent, rgb_now);
   std::vector<HemisphereSample> g_lit;
   if (lit) {

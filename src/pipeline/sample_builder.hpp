@@ -50,6 +50,19 @@ struct SampleBuilderConfig {
 // stereo silhouette's spill); a run no wider than twice that is dropped.
 cv::Mat moving_object_extent(const cv::Mat& moving, const GatherMaps& now, const GatherMaps* lit,
                              float spill_px, float nearer_rel);
+// The same into `out`, with `mask` for the resampled moving mask: both keep
+// their buffers when they already have the map's size and type.
+const cv::Mat& moving_object_extent(const cv::Mat& moving, const GatherMaps& now, const GatherMaps* lit,
+                                    float spill_px, float nearer_rel, cv::Mat& out, cv::Mat& mask);
+
+// Map-sized buffers build_samples keeps from one frame to the next: made
+// afresh each frame, they cost a page fault per 4 kB (maps of 0.3-1 MB are
+// mapped and unmapped by the allocator, bound_heap_growth).
+struct SampleScratch {
+  cv::Mat mask;            // the moving mask at the maps' size
+  cv::Mat extent, object;  // moving_object_extent with and without the spill
+  cv::Mat unsunlit;        // unsunlit_radiance's
+};
 
 // Builds one sample per (subsampled) observation with a finite normal. V_sky,
 // the sky moment and the indirect light come from a hemisphere gather in `now`
@@ -59,8 +72,10 @@ cv::Mat moving_object_extent(const cv::Mat& moving, const GatherMaps& now, const
 // object hides in `now` (moving_object_extent), and the indirect light the
 // shadowed frame gathers on the object is its radiance towards the shadow
 // under `light` (unsunlit_radiance; the image's own without an active light).
+// `scratch` (may be null) lends the buffers of the maps made on the way.
 std::vector<ShadowSample> build_samples(const ShadowFrameResult& shadows, const cv::Mat& normals_world,
                                         const GatherMaps& now, const GatherMaps* lit,
-                                        const SampleBuilderConfig& config, const OccluderLight& light = {});
+                                        const SampleBuilderConfig& config, const OccluderLight& light = {},
+                                        SampleScratch* scratch = nullptr);
 
 }  // namespace probeless

@@ -14,6 +14,8 @@
 
 #include <opencv2/core.hpp>
 
+#include <vector>
+
 namespace probeless {
 
 struct SearchRangeConfig {
@@ -42,18 +44,29 @@ class SearchRange {
 
  private:
   int need_px(double nearest) const;
-  bool something_nearer(const cv::Mat& disparity, int searched_px, const cv::Mat& static_disparity);
+  // Of every 2nd row and column: the pixels with a match (valid), those of
+  // them at the searched range's end, the static scene's pixels, and those
+  // of them without a match now (lost).
+  struct Counts {
+    long valid = 0, at_end = 0, static_valid = 0, lost = 0;
+  };
+  Counts sample(const cv::Mat& disparity, int searched_px, const cv::Mat& static_disparity);
+  bool something_nearer(const Counts& counts, int searched_px);
 
   SearchRangeConfig config_;
   int max_px_;
   int range_px_;
-  int held_frames_ = 0;     // frames left that keep held_px_
-  double held_px_ = 0;      // the nearest disparity observed recently
-  int since_full_ = 0;      // frames since the whole range was searched
-  double lost_mean_ = NAN;  // running mean of the static pixels without a match
+  int held_frames_ = 0;                            // frames left that keep held_px_
+  double held_px_ = 0;                             // the nearest disparity observed recently
+  int since_full_ = 0;                             // frames since the whole range was searched
+  double lost_mean_ = NAN;                         // running mean of the static pixels without a match
+  std::vector<float> now_values_, static_values_;  // sample()'s finite values of the two maps
 };
 
 // The q-quantile of a map's finite values on every 2nd row and column (NaN when none).
 double finite_quantile(const cv::Mat& map, double q);
+// The q-quantile of finite `values` (reorders them; NaN when empty): the
+// floor(q (n - 1))-th smallest, as a sort would give it.
+double quantile_of(std::vector<float>& values, double q);
 
 }  // namespace probeless

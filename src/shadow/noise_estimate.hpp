@@ -4,6 +4,8 @@
 // few percent of pixels that really changed do not bias them.
 #pragma once
 
+#include "probeless/select.hpp"
+
 #include <opencv2/core.hpp>
 
 #include <algorithm>
@@ -69,14 +71,6 @@ struct NoiseScratch {
 // z with P(|x| <= z) = q for a standard normal x, q in (0, 1): the MAD's
 // 0.6745 at q = 0.5, 1.645 at q = 0.9.
 double half_normal_quantile(double q);
-
-// The k-th smallest value of v (k from 0; the value std::nth_element puts at
-// k), found through a histogram of the values' order (reorders v). NaN when k
-// is out of range.
-float kth_smallest(std::vector<float>& v, std::size_t k);
-
-// Median of v (reorders v): its (size / 2)-th smallest value. NaN when empty.
-float median_inplace(std::vector<float>& v);
 
 // known_gain: the camera's exposure ratio now/ref (metadata); when given it is
 // the gain of every channel and only the inliers are estimated.

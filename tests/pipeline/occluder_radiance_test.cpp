@@ -90,6 +90,24 @@ TEST(UnsunlitRadiance, OnlyTheObjectsPixelsChangeByTheirFraction) {
   EXPECT_EQ(rgb.at<cv::Vec3f>(2, 3), cv::Vec3f(0.4f, 0.3f, 0.2f)) << "the input is left as it is";
 }
 
+TEST(UnsunlitRadiance, IntoABufferTheSameInItsMemory) {
+  cv::Mat rgb(6, 8, CV_32FC3, cv::Scalar(0.4, 0.3, 0.2));
+  cv::Mat normals(6, 8, CV_32FC3, cv::Scalar(0, -1, 0));
+  cv::Mat object(6, 8, CV_32F, cv::Scalar(0));
+  object(cv::Rect(2, 1, 3, 4)).setTo(0.3);
+  const OccluderLight l = light(6, 4, 2, 0.25);
+  const cv::Mat fresh = unsunlit_radiance(rgb, normals, object, camera(), looking_north(), l);
+  cv::Mat buffer(6, 8, CV_32FC3, cv::Scalar(9, 9, 9));
+  const uchar* kept = buffer.data;
+  const cv::Mat out = unsunlit_radiance(rgb, normals, object, camera(), looking_north(), l, &buffer);
+  EXPECT_EQ(out.data, kept);
+  EXPECT_EQ(cv::norm(out, fresh, cv::NORM_INF), 0.0);
+  cv::Mat small(2, 2, CV_32FC3);  // another size: made right
+  EXPECT_EQ(cv::norm(unsunlit_radiance(rgb, normals, object, camera(), looking_north(), l, &small), fresh,
+                     cv::NORM_INF),
+            0.0);
+}
+
 TEST(UnsunlitRadiance, AnObjectPixelWithoutANormalFacesTheCamera) {
   cv::Mat rgb(6, 8, CV_32FC3, cv::Scalar(0.4, 0.4, 0.4));
   cv::Mat normals(6, 8, CV_32FC3, cv::Scalar(NAN, NAN, NAN));

@@ -184,6 +184,25 @@ TEST(SampleBuilder, TheStereoSpillIsLeftOutOfTheMovingObject) {
   EXPECT_GT(h.at<float>(20, 42), 0.0f);
 }
 
+// Into kept buffers: the same extent, in the same memory from call to call,
+// and a buffer of another size or with old values is made right.
+TEST(SampleBuilder, TheExtentIntoKeptBuffersIsTheSame) {
+  const MovedObject o;
+  const cv::Mat fresh = moving_object_extent(o.moving, o.now, &o.lit, 2, 0.03f);
+  cv::Mat out(7, 3, CV_32F, cv::Scalar(5)), mask;
+  moving_object_extent(o.moving, o.now, &o.lit, 2, 0.03f, out, mask);
+  ASSERT_EQ(out.size(), fresh.size());
+  EXPECT_EQ(cv::norm(out, fresh, cv::NORM_INF), 0.0);
+  const uchar* kept = out.data;
+  out.setTo(7);  // the last frame's values go
+  const cv::Mat& again = moving_object_extent(o.moving, o.now, &o.lit, 2, 0.03f, out, mask);
+  EXPECT_EQ(&again, &out);
+  EXPECT_EQ(out.data, kept);
+  EXPECT_EQ(cv::norm(out, fresh, cv::NORM_INF), 0.0);
+  moving_object_extent(cv::Mat(), o.now, &o.lit, 2, 0.03f, out, mask);
+  EXPECT_EQ(cv::countNonZero(out), 0) << "no moving mask: no object";
+}
+
 TEST(SampleBuilder, SamplesCarryTheSkyTheMovingObjectHides) {
   MovedObject o;
   // A ground plane seen from 1.6 m, looking down: the maps of a real view.
@@ -286,6 +305,16 @@ TEST(SampleBuilder, TheShadowGathersTheMovingObjectsUnsunlitSide) {
   cfg.moving_spill_px = 2;
   const auto spilled = build_samples(shadows, o.now.normals_world, o.now, &o.lit, cfg, light);
   EXPECT_TRUE(same(spilled[0].indirect_shadowed, unsunlit[0].indirect_shadowed));
+  // Kept buffers (the pipeline's, from frame to frame) give the same samples
+  // in every call, after a call with other maps in them.
+  SampleScratch scratch;
+  build_samples(shadows, o.now.normals_world, black_body.now, &o.lit, cfg, light, &scratch);
+  for (int call = 0; call < 2; ++call) {
+    const auto kept = build_samples(shadows, o.now.normals_world, o.now, &o.lit, cfg, light, &scratch);
+    ASSERT_EQ(kept.size(), 1u);
+    EXPECT_TRUE(same(kept[0].indirect_shadowed, spilled[0].indirect_shadowed)) << "call " << call;
+    EXPECT_EQ(kept[0].hidden_sky, spilled[0].hidden_sky) << "call " << call;
+  }
   cfg.occluder_unsunlit = false;  // the default
   const auto off = build_samples(shadows, o.now.normals_world, o.now, &o.lit, cfg, light);
   EXPECT_TRUE(same(off[0].indirect_shadowed, seen[0].indirect_shadowed));

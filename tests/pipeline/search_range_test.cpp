@@ -10,8 +10,10 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <vector>
 
 using namespace probeless;
 
@@ -19,7 +21,35 @@ namespace {
 
 cv::Mat map_of(float d, int w = 64, int h = 48) { return cv::Mat(h, w, CV_32F, cv::Scalar(d)); }
 
+// The quantile over every 2nd row and column, by a sort of those values.
+double sorted_quantile(const cv::Mat& map, double q) {
+  std::vector<float> v;
+  for (int y = 0; y < map.rows; y += 2)
+    for (int x = 0; x < map.cols; x += 2)
+      if (std::isfinite(map.at<float>(y, x))) v.push_back(map.at<float>(y, x));
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(v.size() - 1))];
+}
+
 }  // namespace
+
+TEST(FiniteQuantile, IsTheSortedValueAtEitherEndAndBetween) {
+  // Whole pixels with many ties, and NaN/inf that do not count.
+  cv::Mat map(240, 320, CV_32F);
+  cv::RNG rng(7);
+  rng.fill(map, cv::RNG::UNIFORM, 0, 200);
+  for (int i = 0; i < 4000; ++i)
+    map.at<float>(rng.uniform(0, map.rows), rng.uniform(0, map.cols)) = i % 2 ? NAN : INFINITY;
+  cv::Mat ties;
+  map.convertTo(ties, CV_32S);
+  ties.convertTo(ties, CV_32F);
+  for (const cv::Mat& m : {map, ties})
+    for (const double q : {0.0, 1e-4, 0.01, 0.5, 0.9, 0.999, 1.0, 1.5})
+      EXPECT_EQ(finite_quantile(m, q), sorted_quantile(m, q)) << "q = " << q;
+  EXPECT_TRUE(std::isnan(finite_quantile(cv::Mat(4, 4, CV_32F, cv::Scalar(NAN)), 0.5)));
+  EXPECT_TRUE(std::isnan(finite_quantile(cv::Mat(), 0.5)));
+}
 
 TEST(SearchRange, CoversTheNearestStaticSurfacePlusAMargin) {
   SearchRange r(96);
