@@ -4,7 +4,9 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace probeless {
 
@@ -23,6 +25,43 @@ cv::Vec3f GatherMaps::fill_rgb() const {
   }
   return fill_.value;
 }
+
+namespace {
+
+// cv::resize's INTER_NEAREST source index of each of `dst` indices: floor(i
+// / (dst / src)) in double, clamped to the source; the same mapping, so the
+// same maps.
+void nearest_indices(int dst, int src, std::vector<int>& index) {
+  const double inverse = 1.0 / (static_cast<double>(dst) / src);
+  index.resize(static_cast<std::size_t>(dst));
+  for (int i = 0; i < dst; ++i) index[static_cast<std::size_t>(i)] = std::min(cvFloor(i * inverse), src - 1);
+}
+
+// The depth (CV_32F) and the normals (CV_32FC3) at `size` by nearest
+// sampling, both in one pass over the output rows: cv::resize's
+// INTER_NEAREST of each, without its two passes of a generic pixel copy.
+void nearest_depth_normals(const cv::Mat& depth, const cv::Mat& normals, cv::Size size, cv::Mat& depth_out,
+                           cv::Mat& normals_out) {
+  depth_out.create(size, CV_32F);
+  normals_out.create(size, CV_32FC3);
+  std::vector<int> xs, ys;
+  nearest_indices(size.width, depth.cols, xs);
+  nearest_indices(size.height, depth.rows, ys);
+  for (int y = 0; y < size.height; ++y) {
+    const int sy = ys[static_cast<std::size_t>(y)];
+    const float* d = depth.ptr<float>(sy);
+    const auto* n = normals.ptr<cv::Vec3f>(sy);
+    float* od = depth_out.ptr<float>(y);
+    auto* on = normals_out.ptr<cv::Vec3f>(y);
+    for (int x = 0; x < size.width; ++x) {
+      const int sx = xs[static_cast<std::size_t>(x)];
+      od[x] = d[sx];
+      on[x] = n[sx];
+    }
+  }
+}
+
+}  // namespace
 
 GatherMaps make_gather_maps(std::int64_t index, TimePoint t, double scale, const CameraIntrinsics& camera,
                             const Pose& pose, const cv::Mat& depth, const cv::Mat& normals_world,
@@ -52,8 +91,12 @@ GatherMaps make_gather_maps(std::int64_t index, TimePoint t, double scale, const
     normals_world.copyTo(m.normals_world);
     linear_rgb.copyTo(m.linear_rgb);
   } else {
-    cv::resize(depth, m.depth, size, 0, 0, cv::INTER_NEAREST);
-    cv::resize(normals_world, m.normals_world, size, 0, 0, cv::INTER_NEAREST);
+    if (depth.type() == CV_32F && normals_world.type() == CV_32FC3 && normals_world.size() == depth.size()) {
+      nearest_depth_normals(depth, normals_world, size, m.depth, m.normals_world);
+    } else {
+      cv::resize(depth, m.depth, size, 0, 0, cv::INTER_NEAREST);
+      cv::resize(normals_world, m.normals_world, size, 0, 0, cv::INTER_NEAREST);
+    }
     cv::resize(linear_rgb, m.linear_rgb, size, 0, 0, cv::INTER_AREA);
   }
   return m;

@@ -4,6 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <cstring>
+
 using namespace probeless;
 
 namespace {
@@ -97,6 +102,33 @@ TEST(GatherMaps, PooledMapsMatchFreshOnesAndAreNotShared) {
 
 // The fill colour is the maps' mean upward colour, and follows the maps when
 // they are given other buffers (a copy with its colours replaced).
+// The depth and normals are sampled as cv::resize's INTER_NEAREST samples
+// them, at the default scale and at others (NaN included, to the bit).
+TEST(GatherMaps, DepthAndNormalsAreCvResizesNearestSamples) {
+  for (const cv::Size full : {cv::Size(640, 480), cv::Size(97, 61)}) {
+    cv::Mat depth(full, CV_32F), normals(full, CV_32FC3), rgb(full, CV_32FC3, cv::Scalar(0.2, 0.3, 0.4));
+    cv::randu(depth, 1.0, 50.0);
+    cv::randu(normals, -1.0, 1.0);
+    depth.at<float>(full.height / 2, full.width / 2) = NAN;
+    CameraIntrinsics c = camera();
+    c.width = full.width;
+    c.height = full.height;
+    for (const double scale : {0.5, 0.3, 0.77}) {
+      const GatherMaps m = make_gather_maps(0, TimePoint{}, scale, c, Pose{}, depth, normals, rgb);
+      cv::Mat want_depth, want_normals;
+      cv::resize(depth, want_depth, m.depth.size(), 0, 0, cv::INTER_NEAREST);
+      cv::resize(normals, want_normals, m.normals_world.size(), 0, 0, cv::INTER_NEAREST);
+      ASSERT_EQ(m.depth.type(), CV_32F);
+      ASSERT_EQ(m.normals_world.type(), CV_32FC3);
+      const std::size_t depth_bytes = want_depth.total() * want_depth.elemSize();
+      const std::size_t normal_bytes = want_normals.total() * want_normals.elemSize();
+      EXPECT_EQ(std::memcmp(m.depth.data, want_depth.data, depth_bytes), 0) << full << " scale " << scale;
+      EXPECT_EQ(std::memcmp(m.normals_world.data, want_normals.data, normal_bytes), 0)
+          << full << " scale " << scale;
+    }
+  }
+}
+
 TEST(GatherMaps, FillColourIsTheMeanUpwardColourOfTheMapsNow) {
   const GatherMaps m = maps(0, 0, 1.0);
   const cv::Vec3f fill = m.fill_rgb();
