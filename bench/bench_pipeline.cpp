@@ -4,11 +4,14 @@
 // normals, gather maps) and finish (static depth, V_sky, shadow, samples,
 // estimate), and the samples stage alone (skipped when
 // ../shared/data/courtyard-demo is not beside the repository); the search
-// range's quantile and update and the exposure's medians on 640x480 maps.
+// range's quantile and update, the exposure's medians and the gather maps on
+// 640x480 maps.
 #include "pipeline/frame_measures.hpp"
+#include "pipeline/gather_maps.hpp"
 #include "pipeline/sample_builder.hpp"
 #include "pipeline/search_range.hpp"
 #include "probeless/geometry.hpp"
+#include "probeless/mat_pool.hpp"
 #include "probeless/pipeline_config.hpp"
 #include "probeless/pipeline_runner.hpp"
 #include "probeless/recording.hpp"
@@ -229,5 +232,29 @@ void BM_ExposureOf(benchmark::State& state) {
   benchmark::DoNotOptimize(sum);
 }
 BENCHMARK(BM_ExposureOf)->Unit(benchmark::kMicrosecond);
+
+// The gather stage: make_gather_maps of a 640x480 frame at the presets'
+// scale 0.5, into maps from a pool as in the pipeline (state.range(0) = 1)
+// or fresh ones (0).
+void BM_MakeGatherMaps(benchmark::State& state) {
+  cv::Mat depth(480, 640, CV_32F), normals(480, 640, CV_32FC3), rgb(480, 640, CV_32FC3);
+  cv::randu(depth, 1.0, 50.0);
+  cv::randu(normals, -1.0, 1.0);
+  cv::randu(rgb, 0.0, 1.0);
+  CameraIntrinsics camera;
+  camera.width = 640;
+  camera.height = 480;
+  camera.fx = camera.fy = 500;
+  camera.cx = 319.5;
+  camera.cy = 239.5;
+  MatPool pool(16);
+  std::int64_t index = 0;
+  for (auto _ : state) {
+    const GatherMaps m = make_gather_maps(index++, TimePoint{}, 0.5, camera, Pose{}, depth, normals, rgb,
+                                          state.range(0) != 0 ? &pool : nullptr);
+    benchmark::DoNotOptimize(m.depth.data);
+  }
+}
+BENCHMARK(BM_MakeGatherMaps)->Arg(0)->Arg(1)->ArgName("pooled")->Unit(benchmark::kMicrosecond);
 
 }  // namespace
