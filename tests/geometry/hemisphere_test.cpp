@@ -218,19 +218,26 @@ TEST(Hemisphere, MeanUpwardRgbUsesOnlyUpFacingPixels) {
 namespace probeless {
 namespace {
 
+// Depth with stereo-like noise: Gaussian of relative sigma in 1/Z (a fixed
+// disparity error), so sigma_Z grows as Z^2. Seeded, so every run is the same.
+cv::Mat with_stereo_noise(const cv::Mat& depth, double sigma) {
+  cv::Mat noisy = depth.clone();
+  cv::RNG rng(3);
+  for (int y = 0; y < noisy.rows; ++y)
+    for (int x = 0; x < noisy.cols; ++x) {
+      float& z = noisy.at<float>(y, x);
+      if (std::isfinite(z)) z = 1.0f / (1.0f / z * (1.0f + static_cast<float>(rng.gaussian(sigma))));
+    }
+  return noisy;
+}
+
 TEST(Hemisphere, ANoiseScaledMarginKeepsNoisyGroundFromHidingItsOwnSky) {
   // Open ground whose depth carries stereo-like noise (Gaussian in 1/Z, so
   // sigma_Z grows as Z^2): grazing rays "hit" the noise with the relative
   // margin alone; a margin of 3 sigma of the measured noise gives most of the
   // sky back. Normals from the noise-free depth isolate the margin's effect.
   Rendered r({});
-  cv::Mat noisy = r.depth.clone();
-  cv::RNG rng(3);
-  for (int y = 0; y < noisy.rows; ++y)
-    for (int x = 0; x < noisy.cols; ++x) {
-      float& z = noisy.at<float>(y, x);
-      if (std::isfinite(z)) z = 1.0f / (1.0f / z * (1.0f + static_cast<float>(rng.gaussian(0.02))));
-    }
+  const cv::Mat noisy = with_stereo_noise(r.depth, 0.02);
   std::vector<cv::Point> px;
   for (double x = -1.0; x <= 1.0; x += 0.5)
     for (double y = 4; y <= 8; y += 1) px.push_back(test::project({x, y, 0}, r.cam, r.pose));
@@ -255,13 +262,7 @@ TEST(Hemisphere, ANoiseScaledMarginKeepsNoisyGroundFromHidingItsOwnSky) {
 // sky_front_faces_only, which gives open ground its whole sky back.
 TEST(Hemisphere, NoisyGroundGathersNoLightFromTheBackOfItsOwnSurface) {
   Rendered r({});
-  cv::Mat noisy = r.depth.clone();
-  cv::RNG rng(3);
-  for (int y = 0; y < noisy.rows; ++y)
-    for (int x = 0; x < noisy.cols; ++x) {
-      float& z = noisy.at<float>(y, x);
-      if (std::isfinite(z)) z = 1.0f / (1.0f / z * (1.0f + static_cast<float>(rng.gaussian(0.02))));
-    }
+  const cv::Mat noisy = with_stereo_noise(r.depth, 0.02);
   r.normals.setTo(cv::Scalar(0, 0, 1));  // level ground, as the gravity prior makes it
   std::vector<cv::Point> px;
   for (double x = -1.0; x <= 1.0; x += 0.5)
