@@ -53,7 +53,12 @@ struct EstimatorConfig {
   double max_inlier_log_tol = 0.35;
   double inlier_spread_factor = 2.5;
   int refine_max_samples = 250;  // the solver sees at most this many inliers (deterministic stride)
-  int keep_per_frame = 400;      // samples kept per frame for refinement over the window
+  // Levenberg-Marquardt steps per fit at most. The re-weighted iteration
+  // converges linearly (about 0.76 a step on the recordings), so at 20 most
+  // fits stop here rather than at the tolerance; docs/estimator.md, "Speed",
+  // gives the measured effect of fits run to the tolerance (300 steps).
+  int refine_max_iterations = 20;
+  int keep_per_frame = 400;  // samples kept per frame for refinement over the window
   // Samples within a cell of this many pixels share their errors (stereo V_sky
   // and normals are smooth over a block, and a pixel keeps its error from frame
   // to frame): the uncertainty of k counts cells, not samples (cluster-robust).

@@ -97,6 +97,9 @@ struct PipelineConfig {
   // bias, the hemisphere's sampling): it moves k one to one and no ratio of
   // the frame reveals it, so it enters k's published sigma as a floor.
   double vsky_rel_sigma = 0.08;
+  // Levenberg-Marquardt steps per fit at most
+  // (EstimatorConfig::refine_max_iterations).
+  int refine_max_iterations = 20;
 
   // [pipeline.sun]
   bool refraction = true;

@@ -65,6 +65,7 @@ FitOptions fit_options(const FrameContext& ctx, const std::vector<const Sample*>
   FitOptions fo;
   fo.robust = true;
   fo.loss_scale = cfg.loss_scale;
+  fo.max_iterations = cfg.refine_max_iterations;
   fo.fit_level = lines && !fixed_level;
   fo.level_prior_sigma = cfg.level_prior_sigma;
   stride_subsample(inliers, cfg.refine_max_samples, ctx.buffers.fit_set);

@@ -22,6 +22,7 @@ void validate(const EstimatorConfig& c) {
   if (!(c.min_ratio > 0 && c.max_ratio < 1 && c.min_ratio < c.max_ratio))
     fail("need 0 < min_ratio < max_ratio < 1");
   if (!(c.loss_scale > 0) || !(c.inlier_log_tol > 0)) fail("loss_scale and inlier_log_tol must be > 0");
+  if (c.refine_max_iterations < 1) fail("refine_max_iterations must be >= 1");
   if (!(c.max_inlier_log_tol >= c.inlier_log_tol) || !(c.inlier_spread_factor > 0))
     fail("need max_inlier_log_tol >= inlier_log_tol and inlier_spread_factor > 0");
   if (!(c.max_indirect_share > 0 && c.max_indirect_share <= 1) ||

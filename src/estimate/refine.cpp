@@ -350,13 +350,24 @@ double robust_bic(const std::vector<const Sample*>& samples, const std::vector<R
 
 namespace {
 
+// How the iteration ended (FitResult::iterations, converged).
+struct Stop {
+  int iterations = 0;
+  bool converged = false;
+};
+
 // Damped Gauss-Newton (Levenberg-Marquardt) from p, at most max_iterations
 // steps; p and cur hold the last accepted point and its normal equations.
-void levenberg_marquardt(const std::vector<const Sample*>& inliers, const Layout& L, const FitOptions& o,
+// The re-weighted step's fixed point is a stationary point of the Cauchy
+// cost (its gradient is J^T W e), so the iteration heads to the cost's
+// minimum, linearly: a stop at the cap leaves the remainder of that path.
+Stop levenberg_marquardt(const std::vector<const Sample*>& inliers, const Layout& L, const FitOptions& o,
                          ModelParams& p, Normal& cur) {
   double lambda = 1e-3;
   Normal next;
-  for (int it = 0; it < o.max_iterations; ++it) {
+  Stop stop;
+  while (stop.iterations < o.max_iterations) {
+    ++stop.iterations;
     Mat A = cur.H;
     for (int i = 0; i < A.rows(); ++i) A(i, i) += lambda * std::max(A(i, i), 1e-9);
     // cost ~ |e + J dp|^2 / 2 with J = de/dp: the damped Gauss-Newton step is -(J^T J + D)^-1 J^T e.
@@ -374,12 +385,16 @@ void levenberg_marquardt(const std::vector<const Sample*>& inliers, const Layout
       accumulate_normal(inliers, p, L, o, next);
       std::swap(cur, next);
       lambda = std::max(1e-9, lambda / 3);
-      if (converged) break;
+      if (converged) {
+        stop.converged = true;
+        break;
+      }
     } else {
       lambda *= 8;
       if (lambda > 1e8) break;
     }
   }
+  return stop;
 }
 
 // The parameters' covariance at the solution: the independent-sample one
@@ -441,7 +456,9 @@ FitResult refine_fit(const std::vector<const Sample*>& inliers, const ModelParam
   evaluate_cost(inliers, p, L, o, cur);
   if (!cur.ok) return out;
   accumulate_normal(inliers, p, L, o, cur);
-  levenberg_marquardt(inliers, L, o, p, cur);
+  const Stop stop = levenberg_marquardt(inliers, L, o, p, cur);
+  out.iterations = stop.iterations;
+  out.converged = stop.converged;
   out.ok = true;
   out.params = p;
   if (!o.uncertainty) return out;

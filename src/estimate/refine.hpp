@@ -51,6 +51,8 @@ struct FitOptions {
   double loss_scale = 0.05;
   std::array<double, 3> log_s_prior{};
   double level_prior_sigma = 1.0;
+  // Steps at most; the fit stops earlier where a step moves no parameter by
+  // 1e-5 or lowers the cost by a relative 1e-9 (FitResult::converged).
   int max_iterations = 20;
   // false: the parameters only (sigmas NaN) -- for intermediate fits whose
   // uncertainty is never used; the cluster-robust scores cost a pass over
@@ -69,6 +71,11 @@ struct FitResult {
   int clusters = 0;  // distinct cells among the fitted samples
   std::array<double, 3> sigma_log_s{NAN, NAN, NAN};
   double sigma_g = NAN, sigma_h = NAN;
+  // Iterations taken (accepted and rejected trial steps), and whether the
+  // fit stopped at the tolerance rather than at max_iterations or at a
+  // damping that no longer finds a lower cost.
+  int iterations = 0;
+  bool converged = false;
 };
 
 FitResult refine_fit(const std::vector<const Sample*>& inliers, const ModelParams& init, const FitOptions& o);

@@ -96,6 +96,7 @@ void validate(const PipelineConfig& c) {
   range("estimate.gather_directions", c.gather_directions, 4, 1024);
   range("estimate.gather_scale", c.gather_scale, 0.1, 1.0);
   range("estimate.vsky_rel_sigma", c.vsky_rel_sigma, 0.0, 1.0);
+  range("estimate.refine_max_iterations", c.refine_max_iterations, 1, 10000);
   range("estimate.back_face_margin_deg", c.back_face_margin_deg, 0.0, 89.0);
   range("estimate.albedo_prior", c.albedo_prior, 0.02, 1.0);
   range("sun.pressure_hpa", c.pressure_hpa, 0, 1200);
@@ -155,6 +156,7 @@ void read_estimate(TomlFields& f, PipelineConfig& c) {
   f.read("gather_directions", c.gather_directions);
   f.read("gather_scale", c.gather_scale);
   f.read("vsky_rel_sigma", c.vsky_rel_sigma);
+  f.read("refine_max_iterations", c.refine_max_iterations);
 }
 
 void read_sun(TomlFields& f, PipelineConfig& c) {

@@ -74,6 +74,7 @@ EstimatorConfig estimator_config(const PipelineConfig& c) {
   e.use_indirect = c.indirect_light;
   e.allow_gradient_sky = c.gradient_sky;
   e.vsky_rel_sigma = c.vsky_rel_sigma;
+  e.refine_max_iterations = c.refine_max_iterations;
   e.albedo_prior = c.albedo_prior;
   return e;
 }

@@ -48,6 +48,7 @@ TEST(EstimatorConfig, NamesTheBadKnob) {
   expect_rejected([](EstimatorConfig& c) { c.model_switch_frames = 0; }, "model_switch_frames");
   expect_rejected([](EstimatorConfig& c) { c.bic_margin = -1; }, "bic_margin");
   expect_rejected([](EstimatorConfig& c) { c.min_sun_ratio = NAN; }, "min_sun_ratio");
+  expect_rejected([](EstimatorConfig& c) { c.refine_max_iterations = 0; }, "refine_max_iterations");
 }
 
 }  // namespace

@@ -181,6 +181,60 @@ TEST(Refine, MatchesBruteForceMinimumPerChannel) {
   }
 }
 
+// The Cauchy cost of channel c at log k (no level, uniform sky).
+double channel_cost(const std::vector<const Sample*>& ptr, int c, double lk, double b) {
+  double cost = 0;
+  for (const Sample* x : ptr) {
+    const double e = channel_terms<double>(*x, c, lk, 0.0, 0.0).e;
+    cost += std::log1p(e * e / (b * b));
+  }
+  return cost;
+}
+
+// Its minimum: a 1e-3 grid over +-0.3 around `around`, then a 1e-6 grid
+// around the best point.
+double channel_minimum(const std::vector<const Sample*>& ptr, int c, double around, double b) {
+  double best = INFINITY, arg = around;
+  for (double lk = around - 0.3; lk < around + 0.3; lk += 1e-3) {
+    const double cost = channel_cost(ptr, c, lk, b);
+    if (cost < best) best = cost, arg = lk;
+  }
+  const double coarse = arg;
+  for (double lk = coarse - 2e-3; lk < coarse + 2e-3; lk += 1e-6) {
+    const double cost = channel_cost(ptr, c, lk, b);
+    if (cost < best) best = cost, arg = lk;
+  }
+  return arg;
+}
+
+// A fifth of the samples 0.2 off in log ratio (four loss scales: the
+// non-convex part of the Cauchy cost) and 5 % noise: the re-weighted
+// iteration converges slowly. Given the steps, it stops at the tolerance,
+// at the cost's minimum, and a cap stops it short of the minimum.
+TEST(Refine, RunToTheToleranceItStopsAtTheCostsMinimum) {
+  NoisyFit fit;
+  for (std::size_t i = 0; i < fit.samples.size(); i += 5)
+    for (int c = 0; c < 3; ++c) fit.samples[i].log_ratio[c] += 0.2;
+  FitOptions fo;
+  fo.loss_scale = 0.05;
+  fo.max_iterations = 500;
+  const FitResult r = refine_fit(fit.ptr, fit.init, fo);
+  ASSERT_TRUE(r.ok);
+  EXPECT_TRUE(r.converged);
+  EXPECT_LT(r.iterations, fo.max_iterations);
+  fo.max_iterations = 3;
+  const FitResult capped = refine_fit(fit.ptr, fit.init, fo);
+  ASSERT_TRUE(capped.ok);
+  EXPECT_FALSE(capped.converged);
+  EXPECT_EQ(capped.iterations, 3);
+  for (int c = 0; c < 3; ++c) {
+    const double arg = channel_minimum(fit.ptr, c, std::log(fit.L.k[c]), fo.loss_scale);
+    // The stop test is a step below 1e-5; the linear remainder after it is a few such steps.
+    EXPECT_NEAR(r.params.log_k[c], arg, 5e-5) << c;
+    EXPECT_GT(std::abs(capped.params.log_k[c] - arg), 1e-3) << c;
+  }
+}
+
 TEST(Refine, FreeLevelAndGradientConverge) {
   test::SyntheticLight L;
   L.gradient = 0.8;

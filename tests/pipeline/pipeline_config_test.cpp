@@ -49,7 +49,8 @@ TEST(PipelineConfig, MissingTableGivesBalanced) {
 TEST(PipelineConfig, KnobsOverrideThePreset) {
   const PipelineConfig c = parse(
       "[pipeline]\npreset = \"fast\"\n[pipeline.disparity]\nmethod = \"sgbm\"\nprocessing_scale = 0.25\n"
-      "[pipeline.estimate]\nrobust_refinement = false\nvsky_rel_sigma = 0.2\n[pipeline.sun]\ndelta_t_s = "
+      "[pipeline.estimate]\nrobust_refinement = false\nvsky_rel_sigma = 0.2\nrefine_max_iterations = 300\n"
+      "[pipeline.sun]\ndelta_t_s = "
       "69.2\n"
       "[pipeline.normals]\ngravity_snap_deg = 0.0\n[pipeline.vsky]\nmin_interval_s = 0.5\n"
       "join_after_s = 1.5\n");
@@ -59,6 +60,8 @@ TEST(PipelineConfig, KnobsOverrideThePreset) {
   EXPECT_FALSE(c.robust_refinement);
   EXPECT_DOUBLE_EQ(c.normal_gravity_snap_deg, 0.0);
   EXPECT_DOUBLE_EQ(c.vsky_rel_sigma, 0.2);
+  EXPECT_EQ(c.refine_max_iterations, 300);
+  EXPECT_EQ(estimator_config(c).refine_max_iterations, 300);
   EXPECT_DOUBLE_EQ(c.vsky_min_interval_s, 0.5);
   EXPECT_DOUBLE_EQ(c.vsky_join_after_s, 1.5);
   EXPECT_EQ(c.vsky_directions, preset_config("fast").vsky_directions);  // untouched knob keeps the preset's
