@@ -21,6 +21,16 @@ struct Rendered {
   }
 };
 
+// Ground with a wall across it at y = wall_y (m), wall_h high (m; the
+// default: taller than any ray climbs).
+test::Scene wall_at(double wall_y, double wall_h = test::Scene{}.wall_h) {
+  test::Scene s;
+  s.wall = true;
+  s.wall_y = wall_y;
+  s.wall_h = wall_h;
+  return s;
+}
+
 VskyConfig fine() {
   VskyConfig c;
   c.directions = 256;
@@ -43,10 +53,7 @@ TEST(Hemisphere, OpenGroundSeesTheWholeSky) {
 }
 
 TEST(Hemisphere, OpenVerticalWallSeesHalfTheSkyAndTheGround) {
-  test::Scene scene;
-  scene.wall = true;
-  scene.wall_y = 6;
-  Rendered r(scene);
+  Rendered r(wall_at(6));
   const cv::Vec3f P(0.2f, 0.3f, 0.4f);
   const cv::Mat rgb(r.depth.size(), CV_32FC3, cv::Scalar(P[0], P[1], P[2]));
   const cv::Point p = test::project({0, 6, 1.5}, r.cam, r.pose);
@@ -65,11 +72,7 @@ TEST(Hemisphere, OpenVerticalWallSeesHalfTheSkyAndTheGround) {
 // V = 1 - (1 - a / sqrt(a^2 + h^2)) / 2 (the wall hides the band from its top
 // down to the horizon); at the foot (a = 0) V = 0.5.
 TEST(Hemisphere, GroundInFrontOfAWallMatchesTheAnalyticValue) {
-  test::Scene scene;
-  scene.wall = true;
-  scene.wall_y = 4;
-  scene.wall_h = 2;
-  Rendered r(scene);
+  Rendered r(wall_at(4, 2));
   r.normals.setTo(cv::Scalar(0, 0, 1));  // exact ground normals: this tests the integration alone
   for (double a : {0.05, 0.5, 1.5}) {
     const cv::Point p = test::project({0, 4 - a, 0}, r.cam, r.pose);
@@ -127,11 +130,7 @@ TEST(Hemisphere, InvalidPixelsAndFramesGiveNaNMarks) {
 // The coarse-grid dense V_sky (edge-aware upsampling) against marching every
 // pixel: the same values on smooth surfaces, no blending across the crease.
 TEST(Hemisphere, StridedDenseVskyMatchesEveryPixelMarching) {
-  test::Scene scene;
-  scene.wall = true;
-  scene.wall_y = 5;
-  scene.wall_h = 2;
-  Rendered r(scene);
+  Rendered r(wall_at(5, 2));
   VskyConfig every, strided;
   every.dense_stride = 1;
   strided.dense_stride = 4;
@@ -153,11 +152,7 @@ TEST(Hemisphere, StridedDenseVskyMatchesEveryPixelMarching) {
 }
 
 TEST(Hemisphere, TheOccluderMapCountsTheSkyItsPixelsHide) {
-  test::Scene scene;
-  scene.wall = true;
-  scene.wall_y = 6;
-  scene.wall_h = 2;
-  Rendered r(scene);
+  Rendered r(wall_at(6, 2));
   const cv::Mat rgb(r.depth.size(), CV_32FC3, cv::Scalar(0.2, 0.3, 0.4));
   const cv::Point p = test::project({0, 4, 0}, r.cam, r.pose);  // ground 2 m before the wall
   const HemisphereSample plain = gather_hemisphere({p}, r.depth, r.normals, rgb, r.cam, r.pose, fine())[0];
@@ -182,10 +177,7 @@ TEST(Hemisphere, TheOccluderMapCountsTheSkyItsPixelsHide) {
 }
 
 TEST(Hemisphere, AGivenFillColourIsUsedForUnseenGround) {
-  test::Scene scene;
-  scene.wall = true;
-  scene.wall_y = 6;
-  Rendered r(scene);
+  Rendered r(wall_at(6));
   const cv::Mat rgb(r.depth.size(), CV_32FC3, cv::Scalar(0.2, 0.3, 0.4));
   const cv::Point p = test::project({0, 6, 1.5}, r.cam, r.pose);
   r.normals.at<cv::Vec3f>(p) = cv::Vec3f(0, -1, 0);
@@ -290,11 +282,7 @@ TEST(Hemisphere, NoisyGroundGathersNoLightFromTheBackOfItsOwnSurface) {
 
 // A wall faces the ground before it: the rule leaves that G and V_sky as they were.
 TEST(Hemisphere, TheFrontFaceRuleKeepsAWallsLightOnTheGroundBeforeIt) {
-  test::Scene scene;
-  scene.wall = true;
-  scene.wall_y = 4;
-  scene.wall_h = 2;
-  Rendered r(scene);
+  Rendered r(wall_at(4, 2));
   const cv::Mat rgb(r.depth.size(), CV_32FC3, cv::Scalar(0.2, 0.3, 0.4));
   const cv::Point p = test::project({0, 3, 0}, r.cam, r.pose);
   VskyConfig c = fine();
